@@ -1,0 +1,1 @@
+"""Steer's physics, tracks, envs, rendering and the ``steer`` command."""

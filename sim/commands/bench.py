@@ -1,0 +1,60 @@
+"""``steer bench``: every benchmark row the command modules register, as ratios."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from sim import atomic
+from sim.commands import command_modules
+from sim.commands.common import MEDIA, say, subcommand
+from sim.registry import Benchmark, BenchRow
+
+
+def all_benchmarks() -> list[Benchmark]:
+    """Benchmarks of every command module, in module order."""
+    return [b for m in command_modules() for b in getattr(m, "BENCHMARKS", [])]
+
+
+def _num(value: float) -> str:
+    if math.isnan(value):
+        return "—"
+    return f"{value:.3g}"
+
+
+def bench_markdown(rows: list[BenchRow]) -> str:
+    """Rows as a Markdown table."""
+    verdict = {True: "yes", False: "**no**", None: "—"}
+    lines = ["| benchmark | measured | unit | baseline | baseline value | ratio | target | met |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r.name} | {_num(r.value)} | {r.unit} | {r.baseline or '—'} | "
+                     f"{_num(r.baseline_value)} | {_num(r.ratio)} | {r.target or '—'} | "
+                     f"{verdict[r.ok]} |")
+    return "\n".join(lines) + "\n"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the selected benchmarks, print and save the table."""
+    rows: list[BenchRow] = []
+    benches = [b for b in all_benchmarks() if not args.only or args.only in b.name]
+    for bench in benches:
+        say(f"… {bench.name}")
+        rows.extend(bench.run(args.quick))
+    text = "## steer bench\n\n" + bench_markdown(rows)
+    say(text)
+    path = atomic.write_text(Path(args.out) / "BENCH.md", text)
+    say(f"wrote {path}")
+    return 1 if any(r.ok is False for r in rows) else 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``steer bench``."""
+    p = subcommand(sub, "bench", "measure speed as ratios against in-process baselines", run,
+                   description="Run every registered benchmark. Each row is measured against a "
+                               "baseline run in the same process; the ratio is what counts. "
+                               "Exit status 1 if a target is missed.")
+    p.add_argument("--only", default="", help="run only benchmarks whose name contains this")
+    p.add_argument("--quick", action="store_true", help="smaller workloads (for a smoke test)")
+    p.add_argument("--out", type=Path, default=MEDIA / "bench", help="folder for BENCH.md")

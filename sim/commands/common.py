@@ -1,0 +1,96 @@
+"""Conventions every command shares: ``--seed``, ``--out``, one-line errors, checked option types."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import NoReturn
+
+DEFAULT_SEED = 2026
+MEDIA = Path("media")
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:  # noqa: D102
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+class Formatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """Show defaults in --help and keep description line breaks."""
+
+
+def add_run_options(parser: argparse.ArgumentParser, command: str) -> None:
+    """Add ``--seed`` and ``--out`` (default ``media/<command>``)."""
+    parser.add_argument("--seed", type=int, default=DEFAULT_SEED,
+                        help="root seed; the same seed gives the same bytes")
+    parser.add_argument("--out", type=Path, default=MEDIA / command,
+                        help="folder the command writes into")
+
+
+def subcommand(subparsers: argparse._SubParsersAction, name: str, help_text: str,
+               func: Callable[[argparse.Namespace], int | None],
+               description: str | None = None) -> argparse.ArgumentParser:
+    """Add a subcommand parser that runs ``func(args)``."""
+    p = subparsers.add_parser(name, help=help_text, description=description or help_text,
+                              formatter_class=Formatter)
+    p.set_defaults(func=func)
+    return p
+
+
+def group(subparsers: argparse._SubParsersAction, name: str,
+          help_text: str) -> argparse._SubParsersAction:
+    """Return the sub-subparsers of group ``name`` (e.g. ``bandit``), creating it once.
+
+    Several command modules may add commands to one group.
+    """
+    cache: dict[str, argparse._SubParsersAction] = subparsers.__dict__.setdefault("_groups", {})
+    if name not in cache:
+        p = subparsers.add_parser(name, help=help_text, description=help_text,
+                                  formatter_class=Formatter)
+        p.set_defaults(func=lambda _args, p=p: (p.print_help(), 2)[1])
+        cache[name] = p.add_subparsers(title="commands", metavar="COMMAND",
+                                       parser_class=Parser)
+    return cache[name]
+
+
+def _checked(convert: Callable[[str], float], ok: Callable[[float], bool], what: str):
+    def parse(text: str):
+        try:
+            value = convert(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if isinstance(value, float) and math.isnan(value) or not ok(value):
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text}")
+        return value
+    parse.__name__ = what
+    return parse
+
+
+positive_int = _checked(int, lambda v: v >= 1, "an integer ≥ 1")
+nonnegative_int = _checked(int, lambda v: v >= 0, "an integer ≥ 0")
+positive_float = _checked(float, lambda v: 0 < v < math.inf, "a number > 0")
+unit_interval = _checked(float, lambda v: 0 <= v <= 1, "in [0, 1]")
+open_unit_interval = _checked(float, lambda v: 0 < v < 1, "in (0, 1)")
+half_open_unit = _checked(float, lambda v: 0 < v <= 1, "in (0, 1]")
+finite_float = _checked(float, lambda v: math.isfinite(v), "a finite number")
+
+
+def say(text: str = "") -> None:
+    """Print to stdout (the command's report)."""
+    print(text, flush=True)
+
+
+def warn(text: str) -> None:
+    """Print a one-line notice to stderr."""
+    print(text, file=sys.stderr, flush=True)
+
+
+def wrote(paths: list[Path]) -> None:
+    """Print the files a command wrote."""
+    for path in paths:
+        say(f"wrote {path}")

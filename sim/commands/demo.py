@@ -1,0 +1,50 @@
+"""``steer demo``: the main job — run what exists with shipped defaults, write media/."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from sim.commands import command_modules
+from sim.commands.common import MEDIA, add_run_options, say, subcommand
+from sim.progress import bar
+from sim.registry import DemoStep, RunContext
+
+
+def all_steps() -> list[DemoStep]:
+    """Demo steps of every command module, in their order."""
+    return sorted((s for m in command_modules() for s in getattr(m, "DEMO", [])),
+                  key=lambda s: (s.order, s.title))
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run every demo step with a progress bar, then summarise what was written where."""
+    ctx = RunContext(seed=args.seed, out=Path(args.out), quick=not args.full)
+    steps = all_steps()
+    written: list[tuple[str, list[Path], float]] = []
+    progress = bar(len(steps), "steer demo")
+    for step in steps:
+        progress.set_description(step.title)
+        start = time.perf_counter()
+        files = step.run(ctx)
+        written.append((step.title, files, time.perf_counter() - start))
+        progress.update(1)
+    progress.close()
+    say("\nsteer demo wrote:")
+    for title, files, seconds in written:
+        say(f"\n{title} ({seconds:.1f} s)")
+        for f in files:
+            say(f"  {f}")
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``steer demo``."""
+    p = subcommand(sub, "demo", "the main job: learn, validate, render; write media/", run,
+                   description="Run every demo step on the shipped scenarios (short runs by "
+                               "default) and write pictures, tables and animations to --out.")
+    add_run_options(p, "demo")
+    p.set_defaults(out=MEDIA)
+    p.add_argument("--full", action="store_true",
+                   help="the thesis-sized runs instead of the short demo runs")

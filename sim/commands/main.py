@@ -1,0 +1,46 @@
+"""Entry point of the ``steer`` command."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from learners.errors import InputError
+from sim.commands import command_modules
+from sim.commands.common import Formatter, Parser
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full ``steer`` parser, assembled from every command module."""
+    parser = Parser(prog="steer", formatter_class=Formatter,
+                    description="Steer: tabular reinforcement learners steering vehicles on "
+                                "rigid-body physics (thesis reproduction and testbed).")
+    sub = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=Parser)
+    for module in command_modules():
+        register = getattr(module, "register", None)
+        if register is not None:
+            register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``steer``; return the exit status (0 ok, 2 bad input, 130 interrupted)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func = getattr(args, "func", None)
+    if func is None:
+        parser.print_help()
+        return 2
+    try:
+        status = func(args)
+    except InputError as error:
+        print(f"{parser.prog}: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{parser.prog}: interrupted", file=sys.stderr)
+        return 130
+    return int(status or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

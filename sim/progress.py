@@ -1,0 +1,26 @@
+"""Progress bars for long runs (tqdm on stderr; silent when stderr is not a terminal)."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Iterator
+from typing import TypeVar
+
+from tqdm import tqdm
+
+T = TypeVar("T")
+
+
+def _disabled() -> bool | None:
+    # None lets tqdm decide: off when stderr is not a TTY (CI logs, pipes).
+    return True if os.environ.get("STEER_NO_PROGRESS") else None
+
+
+def progress(iterable: Iterable[T], *, total: int | None = None, desc: str = "") -> Iterator[T]:
+    """Iterate ``iterable`` with a progress bar labelled ``desc``."""
+    yield from tqdm(iterable, total=total, desc=desc, leave=False, disable=_disabled())
+
+
+def bar(total: int, desc: str = "") -> tqdm:
+    """A manual progress bar: call ``.update(n)`` and ``.close()``."""
+    return tqdm(total=total, desc=desc, leave=False, disable=_disabled())

@@ -1,0 +1,137 @@
+"""Thesis-beside-ours tables: the one way every command reports a reproduction.
+
+A :class:`Comparison` is one number of the thesis next to ours with a tolerance; a
+:class:`ComparisonTable` prints them as Markdown (terminal and file alike). Where the thesis
+figure is qualitative (a shape, an order), give it as text and set ``verdict`` yourself.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from sim import atomic
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One reproduced quantity.
+
+    Attributes:
+        item: what is compared, e.g. ``"UCB"`` or ``"Table 2.11.1 row 3"``.
+        params: the settings that produced it, e.g. ``"c=2"`` (may be empty).
+        thesis: the thesis's value (number or text); ``None`` when the thesis has none.
+        ours: our value (number or text).
+        tolerance: the allowed absolute difference; ``None`` when not a numeric comparison.
+        verdict: explicit pass/fail for qualitative rows; derived from the tolerance otherwise.
+        note: a short explanation (why it differs, what the thesis did).
+    """
+
+    item: str
+    params: str
+    thesis: float | str | None
+    ours: float | str
+    tolerance: float | None = None
+    verdict: bool | None = None
+    note: str = ""
+
+    @property
+    def difference(self) -> float | None:
+        """ours − thesis, when both are numbers."""
+        if isinstance(self.thesis, int | float) and isinstance(self.ours, int | float):
+            return float(self.ours) - float(self.thesis)
+        return None
+
+    @property
+    def within(self) -> bool | None:
+        """Whether ours agrees with the thesis (``None``: nothing to judge)."""
+        if self.verdict is not None:
+            return self.verdict
+        diff = self.difference
+        if diff is None or self.tolerance is None or math.isnan(diff):
+            return None
+        return abs(diff) <= self.tolerance + 1e-12
+
+
+def _fmt(value: float | str | None, digits: int) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, str):
+        return value
+    if isinstance(value, int) and not isinstance(value, bool):
+        return str(value)
+    return f"{value:.{digits}f}"
+
+
+def verdict_text(within: bool | None) -> str:
+    """Markdown word for a verdict."""
+    return {True: "yes", False: "**no**", None: "n/a"}[within]
+
+
+@dataclass
+class ComparisonTable:
+    """A titled table of :class:`Comparison` rows.
+
+    Attributes:
+        title: e.g. ``"Table 2.7.1: % optimal action at T = 10000"``.
+        rows: the comparisons.
+        digits: decimals for numbers.
+        unit: unit of the compared values, shown in the headers (e.g. ``"%"``).
+        columns: header names for (item, params).
+        notes: free text lines printed under the table.
+    """
+
+    title: str
+    rows: list[Comparison] = field(default_factory=list)
+    digits: int = 2
+    unit: str = ""
+    columns: tuple[str, str] = ("item", "parameters")
+    notes: list[str] = field(default_factory=list)
+
+    def add(self, *args: object, **kwargs: object) -> Comparison:
+        """Append ``Comparison(*args, **kwargs)`` and return it."""
+        row = Comparison(*args, **kwargs)  # type: ignore[arg-type]
+        self.rows.append(row)
+        return row
+
+    @property
+    def passed(self) -> int:
+        """Rows judged within tolerance."""
+        return sum(1 for r in self.rows if r.within is True)
+
+    @property
+    def failed(self) -> int:
+        """Rows judged outside tolerance."""
+        return sum(1 for r in self.rows if r.within is False)
+
+    def markdown(self) -> str:
+        """The table as Markdown, title first, notes after."""
+        u = f" [{self.unit}]" if self.unit else ""
+        head = [self.columns[0], self.columns[1], f"thesis{u}", f"ours{u}", "difference",
+                "tolerance", "within tolerance", "note"]
+        lines = [f"### {self.title}", "", "| " + " | ".join(head) + " |",
+                 "|" + "---|" * len(head)]
+        for r in self.rows:
+            tol = "—" if r.tolerance is None else f"±{_fmt(r.tolerance, self.digits)}"
+            cells = [r.item, r.params or "—", _fmt(r.thesis, self.digits), _fmt(r.ours, self.digits),
+                     _fmt(r.difference, self.digits), tol, verdict_text(r.within), r.note]
+            lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        if self.notes:
+            lines.append("")
+            lines.extend(self.notes)
+        return "\n".join(lines) + "\n"
+
+    def write(self, path: str | Path) -> Path:
+        """Write the Markdown atomically to ``path``."""
+        return atomic.write_text(path, self.markdown())
+
+
+def markdown_grid(title: str, row_labels: list[str], col_labels: list[str],
+                  cells: list[list[str]], corner: str = "") -> str:
+    """A plain Markdown grid (e.g. a visit-count or policy table over an aggregation)."""
+    lines = [f"### {title}", "", "| " + " | ".join([corner, *col_labels]) + " |",
+             "|" + "---|" * (len(col_labels) + 1)]
+    for label, row in zip(row_labels, cells, strict=True):
+        lines.append("| " + " | ".join([label, *row]) + " |")
+    return "\n".join(lines) + "\n"

@@ -70,7 +70,7 @@ class BenchRow:
 
     @property
     def ratio(self) -> float:
-        """value / baseline_value (nan without a baseline)."""
+        """Value / baseline_value (nan without a baseline)."""
         if not self.baseline_value or self.baseline_value != self.baseline_value:
             return float("nan")
         return self.value / self.baseline_value

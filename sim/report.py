@@ -38,7 +38,7 @@ class Comparison:
 
     @property
     def difference(self) -> float | None:
-        """ours − thesis, when both are numbers."""
+        """Ours − thesis, when both are numbers."""
         if isinstance(self.thesis, int | float) and isinstance(self.ours, int | float):
             return float(self.ours) - float(self.thesis)
         return None

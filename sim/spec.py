@@ -1,0 +1,399 @@
+"""Scenario specs: TOML files loaded into frozen, typed, documented dataclasses.
+
+A spec class is a ``@dataclass(frozen=True)`` whose fields are all made with :func:`param`
+(doc, unit, default, range). :func:`load` reads a TOML file, converts and checks every field,
+collects *all* problems and raises one :class:`ScenarioError` listing them, one line each::
+
+    tracks/bad.toml:7: pieces[1].radius: must be > 0, got -2.0
+
+Supported field types: ``float`` (integers accepted; booleans, NaN and ±inf rejected), ``int``,
+``bool``, ``str``, ``Literal[...]``, ``tuple[T, ...]`` and fixed ``tuple[T1, T2]`` (TOML arrays),
+a nested spec class (a TOML table), ``tuple[Spec, ...]`` (an array of tables), unions of spec
+classes (chosen by a ``Literal`` field they share, e.g. ``kind = "bend"``) and ``T | None``
+(absent → the default). Unknown keys are errors. A spec class may define
+``problems(self) -> list[tuple[str, str]]`` returning cross-field ``(key, message)`` problems
+(keys relative to that table); it runs once every field of the table (and below) is valid.
+
+Spec classes must live at module level (their annotations are resolved with
+``typing.get_type_hints``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import functools
+import math
+import tomllib
+import types
+import typing
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, Literal, NamedTuple, Union
+
+from learners.errors import InputError
+from sim.spec_lines import key_lines, line_of
+
+MISSING = dataclasses.MISSING
+_BAD = object()  # conversion failed (a problem has been recorded)
+
+__all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "from_mapping", "fields_of",
+           "reference_markdown", "type_name"]
+
+
+class Problem(NamedTuple):
+    """One thing wrong with a scenario file; ``line`` 0 means unknown, ``key`` "" the whole file."""
+
+    file: str
+    line: int
+    key: str
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}" if self.line else self.file
+        return f"{where}: {self.key}: {self.message}" if self.key else f"{where}: {self.message}"
+
+
+class ScenarioError(InputError):
+    """Every problem found in a scenario file; ``str()`` is one line per problem."""
+
+    def __init__(self, problems: list[Problem]) -> None:
+        self.problems = list(problems)
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+
+def param(doc: str, unit: str = "", *, default: Any = MISSING, gt: float | None = None,
+          ge: float | None = None, lt: float | None = None, le: float | None = None,
+          min_items: int | None = None, max_items: int | None = None,
+          ref: str | None = None) -> Any:
+    """A dataclass field carrying its documentation, unit and allowed range.
+
+    Args:
+        doc: one-sentence meaning of the field (goes into ``scenarios/README.md``).
+        unit: unit in display form, e.g. ``"m"``, ``"°"``, ``"s"`` ("" for none).
+        default: value when the key is absent; ``MISSING`` makes the key required.
+        gt: exclusive lower bound for a number (each element of a numeric array).
+        ge: inclusive lower bound.
+        lt: exclusive upper bound.
+        le: inclusive upper bound.
+        min_items: least number of items of an array.
+        max_items: most number of items of an array.
+        ref: for a string naming another scenario file, its kind ("tracks", "rigs",
+            "experiments"): the loader checks that the file exists.
+    """
+    meta = {"doc": doc, "unit": unit, "gt": gt, "ge": ge, "lt": lt, "le": le,
+            "min_items": min_items, "max_items": max_items, "ref": ref}
+    if default is MISSING:
+        return dataclasses.field(metadata=meta)
+    return dataclasses.field(default=default, metadata=meta)
+
+
+@functools.cache
+def fields_of(cls: type) -> tuple[tuple[dataclasses.Field, Any], ...]:
+    """(field, resolved type) pairs of a spec class, in declaration order."""
+    hints = typing.get_type_hints(cls)
+    return tuple((f, hints[f.name]) for f in dataclasses.fields(cls) if f.init)
+
+
+def load(cls: type, path: str | Path) -> Any:
+    """Read the TOML file ``path`` into a ``cls`` instance; ScenarioError listing every problem."""
+    path = Path(path)
+    source = str(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise ScenarioError([Problem(source, 0, "", "no such file")]) from None
+    except OSError as error:
+        raise ScenarioError([Problem(source, 0, "", f"cannot read: {error.strerror or error}")]) from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        raise ScenarioError([Problem(source, line, "", "not UTF-8 text")]) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ScenarioError([_syntax_problem(source, error)]) from None
+    return from_mapping(cls, data, source=source, text=text, base=path.parent)
+
+
+def _syntax_problem(source: str, error: tomllib.TOMLDecodeError) -> Problem:
+    message = str(error)
+    line = 0
+    if "(at line " in message:
+        message, _, where = message.rpartition(" (at line ")
+        head = where.split(",")[0].rstrip(")")
+        line = int(head) if head.isdigit() else 0
+    elif message.endswith("(at end of document)"):
+        message = message.removesuffix(" (at end of document)")
+    return Problem(source, line, "", f"TOML syntax: {message}")
+
+
+def from_mapping(cls: type, data: Any, *, source: str = "<dict>", text: str | None = None,
+                 base: Path | None = None) -> Any:
+    """Build a ``cls`` instance from parsed TOML ``data``; ScenarioError listing every problem.
+
+    ``text`` (the TOML source) gives line numbers; ``base`` is the folder that relative file
+    references (``param(ref=...)``) are resolved against.
+    """
+    loader = _Loader(source, key_lines(text) if text else {}, base)
+    loader.default_line = 1 if text is not None else 0
+    value = loader.convert(cls, data, "", None)
+    if loader.problems:
+        raise ScenarioError(sorted(loader.problems, key=lambda p: p.line))
+    return value
+
+
+class _Loader:
+    """Converts nested TOML data, recording problems instead of stopping at the first."""
+
+    def __init__(self, source: str, lines: dict[str, int], base: Path | None) -> None:
+        self.source, self.lines, self.base = source, lines, base
+        self.problems: list[Problem] = []
+        self.default_line = 0
+
+    def fail(self, key: str, message: str) -> object:
+        self.problems.append(Problem(self.source, line_of(self.lines, key, self.default_line), key, message))
+        return _BAD
+
+    def convert(self, tp: Any, value: Any, key: str, meta: Mapping | None) -> Any:
+        """Convert ``value`` to type ``tp``; record problems under ``key`` and return _BAD."""
+        origin = typing.get_origin(tp)
+        if origin in (Union, types.UnionType):
+            return self.union(typing.get_args(tp), value, key, meta)
+        if origin is Literal:
+            choices = typing.get_args(tp)
+            if value in choices and type(value) in {type(c) for c in choices}:
+                return value
+            return self.fail(key, f"must be one of {', '.join(show(c) for c in choices)}, got {show(value)}")
+        if origin is tuple:
+            return self.array(typing.get_args(tp), value, key, meta or {})
+        if dataclasses.is_dataclass(tp):
+            return self.table(tp, value, key)
+        return self.scalar(tp, value, key, meta or {})
+
+    def scalar(self, tp: Any, value: Any, key: str, meta: Mapping) -> Any:
+        if tp is bool:
+            if not isinstance(value, bool):
+                return self.fail(key, f"expected true or false, got {show(value)}")
+            return value
+        if tp is str:
+            if not isinstance(value, str):
+                return self.fail(key, f"expected a string, got {show(value)}")
+            return self.reference(value, key, meta.get("ref")) if meta.get("ref") else value
+        if tp is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                return self.fail(key, f"expected an integer, got {show(value)}")
+            return self.bounded(value, key, meta)
+        if tp is float:
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                return self.fail(key, f"expected a number, got {show(value)}")
+            value = float(value)
+            if not math.isfinite(value):
+                return self.fail(key, f"must be a finite number, got {show(value)}")
+            return self.bounded(value, key, meta)
+        raise TypeError(f"spec field {key!r}: unsupported type {tp!r}")
+
+    def bounded(self, value: float, key: str, meta: Mapping) -> Any:
+        gt, ge, lt, le = (meta.get(k) for k in ("gt", "ge", "lt", "le"))
+        if ((gt is not None and not value > gt) or (ge is not None and not value >= ge)
+                or (lt is not None and not value < lt) or (le is not None and not value <= le)):
+            return self.fail(key, f"must be {range_text(meta)}, got {show(value)}")
+        return value
+
+    def reference(self, value: str, key: str, kind: str) -> Any:
+        from sim.scenarios import resolve
+
+        candidate = Path(value)
+        if self.base is not None and not candidate.is_absolute() and (self.base / candidate).is_file():
+            return value
+        try:
+            resolve(value, kind)
+        except InputError as error:
+            return self.fail(key, str(error).removeprefix(f"{value}: "))
+        except (OSError, ValueError):
+            return self.fail(key, f"not a usable file name: {show(value)}")
+        return value
+
+    def array(self, args: tuple, value: Any, key: str, meta: Mapping) -> Any:
+        if not isinstance(value, list):
+            return self.fail(key, f"expected an array, got {show(value)}")
+        if len(args) == 2 and args[1] is Ellipsis:
+            item_types = (args[0],) * len(value)
+            lo, hi = meta.get("min_items"), meta.get("max_items")
+            if (lo is not None and len(value) < lo) or (hi is not None and len(value) > hi):
+                return self.fail(key, f"expected {items_text(lo, hi)}, got {len(value)}")
+        else:
+            item_types = args
+            if len(value) != len(args):
+                return self.fail(key, f"expected {len(args)} items, got {len(value)}")
+        inner = {k: meta.get(k) for k in ("gt", "ge", "lt", "le", "ref")}
+        out = [self.convert(tp, item, f"{key}[{i}]", inner)
+               for i, (tp, item) in enumerate(zip(item_types, value, strict=True))]
+        return _BAD if any(v is _BAD for v in out) else tuple(out)
+
+    def union(self, args: tuple, value: Any, key: str, meta: Mapping | None) -> Any:
+        arms = [a for a in args if a is not type(None)]
+        if len(arms) == 1:
+            return self.convert(arms[0], value, key, meta)
+        if all(dataclasses.is_dataclass(a) for a in arms):
+            return self.tagged(arms, value, key)
+        for arm in arms:  # scalar unions: the first arm that takes the value without complaint
+            trial = _Loader(self.source, self.lines, self.base)
+            trial.default_line = self.default_line
+            converted = trial.convert(arm, value, key, meta)
+            if not trial.problems:
+                return converted
+        names = " or ".join(type_name(a) for a in arms)
+        return self.fail(key, f"expected {names}, got {show(value)}")
+
+    def tagged(self, arms: list[type], value: Any, key: str) -> Any:
+        if not isinstance(value, dict):
+            return self.fail(key, f"expected a table, got {show(value)}")
+        tag = discriminator(tuple(arms))
+        if tag is None:
+            raise TypeError(f"spec field {key!r}: union of specs without a shared Literal field")
+        choices = {c: arm for arm in arms for c in typing.get_args(_field_type(arm, tag))}
+        where, names = join(key, tag), ", ".join(show(c) for c in choices)
+        if tag not in value:
+            return self.fail(where, f"required key missing (one of {names})")
+        chosen = value[tag]
+        if isinstance(chosen, bool) or not isinstance(chosen, str | int) or chosen not in choices:
+            return self.fail(where, f"must be one of {names}, got {show(chosen)}")
+        return self.table(choices[chosen], value, key)
+
+    def table(self, cls: type, value: Any, key: str) -> Any:
+        if not isinstance(value, dict):
+            return self.fail(key, f"expected a table, got {show(value)}")
+        before = len(self.problems)
+        specs = fields_of(cls)
+        names = [f.name for f, _ in specs]
+        for extra in (k for k in value if k not in names):
+            self.fail(join(key, extra), unknown_text(extra, names))
+        kwargs = {}
+        for f, tp in specs:
+            sub = join(key, f.name)
+            if f.name in value:
+                kwargs[f.name] = self.convert(tp, value[f.name], sub, f.metadata)
+            elif f.default is MISSING and f.default_factory is MISSING:
+                kwargs[f.name] = self.fail(sub, "required key missing")
+        if len(self.problems) > before:
+            return _BAD
+        try:
+            instance = cls(**kwargs)
+        except (InputError, ValueError, TypeError, ArithmeticError) as error:
+            return self.fail(key, str(error))
+        self.cross_checks(instance, key)
+        return _BAD if len(self.problems) > before else instance
+
+    def cross_checks(self, instance: Any, key: str) -> None:
+        check = getattr(instance, "problems", None)
+        if not callable(check):
+            return
+        try:
+            found = list(check())
+        except Exception as error:  # noqa: BLE001 - a crashing check must not become a traceback
+            found = [("", f"check failed: {type(error).__name__}: {error}")]
+        for sub, message in found:
+            self.fail(join(key, sub), message)
+
+
+def _field_type(cls: type, name: str) -> Any:
+    return dict((f.name, tp) for f, tp in fields_of(cls))[name]
+
+
+@functools.cache
+def discriminator(arms: tuple[type, ...]) -> str | None:
+    """The field name whose ``Literal`` type tells the union's spec classes apart."""
+    common = set.intersection(*({f.name for f, tp in fields_of(a) if typing.get_origin(tp) is Literal}
+                                for a in arms))
+    return min(common) if common else None
+
+
+def join(key: str, sub: str) -> str:
+    """``pieces[2]`` + ``radius`` → ``pieces[2].radius``."""
+    if not sub:
+        return key
+    return f"{key}.{sub}" if key else sub
+
+
+def show(value: Any) -> str:
+    """A value as TOML would spell it, cut to 40 characters."""
+    if isinstance(value, bool):
+        text = "true" if value else "false"
+    elif isinstance(value, str):
+        text = '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    elif isinstance(value, float):
+        text = "nan" if math.isnan(value) else repr(value)
+    elif isinstance(value, dict):
+        text = "a table"
+    elif isinstance(value, list):
+        text = "[" + ", ".join(show(v) for v in value[:5]) + (", …]" if len(value) > 5 else "]")
+    else:
+        text = str(value)
+    text = text.encode("unicode_escape").decode("ascii") if not text.isprintable() else text
+    return text if len(text) <= 40 else text[:39] + "…"
+
+
+def range_text(meta: Mapping) -> str:
+    """``> 0``, ``≤ 180`` or ``in (0, 180]`` from a field's bounds ("" if unbounded)."""
+    gt, ge, lt, le = (meta.get(k) for k in ("gt", "ge", "lt", "le"))
+    low = (gt, "(") if gt is not None else (ge, "[") if ge is not None else None
+    high = (lt, ")") if lt is not None else (le, "]") if le is not None else None
+    if low and high:
+        return f"in {low[1]}{_num(low[0])}, {_num(high[0])}{high[1]}"
+    if low:
+        return f"{'>' if low[1] == '(' else '≥'} {_num(low[0])}"
+    if high:
+        return f"{'<' if high[1] == ')' else '≤'} {_num(high[0])}"
+    return ""
+
+
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else repr(x)
+
+
+def items_text(lo: int | None, hi: int | None) -> str:
+    """``at least 2 items`` / ``at most 3 items`` / ``2 to 3 items``."""
+    if lo is not None and hi is not None:
+        return _items(lo) if lo == hi else f"{lo} to {_items(hi)}"
+    return f"at least {_items(lo)}" if lo is not None else f"at most {_items(hi)}"
+
+
+def _items(n: int | None) -> str:
+    return f"{n} item" if n == 1 else f"{n} items"
+
+
+def unknown_text(name: str, allowed: list[str]) -> str:
+    """Message for an unknown key, with the closest allowed spelling when one is near."""
+    close = difflib.get_close_matches(name, allowed, n=1)
+    if close:
+        return f'unknown key (did you mean "{close[0]}"?)'
+    return f"unknown key (allowed: {', '.join(allowed) or 'none'})"
+
+
+def type_name(tp: Any) -> str:
+    """Human name of a field type, as the reference page and messages print it."""
+    origin = typing.get_origin(tp)
+    if origin in (Union, types.UnionType):
+        arms = [a for a in typing.get_args(tp) if a is not type(None)]
+        return " or ".join(type_name(a) for a in arms)
+    if origin is Literal:
+        return " \\| ".join(show(c) for c in typing.get_args(tp))
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            inner = type_name(args[0])
+            return f"array of {inner}" if dataclasses.is_dataclass(args[0]) else f"array of ({inner})"
+        return "array [" + ", ".join(type_name(a) for a in args) + "]"
+    if dataclasses.is_dataclass(tp):
+        return f"table {tp.__name__}"
+    names = {float: "number", int: "integer", bool: "boolean", str: "string"}
+    return names.get(tp, getattr(tp, "__name__", str(tp)))
+
+
+def reference_markdown(cls: type, title: str) -> str:
+    """Markdown reference of spec ``cls``: one field table per table type (see spec_reference)."""
+    from sim.spec_reference import markdown
+
+    return markdown(cls, title)

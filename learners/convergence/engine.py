@@ -1,0 +1,128 @@
+"""Many independent epochs of an A-armed normal bandit, played in lockstep (vectorised).
+
+The play loop of thesis section 2.14: round robin for RR cycles, then UCB (2.6.5) with
+Û_t(a) = √(2 log t / k(t, a)); optionally η-UCB (2.20): every η-th play the gradient rule
+(2.20.3 population variances / 2.20.4 sample variances) picks between the top two by sample
+mean. Rewards r_t = Q^σ(a_t)·R(t, a_t) + Q*(a_t) with R standard normal; epoch x draws R from
+its own generator (``SeedSequence.spawn``), so an epoch's path does not depend on how many
+epochs run beside it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from learners.convergence.eta_ucb import gradient_choices
+from learners.convergence.stats import RunningStats
+from learners.errors import InputError
+from learners.seeding import SeedLike, generators
+
+Variances = Literal["population", "sample"]
+_BLOCK = 256
+
+
+@dataclass(frozen=True)
+class BanditSetting:
+    """Population means Q*(a) and reward standard deviations Q^σ(a) = √V(a)."""
+
+    means: tuple[float, ...]
+    sds: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.means) < 2:
+            raise InputError(f"--means: need at least two actions, got {len(self.means)}")
+        if len(self.sds) != len(self.means):
+            raise InputError(f"--sds: {len(self.sds)} values for {len(self.means)} means")
+        if not all(np.isfinite(self.means)):
+            raise InputError(f"--means: must be finite, got {list(self.means)}")
+        if not all(np.isfinite(s) and s > 0 for s in self.sds):
+            raise InputError(f"--sds: every standard deviation must be > 0, got {list(self.sds)}")
+
+    @classmethod
+    def of(cls, means: Sequence[float], sds: Sequence[float]) -> BanditSetting:
+        """Build from any sequences (validated)."""
+        return cls(tuple(float(m) for m in means), tuple(float(s) for s in sds))
+
+    @property
+    def variances(self) -> np.ndarray:
+        """V(a) = Q^σ(a)²."""
+        return np.asarray(self.sds) ** 2
+
+    @property
+    def order(self) -> np.ndarray:
+        """a*: actions by descending population mean (stable)."""
+        return np.argsort(-np.asarray(self.means), kind="stable")
+
+    @property
+    def best(self) -> int:
+        """The action of maximum population mean."""
+        return int(self.order[0])
+
+
+class EpochBandits:
+    """X epochs of one bandit setting sharing the play counter t."""
+
+    def __init__(self, setting: BanditSetting, epochs: int, seed: SeedLike) -> None:
+        if epochs < 1:
+            raise InputError(f"--epochs: must be ≥ 1, got {epochs}")
+        self.setting = setting
+        self.n_actions = len(setting.means)
+        self.epochs = epochs
+        self.stats = RunningStats((epochs, self.n_actions))
+        self.t = 0
+        self._means = np.asarray(setting.means)
+        self._sds = np.asarray(setting.sds)
+        self._rngs = generators(seed, epochs)
+        self._noise = np.empty((epochs, _BLOCK, self.n_actions))
+
+    def select(self, rows: np.ndarray, rr: int, eta: int = 0,
+               variances: Variances = "sample") -> np.ndarray:
+        """Actions for play t + 1 of the epochs ``rows``: round robin, UCB or the η rule."""
+        t = self.t + 1
+        n = len(rows)
+        if t <= rr * self.n_actions:
+            return np.full(n, (t - 1) % self.n_actions, dtype=np.int64)
+        k = self.stats.count[rows]
+        q = self.stats.mean[rows]
+        with np.errstate(divide="ignore"):
+            ucb = q + np.sqrt(2.0 * np.log(max(t - 1, 1)) / k)
+        ucb = np.where(k == 0, np.inf, ucb)
+        actions = np.argmax(ucb, axis=1)
+        if eta > 0 and (t - 1) % eta == 0:
+            actions = self._gradient(rows, q, k, variances)
+        return actions
+
+    def _gradient(self, rows: np.ndarray, q: np.ndarray, k: np.ndarray, variances: Variances) -> np.ndarray:
+        order = np.argsort(-q, axis=1, kind="stable")
+        d1, d2 = order[:, 0], order[:, 1]
+        idx = np.arange(len(rows))
+        if variances == "population":
+            var = np.broadcast_to(self.setting.variances, q.shape)
+        else:
+            var = self.stats.variance()[rows]
+        choice = gradient_choices(var[idx, d1], k[idx, d1], var[idx, d2], k[idx, d2])
+        return np.where(choice == 0, d1, d2)
+
+    def play(self, rows: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Play ``actions`` in epochs ``rows`` (t advances by one for all epochs).
+
+        Returns the rewards and ΔQ*_t = |r_t − Q_{t−1}(a_t)| / k(t, a_t) of eq. (2.14.1).
+        """
+        j = self.t % _BLOCK
+        if j == 0:
+            for x, rng in enumerate(self._rngs):
+                self._noise[x] = rng.standard_normal((_BLOCK, self.n_actions))
+        self.t += 1
+        rewards = self._means[actions] + self._sds[actions] * self._noise[rows, j, actions]
+        old = self.stats.mean[rows, actions]
+        self.stats.push_many((rows, actions), rewards)
+        return rewards, np.abs(rewards - old) / self.stats.count[rows, actions]
+
+    def top_two(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """d_t(1), d_t(2): the actions of the largest and second largest sample mean."""
+        order = np.argsort(-self.stats.mean[rows], axis=1, kind="stable")
+        return order[:, 0], order[:, 1]

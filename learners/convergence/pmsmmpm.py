@@ -1,0 +1,121 @@
+"""PMSMMPM, thesis eq. (2.9.5).
+
+The probability that the action of maximum sample mean has the maximum population mean:
+
+    P[max_{a≠1} Q^S(a) ≤ Q^S(1)] = ∫ f(z | Q^S(1), σ(1)) ∏_{a≥2} F(z | Q^S(a), σ(a)) dz,
+
+with normal pdf f and cdf F of the sample means (σ = standard deviation of a sample mean,
+s/√k). The integral is taken over the whole real line with ``scipy.integrate.quad`` after the
+substitution z = Q^S(1) + σ(1)·u (so the integrand is φ(u)·∏Φ(...), well scaled for any σ).
+The thesis integrated over z ∈ [-8, 8] only (Octave ``quadcc(f, -8, 8)``); pass ``bounds`` to
+copy that.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from scipy import integrate
+
+from learners.errors import InputError
+
+_SQRT2 = math.sqrt(2.0)
+_INV_SQRT2PI = 1.0 / math.sqrt(2.0 * math.pi)
+
+
+def _cdf(x: float) -> float:
+    return 0.5 * math.erfc(-x / _SQRT2)
+
+
+def _check(means: Sequence[float], sds: Sequence[float]) -> tuple[list[float], list[float]]:
+    m = [float(x) for x in means]
+    s = [float(x) for x in sds]
+    if len(m) < 2:
+        raise InputError(f"PMSMMPM needs at least two actions, got {len(m)} mean(s)")
+    if len(s) != len(m):
+        raise InputError(f"PMSMMPM: {len(m)} means but {len(s)} standard deviations")
+    if any(x < 0 for x in s):
+        raise InputError(f"PMSMMPM: standard deviations must be ≥ 0, got {s}")
+    return m, s
+
+
+def sort_descending(means: Sequence[float]) -> list[int]:
+    """The order d_t(a) of eq. (2.9.1): action indices by descending mean (stable for ties)."""
+    return sorted(range(len(means)), key=lambda a: -float(means[a]))
+
+
+def pmsmmpm(means: Sequence[float], sds: Sequence[float], *,
+            bounds: tuple[float, float] | None = None) -> float:
+    """PMSMMPM (2.9.5) for any number ≥ 2 of actions.
+
+    Args:
+        means: sample (or population) means of the actions, any order.
+        sds: standard deviations of those sample means (≥ 0), same order.
+        bounds: integrate z over this finite range instead of the whole line (the thesis
+            used (-8, 8)).
+
+    Returns the probability for the action with the largest mean (nan if any input is nan).
+    A zero σ makes that action's mean a point: its cdf becomes a step (a tie counts ½).
+    """
+    m, s = _check(means, sds)
+    if any(math.isnan(x) for x in m + s):
+        return float("nan")
+    order = sort_descending(m)
+    m1, s1 = m[order[0]], s[order[0]]
+    rest = [(m[a], s[a]) for a in order[1:]]
+    if s1 == 0.0:
+        return _point_top(m1, rest)
+    spread = [(ma, sa) for ma, sa in rest if sa > 0]
+    lower = -math.inf
+    for ma, sa in rest:
+        if sa == 0.0:  # step cdf: only z ≥ ma counts
+            lower = max(lower, (ma - m1) / s1)
+    if bounds is not None:
+        lo_z, hi_z = bounds
+        lower = max(lower, (lo_z - m1) / s1)
+        upper = (hi_z - m1) / s1
+    else:
+        upper = math.inf
+    if lower >= upper:
+        return 0.0
+
+    def integrand(u: float) -> float:
+        z = m1 + s1 * u
+        value = _INV_SQRT2PI * math.exp(-0.5 * u * u)
+        for ma, sa in spread:
+            value *= _cdf((z - ma) / sa)
+        return value
+
+    if bounds is None and lower == -math.inf:
+        value = _whole_line(integrand)
+    else:
+        value = integrate.quad(integrand, lower, upper, epsabs=1e-12, epsrel=1e-10, limit=200)[0]
+    return min(1.0, max(0.0, value))
+
+
+def _whole_line(integrand) -> float:  # noqa: ANN001
+    """∫ over (-∞, ∞), split at 0 where φ(u) peaks so quad sees the mass on each side."""
+    left = integrate.quad(integrand, -math.inf, 0.0, epsabs=1e-12, epsrel=1e-10, limit=200)[0]
+    right = integrate.quad(integrand, 0.0, math.inf, epsabs=1e-12, epsrel=1e-10, limit=200)[0]
+    return left + right
+
+
+def _point_top(m1: float, rest: list[tuple[float, float]]) -> float:
+    """PMSMMPM when the top mean has σ = 0: ∏ F(Q^S(1) | Q^S(a), σ(a))."""
+    value = 1.0
+    for ma, sa in rest:
+        if sa > 0:
+            value *= _cdf((m1 - ma) / sa)
+        elif ma == m1:
+            value *= 0.5
+        elif ma > m1:
+            return 0.0
+    return value
+
+
+def pmsmmpm_from_stats(means: np.ndarray, var_means: np.ndarray) -> float:
+    """PMSMMPM from sample means and the variances of the sample means (s²/k), as in 2.14."""
+    return pmsmmpm(np.asarray(means, dtype=np.float64).tolist(),
+                   np.sqrt(np.asarray(var_means, dtype=np.float64)).tolist())

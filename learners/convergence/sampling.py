@@ -1,0 +1,69 @@
+"""Optimal sampling for P21 > 1 − δ, thesis section 2.19, eqs. (2.19.2) and (2.19.6–2.19.8).
+
+With ΔQ = Q(1) − Q(2) known, c = (Φ⁻¹(1 − δ)/ΔQ)⁻² (2.19.2) and the cheapest counts are
+
+    k₁* = (V(1) + √(V(1)V(2)))/c          (2.19.6)
+    k₂* = √(V(2)/V(1)) · k₁*               (2.19.7)
+    k*  = (V(1) + 2√(V(1)V(2)) + V(2))/c   (2.19.8).
+
+The thesis fixes δ = 0.05 (Φ⁻¹(.95)); here δ is a parameter.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from scipy.special import ndtr, ndtri
+
+from learners.errors import InputError
+
+
+@dataclass(frozen=True)
+class OptimalSample:
+    """k₁*, k₂* and k* (real-valued), and c of (2.19.2)."""
+
+    k1: float
+    k2: float
+    c: float
+
+    @property
+    def k(self) -> float:
+        """k* = k₁* + k₂* (2.19.8)."""
+        return self.k1 + self.k2
+
+
+def check_delta(delta: float) -> float:
+    """δ must lie in (0, 1); raise InputError otherwise."""
+    if not 0.0 < float(delta) < 1.0:
+        raise InputError(f"delta: must be in (0, 1), got {delta}")
+    return float(delta)
+
+
+def c_value(delta_q: float, delta: float = 0.05) -> float:
+    """The constant c = (Φ⁻¹(1 − δ)/ΔQ)⁻² of eq. (2.19.2)."""
+    check_delta(delta)
+    if not delta_q > 0:
+        raise InputError(f"ΔQ = Q(1) − Q(2) must be > 0, got {delta_q}")
+    return (delta_q / float(ndtri(1.0 - delta))) ** 2
+
+
+def optimal_sample(delta_q: float, v1: float, v2: float, delta: float = 0.05) -> OptimalSample:
+    """k₁*, k₂*, k* of eqs. (2.19.6–2.19.8) for reward variances V(1), V(2) of the top two."""
+    if not (v1 > 0 and v2 > 0):
+        raise InputError(f"variances must be > 0, got V(1)={v1}, V(2)={v2}")
+    c = c_value(delta_q, delta)
+    k1 = (v1 + math.sqrt(v1 * v2)) / c
+    return OptimalSample(k1=k1, k2=math.sqrt(v2 / v1) * k1, c=c)
+
+
+def optimal_for_means(means: list[float], variances: list[float], delta: float = 0.05) -> OptimalSample:
+    """:func:`optimal_sample` for the top two of population ``means`` (any order)."""
+    order = sorted(range(len(means)), key=lambda a: -means[a])
+    a1, a2 = order[0], order[1]
+    return optimal_sample(means[a1] - means[a2], variances[a1], variances[a2], delta)
+
+
+def p21_at(k1: float, k2: float, delta_q: float, v1: float, v2: float) -> float:
+    """P21 of eq. (2.18.3) from population values and counts (used to check k* lies on 1 − δ)."""
+    return float(ndtr(delta_q / math.sqrt(v1 / k1 + v2 / k2)))

@@ -1,0 +1,127 @@
+"""Frozen specs of the reversing caravan: the rig (car + caravan) and the experiment (thesis 4.3).
+
+Both load from TOML under ``scenarios/`` (``rigs/`` and ``experiments/``) with
+:func:`sim.spec.load`; every field carries its unit and allowed range, so a bad value
+(negative length, zero substeps, a lock ≤ 0, a jack-knife limit outside (0°, 180°)) is a
+one-line error naming the file, line and key.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from sim.spec import load, param
+
+Model = Literal["physics", "kinematic"]
+RuleName = Literal["egreedy", "ucb", "eta-ucb"]
+
+
+@dataclass(frozen=True)
+class RigSpec:
+    """A car towing a caravan (thesis Figure 4.3.1): F front axle, A rear axle, B tow ball, C axle.
+
+    The thesis gives no dimensions; the shipped rig is a mid-size car and a 5 m caravan.
+    """
+
+    kind: Literal["rig"] = param("file kind marker", default="rig")
+    name: str = param("rig name shown in titles", default="caravan")
+    wheelbase: float = param("car wheelbase L, front axle F to rear axle A", "m", default=2.7, gt=0)
+    hitch_offset: float = param("b: rear axle A to tow ball B", "m", default=1.0, gt=0)
+    caravan_length: float = param("M: tow ball B to caravan axle C", "m", default=3.5, gt=0)
+    caravan_cog: float = param("tow ball B to the caravan's centre of mass (inside (0, M))", "m",
+                               default=1.75, gt=0)
+    car_mass: float = param("car mass (the car is driven: informational)", "kg", default=1500.0, gt=0)
+    caravan_mass: float = param("caravan mass", "kg", default=1200.0, gt=0)
+    speed: float = param("q: speed at the front wheels; negative reverses", "m/s", default=-1.0)
+    lock: float = param("steering lock: |φ| never exceeds it", "°", default=15.0, gt=0, lt=90)
+    jackknife: float = param("jack-knife limit: |Ψ| beyond it ends the episode (thesis: 7°)", "°",
+                             default=7.0, gt=0, lt=180)
+    dt: float = param("Δt: time of one decision step", "s", default=0.1, gt=0)
+    substeps: int = param("physics substeps per decision step", default=4, ge=1, le=1000)
+    car_length: float = param("car body length (drawing)", "m", default=4.4, gt=0)
+    car_width: float = param("car body width (drawing)", "m", default=1.8, gt=0)
+    car_rear_overhang: float = param("rear axle A to the rear bumper (drawing)", "m", default=0.8, ge=0)
+    caravan_body_length: float = param("caravan box length (drawing)", "m", default=5.0, gt=0)
+    caravan_width: float = param("caravan box width (drawing)", "m", default=2.2, gt=0)
+    drawbar: float = param("tow ball B to the front of the caravan box (drawing)", "m", default=0.9, ge=0)
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Cross-field checks."""
+        found: list[tuple[str, str]] = []
+        if self.speed == 0:
+            found.append(("speed", "must not be 0 (the rig would never move)"))
+        if not 0 < self.caravan_cog < self.caravan_length:
+            found.append(("caravan_cog", f"must lie inside (0, caravan_length = {self.caravan_length}),"
+                          f" got {self.caravan_cog}"))
+        if self.car_rear_overhang > self.car_length:
+            found.append(("car_rear_overhang", "must not exceed car_length"))
+        return found
+
+    @property
+    def substep_dt(self) -> float:
+        """Physics time step [s]."""
+        return self.dt / self.substeps
+
+    @property
+    def caravan_moment(self) -> float:
+        """Caravan moment of inertia about its centre of mass [kg m²], m·d·(M − d).
+
+        With it, the caravan axle is the centre of percussion of the tow ball: a sideways
+        impulse at the ball leaves the axle's sideways velocity unchanged, as a caravan whose
+        wheels do not slip needs (see :mod:`sim.caravan.rig`).
+        """
+        d = self.caravan_cog
+        return self.caravan_mass * d * (self.caravan_length - d)
+
+
+@dataclass(frozen=True)
+class ExperimentSpec:
+    """TD SARSA(0) on the reversing caravan, thesis 4.3 (defaults as the thesis)."""
+
+    kind: Literal["experiment"] = param("file kind marker", default="experiment")
+    name: str = param("experiment name", default="caravan")
+    rig: str = param("rig file (path or shipped stem under scenarios/rigs)", default="thesis_caravan",
+                     ref="rigs")
+    model: Model = param("backend: rigid-body physics or the thesis's move-then-turn kinematics",
+                         default="physics")
+    phi_edges: tuple[float, ...] = param(
+        "φ sub-range boundaries (Table 4.3.1 rows); φ stays within the lock", "°",
+        default=(-15.0, -6.0, -2.0, 0.0, 2.0, 6.0, 15.0), min_items=2)
+    psi_edges: tuple[float, ...] = param(
+        "inner Ψ sub-range boundaries (Table 4.3.1 columns); the end cells are open (±∞)", "°",
+        default=(-7.0, -3.0, -1.0, 0.0, 1.0, 3.0, 7.0), min_items=1)
+    actions: tuple[float, ...] = param("steering nudges Δφ", "°", default=(-4.0, -1.0, 1.0, 4.0),
+                                       min_items=2)
+    rule: RuleName = param("action selection rule", default="egreedy")
+    epsilon: float = param("ε of ε-greedy", default=0.2, ge=0, le=1)
+    eta: float = param("η of η-UCB", default=4.0, gt=0)
+    gamma: float = param("discount γ", default=0.9, ge=0, le=1)
+    epochs: int = param("independent learning epochs", default=15, ge=1)
+    episodes: int = param("episodes per epoch", default=100, ge=1)
+    max_steps: int = param("step limit of a learning episode", default=150, ge=1)
+    start_phi: float = param("learning start steering φ", "°", default=3.0)
+    start_psi: float = param("learning start car–caravan angle Ψ", "°", default=2.0)
+    validate_steps: int = param("step limit of a validation run (Table 4.3.3)", default=100, ge=1)
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Cross-field checks: increasing boundaries."""
+        found = []
+        for key in ("phi_edges", "psi_edges"):
+            edges = getattr(self, key)
+            if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
+                found.append((key, f"must be strictly increasing, got {list(edges)}"))
+        if len(set(self.actions)) != len(self.actions):
+            found.append(("actions", "must be distinct"))
+        return found
+
+
+def load_rig(path: str | Path) -> RigSpec:
+    """Load a rig TOML file."""
+    return load(RigSpec, path)
+
+
+def load_experiment(path: str | Path) -> ExperimentSpec:
+    """Load an experiment TOML file."""
+    return load(ExperimentSpec, path)

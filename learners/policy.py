@@ -1,0 +1,169 @@
+"""Learnt policies (thesis 3.7, end of 5.6) and their versioned JSON document.
+
+- greedy π(s) = argmax_a Q(s, a) (3.7.2);
+- the tie-aware stochastic π*(s, a) = 1/n over the n tied maxima (3.7.1);
+- the expected action Σ_a π*(s, a)·value(a) (the 5.6 listing's Δα*(s)).
+
+The JSON document holds the aggregation boundaries, the action values, Q, n(s, a) and a free
+``meta`` (scenario, seed, scenario hash...). Floats are written with ``repr`` so a load gives
+back exactly the saved table; ±inf grid edges are the strings ``"+inf"``/``"-inf"``. A game
+loads it with :mod:`learners.policy_runner` (standard library only).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from learners.aggregation import ActionSet, Grid
+from learners.errors import InputError
+
+FORMAT = "steer-policy"
+VERSION = 1
+
+
+class Policy:
+    """A learnt table with its aggregation.
+
+    Args:
+        grid: the state aggregation.
+        actions: action values.
+        q: Q(s, a), (S, A).
+        counts: n(s, a), (S, A).
+        meta: provenance (scenario, seed, scenario hash, selection rule ...); JSON-serialisable.
+    """
+
+    def __init__(self, grid: Grid, actions: ActionSet, q: np.ndarray, counts: np.ndarray,
+                 meta: Mapping[str, Any] | None = None) -> None:
+        self.grid, self.actions = grid, actions
+        self.q = np.array(q, dtype=np.float64)
+        self.counts = np.array(counts, dtype=np.int64)
+        self.meta = dict(meta or {})
+        shape = (grid.n_states, len(actions))
+        if self.q.shape != shape or self.counts.shape != shape:
+            raise InputError(f"policy: q {self.q.shape} and counts {self.counts.shape} must be {shape}")
+        if not np.all(np.isfinite(self.q)):
+            raise InputError("policy: q contains NaN or inf")
+        if np.any(self.counts < 0):
+            raise InputError("policy: counts must be ≥ 0")
+        self._rows = self.q.tolist()
+
+    def greedy(self, state: int, rng: np.random.Generator | None = None) -> int:
+        """π(s) (3.7.2): argmax of Q(s, ·); ties at random with ``rng``, else the lowest index."""
+        row = self._rows[state]
+        best = max(row)
+        ties = [i for i, x in enumerate(row) if x == best]
+        return ties[int(rng.integers(len(ties)))] if rng is not None and len(ties) > 1 else ties[0]
+
+    def stochastic(self, state: int) -> np.ndarray:
+        """π*(s, ·) (3.7.1): 1/n on each of the n actions tied at the maximum, 0 elsewhere."""
+        row = self.q[state]
+        tied = row == row.max()
+        return tied / np.count_nonzero(tied)
+
+    def expected_action(self, state: int) -> float:
+        """Σ_a π*(s, a)·value(a), the deterministic control of the 5.6 listing."""
+        return float(np.dot(self.stochastic(state), np.asarray(self.actions.values)))
+
+    def act(self, values: Any, *, expected: bool = False) -> float:
+        """Action value for raw state variables ``values`` (greedy, lowest index on ties; or expected)."""
+        s = self.grid.index(values)
+        if s < 0:
+            raise ValueError(f"policy.act: state {list(values)} outside the grid")
+        return self.expected_action(s) if expected else self.actions.values[self.greedy(s)]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The versioned JSON document as a dict."""
+        return {"format": FORMAT, "version": VERSION, "grid": self.grid.to_dict(),
+                "actions": self.actions.to_dict(), "q": self.q.tolist(), "counts": self.counts.tolist(),
+                "meta": self.meta}
+
+    def dumps(self) -> str:
+        """The JSON text (sorted keys, no NaN; byte-stable for the same table)."""
+        try:
+            return json.dumps(self.to_dict(), sort_keys=True, allow_nan=False, indent=1) + "\n"
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"policy: cannot write as JSON ({exc})") from None
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write the JSON document atomically (temp file in the same folder, then rename)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(self.dumps())
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        return path
+
+    @classmethod
+    def from_dict(cls, d: Any, where: str = "policy") -> Policy:
+        """Rebuild from :meth:`to_dict`; any problem raises a one-line :class:`InputError`."""
+        if not isinstance(d, dict):
+            raise InputError(f"{where}: not a JSON object")
+        for key in ("format", "version", "grid", "actions", "q", "counts", "meta"):
+            if key not in d:
+                raise InputError(f"{where}: missing key {key!r}")
+        if d["format"] != FORMAT:
+            raise InputError(f"{where}: format is {d['format']!r}, expected {FORMAT!r}")
+        if d["version"] != VERSION or isinstance(d["version"], bool):
+            raise InputError(f"{where}: version {d['version']!r} not supported (this build reads {VERSION})")
+        grid = Grid.from_dict(_mapping(d["grid"], f"{where}.grid"), f"{where}.grid")
+        actions = ActionSet.from_dict(_mapping(d["actions"], f"{where}.actions"), f"{where}.actions")
+        shape = (grid.n_states, len(actions))
+        q = _table(d["q"], shape, f"{where}.q", float)
+        counts = _table(d["counts"], shape, f"{where}.counts", int)
+        if not isinstance(d["meta"], dict):
+            raise InputError(f"{where}.meta: must be an object")
+        return cls(grid, actions, np.array(q, dtype=np.float64), np.array(counts, dtype=np.int64), d["meta"])
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> Policy:
+        """Read a policy JSON file; a missing, malformed or tampered file raises :class:`InputError`."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"{path}: cannot read policy ({exc.strerror})") from None
+        try:
+            d = json.loads(text, parse_constant=_reject_constant)
+        except ValueError as exc:
+            raise InputError(f"{path}: not valid policy JSON ({str(exc).splitlines()[0]})") from None
+        return cls.from_dict(d, str(path))
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"{name} is not allowed")
+
+
+def _mapping(x: Any, where: str) -> Mapping[str, Any]:
+    if not isinstance(x, dict):
+        raise InputError(f"{where}: must be an object")
+    return x
+
+
+def _table(rows: Any, shape: tuple[int, int], where: str, kind: type) -> list[list[Any]]:
+    """Check a nested list has ``shape`` and holds finite numbers of ``kind``."""
+    if not isinstance(rows, list) or len(rows) != shape[0]:
+        got = len(rows) if isinstance(rows, list) else type(rows).__name__
+        raise InputError(f"{where}: expected {shape[0]} rows of {shape[1]}, got {got} rows")
+    for i, row in enumerate(rows):
+        if not isinstance(row, list) or len(row) != shape[1]:
+            raise InputError(f"{where}[{i}]: expected {shape[1]} values")
+        for x in row:
+            number = isinstance(x, int) if kind is int else isinstance(x, int | float)
+            ok = not isinstance(x, bool) and number
+            if not ok or (kind is float and not math.isfinite(x)) or (kind is int and x < 0):
+                raise InputError(f"{where}[{i}]: bad value {x!r} (expected a finite "
+                                 f"{'count ≥ 0' if kind is int else 'number'})")
+    return rows

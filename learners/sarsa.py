@@ -1,0 +1,129 @@
+"""TD SARSA(0) with a Q-table, visit counts and running statistics of the TD targets (thesis 4.1–4.2, 5.6).
+
+The table lives in numpy arrays (``q``, ``n``, ``targets``) so analysis code sees plain
+(S, A) arrays; the per-step update goes through flat memoryviews of the same memory, which
+costs a fraction of numpy scalar indexing (a step is a few microseconds in total).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Protocol
+
+import numpy as np
+
+from learners.convergence.stats import RunningStats
+from learners.errors import InputError
+
+
+def sarsa_error(q_tm1: Sequence[float], a_tm1: int, r_t: float, discount_t: float,
+                q_t: Sequence[float], a_t: int) -> float:
+    """TD error δ = r + γ·Q(s', a') − Q(s, a), thesis eq. (4.1.1) / the 5.6 listing.
+
+    ``discount_t`` is γ for a non-terminal successor and 0 for a terminal one (so Q(s', a')
+    is not bootstrapped); ``q_tm1`` and ``q_t`` are the action-value rows of s and s'.
+    """
+    return r_t + discount_t * q_t[a_t] - q_tm1[a_tm1]
+
+
+class Rule(Protocol):
+    """A selection rule (see :mod:`learners.selection`)."""
+
+    def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
+        """Return the action index to play in ``state``."""
+        ...
+
+
+class SarsaAgent:
+    """Tabular SARSA(0) agent, thesis 4.2 and the 5.6 listing.
+
+    Args:
+        n_states: S, number of aggregated states.
+        n_actions: A, number of actions.
+        rule: selection rule (``learners.selection.make_rule``).
+        gamma: discount γ (thesis: 0.9).
+        alpha: constant step size, or None for α = 1/n(s, a) (Robbins–Monro, 2.7.1).
+        q_init: initial action value.
+
+    Attributes:
+        q: Q(s, a), float64 (S, A).
+        n: n(s, a), number of updates of each pair, int64 (S, A).
+        targets: running mean/variance of the TD targets r + γ·Q(s', a') per pair (2.12.3).
+            With α = 1/n, Q(s, a) is exactly the mean of its TD targets.
+        updates: total number of updates u (the UCB clock of the 5.6 listing).
+    """
+
+    def __init__(self, n_states: int, n_actions: int, *, rule: Rule, gamma: float = 0.9,
+                 alpha: float | None = None, q_init: float = 0.0) -> None:
+        if n_states < 1 or n_actions < 1:
+            raise InputError(f"agent: needs ≥ 1 state and action, got {n_states} × {n_actions}")
+        if not 0.0 <= gamma <= 1.0:
+            raise InputError(f"agent: gamma must be in [0, 1], got {gamma}")
+        if alpha is not None and not 0.0 < alpha <= 1.0:
+            raise InputError(f"agent: alpha must be in (0, 1], got {alpha}")
+        self.n_states, self.n_actions = int(n_states), int(n_actions)
+        self.rule, self.gamma, self.alpha = rule, float(gamma), alpha
+        shape = (self.n_states, self.n_actions)
+        self.q = np.full(shape, float(q_init), dtype=np.float64)
+        self.n = np.zeros(shape, dtype=np.int64)
+        self.targets = RunningStats(shape)
+        self.updates = 0
+        self.pending: tuple[int, int] | None = None
+        self._q = memoryview(self.q).cast("B").cast("d")
+        self._n = memoryview(self.n).cast("B").cast("q")
+        self._tk = memoryview(self.targets.count).cast("B").cast("q")
+        self._tm = memoryview(self.targets.mean).cast("B").cast("d")
+        self._ts = memoryview(self.targets.ssd).cast("B").cast("d")
+
+    def q_row(self, state: int) -> list[float]:
+        """Q(state, ·) as a list of floats (fast on small rows)."""
+        a = self.n_actions
+        return self._q[state * a:(state + 1) * a].tolist()
+
+    def visits(self, state: int) -> list[int]:
+        """n(state, ·), counting the selected-but-not-yet-updated pair as visited.
+
+        SARSA picks a' before it updates (s, a), so when s' = s (a self-transition, 5.4) the
+        pending pair would otherwise look unplayed to UCB and round robin.
+        """
+        a = self.n_actions
+        row = self._n[state * a:(state + 1) * a].tolist()
+        if self.pending is not None and self.pending[0] == state:
+            row[self.pending[1]] += 1
+        return row
+
+    def select_action(self, state: int, rng: np.random.Generator) -> int:
+        """Choose the action for ``state`` with the agent's rule."""
+        action = self.rule.select(self, state, rng)
+        self.pending = (state, action)
+        return action
+
+    def update(self, s: int, a: int, r: float, s_next: int, a_next: int, terminated: bool) -> float:
+        """One SARSA(0) update of Q(s, a); returns the TD error δ.
+
+        A terminal successor bootstraps 0; a truncated step is not terminal, so pass
+        ``terminated=False`` and the successor's selected action.
+        """
+        na = self.n_actions
+        i = s * na + a
+        q_sa = self._q[i]
+        boot = 0.0 if terminated else self.gamma * self._q[s_next * na + a_next]
+        target = r + boot
+        delta = target - q_sa
+        k = self._n[i] + 1
+        self._n[i] = k
+        self._q[i] = q_sa + delta * (1.0 / k if self.alpha is None else self.alpha)
+        kt = self._tk[i] + 1
+        old = self._tm[i]
+        new = old + (target - old) / kt
+        self._tk[i] = kt
+        self._tm[i] = new
+        self._ts[i] += (target - new) * (target - old)
+        self.updates += 1
+        if terminated:
+            self.pending = None
+        return delta
+
+    def end_episode(self) -> None:
+        """Forget the pending selection (an episode cut short leaves its last choice unplayed)."""
+        self.pending = None

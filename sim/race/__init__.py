@@ -1,0 +1,1 @@
+"""The kerb-avoiding racing car (thesis chapter 5): env, hand-crafted policies, feasibility, experiments."""

@@ -1,0 +1,145 @@
+"""The kerb-avoiding racing car as a Gymnasium env (thesis 5.1–5.2)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from sim.snapshot import BodyOutline, Line, Pose, Scene, Snapshot
+from sim.track.track import Track
+from sim.track.world import CarSettings, RaceWorld
+
+DEFAULT_START = {"s": 0.1, "d": 0.25, "angle": 50.0}
+
+
+class RaceEnv(gym.Env):
+    """Kerb-avoiding racing car on a segment-built pymunk track.
+
+    Description:
+        A point-vector car (a small disc) drives at constant speed V along its heading α.
+        Each decision step it moves V·Δt along α (5.2.1), then turns α by the chosen nudge
+        Δα (5.2.2). It sees only d, its distance to the left kerb, and v, its velocity away
+        from that kerb (5.2.4–5.2.6), both read from the pymunk world.
+
+    Action Space:
+        ``Discrete(len(actions))``: index into the nudge set, default {−20°, 0°, +20°};
+        positive turns anticlockwise.
+
+    Observation Space:
+        ``Box(2,)`` float64:
+
+        | index | name | unit | range |
+        |---|---|---|---|
+        | 0 | d: distance to the left kerb | [m] | [0, W] on track |
+        | 1 | v: velocity away from the left kerb | [m/s] | [−V, V] |
+
+    Rewards:
+        −1 on touching a kerb (off track), +1 on crossing the finish line, 0 otherwise;
+        ``info["reward_terms"]`` holds the two parts.
+
+    Starting State:
+        ``options={"start": {"s": 0.1, "d": 0.25, "v": 0.64}}``: arc length along the track [m],
+        distance to the left kerb [m], and either v [m/s] or ``angle`` [°] between the heading
+        and the left kerb's inward normal (90° = along the track). Default ``DEFAULT_START``
+        (the thesis listing: d = 0.25, α = 50°, 0.1 m past the start line).
+
+    Episode End:
+        Terminated on touching a kerb or the start line ("off track") or crossing the finish
+        ("finish"); truncated after ``max_steps`` decision steps ("truncated").
+
+    Arguments:
+        track: geometry; car: speed, Δt, substeps, radius; actions: nudges [°];
+        max_steps: step limit; start: default start; describe: maps an observation to its
+        aggregation cell's description for the snapshot overlay.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, track: Track, car: CarSettings | None = None, *,
+                 actions: Sequence[float] = (-20.0, 0.0, 20.0), max_steps: int = 120,
+                 start: Mapping[str, float] | None = None,
+                 describe: Callable[[np.ndarray], str] | None = None) -> None:
+        self.track, self.car = track, car or CarSettings()
+        self.world = RaceWorld(track, self.car)
+        self.actions = tuple(float(a) for a in actions)
+        self.max_steps = max_steps
+        self.default_start = dict(start or DEFAULT_START)
+        self.describe = describe
+        v = self.car.speed
+        self.d_range = (-track.width, 4 * track.width + 1.0)
+        self.observation_space = gym.spaces.Box(np.array([self.d_range[0], -v]),
+                                                np.array([self.d_range[1], v]), dtype=np.float64)
+        self.action_space = gym.spaces.Discrete(len(self.actions))
+        self.steps = 0
+        self.outcome = ""
+
+    def start_pose(self, start: Mapping[str, float]) -> tuple[tuple[float, float], float]:
+        """Position [m] and heading [rad] of a start given as s, d and v or angle."""
+        unknown = set(start) - {"s", "d", "v", "angle"}
+        if unknown or "d" not in start or ("v" in start) == ("angle" in start):
+            raise ValueError(f"start needs d and one of v, angle (and optionally s), got {dict(start)}")
+        s = float(start.get("s", self.default_start.get("s", 0.1)))
+        if "v" in start:
+            ratio = min(1.0, max(-1.0, float(start["v"]) / self.car.speed))
+            angle = math.acos(ratio)
+        else:
+            angle = math.radians(float(start["angle"]))
+        point = self.track.position(s, self.track.width / 2 - float(start["d"]))
+        return point, self.track.normal_at(s) + angle
+
+    def _obs(self) -> np.ndarray:
+        d, v = self.world.state()
+        d = min(self.d_range[1], max(self.d_range[0], d))
+        return np.array([d, min(self.car.speed, max(-self.car.speed, v))], dtype=np.float64)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        """Put the car at the start (options["start"]); the world is not rebuilt."""
+        super().reset(seed=seed)
+        start = (options or {}).get("start") or self.default_start
+        point, heading = self.start_pose(start)
+        self.world.reset(point, heading)
+        self.steps, self.outcome = 0, ""
+        obs = self._obs()
+        return obs, self._info(obs, "", 0.0, {"off_track": 0.0, "finish": 0.0})
+
+    def step(self, action: int):
+        """One decision step: move Δt, turn by the nudge, read (d, v)."""
+        turn = self.actions[int(action)]
+        event = self.world.advance(math.radians(turn))
+        self.steps += 1
+        terms = {"off_track": -1.0 if event == "off track" else 0.0,
+                 "finish": 1.0 if event == "finish" else 0.0}
+        reward = terms["off_track"] + terms["finish"]
+        terminated = bool(event)
+        truncated = not terminated and self.steps >= self.max_steps
+        self.outcome = event if terminated else ("truncated" if truncated else "")
+        obs = self._obs()
+        return obs, reward, terminated, truncated, self._info(obs, f"{turn:+g}°", reward, terms)
+
+    def _info(self, obs: np.ndarray, action: str, reward: float, terms: dict) -> dict[str, Any]:
+        x, y = self.world.position
+        where = self.track.locate((x, y))
+        snap = Snapshot(
+            step=self.steps, time=self.steps * self.car.dt, poses=(Pose(x, y, self.world.heading),),
+            state=(("d", float(obs[0]), "m"), ("v", float(obs[1]), "m/s")), action=action,
+            reward=reward, outcome=self.outcome, cell=self.describe(obs) if self.describe else "",
+            extra={"s": where.s, "lateral": where.lateral, "piece": float(where.piece)})
+        return {"pose": (x, y, self.world.heading), "piece": where.piece, "s": where.s,
+                "reward_terms": terms, "snapshot": snap, "outcome": self.outcome}
+
+    def scene(self) -> Scene:
+        """Kerbs (left first), start/finish lines and a point-car outline."""
+        t = self.track
+        lines = []
+        for s, kind in ((0.0, "start"), (t.length, "finish")):
+            if t.closed and kind == "start":
+                continue
+            lines.append(Line(t.position(s, t.width / 2), t.position(s, -t.width / 2), kind))
+        drawn = max(self.car.radius, t.width / 25)
+        car = BodyOutline(name="car", length=0.0, width=0.0, radius=drawn)
+        return Scene(name=t.name, kerbs=(tuple(t.kerb("left")), tuple(t.kerb("right"))),
+                     lines=tuple(lines), bodies=(car,), bounds=t.bounds(margin=t.width / 2))

@@ -1,0 +1,122 @@
+"""Track scenario files: frozen specs loaded from ``scenarios/tracks/*.toml`` (thesis 5.1).
+
+A track file is plain TOML::
+
+    kind = "track"                # file kind marker (required value "track")
+    name = "thesis"
+    width = 0.5                   # W [m], kerb to kerb
+    closed = false                # true: a circuit whose last piece ends at the start
+    kerb_tolerance = 0.0005       # [m] largest gap between a kerb chord and its arc
+
+    [start]                       # centre-line start pose
+    x = 6.25                      # [m]
+    y = 0.0                       # [m]
+    heading = 90.0                # [°] direction of travel, anticlockwise from +x
+
+    [[pieces]]                    # pieces in driving order
+    kind = "straight"
+    length = 5.0                  # [m]
+
+    [[pieces]]
+    kind = "bend"
+    radius = 1.0                  # [m] centre-line radius, at least W/2
+    angle = 90.0                  # [°] turned angle, in (0, 360)
+    turn = "right"                # "left" (anticlockwise) or "right"
+
+Geometry errors name the piece: ``pieces[1].radius: bend radius 0.2 m is under W/2 = 0.25 m``,
+``pieces[3]: the track crosses itself or its kerbs touch (comes within 0.1 m of pieces[0])``,
+an unknown ``kind`` lists the known ones, a non-positive length or width gives the range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from sim.spec import load, param
+from sim.track.pieces import StartPose
+from sim.track.track import Track, chain
+
+
+@dataclass(frozen=True)
+class StartSpec:
+    """Start pose of the centre line."""
+
+    x: float = param("x of the centre-line start point", "m", default=0.0)
+    y: float = param("y of the centre-line start point", "m", default=0.0)
+    heading: float = param("direction of travel at the start, anticlockwise from +x", "°", default=0.0)
+
+
+@dataclass(frozen=True)
+class StraightSpec:
+    """A straight piece."""
+
+    kind: Literal["straight"] = param("piece kind")
+    length: float = param("centre-line length", "m", gt=0)
+
+
+@dataclass(frozen=True)
+class BendSpec:
+    """A circular bend."""
+
+    kind: Literal["bend"] = param("piece kind")
+    radius: float = param("centre-line radius (at least W/2)", "m", gt=0)
+    angle: float = param("angle turned", "°", gt=0, lt=360)
+    turn: Literal["left", "right"] = param("left = anticlockwise, right = clockwise")
+
+
+PieceSpec = StraightSpec | BendSpec
+
+
+@dataclass(frozen=True)
+class TrackSpec:
+    """A track: pieces of one width chained from a start pose (thesis 5.1, Figure 5.2.1)."""
+
+    kind: Literal["track"] = param("file kind marker")
+    pieces: tuple[PieceSpec, ...] = param("pieces in driving order", min_items=1)
+    name: str = param("track name shown in titles", default="track")
+    width: float = param("W: track width, kerb to kerb", "m", default=0.5, gt=0)
+    closed: bool = param("a circuit: the last piece must end at the start pose", default=False)
+    kerb_tolerance: float = param("largest distance between a kerb chord and its true arc", "m",
+                                  default=5e-4, gt=0)
+    start: StartSpec = param("centre-line start pose", default=StartSpec())
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Geometry checks naming the piece: bend radius under W/2, closure, self-crossing."""
+        found: list[tuple[str, str]] = []
+        for i, p in enumerate(self.pieces):
+            if isinstance(p, BendSpec) and p.radius < self.width / 2:
+                found.append((f"pieces[{i}].radius", f"bend radius {p.radius:g} m is under "
+                              f"W/2 = {self.width / 2:g} m (the inner kerb would fold over)"))
+        if self.kerb_tolerance >= 0.01 * self.width:
+            found.append(("kerb_tolerance", f"must be under 1 % of W ({0.01 * self.width:g} m)"))
+        if found:
+            return found
+        track = self.build()
+        if self.closed:
+            gap, turn = track.closure_gap()
+            if gap > 1e-6 * max(1.0, track.length) or turn > 1e-6:
+                found.append((f"pieces[{len(self.pieces) - 1}]", f"a closed track must end at its "
+                              f"start: ends {gap:.3g} m and {math.degrees(turn):.3g}° away"))
+        clash = track.too_close()
+        if clash is not None:
+            later, earlier, dist = clash
+            found.append((f"pieces[{later}]", f"the track crosses itself or its kerbs touch "
+                          f"(centre line within {dist:.3g} m < W of pieces[{earlier}])"))
+        return found
+
+    def build(self) -> Track:
+        """The track geometry."""
+        start = StartPose(self.start.x, self.start.y, math.radians(self.start.heading))
+        kinds = [{"kind": "straight", "length": p.length} if isinstance(p, StraightSpec) else
+                 {"kind": "bend", "radius": p.radius, "angle": math.radians(p.angle), "turn": p.turn}
+                 for p in self.pieces]
+        return Track(chain(start, self.width, kinds), closed=self.closed,
+                     kerb_tolerance=self.kerb_tolerance, name=self.name)
+
+
+def load_track(path: str | Path) -> TrackSpec:
+    """Load and check a track file (ScenarioError, one line per problem)."""
+    return load(TrackSpec, path)

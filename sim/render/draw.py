@@ -1,0 +1,282 @@
+"""Draw a :class:`~sim.snapshot.Snapshot` (vehicles, trails, overlay) on an off-screen surface."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sim.render import style
+from sim.render._pygame import load
+from sim.render.camera import Camera, fit, focus, follow, follow_scale, rotate
+from sim.render.track import draw_static
+from sim.snapshot import BodyOutline, Pose, Scene, Snapshot
+
+CAMERAS = ("fit", "follow")
+
+
+class Renderer:
+    """Draws one scene into views of one size; the static layer is drawn once and blitted.
+
+    Args:
+        scene: what does not move.
+        view: (width, height) of the scene view [px].
+        camera: ``"fit"`` (whole scene) or ``"follow"`` (centred on the vehicle).
+    """
+
+    def __init__(self, scene: Scene, view: tuple[int, int], camera: str = "fit") -> None:
+        if camera not in CAMERAS:
+            raise ValueError(f"camera must be one of {CAMERAS}, got {camera!r}")
+        self.pg = load()
+        self.scene, self.view, self.mode = scene, view, camera
+        self.factor = min(view[0] / 640, view[1] / 480)
+        self._fonts: dict[int, Any] = {}
+        self._text: dict[tuple[str, int, tuple[int, int, int]], Any] = {}
+        if camera == "fit":
+            self.layer_cam = fit(scene.bounds, view)
+        else:
+            scale = follow_scale(scene, view)
+            xmin, ymin, xmax, ymax = scene.bounds
+            pad = max(view) / scale
+            size = (math.ceil((xmax - xmin + 2 * pad) * scale), math.ceil((ymax - ymin + 2 * pad) * scale))
+            self.layer_cam = Camera(scale, xmin - pad, ymax + pad, size)
+        self.layer = self.pg.Surface(self.layer_cam.size)
+        draw_static(self.pg, self.layer, self.layer_cam, scene, self.factor)
+        self.history: Any = None
+
+    # -- background -------------------------------------------------------------------------
+    def start_history(self) -> None:
+        """Keep a copy of the static layer on which finished trails accumulate."""
+        self.history = self.layer.copy()
+
+    def fade_history(self, amount: float) -> None:
+        """Fade kept trails towards the static layer by ``amount`` in [0, 1]."""
+        if self.history is not None and amount > 0:
+            self.layer.set_alpha(round(255 * amount))
+            self.history.blit(self.layer, (0, 0))
+            self.layer.set_alpha(None)
+
+    def keep_trail(self, snapshots: Sequence[Snapshot], colour: style.Colour, width: int = 1) -> None:
+        """Draw a finished trail onto the history layer."""
+        if self.history is not None:
+            self.trail(self.history, self.layer_cam, snapshots, colour, width)
+
+    def camera(self, snapshot: Snapshot | None) -> Camera:
+        """The view camera for this snapshot (fixed for fit, centred on the vehicle for follow)."""
+        if self.mode == "fit" or snapshot is None or not snapshot.poses:
+            return self.layer_cam if self.mode == "fit" else self.layer_cam.shifted(0, 0, self.view)
+        return follow(focus(snapshot), self.layer_cam.scale, self.view)
+
+    def background(self, target: Any, cam: Camera) -> None:
+        """Blit the static (or history) layer so that it lines up with ``cam``."""
+        source = self.history if self.history is not None else self.layer
+        if self.mode == "fit":
+            target.blit(source, (0, 0))
+            return
+        target.fill(style.BACKGROUND)
+        dx = (self.layer_cam.x0 - cam.x0) * cam.scale
+        dy = (cam.y0 - self.layer_cam.y0) * cam.scale
+        target.blit(source, (round(dx), round(dy)))
+
+    # -- moving things ----------------------------------------------------------------------
+    def trail(self, target: Any, cam: Camera, snapshots: Sequence[Snapshot], colour: style.Colour,
+              width: int = 1, body: int | None = None) -> None:
+        """The path of each body's reference point (body 0 at ``width``, the others thinner)."""
+        if len(snapshots) < 2:
+            return
+        n_bodies = min(len(s.poses) for s in snapshots)
+        for b in range(n_bodies) if body is None else (body,):
+            pts = cam.many(np.array([(s.poses[b].x, s.poses[b].y) for s in snapshots])).tolist()
+            if b == 0 and width > 1:
+                self.pg.draw.lines(target, colour, False, pts, width)
+            else:
+                self.pg.draw.aalines(target, colour, False, pts)
+
+    def vehicle(self, target: Any, cam: Camera, snapshot: Snapshot, fade: float = 0.0) -> None:
+        """Every body of the snapshot, to scale, wheels and hitch included; ``fade`` → paler."""
+        hitches = []
+        for outline, pose in zip(self.scene.bodies, snapshot.poses, strict=False):
+            if outline.length <= 0:
+                self._disc(target, cam, outline, pose, fade)
+                continue
+            self._body(target, cam, outline, pose, snapshot.steer, fade)
+            if outline.hitch is not None:
+                hitches.append(rotate((outline.hitch,), pose.angle, pose.x, pose.y)[0])
+        r = max(1.5, 3 * self.factor)
+        for h in hitches:
+            self.pg.draw.circle(target, style.mix(style.HITCH, style.BACKGROUND, fade), cam.px(*h), r)
+
+    def _body(self, target: Any, cam: Camera, o: BodyOutline, pose: Pose, steer: float,
+              fade: float) -> None:
+        pg = self.pg
+        fill = style.mix(style.BODY_FILL.get(o.name, style.OTHER_FILL), style.BACKGROUND, fade)
+        edge = style.mix(style.BODY_EDGE.get(o.name, style.OTHER_EDGE), style.BACKGROUND, fade)
+        wheel = style.mix(style.WHEEL, style.BACKGROUND, fade)
+        cx, cy = o.centre
+        if o.hitch is not None:
+            hx, hy = o.hitch
+            end = (cx + math.copysign(o.length / 2, hx - cx), cy)
+            a, b = rotate((end, (hx, hy)), pose.angle, pose.x, pose.y)
+            pg.draw.line(target, edge, cam.px(*a), cam.px(*b), max(1, round(2 * self.factor)))
+        for i, (wx, wy) in enumerate(o.wheels):
+            turn = pose.angle + (steer if i in o.steered else 0.0)
+            pts = _rect(wx, wy, o.wheel_length, o.wheel_width, pose, turn)
+            pg.draw.polygon(target, wheel, cam.many(pts).tolist())
+        shell = cam.many(_rect(cx, cy, o.length, o.width, pose, pose.angle)).tolist()
+        pg.draw.polygon(target, fill, shell)
+        if fade == 0.0:
+            self._details(target, cam, o, pose, edge)
+        pg.draw.aalines(target, edge, True, shell)
+
+    def _details(self, target: Any, cam: Camera, o: BodyOutline, pose: Pose,
+                 edge: style.Colour) -> None:
+        """Windscreen (car: shows which way is forward) or window band (caravan)."""
+        cx, cy = o.centre
+        if o.name == "car":
+            x = cx + 0.18 * o.length
+            pts = _rect(x, cy, 0.16 * o.length, 0.8 * o.width, pose, pose.angle)
+            self.pg.draw.polygon(target, style.mix(edge, (200, 225, 245), 0.55), cam.many(pts).tolist())
+        elif o.name == "caravan":
+            pts = _rect(cx + 0.1 * o.length, cy + 0.3 * o.width, 0.45 * o.length, 0.12 * o.width,
+                        pose, pose.angle)
+            self.pg.draw.polygon(target, style.mix(edge, style.BODY_FILL["caravan"], 0.35),
+                                 cam.many(pts).tolist())
+
+    def _disc(self, target: Any, cam: Camera, o: BodyOutline, pose: Pose, fade: float) -> None:
+        """A point-like car: a disc (at least a few pixels) with a heading tick."""
+        r = max(cam.metres(o.radius), 5 * self.factor, 2.5)
+        c = cam.px(pose.x, pose.y)
+        fill = style.mix(style.POINT_FILL, style.BACKGROUND, fade)
+        edge = style.mix(style.POINT_EDGE, style.BACKGROUND, fade)
+        self.pg.draw.circle(target, fill, c, r)
+        self.pg.draw.aacircle(target, edge, c, r)
+        tip = (c[0] + 1.8 * r * math.cos(pose.angle), c[1] - 1.8 * r * math.sin(pose.angle))
+        self.pg.draw.line(target, edge, c, tip, max(1, round(r / 3)))
+
+    # -- text -------------------------------------------------------------------------------
+    def font(self, size: int) -> Any:
+        """DejaVu Sans (shipped with matplotlib; has φ, Ψ, ∈) or pygame's own font, cached."""
+        if size not in self._fonts:
+            path = font_file()
+            self._fonts[size] = self.pg.font.Font(path, size if path is None else round(size * 0.8))
+        return self._fonts[size]
+
+    def text(self, line: str, size: int, colour: style.Colour = style.INK) -> Any:
+        """A rendered text surface (cached: overlays repeat)."""
+        key = (line, size, colour)
+        surf = self._text.get(key)
+        if surf is None:
+            if len(self._text) > 4000:
+                self._text.clear()
+            surf = self.font(size).render(line, True, colour)
+            self._text[key] = surf
+        return surf
+
+    def panel(self, target: Any, lines: Sequence[tuple[str, style.Colour]], pos: tuple[int, int],
+              size: int | None = None) -> tuple[int, int]:
+        """A translucent white box with text lines at ``pos``; returns its (width, height)."""
+        size = size or max(11, round(17 * self.factor))
+        surfs = [self.text(t, size, c) for t, c in lines if t]
+        if not surfs:
+            return (0, 0)
+        pad = max(3, size // 3)
+        w = max(s.get_width() for s in surfs) + 2 * pad
+        h = sum(s.get_height() for s in surfs) + 2 * pad
+        box = self.pg.Surface((w, h))
+        box.fill(style.PANEL)
+        box.set_alpha(215)
+        target.blit(box, pos)
+        y = pos[1] + pad
+        for s in surfs:
+            target.blit(s, (pos[0] + pad, y))
+            y += s.get_height()
+        return (w, h)
+
+
+def font_file() -> str | None:
+    """Path of DejaVu Sans from matplotlib's data (found without importing matplotlib), or None."""
+    spec = importlib.util.find_spec("matplotlib")
+    if spec is None or spec.origin is None:
+        return None
+    path = Path(spec.origin).parent / "mpl-data" / "fonts" / "ttf" / "DejaVuSans.ttf"
+    return str(path) if path.is_file() else None
+
+
+def _rect(cx: float, cy: float, length: float, width: float, pose: Pose,
+          angle: float) -> np.ndarray:
+    """World corners of a body-frame rectangle centred at (cx, cy), turned to ``angle``."""
+    ox, oy = rotate(((cx, cy),), pose.angle, pose.x, pose.y)[0]
+    c, s = math.cos(angle), math.sin(angle)
+    hl, hw = length / 2, width / 2
+    return np.array([(ox + c * dx - s * dy, oy + s * dx + c * dy)
+                     for dx, dy in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))])
+
+
+def fmt_value(value: float, unit: str) -> str:
+    """``+3.0°``, ``0.25 m``, ``−1.20 m/s``: sign, three significant figures, unit."""
+    mag = abs(value)
+    digits = 0 if mag >= 100 else 1 if mag >= 10 else 2 if mag >= 0.995 else 3
+    if unit == "°":
+        digits = min(digits, 1)
+    text = f"{value:+.{digits}f}".replace("-", "−")
+    return f"{text}{unit}" if unit in ("°", "%") else f"{text} {unit}".rstrip()
+
+
+def overlay_lines(snapshot: Snapshot, *, title: str = "", run_label: str = "",
+                  episode: int | None = None, show_cell: bool = False) -> list[tuple[str, style.Colour]]:
+    """The overlay panel's text: run, episode/step/time, state, action, reward, outcome, cell."""
+    lines: list[tuple[str, style.Colour]] = []
+    if title:
+        lines.append((title, style.INK))
+    if run_label:
+        lines.append((run_label, style.MUTED))
+    head = [f"episode {episode}"] if episode is not None else []
+    head += [f"step {snapshot.step}", f"t {snapshot.time:.1f} s"]
+    lines.append(("   ".join(head), style.INK))
+    state = [f"{n} {fmt_value(v, u)}" for n, v, u in snapshot.state]
+    for i in range(0, len(state), 2):
+        lines.append(("   ".join(state[i:i + 2]), style.INK))
+    act = f"action {snapshot.action or '—'}   reward {snapshot.reward:+g}".replace("+0 ", "0 ")
+    lines.append((act, style.INK))
+    if snapshot.outcome:
+        lines.append((snapshot.outcome, style.OUTCOME.get(snapshot.outcome, style.INK)))
+    if show_cell and snapshot.cell:
+        lines.append((f"cell {snapshot.cell}", style.MUTED))
+    return lines
+
+
+_RAW = {(0xFF0000, 0xFF00, 0xFF): "bgr0", (0xFF, 0xFF00, 0xFF0000): "rgb0"}
+
+
+def raw_format(surface: Any) -> str | None:
+    """The ffmpeg name for the surface's 32-bit pixel layout, or None if it has no fast path."""
+    if surface.get_bytesize() != 4:
+        return None
+    return _RAW.get(tuple(surface.get_masks()[:3]))
+
+
+def native_format() -> str:
+    """The raw layout frames have when drawn with ``raw=True`` ("rgb24" if no fast path)."""
+    return raw_format(load().Surface((2, 2))) or "rgb24"
+
+
+def to_raw(surface: Any) -> np.ndarray:
+    """(H, W, 4) copy of a 32-bit surface's bytes in its own layout (see :func:`raw_format`)."""
+    w, h = surface.get_size()
+    buf = np.frombuffer(bytes(surface.get_buffer()), dtype=np.uint8)
+    return buf.reshape(h, surface.get_pitch() // 4, 4)[:, :w]
+
+
+def to_array(pg: Any, surface: Any, raw: bool = False) -> np.ndarray:
+    """The surface's pixels: (H, W, 3) RGB, or with ``raw`` its own (H, W, 4) bytes.
+
+    ``raw`` applies only where the surface has a fast path (:func:`raw_format`). Read-only.
+    """
+    if raw and raw_format(surface) is not None:
+        return to_raw(surface)
+    w, h = surface.get_size()
+    return np.frombuffer(pg.image.tobytes(surface, "RGB"), dtype=np.uint8).reshape(h, w, 3)

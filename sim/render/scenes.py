@@ -1,0 +1,218 @@
+"""Learning scenes (episodes over one another, progress strip) and validation scenes (grid or sequence)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Sequence
+
+import numpy as np
+
+from sim.render import style
+from sim.render.draw import Renderer, overlay_lines, to_array
+from sim.snapshot import Scene, Snapshot
+
+Episodes = Sequence[tuple[int, Sequence[Snapshot]]]
+Runs = Sequence[tuple[str, Sequence[Snapshot]]]
+SECONDS_CAP = 20  # max_frames=None: at most this long a film [s]
+
+
+def sample_episodes(lengths: Sequence[int], k: int = 12) -> list[int]:
+    """Up to ``k`` episode indices worth watching: first, last, turning points, evenly spaced rest.
+
+    Turning points are the episodes where the (lightly smoothed) learning curve changes most.
+    """
+    n = len(lengths)
+    if n <= k:
+        return list(range(n))
+    chosen = {0, n - 1}
+    y = np.asarray(lengths, dtype=float)
+    win = max(1, n // 50)
+    smooth = np.convolve(y, np.ones(win) / win, mode="same")
+    bend = np.abs(np.diff(smooth, 2)) if n > 2 else np.zeros(0)
+    for i in np.argsort(-bend, kind="stable")[: max(0, k // 3)]:
+        chosen.add(int(i) + 1)
+    for i in np.linspace(0, n - 1, k).round().astype(int):
+        if len(chosen) >= k:
+            break
+        chosen.add(int(i))
+    return sorted(chosen)[:k] if len(chosen) > k else sorted(chosen)
+
+
+def frame_plan(counts: Sequence[int], fps: float, max_frames: int | None) -> tuple[int, int]:
+    """(step stride, hold frames per run) so that the film fits ``max_frames``."""
+    cap = max_frames if max_frames is not None else int(SECONDS_CAP * fps)
+    hold = max(1, round(0.4 * fps))
+    n = max(len(counts), 1)
+    hold = max(0, min(hold, cap // (3 * n)))
+    steps = sum(counts)
+    room = max(cap - hold * n, n)
+    return max(1, math.ceil(steps / room)), hold
+
+
+def _picks(count: int, stride: int) -> list[int]:
+    idx = list(range(0, count, stride))
+    if idx and idx[-1] != count - 1:
+        idx.append(count - 1)
+    return idx
+
+
+class Strip:
+    """The progress strip: one bar per episode length, the shown episodes coloured."""
+
+    def __init__(self, ren: Renderer, size: tuple[int, int], lengths: Sequence[float],
+                 shown: Sequence[int], last: int) -> None:
+        pg = ren.pg
+        self.ren, self.size, self.last = ren, size, max(last, 1)
+        self.surface = pg.Surface(size)
+        self.surface.fill(style.PANEL)
+        w, h = size
+        fs = max(10, round(13 * ren.factor))
+        self.label_w = ren.text("episode length", fs, style.MUTED).get_width() + 10
+        self.x0, self.x1, self.y0, self.y1 = self.label_w, w - 8, 6, h - 6
+        self.top = max(max(lengths, default=1), 1)
+        pg.draw.line(self.surface, style.GRID_MAJOR, (0, 0), (w, 0))
+        self.surface.blit(ren.text("episode length", fs, style.MUTED), (6, 6))
+        self.surface.blit(ren.text(f"max {self.top:g}", fs, style.MUTED), (6, 6 + fs))
+        shown_set = set(shown)
+        for ep, value in enumerate(lengths):
+            colour = style.ramp(ep / self.last) if ep in shown_set else style.GRID_MAJOR
+            self._bar(self.surface, ep, value, colour)
+
+    def _x(self, ep: float) -> float:
+        return self.x0 + (self.x1 - self.x0) * ep / self.last
+
+    def _bar(self, surf: object, ep: int, value: float, colour: style.Colour) -> None:
+        x = self._x(ep)
+        top = self.y1 - (self.y1 - self.y0) * value / self.top
+        width = max(1, math.floor((self.x1 - self.x0) / (self.last + 1)))
+        self.ren.pg.draw.rect(surf, colour, (round(x), round(top), width, max(1, round(self.y1 - top))))
+
+    def draw(self, target: object, pos: tuple[int, int], episode: int) -> None:
+        """Blit the strip with a marker at ``episode``."""
+        target.blit(self.surface, pos)  # type: ignore[attr-defined]
+        x = round(self._x(episode)) + pos[0]
+        pg = self.ren.pg
+        pg.draw.line(target, style.INK, (x, pos[1] + 2), (x, pos[1] + self.size[1] - 2), 1)
+        pg.draw.polygon(target, style.INK, [(x - 4, pos[1] + 1), (x + 4, pos[1] + 1), (x, pos[1] + 6)])
+
+
+def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] | None = None,
+                    fps: float = 30, size: tuple[int, int] = (640, 480), max_frames: int | None = None,
+                    camera: str = "fit", title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
+    """Frames of learning: each episode plays over the fading trails of the earlier ones.
+
+    Colour runs with the episode number (thesis Figure 5.7.1's look); the strip below shows
+    every episode's length with the shown episodes coloured. ``raw``: yield the surface's
+    own 4-byte pixels (see :func:`sim.render.draw.native_format`), the writer's fast path.
+    """
+    w, h = size
+    strip_h = max(36, round(0.14 * h))
+    view = (w, h - strip_h)
+    ren = Renderer(scene, view, camera)
+    pg = ren.pg
+    frame = pg.Surface(size)
+    area = frame.subsurface((0, 0) + view)
+    numbers = [ep for ep, _ in episodes]
+    if lengths is None:
+        last = max(numbers, default=0)
+        lengths = [0] * (last + 1)
+        for ep, snaps in episodes:
+            lengths[ep] = max(len(snaps) - 1, 0)
+    last = max(len(lengths) - 1, max(numbers, default=0))
+    strip = Strip(ren, (w, strip_h), lengths, numbers, last)
+    stride, hold = frame_plan([len(s) for _, s in episodes], fps, max_frames)
+    ren.start_history()
+    heading = title or f"{scene.name}: learning"
+    for ep, snaps in episodes:
+        colour = style.ramp(ep / max(last, 1))
+        picks = _picks(len(snaps), stride)
+        for i in picks + [picks[-1]] * hold if picks else []:
+            cam = ren.camera(snaps[i])
+            ren.background(area, cam)
+            ren.trail(area, cam, snaps[: i + 1], colour, max(2, round(2 * ren.factor)))
+            ren.vehicle(area, cam, snaps[i])
+            ren.panel(area, overlay_lines(snaps[i], title=heading, episode=ep), (6, 6))
+            strip.draw(frame, (0, view[1]), ep)
+            yield to_array(pg, frame, raw)
+        ren.fade_history(0.12)
+        ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))
+
+
+def grid_shape(n: int, size: tuple[int, int], aspect: float) -> tuple[int, int]:
+    """(columns, rows) of small multiples making each view as large as possible."""
+    best, best_area = (1, n), 0.0
+    for cols in range(1, n + 1):
+        rows = math.ceil(n / cols)
+        cw, ch = size[0] / cols, size[1] / rows
+        scale = min(cw / aspect, ch)
+        if scale * scale * aspect > best_area:
+            best, best_area = (cols, rows), scale * scale * aspect
+    return best
+
+
+def _outcome(snaps: Sequence[Snapshot]) -> str:
+    return snaps[-1].outcome if snaps else ""
+
+
+def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
+                    camera: str = "fit", max_frames: int | None = None,
+                    title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
+    """Every validation run at once, as a grid of small views playing in step."""
+    w, h = size
+    head_h = max(18, round(0.05 * h))
+    xmin, ymin, xmax, ymax = scene.bounds
+    cols, rows = grid_shape(len(runs), (w, h - head_h), max(xmax - xmin, 1e-9) / max(ymax - ymin, 1e-9))
+    cw, ch = w // cols, (h - head_h) // rows
+    ren = Renderer(scene, (cw - 2, ch - 2), camera)
+    pg = ren.pg
+    frame = pg.Surface(size)
+    longest = max((len(s) for _, s in runs), default=1)
+    stride, hold = frame_plan([longest], fps, max_frames)
+    finished = sum(_outcome(s) == "finish" for _, s in runs)
+    head = f"{title or scene.name}: validation, {len(runs)} starts, {finished} finish"
+    fs = max(9, round(12 * ren.factor * max(cols, rows) ** 0.5))
+    picks = _picks(longest, stride)
+    for t in picks + [picks[-1]] * hold:
+        frame.fill(style.INK)
+        frame.fill(style.PANEL, (0, 0, w, head_h))
+        frame.blit(ren.text(head, max(12, round(head_h * 0.7)), style.INK), (6, 2))
+        for k, (label, snaps) in enumerate(runs):
+            x, y = (k % cols) * cw + 1, head_h + (k // cols) * ch + 1
+            cell = frame.subsurface((x, y, cw - 2, ch - 2))
+            i = min(t, len(snaps) - 1)
+            cam = ren.camera(snaps[i])
+            ren.background(cell, cam)
+            done = t >= len(snaps) - 1
+            colour = style.OUTCOME.get(_outcome(snaps), style.INK) if done else style.INK
+            ren.trail(cell, cam, snaps[: i + 1], style.ramp(k / max(len(runs) - 1, 1)), 1, body=0)
+            ren.vehicle(cell, cam, snaps[i])
+            cell.blit(ren.text(label if done else label.split(":")[0], fs, colour), (3, 2))
+            if done:
+                pg.draw.rect(cell, colour, cell.get_rect(), 2)
+        yield to_array(pg, frame, raw)
+
+
+def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
+                        camera: str = "fit", max_frames: int | None = None,
+                        title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
+    """The validation runs one after another; earlier paths stay, faded (thesis Figure 5.7.3)."""
+    ren = Renderer(scene, size, camera)
+    pg = ren.pg
+    frame = pg.Surface(size)
+    stride, hold = frame_plan([len(s) for _, s in runs], fps, max_frames)
+    ren.start_history()
+    heading = f"{title or scene.name}: validation"
+    for k, (label, snaps) in enumerate(runs):
+        colour = style.ramp(k / max(len(runs) - 1, 1))
+        picks = _picks(len(snaps), stride)
+        for j, i in enumerate(picks + [picks[-1]] * hold if picks else []):
+            cam = ren.camera(snaps[i])
+            ren.background(frame, cam)
+            ren.trail(frame, cam, snaps[: i + 1], colour, max(2, round(2 * ren.factor)))
+            ren.vehicle(frame, cam, snaps[i])
+            run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(picks) - 1 else \
+                f"{label.split(':')[0]}   ({k + 1}/{len(runs)})"
+            ren.panel(frame, overlay_lines(snaps[i], title=heading, run_label=run), (6, 6))
+            yield to_array(pg, frame, raw)
+        ren.fade_history(0.05)
+        ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))

@@ -1,0 +1,104 @@
+"""Frames → MP4 (H.264, yuv420p) or GIF (palette, loop) by extension, written atomically.
+
+The only module that imports imageio (and its ffmpeg backend).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from learners.errors import InputError
+from sim.atomic import atomic_path
+
+FORMATS = (".mp4", ".gif")
+
+
+@dataclass(frozen=True)
+class Written:
+    """What :func:`write_video` wrote: the file, frames sent (counted in memory) and frame size."""
+
+    path: Path
+    frames: int
+    size: tuple[int, int]  # (width, height) [px] as written
+
+
+def check_path(path: str | Path) -> Path:
+    """The path if its extension is a supported animation format, else InputError."""
+    target = Path(path)
+    if target.suffix.lower() not in FORMATS:
+        raise InputError(f"{target}: unsupported animation format {target.suffix or '(none)'!r}; "
+                         f"use one of {', '.join(FORMATS)}")
+    return target
+
+
+def _even(frame: np.ndarray) -> np.ndarray:
+    """Pad a frame by edge replication to even width and height (yuv420p needs them)."""
+    h, w = frame.shape[:2]
+    if h % 2 == 0 and w % 2 == 0:
+        return frame
+    return np.pad(frame, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
+
+
+def _options(suffix: str) -> dict[str, object]:
+    if suffix == ".mp4":
+        return {"codec": "libx264", "pix_fmt_out": "yuv420p", "quality": None,
+                "output_params": ["-preset", "veryfast", "-crf", "23", "-movflags", "+faststart",
+                                  "-map_metadata", "-1", "-fflags", "+bitexact"]}
+    graph = "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none"
+    return {"codec": "gif", "pix_fmt_out": "pal8", "quality": None,
+            "output_params": ["-filter_complex", graph, "-loop", "0"]}
+
+
+def write_video(path: str | Path, frames: Iterable[np.ndarray], *, fps: float = 30,
+                pixel_format: str = "rgb24") -> Written:
+    """Stream (H, W, 3) RGB uint8 frames into an MP4 or GIF at ``fps`` frames per second.
+
+    Frames of (H, W, 4) bytes are taken as ``pixel_format`` ("bgr0" or "rgb0", ffmpeg's names),
+    which skips a conversion in Python.
+
+    Frames are counted here, in memory (a GIF merges identical frames, so its file cannot tell).
+    The file appears only once complete (temporary file, then rename).
+    """
+    import imageio_ffmpeg
+
+    target = check_path(path)
+    stream = iter(frames)
+    first = next(stream, None)
+    if first is None:
+        raise ValueError("write_video: no frames")
+    suffix = target.suffix.lower()
+    fix = _even if suffix == ".mp4" else (lambda f: f)
+    first = fix(np.asarray(first, dtype=np.uint8))
+    h, w = first.shape[:2]
+    pix_in = "rgb24" if first.shape[2] == 3 else pixel_format
+    count = 0
+    with atomic_path(target) as tmp:
+        writer = imageio_ffmpeg.write_frames(str(tmp), (w, h), fps=fps, macro_block_size=1,
+                                             pix_fmt_in=pix_in,
+                                             ffmpeg_log_level="error", **_options(suffix))
+        writer.send(None)
+        try:
+            for frame in itertools.chain((first,), stream):
+                frame = fix(np.asarray(frame, dtype=np.uint8))
+                if frame.shape != first.shape:
+                    raise ValueError(f"frame {count} is {frame.shape}, expected {first.shape}")
+                writer.send(np.ascontiguousarray(frame))
+                count += 1
+        finally:
+            writer.close()
+    return Written(target, count, (w, h))
+
+
+def write_png(path: str | Path, frame: np.ndarray) -> Path:
+    """One (H, W, 3) frame as a PNG, atomically (no metadata: same pixels, same bytes)."""
+    import imageio.v3 as iio
+
+    target = Path(path)
+    with atomic_path(target) as tmp:
+        iio.imwrite(tmp, np.asarray(frame, dtype=np.uint8), extension=".png")
+    return target

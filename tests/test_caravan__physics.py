@@ -113,3 +113,16 @@ def test_caravan__no_slip_and_worked_answer(spec):
     assert car.x == pytest.approx(-2.0, abs=1e-9) and abs(car.y) < 1e-9
     assert van.x == pytest.approx(-2.0 - spec.hitch_offset, abs=1e-6)
     assert abs(rig.slip()) < 1e-6
+
+
+def test_caravan__fast_path_equals_public_api(spec):
+    def run(fast: bool) -> list[tuple]:
+        rig = CaravanRig(spec)
+        rig.fast = fast and rig.fast
+        rig.reset(math.radians(3), math.radians(2))
+        out = []
+        for k in range(40):
+            rig.step(math.radians(12 * math.sin(k / 4)))
+            out.append((rig.psi, *rig.poses(), rig.slip()))
+        return out
+    assert run(True) == run(False)

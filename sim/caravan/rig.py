@@ -11,9 +11,12 @@
   Measured against (A2.5.1) over 150 reversing steps at φ ∈ {−15, −5, 0, 5, 15}°: worst
   0.08° at 2 substeps, 0.05° at 3, 0.03° at 5, 0.013° at 10 (error halves as substeps double).
 
-The space is built once per run; :meth:`CaravanRig.reset` puts the bodies back per episode
-(a fresh joint, so no warm-start impulse carries over). With a fixed dt and body order
-pymunk replays bit for bit. The hot loop uses ``math`` and plain floats only.
+The substep loop calls Chipmunk through pymunk's cffi ``lib`` (the same C functions the
+``Body``/``Space`` properties call, without building a ``Vec2d`` per access): about 4 µs per
+substep instead of 12; ``CaravanRig._substeps_public`` is the same loop on the public API,
+and a test checks the two agree bit for bit. The space is built once per run;
+:meth:`CaravanRig.reset` puts the bodies back per episode (a fresh joint, so no warm-start
+impulse carries over). With a fixed dt and body order pymunk replays bit for bit.
 """
 
 from __future__ import annotations
@@ -23,6 +26,11 @@ import math
 import pymunk
 
 from sim.caravan.spec import RigSpec
+
+try:  # pymunk's own cffi binding: 3–5× less overhead per call than the Python properties
+    from pymunk._chipmunk_cffi import lib as _lib
+except ImportError:  # pragma: no cover - another pymunk layout: use the public API
+    _lib = None
 from sim.snapshot import Pose
 
 
@@ -49,6 +57,7 @@ class CaravanRig:
         self._arm_over_moment = arm / spec.caravan_moment
         self._eff_mass = 1.0 / (1.0 / spec.caravan_mass + arm * arm / spec.caravan_moment)
         self._h = spec.substep_dt
+        self.fast = _lib is not None  # call Chipmunk through cffi in the substep loop
         self.phi = 0.0  # [rad] steering, within the lock
         self.time = 0.0  # [s]
         self.reset(0.0, 0.0)
@@ -70,6 +79,7 @@ class CaravanRig:
         van.angular_velocity = 0.0
         self.joint = pymunk.PivotJoint(car, van, (-s.hitch_offset, 0.0), (0.0, 0.0))
         self.space.add(self.joint)
+        self.space.step(0.0)  # flush pymunk's pending checks before the cffi substep loop
         self.phi = self.clamp(phi)
         self.time = 0.0
 
@@ -97,6 +107,30 @@ class CaravanRig:
         theta = car.angle + 0.5 * omega * h
         turn, half = omega * h, 0.5 * h
         cos, sin = math.cos, math.sin
+        if _lib is None or not self.fast:
+            return self._substeps_public(speed, theta, turn, half)
+        lib, cp_car, cp_van, cp_space = _lib, car._body, van._body, space._space
+        set_v, get_v, get_a = lib.cpBodySetVelocity, lib.cpBodyGetVelocity, lib.cpBodyGetAngle
+        get_w, set_w, step = lib.cpBodyGetAngularVelocity, lib.cpBodySetAngularVelocity, lib.cpSpaceStep
+        for _ in range(self.spec.substeps):
+            set_v(cp_car, (speed * cos(theta), speed * sin(theta)))
+            theta += turn
+            w = get_w(cp_van)
+            psi = get_a(cp_van) + w * half
+            nx, ny = -sin(psi), cos(psi)
+            v = get_v(cp_van)
+            vx, vy = v.x, v.y
+            j = -eff * (vx * nx + vy * ny - w * arm)  # impulse along n cancelling slip at the axle
+            set_v(cp_van, (vx + j * inv_m * nx, vy + j * inv_m * ny))
+            set_w(cp_van, w - j * arm_i)
+            step(cp_space, h)
+        self.time += self.spec.dt
+
+    def _substeps_public(self, speed: float, theta: float, turn: float, half: float) -> None:
+        """The substep loop of :meth:`step` on pymunk's public API (reference for the fast path)."""
+        car, van, space, h = self.car, self.caravan, self.space, self._h
+        arm, inv_m, arm_i, eff = self._arm, self._inv_mass, self._arm_over_moment, self._eff_mass
+        cos, sin = math.cos, math.sin
         for _ in range(self.spec.substeps):
             car.velocity = (speed * cos(theta), speed * sin(theta))
             theta += turn
@@ -104,7 +138,7 @@ class CaravanRig:
             psi = van.angle + w * half
             nx, ny = -sin(psi), cos(psi)
             vx, vy = van.velocity
-            j = -eff * (vx * nx + vy * ny - w * arm)  # impulse along n cancelling slip at the axle
+            j = -eff * (vx * nx + vy * ny - w * arm)
             van.velocity = (vx + j * inv_m * nx, vy + j * inv_m * ny)
             van.angular_velocity = w - j * arm_i
             space.step(h)
@@ -113,10 +147,16 @@ class CaravanRig:
     @property
     def psi(self) -> float:
         """Ψ: caravan heading minus car heading [rad], in [−π, π)."""
+        if self.fast:
+            return wrap(_lib.cpBodyGetAngle(self.caravan._body) - _lib.cpBodyGetAngle(self.car._body))
         return wrap(self.caravan.angle - self.car.angle)
 
     def poses(self) -> tuple[Pose, Pose]:
         """Car pose at the rear axle A, caravan pose at the tow ball B."""
+        if self.fast:
+            car, van = self.car._body, self.caravan._body
+            a, b = _lib.cpBodyGetPosition(car), _lib.cpBodyGetPosition(van)
+            return Pose(a.x, a.y, _lib.cpBodyGetAngle(car)), Pose(b.x, b.y, _lib.cpBodyGetAngle(van))
         a, b = self.car.position, self.caravan.position
         return Pose(a.x, a.y, self.car.angle), Pose(b.x, b.y, self.caravan.angle)
 

@@ -1,0 +1,171 @@
+"""Gymnasium env of the reversing caravan (thesis 4.3) on either backend.
+
+``model="physics"`` steps the pymunk rig (:mod:`sim.caravan.rig`), ``model="kinematic"`` the
+thesis's move-then-turn model (:mod:`sim.caravan.kinematic`); everything else is shared.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from sim.caravan.kinematic import KinematicRig
+from sim.caravan.rig import CaravanRig
+from sim.caravan.spec import Model, RigSpec
+from sim.snapshot import BodyOutline, Line, Scene, Snapshot
+
+MODELS: tuple[str, ...] = ("physics", "kinematic")
+DEFAULT_START = (3.0, 2.0)  # [°] φ, Ψ: the thesis's learning start
+
+
+class CaravanEnv(gym.Env):
+    """Reverse a car and caravan without jack-knifing.
+
+    Description:
+        A car reverses at constant speed q towing a caravan; the agent nudges the steering
+        each Δt (thesis 4.3). Backends: rigid-body physics or move-then-turn kinematics.
+
+    Action Space:
+        ``Discrete(len(nudges))``: action i adds ``nudges[i]`` degrees to the steering φ
+        (default [-4, -1, 1, 4]°), which is then clamped to the lock.
+
+    Observation Space:
+        ``Box`` float64, shape (2,):
+
+        | index | variable | unit | range |
+        |---|---|---|---|
+        | 0 | φ, front-wheel steering angle (left positive) | ° | [−lock, lock] |
+        | 1 | Ψ, caravan heading − car heading | ° | [−180, 180] |
+
+    Rewards:
+        0 per step; −1 at jack-knife (``info["reward_terms"]["jack-knife"]``).
+
+    Starting State:
+        ``options={"start": {"phi": φ, "psi": Ψ}}`` in degrees (or a pair); default (3°, 2°).
+        The rig starts at the origin heading +x. ``options={"record": False}`` leaves the
+        snapshot and poses out of ``info`` for that episode (learning runs skip them for the
+        episodes they do not animate; about 15 µs a step).
+
+    Episode End:
+        Terminated when |Ψ| > the rig's jack-knife limit; truncated after ``max_steps``.
+
+    Arguments:
+        rig: the rig spec. model: ``"physics"`` or ``"kinematic"``. nudges: Δφ values [°].
+        max_steps: step limit (truncation). describe: optional obs → cell text for snapshots.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, rig: RigSpec, *, model: Model = "physics", nudges: Sequence[float] = (-4, -1, 1, 4),
+                 max_steps: int = 150, describe: Any = None) -> None:
+        if model not in MODELS:
+            raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+        self.rig_spec, self.model, self.max_steps = rig, model, int(max_steps)
+        self.nudges = tuple(float(n) for n in nudges)
+        self.labels = tuple(f"{n:+g}°" for n in self.nudges)
+        self.rig: CaravanRig | KinematicRig = CaravanRig(rig) if model == "physics" else KinematicRig(rig)
+        self.describe = describe
+        self.action_space = gym.spaces.Discrete(len(self.nudges))
+        self.observation_space = gym.spaces.Box(
+            low=np.array([-rig.lock, -180.0]), high=np.array([rig.lock, 180.0]), dtype=np.float64)
+        self._limit = math.radians(rig.jackknife)
+        self.steps = 0
+        self.record = True
+
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
+        """Put the rig at the start state (φ, Ψ) [°] from ``options["start"]``."""
+        super().reset(seed=seed)
+        phi, psi = start_of(options)
+        self.rig.reset(math.radians(phi), math.radians(psi))
+        self.steps = 0
+        self.record = bool((options or {}).get("record", True))
+        obs = self._obs()
+        return obs, self._info(obs, "", 0.0, "")
+
+    def step(self, action: int):
+        """Nudge the steering, drive Δt, read (φ, Ψ)."""
+        a = int(action)
+        rig = self.rig
+        rig.step(rig.phi + math.radians(self.nudges[a]))
+        self.steps += 1
+        terminated = abs(rig.psi) > self._limit
+        reward = -1.0 if terminated else 0.0
+        truncated = not terminated and self.steps >= self.max_steps
+        outcome = "jack-knife" if terminated else "truncated" if truncated else ""
+        obs = self._obs()
+        return obs, reward, terminated, truncated, self._info(obs, self.labels[a], reward, outcome)
+
+    def _obs(self) -> np.ndarray:
+        return np.array((math.degrees(self.rig.phi), math.degrees(self.rig.psi)))
+
+    def _info(self, obs: np.ndarray, action: str, reward: float, outcome: str) -> dict[str, Any]:
+        if not self.record:
+            info: dict[str, Any] = {"reward_terms": {"jack-knife": reward}}
+            if outcome:
+                info["outcome"] = outcome
+            return info
+        poses = self.rig.poses()
+        phi, psi = float(obs[0]), float(obs[1])
+        snap = Snapshot(step=self.steps, time=self.rig.time, poses=poses, steer=self.rig.phi,
+                        state=(("φ", phi, "°"), ("Ψ", psi, "°")), action=action, reward=reward,
+                        outcome=outcome, cell=self.describe(obs) if self.describe else "")
+        info = {"snapshot": snap, "poses": poses, "reward_terms": {"jack-knife": reward},
+                                "slip": self.rig.slip()}
+        if outcome:
+            info["outcome"] = outcome
+        return info
+
+    def scene(self) -> Scene:
+        """The scene of this rig (outlines to scale, a ground grid), for rendering."""
+        return scene(self.rig_spec, self.max_steps)
+
+
+def start_of(options: Mapping[str, Any] | None) -> tuple[float, float]:
+    """(φ, Ψ) [°] from reset options: ``{"start": {"phi":, "psi":}}`` or ``{"start": (φ, Ψ)}``."""
+    start = (options or {}).get("start")
+    if start is None:
+        return DEFAULT_START
+    if isinstance(start, Mapping):
+        return float(start.get("phi", DEFAULT_START[0])), float(start.get("psi", DEFAULT_START[1]))
+    phi, psi = start
+    return float(phi), float(psi)
+
+
+def outlines(rig: RigSpec) -> tuple[BodyOutline, BodyOutline]:
+    """Car (frame at the rear axle A) and caravan (frame at the tow ball B), to scale [m]."""
+    wl, ww = 0.7, 0.25  # wheel outline [m]
+    track = rig.car_width / 2 - ww
+    car = BodyOutline(
+        name="car", length=rig.car_length, width=rig.car_width,
+        centre=(rig.car_length / 2 - rig.car_rear_overhang, 0.0),
+        wheels=((0.0, track), (0.0, -track), (rig.wheelbase, track), (rig.wheelbase, -track)),
+        steered=(2, 3), wheel_length=wl, wheel_width=ww, hitch=(-rig.hitch_offset, 0.0))
+    vtrack = rig.caravan_width / 2 - ww
+    van = BodyOutline(
+        name="caravan", length=rig.caravan_body_length, width=rig.caravan_width,
+        centre=(-(rig.drawbar + rig.caravan_body_length / 2), 0.0),
+        wheels=((-rig.caravan_length, vtrack), (-rig.caravan_length, -vtrack)),
+        wheel_length=wl, wheel_width=ww, hitch=(0.0, 0.0))
+    return car, van
+
+
+def scene(rig: RigSpec, max_steps: int = 150) -> Scene:
+    """Scene for ``max_steps`` reversing steps from the origin: outlines, start line, 5 m grid."""
+    reach = abs(rig.speed) * rig.dt * max_steps + rig.hitch_offset + rig.drawbar + rig.caravan_body_length
+    front = rig.car_length - rig.car_rear_overhang + 1.0
+    sign = -1.0 if rig.speed < 0 else 1.0
+    x0, x1 = sorted((sign * reach, -sign * front))
+    half = max(0.45 * (x1 - x0), 6.0)
+    y0, y1 = -half, half
+    lines = [Line((0.0, y0), (0.0, y1), "start")]
+    step = 5.0
+    for k in range(math.ceil(x0 / step), math.floor(x1 / step) + 1):
+        if k:
+            lines.append(Line((k * step, y0), (k * step, y1), "grid"))
+    for k in range(math.ceil(y0 / step), math.floor(y1 / step) + 1):
+        lines.append(Line((x0, k * step), (x1, k * step), "grid"))
+    return Scene(name=rig.name, kerbs=(), lines=tuple(lines), bodies=outlines(rig), bounds=(x0, y0, x1, y1))

@@ -12,9 +12,10 @@ a microsecond, several times less than going through numpy for one observation.
 
 from __future__ import annotations
 
+import functools
 import math
 from bisect import bisect_right
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -131,11 +132,30 @@ class Grid:
             acc *= n
         self._strides = tuple(reversed(strides))
         self._plan = tuple((list(a.edges), a.cells, s) for a, s in zip(self.axes, self._strides, strict=True))
+        if len(self.axes) == 2:
+            self.index = self._fast_index2()  # type: ignore[method-assign]
+
+    def _fast_index2(self) -> Callable[[Sequence[float]], int]:
+        """A closure doing :meth:`index` for two variables (the caravan's and the race's case)."""
+        (e0, c0, _), (e1, c1, _) = self._plan
+        general = functools.partial(Grid.index, self)
+
+        def index2(values: Sequence[float]) -> int:
+            if type(values) is not list:
+                values = values.tolist() if hasattr(values, "tolist") else list(values)
+            i = bisect_right(e0, values[0]) - 1
+            j = bisect_right(e1, values[1]) - 1
+            if 0 <= i < c0 and 0 <= j < c1:
+                return i * c1 + j
+            return general(values)
+
+        index2.__doc__ = Grid.index.__doc__
+        return index2
 
     def index(self, values: Sequence[float]) -> int:
         """The state index of the raw state variables ``values`` (a sequence or 1-D array)."""
-        if hasattr(values, "tolist"):
-            values = values.tolist()
+        if type(values) is not list:
+            values = values.tolist() if hasattr(values, "tolist") else list(values)
         clip = self.outside == "clip"
         s = 0
         for v, (edges, cells, stride) in zip(values, self._plan, strict=True):

@@ -48,8 +48,9 @@ class SarsaAgent:
     Attributes:
         q: Q(s, a), float64 (S, A).
         n: n(s, a), number of updates of each pair, int64 (S, A).
-        targets: running mean/variance of the TD targets r + γ·Q(s', a') per pair (2.12.3).
-            With α = 1/n, Q(s, a) is exactly the mean of its TD targets.
+        targets: running mean/variance of the TD targets r + γ·Q(s', a') per pair (2.12.3);
+            ``targets.count`` is the same array as ``n``. With α = 1/n, Q(s, a) is exactly the
+            mean of its TD targets.
         updates: total number of updates u (the UCB clock of the 5.6 listing).
     """
 
@@ -67,11 +68,11 @@ class SarsaAgent:
         self.q = np.full(shape, float(q_init), dtype=np.float64)
         self.n = np.zeros(shape, dtype=np.int64)
         self.targets = RunningStats(shape)
+        self.targets.count = self.n  # one update = one TD target: the counts are the same array
         self.updates = 0
         self.pending: tuple[int, int] | None = None
         self._q = memoryview(self.q).cast("B").cast("d")
         self._n = memoryview(self.n).cast("B").cast("q")
-        self._tk = memoryview(self.targets.count).cast("B").cast("q")
         self._tm = memoryview(self.targets.mean).cast("B").cast("d")
         self._ts = memoryview(self.targets.ssd).cast("B").cast("d")
 
@@ -104,24 +105,25 @@ class SarsaAgent:
         A terminal successor bootstraps 0; a truncated step is not terminal, so pass
         ``terminated=False`` and the successor's selected action.
         """
-        na = self.n_actions
+        q, na = self._q, self.n_actions
         i = s * na + a
-        q_sa = self._q[i]
-        boot = 0.0 if terminated else self.gamma * self._q[s_next * na + a_next]
-        target = r + boot
+        q_sa = q[i]
+        if terminated:
+            target = r
+            self.pending = None
+        else:
+            target = r + self.gamma * q[s_next * na + a_next]
         delta = target - q_sa
         k = self._n[i] + 1
         self._n[i] = k
-        self._q[i] = q_sa + delta * (1.0 / k if self.alpha is None else self.alpha)
-        kt = self._tk[i] + 1
-        old = self._tm[i]
-        new = old + (target - old) / kt
-        self._tk[i] = kt
-        self._tm[i] = new
+        alpha = self.alpha
+        q[i] = q_sa + (delta / k if alpha is None else delta * alpha)
+        mean = self._tm
+        old = mean[i]
+        new = old + (target - old) / k
+        mean[i] = new
         self._ts[i] += (target - new) * (target - old)
         self.updates += 1
-        if terminated:
-            self.pending = None
         return delta
 
     def end_episode(self) -> None:

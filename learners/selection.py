@@ -21,27 +21,40 @@ _BLOCK = 1024
 
 
 class Uniforms:
-    """Buffered U[0, 1) draws from a generator (restarted if a different generator is passed)."""
+    """Buffered U[0, 1) draws from a generator (restarted if a different generator is passed).
+
+    ``buffer(rng)`` returns a list holding at least two draws; take them with ``.pop()``.
+    """
 
     def __init__(self) -> None:
         self._rng: np.random.Generator | None = None
         self._buf: list[float] = []
 
-    def draw(self, rng: np.random.Generator) -> float:
-        """One uniform draw from ``rng``."""
+    def buffer(self, rng: np.random.Generator) -> list[float]:
+        """The draw buffer for ``rng`` (refilled in blocks when fewer than two remain)."""
         if rng is not self._rng:
             self._rng, self._buf = rng, []
-        if not self._buf:
-            self._buf = rng.random(_BLOCK).tolist()
-            self._buf.reverse()
-        return self._buf.pop()
+        if len(self._buf) < 2:
+            fresh = rng.random(_BLOCK).tolist()
+            fresh.reverse()
+            self._buf = fresh + self._buf
+        return self._buf
+
+    def draw(self, rng: np.random.Generator) -> float:
+        """One uniform draw from ``rng``."""
+        return self.buffer(rng).pop()
 
 
-def argmax_random(row: list[float], u: float) -> int:
-    """Index of the largest value; among ties the ``int(u·n)``-th tied index (u ∈ [0, 1))."""
+def argmax_random(row: list[float], buf: list[float]) -> int:
+    """Index of the largest value, ties broken uniformly with one draw popped from ``buf``.
+
+    The draw is taken only when there is a tie (maxWithRandomTieBreaks, thesis 2.1 / 3.9).
+    """
     best = max(row)
+    if row.count(best) == 1:
+        return row.index(best)
     ties = [i for i, x in enumerate(row) if x == best]
-    return ties[0] if len(ties) == 1 else ties[int(u * len(ties))]
+    return ties[int(buf.pop() * len(ties))]
 
 
 class Greedy:
@@ -54,7 +67,7 @@ class Greedy:
 
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
         """Greedy action of ``state``."""
-        return argmax_random(agent.q_row(state), self.uniforms.draw(rng))
+        return argmax_random(agent.q_row(state), self.uniforms.buffer(rng))
 
 
 class EpsilonGreedy(Greedy):
@@ -70,10 +83,15 @@ class EpsilonGreedy(Greedy):
 
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
         """ε-greedy action of ``state``."""
-        draw = self.uniforms.draw
-        if draw(rng) < self.epsilon:
-            return min(int(draw(rng) * agent.n_actions), agent.n_actions - 1)
-        return argmax_random(agent.q_row(state), draw(rng))
+        buf = self.uniforms.buffer(rng)
+        n = agent.n_actions
+        if buf.pop() < self.epsilon:
+            return min(int(buf.pop() * n), n - 1)
+        row = agent._q[state * n:(state + 1) * n].tolist()
+        best = max(row)
+        if row.count(best) == 1:
+            return row.index(best)
+        return argmax_random(row, buf)
 
 
 class UCB(Greedy):
@@ -105,7 +123,7 @@ class UCB(Greedy):
 
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
         """UCB action of ``state``."""
-        return argmax_random(self.scores(agent, state), self.uniforms.draw(rng))
+        return argmax_random(self.scores(agent, state), self.uniforms.buffer(rng))
 
 
 class EtaUCB(UCB):

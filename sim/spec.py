@@ -37,7 +37,7 @@ from sim.spec_lines import key_lines, line_of
 MISSING = dataclasses.MISSING
 _BAD = object()  # conversion failed (a problem has been recorded)
 
-__all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "from_mapping", "fields_of",
+__all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "read_toml", "from_mapping", "fields_of",
            "reference_markdown", "type_name"]
 
 
@@ -97,14 +97,21 @@ def fields_of(cls: type) -> tuple[tuple[dataclasses.Field, Any], ...]:
 
 def load(cls: type, path: str | Path) -> Any:
     """Read the TOML file ``path`` into a ``cls`` instance; ScenarioError listing every problem."""
+    text, data = read_toml(path)
+    return from_mapping(cls, data, source=str(path), text=text, base=Path(path).parent)
+
+
+def read_toml(path: str | Path) -> tuple[str, dict[str, Any]]:
+    """(text, parsed table) of a TOML file; ScenarioError for a missing, binary or malformed file."""
     path = Path(path)
     source = str(path)
     try:
         raw = path.read_bytes()
     except FileNotFoundError:
         raise ScenarioError([Problem(source, 0, "", "no such file")]) from None
-    except OSError as error:
-        raise ScenarioError([Problem(source, 0, "", f"cannot read: {error.strerror or error}")]) from None
+    except (OSError, ValueError) as error:
+        reason = getattr(error, "strerror", None) or str(error)
+        raise ScenarioError([Problem(source, 0, "", f"cannot read: {reason}")]) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
@@ -114,7 +121,7 @@ def load(cls: type, path: str | Path) -> Any:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError([_syntax_problem(source, error)]) from None
-    return from_mapping(cls, data, source=source, text=text, base=path.parent)
+    return text, data
 
 
 def _syntax_problem(source: str, error: tomllib.TOMLDecodeError) -> Problem:
@@ -383,8 +390,10 @@ def type_name(tp: Any) -> str:
     if origin is tuple:
         args = typing.get_args(tp)
         if len(args) == 2 and args[1] is Ellipsis:
-            inner = type_name(args[0])
-            return f"array of {inner}" if dataclasses.is_dataclass(args[0]) else f"array of ({inner})"
+            tables = [a for a in (typing.get_args(args[0]) or (args[0],)) if dataclasses.is_dataclass(a)]
+            if tables:
+                return "array of tables " + " or ".join(a.__name__ for a in tables)
+            return f"array of ({type_name(args[0])})"
         return "array [" + ", ".join(type_name(a) for a in args) + "]"
     if dataclasses.is_dataclass(tp):
         return f"table {tp.__name__}"

@@ -39,6 +39,7 @@ class Start:
 class Track:
     """A toy track."""
 
+    kind: Literal["track"] = param("file kind marker", default="track")
     name: str = param("display name", default="")
     width: float = param("track width W", "m", gt=0)
     closed: bool = param("whether the end must meet the start", default=False)
@@ -57,6 +58,7 @@ class Track:
 class Experiment:
     """A toy experiment naming a track."""
 
+    kind: Literal["experiment"] = param("file kind marker", default="experiment")
     track: str = param("track file or shipped name", ref="tracks")
     episodes: int = param("episodes", default=10, ge=1)
     rule: Literal["egreedy", "ucb"] = param("selection rule", default="egreedy")

@@ -156,5 +156,5 @@ def test_spec__reference_page_lists_every_field_with_unit_and_range():
     assert "| `heading` | number | ° | `0.0` | in [-360, 360] | heading |" in page
     assert '### `[[pieces]]` with `kind = "bend"` (Bend)' in page
     assert "| `turn` | \"left\" \\| \"right\" |  | required |  | direction of the turn |" in page
-    assert "| `pieces` | array of (table Straight or table Bend) |  | required | at least 1 item |" in page
+    assert "| `pieces` | array of tables Straight or Bend |  | required | at least 1 item |" in page
     assert reference_markdown(Track, "Tracks") == page

@@ -1,0 +1,200 @@
+"""``steer scenario check | preview | reference``: scenario files as checked data (issue 8).
+
+A file's kind (track, rig, experiment) comes from ``--kind``, its top-level ``kind = "..."``
+key, or its folder (``tracks/``, ``rigs/``, ``experiments/``); see :mod:`sim.scenario_kinds`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from learners.errors import InputError
+from sim.commands.common import group, say, subcommand, wrote
+from sim.registry import Benchmark, BenchRow
+
+TITLES = {"track": "Tracks (`scenarios/tracks/*.toml`)", "rig": "Rigs (`scenarios/rigs/*.toml`)",
+          "experiment": "Experiments (`scenarios/experiments/*.toml`)"}
+
+INTRO = """\
+# Scenario files
+
+Tracks, rigs and experiments are TOML files in this folder; adding a track is adding a file.
+This page is generated from the spec classes by `steer scenario reference` (a test fails if it
+is out of date), so every key, unit, default and range below is what the loader enforces.
+
+- **Kind.** Each file says what it is with a top-level `kind = "track"` (or `"rig"`,
+  `"experiment"`). A file under `tracks/`, `rigs/` or `experiments/` may leave it out where its
+  spec has a default; `steer scenario check --kind track FILE` forces it.
+- **Strict.** An unknown key is an error (with the nearest spelling suggested), never ignored.
+  Numbers must be finite (no `nan`, `inf`); integers are accepted where a number is expected.
+- **Check.** `steer scenario check FILE...` loads and validates files and prints a summary, or
+  every problem, one per line as `FILE:LINE: key: what is wrong`, and exits with status 2.
+- **Preview.** `steer scenario preview FILE -o preview.png` draws a track (kerbs, start and
+  finish, piece numbers, start heading) or a rig at rest with its dimensions.
+- **Names.** A command taking a scenario accepts a path or the stem of a shipped file
+  (`thesis` means `tracks/thesis.toml` for `steer race learn`).
+
+Units: lengths in metres, angles in degrees, times in seconds, masses in kilograms.
+"""
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``steer scenario check``, ``preview`` and ``reference``."""
+    scen = group(sub, "scenario", "check, preview and document scenario files (tracks, rigs, experiments)")
+    p = subcommand(scen, "check", "load and validate scenario files; print a summary or every problem",
+                   run_check, description="Load and validate scenario files. On success print a one-screen "
+                   "summary of each; otherwise print every problem as FILE:LINE: key: what is wrong "
+                   "and exit with status 2.")
+    p.add_argument("files", nargs="+", metavar="FILE", help="TOML file, or the stem of a shipped scenario")
+    _kind_option(p)
+    p = subcommand(scen, "preview", "draw a track or rig as a PNG", run_preview)
+    p.add_argument("file", metavar="FILE", help="TOML file, or the stem of a shipped scenario")
+    p.add_argument("-o", "--output", type=Path, default=None,
+                   help="PNG to write (default: media/scenario/<file stem>.png)")
+    _kind_option(p)
+    p = subcommand(scen, "reference", "regenerate scenarios/README.md from the spec classes", run_reference)
+    p.add_argument("-o", "--output", type=Path, default=None,
+                   help="file to write (default: the shipped scenarios/README.md)")
+    p.add_argument("--check", action="store_true",
+                   help="write nothing; exit 2 if the file differs from the generated page")
+
+
+def _kind_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--kind", choices=("track", "rig", "experiment"), default=None,
+                   help="scenario kind, when neither the file's kind key nor its folder tells it")
+
+
+def locate(name: str) -> Path:
+    """A path as given, else the one shipped scenario with that stem (tracks, rigs, experiments)."""
+    from sim.scenarios import KINDS, shipped_dir
+
+    path = Path(name)
+    if path.exists() or path.suffix:
+        return path
+    matches = [shipped_dir(k) / f"{name}.toml" for k in KINDS if (shipped_dir(k) / f"{name}.toml").is_file()]
+    if len(matches) > 1:
+        listed = ", ".join(str(m) for m in matches)
+        raise InputError(f"{name}: ambiguous shipped name ({listed}); give a path")
+    return matches[0] if matches else path
+
+
+def run_check(args: argparse.Namespace) -> int:
+    """Check every file; print summaries to stdout and problems to stderr."""
+    from sim.scenario_kinds import check_file, spec_kinds
+    from sim.scenario_summary import summary
+
+    kinds = spec_kinds()
+    failed = 0
+    for name in args.files:
+        checked = check_file(locate(name), kinds, args.kind)
+        lines: list[str] = []
+        if not checked.problems:
+            try:
+                lines = summary(checked.kind, checked.spec)
+            except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback
+                checked.problems = [f"{checked.path}: cannot summarise: {type(error).__name__}: {error}"]
+        if checked.problems:
+            failed += 1
+            for problem in checked.problems:
+                print(problem, file=sys.stderr)
+            continue
+        say(f"{checked.path}: ok ({checked.kind})")
+        for line in lines:
+            say(f"  {line}")
+    if len(args.files) > 1:
+        say(f"{len(args.files) - failed} of {len(args.files)} files ok")
+    return 2 if failed else 0
+
+
+def load_checked(name: str, kind: str | None = None):  # noqa: ANN201 - (Checked, kinds)
+    """Check one file and raise the problems as one InputError; return the Checked result."""
+    from sim.scenario_kinds import check_file, spec_kinds
+    from sim.spec import ScenarioError
+
+    checked = check_file(locate(name), spec_kinds(), kind)
+    if checked.problems:
+        raise ScenarioError(checked.problems)
+    return checked
+
+
+def run_preview(args: argparse.Namespace) -> int:
+    """Draw the file's track or rig (an experiment: the track or rig it names)."""
+    from sim.scenario_kinds import referenced_files
+
+    checked = load_checked(args.file, args.kind)
+    if checked.kind == "experiment":
+        refs = referenced_files(checked)
+        if not refs:
+            raise InputError(f"{checked.path}: names no track or rig to preview")
+        checked = load_checked(str(refs[0][1]))
+    out = args.output or Path("media") / "scenario" / f"{Path(args.file).stem}.png"
+    if out.suffix.lower() != ".png":
+        raise InputError(f"--output: must end in .png, got {out}")
+    from sim.figures.preview import rig_preview, track_preview
+
+    if checked.kind == "track":
+        path = track_preview(checked.spec.build(), out)
+    elif checked.kind == "rig":
+        path = rig_preview(checked.spec, out)
+    else:
+        raise InputError(f"{checked.path}: no preview for kind {checked.kind}")
+    wrote([path])
+    return 0
+
+
+def reference_page() -> str:
+    """The whole ``scenarios/README.md``: the introduction and one reference per kind."""
+    from sim.scenario_kinds import spec_kinds
+    from sim.spec import reference_markdown
+
+    kinds = spec_kinds()
+    order = [k for k in TITLES if k in kinds] + sorted(k for k in kinds if k not in TITLES)
+    parts = [INTRO] + [reference_markdown(kinds[k], TITLES.get(k, k)) for k in order]
+    return "\n".join(parts)
+
+
+def run_reference(args: argparse.Namespace) -> int:
+    """Write (or, with --check, compare) the reference page."""
+    from sim.atomic import write_text
+    from sim.scenarios import shipped_dir
+
+    target = args.output or shipped_dir() / "README.md"
+    page = reference_page()
+    if args.check:
+        current = target.read_text(encoding="utf-8") if target.is_file() else ""
+        if current != page:
+            print(f"{target}: out of date; run steer scenario reference", file=sys.stderr)
+            return 2
+        say(f"{target}: up to date")
+        return 0
+    write_text(target, page)
+    wrote([target])
+    return 0
+
+
+def _bench_big_track(quick: bool) -> list[BenchRow]:
+    """Load and check a 200-piece track (acceptance: under 200 ms)."""
+    import tempfile
+    import time
+
+    from sim.scenario_kinds import check_file, spec_kinds
+    from sim.scenario_tracks import zigzag_track
+
+    kinds = spec_kinds()
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "big.toml"
+        path.write_text(zigzag_track(200), encoding="utf-8")
+        best = float("inf")
+        for _ in range(2 if quick else 5):
+            t0 = time.perf_counter()
+            checked = check_file(path, kinds)
+            best = min(best, time.perf_counter() - t0)
+    if checked.problems:
+        raise InputError(f"benchmark track has problems: {checked.problems[0]}")
+    ms = best * 1e3
+    return [BenchRow("scenario check, 200-piece track", ms, "ms", "", float("nan"), "< 200 ms", ms < 200)]
+
+
+BENCHMARKS = [Benchmark("scenario check 200 pieces", _bench_big_track)]

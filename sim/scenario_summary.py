@@ -1,0 +1,92 @@
+"""One-screen summaries of checked scenario files (``steer scenario check``)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from sim.spec import fields_of
+
+
+def summary(kind: str, spec: Any) -> list[str]:
+    """Indented summary lines of a valid spec of ``kind``."""
+    if kind == "track" and hasattr(spec, "build"):
+        return track_summary(spec)
+    if kind == "rig":
+        return rig_summary(spec)
+    if kind == "experiment":
+        return experiment_summary(spec)
+    return generic_summary(spec)
+
+
+def track_summary(spec: Any) -> list[str]:
+    """Pieces, length, min radius, width, closure and start feasibility of a track spec."""
+    track = spec.build()
+    bends = [p for p in spec.pieces if getattr(p, "kind", "") == "bend"]
+    left = sum(1 for p in bends if p.turn == "left")
+    radius = f"{min(p.radius for p in bends):g} m" if bends else "none (no bends)"
+    right = len(bends) - left
+    lines = [
+        f'track "{spec.name}": {len(spec.pieces)} pieces ({len(spec.pieces) - len(bends)} straight, '
+        f"{left} left bend{'s' * (left != 1)}, {right} right bend{'s' * (right != 1)})",
+        f"length {track.length:.4g} m, width W = {spec.width:g} m, min radius {radius}",
+    ]
+    if spec.closed:
+        gap, turn = track.closure_gap()
+        lines.append(f"closed: the end meets the start (gap {gap:.2g} m, {math.degrees(turn):.2g}°)")
+    else:
+        end = track.end
+        lines.append(f"open: start ({spec.start.x:g}, {spec.start.y:g}) heading {spec.start.heading:g}°, "
+                     f"finish ({end.x:.4g}, {end.y:.4g}) heading {math.degrees(end.heading):.4g}°")
+    lines.append(feasibility_line(spec, track))
+    return lines
+
+
+def feasibility_line(spec: Any, track: Any) -> str:
+    """Start-state feasibility by the turning-radius test (5.7.1–5.7.2), if the race code offers it."""
+    try:
+        from sim.race import feasibility  # type: ignore[attr-defined]
+    except ImportError:
+        return "start feasibility: not checked (sim.race.feasibility is not available)"
+    describe = getattr(feasibility, "describe_starts", None)
+    if describe is None:
+        return "start feasibility: not checked (sim.race.feasibility has no describe_starts)"
+    return f"start feasibility: {describe(track)}"
+
+
+def rig_summary(spec: Any) -> list[str]:
+    """Dimensions, masses, speed, steering and stepping of a caravan rig."""
+    turning = spec.wheelbase / math.tan(math.radians(spec.lock))
+    return [
+        f'rig "{spec.name}": car wheelbase {spec.wheelbase:g} m, hitch offset {spec.hitch_offset:g} m, '
+        f"caravan tow ball to axle {spec.caravan_length:g} m",
+        f"car {spec.car_length:g} × {spec.car_width:g} m, {spec.car_mass:g} kg; caravan "
+        f"{spec.caravan_body_length:g} × {spec.caravan_width:g} m, {spec.caravan_mass:g} kg",
+        f"speed {spec.speed:g} m/s ({'reversing' if spec.speed < 0 else 'forwards'}), lock ±{spec.lock:g}° "
+        f"(car turning radius {turning:.3g} m), jack-knife at |Ψ| > {spec.jackknife:g}°",
+        f"decision step {spec.dt:g} s in {spec.substeps} physics substeps of {spec.dt / spec.substeps:.3g} s",
+    ]
+
+
+def experiment_summary(spec: Any) -> list[str]:
+    """What an experiment learns on, with which grid, actions and budget."""
+    lines = [f'experiment "{getattr(spec, "name", "")}"']
+    for key in ("rig", "track", "model", "rule"):
+        if hasattr(spec, key):
+            lines[-1] += f", {key} {getattr(spec, key)}"
+    if hasattr(spec, "phi_edges") and hasattr(spec, "psi_edges"):
+        rows, cols = len(spec.phi_edges) - 1, len(spec.psi_edges) + 1
+        lines.append(f"grid {rows} × {cols} = {rows * cols} states (φ × Ψ), "
+                     f"actions {', '.join(f'{a:+g}°' for a in spec.actions)}")
+    budget = [f"{getattr(spec, k)} {k.replace('_', ' ')}" for k in ("epochs", "episodes", "max_steps")
+              if hasattr(spec, k)]
+    if budget:
+        lines.append("budget: " + " × ".join(budget))
+    return lines
+
+
+def generic_summary(spec: Any) -> list[str]:
+    """``key = value`` for every scalar field (kinds without a dedicated summary)."""
+    parts = [f"{f.name} = {getattr(spec, f.name)!r}" for f, _ in fields_of(type(spec))
+             if isinstance(getattr(spec, f.name), int | float | str | bool)]
+    return [", ".join(parts)]

@@ -51,3 +51,4 @@ def gradient_choices(var1: np.ndarray, k1: np.ndarray, var2: np.ndarray, k2: np.
         by_gradient = np.where(v1 / (c1 * c1) > v2 / (c2 * c2), 0, 1)
     by_count = np.where(c1 <= c2, 0, 1)
     return np.where(usable, by_gradient, by_count).astype(np.int64)
+

@@ -156,3 +156,49 @@ def summarise(run: StopRun, seed: SeedLike = 0, boot: int = 400) -> StopSummary:
         optx=100.0 * float(np.mean(run.correct)), optT=100.0 * float(np.mean(run.action_break == run.best)),
         mean_tx=mean, sdm_tx=sdm, median_tx=median, sd_median_tx=sd_median,
         censored=int(epochs - n), epochs=epochs)
+
+
+@dataclass(frozen=True)
+class Trace:
+    """One epoch of the stopping rule played to the horizon (Figures 2.14.1 and 2.14.2).
+
+    Attributes:
+        pmsmmpm: PMSMMPM after each play t = 1..T (nan before RR·A).
+        p21: P21 of the top two sample means after each play (nan before RR·A).
+        dq_star: ΔQ*_t of eq. (2.14.1), the absolute successive difference.
+        actions: the action played at each t.
+        t_x: the first t ≥ RR·A with PMSMMPM > 1 − δ (0 if none).
+    """
+
+    pmsmmpm: np.ndarray
+    p21: np.ndarray
+    dq_star: np.ndarray
+    actions: np.ndarray
+    t_x: int
+
+
+def trace_epoch(setting: BanditSetting, *, seed: SeedLike, rr: int = 5, delta: float = 0.05,
+                horizon: int = 200, min_samples: int = 2) -> Trace:
+    """Play one epoch to the horizon recording PMSMMPM, P21 and ΔQ*_t at every play.
+
+    The epoch is epoch 0 of :func:`run_stopping` with the same seed, so its t_x agrees.
+    """
+    n_actions = len(setting.means)
+    _check(rr, delta, horizon, min_samples, n_actions)
+    game = EpochBandits(setting, 1, seed)
+    row = np.zeros(1, dtype=np.int64)
+    pm, pp, dq = (np.full(horizon, np.nan) for _ in range(3))
+    actions = np.zeros(horizon, dtype=np.int64)
+    t_x = 0
+    for t in range(1, horizon + 1):
+        a = game.select(row, rr)
+        _, diff = game.play(row, a)
+        actions[t - 1], dq[t - 1] = a[0], diff[0]
+        if t < rr * n_actions or np.any(game.stats.count[0] < min_samples):
+            continue
+        pp[t - 1] = _top_p21(game, row)[2][0]
+        vm = game.stats.variance_of_mean()[0]
+        pm[t - 1] = pmsmmpm(game.stats.mean[0].tolist(), np.sqrt(vm).tolist())
+        if t_x == 0 and pm[t - 1] > 1 - delta:
+            t_x = t
+    return Trace(pm, pp, dq, actions, t_x)

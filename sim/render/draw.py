@@ -148,14 +148,16 @@ class Renderer:
 
     def _disc(self, target: Any, cam: Camera, o: BodyOutline, pose: Pose, fade: float) -> None:
         """A point-like car: a disc (at least a few pixels) with a heading tick."""
-        r = max(cam.metres(o.radius), 5 * self.factor, 2.5)
+        r = max(cam.metres(o.radius), 6 * self.factor, 3.0)
         c = cam.px(pose.x, pose.y)
         fill = style.mix(style.POINT_FILL, style.BACKGROUND, fade)
         edge = style.mix(style.POINT_EDGE, style.BACKGROUND, fade)
         self.pg.draw.circle(target, fill, c, r)
-        self.pg.draw.aacircle(target, edge, c, r)
-        tip = (c[0] + 1.8 * r * math.cos(pose.angle), c[1] - 1.8 * r * math.sin(pose.angle))
-        self.pg.draw.line(target, edge, c, tip, max(1, round(r / 3)))
+        self.pg.draw.aacircle(target, edge, c, r, max(1, round(r / 4)))
+        u = (math.cos(pose.angle), -math.sin(pose.angle))
+        rim = (c[0] + r * u[0], c[1] + r * u[1])
+        tip = (c[0] + 1.9 * r * u[0], c[1] + 1.9 * r * u[1])
+        self.pg.draw.line(target, edge, rim, tip, max(1, round(r / 3)))
 
     # -- text -------------------------------------------------------------------------------
     def font(self, size: int) -> Any:

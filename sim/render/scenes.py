@@ -27,15 +27,21 @@ def sample_episodes(lengths: Sequence[int], k: int = 12) -> list[int]:
     chosen = {0, n - 1}
     y = np.asarray(lengths, dtype=float)
     win = max(1, n // 50)
-    smooth = np.convolve(y, np.ones(win) / win, mode="same")
-    bend = np.abs(np.diff(smooth, 2)) if n > 2 else np.zeros(0)
-    for i in np.argsort(-bend, kind="stable")[: max(0, k // 3)]:
-        chosen.add(int(i) + 1)
-    for i in np.linspace(0, n - 1, k).round().astype(int):
+    padded = np.pad(y, (win // 2, win - 1 - win // 2), mode="edge")
+    smooth = np.convolve(padded, np.ones(win) / win, mode="valid")
+    bend = np.abs(np.diff(smooth, 2))
+    gap = max(1, n // (2 * k))
+    for i in np.argsort(-bend, kind="stable"):
+        if len(chosen) >= 2 + k // 3 or bend[i] <= 0:
+            break
+        if all(abs(int(i) + 1 - c) >= gap for c in chosen):
+            chosen.add(int(i) + 1)
+    for i in np.linspace(0, n - 1, 4 * k).round().astype(int):
         if len(chosen) >= k:
             break
-        chosen.add(int(i))
-    return sorted(chosen)[:k] if len(chosen) > k else sorted(chosen)
+        if all(abs(int(i) - c) >= gap for c in chosen):
+            chosen.add(int(i))
+    return sorted(chosen)
 
 
 def frame_plan(counts: Sequence[int], fps: float, max_frames: int | None) -> tuple[int, int]:

@@ -94,7 +94,7 @@ def draw_kerb(pg: Any, surf: Any, cam: Camera, kerb: np.ndarray, width: int) -> 
     px = cam.many(kerb)
     pts = px.tolist()
     pg.draw.lines(surf, style.KERB, False, pts, width + 2)
-    if width < 3:
+    if width < 2:
         return
     pg.draw.lines(surf, style.KERB_RED, False, pts, width)
     for a, b in _dashes(px, max(3.0 * width, 6.0)):

@@ -1,0 +1,163 @@
+"""Figures of learning and validation (thesis Figures 4.3.2–4.3.4, 5.7.1–5.7.4 and Tables as grids).
+
+Every function writes one PNG through :func:`sim.figures.save` and returns its path. Callers
+put the thesis figure number in ``title`` (e.g. ``"Fig. 4.3.2 — average trajectory length"``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from sim.figures import new_figure, plt, save
+from sim.snapshot import Scene
+
+BAND = "#4c72b0"
+Series = Sequence[tuple[str, Sequence[float], Sequence[float]]]
+
+
+def _rows(values: object) -> np.ndarray:
+    a = np.asarray(values, dtype=float)
+    return a.reshape(1, -1) if a.ndim == 1 else a
+
+
+def _band_plot(values: object, path: str | Path, *, title: str, ylabel: str, xlabel: str,
+               scale: float = 1.0, ylim: tuple[float, float] | None = None) -> Path:
+    """Mean over epochs (rows) as a line, ±1 standard deviation and min–max as bands."""
+    data = _rows(values) * scale
+    episodes = np.arange(1, data.shape[1] + 1)
+    fig, ax = new_figure()
+    mean = np.nanmean(data, axis=0)
+    if data.shape[0] > 1:
+        sd = np.nanstd(data, axis=0, ddof=1)
+        ax.fill_between(episodes, np.nanmin(data, axis=0), np.nanmax(data, axis=0), color=BAND,
+                        alpha=0.12, linewidth=0, label="min–max over epochs")
+        ax.fill_between(episodes, mean - sd, mean + sd, color=BAND, alpha=0.28, linewidth=0,
+                        label="±1 s.d.")
+    ax.plot(episodes, mean, color=BAND, linewidth=1.6,
+            label=f"mean of {data.shape[0]} epochs" if data.shape[0] > 1 else "one run")
+    ax.set(title=title, xlabel=xlabel, ylabel=ylabel, xlim=(1, max(episodes[-1], 2)))
+    if ylim is not None:
+        ax.set_ylim(*ylim)
+    ax.legend(loc="best")
+    return save(fig, path)
+
+
+def learning_curve(lengths: object, path: str | Path, *, title: str,
+                   ylabel: str = "episode length [steps]", xlabel: str = "episode") -> Path:
+    """Episode length against episode, mean line and bands over epochs (thesis Fig. 4.3.2, 5.7.2).
+
+    Args:
+        lengths: (epochs, episodes) array (or one run as a 1-D array).
+        path: PNG to write.
+        title: with the thesis figure number.
+        ylabel: y-axis label with unit.
+        xlabel: x-axis label.
+    """
+    return _band_plot(lengths, path, title=title, ylabel=ylabel, xlabel=xlabel)
+
+
+def share_curve(values: object, path: str | Path, *, title: str, ylabel: str,
+                xlabel: str = "episode", percent: bool = True) -> Path:
+    """A share against episode (e.g. Q entries still zero, thesis Fig. 4.3.3); shares × 100 as %."""
+    return _band_plot(values, path, title=title, ylabel=ylabel, xlabel=xlabel,
+                      scale=100.0 if percent else 1.0, ylim=(0, 100) if percent else None)
+
+
+def _cell_grid(ax: object, shape: tuple[int, int], row_labels: Sequence[str],
+               col_labels: Sequence[str]) -> None:
+    ax.set_xticks(range(shape[1]), [str(c) for c in col_labels])  # type: ignore[attr-defined]
+    ax.set_yticks(range(shape[0]), [str(r) for r in row_labels])  # type: ignore[attr-defined]
+    ax.grid(False)  # type: ignore[attr-defined]
+    for spine in ax.spines.values():  # type: ignore[attr-defined]
+        spine.set_visible(False)
+
+
+def grid_heatmap(values: object, path: str | Path, *, row_labels: Sequence[str],
+                 col_labels: Sequence[str], title: str, fmt: str = "{:.2f}", cmap: str = "viridis",
+                 vmin: float | None = 0.0, vmax: float | None = 1.0, xlabel: str = "",
+                 ylabel: str = "") -> Path:
+    """A value per aggregation cell, annotated (e.g. P21 per state, thesis Table 5.7.1); NaN → "—"."""
+    data = np.asarray(values, dtype=float)
+    fig, ax = new_figure(figsize=(max(4.0, 0.75 * data.shape[1] + 2), max(3.0, 0.5 * data.shape[0] + 1.5)))
+    masked = np.ma.masked_invalid(data)
+    colours = plt.get_cmap(cmap).with_extremes(bad="#dddddd")
+    image = ax.imshow(masked, cmap=colours, vmin=vmin, vmax=vmax, aspect="auto")
+    lo, hi = image.get_clim()
+    for (r, c), v in np.ndenumerate(data):
+        dark = np.isfinite(v) and (v - lo) / max(hi - lo, 1e-12) < 0.6
+        ax.text(c, r, "—" if not np.isfinite(v) else fmt.format(v), ha="center", va="center",
+                fontsize=8, color="white" if dark else "black")
+    _cell_grid(ax, data.shape, row_labels, col_labels)
+    ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
+    fig.colorbar(image, ax=ax, shrink=0.85)
+    return save(fig, path)
+
+
+def policy_table(labels: Sequence[Sequence[str]], path: str | Path, *, row_labels: Sequence[str],
+                 col_labels: Sequence[str], title: str, xlabel: str = "", ylabel: str = "") -> Path:
+    """The greedy action per aggregation cell as a coloured table (thesis Tables 4.3.2, 5.7.2)."""
+    grid = [[str(x) for x in row] for row in labels]
+    shape = (len(grid), max((len(r) for r in grid), default=0))
+    kinds = sorted({x for row in grid for x in row}, key=_label_order)
+    index = np.array([[kinds.index(x) for x in row] for row in grid], dtype=float)
+    fig, ax = new_figure(figsize=(max(4.0, 0.75 * shape[1] + 1.5), max(3.0, 0.5 * shape[0] + 1.5)))
+    ax.imshow(index, cmap="coolwarm", vmin=-0.5, vmax=max(len(kinds) - 0.5, 0.5), aspect="auto",
+              alpha=0.55)
+    for r, row in enumerate(grid):
+        for c, text in enumerate(row):
+            ax.text(c, r, text, ha="center", va="center", fontsize=9)
+    _cell_grid(ax, shape, row_labels, col_labels)
+    ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
+    return save(fig, path)
+
+
+def _label_order(label: str) -> tuple[float, str]:
+    """Sort action labels numerically where they are numbers ("-4°" < "+1°"), else by text."""
+    text = label.replace("°", "").replace("−", "-").strip()
+    try:
+        return (float(text), label)
+    except ValueError:
+        return (float("inf"), label)
+
+
+def phase_plot(series: Series, path: str | Path, *, xlabel: str, ylabel: str, title: str) -> Path:
+    """Successive state pairs joined in order, start ○ and end × marked (thesis Fig. 4.3.4)."""
+    fig, ax = new_figure()
+    for k, (label, xs, ys) in enumerate(series):
+        colour = f"C{k % 10}"
+        ax.plot(xs, ys, "-", color=colour, linewidth=0.9, marker=".", markersize=3, label=label)
+        if len(xs):
+            ax.plot(xs[0], ys[0], "o", color=colour, markerfacecolor="none", markersize=7)
+            ax.plot(xs[-1], ys[-1], "x", color=colour, markersize=7)
+    ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
+    if any(label for label, _, _ in series):
+        ax.legend(loc="best")
+    return save(fig, path)
+
+
+def trajectories_plot(scene: Scene, paths: Series, path: str | Path, *, title: str) -> Path:
+    """Paths over the scene's kerbs and lines, coloured in order (thesis Figs. 5.7.1, 5.7.3)."""
+    fig, ax = new_figure(figsize=(7.0, 5.5))
+    for kerb in scene.kerbs:
+        k = np.asarray(kerb, dtype=float).reshape(-1, 2)
+        ax.plot(k[:, 0], k[:, 1], color="#333333", linewidth=1.6)
+    styles = {"start": ("#2e8c57", "-"), "finish": ("black", "-"), "centre": ("#999999", "--")}
+    for line in scene.lines:
+        colour, dash = styles.get(line.kind, ("#cccccc", ":"))
+        ax.plot([line.a[0], line.b[0]], [line.a[1], line.b[1]], dash, color=colour, linewidth=1.2)
+    cmap = plt.get_cmap("viridis")
+    n = max(len(paths) - 1, 1)
+    for k, (label, xs, ys) in enumerate(paths):
+        ax.plot(xs, ys, color=cmap(k / n), linewidth=1.0, alpha=0.9, label=label if len(paths) <= 8 else None)
+    xmin, ymin, xmax, ymax = scene.bounds
+    ax.set(title=title, xlabel="x [m]", ylabel="y [m]", xlim=(xmin, xmax), ylim=(ymin, ymax))
+    ax.set_aspect("equal")
+    if 0 < len(paths) <= 8:
+        ax.legend(loc="best")
+    elif paths:
+        scalar = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(1, len(paths)))
+        fig.colorbar(scalar, ax=ax, shrink=0.5, label="path (in order)")
+    return save(fig, path)

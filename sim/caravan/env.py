@@ -74,6 +74,7 @@ class CaravanEnv(gym.Env):
             low=np.array([-rig.lock, -180.0]), high=np.array([rig.lock, 180.0]), dtype=np.float64)
         self._limit = math.radians(rig.jackknife)
         self.steps = 0
+        self.record_default = True  # record snapshots when reset's options do not say
         self.record = True
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
@@ -82,7 +83,7 @@ class CaravanEnv(gym.Env):
         phi, psi = start_of(options)
         self.rig.reset(math.radians(phi), math.radians(psi))
         self.steps = 0
-        self.record = bool((options or {}).get("record", True))
+        self.record = bool((options or {}).get("record", self.record_default))
         obs = self._obs()
         return obs, self._info(obs, "", 0.0, "")
 
@@ -98,6 +99,10 @@ class CaravanEnv(gym.Env):
         outcome = "jack-knife" if terminated else "truncated" if truncated else ""
         obs = self._obs()
         return obs, reward, terminated, truncated, self._info(obs, self.labels[a], reward, outcome)
+
+    def observation(self) -> np.ndarray:
+        """The current (φ, Ψ) [°] (after an episode: its final state)."""
+        return self._obs()
 
     def _obs(self) -> np.ndarray:
         return np.array((math.degrees(self.rig.phi), math.degrees(self.rig.psi)))

@@ -80,7 +80,8 @@ class RigSpec:
 class ExperimentSpec:
     """TD SARSA(0) on the reversing caravan, thesis 4.3 (defaults as the thesis)."""
 
-    kind: Literal["experiment"] = param("file kind marker", default="experiment")
+    kind: Literal["caravan-experiment"] = param(
+        "file kind marker (\"experiment\" is the race experiment's)", default="caravan-experiment")
     name: str = param("experiment name", default="caravan")
     rig: str = param("rig file (path or shipped stem under scenarios/rigs)", default="thesis_caravan",
                      ref="rigs")

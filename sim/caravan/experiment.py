@@ -1,0 +1,238 @@
+"""The reversing-caravan experiment of thesis 4.3: learn, validate, transfer, symmetry.
+
+- :func:`learn`: TD SARSA(0) for ``epochs`` independent epochs (each its own child seed) of
+  ``episodes`` episodes of at most ``max_steps`` steps from (φ, Ψ) = (3°, 2°).
+- :func:`validate`: the greedy policy from every (φ_i, Ψ_j) sub-range midpoint (Table 4.3.3's
+  protocol: 6 × 6 starts, the jack-knife columns left out), ``validate_steps`` steps each.
+- :func:`symmetry`: the antidiagonal symmetry of Table 4.3.2, π(i, j) = −π(5 − i, 7 − j).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from learners.aggregation import ActionSet, Axis, Grid
+from learners.loop import LearningRecord, ValidationRun, train
+from learners.loop import validate as run_validation
+from learners.policy import Policy
+from learners.sarsa import SarsaAgent
+from learners.seeding import child_seeds
+from learners.selection import make_rule
+from learners.state_convergence import p21_per_state
+from sim.caravan.env import CaravanEnv
+from sim.caravan.spec import ExperimentSpec, Model, RigSpec
+
+LAST = 20  # episodes at the end of an epoch whose mean length is the acceptance figure
+
+
+def grid_of(exp: ExperimentSpec) -> Grid:
+    """The 6 × 8 aggregation of Table 4.3.1: φ rows, Ψ columns with open (±∞) end cells."""
+    psi = (-math.inf, *exp.psi_edges, math.inf)
+    return Grid([Axis("φ", "°", tuple(exp.phi_edges)), Axis("Ψ", "°", psi)])
+
+
+def actions_of(exp: ExperimentSpec) -> ActionSet:
+    """The steering nudges Δφ [°]."""
+    return ActionSet("Δφ", "°", tuple(exp.actions))
+
+
+def make_env(rig: RigSpec, exp: ExperimentSpec, model: Model | None = None,
+             max_steps: int | None = None) -> CaravanEnv:
+    """The env of this experiment (``model`` overrides the experiment's backend)."""
+    grid = grid_of(exp)
+    return CaravanEnv(rig, model=model or exp.model, nudges=exp.actions,
+                      max_steps=max_steps or exp.max_steps, describe=lambda o: grid.describe(grid.index(o)))
+
+
+def rule_of(exp: ExperimentSpec, rule: str | None = None):
+    """The selection rule object (ε for ε-greedy, η for η-UCB)."""
+    name = rule or exp.rule
+    params = {"egreedy": {"epsilon": exp.epsilon}, "eta-ucb": {"eta": int(exp.eta)}}.get(name, {})
+    return make_rule(name, **params)
+
+
+@dataclass
+class Epoch:
+    """One learning epoch: its record, its table and the jack-knife arrivals per state."""
+
+    index: int
+    record: LearningRecord
+    policy: Policy
+    p21: np.ndarray  # (S,) P21 per state after the last episode
+    arrivals: np.ndarray  # (S,) episodes that ended (jack-knifed) in each state
+
+    @property
+    def last_mean(self) -> float:
+        """Mean length of the last 20 episodes."""
+        return float(self.record.lengths[-LAST:].mean())
+
+    def table(self) -> np.ndarray:
+        """Table 4.3.1 (φ rows × Ψ columns): decisions taken in each state plus jack-knife arrivals."""
+        return (self.record.visits + self.arrivals).reshape(self.policy.grid.shape)
+
+
+@dataclass
+class Learned:
+    """All epochs of one learning run."""
+
+    rig: RigSpec
+    exp: ExperimentSpec
+    model: str
+    rule: str
+    seed: int
+    epochs: list[Epoch] = field(default_factory=list)
+
+    def lengths(self) -> np.ndarray:
+        """(epochs, episodes) episode lengths (Figure 4.3.2)."""
+        return np.array([e.record.lengths for e in self.epochs])
+
+    def q_zero(self) -> np.ndarray:
+        """(epochs, episodes) % of Q still zero (Figure 4.3.3)."""
+        return 100.0 * np.array([e.record.q_zero_share for e in self.epochs])
+
+
+def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None = None,
+          rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
+          keep: Callable[[int, int], bool] | None = None,
+          on_episode: Callable[[int, int], None] | None = None) -> Learned:
+    """Learn ``epochs`` independent epochs; epoch e uses child seed e of ``seed``.
+
+    ``keep(epoch, episode)`` says which episodes record snapshots (for the animation).
+    """
+    model = model or exp.model
+    n_epochs, n_episodes = epochs or exp.epochs, episodes or exp.episodes
+    env = make_env(rig, exp, model)
+    out = Learned(rig, exp, model, rule or exp.rule, seed)
+    for e, child in enumerate(child_seeds(seed, n_epochs)):
+        kept = (lambda ep, e=e: keep(e, ep)) if keep else None
+        done = (lambda ep, e=e: on_episode(e, ep)) if on_episode else None
+        epoch = _epoch(env, exp, out.rule, np.random.default_rng(child), n_episodes, kept, done)
+        epoch.index = e
+        epoch.policy.meta.update({"task": "caravan", "rig": rig.name, "model": model, "rule": out.rule,
+                                  "seed": seed, "epoch": e, "episodes": n_episodes,
+                                  "max_steps": exp.max_steps})
+        out.epochs.append(epoch)
+    return out
+
+
+def _epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.Generator, episodes: int,
+           kept: Callable[[int], bool] | None, done: Callable[[int], None] | None) -> Epoch:
+    """One epoch: a fresh agent learning for ``episodes`` episodes from the learning start."""
+    grid, acts = grid_of(exp), actions_of(exp)
+    agent = SarsaAgent(grid.n_states, len(acts), rule=rule_of(exp, rule), gamma=exp.gamma)
+    arrivals = np.zeros(grid.n_states, dtype=np.int64)
+    start = {"phi": exp.start_phi, "psi": exp.start_psi}
+
+    def episode_done(ep: int, result) -> None:
+        if result.outcome == "jack-knife":
+            arrivals[grid.index(env.observation())] += 1
+        if done is not None:
+            done(ep)
+
+    def options(ep: int) -> dict:
+        return {"start": start, "record": bool(kept and kept(ep))}
+
+    record = train(env, agent, grid, episodes=episodes, max_steps=exp.max_steps, rng=rng,
+                   reset_options=options, keep=kept, on_episode=episode_done)
+    policy = Policy(grid, acts, agent.q, agent.n, {})
+    return Epoch(0, record, policy, p21_per_state(agent), arrivals)
+
+
+@dataclass(frozen=True)
+class Start:
+    """A validation start: cell indices (i over φ, j over Ψ), values [°], and state numbers."""
+
+    i: int
+    j: int
+    phi: float
+    psi: float
+    index: int  # our state index (row-major φ, Ψ)
+    thesis: int  # the thesis's s0 (column-major, 1-based)
+
+
+def starts_of(exp: ExperimentSpec) -> list[Start]:
+    """Table 4.3.3's starts: every φ midpoint × every Ψ midpoint of the cells inside the limit."""
+    grid = grid_of(exp)
+    phis, psis = grid.axis_midpoints(0), grid.axis_midpoints(1)
+    n_phi = grid.shape[0]
+    return [Start(i, j, phis[i], psis[j], i * grid.shape[1] + j, j * n_phi + i + 1)
+            for j in range(1, grid.shape[1] - 1) for i in range(n_phi)]
+
+
+def validate(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], *,
+             model: Model | None = None, starts: Sequence[Start] | None = None,
+             keep: bool = False) -> list[ValidationRun]:
+    """Run ``act`` (observation → action index) from every start for ``validate_steps`` steps."""
+    env = make_env(rig, exp, model, max_steps=exp.validate_steps)
+    starts = starts_of(exp) if starts is None else starts
+    options = [{"phi": s.phi, "psi": s.psi} for s in starts]
+    if not keep:
+        env.record_default = False
+    return run_validation(env, act, starts=options, max_steps=exp.validate_steps, keep=keep)
+
+
+def greedy(policy: Policy) -> Callable[[np.ndarray], int]:
+    """Observation → greedy action index (lowest index on ties; learning and exploration off)."""
+    grid, rows = policy.grid, policy.q.tolist()
+
+    def act(obs: np.ndarray) -> int:
+        row = rows[grid.index(obs)]
+        return row.index(max(row))
+    return act
+
+
+def survivors(runs: Sequence[ValidationRun]) -> int:
+    """Runs that did not jack-knife."""
+    return sum(r.outcome != "jack-knife" for r in runs)
+
+
+def share_text(ok: int, n: int) -> str:
+    """``29/36 (81 %)``."""
+    return f"{ok}/{n} ({round(100 * ok / n) if n else 0} %)"
+
+
+def symmetry(policy: Policy) -> tuple[int, int, list[tuple[int, int]]]:
+    """Antidiagonal symmetry of the greedy table: (pairs broken, pairs, broken cells (i, j)).
+
+    Cell (i, j) pairs with (n_φ−1−i, n_Ψ−1−j); the pair keeps the symmetry when the actions
+    are opposite, Δφ(i, j) = −Δφ(pair). Meaningful for boundaries symmetric about 0.
+    """
+    n_phi, n_psi = policy.grid.shape
+    values = policy.actions.values
+    table = [[values[policy.greedy(i * n_psi + j)] for j in range(n_psi)] for i in range(n_phi)]
+    broken, pairs = [], 0
+    for i in range(n_phi):
+        for j in range(n_psi):
+            mi, mj = n_phi - 1 - i, n_psi - 1 - j
+            if (i, j) >= (mi, mj):
+                continue
+            pairs += 1
+            if table[i][j] != -table[mi][mj]:
+                broken.append((i, j))
+    return len(broken), pairs, broken
+
+
+def hopeless(rig: RigSpec, exp: ExperimentSpec, start: Start, model: Model | None = None) -> bool:
+    """Whether even the strongest correcting steering jack-knifes from ``start``.
+
+    The probe nudges the steering by the largest nudge towards the lock that swings Ψ back
+    (for reversing, opposite to Ψ) every step; the start is hopeless if |Ψ| passes the limit
+    before it starts to fall.
+    """
+    env = make_env(rig, exp, model, max_steps=exp.validate_steps)
+    obs, _ = env.reset(options={"start": {"phi": start.phi, "psi": start.psi}, "record": False})
+    sign = -math.copysign(1.0, obs[1]) * math.copysign(1.0, -rig.speed)
+    a = int(np.argmax(np.asarray(exp.actions) * sign))
+    last = abs(obs[1])
+    for _ in range(exp.validate_steps):
+        obs, _, terminated, _, _ = env.step(a)
+        if terminated:
+            return True
+        if abs(obs[1]) < last:
+            return False
+        last = abs(obs[1])
+    return False

@@ -64,6 +64,7 @@ class Track:
         self.kerb_tolerance = kerb_tolerance
         self.name = name
         self.width = pieces[0].width
+        self._hint = 0  # the piece the last located point was on (points come in driving order)
         self.offsets = tuple(np.concatenate([[0.0], np.cumsum([p.length for p in pieces])]).tolist())
 
     @property
@@ -103,6 +104,11 @@ class Track:
     def locate(self, point: Point) -> Location:
         """The piece a point is on (the nearest centre line among pieces whose span holds it)."""
         best: tuple[float, int, float, float] | None = None
+        hint = self._hint
+        piece = self.pieces[hint]
+        s, lat = piece.local_coordinates(point)
+        if 0.0 <= s <= piece.length and abs(lat) <= self.width / 2:
+            return Location(hint, self.offsets[hint] + s, lat, True)
         for i, piece in enumerate(self.pieces):
             s, lat = piece.local_coordinates(point)
             outside = max(0.0, -s, s - piece.length)
@@ -111,6 +117,7 @@ class Track:
                 best = (score, i, s, lat)
         assert best is not None
         _, i, s, lat = best
+        self._hint = i
         piece = self.pieces[i]
         on = -1e-12 <= s <= piece.length + 1e-12 and abs(lat) <= self.width / 2
         return Location(i, self.offsets[i] + s, lat, on)

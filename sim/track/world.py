@@ -16,6 +16,11 @@ from dataclasses import dataclass
 
 import pymunk
 
+try:  # pymunk's own cffi binding: the substep loop calls cpSpaceStep without Space.step's Python work
+    from pymunk._chipmunk_cffi import lib as _lib
+except ImportError:  # pragma: no cover - other pymunk builds
+    _lib = None
+
 from sim.track.pieces import Point
 from sim.track.track import Track
 
@@ -158,6 +163,7 @@ class RaceWorld:
         self.heading = heading
         self.body.velocity = self._velocity(heading)
         self.space.add(self.body, self.shape)
+        self.space.step(0.0)  # pymunk's bookkeeping (body checks, pending adds) before the fast loop
         self.event = ""
 
     def _velocity(self, heading: float) -> tuple[float, float]:
@@ -171,10 +177,21 @@ class RaceWorld:
         """
         h = self.car.dt / self.car.substeps
         self.body.velocity = self._velocity(self.heading)
-        for _ in range(self.car.substeps):
-            self.space.step(h)
-            if self.event:
-                break
+        if _lib is None:
+            for _ in range(self.car.substeps):
+                self.space.step(h)
+                if self.event:
+                    break
+        else:
+            step, ptr, space = _lib.cpSpaceStep, self.space._space, self.space
+            space._locked = True  # as Space.step does: callbacks must not add or remove shapes
+            try:
+                for _ in range(self.car.substeps):
+                    step(ptr, h)
+                    if self.event:
+                        break
+            finally:
+                space._locked = False
         self.heading += turn
         self.body.angle = self.heading
         self.body.velocity = self._velocity(self.heading)

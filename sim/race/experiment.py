@@ -1,0 +1,165 @@
+"""Learning and validating the racing car (thesis 5.6–5.8): SARSA(0) on the race env.
+
+The composition of track, world, env, aggregation and learner for ``steer race``; the command
+module only parses options and writes files.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from learners.aggregation import ActionSet, Grid
+from learners.loop import LearningRecord, ValidationRun, train, validate
+from learners.policy import Policy
+from learners.sarsa import SarsaAgent
+from learners.seeding import generators
+from learners.selection import make_rule
+from learners.state_convergence import ConvergenceSummary, p21_per_state, visit_distribution
+from sim.race.env import RaceEnv
+from sim.race.feasibility import Feasibility, feasibility
+from sim.race.handcrafted import race_grid
+from sim.race.spec import RaceExperimentSpec
+from sim.track.track import Track
+
+
+def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None) -> RaceEnv:
+    """The race env of an experiment (world built once; the snapshot names the cell)."""
+    names = [grid.describe(i) for i in range(grid.n_states)] if grid is not None else []
+
+    def describe(obs: np.ndarray) -> str:
+        return names[grid.index(obs)] if grid is not None else ""
+    start = {"s": spec.start_s, "d": spec.start_d, "angle": spec.start_angle}
+    return RaceEnv(track, spec.car_settings(), actions=spec.actions, max_steps=spec.step_limit(track.length),
+                   start=start, describe=describe if grid is not None else None)
+
+
+def experiment_grid(spec: RaceExperimentSpec, track: Track) -> Grid:
+    """(Nd, Nv) equispaced cells over [0, W] × [−V, V] (5.3)."""
+    return race_grid(track.width, spec.speed, spec.nd, spec.nv)
+
+
+def action_set(spec: RaceExperimentSpec) -> ActionSet:
+    """The nudges Δα [°]."""
+    return ActionSet("Δα", "°", tuple(spec.actions))
+
+
+def selection_rule(spec: RaceExperimentSpec):  # noqa: ANN201 - a learners rule object
+    """The experiment's selection rule (ε-greedy with ε, UCB, η-UCB with η)."""
+    if spec.rule == "egreedy":
+        return make_rule("egreedy", epsilon=spec.epsilon)
+    if spec.rule == "eta-ucb":
+        return make_rule("eta-ucb", eta=spec.eta)
+    return make_rule("ucb")
+
+
+@dataclass
+class Learnt:
+    """What one learning run produced."""
+
+    spec: RaceExperimentSpec
+    track: Track
+    env: RaceEnv
+    grid: Grid
+    agent: SarsaAgent
+    record: LearningRecord
+    policy: Policy
+    summary: ConvergenceSummary
+    p21: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+
+def learn(spec: RaceExperimentSpec, track: Track, seed: int, *, keep: Callable[[int], bool] | None = None,
+          on_episode: Callable | None = None, env: RaceEnv | None = None) -> Learnt:
+    """SARSA(0) for the spec's episodes (or until P̄21 ≥ stop_p21), thesis 5.6 listing."""
+    grid = experiment_grid(spec, track)
+    env = env or make_env(spec, track, grid)
+    (rng,) = generators(seed, 1)
+    agent = SarsaAgent(grid.n_states, len(spec.actions), rule=selection_rule(spec), gamma=spec.gamma)
+    record = train(env, agent, grid, episodes=spec.episode_count, max_steps=env.max_steps, rng=rng,
+                   keep=keep, on_episode=on_episode, stop_p21=spec.stop_p21, env_seed=0)
+    meta = {"task": "race", "experiment": spec.name, "track": track.name, "rule": spec.rule,
+            "seed": seed, "episodes": record.episodes, "speed": spec.speed, "dt": spec.dt}
+    policy = Policy(grid, action_set(spec), agent.q, agent.n, meta)
+    p21 = p21_per_state(agent)
+    summary = ConvergenceSummary.of(p21, visit_distribution(record.visits))
+    return Learnt(spec, track, env, grid, agent, record, policy, summary, p21)
+
+
+def thesis_index(grid: Grid, state: int) -> int:
+    """The thesis's state number s = D_i + (V_j − 1)·Nd (1-based, d fastest: sub2ind([Nd, Nv]))."""
+    di, vj = grid.cell(state)
+    return di + vj * grid.shape[0] + 1
+
+
+def validation_starts(grid: Grid, s: float) -> list[dict]:
+    """One start per (D_i, V_j) midpoint, in the thesis's order s = 1 … Nd·Nv (5.7)."""
+    nd, nv = grid.shape
+    dm, vm = grid.axis_midpoints(0), grid.axis_midpoints(1)
+    return [{"s": s, "d": dm[i], "v": vm[j]} for j in range(nv) for i in range(nd)]
+
+
+def greedy_fn(policy: Policy) -> Callable[[np.ndarray], int]:
+    """Greedy action (3.7.2); ties go to the smallest |nudge| (an unlearnt state keeps its heading)."""
+    values = policy.actions.values
+    rank = sorted(range(len(values)), key=lambda a: (abs(values[a]), a))
+    rows = policy.q.tolist()
+
+    def act(obs: np.ndarray) -> int:
+        row = rows[policy.grid.index(obs)]
+        best = max(row)
+        return next(a for a in rank if row[a] == best)
+    return act
+
+
+@dataclass(frozen=True)
+class Validation:
+    """Validation from every (D_i, V_j) midpoint (5.7, Figures 5.7.3–5.7.4)."""
+
+    runs: list[ValidationRun]
+    feasible: list[Feasibility]
+
+    @property
+    def finished(self) -> int:
+        """Runs that crossed the finish line."""
+        return sum(r.outcome == "finish" for r in self.runs)
+
+    @property
+    def share(self) -> str:
+        """``21/25 (84 %)``."""
+        n = len(self.runs)
+        return f"{self.finished}/{n} ({round(100 * self.finished / n)} %)"
+
+    @property
+    def mean_length(self) -> float:
+        """Mean length [steps] of the finishing runs (nan if none)."""
+        lengths = [r.length for r in self.runs if r.outcome == "finish"]
+        return float(np.mean(lengths)) if lengths else math.nan
+
+    @property
+    def infeasible(self) -> list[int]:
+        """Thesis numbers s of the starts the turning-radius test calls infeasible."""
+        return [i + 1 for i, f in enumerate(self.feasible) if not f.feasible]
+
+    @property
+    def failed(self) -> list[int]:
+        """Thesis numbers s of the starts that did not finish."""
+        return [i + 1 for i, r in enumerate(self.runs) if r.outcome != "finish"]
+
+    @property
+    def feasible_finished(self) -> int:
+        """Finishing runs among the feasible starts."""
+        pairs = zip(self.runs, self.feasible, strict=True)
+        return sum(r.outcome == "finish" and f.feasible for r, f in pairs)
+
+
+def run_validation(spec: RaceExperimentSpec, env: RaceEnv, grid: Grid, policy_fn: Callable[[np.ndarray], int],
+                   *, keep: bool = True) -> Validation:
+    """Run ``policy_fn`` from every midpoint start; classify each start by (5.7.1–5.7.2)."""
+    starts = validation_starts(grid, spec.validate_s)
+    runs = validate(env, policy_fn, starts=starts, max_steps=env.max_steps, keep=keep)
+    tests = [feasibility(st["d"], st["v"], width=env.track.width, speed=spec.speed, dt=spec.dt,
+                         turn_deg=spec.max_nudge, car_radius=spec.car_radius) for st in starts]
+    return Validation(runs, tests)

@@ -1,0 +1,97 @@
+"""Race experiment files: ``scenarios/experiments/race_*.toml`` (thesis 5.6–5.8).
+
+An experiment file names a track and sets the car, the aggregation, the learner and the
+starts; every key is optional except ``kind`` and ``track``::
+
+    kind = "experiment"
+    name = "race_thesis"
+    track = "thesis"          # a shipped track stem or a path
+    rule = "egreedy"          # egreedy | ucb | eta-ucb
+    episodes = 200            # absent: 200 for ε-greedy, 300 for UCB rules (thesis 5.7)
+
+Car: speed V, decision step Δt, physics substeps, collision radius, kerb thickness.
+Aggregation: nd × nv equispaced cells of d ∈ [0, W] and v ∈ [−V, V] (5.3); nudges in degrees.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from sim.spec import load, param
+from sim.track.world import CarSettings
+
+RuleName = Literal["egreedy", "ucb", "eta-ucb"]
+
+
+@dataclass(frozen=True)
+class RaceExperimentSpec:
+    """SARSA(0) kerb avoidance on a track, thesis 5.6–5.8 (defaults as the thesis's listing)."""
+
+    kind: Literal["experiment"] = param("file kind marker")
+    track: str = param("track file (path or shipped stem under scenarios/tracks)", ref="tracks")
+    name: str = param("experiment name", default="race")
+    speed: float = param("V: car speed", "m/s", default=1.0, gt=0)
+    dt: float = param("Δt: decision step", "s", default=0.1, gt=0)
+    substeps: int = param("physics substeps per decision step", default=12, ge=1, le=1000)
+    car_radius: float = param("car collision radius (the thesis's car is a point)", "m",
+                              default=0.001, ge=0)
+    kerb_thickness: float = param("thickness of the kerb segments", "m", default=0.01, gt=0)
+    nd: int = param("Nd: cells of d over [0, W]", default=5, ge=1, le=100)
+    nv: int = param("Nv: cells of v over [−V, V]", default=5, ge=1, le=100)
+    actions: tuple[float, ...] = param("steering nudges Δα (positive anticlockwise)", "°",
+                                       default=(-20.0, 0.0, 20.0), min_items=2)
+    rule: RuleName = param("action selection rule", default="egreedy")
+    epsilon: float = param("ε of ε-greedy", default=0.2, ge=0, le=1)
+    eta: int = param("η of η-UCB", default=4, ge=1)
+    gamma: float = param("discount γ", default=0.9, ge=0, le=1)
+    episodes: int | None = param("learning episodes (absent: 200 ε-greedy, 300 UCB)", default=None, ge=1)
+    max_steps: int | None = param("step limit of an episode (absent: 2·length/(V·Δt), at least 120)",
+                                  default=None, ge=1)
+    stop_p21: float | None = param("stop learning once P̄21 ≥ this (5.8.3); absent: never",
+                                   default=None, gt=0, le=1)
+    start_s: float = param("learning start: distance along the track", "m", default=0.1, ge=0)
+    start_d: float = param("learning start: distance to the left kerb", "m", default=0.25)
+    start_angle: float = param("learning start: heading from the left kerb's normal (α of 5.6)", "°",
+                               default=50.0, gt=0, lt=180)
+    validate_s: float = param("validation starts: distance along the track", "m", default=0.1, ge=0)
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Cross-field checks: distinct nudges, no tunnelling between substeps."""
+        found = []
+        if len(set(self.actions)) != len(self.actions):
+            found.append(("actions", "must be distinct"))
+        if self.car_settings().tunnelling_margin() >= 0:
+            found.append(("substeps", f"the car travels {self.speed * self.dt / self.substeps:.3g} m per "
+                          "substep, not under its diameter plus the kerb thickness: raise substeps"))
+        return found
+
+    def car_settings(self) -> CarSettings:
+        """The world's car settings."""
+        return CarSettings(speed=self.speed, dt=self.dt, substeps=self.substeps, radius=self.car_radius,
+                           kerb_thickness=self.kerb_thickness)
+
+    @property
+    def episode_count(self) -> int:
+        """Episodes to learn: the file's, else the thesis's 200 (ε-greedy) or 300 (UCB)."""
+        if self.episodes is not None:
+            return self.episodes
+        return 200 if self.rule == "egreedy" else 300
+
+    def step_limit(self, track_length: float) -> int:
+        """Episode step limit: the file's, else 2·length/(V·Δt) and at least 120 (the listing's T)."""
+        if self.max_steps is not None:
+            return self.max_steps
+        return max(120, math.ceil(2 * track_length / (self.speed * self.dt)))
+
+    @property
+    def max_nudge(self) -> float:
+        """The largest |Δα| [°] (the turning-radius test's lock)."""
+        return max(abs(a) for a in self.actions)
+
+
+def load_experiment(path: str | Path) -> RaceExperimentSpec:
+    """Load and check a race experiment file."""
+    return load(RaceExperimentSpec, path)

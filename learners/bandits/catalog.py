@@ -41,7 +41,7 @@ class RuleInfo:
 
 RULES: dict[str, RuleInfo] = {r.name: r for r in (
     RuleInfo("ucb", "UCB", UCB, {"c": 2.0}, 98.0),
-    RuleInfo("rc", "RC", ReinforcementComparison, {"alpha": 0.2, "beta": 0.01}, 96.0),
+    RuleInfo("rc", "RC", ReinforcementComparison, {"alpha": 0.2, "beta": 0.01, "tau": 1.0}, 96.0),
     RuleInfo("pursuit", "Pursuit", Pursuit, {"beta": 0.01}, 92.0),
     RuleInfo("egreedy", "ε-greedy", EpsilonGreedy, {"epsilon": 0.1}, 87.0),
     RuleInfo("constant-alpha", "Constant α", ConstantAlpha, {"alpha": 0.1, "epsilon": 0.1}, 78.0),
@@ -108,3 +108,26 @@ def appendix0() -> list[SweepPoint]:
     points += _points("constant-alpha", "alpha", (0.0, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0),
                       (10, 77, 72, 64, 59, 53, 46), 0.1, epsilon=0.1)
     return points
+
+
+def full_params(name: str, **params: float) -> dict[str, float]:
+    """``params`` completed with Table 2.7.1's best values for rule ``name``."""
+    return {**RULES[name].best, **params}
+
+
+def thesis_value(name: str, params: dict[str, float], plays: int,
+                 arms: int = 10) -> tuple[float, str] | None:
+    """The thesis's % optimal for this rule, parameters and T, with its source, if it has one.
+
+    T = 10000 → Table 2.7.1 (its parameters only); T = 1000 → Appendix 0.
+    """
+    full = full_params(name, **params)
+    if arms != 10:
+        return None
+    if plays == 10000 and full == RULES[name].best and RULES[name].table_271 is not None:
+        return RULES[name].table_271, "Table 2.7.1"
+    if plays == 1000:
+        for p in appendix0():
+            if p.rule == name and full_params(name, **p.params) == full:
+                return p.thesis, "Appendix 0"
+    return None

@@ -81,25 +81,42 @@ def pmsmmpm(means: Sequence[float], sds: Sequence[float], *,
     if lower >= upper:
         return 0.0
 
-    def integrand(u: float) -> float:
-        z = m1 + s1 * u
-        value = _INV_SQRT2PI * math.exp(-0.5 * u * u)
-        for ma, sa in spread:
-            value *= _cdf((z - ma) / sa)
+    integrand = _integrand(m1, s1, spread)
+    return min(1.0, max(0.0, _integrate(integrand, lower, upper)))
+
+
+def _integrand(m1: float, s1: float, spread: list[tuple[float, float]]):  # noqa: ANN202
+    """φ(u)·∏ Φ((m1 + s1·u − ma)/sa) as a fast scalar function (erfc form, constants folded)."""
+    exp, erfc = math.exp, math.erfc
+    a = [(ma - m1) / (sa * _SQRT2) for ma, sa in spread]
+    b = [s1 / (sa * _SQRT2) for _, sa in spread]
+    k = _INV_SQRT2PI * 0.5 ** len(spread)
+    if len(spread) == 1:
+        a1, b1 = a[0], b[0]
+        return lambda u: k * exp(-0.5 * u * u) * erfc(a1 - b1 * u)
+    if len(spread) == 2:
+        (a1, a2), (b1, b2) = a, b
+        return lambda u: k * exp(-0.5 * u * u) * erfc(a1 - b1 * u) * erfc(a2 - b2 * u)
+
+    def general(u: float) -> float:
+        value = k * exp(-0.5 * u * u)
+        for ai, bi in zip(a, b, strict=True):
+            value *= erfc(ai - bi * u)
         return value
 
-    if bounds is None and lower == -math.inf:
-        value = _whole_line(integrand)
-    else:
-        value = integrate.quad(integrand, lower, upper, epsabs=1e-12, epsrel=1e-10, limit=200)[0]
-    return min(1.0, max(0.0, value))
+    return general
 
 
-def _whole_line(integrand) -> float:  # noqa: ANN001
-    """∫ over (-∞, ∞), split at 0 where φ(u) peaks so quad sees the mass on each side."""
-    left = integrate.quad(integrand, -math.inf, 0.0, epsabs=1e-12, epsrel=1e-10, limit=200)[0]
-    right = integrate.quad(integrand, 0.0, math.inf, epsabs=1e-12, epsrel=1e-10, limit=200)[0]
-    return left + right
+def _integrate(integrand, lower: float, upper: float) -> float:  # noqa: ANN001
+    """∫ from ``lower`` to ``upper`` (either may be infinite), split at u = 0 where φ(u) peaks.
+
+    Splitting keeps quad from missing the mass when an end is far out or infinite.
+    """
+    opts = {"epsabs": 1e-12, "epsrel": 1e-10, "limit": 200}
+    if lower < 0.0 < upper:
+        return (integrate.quad(integrand, lower, 0.0, **opts)[0]
+                + integrate.quad(integrand, 0.0, upper, **opts)[0])
+    return integrate.quad(integrand, lower, upper, **opts)[0]
 
 
 def _point_top(m1: float, rest: list[tuple[float, float]]) -> float:

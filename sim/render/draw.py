@@ -266,11 +266,42 @@ def native_format() -> str:
     return raw_format(load().Surface((2, 2))) or "rgb24"
 
 
-def to_raw(surface: Any) -> np.ndarray:
-    """(H, W, 4) copy of a 32-bit surface's bytes in its own layout (see :func:`raw_format`)."""
+def to_raw(surface: Any, out: np.ndarray | None = None) -> np.ndarray:
+    """(H, W, 4) bytes of a 32-bit surface in its own layout (see :func:`raw_format`).
+
+    With ``out`` (an (H, W, 4) uint8 array) the bytes are copied into it and it is returned:
+    reusing one buffer avoids allocating 1.2 MB per 640×480 frame.
+    """
     w, h = surface.get_size()
-    buf = np.frombuffer(bytes(surface.get_buffer()), dtype=np.uint8)
-    return buf.reshape(h, surface.get_pitch() // 4, 4)[:, :w]
+    proxy = surface.get_buffer()
+    try:
+        src = np.frombuffer(proxy, dtype=np.uint8).reshape(h, surface.get_pitch() // 4, 4)[:, :w]
+        if out is None:
+            return src.copy()
+        np.copyto(out, src)
+        return out
+    finally:
+        del src
+        proxy = None  # releases the surface lock
+
+
+class Grabber:
+    """Frame pixels out of a surface: RGB copies, or raw bytes in one reused buffer.
+
+    Raw frames (``raw=True``) are valid until the next grab: copy them to keep them.
+    """
+
+    def __init__(self, pg: Any, raw: bool) -> None:
+        self.pg, self.raw, self.buffer = pg, raw, None
+
+    def __call__(self, surface: Any) -> np.ndarray:
+        """The surface's current pixels."""
+        if not self.raw or raw_format(surface) is None:
+            return to_array(self.pg, surface)
+        w, h = surface.get_size()
+        if self.buffer is None or self.buffer.shape[:2] != (h, w):
+            self.buffer = np.empty((h, w, 4), dtype=np.uint8)
+        return to_raw(surface, self.buffer)
 
 
 def to_array(pg: Any, surface: Any, raw: bool = False) -> np.ndarray:

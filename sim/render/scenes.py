@@ -8,7 +8,7 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 
 from sim.render import style
-from sim.render.draw import Renderer, overlay_lines, to_array
+from sim.render.draw import Grabber, Renderer, overlay_lines
 from sim.snapshot import Scene, Snapshot
 
 Episodes = Sequence[tuple[int, Sequence[Snapshot]]]
@@ -109,7 +109,8 @@ def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] 
 
     Colour runs with the episode number (thesis Figure 5.7.1's look); the strip below shows
     every episode's length with the shown episodes coloured. ``raw``: yield the surface's
-    own 4-byte pixels (see :func:`sim.render.draw.native_format`), the writer's fast path.
+    own 4-byte pixels (see :func:`sim.render.draw.native_format`) in one reused buffer (valid
+    until the next frame), the writer's fast path.
     """
     w, h = size
     strip_h = max(36, round(0.14 * h))
@@ -117,6 +118,7 @@ def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] 
     ren = Renderer(scene, view, camera)
     pg = ren.pg
     frame = pg.Surface(size)
+    grab = Grabber(pg, raw)
     area = frame.subsurface((0, 0) + view)
     numbers = [ep for ep, _ in episodes]
     if lengths is None:
@@ -139,7 +141,7 @@ def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] 
             ren.vehicle(area, cam, snaps[i])
             ren.panel(area, overlay_lines(snaps[i], title=heading, episode=ep), (6, 6))
             strip.draw(frame, (0, view[1]), ep)
-            yield to_array(pg, frame, raw)
+            yield grab(frame)
         ren.fade_history(0.12)
         ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))
 
@@ -172,6 +174,7 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     ren = Renderer(scene, (cw - 2, ch - 2), camera)
     pg = ren.pg
     frame = pg.Surface(size)
+    grab = Grabber(pg, raw)
     longest = max((len(s) for _, s in runs), default=1)
     stride, hold = frame_plan([longest], fps, max_frames)
     finished = sum(_outcome(s) == "finish" for _, s in runs)
@@ -195,7 +198,7 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
             cell.blit(ren.text(label if done else label.split(":")[0], fs, colour), (3, 2))
             if done:
                 pg.draw.rect(cell, colour, cell.get_rect(), 2)
-        yield to_array(pg, frame, raw)
+        yield grab(frame)
 
 
 def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
@@ -205,6 +208,7 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
     ren = Renderer(scene, size, camera)
     pg = ren.pg
     frame = pg.Surface(size)
+    grab = Grabber(pg, raw)
     stride, hold = frame_plan([len(s) for _, s in runs], fps, max_frames)
     ren.start_history()
     heading = f"{title or scene.name}: validation"
@@ -219,6 +223,6 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
             run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(picks) - 1 else \
                 f"{label.split(':')[0]}   ({k + 1}/{len(runs)})"
             ren.panel(frame, overlay_lines(snaps[i], title=heading, run_label=run), (6, 6))
-            yield to_array(pg, frame, raw)
+            yield grab(frame)
         ren.fade_history(0.05)
         ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))

@@ -1,0 +1,164 @@
+"""``steer render`` and ``steer watch``: re-render a saved learning or validation record.
+
+Also the rendering benchmark rows of ``steer bench`` (300 frames 640×480 → MP4 and GIF).
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import time
+from pathlib import Path
+
+from sim.commands.common import MEDIA, nonnegative_int, positive_float, positive_int, subcommand, wrote
+from sim.registry import Benchmark, BenchRow
+
+SIZE_LIMITS = (32, 4096)
+
+
+def frame_size(text: str) -> tuple[int, int]:
+    """Parse ``WxH`` [px], each in 32…4096."""
+    parts = text.lower().replace("×", "x").split("x")
+    try:
+        w, h = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT [px], e.g. 640x480, got {text!r}") from None
+    lo, hi = SIZE_LIMITS
+    if not (lo <= w <= hi and lo <= h <= hi):
+        raise argparse.ArgumentTypeError(f"width and height must be in {lo}…{hi} px, got {text}")
+    return (w, h)
+
+
+def _stem(path: Path) -> str:
+    name = path.name
+    for suffix in (".json.gz", ".json", ".gz"):
+        if name.endswith(suffix):
+            return name[: -len(suffix)]
+    return path.stem
+
+
+def frames_for(record, args: argparse.Namespace, raw: bool = False):  # noqa: ANN001, ANN201
+    """The frames of a record with the command's look options."""
+    from sim.render import learning_frames, sample_episodes, validation_frames
+
+    size, fps = tuple(args.size), args.fps
+    if record.kind == "learning":
+        episodes = record.episodes()
+        if args.sample and len(episodes) > args.sample:
+            lengths = [len(s) - 1 for _, s in episodes]
+            episodes = [episodes[i] for i in sample_episodes(lengths, args.sample)]
+        lengths = record.meta.get("lengths")
+        return learning_frames(record.scene, episodes, lengths=lengths, fps=fps, size=size,
+                               max_frames=args.max_frames, camera=args.camera, raw=raw,
+                               title=str(record.meta.get("title", "")))
+    return validation_frames(record.scene, record.runs, layout=args.layout, fps=fps, size=size,
+                             camera=args.camera, max_frames=args.max_frames, raw=raw,
+                             title=str(record.meta.get("title", "")))
+
+
+def run_render(args: argparse.Namespace) -> int:
+    """Render RECORD to an MP4 or GIF (and optionally the overlay still)."""
+    from sim.record import load_record
+    from sim.render import overlay_still
+    from sim.render.draw import native_format
+    from sim.render.writer import check_path, write_video
+
+    out = check_path(args.output or MEDIA / "render" / f"{_stem(args.record)}.mp4")
+    record = load_record(args.record)
+    written = write_video(out, frames_for(record, args, raw=True), fps=args.fps,
+                          pixel_format=native_format())
+    paths = [written.path]
+    if args.still and record.kind == "learning":
+        paths.append(overlay_still(record.scene, record.episodes(), out.with_suffix(".png")))
+    wrote(paths)
+    print(f"{written.frames} frames, {written.size[0]}×{written.size[1]} px, {args.fps:g} fps")
+    return 0
+
+
+def run_watch(args: argparse.Namespace) -> int:
+    """Replay RECORD in a live window (exit 2 without a display)."""
+    from learners.errors import InputError
+    from sim.record import load_record
+    from sim.render.live import has_display, play
+
+    if not has_display():
+        raise InputError("steer watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
+                         "write a file instead: steer render RECORD -o out.mp4")
+    record = load_record(args.record)
+    play(frames_for(record, args), fps=args.fps, title=f"steer watch {args.record}")
+    return 0
+
+
+def _look_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("record", type=Path, help="record file (.json or .json.gz) written by a learning "
+                                             "or validation command")
+    p.add_argument("--fps", type=positive_float, default=30.0, help="frame rate [frames/s]")
+    p.add_argument("--size", type=frame_size, default=(640, 480), help="frame size WIDTHxHEIGHT [px]")
+    p.add_argument("--camera", choices=("fit", "follow"), default="fit",
+                   help="fit: whole scene in view; follow: centred on the vehicle")
+    p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
+                   help="validation records: all starts as small multiples, or one after another")
+    p.add_argument("--sample", type=nonnegative_int, default=12,
+                   help="learning records: show this many episodes (first, last, turning points); "
+                        "0 = every episode in the record")
+    p.add_argument("--max-frames", type=positive_int, default=None,
+                   help="cap on the number of frames [frames]; none given: 20 s of film")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``steer render`` and ``steer watch``."""
+    p = subcommand(sub, "render", "re-render a saved learning/validation record to MP4 or GIF",
+                   run_render, description="Re-render a saved record with another look (size, frame "
+                   "rate, camera, layout) without relearning. Output format by extension.")
+    _look_options(p)
+    p.add_argument("-o", "--output", type=Path, default=None,
+                   help="output file, .mp4 (H.264) or .gif (default: media/render/<record>.mp4)")
+    p.add_argument("--still", action="store_true",
+                   help="learning records: also write the Figure 5.7.1-style overlay still (.png)")
+    w = subcommand(sub, "watch", "replay a saved record in a live window (needs a display)", run_watch,
+                   description="Replay a record in a pygame window: space pauses, r replays, Esc quits. "
+                   "Without a display (DISPLAY/WAYLAND_DISPLAY unset) it says so and exits 2.")
+    _look_options(w)
+
+
+# -- benchmark ---------------------------------------------------------------------------------
+def _bench(quick: bool) -> list[BenchRow]:
+    """300 frames 640×480 of a synthetic caravan scene, drawn and written, against writing only."""
+    import tempfile
+
+    from sim.render import learning_frames
+    from sim.render.draw import native_format
+    from sim.render.synthetic import caravan_run, caravan_scene
+    from sim.render.writer import write_video
+
+    n = 60 if quick else 300
+    scene = caravan_scene(with_kerbs=True)
+    episodes = [(e, caravan_run(150, gain=0.6 * e, phi0=0.1)) for e in range(1, 5)]
+    fmt = native_format()
+    note = " (quick: not judged)" if quick else ""
+
+    def frames():  # noqa: ANN202
+        gen = learning_frames(scene, episodes, size=(640, 480), max_frames=10_000, raw=True,
+                              lengths=[150] * 5)
+        return itertools.islice(gen, n)
+
+    t0 = time.perf_counter()
+    made = [f.copy() for f in frames()]
+    draw = time.perf_counter() - t0
+    rows = [BenchRow(f"draw {n} frames 640×480 (no writing)", draw, "s", target="informational")]
+    with tempfile.TemporaryDirectory() as tmp:
+        for suffix, target in ((".mp4", 2.5), (".gif", 6.0)):
+            t0 = time.perf_counter()
+            write_video(Path(tmp) / f"bare{suffix}", made, fps=30, pixel_format=fmt)
+            bare = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            write_video(Path(tmp) / f"full{suffix}", frames(), fps=30, pixel_format=fmt)
+            full = time.perf_counter() - t0
+            rows.append(BenchRow(f"render+write {n} frames 640×480 → {suffix[1:].upper()}", full, "s",
+                                 baseline="write the same pre-made frames", baseline_value=bare,
+                                 target=f"< {target:g} s at 300 frames" + note,
+                                 ok=None if quick else full < target))
+    return rows
+
+
+BENCHMARKS = [Benchmark("render: 300 frames 640×480 to MP4 and GIF", _bench)]

@@ -1,0 +1,123 @@
+"""Learning and validation records: a scene, runs of snapshots and metadata, as versioned JSON.
+
+A record is what ``steer render`` re-renders, so the look can change without relearning.
+``.json.gz`` is written compressed (deterministically: no timestamp in the gzip header).
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from learners.errors import InputError
+from sim.atomic import write_bytes
+from sim.snapshot import Scene, Snapshot, scene_from_dict, scene_to_dict
+
+FORMAT = "steer-record"
+VERSION = 1
+KINDS = ("learning", "validation")
+
+
+@dataclass(frozen=True)
+class Record:
+    """A loaded record.
+
+    Attributes:
+        kind: ``"learning"`` (runs are episodes) or ``"validation"`` (runs are start states).
+        scene: what does not move.
+        runs: (label, snapshots) per episode or start, e.g. ``("episode 12", [...])``,
+            ``("start 3: finish", [...])``.
+        meta: free JSON metadata (e.g. ``lengths`` of every episode, rule, seed).
+    """
+
+    kind: str
+    scene: Scene
+    runs: list[tuple[str, list[Snapshot]]]
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def episodes(self) -> list[tuple[int, list[Snapshot]]]:
+        """Runs as (episode number, snapshots): the number is the label's last integer, else the index."""
+        out = []
+        for i, (label, snaps) in enumerate(self.runs):
+            numbers = re.findall(r"-?\d+", label)
+            out.append((int(numbers[-1]) if numbers else i, snaps))
+        return out
+
+
+def save_record(path: str | Path, kind: str, scene: Scene, runs: Sequence[tuple[str, Sequence[Snapshot]]],
+                meta: dict[str, Any] | None = None) -> Path:
+    """Write a record atomically (``.json`` or ``.json.gz``); return its path."""
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+    document = {"format": FORMAT, "version": VERSION, "kind": kind, "scene": scene_to_dict(scene),
+                "runs": [{"label": str(label), "snapshots": [s.to_dict() for s in snaps]}
+                         for label, snaps in runs],
+                "meta": dict(meta or {})}
+    text = json.dumps(document, sort_keys=True, separators=(",", ":"), allow_nan=False,
+                      ensure_ascii=False).encode("utf-8")
+    target = Path(path)
+    if target.suffix == ".gz":
+        text = gzip.compress(text, compresslevel=6, mtime=0)
+    return write_bytes(target, text)
+
+
+def _read(target: Path) -> Any:
+    """Parse the file's JSON (gunzipping if needed); InputError, one line, on any failure."""
+    try:
+        data = target.read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{target}: no such record file") from None
+    except OSError as error:
+        raise InputError(f"{target}: cannot read record: {error.strerror}") from None
+    if not data.strip():
+        raise InputError(f"{target}: empty file (a truncated record, or not a steer record)")
+    if data[:2] == b"\x1f\x8b":
+        try:
+            data = gzip.decompress(data)
+        except (EOFError, OSError):
+            raise InputError(f"{target}: truncated record (the gzip stream ends early)") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"{target}: not a steer record (not UTF-8 JSON text)") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as error:
+        if text.lstrip()[:1] in ("{", "[") and error.pos >= len(text.rstrip()) - 1:
+            raise InputError(f"{target}: truncated record (JSON ends early at byte {error.pos})") from None
+        raise InputError(f"{target}: not a steer record (not JSON: {error.msg} at line "
+                         f"{error.lineno})") from None
+
+
+def load_record(path: str | Path) -> Record:
+    """Read a record written by :func:`save_record`.
+
+    Raises:
+        InputError: one line naming the file, if it is missing, truncated, of another version,
+            not a steer record, or malformed.
+    """
+    target = Path(path)
+    doc = _read(target)
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        raise InputError(f"{target}: not a steer record (no \"format\": \"{FORMAT}\")")
+    if doc.get("version") != VERSION:
+        raise InputError(f"{target}: record version {doc.get('version')!r}; this steer reads version "
+                         f"{VERSION}")
+    if doc.get("kind") not in KINDS:
+        raise InputError(f"{target}: record kind {doc.get('kind')!r} is not one of {', '.join(KINDS)}")
+    try:
+        scene = scene_from_dict(doc["scene"])
+        runs = [(str(r["label"]), [Snapshot.from_dict(s) for s in r["snapshots"]]) for r in doc["runs"]]
+        meta = dict(doc.get("meta") or {})
+    except (KeyError, TypeError, ValueError, AttributeError) as error:
+        raise InputError(f"{target}: malformed record ({type(error).__name__}: {error})") from None
+    for label, snaps in runs:
+        if not snaps or any(len(s.poses) != len(scene.bodies) for s in snaps):
+            raise InputError(f"{target}: malformed record (run {label!r} is empty or its poses do not "
+                             f"match the scene's {len(scene.bodies)} bodies)")
+    return Record(doc["kind"], scene, runs, meta)

@@ -19,6 +19,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
+from numpy import ndarray
+
 from learners.errors import InputError
 
 Outside = Literal["clip", "report"]
@@ -140,13 +142,18 @@ class Grid:
         (e0, c0, _), (e1, c1, _) = self._plan
         general = functools.partial(Grid.index, self)
 
+        offset = c1 + 1
+
         def index2(values: Sequence[float]) -> int:
-            if type(values) is not list:
-                values = values.tolist() if hasattr(values, "tolist") else list(values)
-            i = bisect_right(e0, values[0]) - 1
-            j = bisect_right(e1, values[1]) - 1
-            if 0 <= i < c0 and 0 <= j < c1:
-                return i * c1 + j
+            kind = type(values)
+            if kind is ndarray:
+                values = values.tolist()  # type: ignore[union-attr]
+            elif kind is not list:
+                values = list(values)
+            i = bisect_right(e0, values[0])
+            j = bisect_right(e1, values[1])
+            if 0 < i <= c0 and 0 < j <= c1:
+                return i * c1 + j - offset
             return general(values)
 
         index2.__doc__ = Grid.index.__doc__
@@ -155,7 +162,7 @@ class Grid:
     def index(self, values: Sequence[float]) -> int:
         """The state index of the raw state variables ``values`` (a sequence or 1-D array)."""
         if type(values) is not list:
-            values = values.tolist() if hasattr(values, "tolist") else list(values)
+            values = values.tolist() if isinstance(values, ndarray) else list(values)
         clip = self.outside == "clip"
         s = 0
         for v, (edges, cells, stride) in zip(values, self._plan, strict=True):

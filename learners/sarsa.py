@@ -7,6 +7,7 @@ costs a fraction of numpy scalar indexing (a step is a few microseconds in total
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import Protocol
 
@@ -46,7 +47,7 @@ class SarsaAgent:
         q_init: initial action value.
 
     Attributes:
-        q: Q(s, a), float64 (S, A).
+        q: Q(s, a), float64 (S, A), read-only (write with :meth:`set_q`).
         n: n(s, a), number of updates of each pair, int64 (S, A).
         targets: running mean/variance of the TD targets r + γ·Q(s', a') per pair (2.12.3);
             ``targets.count`` is the same array as ``n``. With α = 1/n, Q(s, a) is exactly the
@@ -72,14 +73,28 @@ class SarsaAgent:
         self.updates = 0
         self.pending: tuple[int, int] | None = None
         self._q = memoryview(self.q).cast("B").cast("d")
+        self.q.flags.writeable = False  # written only through update() / set_q(), which keep _rows in step
+        self._rows: list[list[float]] = self.q.tolist()
+        self._best: list[int] = [-1] * self.n_states  # unique argmax of each row, -1: tied or unknown
+        if not getattr(rule, "uses_visits", True):  # ε-greedy and greedy never read n: skip a call
+            self.select_action = functools.partial(rule.select, self)  # type: ignore[method-assign]
         self._n = memoryview(self.n).cast("B").cast("q")
         self._tm = memoryview(self.targets.mean).cast("B").cast("d")
         self._ts = memoryview(self.targets.ssd).cast("B").cast("d")
 
     def q_row(self, state: int) -> list[float]:
-        """Q(state, ·) as a list of floats (fast on small rows)."""
-        a = self.n_actions
-        return self._q[state * a:(state + 1) * a].tolist()
+        """Q(state, ·) as a new list of floats."""
+        return list(self._rows[state])
+
+    def set_q(self, values: np.ndarray | float) -> None:
+        """Overwrite the whole table (``agent.q`` itself is read-only so the row cache stays exact)."""
+        self.q.flags.writeable = True
+        try:
+            self.q[...] = values
+        finally:
+            self.q.flags.writeable = False
+        self._rows = self.q.tolist()
+        self._best = [-1] * self.n_states
 
     def visits(self, state: int) -> list[int]:
         """n(state, ·), counting the selected-but-not-yet-updated pair as visited.
@@ -94,7 +109,7 @@ class SarsaAgent:
         return row
 
     def select_action(self, state: int, rng: np.random.Generator) -> int:
-        """Choose the action for ``state`` with the agent's rule."""
+        """Choose the action for ``state`` with the agent's rule (and remember it as pending)."""
         action = self.rule.select(self, state, rng)
         self.pending = (state, action)
         return action
@@ -117,7 +132,18 @@ class SarsaAgent:
         k = self._n[i] + 1
         self._n[i] = k
         alpha = self.alpha
-        q[i] = q_sa + (delta / k if alpha is None else delta * alpha)
+        q[i] = self._rows[s][a] = new_q = q_sa + (delta / k if alpha is None else delta * alpha)
+        b = self._best[s]
+        if b >= 0:  # keep the cached unique argmax exact without rescanning the row
+            if a == b:
+                if new_q < q_sa:
+                    self._best[s] = -1
+            else:
+                top = self._rows[s][b]
+                if new_q > top:
+                    self._best[s] = a
+                elif new_q == top:
+                    self._best[s] = -1
         mean = self._tm
         old = mean[i]
         new = old + (target - old) / k

@@ -45,29 +45,50 @@ class Uniforms:
         return self.buffer(rng).pop()
 
 
+def greedy_action(agent: SarsaAgent, state: int, buf: list[float]) -> int:
+    """argmax_a Q(state, a) with random tie-breaks, using the agent's cached unique argmax."""
+    b = agent._best[state]
+    if b >= 0:
+        return b
+    row = agent._rows[state]
+    best = max(row)
+    tied = row.count(best)
+    i = row.index(best)
+    if tied == 1:
+        agent._best[state] = i
+        return i
+    for _ in range(int(buf.pop() * tied)):
+        i = row.index(best, i + 1)
+    return i
+
+
 def argmax_random(row: list[float], buf: list[float]) -> int:
     """Index of the largest value, ties broken uniformly with one draw popped from ``buf``.
 
     The draw is taken only when there is a tie (maxWithRandomTieBreaks, thesis 2.1 / 3.9).
     """
     best = max(row)
-    if row.count(best) == 1:
-        return row.index(best)
-    ties = [i for i, x in enumerate(row) if x == best]
-    return ties[int(buf.pop() * len(ties))]
+    tied = row.count(best)
+    i = row.index(best)
+    if tied == 1:
+        return i
+    for _ in range(int(buf.pop() * tied)):  # the k-th of the tied indices, k uniform
+        i = row.index(best, i + 1)
+    return i
 
 
 class Greedy:
     """argmax_a Q(s, a) with random tie-breaks (3.7.2)."""
 
     name = "greedy"
+    uses_visits = False  # the rule never reads n(s, a), so the agent need not track the pending pair
 
     def __init__(self) -> None:
         self.uniforms = Uniforms()
 
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
         """Greedy action of ``state``."""
-        return argmax_random(agent.q_row(state), self.uniforms.buffer(rng))
+        return greedy_action(agent, state, self.uniforms.buffer(rng))
 
 
 class EpsilonGreedy(Greedy):
@@ -83,15 +104,14 @@ class EpsilonGreedy(Greedy):
 
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
         """ε-greedy action of ``state``."""
-        buf = self.uniforms.buffer(rng)
+        u = self.uniforms
+        buf = u._buf
+        if rng is not u._rng or len(buf) < 2:
+            buf = u.buffer(rng)
         n = agent.n_actions
         if buf.pop() < self.epsilon:
             return min(int(buf.pop() * n), n - 1)
-        row = agent._q[state * n:(state + 1) * n].tolist()
-        best = max(row)
-        if row.count(best) == 1:
-            return row.index(best)
-        return argmax_random(row, buf)
+        return greedy_action(agent, state, buf)
 
 
 class UCB(Greedy):
@@ -104,6 +124,7 @@ class UCB(Greedy):
     """
 
     name = "ucb"
+    uses_visits = True
 
     def __init__(self, c: float = 2.0, clock: str = "global") -> None:
         super().__init__()
@@ -119,7 +140,7 @@ class UCB(Greedy):
         u = agent.updates if self.clock == "global" else sum(counts)
         log_term = self.c * math.log(u + 1)
         return [q + math.sqrt(log_term / k) if k else math.inf
-                for q, k in zip(agent.q_row(state), counts, strict=True)]
+                for q, k in zip(agent._rows[state], counts, strict=True)]
 
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
         """UCB action of ``state``."""
@@ -147,7 +168,7 @@ class EtaUCB(UCB):
         visit = sum(counts)
         if agent.n_actions < 2 or visit == 0 or visit % self.eta or min(counts) < 2:
             return super().select(agent, state, rng)
-        row = agent.q_row(state)
+        row = agent._rows[state]
         order = sorted(range(agent.n_actions), key=lambda i: (-row[i], i))
         a1, a2 = order[0], order[1]
         t = agent.targets
@@ -164,6 +185,8 @@ class RoundRobin:
     While some action of the state has fewer than ``rr`` visits, play the least-visited one
     (lowest index first).
     """
+
+    uses_visits = True
 
     def __init__(self, inner: Any, rr: int) -> None:
         self.inner, self.rr = inner, int(rr)

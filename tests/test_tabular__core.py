@@ -64,7 +64,7 @@ def test_tabular__sarsa_error_hand_computed():
 
 def test_tabular__sarsa_update_hand_computed():
     ag = SarsaAgent(2, 2, rule=make_rule("greedy"), gamma=0.9)
-    ag.q[1, 1] = 2.0
+    ag.set_q([[0.0, 0.0], [0.0, 2.0]])
     # first update, α = 1/1: Q(0,0) = 0 + 1·(0.5 + 0.9·2 − 0) = 2.3
     assert ag.update(0, 0, 0.5, 1, 1, False) == pytest.approx(2.3)
     assert ag.q[0, 0] == pytest.approx(2.3) and ag.n[0, 0] == 1
@@ -77,11 +77,14 @@ def test_tabular__sarsa_update_hand_computed():
     const = SarsaAgent(2, 2, rule=make_rule("greedy"), alpha=0.1)
     const.update(0, 1, 1.0, 1, 0, False)
     assert const.q[0, 1] == pytest.approx(0.1)
+    assert const.q_row(0) == const.q[0].tolist()
+    with pytest.raises(ValueError, match="read-only"):
+        const.q[0, 0] = 1.0
 
 
 def test_tabular__truncation_bootstraps_termination_does_not():
     a = SarsaAgent(2, 1, rule=make_rule("greedy"), alpha=1.0, gamma=0.5)
-    a.q[1, 0] = 4.0
+    a.set_q([[0.0], [4.0]])
     a.update(0, 0, 0.0, 1, 0, False)
     assert a.q[0, 0] == pytest.approx(2.0)
     a.update(0, 0, 0.0, 1, 0, True)
@@ -90,12 +93,12 @@ def test_tabular__truncation_bootstraps_termination_does_not():
 
 def test_tabular__greedy_ties_uniform_and_egreedy_rate():
     ag = SarsaAgent(1, 4, rule=make_rule("greedy"))
-    ag.q[0] = [1.0, 3.0, 3.0, 0.0]
+    ag.set_q([[1.0, 3.0, 3.0, 0.0]])
     rng = np.random.default_rng(1)
     picks = np.bincount([ag.select_action(0, rng) for _ in range(4000)], minlength=4)
     assert picks[0] == picks[3] == 0 and abs(picks[1] - 2000) < 150
     eg = SarsaAgent(1, 4, rule=make_rule("egreedy", epsilon=0.2))
-    eg.q[0] = [0.0, 1.0, 0.0, 0.0]
+    eg.set_q([[0.0, 1.0, 0.0, 0.0]])
     picks = np.bincount([eg.select_action(0, rng) for _ in range(8000)], minlength=4)
     # P(best) = 1 − ε + ε/|A| = 0.85 (3.9.1), others ε/|A| = 0.05
     assert abs(picks[1] / 8000 - 0.85) < 0.02 and all(abs(p / 8000 - 0.05) < 0.015 for p in picks[[0, 2, 3]])
@@ -119,7 +122,7 @@ def test_tabular__ucb_tries_every_action_before_repeating():
 def test_tabular__round_robin_in_front():
     rng = np.random.default_rng(0)
     ag = SarsaAgent(1, 3, rule=make_rule("egreedy", epsilon=0.0, rr=2))
-    ag.q[0] = [5.0, 0.0, 0.0]
+    ag.set_q([[5.0, 0.0, 0.0]])
     a, seen = ag.select_action(0, rng), []
     for _ in range(6):
         seen.append(a)

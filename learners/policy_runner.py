@@ -1,0 +1,51 @@
+"""Dependency-free policy runner: what a game embeds (standard library only; copy this file alone).
+
+    runner = PolicyRunner("policy.json")         # a file written by learners.policy.Policy.save
+    nudge = runner.decide([d, v])                 # raw state variables → action value
+
+Values outside the grid go to its end cells. ``expected=True`` returns Σ π*(s, a)·value(a)
+(thesis 3.7.1 and the end of 5.6) instead of the greedy value (3.7.2, lowest index on ties).
+"""
+
+import json
+from bisect import bisect_right
+
+
+def _reject(name):
+    raise ValueError(f"{name} is not allowed in a policy file")
+
+
+class PolicyRunner:
+    """Raw state variables → action value, from a steer-policy JSON file (version 1)."""
+
+    def __init__(self, path, expected=False):
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f, parse_constant=_reject)
+        if doc.get("format") != "steer-policy" or doc.get("version") != 1:
+            raise ValueError(f"{path}: not a version-1 steer-policy file")
+        self.edges = [[float(e) for e in axis["edges"]] for axis in doc["grid"]["axes"]]
+        self.cells = [len(e) - 1 for e in self.edges]
+        self.strides = [1] * len(self.cells)
+        for k in range(len(self.cells) - 2, -1, -1):
+            self.strides[k] = self.strides[k + 1] * self.cells[k + 1]
+        values = [float(v) for v in doc["actions"]["values"]]
+        self.table = []
+        for row in doc["q"]:
+            best = max(row)
+            tied = [i for i, q in enumerate(row) if q == best]
+            self.table.append(sum(values[i] for i in tied) / len(tied) if expected else values[tied[0]])
+        if len(self.table) != self.strides[0] * self.cells[0] or len(row) != len(values):
+            raise ValueError(f"{path}: table shape does not match the grid and actions")
+        self._plan = list(zip(self.edges, self.cells, self.strides, strict=True))
+
+    def state(self, variables):
+        """The state index of the raw state variables (clipped to the grid's end cells)."""
+        s = 0
+        for v, (edges, cells, stride) in zip(variables, self._plan, strict=True):
+            i = bisect_right(edges, v) - 1
+            s += stride * (0 if i < 0 else cells - 1 if i >= cells else i)
+        return s
+
+    def decide(self, variables):
+        """The action value for the raw state variables."""
+        return self.table[self.state(variables)]

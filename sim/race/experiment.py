@@ -160,6 +160,7 @@ def run_validation(spec: RaceExperimentSpec, env: RaceEnv, grid: Grid, policy_fn
     """Run ``policy_fn`` from every midpoint start; classify each start by (5.7.1–5.7.2)."""
     starts = validation_starts(grid, spec.validate_s)
     runs = validate(env, policy_fn, starts=starts, max_steps=env.max_steps, keep=keep)
+    lock = max(abs(a) for a in env.actions)
     tests = [feasibility(st["d"], st["v"], width=env.track.width, speed=spec.speed, dt=spec.dt,
-                         turn_deg=spec.max_nudge, car_radius=spec.car_radius) for st in starts]
+                         turn_deg=lock, car_radius=spec.car_radius) for st in starts]
     return Validation(runs, tests)

@@ -1,0 +1,197 @@
+"""``steer race``: the kerb-avoiding racing car of thesis chapter 5 (5.5 hand-crafted, 5.6–5.8 learning)."""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+from pathlib import Path
+
+from learners.errors import InputError
+from sim.commands.common import (
+    add_run_options,
+    group,
+    half_open_unit,
+    positive_int,
+    say,
+    subcommand,
+    wrote,
+)
+from sim.registry import Benchmark, DemoStep, Reproduction
+
+VIDEO = ("mp4", "gif", "none")
+
+
+def load_inputs(track_name: str, experiment_name: str, **overrides):  # noqa: ANN201 - (spec, track)
+    """The experiment spec (with overrides that are not None) and the built track."""
+    from sim.race.spec import load_experiment
+    from sim.scenarios import resolve
+    from sim.track.spec import load_track
+
+    spec = load_experiment(resolve(experiment_name, "experiments"))
+    track_spec = load_track(resolve(track_name, "tracks"))
+    spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
+    track = track_spec.build()
+    if not 0 < spec.start_d < track.width:
+        raise InputError(f"{experiment_name}: start_d = {spec.start_d} m is not inside the track (0, W = "
+                         f"{track.width} m)")
+    return spec, track
+
+
+def _progress(total: int, desc: str):  # noqa: ANN202
+    from sim.progress import bar
+
+    progress = bar(total, desc)
+    return progress, (lambda ep, result: progress.update(1))
+
+
+def cmd_handcrafted(args: argparse.Namespace) -> int:
+    """Figures 5.5.1–5.5.3 and Tables 5.5.1–5.5.2 on the physics."""
+    from sim.race.reference import run_handcrafted, write_handcrafted
+
+    spec, track = load_inputs(args.track, args.experiment)
+    result = run_handcrafted(spec, track)
+    v = result.validation
+    say(f"reference policy (Table 5.5.2) on {track.name}: finished {v.share} (thesis 21/25 (84 %)), "
+        f"mean finishing length {v.mean_length:.1f} steps")
+    say(f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {v.infeasible}; "
+        f"did not finish: s = {v.failed} (thesis: s = 1, 2, 24, 25)")
+    for nudge, run in result.linear:
+        say(f"linear policy (5.5.1) Δα* = {nudge:g}°: {run.outcome} after {run.length} steps")
+    wrote(write_handcrafted(Path(args.out), result))
+    return 0
+
+
+def cmd_learn(args: argparse.Namespace) -> int:
+    """SARSA(0) on a track, then validation from every midpoint."""
+    from sim.race.experiment import greedy_fn, learn, run_validation
+    from sim.race.outputs import write_learning
+
+    spec, track = load_inputs(args.track, args.experiment, rule=args.rule, episodes=args.episodes,
+                              stop_p21=args.stop_p21)
+    progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
+    try:
+        learnt = learn(spec, track, args.seed, keep=lambda ep: True, on_episode=tick)
+    finally:
+        progress.close()
+    validation = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy))
+    report_learning(learnt, validation)
+    wrote(write_learning(Path(args.out), learnt, validation, video=args.video))
+    return 0
+
+
+def report_learning(learnt, validation) -> None:  # noqa: ANN001
+    """The one-screen summary of a learning run."""
+    from sim.race.tables import THESIS_CONVERGED, THESIS_STEPS, plateau_episode
+
+    rec, s = learnt.record, learnt.summary
+    rule = learnt.spec.rule
+    stopped = f", stopped at P̄21 ≥ {learnt.spec.stop_p21}" if rec.stopped_at is not None else ""
+    say(f"{rule} on {learnt.track.name}: {rec.episodes} episodes{stopped}, {int(rec.lengths.sum())} learning "
+        f"steps (thesis {THESIS_STEPS.get(rule, '—')}), length plateau at episode "
+        f"{plateau_episode(rec.lengths)}")
+    say(f"P21 > 0.95 in {s.converged}/{s.n_states} states (thesis {THESIS_CONVERGED.get(rule, '—')}/25), "
+        f"P̄21 = {s.p21_bar:.3f}, Σ P21 / S = {s.mean_p21:.3f}")
+    say(f"validation: finished {validation.share}, mean length {validation.mean_length:.1f} steps; "
+        f"infeasible starts (turning radius): s = {validation.infeasible}; "
+        f"did not finish: s = {validation.failed}")
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    """A saved policy from every (D_i, V_j) midpoint of its grid."""
+    from learners.policy import Policy
+    from sim.atomic import write_text
+    from sim.race.experiment import greedy_fn, make_env, run_validation
+    from sim.race.outputs import lengths_heatmap, trajectories, validation_markdown, validation_runs
+
+    policy = Policy.load(args.policy)
+    if len(policy.grid.axes) != 2:
+        raise InputError(f"{args.policy}: a race policy has a (d, v) grid, this one has "
+                         f"{len(policy.grid.axes)} axes")
+    spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
+    env = make_env(spec, track, policy.grid)
+    validation = run_validation(spec, env, policy.grid, greedy_fn(policy))
+    say(f"{args.policy} on {track.name}: finished {validation.share}, mean length "
+        f"{validation.mean_length:.1f} steps; infeasible starts: s = {validation.infeasible}; "
+        f"did not finish: s = {validation.failed}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    scene, runs = env.scene(), validation_runs(policy.grid, validation)
+    paths = [trajectories(scene, runs, out / "fig_5_7_3.png", f"Fig. 5.7.3 — validation: {validation.share}"),
+             lengths_heatmap(policy.grid, validation.runs, out / "fig_5_7_4.png",
+                             "Fig. 5.7.4 — finishing length per start"),
+             write_text(out / "validation.md", validation_markdown(validation))]
+    if args.video != "none":
+        from sim.render import animate_validation
+
+        paths.append(animate_validation(scene, runs, out / f"validation.{args.video}",
+                                        title=f"validation: {validation.share}"))
+    wrote(paths)
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """``steer race handcrafted | learn | validate``."""
+    race = group(sub, "race", "the kerb-avoiding racing car (thesis chapter 5)")
+    p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's",
+                   cmd_handcrafted)
+    p.add_argument("track", nargs="?", default="thesis", help="track file or shipped track name")
+    _experiment_option(p)
+    add_run_options(p, "race-handcrafted")
+    p = subcommand(race, "learn", "learn kerb avoidance with SARSA(0) (5.6–5.8), then validate", cmd_learn)
+    p.add_argument("track", help="track file or shipped track name (thesis, s_bend, oval, ...)")
+    _experiment_option(p)
+    p.add_argument("--rule", choices=("egreedy", "ucb", "eta-ucb"), default=None,
+                   help="selection rule (default: the experiment file's, egreedy)")
+    p.add_argument("--episodes", type=positive_int, default=None,
+                   help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
+    p.add_argument("--stop-p21", type=half_open_unit, default=None,
+                   help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
+    _video_option(p)
+    add_run_options(p, "race-learn")
+    p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)
+    p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
+    p.add_argument("track", help="track file or shipped track name")
+    _experiment_option(p)
+    _video_option(p)
+    add_run_options(p, "race-validate")
+
+
+def _experiment_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--experiment", default="race_thesis",
+                   help="experiment file or shipped name: car (V [m/s], Δt [s], substeps), grid, nudges [°]")
+
+
+def _video_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--video", choices=VIDEO, default="mp4", help="animation format (none: no animation)")
+
+
+def _reproduce_5_5(ctx):  # noqa: ANN001, ANN202
+    from sim.race.reproduce import reproduce_handcrafted
+
+    return reproduce_handcrafted(ctx)
+
+
+def _reproduce_5_7(ctx):  # noqa: ANN001, ANN202
+    from sim.race.reproduce import reproduce_learning
+
+    return reproduce_learning(ctx)
+
+
+def _bench(quick: bool):  # noqa: ANN202
+    from sim.race.bench import bench_rows
+
+    return bench_rows(quick)
+
+
+def _demo(ctx):  # noqa: ANN001, ANN202
+    from sim.race.reproduce import demo
+
+    return demo(ctx)
+
+
+REPRODUCTIONS = [Reproduction("race hand-crafted policies (Tables 5.5.1–5.5.2, Figs 5.5.1–5.5.3)",
+                              _reproduce_5_5, order=505),
+                 Reproduction("race learning (Tables 5.7.1–5.7.2, 5.8.3, Figs 5.7.1–5.7.4)",
+                              _reproduce_5_7, order=507)]
+BENCHMARKS = [Benchmark("race", _bench)]
+DEMO = [DemoStep(50, "racing car: learn and validate on the thesis track", _demo)]

@@ -1,0 +1,134 @@
+"""Files of ``steer race``: figures, tables, animations and records (thesis Figs 5.5.1–5.7.4).
+
+Every writer takes plain results (snapshots, arrays, policies) and a folder; nothing here runs
+the physics.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from learners.aggregation import Grid
+from learners.loop import ValidationRun
+from sim.atomic import write_text
+from sim.race.experiment import Learnt, Validation, thesis_index
+from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, policy_markdown, summary_markdown
+from sim.snapshot import Scene, Snapshot
+
+FILM_EPISODES = 24  # episodes shown in the learning film (first, last, turning points, evenly spaced)
+RULE_NAMES = {"egreedy": "ε-greedy", "ucb": "UCB", "eta-ucb": "η-UCB"}
+
+
+def xy(snaps: Sequence[Snapshot]) -> tuple[list[float], list[float]]:
+    """The car's path in a run."""
+    return [s.poses[0].x for s in snaps], [s.poses[0].y for s in snaps]
+
+
+def trajectories(scene: Scene, runs: Sequence[tuple[str, Sequence[Snapshot]]], path: Path,
+                 title: str) -> Path:
+    """Car paths over the track (Figs 5.5.1, 5.5.2, 5.7.3)."""
+    from sim.figures.learning import trajectories_plot
+
+    return trajectories_plot(scene, [(label, *xy(s)) for label, s in runs], path, title=title)
+
+
+def validation_runs(grid: Grid, validation: Validation) -> list[tuple[str, list[Snapshot]]]:
+    """(label, snapshots) per start: ``s 3 (d 0.25, v -0.8): finish``."""
+    out = []
+    for state, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True)):
+        s = state + 1
+        flag = "" if feas.feasible else " (infeasible)"
+        label = f"s {s} (d {run.start['d']:.2f}, v {run.start['v']:+.1f}): {run.outcome}{flag}"
+        out.append((label, list(run.trajectory)))
+    return out
+
+
+def lengths_heatmap(grid: Grid, runs: Sequence[ValidationRun], path: Path, title: str) -> Path:
+    """Finishing trajectory length from every state midpoint, rows V descending (Fig. 5.5.3, 5.7.4)."""
+    from sim.figures.learning import grid_heatmap
+
+    # validation starts are in the thesis order (d fastest); the grid is row-major (d, v)
+    lengths = np.full(grid.n_states, np.nan)
+    for state in range(grid.n_states):
+        run = runs[thesis_index(grid, state) - 1]
+        if run.outcome == "finish":
+            lengths[state] = run.length
+    table = by_v_rows(grid, lengths, descending=True)
+    return grid_heatmap(table, path, row_labels=labels(grid.axis_midpoints(1))[::-1],
+                        col_labels=labels(grid.axis_midpoints(0)), title=title, fmt="{:.0f}",
+                        vmin=None, vmax=None, xlabel="start d [m]", ylabel="start v [m/s]")
+
+
+def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: str = "mp4") -> list[Path]:
+    """Everything ``steer race learn`` writes (Figs 5.7.1–5.7.4, Tables 5.7.1, 5.7.2, 5.8.3)."""
+    from sim.figures.learning import grid_heatmap, learning_curve, policy_table
+    from sim.record import save_record
+    from sim.render import animate_learning, animate_validation, overlay_still, sample_episodes
+
+    out.mkdir(parents=True, exist_ok=True)
+    rule = RULE_NAMES[learnt.spec.rule]
+    scene, grid, record = learnt.env.scene(), learnt.grid, learnt.record
+    episodes = sorted(record.trajectories.items())
+    written = [learnt.policy.save(out / "policy.json")]
+    written.append(overlay_still(scene, episodes, out / "fig_5_7_1.png",
+                                 title=f"Fig. 5.7.1 — {record.episodes} {rule} learning trajectories"))
+    written.append(learning_curve(record.lengths, out / "fig_5_7_2.png",
+                                  title=f"Fig. 5.7.2 — trajectory length per episode ({rule})"))
+    d_labels, v_labels = labels(grid.axis_midpoints(0)), labels(grid.axis_midpoints(1))
+    written.append(grid_heatmap(by_v_rows(grid, learnt.p21, descending=True), out / "table_5_7_1.png",
+                                row_labels=v_labels[::-1], col_labels=d_labels, fmt="{:.3f}",
+                                title=f"Table 5.7.1 — P21 per state ({rule})", xlabel="D [m]",
+                                ylabel="V [m/s]"))
+    cells, _ = learnt_cells(learnt.policy)
+    written.append(policy_table(cells, out / "table_5_7_2.png", row_labels=v_labels, col_labels=d_labels,
+                                title=f"Table 5.7.2 — learnt policy ({rule}; R: not Table 5.5.2)",
+                                xlabel="D [m]", ylabel="V [m/s]"))
+    runs = validation_runs(grid, validation)
+    written.append(trajectories(scene, runs, out / "fig_5_7_3.png",
+                                f"Fig. 5.7.3 — validation of the {rule} policy: {validation.share}"))
+    written.append(lengths_heatmap(grid, validation.runs, out / "fig_5_7_4.png",
+                                   f"Fig. 5.7.4 — finishing length per start ({rule})"))
+    written.append(write_text(out / "tables.md", learning_markdown(learnt, validation)))
+    # the film and its record hold the episodes worth watching; the still above holds them all
+    watched = [(ep, record.trajectories[ep]) for ep in sample_episodes(list(record.lengths), k=FILM_EPISODES)
+               if ep in record.trajectories]
+    meta = {"rule": learnt.spec.rule, "track": learnt.track.name, "share": validation.share,
+            "lengths": [int(x) for x in record.lengths]}
+    written.append(save_record(out / "learning_record.json.gz", "learning", scene,
+                               [(f"episode {ep + 1}", snaps) for ep, snaps in watched], meta))
+    written.append(save_record(out / "validation_record.json.gz", "validation", scene, runs, meta))
+    if video != "none":
+        written.append(animate_learning(scene, watched, out / f"learning.{video}", lengths=record.lengths,
+                                        title=f"{rule} learning (cf. Fig. 5.7.1)"))
+        written.append(animate_validation(scene, runs, out / f"validation.{video}",
+                                          title=f"validation: {validation.share}"))
+    return written
+
+
+def learning_markdown(learnt: Learnt, validation: Validation) -> str:
+    """Tables 5.7.1, 5.7.2 and 5.8.3 and the validation summary of one run, as Markdown."""
+    rule = RULE_NAMES[learnt.spec.rule]
+    policy_text, _ = policy_markdown(learnt.policy, f"Table 5.7.2 — output policy ({rule})")
+    summary = summary_markdown([(learnt.spec.rule, learnt.summary, learnt.record.episodes)],
+                               "Table 5.8.3 — aggregate convergence")
+    lines = [f"# Racing car: {rule} on {learnt.track.name}", "",
+             p21_markdown(learnt.grid, learnt.p21, f"Table 5.7.1 — P21 per state ({rule})"),
+             f"P21 > 0.95 in {learnt.summary.converged}/{learnt.grid.n_states} states.", "",
+             policy_text, summary, validation_markdown(validation)]
+    return "\n".join(lines)
+
+
+def validation_markdown(validation: Validation) -> str:
+    """One line per start and the share finishing."""
+    lines = ["### Validation from every (D_i, V_j) midpoint", "",
+             f"finished {validation.share}, mean finishing length {validation.mean_length:.1f} steps; "
+             f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {validation.infeasible or 'none'}; "
+             f"did not finish: s = {validation.failed or 'none'}", "",
+             "| s | d [m] | v [m/s] | outcome | length | feasible |", "|---|---|---|---|---|---|"]
+    for i, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True)):
+        lines.append(f"| {i + 1} | {run.start['d']:.2f} | {run.start['v']:+.1f} | {run.outcome} | "
+                     f"{run.length} | {'yes' if feas.feasible else 'no'} |")
+    return "\n".join(lines) + "\n"

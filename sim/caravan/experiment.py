@@ -119,6 +119,40 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None =
     return out
 
 
+def replay(learned: Learned, e: int, keep: set[int]) -> Epoch:
+    """Epoch ``e`` of ``learned`` run again (same child seed), recording the episodes in ``keep``.
+
+    Learning is deterministic, so the replay takes the same decisions; ``ValueError`` if not.
+    """
+    exp, n_epochs = learned.exp, len(learned.epochs)
+    n_episodes = int(learned.epochs[e].record.lengths.size)
+    child = child_seeds(learned.seed, n_epochs)[e]
+    env = make_env(learned.rig, exp, learned.model)  # type: ignore[arg-type]
+    epoch = _epoch(env, exp, learned.rule, np.random.default_rng(child), n_episodes, keep.__contains__, None)
+    if not np.array_equal(epoch.record.lengths, learned.epochs[e].record.lengths):
+        raise ValueError(f"replay of epoch {e} differs from the learning run")
+    epoch.index, epoch.policy.meta = e, dict(learned.epochs[e].policy.meta)
+    return epoch
+
+
+def random_lengths(rig: RigSpec, exp: ExperimentSpec, *, seed: int, episodes: int = 200,
+                   model: Model | None = None) -> np.ndarray:
+    """Episode lengths under uniformly random nudges from the learning start (thesis: about 25)."""
+    env = make_env(rig, exp, model)
+    rng = np.random.default_rng(child_seeds(seed, 1)[0])
+    out = np.zeros(episodes, dtype=np.int64)
+    start = {"phi": exp.start_phi, "psi": exp.start_psi}
+    for ep in range(episodes):
+        env.reset(options={"start": start, "record": False})
+        t = 0
+        while t < exp.max_steps:
+            t += 1
+            if any(env.step(int(rng.integers(len(exp.actions))))[2:4]):
+                break
+        out[ep] = t
+    return out
+
+
 def _epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.Generator, episodes: int,
            kept: Callable[[int], bool] | None, done: Callable[[int], None] | None) -> Epoch:
     """One epoch: a fresh agent learning for ``episodes`` episodes from the learning start."""

@@ -1,0 +1,103 @@
+"""Pictures, films and records of caravan runs (Figures 4.3.2–4.3.4, animations, sim.record files).
+
+Only plumbing: the numbers come from :mod:`sim.caravan.experiment`; matplotlib lives in
+:mod:`sim.figures`, pygame in :mod:`sim.render` (both imported lazily here).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from learners.loop import ValidationRun
+from sim.caravan.experiment import Epoch, Learned, Start
+from sim.snapshot import Scene, Snapshot
+
+FILM = {"mp4": {"size": (640, 480), "max_frames": 600}, "gif": {"size": (480, 360), "max_frames": 240}}
+
+
+def learning_figures(learned: Learned, epoch: Epoch, out: Path) -> list[Path]:
+    """Figure 4.3.2 (episode length), 4.3.3 (% Q still zero), P21 per state, Table 4.3.2 as PNG."""
+    from sim.figures.learning import grid_heatmap, learning_curve, policy_table, share_curve
+
+    model, rule = learned.model, learned.rule
+    n = len(learned.epochs)
+    paths = [
+        learning_curve(learned.lengths(), out / "fig_4_3_2_episode_length.png",
+                       title=f"Figure 4.3.2: mean episode length over {n} epochs ({rule}, {model})"),
+        share_curve(learned.q_zero(), out / "fig_4_3_3_q_zero.png", percent=False,
+                    title=f"Figure 4.3.3: % of Q values still zero ({rule}, {model})",
+                    ylabel="Q values still zero [%]"),
+    ]
+    grid = epoch.policy.grid
+    rows = [f"{v:g}" for v in grid.axis_midpoints(0)]
+    cols = [grid.axes[1].describe(j).replace("Ψ ∈ ", "") for j in range(grid.shape[1])]
+    paths.append(grid_heatmap(epoch.p21.reshape(grid.shape), out / "p21_per_state.png", row_labels=rows,
+                              col_labels=cols, title=f"P21 per state, epoch {epoch.index}",
+                              xlabel="Ψ [°]", ylabel="φ midpoint [°]"))
+    from sim.caravan.tables import policy_grid
+
+    labels = [[f"{v:+g}" for v in row] for row in policy_grid(epoch.policy)]
+    paths.append(policy_table(labels, out / "table_4_3_2_policy.png", row_labels=rows, col_labels=cols,
+                              title=f"Table 4.3.2: deterministic policy Δφ [°], epoch {epoch.index}",
+                              xlabel="Ψ [°]", ylabel="φ midpoint [°]"))
+    return paths
+
+
+def learning_films(scene: Scene, epoch: Epoch, out: Path, formats: Sequence[str] = ("mp4", "gif"),
+                   title: str = "") -> list[Path]:
+    """Films of the recorded episodes of ``epoch`` (drawn over one another) and their record."""
+    from sim.record import save_record
+    from sim.render import animate_learning
+
+    episodes = sorted(epoch.record.trajectories.items())
+    lengths = epoch.record.lengths.tolist()
+    paths = []
+    for fmt in formats:
+        paths.append(animate_learning(scene, episodes, out / f"learning.{fmt}", lengths=lengths, title=title,
+                                      **FILM[fmt]))
+    runs = [(f"episode {ep}", snaps) for ep, snaps in episodes]
+    paths.append(save_record(out / "learning.record.json.gz", "learning", scene, runs,
+                             {"task": "caravan", "epoch": epoch.index, "lengths": lengths}))
+    return paths
+
+
+def run_label(start: Start, run: ValidationRun) -> str:
+    """``"s0 35 (4°, 2°): 100 steps"`` or ``": jack-knife at 18"``."""
+    head = f"s0 {start.thesis} ({start.phi:g}°, {start.psi:g}°)"
+    if run.outcome == "jack-knife":
+        return f"{head}: jack-knife at {run.length}"
+    return f"{head}: {run.length} steps"
+
+
+def validation_media(scene: Scene, starts: Sequence[Start], runs: Sequence[ValidationRun], out: Path,
+                     *, layout: str = "grid", formats: Sequence[str] = ("mp4", "gif"),
+                     title: str = "") -> list[Path]:
+    """Film of every validation run (grid of small views or one after another) and its record."""
+    from sim.record import save_record
+    from sim.render import animate_validation
+
+    labelled: list[tuple[str, list[Snapshot]]] = [(run_label(s, r), r.trajectory)
+                                                  for s, r in zip(starts, runs, strict=True)]
+    paths = [animate_validation(scene, labelled, out / f"validation.{fmt}", layout=layout, title=title,
+                                **FILM[fmt]) for fmt in formats]
+    paths.append(save_record(out / "validation.record.json.gz", "validation", scene, labelled,
+                             {"task": "caravan"}))
+    return paths
+
+
+def phase_figure(start: Start, run: ValidationRun, out: Path, extra: Sequence[tuple[str, ValidationRun]] = ()
+                 ) -> Path:
+    """Figure 4.3.4: successive (φ, Ψ) of a validation run (and optional others, e.g. the LQR)."""
+    from sim.figures.learning import phase_plot
+
+    def series(label: str, r: ValidationRun) -> tuple[str, list[float], list[float]]:
+        pts = np.array([[dict((n, v) for n, v, _ in s.state)[k] for k in ("φ", "Ψ")] for s in r.trajectory])
+        return label, pts[:, 0].tolist(), pts[:, 1].tolist()
+
+    items = [series(f"policy from ({start.phi:g}°, {start.psi:g}°)", run)]
+    items += [series(label, r) for label, r in extra]
+    return phase_plot(items, out / "fig_4_3_4_phase.png", xlabel="φ [°]", ylabel="Ψ [°]",
+                      title=f"Figure 4.3.4: successive (φ, Ψ), start s0 = {start.thesis}")

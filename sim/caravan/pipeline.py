@@ -1,0 +1,204 @@
+"""What ``steer caravan learn|validate|transfer`` do, step by step, and the files they write.
+
+The command module parses options and calls these; each returns the report lines it printed
+into ``summary.md`` and the files written.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from learners.loop import ValidationRun
+from learners.policy import Policy
+from sim import atomic
+from sim.caravan import experiment as X
+from sim.caravan import media, tables
+from sim.caravan.baseline import lqr_policy
+from sim.caravan.env import scene
+from sim.caravan.spec import ExperimentSpec, RigSpec, load_experiment, load_rig
+from sim.report import markdown_grid
+from sim.scenarios import resolve
+
+
+def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentSpec]:
+    """Load the experiment file and its rig (``rig`` overrides the experiment's)."""
+    exp = load_experiment(resolve(experiment, "experiments"))
+    return load_rig(resolve(rig or exp.rig, "rigs")), exp
+
+
+@dataclass
+class Outcome:
+    """Report lines and files of one command."""
+
+    lines: list[str] = field(default_factory=list)
+    paths: list[Path] = field(default_factory=list)
+    figures: dict[str, float] = field(default_factory=dict)
+    learned: X.Learned | None = None
+    shares: dict[str, list[int]] = field(default_factory=dict)
+    chosen: X.Epoch | None = None
+
+    def say(self, text: str) -> None:
+        """Add a report line."""
+        self.lines.append(text)
+
+
+@dataclass
+class Checked:
+    """A policy validated from every start: runs, survivors and failure reasons."""
+
+    starts: list[X.Start]
+    runs: list[ValidationRun]
+    reasons: dict[int, str]
+
+    @property
+    def ok(self) -> int:
+        """Starts that did not jack-knife."""
+        return X.survivors(self.runs)
+
+    def text(self) -> str:
+        """``29/36 (81 %)``."""
+        return X.share_text(self.ok, len(self.runs))
+
+
+def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], model: str,
+          keep: bool = False) -> Checked:
+    """Validate ``act`` from every start on ``model``; explain each failure."""
+    starts = X.starts_of(exp)
+    runs = X.validate(rig, exp, act, model=model, starts=starts, keep=keep)  # type: ignore[arg-type]
+    reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model))  # type: ignore[arg-type]
+               for k, r in enumerate(runs) if r.outcome == "jack-knife"}
+    return Checked(starts, runs, reasons)
+
+
+def spread(values: Sequence[float], digits: int = 1) -> str:
+    """``mean 31.6 (range 20–36)``."""
+    v = np.asarray(values, dtype=float)
+    return f"mean {v.mean():.{digits}f} (range {v.min():g}–{v.max():g})"
+
+
+def choose(learned: X.Learned, shares: Sequence[int], epoch: int | None) -> int:
+    """The chosen epoch: ``epoch`` if given, else the most validation survivors, then longest last 20."""
+    if epoch is not None:
+        return epoch
+    keys = [(shares[e], learned.epochs[e].last_mean, -e) for e in range(len(learned.epochs))]
+    return max(range(len(keys)), key=keys.__getitem__)
+
+
+def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.ndarray, out: Outcome) -> None:
+    """The headline figures of a learning run."""
+    last = [e.last_mean for e in learned.epochs]
+    n = len(X.starts_of(learned.exp))
+    out.say(f"random steering: mean episode length {random.mean():.1f} steps over {random.size} episodes "
+            f"(thesis: about 25)")
+    out.say(f"{learned.rule} on {learned.model}: mean length of the last {X.LAST} episodes {spread(last)} "
+            f"of {learned.exp.max_steps} (target ≥ 140)")
+    for model, s in shares.items():
+        out.say(f"validation on {model}, each epoch's policy: {spread(s)} of {n} starts reaching "
+                f"{learned.exp.validate_steps} steps (thesis 29/36)")
+    out.figures.update(random_mean=float(random.mean()), last20_mean=float(np.mean(last)))
+    for model, s in shares.items():
+        out.figures[f"validation_{model}_mean"] = float(np.mean(s))
+
+
+def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model: str | None = None,
+          rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
+          epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
+          progress: Callable[[int, int], None] | None = None) -> Outcome:
+    """``steer caravan learn``: learn, validate every epoch, keep the chosen epoch's policy and media."""
+    out = Outcome()
+    learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs, episodes=episodes,  # type: ignore[arg-type]
+                      on_episode=progress)
+    models = ["physics"] if learned.model == "physics" else ["physics", learned.model]
+    shares = {m: [X.survivors(X.validate(rig, exp, X.greedy(e.policy), model=m)) for e in learned.epochs]  # type: ignore[arg-type]
+              for m in models}
+    learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)  # type: ignore[arg-type]
+    chosen = choose(learned, shares["physics"], epoch)
+    kept = learned.epochs[chosen]
+    if films:
+        kept = X.replay(learned, chosen, set(_sample(kept)))
+    out.learned, out.shares, out.chosen = learned, shares, kept
+    out.paths += write_epoch(learned, kept, out_dir, out, films)
+    validation_outputs(rig, exp, kept.policy, "physics", out_dir, out, films)
+    return out
+
+
+def _sample(epoch: X.Epoch) -> list[int]:
+    from sim.render import sample_episodes
+
+    return sample_episodes(epoch.record.lengths.tolist(), k=10)
+
+
+def write_epoch(learned: X.Learned, epoch: X.Epoch, out_dir: Path, out: Outcome,
+                films: Sequence[str]) -> list[Path]:
+    """Policy JSON, Tables 4.3.1–4.3.2, P21, Figures 4.3.2–4.3.3 and the learning film of one epoch."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    pol = epoch.policy
+    paths = [pol.save(out_dir / "policy.json")]
+    broken, pairs, _ = X.symmetry(pol)
+    out.say(f"chosen epoch {epoch.index}: last-{X.LAST} mean {epoch.last_mean:.1f}; P̄21 "
+            f"{epoch.record.p21_bar[-1]:.3f}; antidiagonal symmetry broken in {broken} of {pairs} cell pairs "
+            f"(thesis Table 4.3.2: {tables.thesis_symmetry_breaks()})")
+    out.figures.update(symmetry_broken=broken, p21_bar=float(epoch.record.p21_bar[-1]))
+    tag = f"{learned.rule}, {learned.model}, epoch {epoch.index}"
+    paths.append(atomic.write_text(out_dir / "table_4_3_1_visits.md", tables.visits_markdown(
+        epoch.table(), pol, f"Table 4.3.1: visits to states ({tag})")))
+    paths.append(atomic.write_text(out_dir / "table_4_3_2_policy.md", tables.policy_markdown(
+        pol, f"Table 4.3.2: deterministic policy Δφ [°] ({tag})")))
+    grid = pol.grid
+    p21 = [[f"{v:.2f}" for v in row] for row in epoch.p21.reshape(grid.shape)]
+    rows = [grid.axes[0].describe(i) for i in range(grid.shape[0])]
+    cols = [grid.axes[1].describe(j).replace("Ψ ∈ ", "") for j in range(grid.shape[1])]
+    paths.append(atomic.write_text(out_dir / "p21.md", markdown_grid(
+        f"P21 per state ({tag}); P̄21 = {epoch.record.p21_bar[-1]:.4f}", rows, cols, p21, "φ \\ Ψ")))
+    paths += media.learning_figures(learned, epoch, out_dir)
+    if films:
+        paths += media.learning_films(scene(learned.rig, learned.exp.max_steps), epoch, out_dir, films,
+                                      title=f"caravan learning ({tag})")
+    return paths
+
+
+def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model: str, out_dir: Path,
+                       out: Outcome, films: Sequence[str], layout: str = "grid",
+                       phase: tuple[float, float] | None = None) -> Checked:
+    """Table 4.3.3, share, failures, Figure 4.3.4 and the validation film of ``policy`` on ``model``."""
+    checked = check(rig, exp, X.greedy(policy), model, keep=True)
+    base = check(rig, exp, lqr_policy(rig, exp.actions)[0], model, keep=True)
+    out.say(f"validation of the policy on {model}: {checked.text()} starts reach {exp.validate_steps} steps; "
+            f"LQR baseline (linearised A2.5.1, nearest nudge): {base.text()}")
+    for k in sorted(checked.reasons, key=lambda k: checked.starts[k].thesis):
+        s = checked.starts[k]
+        out.say(f"  fails: s0 {s.thesis} (φ {s.phi:g}°, Ψ {s.psi:g}°): {checked.reasons[k]}")
+    out.figures.update(validation_ok=checked.ok, baseline_ok=base.ok)
+    meta = policy.meta
+    title = f"Table 4.3.3: validation on {model} of {meta.get('rule', '')} epoch {meta.get('epoch', '')}"
+    out.paths.append(atomic.write_text(out_dir / "table_4_3_3_validation.md", tables.validation_markdown(
+        checked.starts, checked.runs, policy, exp, checked.reasons, title) + f"\nshare: {checked.text()}; "
+        f"LQR baseline: {base.text()}\n"))
+    k = _phase_start(checked.starts, exp, phase)
+    out.paths.append(media.phase_figure(checked.starts[k], checked.runs[k], out_dir,
+                                        [("LQR baseline", base.runs[k])]))
+    if films:
+        out.paths += media.validation_media(scene(rig, exp.validate_steps), checked.starts, checked.runs,
+                                            out_dir, layout=layout, formats=films,
+                                            title=f"caravan validation on {model}: {checked.text()}")
+    return checked
+
+
+def _phase_start(starts: Sequence[X.Start], exp: ExperimentSpec, phase: tuple[float, float] | None) -> int:
+    """Index of the start nearest ``phase`` (default: nearest the learning start, thesis s0 = 35)."""
+    phi, psi = phase or (exp.start_phi, exp.start_psi)
+    return min(range(len(starts)), key=lambda k: ((starts[k].phi - phi) ** 2 + (starts[k].psi - psi) ** 2,
+                                                  starts[k].thesis))
+
+
+def finish(out: Outcome, out_dir: Path, title: str) -> Path:
+    """Write ``summary.md`` (the report lines) and return it."""
+    text = f"# {title}\n\n" + "\n".join(f"- {line}" if not line.startswith("  ") else f"  - {line.strip()}"
+                                        for line in out.lines) + "\n"
+    path = atomic.write_text(out_dir / "summary.md", text)
+    out.paths.append(path)
+    return path

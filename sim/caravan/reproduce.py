@@ -1,0 +1,198 @@
+"""Thesis 4.3 reproduced (Tables 4.3.1–4.3.3, Figures 4.3.2–4.3.4), benchmarks and the demo step."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sim.caravan import experiment as X
+from sim.caravan import pipeline, tables
+from sim.caravan.baseline import lqr_policy
+from sim.registry import BenchRow, RunContext
+from sim.report import ComparisonTable
+
+EXPERIMENT, DEMO_EXPERIMENT = "caravan_thesis", "caravan_demo"
+
+
+def _learned(ctx: RunContext, rule: str) -> tuple[X.Learned, dict[str, list[int]]]:
+    rig, exp = pipeline.setup(EXPERIMENT)
+    learned = X.learn(rig, exp, seed=ctx.seed, rule=rule, epochs=5 if ctx.quick else None)
+    shares = [X.survivors(X.validate(rig, exp, X.greedy(e.policy))) for e in learned.epochs]
+    return learned, {"physics": shares}
+
+
+def run(ctx: RunContext) -> list[ComparisonTable]:
+    """Learn with ε-greedy and UCB on physics; compare with the thesis's tables and figures."""
+    out_dir = Path(ctx.out) / "caravan"
+    rig, exp = pipeline.setup(EXPERIMENT)
+    outcome = pipeline.learn(rig, exp, seed=ctx.seed, out_dir=out_dir, epochs=5 if ctx.quick else None,
+                             films=())
+    pipeline.finish(outcome, out_dir, f"caravan reproduction (seed {ctx.seed})")
+    eg, eg_shares, best = outcome.learned, outcome.shares["physics"], outcome.chosen
+    assert eg is not None and best is not None
+    ucb, ucb_shares = _learned(ctx, "ucb")
+    random = X.random_lengths(rig, exp, seed=ctx.seed)
+    return [table_4_3_1(best), table_4_3_2(best),
+            table_4_3_3(rig, exp, eg_shares, ucb_shares["physics"], outcome),
+            figure_4_3_2(eg, ucb, random), figure_4_3_3(eg), figure_4_3_4(rig, exp, best)]
+
+
+def table_4_3_1(epoch: X.Epoch) -> ComparisonTable:
+    """Visit counts: where the visits concentrate (a single stochastic run: shapes, not numbers)."""
+    ours, thesis = epoch.table().astype(float), tables.THESIS_VISITS.astype(float)
+    t = ComparisonTable("Table 4.3.1: visits to states (ε-greedy, physics)", digits=3,
+                        notes=[f"Our table is `table_4_3_1_visits.md` (epoch {epoch.index}). Thesis rows 3 "
+                               "and 4 are near copies; both tables are one stochastic run each."])
+    named = (("central cell φ ∈ [-2, 0), Ψ ∈ [-1, 0)", (2, 3)), ("cell φ ∈ [-15, -6), Ψ ∈ [-7, -3)", (0, 1)))
+    for name, cell in named:
+        t.add(f"share of visits, {name}", "", thesis[cell] / thesis.sum(), ours[cell] / ours.sum(),
+              verdict=None, note="shape: the centre dominates" if cell == (2, 3) else "")
+    central = ours[2:4, 3:5].sum() / ours.sum()
+    t.add("share in the 4 central cells |φ| < 2°, |Ψ| < 1°", "", thesis[2:4, 3:5].sum() / thesis.sum(),
+          central, tolerance=0.25)
+    extreme = ours[:, [0, 7]].sum() / ours.sum()
+    t.add("share in the jack-knife columns |Ψ| > 7°", "", thesis[:, [0, 7]].sum() / thesis.sum(), extreme,
+          tolerance=0.02)
+    return t
+
+
+def table_4_3_2(epoch: X.Epoch) -> ComparisonTable:
+    """The deterministic policy: antidiagonal symmetry and agreement with the thesis's table."""
+    ours = tables.policy_grid(epoch.policy)
+    same, mirrored = tables.agreement(ours)
+    broken, pairs, _ = X.symmetry(epoch.policy)
+    t = ComparisonTable("Table 4.3.2: deterministic policy (ε-greedy, physics)",
+                        digits=0, notes=[
+                            "Our table is `table_4_3_2_policy.md`. The thesis's text says a negative φ "
+                            "increases Ψ; in (A2.5.1) with q < 0 (reversing) a positive φ does, so its "
+                            "Ψ sign is the mirror of ours: the mirrored agreement is the meaningful one. "
+                            "Cells rarely visited keep arbitrary actions in both."])
+    t.add("antidiagonal pairs breaking π(i,j) = −π(5−i,7−j)", f"of {pairs}", tables.thesis_symmetry_breaks(),
+          broken, verdict=None)
+    t.add("cells equal to the thesis's, as printed", "of 48", None, same)
+    t.add("cells equal to the thesis's, Ψ mirrored", "of 48", None, mirrored)
+    return t
+
+
+def table_4_3_3(rig, exp, eg: list[int], ucb: list[int], outcome: pipeline.Outcome) -> ComparisonTable:
+    """Validation share over the epochs' policies, the LQR baseline beside it."""
+    base = pipeline.check(rig, exp, lqr_policy(rig, exp.actions)[0], "physics")
+    t = ComparisonTable("Table 4.3.3: starts reaching 100 steps without jack-knife, physics", unit="of 36",
+                        notes=["Per-start rows: `caravan/table_4_3_3_validation.md`.",
+                               *[line.strip() for line in outcome.lines if "fails" in line]])
+    t.add("ε-greedy, mean over epochs", f"{len(eg)} epochs, range {min(eg)}–{max(eg)}", tables.THESIS_SHARE,
+          float(np.mean(eg)), verdict=bool(np.mean(eg) >= tables.THESIS_SHARE), note="target: mean ≥ 29")
+    t.add("UCB, mean over epochs", f"{len(ucb)} epochs, range {min(ucb)}–{max(ucb)}", None,
+          float(np.mean(ucb)))
+    t.add("LQR baseline (linearised A2.5.1)", "nearest nudge", None, base.ok,
+          note="control theory, no learning")
+    return t
+
+
+def _first_reach(lengths: np.ndarray, level: float) -> int:
+    mean = lengths.mean(axis=0)
+    hit = np.nonzero(mean >= level)[0]
+    return int(hit[0]) + 1 if hit.size else -1
+
+
+def figure_4_3_2(eg: X.Learned, ucb: X.Learned, random: np.ndarray) -> ComparisonTable:
+    """Episode length against episode: random start, learning by ~episode 40, plateau at 150."""
+    lengths = eg.lengths()
+    last = [e.last_mean for e in eg.epochs]
+    t = ComparisonTable("Figure 4.3.2: mean episode length against episode (physics)", digits=1,
+                        notes=["Figure: `caravan/fig_4_3_2_episode_length.png` (ε-greedy)."])
+    t.add("random steering: mean length", f"{random.size} episodes", 25.0, float(random.mean()),
+          verdict=bool(15 <= random.mean() <= 40), note="acceptance 15–40")
+    t.add("episode where the mean over epochs first reaches 140", "ε-greedy", 40.0,
+          float(_first_reach(lengths, 140.0)), tolerance=25.0, note="thesis: 'by episode 40'")
+    t.add(f"mean length of the last {X.LAST} episodes", f"ε-greedy, range {min(last):.0f}–{max(last):.0f}",
+          150.0, float(np.mean(last)), verdict=bool(np.mean(last) >= 140), note="target ≥ 140")
+    t.add(f"mean length of the last {X.LAST} episodes", "UCB", None,
+          float(np.mean([e.last_mean for e in ucb.epochs])), note="UCB keeps exploring")
+    return t
+
+
+def figure_4_3_3(eg: X.Learned) -> ComparisonTable:
+    """% of Q still zero: a steady decline that does not reach 0."""
+    zero = eg.q_zero().mean(axis=0)
+    t = ComparisonTable("Figure 4.3.3: % of Q values still zero (ε-greedy, physics)", unit="%", digits=1,
+                        notes=["Figure: `caravan/fig_4_3_3_q_zero.png`. The thesis shows the curve only."])
+    t.add("after episode 1", "mean over epochs", None, float(zero[0]))
+    t.add("after the last episode", "mean over epochs", "> 0 (some Q stay zero)", float(zero[-1]),
+          verdict=bool(0 < zero[-1] < zero[0]))
+    return t
+
+
+def figure_4_3_4(rig, exp, epoch: X.Epoch) -> ComparisonTable:
+    """Successive (φ, Ψ) from the start nearest the learning start."""
+    checked = pipeline.check(rig, exp, X.greedy(epoch.policy), "physics", keep=True)
+    k = pipeline._phase_start(checked.starts, exp, None)
+    traj = checked.runs[k].trajectory
+    phi = [dict((n, v) for n, v, _ in s.state)["φ"] for s in traj]
+    psi = [dict((n, v) for n, v, _ in s.state)["Ψ"] for s in traj]
+    t = ComparisonTable(f"Figure 4.3.4: successive (φ, Ψ) from s0 = {checked.starts[k].thesis}", unit="°",
+                        digits=1, notes=["Figure: `caravan/fig_4_3_4_phase.png`. The thesis's φ reached 19° "
+                                         "past its 15° lock; ours is clamped to the lock."])
+    t.add("Ψ min", "", -1.8, min(psi), tolerance=3.0)
+    t.add("Ψ max", "", 5.5, max(psi), tolerance=3.0)
+    t.add("φ max", "", 19.0, max(phi), verdict=max(phi) <= rig.lock, note="≤ lock")
+    t.add("steps without jack-knife", "", 100, checked.runs[k].length, tolerance=0)
+    return t
+
+
+def bench(quick: bool) -> list[BenchRow]:
+    """Decision steps per second: physics env, bare rig, raw ``space.step``; the kinematic env."""
+    from sim.caravan.env import CaravanEnv
+
+    rig, exp = pipeline.setup(EXPERIMENT)
+    n = 3000 if quick else 30000
+    env = CaravanEnv(rig, nudges=exp.actions)
+    kin = CaravanEnv(rig, model="kinematic", nudges=exp.actions)
+    raw = _rate(lambda: [env.rig.space.step(rig.substep_dt) for _ in range(rig.substeps)], n)
+    rows = [BenchRow("caravan rig.step (physics, cffi loop)", _rate(lambda: env.rig.step(0.05), n), "steps/s",
+                     f"raw space.step × {rig.substeps}", raw, "ratio ≥ 0.25", None),
+            BenchRow("caravan env.step (physics, no snapshot)", _env_rate(env, n, False), "steps/s",
+                     f"raw space.step × {rig.substeps}", raw, "ratio ≥ 0.15", None),
+            BenchRow("caravan env.step (physics, snapshot)", _env_rate(env, n, True), "steps/s",
+                     f"raw space.step × {rig.substeps}", raw, "", None),
+            BenchRow("caravan env.step (kinematic, no snapshot)", _env_rate(kin, n, False), "steps/s",
+                     f"raw space.step × {rig.substeps}", raw, "", None)]
+    rows = [BenchRow(r.name, r.value, r.unit, r.baseline, r.baseline_value, r.target,
+                     None if not r.target else r.ratio >= float(r.target.split("≥")[1])) for r in rows]
+    epochs = 2 if quick else exp.epochs
+    start = time.perf_counter()
+    X.learn(rig, exp, seed=2026, epochs=epochs)
+    took = (time.perf_counter() - start) * exp.epochs / epochs
+    scaled = ", scaled from 2 epochs" if quick else ""
+    rows.append(BenchRow(f"caravan learn defaults (15 × 100 × ≤150, physics{scaled})", took, "s",
+                         "thesis (Octave, i5)", 480.0, "< 60 s", took < 60))
+    return rows
+
+
+def _rate(fn, n: int) -> float:
+    fn()
+    start = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return n / (time.perf_counter() - start)
+
+
+def _env_rate(env, n: int, record: bool) -> float:
+    env.reset(options={"start": (0.0, 0.0), "record": record})
+    actions = [1, 2] * (n // 2 + 1)
+    start = time.perf_counter()
+    for k in range(n):
+        if any(env.step(actions[k])[2:4]):
+            env.reset(options={"start": (0.0, 0.0), "record": record})
+    return n / (time.perf_counter() - start)
+
+
+def demo(ctx: RunContext) -> list[Path]:
+    """A short learn + validate on physics (``caravan_demo.toml``) with films and figures."""
+    rig, exp = pipeline.setup(DEMO_EXPERIMENT)
+    out_dir = Path(ctx.out) / "caravan"
+    outcome = pipeline.learn(rig, exp, seed=ctx.seed, out_dir=out_dir)
+    pipeline.finish(outcome, out_dir, f"caravan demo (seed {ctx.seed})")
+    return outcome.paths

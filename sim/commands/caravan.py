@@ -1,0 +1,155 @@
+"""``steer caravan learn|validate|transfer``: the reversing caravan of thesis 4.3 on rigid-body physics.
+
+- ``learn``: TD SARSA(0), 15 epochs × 100 episodes × ≤ 150 steps (thesis defaults from
+  ``scenarios/experiments/caravan_thesis.toml``), every epoch's policy validated; the chosen
+  epoch's policy JSON, Tables 4.3.1–4.3.3, Figures 4.3.2–4.3.4, P21, films and records.
+- ``validate POLICY``: Table 4.3.3's protocol (36 starts, 100 steps) on physics or kinematics,
+  with the LQR baseline beside it.
+- ``transfer``: learn on each model, validate on both; the shares side by side.
+
+Reproductions: Tables 4.3.1–4.3.3, Figures 4.3.2–4.3.4. Benchmarks: physics decision steps
+against raw ``space.step``, and the kinematic model. Demo: a short learn + validate with films.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from sim.commands import common
+from sim.registry import Benchmark, DemoStep, Reproduction
+
+EXPERIMENT = "caravan_thesis"
+MODELS = ("physics", "kinematic")
+RULES = ("egreedy", "ucb", "eta-ucb")
+
+
+def _films(args: argparse.Namespace) -> tuple[str, ...]:
+    return () if args.no_films else ("mp4", "gif")
+
+
+def _bar(total: int, desc: str):
+    from sim.progress import bar
+
+    return bar(total, desc)
+
+
+def cmd_learn(args: argparse.Namespace) -> int:
+    """Learn, validate each epoch, write the chosen epoch's outputs."""
+    from sim.caravan import pipeline
+
+    rig, exp = pipeline.setup(args.experiment, args.rig)
+    epochs, episodes = args.epochs or exp.epochs, args.episodes or exp.episodes
+    if args.epoch is not None and args.epoch >= epochs:
+        from learners.errors import InputError
+        raise InputError(f"--epoch: must be below the number of epochs ({epochs}), got {args.epoch}")
+    label = f"caravan learn ({args.rule or exp.rule}, {args.model or exp.model})"
+    with _bar(epochs * episodes, label) as bar:
+        out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, model=args.model, rule=args.rule,
+                             epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
+                             progress=lambda e, ep: bar.update(1))
+    pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})")
+    for line in out.lines:
+        common.say(line)
+    common.wrote(out.paths)
+    return 0
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    """Validate a policy file from every start state."""
+    from learners.policy import Policy
+    from sim.caravan import pipeline
+
+    rig, exp = pipeline.setup(args.experiment, args.rig)
+    policy = Policy.load(args.policy)
+    if policy.grid.shape != (len(exp.phi_edges) - 1, len(exp.psi_edges) + 1):
+        from learners.errors import InputError
+        raise InputError(f"{args.policy}: grid {policy.grid.shape} does not match the experiment "
+                         f"{args.experiment}")
+    out = pipeline.Outcome()
+    args.out.mkdir(parents=True, exist_ok=True)
+    phase = (args.phase_phi, args.phase_psi) if args.phase_phi is not None else None
+    pipeline.validation_outputs(rig, exp, policy, args.model, args.out, out, _films(args), args.layout, phase)
+    pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
+    for line in out.lines:
+        common.say(line)
+    common.wrote(out.paths)
+    return 0
+
+
+def cmd_transfer(args: argparse.Namespace) -> int:
+    """Learn on each model and validate every epoch's policy on both."""
+    from sim.caravan import transfer
+
+    text = transfer.run(args.experiment, args.rig, seed=args.seed, rule=args.rule, epochs=args.epochs,
+                        out_dir=args.out)
+    common.say(text)
+    common.wrote([args.out / "transfer.md"])
+    return 0
+
+
+def _common_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--experiment", default=EXPERIMENT,
+                   help="experiment TOML (path or shipped stem under scenarios/experiments)")
+    p.add_argument("--rig", default=None, help="rig TOML overriding the experiment's (path or shipped stem)")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``steer caravan learn|validate|transfer``."""
+    g = common.group(sub, "caravan", "reversing a car and caravan without jack-knifing (thesis 4.3)")
+    p = common.subcommand(g, "learn", "learn a steering policy with TD SARSA(0) (Tables 4.3.1-4.3.3, "
+                          "Figs 4.3.2-4.3.4)", cmd_learn)
+    _common_options(p)
+    p.add_argument("--model", choices=MODELS, default=None, help="backend to learn on (default: the "
+                   "experiment's, physics)")
+    p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
+                   "experiment's, egreedy)")
+    p.add_argument("--epochs", type=common.positive_int, default=None, help="independent epochs "
+                   "(default: the experiment's, 15)")
+    p.add_argument("--episodes", type=common.positive_int, default=None, help="episodes per epoch "
+                   "(default: the experiment's, 100)")
+    p.add_argument("--epoch", type=common.nonnegative_int, default=None, help="epoch whose policy to keep "
+                   "(default: the one with most validation survivors on physics)")
+    p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
+    common.add_run_options(p, "caravan-learn")
+    p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",
+                          cmd_validate)
+    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
+    _common_options(p)
+    p.add_argument("--model", choices=MODELS, default="physics", help="backend to validate on")
+    p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
+                   help="film layout: all runs at once in small views, or one after another")
+    p.add_argument("--phase-phi", type=common.finite_float, default=None,
+                   help="Figure 4.3.4's start: φ [°] (nearest start midpoint; default the learning start)")
+    p.add_argument("--phase-psi", type=common.finite_float, default=2.0, help="Figure 4.3.4's start: Ψ [°]")
+    p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
+    common.add_run_options(p, "caravan-validate")
+    p = common.subcommand(g, "transfer", "learn on each model, validate on both (rigid-body physics vs "
+                          "the thesis's kinematics)", cmd_transfer)
+    _common_options(p)
+    p.add_argument("--rule", choices=RULES, default=None, help="action selection rule")
+    p.add_argument("--epochs", type=common.positive_int, default=None, help="epochs per model")
+    common.add_run_options(p, "caravan-transfer")
+
+
+def _reproduce(ctx):
+    from sim.caravan import reproduce
+
+    return reproduce.run(ctx)
+
+
+def _bench(quick: bool):
+    from sim.caravan import reproduce
+
+    return reproduce.bench(quick)
+
+
+def _demo(ctx):
+    from sim.caravan import reproduce
+
+    return reproduce.demo(ctx)
+
+
+REPRODUCTIONS = [Reproduction("Tables 4.3.1-4.3.3, Figures 4.3.2-4.3.4: reversing caravan", _reproduce, 403)]
+BENCHMARKS = [Benchmark("caravan physics", _bench)]
+DEMO = [DemoStep(40, "caravan: learn and validate reversing on rigid-body physics", _demo)]

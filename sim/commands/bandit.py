@@ -89,7 +89,6 @@ def compare(s: Settings, out: Path) -> tuple[ComparisonTable, list[Path]]:
     """Table 2.7.1 and Figure 2.7.1 for ``s``; write table.md, optimal.png, exploration.png."""
     from sim.figures.bandit import curves_over_plays
 
-    start = time.perf_counter()
     results = [(n, run_rule(n, s.params.get(n, {}), s)) for n in progress(s.rules, desc="bandit compare")]
     table = ComparisonTable(f"Table 2.7.1: % optimal action (X = {s.epochs}, T = {s.plays})", digits=1,
                             unit="%", columns=("rule", "parameters"))
@@ -97,7 +96,7 @@ def compare(s: Settings, out: Path) -> tuple[ComparisonTable, list[Path]]:
         row(table, name, s.params.get(name, {}), result, s)
     table.notes = [MEASURE_NOTE.format(window=s.window), "",
                    f"X = {s.epochs} epochs, T = {s.plays} plays, A = {s.arms} arms, seed {s.seed}, "
-                   f"round-robin cycles {s.round_robin}; {time.perf_counter() - start:.1f} s.", "",
+                   f"round-robin cycles {s.round_robin}.", "",
                    UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
     labelled = [(f"{RULES[n].title} {_params_text(r)}".strip(), r) for n, r in results]
     files = [table.write(out / "table.md"),
@@ -124,9 +123,11 @@ def settings_from(args: argparse.Namespace) -> Settings:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     """Run ``steer bandit compare``."""
+    start = time.perf_counter()
     table, files = compare(settings_from(args), Path(args.out))
     say(table.markdown())
     wrote(files)
+    say(f"took {time.perf_counter() - start:.1f} s")
     return 0
 
 
@@ -206,7 +207,6 @@ def sweep(s: Settings, out: Path, rules: list[str]) -> tuple[list[ComparisonTabl
     """Appendix 0 for ``rules``: the table, RC read with τ = 0.1, and the parameter-study plot."""
     from sim.figures.bandit import parameter_study
 
-    start = time.perf_counter()
     size = f"X = {s.epochs}, T = {s.plays}"
     main = ComparisonTable(f"Appendix 0: % optimal action over each rule's parameters ({size})", digits=1,
                            unit="%", columns=("rule", "parameters"))
@@ -221,8 +221,7 @@ def sweep(s: Settings, out: Path, rules: list[str]) -> tuple[list[ComparisonTabl
                      "softmax rule's best τ = 0.1."]
         tables.append(alt)
     main.notes = [MEASURE_NOTE.format(window=s.window).split("; non-greedy")[0] + ".", "",
-                  f"{size}, A = {s.arms}, seed {s.seed}; {time.perf_counter() - start:.1f} s "
-                  "for both tables.",
+                  f"{size}, A = {s.arms}, seed {s.seed}.",
                   "", SINGLE_RUN_NOTE, "", UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
     series = [(k.split("|")[0], k.split("|")[1], *map(list, zip(*v, strict=True))) for k, v in curves.items()]
     files = [common_write(tables, out / "table.md"),
@@ -243,10 +242,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     """Run ``steer bandit sweep``."""
     s = Settings(rules=[], epochs=args.epochs, plays=args.plays, arms=args.arms, window=args.window,
                  tolerance=args.tolerance, seed=args.seed)
+    start = time.perf_counter()
     tables, files = sweep(s, Path(args.out), parse_rules(args.rules))
     for t in tables:
         say(t.markdown())
     wrote(files)
+    say(f"took {time.perf_counter() - start:.1f} s")
     return 0
 
 

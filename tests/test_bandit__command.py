@@ -1,0 +1,70 @@
+"""``steer bandit compare`` / ``sweep``: tiny end-to-end runs, same bytes, bad options exit 2."""
+
+import pytest
+
+from learners.bandits.catalog import thesis_value
+from sim.commands import bandit
+from sim.commands.main import main
+
+
+def cli(args):
+    try:
+        return main(args)
+    except SystemExit as stop:  # argparse's own errors
+        return stop.code
+
+
+@pytest.mark.parametrize("args", [["--epochs", "-5"], ["--epochs", "0"], ["--rules", "ucb,bogus"],
+                                  ["--epsilon", "1.5"], ["--epsilon", "-0.1"], ["--tau", "0"],
+                                  ["--tau", "-1"], ["--plays", "x"], ["--round-robin", "-1"]])
+def test_bandit__compare_bad_options_exit_2(args, capsys, tmp_path):
+    assert cli(["bandit", "compare", *args, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "error" in err
+
+
+def test_bandit__sweep_bad_rule_exit_2(capsys, tmp_path):
+    assert cli(["bandit", "sweep", "--rules", "greedy,zzz", "--out", str(tmp_path)]) == 2
+    assert "unknown rule 'zzz'" in capsys.readouterr().err
+
+
+def test_bandit__compare_tiny_run_same_bytes(tmp_path, capsys):
+    outs = [tmp_path / "a", tmp_path / "b"]
+    for out in outs:
+        assert cli(["bandit", "compare", "--epochs", "12", "--plays", "40", "--window", "10",
+                    "--rules", "ucb,rc,pursuit,egreedy,constant-alpha,softmax,greedy",
+                    "--round-robin", "1", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "| UCB |" in printed and "| greedy |" in printed
+    for name in ("table.md", "optimal.png", "exploration.png"):
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes()
+
+
+def test_bandit__thesis_values_by_plays():
+    assert thesis_value("rc", {}, 10000) == (96.0, "Table 2.7.1")
+    assert thesis_value("softmax", {"tau": 0.1}, 10000) == (64.0, "Table 2.7.1")
+    assert thesis_value("softmax", {"tau": 0.5}, 10000) is None  # not the table's parameters
+    assert thesis_value("rc", {"alpha": 0.1, "beta": 0.05}, 1000) == (70, "Appendix 0")
+    assert thesis_value("egreedy", {}, 5000) is None
+
+
+def test_bandit__compare_table_rows(tmp_path):
+    s = bandit.Settings(rules=["egreedy", "greedy"], epochs=5, plays=1000, window=100)
+    table, files = bandit.compare(s, tmp_path)
+    assert [r.thesis for r in table.rows] == [81, None]  # Appendix 0 has ε = 0.1 at T = 1000
+    assert table.rows[0].tolerance == 3.0 and table.rows[0].within is not None
+    assert all(f.exists() for f in files)
+
+
+def test_bandit__sweep_tiny_run(tmp_path, capsys):
+    assert cli(["bandit", "sweep", "--epochs", "10", "--plays", "200", "--window", "20",
+                "--rules", "softmax,rc", "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "table.md").read_text()
+    assert "not run" in text  # τ = 0
+    assert "τ = 0.1" in text  # the RC reading evidence table
+    assert (tmp_path / "parameter-study.png").stat().st_size > 1000
+
+
+def test_bandit__registered_for_reproduce_bench_demo():
+    assert {r.order for r in bandit.REPRODUCTIONS} == {201, 207, 1000}
+    assert bandit.BENCHMARKS and bandit.DEMO[0].order == 10

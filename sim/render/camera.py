@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +37,11 @@ class Camera:
         """(N, 2) world points → (N, 2) pixel coordinates."""
         p = np.asarray(points, dtype=float).reshape(-1, 2)
         return np.column_stack(((p[:, 0] - self.x0) * self.scale, (self.y0 - p[:, 1]) * self.scale))
+
+    def pts(self, points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
+        """A few world points → pixel coordinates (plain Python: faster than numpy for few)."""
+        s, x0, y0 = self.scale, self.x0, self.y0
+        return [((x - x0) * s, (y0 - y) * s) for x, y in points]
 
     def metres(self, length: float) -> float:
         """A world length in pixels."""

@@ -47,6 +47,7 @@ class Renderer:
         self.layer = self.pg.Surface(self.layer_cam.size)
         draw_static(self.pg, self.layer, self.layer_cam, scene, self.factor)
         self.history: Any = None
+        self._paths: dict[int, tuple[Sequence[Snapshot], np.ndarray]] = {}
 
     # -- background -------------------------------------------------------------------------
     def start_history(self) -> None:
@@ -83,14 +84,30 @@ class Renderer:
         target.blit(source, (round(dx), round(dy)))
 
     # -- moving things ----------------------------------------------------------------------
+    def _world(self, snapshots: Sequence[Snapshot]) -> np.ndarray:
+        """(T, bodies, 2) reference points of a run [m], cached for the run's sequence object."""
+        hit = self._paths.get(id(snapshots))
+        if hit is None or hit[0] is not snapshots:
+            if len(self._paths) > 64:
+                self._paths.clear()
+            n_bodies = min(len(s.poses) for s in snapshots)
+            arr = np.array([[(p.x, p.y) for p in s.poses[:n_bodies]] for s in snapshots], dtype=float)
+            hit = (snapshots, arr.reshape(len(snapshots), n_bodies, 2))
+            self._paths[id(snapshots)] = hit
+        return hit[1]
+
     def trail(self, target: Any, cam: Camera, snapshots: Sequence[Snapshot], colour: style.Colour,
-              width: int = 1, body: int | None = None) -> None:
-        """The path of each body's reference point (body 0 at ``width``, the others thinner)."""
-        if len(snapshots) < 2:
+              width: int = 1, body: int | None = None, upto: int | None = None) -> None:
+        """The path of each body's reference point (body 0 at ``width``, the others thinner).
+
+        ``upto``: draw only the first ``upto`` points (the run so far).
+        """
+        count = len(snapshots) if upto is None else min(upto, len(snapshots))
+        if count < 2:
             return
-        n_bodies = min(len(s.poses) for s in snapshots)
-        for b in range(n_bodies) if body is None else (body,):
-            pts = cam.many(np.array([(s.poses[b].x, s.poses[b].y) for s in snapshots])).tolist()
+        world = self._world(snapshots)
+        for b in range(world.shape[1]) if body is None else (body,):
+            pts = cam.many(world[:count, b]).tolist()
             if b == 0 and width > 1:
                 self.pg.draw.lines(target, colour, False, pts, width)
             else:
@@ -125,8 +142,8 @@ class Renderer:
         for i, (wx, wy) in enumerate(o.wheels):
             turn = pose.angle + (steer if i in o.steered else 0.0)
             pts = _rect(wx, wy, o.wheel_length, o.wheel_width, pose, turn)
-            pg.draw.polygon(target, wheel, cam.many(pts).tolist())
-        shell = cam.many(_rect(cx, cy, o.length, o.width, pose, pose.angle)).tolist()
+            pg.draw.polygon(target, wheel, cam.pts(pts))
+        shell = cam.pts(_rect(cx, cy, o.length, o.width, pose, pose.angle))
         pg.draw.polygon(target, fill, shell)
         if fade == 0.0:
             self._details(target, cam, o, pose, edge)
@@ -139,12 +156,12 @@ class Renderer:
         if o.name == "car":
             x = cx + 0.18 * o.length
             pts = _rect(x, cy, 0.16 * o.length, 0.8 * o.width, pose, pose.angle)
-            self.pg.draw.polygon(target, style.mix(edge, (200, 225, 245), 0.55), cam.many(pts).tolist())
+            self.pg.draw.polygon(target, style.mix(edge, (200, 225, 245), 0.55), cam.pts(pts))
         elif o.name == "caravan":
             pts = _rect(cx + 0.1 * o.length, cy + 0.3 * o.width, 0.45 * o.length, 0.12 * o.width,
                         pose, pose.angle)
             self.pg.draw.polygon(target, style.mix(edge, style.BODY_FILL["caravan"], 0.35),
-                                 cam.many(pts).tolist())
+                                 cam.pts(pts))
 
     def _disc(self, target: Any, cam: Camera, o: BodyOutline, pose: Pose, fade: float) -> None:
         """A point-like car: a disc (at least a few pixels) with a heading tick."""
@@ -209,13 +226,13 @@ def font_file() -> str | None:
 
 
 def _rect(cx: float, cy: float, length: float, width: float, pose: Pose,
-          angle: float) -> np.ndarray:
+          angle: float) -> list[tuple[float, float]]:
     """World corners of a body-frame rectangle centred at (cx, cy), turned to ``angle``."""
     ox, oy = rotate(((cx, cy),), pose.angle, pose.x, pose.y)[0]
     c, s = math.cos(angle), math.sin(angle)
     hl, hw = length / 2, width / 2
-    return np.array([(ox + c * dx - s * dy, oy + s * dx + c * dy)
-                     for dx, dy in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))])
+    return [(ox + c * dx - s * dy, oy + s * dx + c * dy)
+            for dx, dy in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))]
 
 
 def fmt_value(value: float, unit: str) -> str:

@@ -137,7 +137,7 @@ def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] 
         for i in picks + [picks[-1]] * hold if picks else []:
             cam = ren.camera(snaps[i])
             ren.background(area, cam)
-            ren.trail(area, cam, snaps[: i + 1], colour, max(2, round(2 * ren.factor)))
+            ren.trail(area, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
             ren.vehicle(area, cam, snaps[i])
             ren.panel(area, overlay_lines(snaps[i], title=heading, episode=ep), (6, 6))
             strip.draw(frame, (0, view[1]), ep)
@@ -162,6 +162,16 @@ def _outcome(snaps: Sequence[Snapshot]) -> str:
     return snaps[-1].outcome if snaps else ""
 
 
+def outcome_summary(runs: Runs) -> str:
+    """``"25 starts: 21 finish, 4 off track"`` (outcomes by count, most frequent first)."""
+    counts: dict[str, int] = {}
+    for _, snaps in runs:
+        key = _outcome(snaps) or "running"
+        counts[key] = counts.get(key, 0) + 1
+    parts = ", ".join(f"{n} {k}" for k, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
+    return f"{len(runs)} starts: {parts}" if parts else f"{len(runs)} starts"
+
+
 def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
                     camera: str = "fit", max_frames: int | None = None,
                     title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
@@ -177,12 +187,11 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     grab = Grabber(pg, raw)
     longest = max((len(s) for _, s in runs), default=1)
     stride, hold = frame_plan([longest], fps, max_frames)
-    finished = sum(_outcome(s) == "finish" for _, s in runs)
-    head = f"{title or scene.name}: validation, {len(runs)} starts, {finished} finish"
+    head = f"{title or scene.name}: validation, {outcome_summary(runs)}"
     fs = max(9, round(12 * ren.factor * max(cols, rows) ** 0.5))
     picks = _picks(longest, stride)
     for t in picks + [picks[-1]] * hold:
-        frame.fill(style.INK)
+        frame.fill(style.GUTTER)
         frame.fill(style.PANEL, (0, 0, w, head_h))
         frame.blit(ren.text(head, max(12, round(head_h * 0.7)), style.INK), (6, 2))
         for k, (label, snaps) in enumerate(runs):
@@ -193,7 +202,7 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
             ren.background(cell, cam)
             done = t >= len(snaps) - 1
             colour = style.OUTCOME.get(_outcome(snaps), style.INK) if done else style.INK
-            ren.trail(cell, cam, snaps[: i + 1], style.ramp(k / max(len(runs) - 1, 1)), 1, body=0)
+            ren.trail(cell, cam, snaps, style.ramp(k / max(len(runs) - 1, 1)), 1, body=0, upto=i + 1)
             ren.vehicle(cell, cam, snaps[i])
             cell.blit(ren.text(label if done else label.split(":")[0], fs, colour), (3, 2))
             if done:
@@ -218,7 +227,7 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
         for j, i in enumerate(picks + [picks[-1]] * hold if picks else []):
             cam = ren.camera(snaps[i])
             ren.background(frame, cam)
-            ren.trail(frame, cam, snaps[: i + 1], colour, max(2, round(2 * ren.factor)))
+            ren.trail(frame, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
             ren.vehicle(frame, cam, snaps[i])
             run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(picks) - 1 else \
                 f"{label.split(':')[0]}   ({k + 1}/{len(runs)})"

@@ -16,6 +16,7 @@ START: Colour = (46, 140, 87)
 INK: Colour = (34, 36, 40)
 MUTED: Colour = (110, 112, 118)
 PANEL: Colour = (255, 255, 255)
+GUTTER: Colour = (196, 192, 182)
 WHEEL: Colour = (30, 30, 34)
 HITCH: Colour = (20, 20, 20)
 

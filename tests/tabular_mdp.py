@@ -40,7 +40,7 @@ class Chain(gym.Env):
 
     def step(self, action):
         step = 1 if action == 1 else -1
-        if self.np_random.random() < self.slip:
+        if self.slip and self.np_random.random() < self.slip:
             step = -step
         self.pos += step
         self.t += 1

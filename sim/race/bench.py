@@ -1,0 +1,56 @@
+"""``steer bench`` rows of the race: env steps per second against the raw pymunk step."""
+
+from __future__ import annotations
+
+import math
+import time
+
+from sim.registry import BenchRow
+
+
+def _env_rate(env, policy, steps: int) -> float:  # noqa: ANN001
+    """Decision steps per second of ``env`` driven by ``policy`` (episodes restarted as needed)."""
+    obs, _ = env.reset()
+    start = time.perf_counter()
+    for _ in range(steps):
+        obs, _, terminated, truncated, _ = env.step(policy(obs))
+        if terminated or truncated:
+            obs, _ = env.reset()
+    return steps / (time.perf_counter() - start)
+
+
+def _raw_rate(world, steps: int) -> float:  # noqa: ANN001
+    """Decision steps per second of bare ``space.step`` × substeps on the same space (no query, no env)."""
+    space, h, n = world.space, world.car.dt / world.car.substeps, world.car.substeps
+    world.reset(world.track.position(0.1), math.pi / 2)
+    world.body.velocity = (0.0, 0.0)
+    start = time.perf_counter()
+    for _ in range(steps):
+        for _ in range(n):
+            space.step(h)
+    return steps / (time.perf_counter() - start)
+
+
+def bench_rows(quick: bool) -> list[BenchRow]:
+    """Race env steps/s (reference policy on the thesis track) vs raw space.step steps/s."""
+    from sim.race.experiment import experiment_grid, make_env
+    from sim.race.handcrafted import TablePolicy, reference_actions
+    from sim.race.spec import load_experiment
+    from sim.scenarios import resolve
+    from sim.track.spec import load_track
+
+    spec = load_experiment(resolve("race_thesis", "experiments"))
+    track = load_track(resolve(spec.track, "tracks")).build()
+    grid = experiment_grid(spec, track)
+    env = make_env(spec, track, grid)
+    policy = TablePolicy(grid, reference_actions(env.actions))
+    steps = 2000 if quick else 20000
+    env_rate = _env_rate(env, policy, steps)
+    raw_rate = _raw_rate(env.world, steps)
+    return [
+        BenchRow(f"race env step ({spec.substeps} substeps, d/v query, snapshot)", env_rate, "steps/s",
+                 f"raw space.step × {spec.substeps}", raw_rate, "ratio ≥ 0.2 (Python around the step "
+                 "costs at most 5× the physics)", env_rate / raw_rate >= 0.2),
+        BenchRow("race env step time", 1e6 / env_rate, "µs/step", "", math.nan,
+                 "learn defaults < 20 s (about 10 000 steps)", 1e6 / env_rate * 10000 * 1e-6 < 5.0),
+    ]

@@ -113,6 +113,14 @@ def _noise_tol(a: float, b: float, floor: float = 1.0) -> float:
     return max(floor, 3.0 * math.hypot(a, b)) if math.isfinite(a) and math.isfinite(b) else floor
 
 
+def _share_tol(percent: float, epochs: int, thesis_epochs: int) -> float:
+    """5 points (the acceptance at the thesis's X); below its X, three binomial standard errors."""
+    if epochs >= thesis_epochs:
+        return 5.0
+    p = min(max(percent / 100.0, 0.01), 0.99)
+    return max(5.0, 300.0 * math.sqrt(p * (1 - p) * (1 / epochs + 1 / thesis_epochs)))
+
+
 def stop_table(key: str, runs: StopRuns, epochs: int) -> tuple[ComparisonTable, list]:
     """One of Tables 2.15.1–2.17.3, thesis beside ours; also returns our summaries per row."""
     from learners.convergence import thesis
@@ -128,8 +136,9 @@ def stop_table(key: str, runs: StopRuns, epochs: int) -> tuple[ComparisonTable, 
         sums.append(s)
         params = f"Q*={row.means}, V={row.variances}, RR={row.rr}, X={x}"
         k_star = optimal_for_means(list(row.means), list(row.variances), runs.delta).k
-        table.add(row.label, f"optx [%] ({params})", row.optx, s.optx, 5.0)
-        table.add(row.label, "optT [%]", row.optT, s.optT, 5.0,
+        table.add(row.label, f"optx [%] ({params})", row.optx, s.optx, _share_tol(row.optx, x, row.epochs),
+                  note="tolerance: 5 points, wider for small X (3 binomial standard errors)")
+        table.add(row.label, "optT [%]", row.optT, s.optT, _share_tol(row.optT, x, row.epochs),
                   note="top action where P21 > 1 − δ first (the thesis loop's break)")
         table.add(row.label, "μ(t_x)", row.mean_tx, s.mean_tx, _noise_tol(row.sdm_tx, s.sdm_tx),
                   note="tolerance: 3 standard errors of the difference")

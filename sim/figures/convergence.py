@@ -22,15 +22,16 @@ def components(means: Sequence[float], sds: Sequence[float], path: Path) -> Path
     pdf = norm.pdf(z, m[0], s[0])
     fig, (left, right) = new_figure(ncols=2, figsize=(11, 4.2))
     for a, cdf in enumerate(cdfs, start=2):
-        left.plot(z, cdf, label=f"F(z | Q*(S{a})={m[a - 1]:g})")
+        curve = f" (curve {4 - a})" if a <= 3 else ""
+        left.plot(z, cdf, label=f"F(z | Q*S({a}) = {m[a - 1]:g}){curve}")
     left.plot(z, product, "k", lw=2, label="∏ F (curve 3)")
     left.set(title="Figure 2.11.1: cdf components", xlabel="z", ylabel="probability")
-    right.plot(z, pdf, label=f"f(z | Q*(S1)={m[0]:g}) (curve 4)")
+    right.plot(z, pdf, label=f"f(z | Q*S(1) = {m[0]:g}) (curve 4)")
     right.plot(z, pdf * product, "k", lw=2, label="f·∏F (curve 5), area = PMSMMPM")
     right.fill_between(z, pdf * product, alpha=0.2, color="k")
     right.set(title="Figure 2.11.2: density of PMSMMPM", xlabel="z", ylabel="density")
-    left.legend()
-    right.legend()
+    left.legend(loc="upper left")
+    right.legend(loc="upper left")
     return save(fig, path)
 
 
@@ -42,6 +43,7 @@ def trace(pm: np.ndarray, path: Path, *, t_x: int, delta: float, dq_star: np.nda
     ax.plot(t, pm, label="PMSMMPM (2.9.5)")
     if dq_star is not None:
         ax.plot(t, dq_star, lw=0.8, label="ΔQ*_t (2.14.1)")
+        ax.set_ylim(0, 1.5)
     ax.axhline(1 - delta, color="grey", ls="--", lw=0.8, label=f"1 − δ = {1 - delta:g}")
     if t_x:
         ax.axvline(t_x, color="k", ls=":", lw=0.8, label=f"t_x = {t_x}")
@@ -91,7 +93,7 @@ def plays_summary(labels: Sequence[str], plays: Sequence[np.ndarray], path: Path
     ax.set_xticks(range(1, len(labels) + 1), labels)
     ax.plot(range(1, len(data) + 1), [d.mean() for d in data], "rD", label="mean")
     ax.axhline(optimum, color="grey", ls="--", lw=0.8, label=f"k* = {optimum:.1f} (2.19.8)")
-    ax.set(title=title, ylabel="plays to P21 ≥ 0.95", yscale="log")
+    ax.set(title=title, ylabel="plays to P21 ≥ 0.95 (box: quartiles, whiskers: 2.5–97.5 %)", yscale="log")
     ax.legend()
     return save(fig, path)
 

@@ -68,7 +68,7 @@ def test_bandit__sample_average_and_epsilon():
     rule = EpsilonGreedy(1.0)
     rule.start(3, 2)
     u = np.array([[0.5, 0.5], [0.1, 0.9], [0.0, 0.0]])
-    assert list(rule.select(1, u)) == [0, 2]  # ε = 1: a = floor(u·A)
+    assert list(rule.select(1, rule.prepare(u[None])[0])) == [0, 2]  # ε = 1: a = floor(u·A)
     rule.update(1, flat([0, 2], 2), np.array([1.0, 3.0]))
     rule.update(2, flat([0, 2], 2), np.array([2.0, 5.0]))
     assert rule.q[0, 0] == pytest.approx(1.5) and rule.q[2, 1] == pytest.approx(4.0)
@@ -76,7 +76,7 @@ def test_bandit__sample_average_and_epsilon():
     greedy = EpsilonGreedy(0.0)
     greedy.start(3, 2)
     greedy.q[:] = [[0.0, 1.0], [2.0, 0.0], [1.0, 0.0]]
-    assert list(greedy.select(1, np.zeros((3, 2)))) == [1, 0]
+    assert list(greedy.select(1, greedy.prepare(np.zeros((1, 3, 2)))[0])) == [1, 0]
 
 
 def test_bandit__greedy_flags():

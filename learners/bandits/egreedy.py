@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from learners.bandits.rule import Rule, SampleAverage, check_param
-from learners.bandits.ties import argmax_random_ties
+from learners.bandits.ties import argmax_float, argmax_random_ties
 
 
 class EpsilonGreedy(SampleAverage, Rule):
@@ -30,13 +30,19 @@ class EpsilonGreedy(SampleAverage, Rule):
     def values(self) -> np.ndarray:  # noqa: D102
         return self.q
 
-    def select(self, t: int, u: np.ndarray) -> np.ndarray:
+    def prepare(self, deviates: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Per play: (explore? ρ < ε, the random arm ⌊u·A⌋ as a float, the tie-break deviate)."""
+        explore = deviates[:, 0] < self.epsilon
+        arms = np.floor(deviates[:, 1] * self.arms)
+        return list(zip(explore, arms, deviates[:, 2], strict=True))
+
+    def select(self, t: int, u: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
         """(2.1.4): ``ρ ≤ ε`` → a ~ U{1..A}; else maxWithRandomTieBreaks(Q)."""
+        explore, arms, tie = u
         self.top = np.maximum.reduce(self.q, axis=0)
-        greedy = argmax_random_ties(self.q, u[2], self.top)
-        explore = np.flatnonzero(u[0] < self.epsilon)
-        greedy[explore] = (u[1][explore] * self.arms).astype(np.intp)
-        return greedy
+        greedy = argmax_float(self.q, tie, self.top)
+        np.copyto(greedy, arms, where=explore)
+        return greedy.astype(np.intp)
 
     def update(self, t: int, index: np.ndarray, rewards: np.ndarray) -> None:
         """Sample average, (2.1.5)."""
@@ -54,6 +60,9 @@ class Greedy(EpsilonGreedy):
 
     def params(self) -> dict[str, float]:  # noqa: D102
         return {}
+
+    def prepare(self, deviates: np.ndarray) -> np.ndarray:  # noqa: D102
+        return deviates
 
     def select(self, t: int, u: np.ndarray) -> np.ndarray:  # noqa: D102
         self.top = np.maximum.reduce(self.q, axis=0)

@@ -28,6 +28,9 @@ class RoundRobin(Rule):
         self._epochs = epochs
         self.inner.start(arms, epochs)
 
+    def prepare(self, deviates: np.ndarray):  # noqa: ANN201, D102
+        return self.inner.prepare(deviates)
+
     def values(self) -> np.ndarray:  # noqa: D102
         return self.inner.values()
 

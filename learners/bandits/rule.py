@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from typing import ClassVar
+from collections.abc import Sequence
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -44,9 +45,17 @@ class Rule(ABC):
     def start(self, arms: int, epochs: int) -> None:
         """Reset the rule's estimates for a new run of ``epochs`` epochs of ``arms`` arms."""
 
+    def prepare(self, deviates: np.ndarray) -> Sequence[Any]:
+        """Turn a block of deviates (plays, uniforms, X) into what ``select`` takes per play.
+
+        The default hands ``select`` each play's (uniforms, X) slice; a rule may precompute
+        per block (e.g. ε-greedy's explore flags and random arms) to save per-play work.
+        """
+        return deviates
+
     @abstractmethod
-    def select(self, t: int, u: np.ndarray) -> np.ndarray:
-        """Actions (X,) for play ``t`` (1-based), given ``u`` of shape (uniforms, X)."""
+    def select(self, t: int, u: Any) -> np.ndarray:
+        """Actions (X,) for play ``t`` (1-based), given its entry of ``prepare``'s block."""
 
     @abstractmethod
     def update(self, t: int, index: np.ndarray, rewards: np.ndarray) -> None:
@@ -97,8 +106,12 @@ class SampleAverage:
 
     def learn(self, index: np.ndarray, rewards: np.ndarray) -> np.ndarray:
         """Sample-average step at ``index``: k += 1, Q += (r − Q)/k; return the new k there."""
-        k = self._kf[index] + 1.0
+        k = self._kf[index]
+        k += 1.0
         self._kf[index] = k
         q = self._qf[index]
-        self._qf[index] = q + (rewards - q) / k
+        step = rewards - q
+        step /= k
+        step += q
+        self._qf[index] = step
         return k

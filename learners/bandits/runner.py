@@ -84,18 +84,21 @@ def run(rule: Rule, *, epochs: int, plays: int, arms: int = 10, seed: SeedLike =
     optimal, reward, nongreedy = np.empty(plays), np.empty(plays), np.empty(plays)
     hits = np.zeros(epochs)
     t = 0
+    columns, best, qstar = bed.columns, bed.best, bed.qstar.reshape(-1)
     for noise, deviates in blocks:
         c = noise.shape[0]
         good, greedy, r = (np.empty((c, epochs), dtype=bool), np.empty((c, epochs), dtype=bool),
                            np.empty((c, epochs)))
+        rows = rule.prepare(deviates)
         for i in range(c):
             t += 1
-            actions = rule.select(t, deviates[i])
-            index = bed.flat_index(actions)
+            actions = rule.select(t, rows[i])
+            index = actions * epochs
+            index += columns
             greedy[i] = rule.greedy(index)
-            r[i] = bed.rewards(index, noise[i])
+            np.add(qstar[index], noise[i], out=r[i])  # r_t ~ N(Q*(a_t), 1)
             rule.update(t, index, r[i])
-            np.equal(actions, bed.best, out=good[i])
+            np.equal(actions, best, out=good[i])
         done = slice(t - c, t)
         optimal[done] = np.count_nonzero(good, axis=1)
         nongreedy[done] = epochs - np.count_nonzero(greedy, axis=1)

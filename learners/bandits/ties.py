@@ -20,6 +20,11 @@ def _weights(arms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def argmax_random_ties(values: np.ndarray, u: np.ndarray, top: np.ndarray | None = None) -> np.ndarray:
+    """Integer form of :func:`argmax_float`: (X,) arm indices (``np.intp``)."""
+    return argmax_float(values, u, top).astype(np.intp)
+
+
+def argmax_float(values: np.ndarray, u: np.ndarray, top: np.ndarray | None = None) -> np.ndarray:
     """Arg max with random tie-breaks (thesis 2.1, maxWithRandomTieBreaks), column by column.
 
     Args:
@@ -28,7 +33,8 @@ def argmax_random_ties(values: np.ndarray, u: np.ndarray, top: np.ndarray | None
         top: the column maxima of ``values`` if the caller has them already.
 
     Returns:
-        (X,) arm indices: in each column, one of the maximal entries, uniformly at random.
+        (X,) arm indices as floats (exact): in each column one of the maximal entries,
+        uniformly at random.
     """
     arms, epochs = values.shape
     tril, index, ones = _weights(arms)
@@ -36,11 +42,11 @@ def argmax_random_ties(values: np.ndarray, u: np.ndarray, top: np.ndarray | None
         top = np.maximum.reduce(values, axis=0)
     mask = values == top
     if np.count_nonzero(mask) == epochs:  # no column ties: the index of its single maximum
-        return (index @ mask.astype(np.float64)).astype(np.intp)
+        return index @ mask.astype(np.float64)
     hits = tril @ mask.astype(np.float64)  # running count of maxima down each column
     n = hits[-1]
     k = np.minimum(np.floor(u * n), n - 1)  # pick the (k+1)-th maximum, k ~ U{0..n-1}
-    return (ones @ (hits <= k).astype(np.float64)).astype(np.intp)
+    return ones @ (hits <= k).astype(np.float64)
 
 
 def sample_columns(weights: np.ndarray, u: np.ndarray) -> np.ndarray:

@@ -322,7 +322,7 @@ def _bench(quick: bool) -> list[BenchRow]:
     from learners.bandits.loop import epsilon_greedy_loop
     from learners.bandits.runner import random_floor
 
-    x, t, sub = (500, 500, 20) if quick else (2000, 1000, 100)
+    x, t, sub = (2000, 200, 10) if quick else (2000, 1000, 100)
     floor = _best_time(lambda: random_floor(EpsilonGreedy(0.1), epochs=x, plays=t, seed=1), 3)
     vec = _best_time(lambda: run(EpsilonGreedy(0.1), epochs=x, plays=t, seed=1), 3)
     loop = _best_time(lambda: epsilon_greedy_loop(0.1, epochs=sub, plays=t, seed=1), 1) * x / sub

@@ -92,3 +92,15 @@ def test_render__watch_without_display_exits_2(monkeypatch, learning_record, cap
     assert main(["watch", str(learning_record)]) == 2
     err = capsys.readouterr().err
     assert "no display" in err and err.count("\n") == 1
+
+
+def test_render__watch_plays_frames_in_a_window(monkeypatch):
+    import sim.render._pygame as loader
+    from sim.render.live import play
+    from sim.render.scenes import learning_frames
+
+    monkeypatch.setenv("DISPLAY", ":fake")
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")  # a window on SDL's dummy display
+    monkeypatch.setattr(loader, "_SET_DUMMY", False)
+    frames = list(learning_frames(caravan_scene(), [(0, caravan_run(4))], size=(64, 48)))
+    assert play(frames, fps=1000, title="test", hold=False) == len(frames)

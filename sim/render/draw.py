@@ -195,6 +195,18 @@ class Renderer:
             self._text[key] = surf
         return surf
 
+    def fitted(self, line: str, size: int, width: float, colour: style.Colour = style.INK) -> Any:
+        """Text no wider than ``width`` px: smaller type first (down to 70 %), then an ellipsis."""
+        for sz in range(size, max(8, round(size * 0.7)) - 1, -1):
+            surf = self.text(line, sz, colour)
+            if surf.get_width() <= width:
+                return surf
+        cut = line
+        while len(cut) > 1 and surf.get_width() > width:
+            cut = cut[: max(1, int(len(cut) * width / surf.get_width()) - 1)]
+            surf = self.text(cut.rstrip() + "…", sz, colour)
+        return surf
+
     def panel(self, target: Any, lines: Sequence[tuple[str, style.Colour]], pos: tuple[int, int],
               size: int | None = None) -> tuple[int, int]:
         """A translucent white box with text lines at ``pos``; returns its (width, height)."""

@@ -16,10 +16,11 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-def play(frames: Iterable[np.ndarray], *, fps: float, title: str) -> int:
+def play(frames: Iterable[np.ndarray], *, fps: float, title: str, hold: bool = True) -> int:
     """Show RGB frames at ``fps`` in a window; space pauses, r replays, Esc or q closes.
 
-    Returns the number of frames shown. Raises InputError when there is no display.
+    With ``hold`` the last frame stays until the window is closed; without, it returns after
+    the last frame. Returns the number of frames shown. Raises InputError without a display.
     """
     if not has_display():
         raise InputError("steer watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
@@ -34,12 +35,12 @@ def play(frames: Iterable[np.ndarray], *, fps: float, title: str) -> int:
     try:
         screen = pg.display.set_mode((w, h))
         pg.display.set_caption(title)
-        return _loop(pg, screen, frames, fps)
+        return _loop(pg, screen, frames, fps, hold)
     finally:
         pg.display.quit()
 
 
-def _loop(pg, screen, frames: list[np.ndarray], fps: float) -> int:  # noqa: ANN001 - pygame objects
+def _loop(pg, screen, frames: list[np.ndarray], fps: float, hold: bool) -> int:  # noqa: ANN001
     clock, i, shown, paused = pg.time.Clock(), 0, 0, False
     while True:
         for event in pg.event.get():
@@ -56,4 +57,6 @@ def _loop(pg, screen, frames: list[np.ndarray], fps: float) -> int:  # noqa: ANN
         if not paused and i < len(frames):
             i += 1
             shown += 1
+        if not hold and i >= len(frames):
+            return shown
         clock.tick(fps)

@@ -187,13 +187,13 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     grab = Grabber(pg, raw)
     longest = max((len(s) for _, s in runs), default=1)
     stride, hold = frame_plan([longest], fps, max_frames)
-    head = f"{title or scene.name}: validation, {outcome_summary(runs)}"
+    head = title or f"{scene.name}: validation, {outcome_summary(runs)}"
     fs = max(9, round(12 * ren.factor * max(cols, rows) ** 0.5))
     picks = _picks(longest, stride)
     for t in picks + [picks[-1]] * hold:
         frame.fill(style.GUTTER)
         frame.fill(style.PANEL, (0, 0, w, head_h))
-        frame.blit(ren.text(head, max(12, round(head_h * 0.7)), style.INK), (6, 2))
+        frame.blit(ren.fitted(head, max(12, round(head_h * 0.7)), w - 12, style.INK), (6, 2))
         for k, (label, snaps) in enumerate(runs):
             x, y = (k % cols) * cw + 1, head_h + (k // cols) * ch + 1
             cell = frame.subsurface((x, y, cw - 2, ch - 2))
@@ -204,9 +204,12 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
             colour = style.OUTCOME.get(_outcome(snaps), style.INK) if done else style.INK
             ren.trail(cell, cam, snaps, style.ramp(k / max(len(runs) - 1, 1)), 1, body=0, upto=i + 1)
             ren.vehicle(cell, cam, snaps[i])
-            cell.blit(ren.text(label if done else label.split(":")[0], fs, colour), (3, 2))
+            start, _, end = label.partition(": ")
+            cell.blit(ren.fitted(start, fs, cw - 8, style.INK), (3, 2))
             if done:
                 pg.draw.rect(cell, colour, cell.get_rect(), 2)
+                note = ren.fitted(end or _outcome(snaps), fs, cw - 8, colour)
+                cell.blit(note, (3, ch - 4 - note.get_height()))
         yield grab(frame)
 
 
@@ -220,7 +223,7 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
     grab = Grabber(pg, raw)
     stride, hold = frame_plan([len(s) for _, s in runs], fps, max_frames)
     ren.start_history()
-    heading = f"{title or scene.name}: validation"
+    heading = title or f"{scene.name}: validation, {outcome_summary(runs)}"
     for k, (label, snaps) in enumerate(runs):
         colour = style.ramp(k / max(len(runs) - 1, 1))
         picks = _picks(len(snaps), stride)
@@ -230,7 +233,7 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
             ren.trail(frame, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
             ren.vehicle(frame, cam, snaps[i])
             run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(picks) - 1 else \
-                f"{label.split(':')[0]}   ({k + 1}/{len(runs)})"
+                f"{label.partition(': ')[0]}   ({k + 1}/{len(runs)})"
             ren.panel(frame, overlay_lines(snaps[i], title=heading, run_label=run), (6, 6))
             yield grab(frame)
         ren.fade_history(0.05)

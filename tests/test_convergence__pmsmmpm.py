@@ -91,3 +91,17 @@ def test_pmsmmpm__rises_with_sample_size(gap, sd, k, extra):
         return pmsmmpm([gap, 0.0, -gap], [s, s, s])
 
     assert at(k + extra) >= at(k) - 1e-12
+
+
+def test_pmsmmpm__many_rows_match_scalar_calls():
+    import numpy as np
+
+    from learners.convergence.pmsmmpm import pmsmmpm_many
+
+    rng = np.random.default_rng(0)
+    for a in (2, 3):
+        m, s = rng.normal(0, 1, (20, a)), rng.uniform(0.1, 1, (20, a))
+        want = [pmsmmpm(mi.tolist(), si.tolist()) for mi, si in zip(m, s, strict=True)]
+        np.testing.assert_allclose(pmsmmpm_many(m, s), want, atol=1e-9)
+    with pytest.raises(InputError):
+        pmsmmpm_many(np.zeros((2, 3)), np.ones((2, 2)))

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy import integrate
 
+from learners.convergence.p21 import p21
 from learners.errors import InputError
 
 _SQRT2 = math.sqrt(2.0)
@@ -130,6 +131,23 @@ def _point_top(m1: float, rest: list[tuple[float, float]]) -> float:
         elif ma > m1:
             return 0.0
     return value
+
+
+def pmsmmpm_many(means: np.ndarray, sds: np.ndarray) -> np.ndarray:
+    """PMSMMPM for each row of (N, A) means and standard deviations of the means.
+
+    Two actions use the closed form P21 (2.10.2), vectorised; more actions integrate row by row.
+    """
+    m = np.asarray(means, dtype=np.float64)
+    s = np.asarray(sds, dtype=np.float64)
+    if m.ndim != 2 or m.shape != s.shape:
+        raise InputError(f"pmsmmpm_many: means {m.shape} and sds {s.shape} must be the same (N, A)")
+    if m.shape[1] == 2:
+        top = np.argmax(m, axis=1)
+        rows = np.arange(m.shape[0])
+        low = 1 - top
+        return p21(m[rows, top], s[rows, top] ** 2, m[rows, low], s[rows, low] ** 2)
+    return np.array([pmsmmpm(mi.tolist(), si.tolist()) for mi, si in zip(m, s, strict=True)])
 
 
 def pmsmmpm_from_stats(means: np.ndarray, var_means: np.ndarray) -> float:

@@ -247,7 +247,7 @@ def cmd_stop(args: argparse.Namespace) -> int:
 def trace_report(setting, seed: int, out: Path, rr: int, delta: float, horizon: int):  # noqa: ANN001, ANN201
     """Figures 2.14.1 and 2.14.2 for one seeded epoch, with the thesis's single-path numbers."""
     from learners.convergence import thesis
-    from learners.convergence.stopping import trace_epoch
+    from learners.convergence.stopping import run_stopping, trace_epoch
     from sim.figures import convergence as figs
 
     tr = trace_epoch(setting, seed=seed, rr=rr, delta=delta, horizon=horizon)
@@ -258,6 +258,11 @@ def trace_report(setting, seed: int, out: Path, rr: int, delta: float, horizon: 
     table.add("t_x [plays]", f"2.14.1 ({params})", thesis.FIG_2_14_1["t_x"], tr.t_x,
               note="one seeded path; the thesis does not state this figure's Q*")
     table.add("PMSMMPM at t_x", "2.14.1", thesis.FIG_2_14_1["pmsmmpm"], at)
+    spread = run_stopping(setting, epochs=200, seed=seed, rr=rr, delta=delta, horizon=2000).t_x
+    lo, med, hi = np.percentile(spread[spread > 0], [5, 50, 95])
+    table.add("thesis t_x inside our 5–95 % range of t_x", "2.14.1, 200 epochs", thesis.FIG_2_14_1["t_x"],
+              f"[{lo:.0f}, {hi:.0f}], median {med:.0f}", verdict=bool(lo <= thesis.FIG_2_14_1["t_x"] <= hi),
+              note="where one path falls is luck; the range is what reproduces")
     table.add("ΔQ*_t at t_x", "2.14.2", None, float(tr.dq_star[tr.t_x - 1]) if tr.t_x else float("nan"),
               note="successive differences stay noisy, no use as a stop test (thesis)")
     paths = [figs.trace(tr.pmsmmpm, out / "fig_2_14_1.png", t_x=tr.t_x, delta=delta,

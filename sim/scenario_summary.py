@@ -14,7 +14,9 @@ def summary(kind: str, spec: Any) -> list[str]:
         return track_summary(spec)
     if kind == "rig":
         return rig_summary(spec)
-    if kind == "experiment":
+    if hasattr(spec, "track") and hasattr(spec, "car_settings"):
+        return race_experiment_summary(spec)
+    if "experiment" in kind:
         return experiment_summary(spec)
     return generic_summary(spec)
 
@@ -38,20 +40,53 @@ def track_summary(spec: Any) -> list[str]:
         end = track.end
         lines.append(f"open: start ({spec.start.x:g}, {spec.start.y:g}) heading {spec.start.heading:g}°, "
                      f"finish ({end.x:.4g}, {end.y:.4g}) heading {math.degrees(end.heading):.4g}°")
-    lines.append(feasibility_line(spec, track))
-    return lines
+    return lines + feasibility_lines(track)
 
 
-def feasibility_line(spec: Any, track: Any) -> str:
-    """Start-state feasibility by the turning-radius test (5.7.1–5.7.2), if the race code offers it."""
+def feasibility_lines(track: Any, experiment: Any = None) -> list[str]:
+    """Start feasibility by the turning-radius test (5.7.1–5.7.2) at the validation starts.
+
+    Uses the race code's own grid, starts and test; without an experiment, the thesis's car
+    (the race experiment spec's defaults: V = 1 m/s, Δt = 0.1 s, nudges ±20°, 5 × 5 starts).
+    """
     try:
-        from sim.race import feasibility  # type: ignore[attr-defined]
-    except ImportError:
-        return "start feasibility: not checked (sim.race.feasibility is not available)"
-    describe = getattr(feasibility, "describe_starts", None)
-    if describe is None:
-        return "start feasibility: not checked (sim.race.feasibility has no describe_starts)"
-    return f"start feasibility: {describe(track)}"
+        from sim.race.experiment import experiment_grid, validation_starts
+        from sim.race.feasibility import feasibility, turning_radius
+        from sim.race.spec import RaceExperimentSpec
+    except ImportError as error:
+        return [f"start feasibility: not checked ({error})"]
+    spec = experiment or RaceExperimentSpec(kind="experiment", track=track.name)
+    grid = experiment_grid(spec, track)
+    lock = max(abs(a) for a in spec.actions)
+    starts = validation_starts(grid, spec.validate_s)
+    tests = [feasibility(st["d"], st["v"], width=track.width, speed=spec.speed, dt=spec.dt, turn_deg=lock,
+                         car_radius=spec.car_radius) for st in starts]
+    bad = [i + 1 for i, t in enumerate(tests) if not t.feasible]
+    first = (f"start feasibility: {len(tests) - len(bad)}/{len(tests)} of the {grid.shape[0]} × "
+             f"{grid.shape[1]} validation starts")
+    first += f" (infeasible s = {', '.join(map(str, bad))})" if bad else ""
+    car = "" if experiment else "thesis car, "
+    return [first, f"  by the turning-radius test ({car}V = {spec.speed:g} m/s, Δt = {spec.dt:g} s, "
+                   f"Δα = {lock:g}°: R = {turning_radius(spec.dt, spec.speed, lock):.3g} m)"]
+
+
+def race_experiment_summary(spec: Any) -> list[str]:
+    """Track, car, grid, learner and start feasibility of a race experiment."""
+    from sim.scenarios import resolve
+    from sim.spec import load
+    from sim.track.spec import TrackSpec
+
+    track = load(TrackSpec, resolve(spec.track, "tracks")).build()
+    episodes = spec.episodes if spec.episodes is not None else "200 (ε-greedy) / 300 (UCB)"
+    return [
+        f'race experiment "{spec.name}" on track "{track.name}" '
+        f"({track.length:.4g} m, W = {track.width:g} m)",
+        f"car V = {spec.speed:g} m/s, Δt = {spec.dt:g} s in {spec.substeps} substeps, radius "
+        f"{spec.car_radius:g} m; grid {spec.nd} × {spec.nv} (d × v), nudges "
+        f"{', '.join(f'{a:+g}°' for a in spec.actions)}",
+        f"rule {spec.rule}, γ = {spec.gamma:g}, episodes {episodes}",
+        *feasibility_lines(track, spec),
+    ]
 
 
 def rig_summary(spec: Any) -> list[str]:

@@ -37,7 +37,8 @@ from sim.spec_lines import key_lines, line_of
 MISSING = dataclasses.MISSING
 _BAD = object()  # conversion failed (a problem has been recorded)
 
-__all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "read_toml", "from_mapping", "fields_of",
+__all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "loads", "read_toml", "parse_toml",
+           "from_mapping", "fields_of",
            "reference_markdown", "type_name"]
 
 
@@ -51,7 +52,8 @@ class Problem(NamedTuple):
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.line}" if self.line else self.file
-        return f"{where}: {self.key}: {self.message}" if self.key else f"{where}: {self.message}"
+        text = f"{where}: {self.key}: {self.message}" if self.key else f"{where}: {self.message}"
+        return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
 
 
 class ScenarioError(InputError):
@@ -117,11 +119,20 @@ def read_toml(path: str | Path) -> tuple[str, dict[str, Any]]:
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
         raise ScenarioError([Problem(source, line, "", "not UTF-8 text")]) from None
+    return text, parse_toml(text, source)
+
+
+def parse_toml(text: str, source: str = "<text>") -> dict[str, Any]:
+    """Parse TOML text; ScenarioError ``SOURCE:LINE: TOML syntax: ...`` if it is malformed."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError([_syntax_problem(source, error)]) from None
-    return text, data
+
+
+def loads(cls: type, text: str, *, source: str = "<text>", base: Path | None = None) -> Any:
+    """Like :func:`load`, from TOML text (``source`` names it in messages)."""
+    return from_mapping(cls, parse_toml(text, source), source=source, text=text, base=base)
 
 
 def _syntax_problem(source: str, error: tomllib.TOMLDecodeError) -> Problem:
@@ -393,7 +404,8 @@ def type_name(tp: Any) -> str:
             tables = [a for a in (typing.get_args(args[0]) or (args[0],)) if dataclasses.is_dataclass(a)]
             if tables:
                 return "array of tables " + " or ".join(a.__name__ for a in tables)
-            return f"array of ({type_name(args[0])})"
+            plural = {float: "numbers", int: "integers", bool: "booleans", str: "strings"}
+            return f"array of {plural.get(args[0]) or type_name(args[0])}"
         return "array [" + ", ".join(type_name(a) for a in args) + "]"
     if dataclasses.is_dataclass(tp):
         return f"table {tp.__name__}"

@@ -39,7 +39,7 @@ def _default(field: dataclasses.Field) -> str:
     if dataclasses.is_dataclass(value):
         return "see table"
     if isinstance(value, tuple):
-        return "`" + show(list(value)) + "`" if len(value) <= 8 else f"{len(value)} values"
+        return "`[" + ", ".join(show(v) for v in value) + "]`" if len(value) <= 8 else f"{len(value)} values"
     return "`" + show(value) + "`"
 
 

@@ -92,28 +92,37 @@ def test_check__unknown_piece_kind_and_key(capsys, tmp_path):
 
 
 def test_check__experiment_naming_a_missing_file(capsys, tmp_path):
-    status, _, err = check(capsys, tmp_path, 'kind = "experiment"\nrig = "no_such_rig"\nepisodes = 1e3\n')
+    status, _, err = check(capsys, tmp_path, 'kind = "experiment"\ntrack = "no_such_track"\nnd = 1.5\n')
     assert status == 2
-    assert err[0].startswith("t.toml:2: rig: no such file, nor a shipped rig (shipped: ")
-    assert err[1] == "t.toml:3: episodes: expected an integer, got 1000.0"
+    assert err[0].startswith("t.toml:2: track: no such file, nor a shipped track (shipped: ")
+    assert err[1] == "t.toml:3: nd: expected an integer, got 1.5"
 
 
 def test_check__experiment_names_a_broken_rig(capsys, tmp_path):
     (tmp_path / "rig.toml").write_text('kind = "rig"\nlock = 0\n')
-    status, _, err = check(capsys, tmp_path, 'kind = "experiment"\nrig = "rig.toml"\n')
+    status, _, err = check(capsys, tmp_path, 'kind = "caravan-experiment"\nrig = "rig.toml"\n')
     assert status == 2
     assert err == [f"{tmp_path / 'rig.toml'}:2: lock: must be in (0, 90), got 0.0"]
 
 
+def test_check__race_experiment_summary_has_feasibility(capsys):
+    assert main(["scenario", "check", "race_thesis"]) == 0
+    out = capsys.readouterr().out
+    assert "start feasibility: 21/25 of the 5 × 5 validation starts (infeasible s = 1, 2, 24, 25)" in out
+    assert "(V = 1 m/s, Δt = 0.1 s, Δα = 20°: R = 0.288 m)" in out
+
+
 def test_check__kind_from_key_folder_or_option(capsys, tmp_path):
+    names = ", ".join(f'"{k}"' for k in sorted(spec_kinds()))
     bare = "width = 0.5\n" + piece("straight", length=1.0)
     status, _, err = check(capsys, tmp_path, bare)
-    assert status == 2 and err[0].startswith(
-        't.toml:1: kind: cannot tell the kind of scenario: add kind = one of "experiment", "rig", "track" ')
+    assert status == 2 and err == [
+        f"t.toml:1: kind: cannot tell the kind of scenario: add kind = one of {names} at the top, "
+        "put the file under tracks/, rigs/ or experiments/, or pass --kind"]
     assert check(capsys, tmp_path, bare, extra=["--kind", "track"])[2] == [
         't.toml:1: kind: required key missing']
     assert check(capsys, tmp_path, 'kind = "boat"\n')[2] == [
-        't.toml:1: kind: must be one of "experiment", "rig", "track", got "boat"']
+        f't.toml:1: kind: must be one of {names}, got "boat"']
     assert check(capsys, tmp_path, "lock = 0\n", name="rigs/r.toml")[2] == [
         "rigs/r.toml:1: lock: must be in (0, 90), got 0.0"]
 

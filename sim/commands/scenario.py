@@ -14,8 +14,11 @@ from learners.errors import InputError
 from sim.commands.common import group, say, subcommand, wrote
 from sim.registry import Benchmark, BenchRow
 
-TITLES = {"track": "Tracks (`scenarios/tracks/*.toml`)", "rig": "Rigs (`scenarios/rigs/*.toml`)",
-          "experiment": "Experiments (`scenarios/experiments/*.toml`)"}
+TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
+          "rig": 'Rigs (`scenarios/rigs/*.toml`, `kind = "rig"`)',
+          "experiment": 'Race experiments (`scenarios/experiments/*.toml`, `kind = "experiment"`)',
+          "caravan-experiment": 'Caravan experiments (`scenarios/experiments/*.toml`, '
+                                '`kind = "caravan-experiment"`)'}
 
 INTRO = """\
 # Scenario files
@@ -24,9 +27,12 @@ Tracks, rigs and experiments are TOML files in this folder; adding a track is ad
 This page is generated from the spec classes by `steer scenario reference` (a test fails if it
 is out of date), so every key, unit, default and range below is what the loader enforces.
 
-- **Kind.** Each file says what it is with a top-level `kind = "track"` (or `"rig"`,
-  `"experiment"`). A file under `tracks/`, `rigs/` or `experiments/` may leave it out where its
-  spec has a default; `steer scenario check --kind track FILE` forces it.
+- **Kind.** Each file says what it is with a top-level `kind`: `"track"`, `"rig"`,
+  `"experiment"` (a race experiment: a track and a learner) or `"caravan-experiment"` (a rig
+  and a learner). Where the spec gives `kind` a default, a file under `tracks/` or `rigs/` may
+  leave it out; `steer scenario check --kind track FILE` forces a kind.
+- **References.** An experiment names its track or rig by path (relative to the experiment
+  file) or by shipped stem; `steer scenario check` checks the named file too.
 - **Strict.** An unknown key is an error (with the nearest spelling suggested), never ignored.
   Numbers must be finite (no `nan`, `inf`); integers are accepted where a number is expected.
 - **Check.** `steer scenario check FILE...` loads and validates files and prints a summary, or
@@ -62,7 +68,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _kind_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--kind", choices=("track", "rig", "experiment"), default=None,
+    p.add_argument("--kind", choices=tuple(TITLES), default=None,
                    help="scenario kind, when neither the file's kind key nor its folder tells it")
 
 

@@ -19,6 +19,9 @@ def run(argv):
     ["bandit", "pmsmmpm", "--means", "4", "3", "--sds", "1", "1", "1"],
     ["bandit", "trace", "--means", "4", "3", "--sds", "1"],
     ["bandit", "stop", "--delta", "1.5"],
+    ["bandit", "stop", "--means", "1"],
+    ["bandit", "stop", "--means", "1", "2", "--sds", "1"],
+    ["bandit", "kpath", "--means", "1"],
     ["bandit", "stop", "--delta", "0"],
     ["bandit", "kpath", "--delta", "1"],
     ["bandit", "kpath", "--contour-variances", "1", "-4"],
@@ -70,3 +73,9 @@ def test_cli__demo_step_and_bench_rows(tmp_path):
     rows = convergence.BENCHMARKS[0].run(True)
     assert [r.unit for r in rows] == ["ms", "ms/call"]
     assert all(r.value > 0 and r.baseline_value > 0 for r in rows)
+
+
+def test_cli__stop_custom_setting(tmp_path, capsys):
+    argv = ["bandit", "stop", "--means", "1", "0", "--epochs", "30", "--out", str(tmp_path)]
+    assert run(argv) == 0
+    assert "optx" in (tmp_path / "stop_1.md").read_text()

@@ -87,8 +87,10 @@ def cmd_pmsmmpm(args: argparse.Namespace) -> int:
 class StopRuns:
     """Runs of the stopping rule keyed by setting (tables share rows), for one seed."""
 
-    def __init__(self, seed: int, delta: float, horizon: int, min_samples: int) -> None:
+    def __init__(self, seed: int, delta: float, horizon: int, min_samples: int,
+                 rr: int | None = None) -> None:
         self.seed, self.delta, self.horizon, self.min_samples = seed, delta, horizon, min_samples
+        self.rr = rr  # overrides the thesis's RR except where a table varies it
         self._runs: dict[tuple, object] = {}
 
     def get(self, means: tuple[float, ...], variances: tuple[float, ...], rr: int, epochs: int):  # noqa: ANN201
@@ -132,9 +134,10 @@ def stop_table(key: str, runs: StopRuns, epochs: int) -> tuple[ComparisonTable, 
     sums = []
     for row in thesis.STOP_TABLES[key]:
         x = max(2, round(row.epochs * epochs / 500)) if key == "2.15.1" else epochs
-        s = summarise(runs.get(row.means, row.variances, row.rr, x), seed=runs.seed)
+        rr = row.rr if runs.rr is None or key == "2.16.1" else runs.rr
+        s = summarise(runs.get(row.means, row.variances, rr, x), seed=runs.seed)
         sums.append(s)
-        params = f"Q*={row.means}, V={row.variances}, RR={row.rr}, X={x}"
+        params = f"Q*={row.means}, V={row.variances}, RR={rr}, X={x}"
         k_star = optimal_for_means(list(row.means), list(row.variances), runs.delta).k
         table.add(row.label, f"optx [%] ({params})", row.optx, s.optx, _share_tol(row.optx, x, row.epochs),
                   note="tolerance: 5 points, wider for small X (3 binomial standard errors)")
@@ -212,12 +215,12 @@ def fig_2_15_1(runs: StopRuns, epochs: int, out: Path) -> tuple[ComparisonTable,
 
 
 def stop_report(seed: int, out: Path, epochs: int, delta: float = 0.05, horizon: int = 2000,
-                min_samples: int = 2,
-                keys: tuple[str, ...] | None = None) -> tuple[list[ComparisonTable], list[Path]]:
+                min_samples: int = 2, keys: tuple[str, ...] | None = None,
+                rr: int | None = None) -> tuple[list[ComparisonTable], list[Path]]:
     """Tables 2.15.1–2.17.3, the trend checks and Figure 2.15.1."""
     from learners.convergence import thesis
 
-    runs = StopRuns(seed, delta, horizon, min_samples)
+    runs = StopRuns(seed, delta, horizon, min_samples, rr)
     tables, sums = [], {}
     for key in keys or tuple(thesis.STOP_TABLES):
         table, sums[key] = stop_table(key, runs, epochs)
@@ -228,11 +231,38 @@ def stop_report(seed: int, out: Path, epochs: int, delta: float = 0.05, horizon:
     return tables, [path]
 
 
+def custom_stop(args: argparse.Namespace) -> ComparisonTable:
+    """The stopping-rule statistics for a setting of one's own (no thesis values)."""
+    from learners.convergence.engine import BanditSetting
+    from learners.convergence.sampling import optimal_for_means
+    from learners.convergence.stopping import run_stopping, summarise
+
+    if args.sds is None:
+        args.sds = [1.0] * len(args.means)
+    setting = BanditSetting.of(args.means, args.sds)
+    rr = args.rr or 5
+    run = run_stopping(setting, epochs=args.epochs, seed=args.seed, rr=rr, delta=args.delta,
+                       horizon=args.horizon, min_samples=args.min_samples)
+    s = summarise(run, seed=args.seed)
+    table = ComparisonTable(f"PMSMMPM stopping rule: Q*={setting.means}, σ={setting.sds}, RR={rr}, "
+                            f"X={args.epochs}, δ={args.delta:g}", digits=1, columns=("column", ""))
+    k_star = optimal_for_means(list(setting.means), list(setting.variances), args.delta).k
+    for name, value in (("optx [%]", s.optx), ("optT [%]", s.optT), ("μ(t_x)", s.mean_tx),
+                        ("sdm(t_x)", s.sdm_tx), ("k* (2.19.8)", k_star), ("median(t_x)", s.median_tx),
+                        ("std(median(t_x))", s.sd_median_tx), ("epochs not stopped by T", float(s.censored))):
+        table.add(name, "", None, value)
+    return table
+
+
 def cmd_stop(args: argparse.Namespace) -> int:
     """Reproduce Tables 2.15.1–2.17.3 and Figure 2.15.1."""
     out = Path(args.out)
-    keys = None if args.table == "all" else (args.table,)
-    tables, paths = stop_report(args.seed, out, args.epochs, args.delta, args.horizon, args.min_samples, keys)
+    if args.means is not None:
+        tables, paths = [custom_stop(args)], []
+    else:
+        keys = None if args.table == "all" else (args.table,)
+        tables, paths = stop_report(args.seed, out, args.epochs, args.delta, args.horizon, args.min_samples,
+                                    keys, args.rr)
     files = []
     for i, table in enumerate(tables):
         common.say(table.markdown())
@@ -454,7 +484,18 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="X, epochs per row (Table 2.15.1 scales its X = 100..500 by X/500) [epochs]")
     p.add_argument("--min-samples", type=common.positive_int, default=2,
                    help="2.13 safeguard: plays of every action before a stop may fire [plays]")
-    _play_options(p, 5, 2000)
+    p.add_argument("--rr", type=common.positive_int, default=None,
+                   help="round robin cycles before UCB, for every row but Table 2.16.1's (default: the "
+                   "thesis's RR; 5 for --means) [cycles]")
+    p.add_argument("--means", nargs="+", type=common.finite_float, default=None,
+                   help="instead of the thesis tables, one setting of your own: population means "
+                   "[reward units]")
+    p.add_argument("--sds", nargs="+", type=common.finite_float, default=None,
+                   help="with --means: reward standard deviations √V, > 0 (default all 1) [reward units]")
+    p.add_argument("--delta", type=common.open_unit_interval, default=0.05,
+                   help="δ: stop when PMSMMPM exceeds 1 − δ [probability]")
+    p.add_argument("--horizon", type=common.positive_int, default=2000,
+                   help="T, most plays per epoch [plays]")
     common.add_run_options(p, "bandit-stop")
     p = common.subcommand(g, "trace", "PMSMMPM and |ΔQ*| on one epoch: Figures 2.14.1–2.14.2", cmd_trace)
     _means_options(p, [4.0, 3.0, 2.0], [1.0, 1.0, 1.0], "population")

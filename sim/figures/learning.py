@@ -148,16 +148,18 @@ def trajectories_plot(scene: Scene, paths: Series, path: str | Path, *, title: s
     for line in scene.lines:
         colour, dash = styles.get(line.kind, ("#cccccc", ":"))
         ax.plot([line.a[0], line.b[0]], [line.a[1], line.b[1]], dash, color=colour, linewidth=1.2)
-    cmap = plt.get_cmap("viridis")
+    cmap = plt.get_cmap("plasma")  # over [0, 0.82], as the animations (sim.render.style.ramp)
     n = max(len(paths) - 1, 1)
     for k, (label, xs, ys) in enumerate(paths):
-        ax.plot(xs, ys, color=cmap(k / n), linewidth=1.0, alpha=0.9, label=label if len(paths) <= 8 else None)
+        ax.plot(xs, ys, color=cmap(0.82 * k / n), linewidth=1.0, alpha=0.9,
+                label=label if len(paths) <= 8 else None)
     xmin, ymin, xmax, ymax = scene.bounds
     ax.set(title=title, xlabel="x [m]", ylabel="y [m]", xlim=(xmin, xmax), ylim=(ymin, ymax))
     ax.set_aspect("equal")
     if 0 < len(paths) <= 8:
         ax.legend(loc="best")
     elif paths:
-        scalar = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(1, len(paths)))
+        part = plt.matplotlib.colors.ListedColormap(cmap(np.linspace(0, 0.82, 256)))
+        scalar = plt.cm.ScalarMappable(cmap=part, norm=plt.Normalize(1, len(paths)))
         fig.colorbar(scalar, ax=ax, shrink=0.5, label="path (in order)")
     return save(fig, path)

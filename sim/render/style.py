@@ -22,26 +22,27 @@ HITCH: Colour = (20, 20, 20)
 
 BODY_FILL: dict[str, Colour] = {"car": (43, 108, 176), "caravan": (242, 232, 207)}
 BODY_EDGE: dict[str, Colour] = {"car": (22, 58, 100), "caravan": (120, 98, 60)}
-POINT_FILL: Colour = (232, 112, 30)
-POINT_EDGE: Colour = (120, 50, 10)
+POINT_FILL: Colour = (18, 150, 160)
+POINT_EDGE: Colour = (6, 58, 66)
 OTHER_FILL: Colour = (150, 150, 160)
 OTHER_EDGE: Colour = (70, 70, 80)
 
 OUTCOME: dict[str, Colour] = {"finish": (36, 140, 70), "jack-knife": (196, 40, 40),
                               "off track": (196, 40, 40), "truncated": (110, 112, 118), "": INK}
 
-# Viridis at nine stops (matplotlib's, sampled): episode colour runs dark purple → yellow.
-_VIRIDIS: tuple[Colour, ...] = ((68, 1, 84), (71, 45, 123), (59, 82, 139), (44, 114, 142),
-                                (33, 145, 140), (39, 173, 129), (92, 200, 99), (170, 220, 50),
-                                (253, 231, 37))
+# matplotlib's plasma over [0, 0.82] at nine stops: dark blue → magenta → orange, every colour
+# dark enough to read on the grey road and the pale ground (viridis's yellow end is not).
+_RAMP: tuple[Colour, ...] = ((13, 8, 135), (67, 3, 158), (108, 0, 168), (146, 15, 163),
+                             (179, 44, 142), (206, 75, 117), (228, 105, 94), (244, 137, 72),
+                             (253, 174, 50))
 
 
 def ramp(t: float) -> Colour:
-    """Viridis colour at ``t`` in [0, 1] (0 = first episode, 1 = last)."""
-    t = min(1.0, max(0.0, t)) * (len(_VIRIDIS) - 1)
-    i = min(int(t), len(_VIRIDIS) - 2)
+    """Episode colour at ``t`` in [0, 1] (0 = first episode, 1 = last)."""
+    t = min(1.0, max(0.0, t)) * (len(_RAMP) - 1)
+    i = min(int(t), len(_RAMP) - 2)
     f = t - i
-    a, b = _VIRIDIS[i], _VIRIDIS[i + 1]
+    a, b = _RAMP[i], _RAMP[i + 1]
     return (round(a[0] + (b[0] - a[0]) * f), round(a[1] + (b[1] - a[1]) * f),
             round(a[2] + (b[2] - a[2]) * f))
 

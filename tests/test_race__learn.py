@@ -1,0 +1,87 @@
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from sim.commands.main import main
+from sim.race.experiment import greedy_fn, learn, run_validation
+from sim.race.spec import load_experiment
+from sim.track.spec import load_track
+
+
+@pytest.fixture(scope="module")
+def thesis():
+    spec = load_experiment("scenarios/experiments/race_thesis.toml")
+    return replace(spec, episodes=40), load_track("scenarios/tracks/thesis.toml").build()
+
+
+def test_race__same_seed_same_learning(thesis):
+    spec, track = thesis
+    a, b = learn(spec, track, 11), learn(spec, track, 11)
+    assert np.array_equal(a.record.lengths, b.record.lengths)
+    assert np.array_equal(a.agent.q, b.agent.q)
+    assert a.policy.dumps() == b.policy.dumps()
+    c = learn(spec, track, 12)
+    assert not np.array_equal(a.agent.q, c.agent.q)
+
+
+def test_race__learning_improves_on_the_thesis_track(thesis):
+    spec, track = thesis
+    learnt = learn(replace(spec, episodes=120), track, 2026)
+    lengths = learnt.record.lengths
+    assert lengths[-20:].mean() > 2 * lengths[:10].mean()
+    assert learnt.record.outcomes.count("finish") > 10
+    validation = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy), keep=False)
+    assert validation.finished >= 15
+
+
+def test_race__ucb_rule_and_stop_rule(thesis):
+    spec, track = thesis
+    learnt = learn(replace(spec, rule="ucb", episodes=300, stop_p21=0.5), track, 3)
+    assert learnt.record.stopped_at is not None and learnt.record.episodes < 300
+    assert learnt.record.p21_bar[-1] >= 0.5
+
+
+def test_race__learn_and_validate_commands(tmp_path, capsys):
+    out = tmp_path / "learn"
+    assert main(["race", "learn", "thesis", "--episodes", "5", "--video", "none", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "validation: finished" in text and "/25 (" in text
+    doc = json.loads((out / "policy.json").read_text())
+    assert doc["meta"]["rule"] == "egreedy"
+    for name in ("fig_5_7_1.png", "fig_5_7_2.png", "table_5_7_1.png", "table_5_7_2.png", "tables.md"):
+        assert (out / name).stat().st_size > 0
+    spec = replace(load_experiment("scenarios/experiments/race_thesis.toml"), episodes=5)
+    again = learn(spec, load_track("scenarios/tracks/thesis.toml").build(), 2026)  # --seed default
+    assert again.policy.to_dict()["q"] == doc["q"]
+    assert main(["race", "validate", str(out / "policy.json"), "thesis", "--video", "none",
+                 "--out", str(tmp_path / "val")]) == 0
+    assert "finished" in capsys.readouterr().out
+
+
+BAD = {
+    "radius": ('[[pieces]]\nkind = "bend"\nradius = 0.1\nangle = 90.0\nturn = "left"\n', "pieces[0].radius"),
+    "length": ('[[pieces]]\nkind = "straight"\nlength = -1.0\n', "pieces[0].length"),
+    "kind": ('[[pieces]]\nkind = "loop"\nlength = 1.0\n', "pieces[0].kind"),
+    "crossing": ('[[pieces]]\nkind = "straight"\nlength = 3.0\n[[pieces]]\nkind = "bend"\nradius = 0.5\n'
+                 'angle = 270.0\nturn = "left"\n[[pieces]]\nkind = "straight"\nlength = 3.0\n', "pieces[2]"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_race__bad_track_file_is_one_line_exit_2(tmp_path, capsys, case):
+    body, key = BAD[case]
+    path = tmp_path / "bad.toml"
+    path.write_text('kind = "track"\nwidth = 0.5\n' + body)
+    assert main(["race", "learn", str(path), "--episodes", "1", "--video", "none",
+                 "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and key in err and "Traceback" not in err
+
+
+def test_race__bad_width_is_exit_2(tmp_path, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text('kind = "track"\nwidth = 0.0\n[[pieces]]\nkind = "straight"\nlength = 1.0\n')
+    assert main(["race", "handcrafted", str(path), "--out", str(tmp_path / "o")]) == 2
+    assert "width" in capsys.readouterr().err

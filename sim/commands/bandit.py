@@ -44,6 +44,8 @@ MEASURE_NOTE = ("ours: % optimal action averaged over the last {window} plays an
                 "(exploratory choices).")
 SINGLE_RUN_NOTE = ("Each thesis cell is one run of X = 1000 epochs, with a standard error of 1–2 points like "
                    "ours, so an odd cell a little outside ±3 points is expected by chance alone.")
+SMALL_X_NOTE = (" With X below the thesis's 1000 epochs the standard errors grow (see ±), so verdicts are "
+                "indicative only.")
 RC_MISS = "outside: see the RC note below"
 
 
@@ -96,7 +98,7 @@ def compare(s: Settings, out: Path) -> tuple[ComparisonTable, list[Path]]:
         row(table, name, s.params.get(name, {}), result, s)
     table.notes = [MEASURE_NOTE.format(window=s.window), "",
                    f"X = {s.epochs} epochs, T = {s.plays} plays, A = {s.arms} arms, seed {s.seed}, "
-                   f"round-robin cycles {s.round_robin}.", "",
+                   f"round-robin cycles {s.round_robin}.{SMALL_X_NOTE if s.epochs < 1000 else ''}", "",
                    UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
     labelled = [(f"{RULES[n].title} {_params_text(r)}".strip(), r) for n, r in results]
     files = [table.write(out / "table.md"),

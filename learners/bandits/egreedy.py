@@ -37,7 +37,7 @@ class EpsilonGreedy(SampleAverage, Rule):
         return list(zip(explore, arms, deviates[:, 2], strict=True))
 
     def select(self, t: int, u: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
-        """(2.1.4): ``ρ ≤ ε`` → a ~ U{1..A}; else maxWithRandomTieBreaks(Q)."""
+        """(2.1.4): ``ρ < ε`` → a ~ U{1..A}; else maxWithRandomTieBreaks(Q) (ρ = ε has probability 0)."""
         explore, arms, tie = u
         self.top = np.maximum.reduce(self.q, axis=0)
         greedy = argmax_float(self.q, tie, self.top)

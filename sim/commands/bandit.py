@@ -334,9 +334,11 @@ def _bench(quick: bool) -> list[BenchRow]:
                      f"×{x // sub})", loop, "s", "vectorised", vec, "ratio ≥ 20", loop >= 20 * vec)]
     if not quick:
         with tempfile.TemporaryDirectory() as tmp:
+            cpu = time.process_time()
             took = _best_time(lambda: compare(Settings(rules=list(TABLE_271_RULES)), Path(tmp)), 1)
-        rows.append(BenchRow("steer bandit compare, defaults (6 rules, 1000×10000, table + PNGs)", took, "s",
-                             target="≤ 20 s", ok=took <= 20.0))
+            cpu = time.process_time() - cpu
+        rows.append(BenchRow(f"steer bandit compare, defaults (6 rules, 1000×10000, table + PNGs; "
+                             f"CPU {cpu:.1f} s)", took, "s", target="≤ 20 s wall", ok=took <= 20.0))
     return rows
 
 

@@ -90,7 +90,8 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
     for k in order:
         s, r = starts[k], runs[k]
         fin = r.final_obs
-        outcome = reasons.get(k, r.outcome)
+        fine = f"no jack-knife in {r.length} steps"
+        outcome = reasons.get(k, r.outcome if r.outcome == "jack-knife" else fine)
         cells = [str(s.thesis), str(s.index), str(r.length), f"{r.reward:.1f}", str(s.i + 1), str(s.j + 1),
                  f"{s.phi:g}", f"{s.psi:g}", str(thesis_number(policy, fin)),
                  f"{fin[0]:+.1f}, {fin[1]:+.1f}", f"{distance(s, exp):.2f}", outcome]

@@ -37,6 +37,15 @@ class PolicyRunner:
         if len(self.table) != self.strides[0] * self.cells[0] or len(row) != len(values):
             raise ValueError(f"{path}: table shape does not match the grid and actions")
         self._plan = list(zip(self.edges, self.cells, self.strides, strict=True))
+        if len(self.cells) == 2:
+            self.decide = self._decide2
+
+    def _decide2(self, variables):
+        """:meth:`decide` unrolled for two state variables (the caravan's and the race's grids)."""
+        (e0, c0, s0), (e1, c1, _) = self._plan
+        i, j = bisect_right(e0, variables[0]) - 1, bisect_right(e1, variables[1]) - 1
+        i = 0 if i < 0 else c0 - 1 if i >= c0 else i
+        return self.table[i * s0 + (0 if j < 0 else c1 - 1 if j >= c1 else j)]
 
     def state(self, variables):
         """The state index of the raw state variables (clipped to the grid's end cells)."""

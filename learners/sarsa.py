@@ -7,7 +7,6 @@ costs a fraction of numpy scalar indexing (a step is a few microseconds in total
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Sequence
 from typing import Protocol
 
@@ -76,8 +75,10 @@ class SarsaAgent:
         self.q.flags.writeable = False  # written only through update() / set_q(), which keep _rows in step
         self._rows: list[list[float]] = self.q.tolist()
         self._best: list[int] = [-1] * self.n_states  # unique argmax of each row, -1: tied or unknown
-        if not getattr(rule, "uses_visits", True):  # ε-greedy and greedy never read n: skip a call
-            self.select_action = functools.partial(rule.select, self)  # type: ignore[method-assign]
+        self._mean_is_q = alpha is None and float(q_init) == 0.0
+        if not getattr(rule, "uses_visits", True) and hasattr(rule, "bind"):
+            # ε-greedy and greedy never read n(s, a): a closure over this agent saves two calls a step
+            self.select_action = rule.bind(self)  # type: ignore[method-assign]
         self._n = memoryview(self.n).cast("B").cast("q")
         self._tm = memoryview(self.targets.mean).cast("B").cast("d")
         self._ts = memoryview(self.targets.ssd).cast("B").cast("d")
@@ -93,8 +94,9 @@ class SarsaAgent:
             self.q[...] = values
         finally:
             self.q.flags.writeable = False
-        self._rows = self.q.tolist()
-        self._best = [-1] * self.n_states
+        self._rows[:] = self.q.tolist()  # in place: bound selection closures hold these lists
+        self._best[:] = [-1] * self.n_states
+        self._mean_is_q = False
 
     def visits(self, state: int) -> list[int]:
         """n(state, ·), counting the selected-but-not-yet-updated pair as visited.
@@ -120,19 +122,30 @@ class SarsaAgent:
         A terminal successor bootstraps 0; a truncated step is not terminal, so pass
         ``terminated=False`` and the successor's selected action.
         """
-        q, na = self._q, self.n_actions
-        i = s * na + a
-        q_sa = q[i]
+        rows = self._rows
+        row = rows[s]
+        i = s * self.n_actions + a
+        q_sa = row[a]
         if terminated:
             target = r
             self.pending = None
         else:
-            target = r + self.gamma * q[s_next * na + a_next]
+            target = r + self.gamma * rows[s_next][a_next]
         delta = target - q_sa
         k = self._n[i] + 1
         self._n[i] = k
         alpha = self.alpha
-        q[i] = self._rows[s][a] = new_q = q_sa + (delta / k if alpha is None else delta * alpha)
+        self._q[i] = row[a] = new_q = q_sa + (delta / k if alpha is None else delta * alpha)
+        if self._mean_is_q:  # α = 1/n from Q = 0: Q(s, a) is the running mean of its targets
+            self._tm[i] = new_q
+            self._ts[i] += (target - new_q) * delta
+        else:
+            mean = self._tm
+            old = mean[i]
+            new = old + (target - old) / k
+            mean[i] = new
+            self._ts[i] += (target - new) * (target - old)
+        self.updates += 1
         b = self._best[s]
         if b >= 0:  # keep the cached unique argmax exact without rescanning the row
             if a == b:
@@ -144,12 +157,6 @@ class SarsaAgent:
                     self._best[s] = a
                 elif new_q == top:
                     self._best[s] = -1
-        mean = self._tm
-        old = mean[i]
-        new = old + (target - old) / k
-        mean[i] = new
-        self._ts[i] += (target - new) * (target - old)
-        self.updates += 1
         return delta
 
     def end_episode(self) -> None:

@@ -8,7 +8,9 @@ draw some tens of nanoseconds); the same generator gives the same choices.
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -102,16 +104,33 @@ class EpsilonGreedy(Greedy):
             raise InputError(f"egreedy: epsilon must be in [0, 1], got {epsilon}")
         self.epsilon = float(epsilon)
 
+    def bind(self, agent: SarsaAgent) -> Callable[[int, np.random.Generator], int]:
+        """``select`` as a closure over ``agent`` (same draws and choices, fewer lookups per step)."""
+        if type(self).select is not EpsilonGreedy.select:  # a subclass with its own select keeps it
+            return functools.partial(self.select, agent)
+        u, eps, n, best = self.uniforms, self.epsilon, agent.n_actions, agent._best
+
+        def select(state: int, rng: np.random.Generator) -> int:
+            buf = u._buf
+            if rng is not u._rng or len(buf) < 2:
+                buf = u.buffer(rng)
+            if buf.pop() < eps:
+                return min(int(buf.pop() * n), n - 1)
+            b = best[state]
+            return b if b >= 0 else greedy_action(agent, state, buf)
+        return select
+
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
         """ε-greedy action of ``state``."""
         u = self.uniforms
         buf = u._buf
         if rng is not u._rng or len(buf) < 2:
             buf = u.buffer(rng)
-        n = agent.n_actions
         if buf.pop() < self.epsilon:
+            n = agent.n_actions
             return min(int(buf.pop() * n), n - 1)
-        return greedy_action(agent, state, buf)
+        b = agent._best[state]  # the cached unique argmax (inlined: this is the hot path)
+        return b if b >= 0 else greedy_action(agent, state, buf)
 
 
 class UCB(Greedy):

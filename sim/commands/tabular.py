@@ -190,6 +190,17 @@ def _learner_loop(grid, obs, rewards, rng, rule: str):  # noqa: ANN001, ANN202
     return loop
 
 
+def _empty_loop(obs, rewards):  # noqa: ANN001, ANN202
+    """The learner loop's shape with no learner: reading the observation and reward, the swap."""
+    def loop() -> None:
+        pair = None
+        for i in range(1, len(obs)):
+            s2, a2 = obs[i], rewards[i]
+            pair = s2, a2
+        del pair
+    return loop
+
+
 def _floor_loop(grid, obs, rewards):  # noqa: ANN001, ANN202
     """The same loop shape with a bare dictionary update per step (precomputed states and actions)."""
     states = [grid.index(o) for o in obs]
@@ -215,13 +226,15 @@ def _bench(quick: bool) -> list[BenchRow]:
 
     n, repeats = (20_000, 3) if quick else (100_000, 5)
     grid, obs, rewards, rng = _workload(n)
-    floor = _per_call(_floor_loop(grid, obs, rewards), n, repeats)
-    rows = []
+    empty = _per_call(_empty_loop(obs, rewards), n, repeats)
+    floor = _per_call(_floor_loop(grid, obs, rewards), n, repeats) - empty
+    rows = [BenchRow("loop overhead per step (read observation and reward), subtracted below", empty,
+                     "µs/step", target="informational")]
     for rule in ("egreedy", "ucb"):
-        value = _per_call(_learner_loop(grid, obs, rewards, rng, rule), n, repeats)
+        value = _per_call(_learner_loop(grid, obs, rewards, rng, rule), n, repeats) - empty
         target = rule == "egreedy"
         rows.append(BenchRow(f"learner share of a step, {rule}, 100 × 4 table (aggregate + select + update)",
-                             value, "µs/step", "bare dict update per step, same loop", floor,
+                             value, "µs/step", "bare dict update per step", floor,
                              "< 3 µs/step" if target else "informational", value < 3.0 if target else None))
     q = np.random.default_rng(1).normal(size=(grid.n_states, 4))
     with tempfile.TemporaryDirectory() as tmp:

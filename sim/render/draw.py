@@ -17,6 +17,8 @@ from sim.render.track import draw_static
 from sim.snapshot import BodyOutline, Pose, Scene, Snapshot
 
 CAMERAS = ("fit", "follow")
+# Smooth thick lines: antialiased polylines drawn at these pixel offsets, per width 1, 2, 3.
+_THICK = (((0, 0),), ((0, 0), (1, 0), (0, 1)), ((0, 0), (1, 0), (0, 1), (1, 1), (-1, 0), (0, -1)))
 
 
 class Renderer:
@@ -107,11 +109,10 @@ class Renderer:
             return
         world = self._world(snapshots)
         for b in range(world.shape[1]) if body is None else (body,):
-            pts = cam.many(world[:count, b]).tolist()
-            if b == 0 and width > 1:
-                self.pg.draw.lines(target, colour, False, pts, width)
-            else:
-                self.pg.draw.aalines(target, colour, False, pts)
+            px = cam.many(world[:count, b])
+            offsets = _THICK[min(width, len(_THICK)) - 1] if b == 0 else _THICK[0]
+            for dx, dy in offsets:
+                self.pg.draw.aalines(target, colour, False, (px + (dx, dy)).tolist())
 
     def vehicle(self, target: Any, cam: Camera, snapshot: Snapshot, fade: float = 0.0) -> None:
         """Every body of the snapshot, to scale, wheels and hitch included; ``fade`` → paler."""
@@ -139,15 +140,16 @@ class Renderer:
             end = (cx + math.copysign(o.length / 2, hx - cx), cy)
             a, b = rotate((end, (hx, hy)), pose.angle, pose.x, pose.y)
             pg.draw.line(target, edge, cam.px(*a), cam.px(*b), max(1, round(2 * self.factor)))
-        for i, (wx, wy) in enumerate(o.wheels):
-            turn = pose.angle + (steer if i in o.steered else 0.0)
-            pts = _rect(wx, wy, o.wheel_length, o.wheel_width, pose, turn)
-            pg.draw.polygon(target, wheel, cam.pts(pts))
         shell = cam.pts(_rect(cx, cy, o.length, o.width, pose, pose.angle))
         pg.draw.polygon(target, fill, shell)
         if fade == 0.0:
             self._details(target, cam, o, pose, edge)
         pg.draw.aalines(target, edge, True, shell)
+        for i, (wx, wy) in enumerate(o.wheels):  # on top: a chassis view, steering visible
+            turn = pose.angle + (steer if i in o.steered else 0.0)
+            pts = cam.pts(_rect(wx, wy, o.wheel_length, o.wheel_width, pose, turn))
+            pg.draw.polygon(target, wheel, pts)
+            pg.draw.aalines(target, wheel, True, pts)
 
     def _details(self, target: Any, cam: Camera, o: BodyOutline, pose: Pose,
                  edge: style.Colour) -> None:
@@ -157,8 +159,9 @@ class Renderer:
             x = cx + 0.18 * o.length
             pts = _rect(x, cy, 0.16 * o.length, 0.8 * o.width, pose, pose.angle)
             self.pg.draw.polygon(target, style.mix(edge, (200, 225, 245), 0.55), cam.pts(pts))
-        elif o.name == "caravan":
-            pts = _rect(cx + 0.1 * o.length, cy + 0.3 * o.width, 0.45 * o.length, 0.12 * o.width,
+        elif o.name == "caravan":  # front window, on the drawbar's side
+            front = 1.0 if o.hitch is None else math.copysign(1.0, o.hitch[0] - cx)
+            pts = _rect(cx + front * 0.38 * o.length, cy, 0.07 * o.length, 0.7 * o.width,
                         pose, pose.angle)
             self.pg.draw.polygon(target, style.mix(edge, style.BODY_FILL["caravan"], 0.35),
                                  cam.pts(pts))

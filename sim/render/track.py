@@ -135,7 +135,8 @@ def _chequer(pg: Any, surf: Any, a: np.ndarray, b: np.ndarray, square: int) -> N
 def draw_static(pg: Any, surf: Any, cam: Camera, scene: Scene, factor: float) -> None:
     """Everything that does not move, onto ``surf`` through ``cam``."""
     kerbs = [np.asarray(k, dtype=float).reshape(-1, 2) for k in scene.kerbs]
-    draw_ground(pg, surf, cam, fine=factor > 0.5)
+    own_grid = any(line.kind == "grid" for line in scene.lines)
+    draw_ground(pg, surf, cam, fine=factor > 0.5 and not own_grid)
     draw_track_surface(pg, surf, cam, kerbs)
     for line in scene.lines:
         if line.kind in ("centre", "grid"):

@@ -47,10 +47,29 @@ def bench_rows(quick: bool) -> list[BenchRow]:
     steps = 2000 if quick else 20000
     env_rate = _env_rate(env, policy, steps)
     raw_rate = _raw_rate(env.world, steps)
-    return [
+    rows = [
         BenchRow(f"race env step ({spec.substeps} substeps, d/v query, snapshot)", env_rate, "steps/s",
                  f"raw space.step × {spec.substeps}", raw_rate, "ratio ≥ 0.2 (Python around the step "
                  "costs at most 5× the physics)", env_rate / raw_rate >= 0.2),
         BenchRow("race env step time", 1e6 / env_rate, "µs/step", "", math.nan,
                  "learn defaults < 20 s (about 10 000 steps)", 1e6 / env_rate * 10000 * 1e-6 < 5.0),
     ]
+    if not quick:
+        seconds = _learn_seconds()
+        rows.append(BenchRow("steer race learn thesis (defaults: 200 episodes, figures, films)", seconds, "s",
+                             target="< 20 s", ok=seconds < 20.0))
+    return rows
+
+
+def _learn_seconds() -> float:
+    """Wall time of ``steer race learn thesis`` with its defaults, into a temporary folder."""
+    import contextlib
+    import io
+    import tempfile
+
+    from sim.commands.main import main
+
+    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
+        start = time.perf_counter()
+        main(["race", "learn", "thesis", "--out", tmp])
+        return time.perf_counter() - start

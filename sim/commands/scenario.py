@@ -181,26 +181,54 @@ def run_reference(args: argparse.Namespace) -> int:
 
 
 def _bench_big_track(quick: bool) -> list[BenchRow]:
-    """Load and check a 200-piece track (acceptance: under 200 ms)."""
+    """Load and check a 200-piece track (acceptance: under 200 ms), against parsing its TOML alone."""
     import tempfile
     import time
+    import tomllib
 
     from sim.scenario_kinds import check_file, spec_kinds
     from sim.scenario_tracks import zigzag_track
 
     kinds = spec_kinds()
+    text = zigzag_track(200)
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "big.toml"
-        path.write_text(zigzag_track(200), encoding="utf-8")
-        best = float("inf")
+        path.write_text(text, encoding="utf-8")
+        best, parse = float("inf"), float("inf")
         for _ in range(2 if quick else 5):
             t0 = time.perf_counter()
             checked = check_file(path, kinds)
-            best = min(best, time.perf_counter() - t0)
+            t1 = time.perf_counter()
+            tomllib.loads(text)
+            best, parse = min(best, t1 - t0), min(parse, time.perf_counter() - t1)
     if checked.problems:
         raise InputError(f"benchmark track has problems: {checked.problems[0]}")
     ms = best * 1e3
-    return [BenchRow("scenario check, 200-piece track", ms, "ms", "", float("nan"), "< 200 ms", ms < 200)]
+    return [BenchRow("scenario check, 200-piece track (178 m, W = 0.5 m)", ms, "ms",
+                     "tomllib.loads of the file", parse * 1e3, "< 200 ms", ms < 200)]
 
 
-BENCHMARKS = [Benchmark("scenario check 200 pieces", _bench_big_track)]
+def _bench_shipped_tracks(quick: bool) -> list[BenchRow]:
+    """Learn (ε-greedy, race_thesis settings) and validate on shipped tracks: a new track is data only."""
+    from sim.race.experiment import greedy_fn, learn, run_validation
+    from sim.race.spec import RaceExperimentSpec
+    from sim.scenarios import resolve
+    from sim.spec import load
+    from sim.track.spec import TrackSpec
+
+    spec = load(RaceExperimentSpec, resolve("race_thesis", "experiments"))
+    rows = []
+    for name in ("hairpin", "circuit") if quick else ("hairpin", "circuit", "oval", "s_bend"):
+        track = load(TrackSpec, resolve(name, "tracks")).build()
+        learnt = learn(spec, track, 2026)
+        val = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy), keep=False)
+        n = len(val.runs)
+        rows.append(BenchRow(f"learn + validate on {name}: starts finished (seed 2026, {spec.episode_count} "
+                             f"episodes; infeasible {len(val.infeasible)})", float(val.finished), f"of {n}",
+                             "feasible starts", float(n - len(val.infeasible)), "≥ 80 % of starts",
+                             val.finished >= 0.8 * n))
+    return rows
+
+
+BENCHMARKS = [Benchmark("scenario check 200 pieces", _bench_big_track),
+              Benchmark("scenario tracks learnt and validated", _bench_shipped_tracks)]

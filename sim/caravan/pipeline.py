@@ -104,6 +104,30 @@ def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.nd
         out.figures[f"validation_{model}_mean"] = float(np.mean(s))
 
 
+def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]], out: Outcome) -> None:
+    """Starts that jack-knife under some epoch's policy on physics: how often, and why.
+
+    Why: whether the strongest correcting steering saves the start (else it is hopeless), and
+    how often learning visited the start's cell in the epochs that fail there.
+    """
+    rig, exp = learned.rig, learned.exp
+    starts = X.starts_of(exp)
+    counts = np.sum([[r.outcome == "jack-knife" for r in epoch] for epoch in runs], axis=0)
+    failing = sorted(np.nonzero(counts)[0], key=lambda k: (-counts[k], starts[k].thesis))
+    hopeless = [k for k in range(len(starts)) if X.hopeless(rig, exp, starts[k])]
+    out.say(f"starts that no steering can save (strongest correcting nudges jack-knife too): "
+            f"{', '.join(f's0 {starts[k].thesis}' for k in hopeless) or 'none'}")
+    if not failing:
+        out.say("no start fails under any epoch's policy")
+    for k in failing:
+        s = starts[k]
+        bad = [e for e in range(len(runs)) if runs[e][k].outcome == "jack-knife"]
+        seen = np.mean([learned.epochs[e].record.visits[s.index] for e in bad])
+        kind = "hopeless" if k in hopeless else "recoverable, so the learnt table is at fault"
+        out.say(f"  s0 {s.thesis} (φ {s.phi:g}°, Ψ {s.psi:g}°) jack-knifes under {counts[k]} of {len(runs)} "
+                f"epochs' policies: {kind}; its cell was visited {seen:.0f} times when learning those")
+
+
 def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model: str | None = None,
           rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
           epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
@@ -117,9 +141,11 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
     learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs, episodes=episodes,  # type: ignore[arg-type]
                       on_episode=progress)
     models = ["physics"] if learned.model == "physics" else ["physics", learned.model]
-    shares = {m: [X.survivors(X.validate(rig, exp, X.greedy(e.policy), model=m)) for e in learned.epochs]  # type: ignore[arg-type]
-              for m in models}
+    runs = {m: [X.validate(rig, exp, X.greedy(e.policy), model=m) for e in learned.epochs]  # type: ignore[arg-type]
+            for m in models}
+    shares = {m: [X.survivors(r) for r in runs[m]] for m in models}
     learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)  # type: ignore[arg-type]
+    failures_report(learned, runs["physics"], out)
     chosen = choose(learned, shares["physics"], epoch)
     kept = learned.epochs[chosen]
     if films:

@@ -160,3 +160,21 @@ def test_bandit__round_robin_2_2_1():
 def test_bandit__bad_parameters(build):
     with pytest.raises(InputError):
         build()
+
+
+class LiteralPursuit(Pursuit):
+    """(2.4.2) as printed: π pursues the arm just played, not the greedy arm."""
+
+    def update(self, t, index, rewards):
+        self.learn(index, rewards)
+        self.pi *= 1.0 - self.beta
+        self._pif[index] += self.beta
+
+
+def test_bandit__pursuit_as_printed_learns_nothing():
+    from learners.bandits import run
+
+    literal = run(LiteralPursuit(0.01), epochs=300, plays=400, seed=4)
+    pursuit = run(Pursuit(0.01), epochs=300, plays=400, seed=4)
+    assert abs(literal.final_percent() - 10.0) < 4.0  # stays at chance, 1/A
+    assert pursuit.final_percent() > 60.0

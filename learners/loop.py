@@ -46,6 +46,7 @@ class LearningRecord:
         p21_bar: Σ d(s)·P21(s) after each episode (E,) (5.8.3).
         trajectories: episode → snapshots (reset's first) for the kept episodes.
         stopped_at: episode after which P̄21 reached ``stop_p21`` (None if it never did).
+        p21_states: P21(s) per state at the end of learning (S,) (5.6 listing).
     """
 
     lengths: np.ndarray
@@ -56,6 +57,7 @@ class LearningRecord:
     p21_bar: np.ndarray
     trajectories: dict[int, list] = field(default_factory=dict)
     stopped_at: int | None = None
+    p21_states: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def episodes(self) -> int:
@@ -72,7 +74,7 @@ class LearningRecord:
             "lengths": self.lengths.tolist(), "returns": self.returns.tolist(),
             "outcomes": list(self.outcomes), "visits": self.visits.tolist(),
             "q_zero_share": self.q_zero_share.tolist(), "p21_bar": self.p21_bar.tolist(),
-            "stopped_at": self.stopped_at,
+            "stopped_at": self.stopped_at, "p21_states": self.p21_states.tolist(),
             "trajectories": {str(k): [snap(s) for s in v] for k, v in sorted(self.trajectories.items())},
         }
 
@@ -166,7 +168,8 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
         lengths[ep], returns[ep] = length, ret
         outcomes.append(outcome)
         zero[ep] = np.count_nonzero(agent.q == 0.0) / agent.q.size
-        bar[ep] = aggregate_p21(p21_per_state(agent), visit_distribution(visits))
+        p21_s = p21_per_state(agent)
+        bar[ep] = aggregate_p21(p21_s, visit_distribution(visits))
         if on_episode is not None:
             on_episode(ep, EpisodeResult(ep, length, ret, outcome, float(bar[ep]), float(zero[ep])))
         if stop_p21 is not None and bar[ep] >= stop_p21:
@@ -174,7 +177,7 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
             break
     n = len(outcomes)
     return LearningRecord(lengths[:n], returns[:n], outcomes, visits, zero[:n], bar[:n],
-                          trajectories, stopped)
+                          trajectories, stopped, p21_s)
 
 
 @dataclass

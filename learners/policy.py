@@ -12,6 +12,7 @@ loads it with :mod:`learners.policy_runner` (standard library only).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -27,6 +28,13 @@ from learners.errors import InputError
 
 FORMAT = "steer-policy"
 VERSION = 1
+
+
+def provenance(scenario: str, seed: int, scenario_text: str | bytes, **extra: Any) -> dict[str, Any]:
+    """The ``meta`` a learning run records: scenario name, seed and the SHA-256 of the scenario file."""
+    data = scenario_text.encode("utf-8") if isinstance(scenario_text, str) else scenario_text
+    return {"scenario": scenario, "seed": int(seed), "scenario_sha256": hashlib.sha256(data).hexdigest(),
+            **extra}
 
 
 class Policy:

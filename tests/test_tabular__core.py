@@ -1,5 +1,6 @@
 """Aggregation, SARSA(0) TD numbers, selection rules, policies (thesis 3.7, 4.2, 5.3, 5.6)."""
 
+import hashlib
 import math
 
 import numpy as np
@@ -153,3 +154,24 @@ def test_tabular__policy_ties_give_one_over_n():
     assert pol.expected_action(0) == pytest.approx((-1 + 1 + 4) / 3)
     assert pol.act([0.5]) == -1.0 and pol.act([1.5]) == 4.0
     assert pol.act([0.5], expected=True) == pytest.approx(4 / 3)
+
+
+def test_tabular__target_statistics_under_constant_alpha_and_q_init():
+    ag = SarsaAgent(1, 2, rule=make_rule("greedy"), alpha=0.5, q_init=1.0, gamma=0.5)
+    targets = []
+    for r in (1.0, -1.0, 0.5):
+        targets.append(r + 0.5 * ag.q[0, 1])
+        ag.update(0, 0, r, 0, 1, False)
+    assert ag.targets.mean[0, 0] == pytest.approx(np.mean(targets))
+    assert ag.targets.variance()[0, 0] == pytest.approx(np.var(targets, ddof=1))
+    assert ag.q[0, 0] != pytest.approx(np.mean(targets))  # constant α is not the mean
+    assert ag.n[0].tolist() == [3, 0] and ag.targets.count is ag.n
+
+
+def test_tabular__policy_provenance_hash():
+    from learners.policy import provenance
+
+    meta = provenance("oval", 7, "a = 1\n", rule="ucb")
+    assert meta["scenario"] == "oval" and meta["seed"] == 7 and meta["rule"] == "ucb"
+    assert meta["scenario_sha256"] == hashlib.sha256(b"a = 1\n").hexdigest()
+    assert provenance("oval", 7, b"a = 1\n") == {k: meta[k] for k in ("scenario", "seed", "scenario_sha256")}

@@ -31,6 +31,7 @@ def test_tabular__record_shapes_and_outcomes():
     assert len(rec.trajectories[0]) == rec.lengths[0] + 1
     assert [s[0] for s in seen] == list(range(40)) and [s[1] for s in seen] == rec.lengths.tolist()
     assert rec.q_zero_share[0] >= rec.q_zero_share[-1]
+    assert rec.p21_states.shape == (6,) and rec.p21_states[[0, 5]].tolist() == [0.0, 0.0]
     d = rec.to_dict()
     assert d["lengths"] == rec.lengths.tolist() and list(d["trajectories"]) == ["0", "39"]
 

@@ -68,18 +68,34 @@ def plays_to_reach(setting: BanditSetting, *, eta: int, epochs: int, seed: SeedL
                    delta: float = 0.05, horizon: int = 5000,
                    variances: Variances = "sample") -> np.ndarray:
     """Plays each of ``epochs`` epochs needs until P21 (2.20.1) ≥ 1 − δ (0: not by the horizon)."""
+    return reach_and_share(setting, eta=eta, epochs=epochs, seed=seed, rr=rr, delta=delta,
+                           horizon=horizon, variances=variances)[0]
+
+
+def reach_and_share(setting: BanditSetting, *, eta: int, epochs: int, seed: SeedLike, rr: int = 2,
+                    delta: float = 0.05, horizon: int = 5000,
+                    variances: Variances = "sample") -> tuple[np.ndarray, np.ndarray]:
+    """:func:`plays_to_reach` and the share of those plays spent on the true best action.
+
+    The share shows the price of confidence: a rule that reaches P21 sooner by sampling the
+    second action more earns less reward on the way.
+    """
     _check_eta(eta, rr, delta, horizon, len(setting.means))
     game = EpochBandits(setting, epochs, seed)
     reach = np.zeros(epochs, dtype=np.int64)
+    share = np.full(epochs, np.nan)
+    best = setting.best
     active = np.arange(epochs)
     for t in range(1, horizon + 1):
         game.play(active, game.select(active, rr, eta, variances))
-        done = _population_p21(setting, game.stats.count[active]) >= 1 - delta
+        counts = game.stats.count[active]
+        done = _population_p21(setting, counts) >= 1 - delta
         reach[active[done]] = t
+        share[active[done]] = counts[done, best] / t
         active = active[~done]
         if active.size == 0:
             break
-    return reach
+    return reach, share
 
 
 def _check_eta(eta: int, rr: int, delta: float, horizon: int, n_actions: int) -> None:

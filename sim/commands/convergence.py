@@ -368,18 +368,20 @@ def path_table(setting, seed: int, rr: int, eta: int, delta: float, horizon: int
 def epochs_table(setting, seed: int, rr: int, etas: list[int], epochs: int, delta: float, horizon: int,
                  variances: str, out: Path):  # noqa: ANN001, ANN201
     """Beyond the thesis: plays to P21 ≥ 1 − δ over many epochs, UCB against η-UCB."""
-    from learners.convergence.kpath import plays_to_reach
+    from learners.convergence.kpath import reach_and_share
     from learners.convergence.sampling import optimal_for_means
     from sim.figures import convergence as figs
 
     k_star = optimal_for_means(list(setting.means), list(setting.variances), delta).k
     rules = [0, *[e for e in etas if e != 0]]
     labels = ["UCB" if e == 0 else f"{e}-UCB" for e in rules]
-    plays = [plays_to_reach(setting, eta=e, epochs=epochs, seed=seed, rr=rr, delta=delta,
+    runs = [reach_and_share(setting, eta=e, epochs=epochs, seed=seed, rr=rr, delta=delta,
                             horizon=horizon, variances=variances) for e in rules]  # type: ignore[arg-type]
-    cells = [_stats_cells(p, horizon) for p in plays]
+    plays = [r[0] for r in runs]
+    cells = [[*_stats_cells(p, horizon), f"{100 * np.nanmean(share):.0f} %",
+              f"{np.nanmean(np.where(p > 0, (1 - share) * p, np.nan)):.1f}"] for p, share in runs]
     head = ["mean", "95 % CI of the mean", "2.5–97.5 % of epochs", "median", "not reached by T",
-            "mean with unreached = T"]
+            "mean with unreached = T", "share on the best action", "mean plays of the others"]
     grid = markdown_grid(f"Plays until P21 (2.20.1) ≥ {1 - delta:g} over {epochs} epochs "
                          f"({variances} variances in the rule, Q*={setting.means}, σ={setting.sds}, "
                          f"RR={rr}, T={horizon}; k* = {k_star:.1f})", labels, head, cells, corner="rule")
@@ -390,7 +392,9 @@ def epochs_table(setting, seed: int, rr: int, etas: list[int], epochs: int, delt
         ours, ucb = _capped_mean(p, horizon), _capped_mean(base, horizon)
         table.add(label, f"vs UCB, {epochs} epochs", "fewer (one path: 147 vs 216)",
                   f"{ours:.1f} vs {ucb:.1f}", verdict=ours < ucb,
-                  note="means with unreached epochs counted as T (a lower bound for UCB)")
+                  note="means with unreached epochs counted as T (a lower bound for UCB); η-UCB "
+                  "reaches it by playing the second action more: see the last two columns of the grid (more "
+                  "plays of the worse action = more regret on the way)")
     path = figs.plays_summary(labels, plays, out / "fig_2_20_epochs.png", optimum=k_star,
                               title=f"Plays to P21 ≥ {1 - delta:g} over {epochs} epochs "
                               f"({variances} variances)")
@@ -556,10 +560,14 @@ def _rep_2_20(ctx: RunContext) -> list[ComparisonTable]:
     setting = BanditSetting.of(g["means"], [math.sqrt(v) for v in g["variances"]])
     out = ctx.out / "bandit"
     table, _ = path_table(setting, ctx.seed, 2, 4, 0.05, 1000, out)
-    grid, verdicts, _ = epochs_table(setting, ctx.seed, 2, [2, 4, 8], 100 if ctx.quick else 1000, 0.05,
-                                     10000, "sample", out)
-    verdicts.notes.append(grid)
-    return [table, verdicts]
+    tables = [table]
+    for kind in ("sample", "population"):
+        grid, verdicts, _ = epochs_table(setting, ctx.seed, 2, [2, 4, 8], 100 if ctx.quick else 1000, 0.05,
+                                         10000, kind, out / kind)
+        verdicts.title += f" ({kind} variances, 2.20.{4 if kind == 'sample' else 3})"
+        verdicts.notes.append(grid)
+        tables.append(verdicts)
+    return tables
 
 
 def _rep_app1(ctx: RunContext) -> list[ComparisonTable]:

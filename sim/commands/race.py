@@ -34,6 +34,10 @@ def load_inputs(track_name: str, experiment_name: str, **overrides):  # noqa: AN
     if not 0 < spec.start_d < track.width:
         raise InputError(f"{experiment_name}: start_d = {spec.start_d} m is not inside the track (0, W = "
                          f"{track.width} m)")
+    for key in ("start_s", "validate_s"):
+        if getattr(spec, key) >= track.length:
+            raise InputError(f"{experiment_name}: {key} = {getattr(spec, key)} m is beyond the end of "
+                             f"{track_name} ({track.length:.3g} m)")
     return spec, track
 
 

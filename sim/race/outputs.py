@@ -36,13 +36,11 @@ def trajectories(scene: Scene, runs: Sequence[tuple[str, Sequence[Snapshot]]], p
 
 
 def validation_runs(grid: Grid, validation: Validation) -> list[tuple[str, list[Snapshot]]]:
-    """(label, snapshots) per start: ``s 3 (d 0.25, v -0.8): finish``."""
+    """(label, snapshots) per start: ``s 3: finish``; ``s 1*: off track`` for an infeasible start."""
     out = []
     for state, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True)):
-        s = state + 1
-        flag = "" if feas.feasible else " (infeasible)"
-        label = f"s {s} (d {run.start['d']:.2f}, v {run.start['v']:+.1f}): {run.outcome}{flag}"
-        out.append((label, list(run.trajectory)))
+        flag = "" if feas.feasible else "*"
+        out.append((f"s {state + 1}{flag}: {run.outcome}", list(run.trajectory)))
     return out
 
 

@@ -96,7 +96,7 @@ def compare(s: Settings, out: Path) -> tuple[ComparisonTable, list[Path]]:
                             unit="%", columns=("rule", "parameters"))
     for name, result in results:
         row(table, name, s.params.get(name, {}), result, s)
-    table.notes = [MEASURE_NOTE.format(window=s.window), "",
+    table.notes = [MEASURE_NOTE.format(window=min(s.window, s.plays)), "",
                    f"X = {s.epochs} epochs, T = {s.plays} plays, A = {s.arms} arms, seed {s.seed}, "
                    f"round-robin cycles {s.round_robin}.{SMALL_X_NOTE if s.epochs < 1000 else ''}", "",
                    UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
@@ -222,7 +222,7 @@ def sweep(s: Settings, out: Path, rules: list[str]) -> tuple[list[ComparisonTabl
         alt.notes = ["Evidence for the RC note: the same rule with the temperature of (2.3.3) set to the "
                      "softmax rule's best τ = 0.1."]
         tables.append(alt)
-    main.notes = [MEASURE_NOTE.format(window=s.window).split("; non-greedy")[0] + ".", "",
+    main.notes = [MEASURE_NOTE.format(window=min(s.window, s.plays)).split("; non-greedy")[0] + ".", "",
                   f"{size}, A = {s.arms}, seed {s.seed}.",
                   "", SINGLE_RUN_NOTE, "", UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
     series = [(k.split("|")[0], k.split("|")[1], *map(list, zip(*v, strict=True))) for k, v in curves.items()]
@@ -296,8 +296,8 @@ def sutton_barto_check(epochs: int, seed: int) -> ComparisonTable:
         table.add(RULES[name].title, _params_text(result) or "ε=0", (low + high) / 2, result.final_percent(),
                   (high - low) / 2, note=f"range {low:g}–{high:g} % (the issue's reading of S&B Fig. 2.2); "
                                          f"±{result.final_stderr():.1f} SE")
-    table.notes = [MEASURE_NOTE.format(window=s.window).split("; non-greedy")[0] + "; the thesis column "
-                   "holds the range's middle and the tolerance its half-width."]
+    measure = MEASURE_NOTE.format(window=min(s.window, s.plays)).split("; non-greedy")[0]
+    table.notes = [measure + "; the thesis column holds the range's middle and the tolerance its half-width."]
     return table
 
 

@@ -59,6 +59,12 @@ def test_bandit__sample_columns_intervals():
     assert list(sample_columns(weights, np.array([0.6, 0.9999]))) == [2, 2]
 
 
+def test_bandit__sample_columns_frequencies():
+    weights = np.repeat(np.array([[1.0], [2.0], [0.0], [5.0]]), 16000, axis=1)
+    picks = sample_columns(weights, np.random.default_rng(8).random(16000))
+    assert np.allclose(np.bincount(picks, minlength=4) / 16000, [1 / 8, 2 / 8, 0, 5 / 8], atol=0.01)
+
+
 def test_bandit__softmax_probabilities_2_3_3():
     q = np.array([[0.0], [math.log(3.0) * 0.5]])
     assert np.allclose(gibbs_probabilities(q, tau=0.5)[:, 0], [0.25, 0.75])

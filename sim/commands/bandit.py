@@ -333,6 +333,10 @@ def _bench(quick: bool) -> list[BenchRow]:
             BenchRow(f"bandit ε-greedy {x}×{t}, per-epoch Python loop (timed on {sub} of {x} epochs, "
                      f"×{x // sub})", loop, "s", "vectorised", vec, "ratio ≥ 20", loop >= 20 * vec)]
     if not quick:
+        floor_long = _best_time(lambda: random_floor(EpsilonGreedy(0.1), epochs=1000, plays=10000, seed=1), 1)
+        vec_long = _best_time(lambda: run(EpsilonGreedy(0.1), epochs=1000, plays=10000, seed=1), 1)
+        rows.append(BenchRow("bandit ε-greedy 1000×10000 (Table 2.7.1 size), vectorised", vec_long, "s",
+                             "random-number floor", floor_long))
         with tempfile.TemporaryDirectory() as tmp:
             cpu = time.process_time()
             took = _best_time(lambda: compare(Settings(rules=list(TABLE_271_RULES)), Path(tmp)), 1)

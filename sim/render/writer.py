@@ -47,9 +47,10 @@ def _even(frame: np.ndarray) -> np.ndarray:
 def _options(suffix: str) -> dict[str, object]:
     if suffix == ".mp4":
         return {"codec": "libx264", "pix_fmt_out": "yuv420p", "quality": None,
-                "output_params": ["-preset", "veryfast", "-crf", "23", "-movflags", "+faststart",
+                "output_params": ["-preset", "veryfast", "-crf", "23", "-sws_flags", "fast_bilinear",
+                                  "-movflags", "+faststart",
                                   "-map_metadata", "-1", "-fflags", "+bitexact"]}
-    graph = "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none"
+    graph = "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none:diff_mode=rectangle"
     return {"codec": "gif", "pix_fmt_out": "pal8", "quality": None,
             "output_params": ["-filter_complex", graph, "-loop", "0"]}
 

@@ -222,10 +222,10 @@ class _Loader:
     def reference(self, value: str, key: str, kind: str) -> Any:
         from sim.scenarios import resolve
 
-        candidate = Path(value)
-        if self.base is not None and not candidate.is_absolute() and (self.base / candidate).is_file():
-            return value
         try:
+            candidate = Path(value)
+            if self.base is not None and not candidate.is_absolute() and (self.base / candidate).is_file():
+                return value
             resolve(value, kind)
         except InputError as error:
             return self.fail(key, str(error).removeprefix(f"{value}: "))

@@ -158,3 +158,8 @@ def test_spec__reference_page_lists_every_field_with_unit_and_range():
     assert "| `turn` | \"left\" \\| \"right\" |  | required |  | direction of the turn |" in page
     assert "| `pieces` | array of tables Straight or Bend |  | required | at least 1 item |" in page
     assert reference_markdown(Track, "Tracks") == page
+
+
+def test_spec__unusable_file_names_are_problems(tmp_path):
+    lines = errors(Experiment, 'track = "a\\u0000b"\n', tmp_path, "e.toml")
+    assert len(lines) == 1 and lines[0].startswith("e.toml:1: track: no such file, nor a shipped track")

@@ -124,7 +124,7 @@ def rig_preview(rig: Any, path: str | Path, *, title: str = "") -> Path:
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_ylim(low - 0.6, max(rig.car_width, rig.caravan_width) / 2 + 0.5)
-    ax.legend(loc="upper right")
+    ax.legend(loc="lower left", ncol=2)
     ax.set_title(title or f"rig {rig.name} at rest (Figure 4.3.1): lock ±{rig.lock:g}°, "
                  f"jack-knife {rig.jackknife:g}°, speed {rig.speed:g} m/s")
     return save(fig, path)

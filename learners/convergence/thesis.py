@@ -57,15 +57,50 @@ STOP_TABLES: dict[str, tuple[StopRow, ...]] = {
         (0.5, (99, 99, 19.6, 0.4, 19, 15, 0.04)))),
 }
 
+@dataclass(frozen=True)
+class TracePoint:
+    """Where one printed path crossed 1 − δ."""
+
+    t_x: int
+    pmsmmpm: float
+    rr: int = 0
+
+
+@dataclass(frozen=True)
+class Histogram:
+    """Figure 2.15.1's readings."""
+
+    rr: int
+    at_first: int
+    beyond_200: int
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """A figure's optimum point (k1*, k2*) and its setting (two actions)."""
+
+    means: tuple[float, float]
+    variances: tuple[float, float]
+    k1: int
+    k2: int
+
+    @property
+    def delta_q(self) -> float:
+        """ΔQ = Q*(1) − Q*(2)."""
+        return self.means[0] - self.means[1]
+
+
 #: Figure 2.14.1: PMSMMPM 0.988 at t = 26 with RR = 6; Figure 2.14.2: 0.9524 at t = 142.
-FIG_2_14_1 = {"t_x": 26, "pmsmmpm": 0.988, "rr": 6}
-FIG_2_14_2 = {"t_x": 142, "pmsmmpm": 0.9524}
+FIG_2_14_1 = TracePoint(t_x=26, pmsmmpm=0.988, rr=6)
+FIG_2_14_2 = TracePoint(t_x=142, pmsmmpm=0.9524)
 #: Figure 2.15.1: RR = 3, X = 500, 115 epochs stop at t = 9 = RR·A, "over 20" beyond t = 200.
-FIG_2_15_1 = {"rr": 3, "at_first": 115, "beyond_200": 20}
+FIG_2_15_1 = Histogram(rr=3, at_first=115, beyond_200=20)
 #: Figure 2.19.1: V = (1, 4), optimum (k1*, k2*) = (8, 16) (ΔQ = 1 fits, δ = 0.05).
-FIG_2_19_1 = {"variances": (1.0, 4.0), "delta_q": 1.0, "k1": 8, "k2": 16}
-#: Figures 2.20.1 (population variances, 2.20.3) and 2.20.2 (sample variances, 2.20.4):
-#: optimum (60, 60) → ΔQ ≈ 0.3 with V = (1, 1); plays where P21 reaches 0.95 on one path.
-FIG_2_20 = {"means": (1.0, 0.7), "variances": (1.0, 1.0), "k1": 60, "k2": 60,
-            "population": {"ucb": (183, 33), "eta4": (107, 40)},
-            "sample": {"ucb": (183, 36), "eta4": (106, 42)}}
+FIG_2_19_1 = Optimum(means=(1.0, 0.0), variances=(1.0, 4.0), k1=8, k2=16)
+#: Figures 2.20.1/2.20.2: optimum (60, 60) → ΔQ ≈ 0.3 with V = (1, 1).
+FIG_2_20 = Optimum(means=(1.0, 0.7), variances=(1.0, 1.0), k1=60, k2=60)
+#: (k1, k2) where P21 reached 0.95 on the thesis's one path, by rule variances and rule.
+FIG_2_20_PATHS: dict[str, dict[str, tuple[int, int]]] = {
+    "population": {"ucb": (183, 33), "eta4": (107, 40)},
+    "sample": {"ucb": (183, 36), "eta4": (106, 42)},
+}

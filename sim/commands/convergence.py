@@ -198,16 +198,16 @@ def fig_2_15_1(runs: StopRuns, epochs: int, out: Path) -> tuple[ComparisonTable,
     from learners.convergence import thesis
     from sim.figures import convergence as figs
 
-    rr = thesis.FIG_2_15_1["rr"]
+    rr = thesis.FIG_2_15_1.rr
     run = runs.get((4.0, 3.5, 2.0), (1.0, 1.0, 1.0), rr, epochs)
     first = int(np.sum(run.t_x == rr * 3))
     beyond = int(np.sum((run.t_x > 200) | (run.t_x == 0)))
     scale = epochs / 500
     table = ComparisonTable(f"Figure 2.15.1: plays to convergence, RR = {rr}, X = {epochs}", digits=0,
                             columns=("count", ""))
-    table.add(f"epochs stopping at t = {rr * 3} = RR·A", "", thesis.FIG_2_15_1["at_first"] * scale, first,
+    table.add(f"epochs stopping at t = {rr * 3} = RR·A", "", thesis.FIG_2_15_1.at_first * scale, first,
               3 * math.sqrt(max(first, 1)), note="thesis scaled to X; tolerance 3√n")
-    table.add("epochs beyond t = 200 (or never)", "", thesis.FIG_2_15_1["beyond_200"] * scale, beyond,
+    table.add("epochs beyond t = 200 (or never)", "", thesis.FIG_2_15_1.beyond_200 * scale, beyond,
               3 * math.sqrt(20 * scale), note="thesis: 'over 20' (scaled to X); heavy tail")
     path = figs.tx_histogram(run.t_x, out / "fig_2_15_1.png",
                              title=f"Figure 2.15.1: t_x, RR = {rr}, X = {epochs}")
@@ -258,7 +258,7 @@ def cmd_stop(args: argparse.Namespace) -> int:
     """Reproduce Tables 2.15.1–2.17.3 and Figure 2.15.1."""
     out = Path(args.out)
     if args.means is not None:
-        tables, paths = [custom_stop(args)], []
+        tables, paths = [custom_stop(args)], list[Path]()
     else:
         keys = None if args.table == "all" else (args.table,)
         tables, paths = stop_report(args.seed, out, args.epochs, args.delta, args.horizon, args.min_samples,
@@ -285,13 +285,13 @@ def trace_report(setting, seed: int, out: Path, rr: int, delta: float, horizon: 
     table = ComparisonTable("Figures 2.14.1–2.14.2: PMSMMPM on one epoch", digits=3,
                             columns=("quantity", "figure"))
     params = f"Q*={setting.means}, σ={setting.sds}, RR={rr}"
-    table.add("t_x [plays]", f"2.14.1 ({params})", thesis.FIG_2_14_1["t_x"], tr.t_x,
+    table.add("t_x [plays]", f"2.14.1 ({params})", thesis.FIG_2_14_1.t_x, tr.t_x,
               note="one seeded path; the thesis does not state this figure's Q*")
-    table.add("PMSMMPM at t_x", "2.14.1", thesis.FIG_2_14_1["pmsmmpm"], at)
+    table.add("PMSMMPM at t_x", "2.14.1", thesis.FIG_2_14_1.pmsmmpm, at)
     spread = run_stopping(setting, epochs=200, seed=seed, rr=rr, delta=delta, horizon=2000).t_x
     lo, med, hi = np.percentile(spread[spread > 0], [5, 50, 95])
-    table.add("thesis t_x inside our 5–95 % range of t_x", "2.14.1, 200 epochs", thesis.FIG_2_14_1["t_x"],
-              f"[{lo:.0f}, {hi:.0f}], median {med:.0f}", verdict=bool(lo <= thesis.FIG_2_14_1["t_x"] <= hi),
+    table.add("thesis t_x inside our 5–95 % range of t_x", "2.14.1, 200 epochs", thesis.FIG_2_14_1.t_x,
+              f"[{lo:.0f}, {hi:.0f}], median {med:.0f}", verdict=bool(lo <= thesis.FIG_2_14_1.t_x <= hi),
               note="where one path falls is luck; the range is what reproduces")
     table.add("ΔQ*_t at t_x", "2.14.2", None, float(tr.dq_star[tr.t_x - 1]) if tr.t_x else float("nan"),
               note="successive differences stay noisy, no use as a stop test (thesis)")
@@ -322,15 +322,14 @@ def kstar_table(delta: float) -> ComparisonTable:
     table = ComparisonTable(f"Figures 2.19.1 and 2.20.1: optimal sample k* (2.19.6–2.19.8), δ = {delta:g}",
                             digits=2, columns=("quantity", "setting"))
     f = thesis.FIG_2_19_1
-    o = optimal_sample(f["delta_q"], *f["variances"], delta)
-    params = f"ΔQ={f['delta_q']:g}, V={f['variances']}"
-    table.add("k1*", f"2.19.1 ({params})", f["k1"], o.k1, 0.5, note="thesis reads the rounded point")
-    table.add("k2*", "2.19.1", f["k2"], o.k2, 0.5)
+    o = optimal_sample(f.delta_q, *f.variances, delta)
+    params = f"ΔQ={f.delta_q:g}, V={f.variances}"
+    table.add("k1*", f"2.19.1 ({params})", f.k1, o.k1, 0.5, note="thesis reads the rounded point")
+    table.add("k2*", "2.19.1", f.k2, o.k2, 0.5)
     g = thesis.FIG_2_20
-    dq = g["means"][0] - g["means"][1]
-    o2 = optimal_sample(dq, *g["variances"], delta)
-    table.add("k1*", f"2.20.1 (ΔQ={dq:.2f}, V={g['variances']})", g["k1"], o2.k1, 0.5)
-    table.add("k2*", "2.20.1", g["k2"], o2.k2, 0.5, note="equal variances give k1* = k2*")
+    o2 = optimal_sample(g.delta_q, *g.variances, delta)
+    table.add("k1*", f"2.20.1 (ΔQ={g.delta_q:.2f}, V={g.variances})", g.k1, o2.k1, 0.5)
+    table.add("k2*", "2.20.1", g.k2, o2.k2, 0.5, note="equal variances give k1* = k2*")
     return table
 
 
@@ -349,9 +348,10 @@ def path_table(setting, seed: int, rr: int, eta: int, delta: float, horizon: int
     for fig, kind in (("2.20.1", "population"), ("2.20.2", "sample")):
         lines = []
         for label, e in (("UCB", 0), (f"{eta}-UCB", eta)):
-            kp = k_path(setting, eta=e, seed=seed, rr=rr, delta=delta, horizon=horizon, variances=kind)
+            kp = k_path(setting, eta=e, seed=seed, rr=rr, delta=delta, horizon=horizon,
+                        variances=kind)  # type: ignore[arg-type]
             stop = kp.t_reach or horizon
-            ref = thesis.FIG_2_20[kind]["ucb" if e == 0 else "eta4"] if e in (0, 4) else None
+            ref = thesis.FIG_2_20_PATHS[kind]["ucb" if e == 0 else "eta4"] if e in (0, 4) else None
             table.add(label, f"{kind} ({fig})", sum(ref) if ref else None, kp.t_reach,
                       note=f"ours at (k1, k2) = ({kp.k[stop - 1, a1]}, {kp.k[stop - 1, a2]})"
                       + (f", thesis {ref}" if ref else "") + "; one seeded path")
@@ -557,7 +557,7 @@ def _rep_2_20(ctx: RunContext) -> list[ComparisonTable]:
     from learners.convergence.engine import BanditSetting
 
     g = thesis.FIG_2_20
-    setting = BanditSetting.of(g["means"], [math.sqrt(v) for v in g["variances"]])
+    setting = BanditSetting.of(g.means, [math.sqrt(v) for v in g.variances])
     out = ctx.out / "bandit"
     table, _ = path_table(setting, ctx.seed, 2, 4, 0.05, 1000, out)
     tables = [table]

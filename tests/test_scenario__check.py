@@ -146,3 +146,14 @@ def test_check__long_generated_track_is_valid(capsys, tmp_path):
     status, out, err = check(capsys, tmp_path, zigzag_track(40))
     assert (status, err) == (0, [])
     assert "40 pieces (20 straight, 10 left bends, 10 right bends)" in out
+
+
+def test_check__a_folder_checks_every_file_under_it(capsys, tmp_path):
+    from sim.scenarios import shipped_dir
+
+    assert main(["scenario", "check", str(shipped_dir())]) == 0
+    out = capsys.readouterr().out.splitlines()
+    total = len(list(shipped_dir().rglob("*.toml")))
+    assert out[-1] == f"{total} of {total} files ok"
+    assert main(["scenario", "check", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == f"steer: error: {tmp_path}: no .toml files in this folder\n"

@@ -53,7 +53,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    run_check, description="Load and validate scenario files. On success print a one-screen "
                    "summary of each; otherwise print every problem as FILE:LINE: key: what is wrong "
                    "and exit with status 2.")
-    p.add_argument("files", nargs="+", metavar="FILE", help="TOML file, or the stem of a shipped scenario")
+    p.add_argument("files", nargs="+", metavar="FILE",
+                   help="TOML file, folder of them, or the stem of a shipped scenario")
     _kind_option(p)
     p = subcommand(scen, "preview", "draw a track or rig as a PNG", run_preview)
     p.add_argument("file", metavar="FILE", help="TOML file, or the stem of a shipped scenario")
@@ -93,8 +94,9 @@ def run_check(args: argparse.Namespace) -> int:
 
     kinds = spec_kinds()
     failed = 0
-    for name in args.files:
-        checked = check_file(locate(name), kinds, args.kind)
+    paths = [p for name in args.files for p in expand(locate(name))]
+    for path in paths:
+        checked = check_file(path, kinds, args.kind)
         lines: list[str] = []
         if not checked.problems:
             try:
@@ -109,9 +111,19 @@ def run_check(args: argparse.Namespace) -> int:
         say(f"{checked.path}: ok ({checked.kind})")
         for line in lines:
             say(f"  {line}")
-    if len(args.files) > 1:
-        say(f"{len(args.files) - failed} of {len(args.files)} files ok")
+    if len(paths) > 1:
+        say(f"{len(paths) - failed} of {len(paths)} files ok")
     return 2 if failed else 0
+
+
+def expand(path: Path) -> list[Path]:
+    """A folder stands for every TOML file under it (sorted); a file for itself."""
+    if path.is_dir():
+        found = sorted(path.rglob("*.toml"))
+        if not found:
+            raise InputError(f"{path}: no .toml files in this folder")
+        return found
+    return [path]
 
 
 def load_checked(name: str, kind: str | None = None):  # noqa: ANN201 - (Checked, kinds)

@@ -162,8 +162,15 @@ class UCB(Greedy):
                 for q, k in zip(agent._rows[state], counts, strict=True)]
 
     def select(self, agent: SarsaAgent, state: int, rng: np.random.Generator) -> int:
-        """UCB action of ``state``."""
-        return argmax_random(self.scores(agent, state), self.uniforms.buffer(rng))
+        """UCB action of ``state`` (unplayed actions first, at random among them)."""
+        counts = agent.visits(state)
+        buf = self.uniforms.buffer(rng)
+        if 0 in counts:
+            return argmax_random([k == 0 for k in counts], buf)
+        log_term = self.c * math.log((agent.updates if self.clock == "global" else sum(counts)) + 1)
+        sqrt = math.sqrt
+        scores = [q + sqrt(log_term / k) for q, k in zip(agent._rows[state], counts, strict=True)]
+        return argmax_random(scores, buf)
 
 
 class EtaUCB(UCB):

@@ -73,7 +73,9 @@ class Strip:
         self.surface.fill(style.PANEL)
         w, h = size
         fs = max(10, round(13 * ren.factor))
-        self.label_w = ren.text("episode length", fs, style.MUTED).get_width() + 10
+        self.fs = fs
+        widest = f"episode {self.last + 1} of {self.last + 1}"
+        self.label_w = max(ren.text(t, fs, style.INK).get_width() for t in ("episode length", widest)) + 12
         self.x0, self.x1, self.y0, self.y1 = self.label_w, w - 8, 6, h - 6
         self.top = max(max(lengths, default=1), 1)
         pg.draw.line(self.surface, style.GRID_MAJOR, (0, 0), (w, 0))
@@ -100,6 +102,8 @@ class Strip:
         pg = self.ren.pg
         pg.draw.line(target, style.INK, (x, pos[1] + 2), (x, pos[1] + self.size[1] - 2), 1)
         pg.draw.polygon(target, style.INK, [(x - 4, pos[1] + 1), (x + 4, pos[1] + 1), (x, pos[1] + 6)])
+        label = self.ren.text(f"episode {episode} of {self.last + 1}", self.fs, style.INK)
+        target.blit(label, (pos[0] + 6, pos[1] + self.size[1] - label.get_height() - 4))  # type: ignore[attr-defined]
 
 
 def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] | None = None,

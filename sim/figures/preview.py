@@ -34,8 +34,7 @@ def track_preview(track: Any, path: str | Path, *, title: str = "") -> Path:
     fig, ax = new_figure(figsize=(7.0, 6.0))
     left, right = track.kerb("left"), track.kerb("right")
     ring = np.asarray(left + right[::-1])
-    if not track.closed:
-        ax.fill(ring[:, 0], ring[:, 1], color="#9e9e9e", alpha=0.35, lw=0, zorder=1)
+    ax.fill(ring[:, 0], ring[:, 1], color="#9e9e9e", alpha=0.35, lw=0, zorder=1)  # a ring when closed
     _kerb_line(ax, left, track.width)
     _kerb_line(ax, right, track.width)
     s = np.linspace(0.0, track.length, max(2, int(track.length / (track.width / 4)) + 1))

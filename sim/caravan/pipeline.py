@@ -131,11 +131,13 @@ def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]],
 def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model: str | None = None,
           rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
           epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
+          validation_films: Sequence[str] = ("mp4",),
           progress: Callable[[int, int], None] | None = None) -> Outcome:
     """``steer caravan learn``: learn, validate every epoch, keep the chosen epoch's policy and media.
 
     The learning film is written in every format of ``films``; the validation film of the chosen
-    policy as MP4 only (``steer caravan validate`` writes both).
+    policy in those of ``validation_films`` that are also in ``films`` (MP4 by default, to keep
+    the default run short; ``steer caravan validate`` writes both).
     """
     out = Outcome()
     learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs, episodes=episodes,  # type: ignore[arg-type]
@@ -152,7 +154,8 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
         kept = X.replay(learned, chosen, set(_sample(kept)))
     out.learned, out.shares, out.chosen = learned, shares, kept
     out.paths += write_epoch(learned, kept, out_dir, out, films)
-    validation_outputs(rig, exp, kept.policy, "physics", out_dir, out, [f for f in films if f == "mp4"])
+    validation_outputs(rig, exp, kept.policy, "physics", out_dir, out,
+                       [f for f in films if f in validation_films])
     return out
 
 

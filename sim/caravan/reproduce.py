@@ -195,6 +195,6 @@ def demo(ctx: RunContext) -> list[Path]:
     """A short learn + validate on physics (``caravan_demo.toml``) with films and figures."""
     rig, exp = pipeline.setup(DEMO_EXPERIMENT)
     out_dir = Path(ctx.out) / "caravan"
-    outcome = pipeline.learn(rig, exp, seed=ctx.seed, out_dir=out_dir)
+    outcome = pipeline.learn(rig, exp, seed=ctx.seed, out_dir=out_dir, validation_films=("mp4", "gif"))
     pipeline.finish(outcome, out_dir, f"caravan demo (seed {ctx.seed})")
     return outcome.paths

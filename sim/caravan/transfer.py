@@ -42,9 +42,9 @@ def run(experiment: str, rig_name: str | None, *, seed: int, out_dir: Path, rule
                          f"{exp.validate_steps} steps, thesis 29/36)",
                          [f"learnt on {a}" for a in MODELS], [f"validated on {b}" for b in MODELS], cells,
                          "")
-    gap = np.mean(table["kinematic", "physics"]) - np.mean(table["kinematic", "kinematic"])
-    text += (f"\nA kinematic policy moved to physics changes its mean by {gap:+.2f} starts; the rigid-body "
-             f"rig agrees with (A2.5.1) within 0.1°, the move-then-turn model within about 0.5° in the "
-             f"learning range, so the two models share their policies.\n")
+    to_phys = np.mean(table["kinematic", "physics"]) - np.mean(table["kinematic", "kinematic"])
+    to_kin = np.mean(table["physics", "kinematic"]) - np.mean(table["physics", "physics"])
+    text += (f"\nMoving a policy learnt on the kinematic model to physics changes its mean by {to_phys:+.2f} "
+             f"starts; moving one learnt on physics to the kinematic model, by {to_kin:+.2f}.\n")
     atomic.write_text(out_dir / "transfer.md", text)
     return text

@@ -135,7 +135,7 @@ class Grid:
         self._strides = tuple(reversed(strides))
         self._plan = tuple((list(a.edges), a.cells, s) for a, s in zip(self.axes, self._strides, strict=True))
         if len(self.axes) == 2:
-            self.index = self._fast_index2()  # type: ignore[method-assign]
+            self.index = self._fast_index2()  # type: ignore[method-assign, assignment]
 
     def _fast_index2(self) -> Callable[[Sequence[float]], int]:
         """A closure doing :meth:`index` for two variables (the caravan's and the race's case)."""
@@ -147,7 +147,7 @@ class Grid:
         def index2(values: Sequence[float]) -> int:
             kind = type(values)
             if kind is ndarray:
-                values = values.tolist()  # type: ignore[union-attr]
+                values = values.tolist()  # type: ignore[attr-defined]
             elif kind is not list:
                 values = list(values)
             i = bisect_right(e0, values[0])

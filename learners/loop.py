@@ -159,7 +159,7 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
     seed = int(rng.integers(0, 2**31 - 1)) if env_seed is None else int(env_seed)
     stopped = None
     for ep in range(episodes):
-        frames = [] if keep is not None and keep(ep) else None
+        frames: list | None = [] if keep is not None and keep(ep) else None
         length, ret, outcome = run_episode(env, agent, grid, rng, max_steps=max_steps, visits=visits,
                                            options=_options(reset_options, ep),
                                            seed=seed if ep == 0 else None, frames=frames)

@@ -71,7 +71,7 @@ class SarsaAgent:
         self.targets.count = self.n  # one update = one TD target: the counts are the same array
         self.updates = 0
         self.pending: tuple[int, int] | None = None
-        self._q = memoryview(self.q).cast("B").cast("d")
+        self._q = memoryview(self.q).cast("B").cast("d")  # type: ignore[arg-type]
         self.q.flags.writeable = False  # written only through update() / set_q(), which keep _rows in step
         self._rows: list[list[float]] = self.q.tolist()
         self._best: list[int] = [-1] * self.n_states  # unique argmax of each row, -1: tied or unknown
@@ -79,9 +79,9 @@ class SarsaAgent:
         if not getattr(rule, "uses_visits", True) and hasattr(rule, "bind"):
             # ε-greedy and greedy never read n(s, a): a closure over this agent saves two calls a step
             self.select_action = rule.bind(self)  # type: ignore[method-assign]
-        self._n = memoryview(self.n).cast("B").cast("q")
-        self._tm = memoryview(self.targets.mean).cast("B").cast("d")
-        self._ts = memoryview(self.targets.ssd).cast("B").cast("d")
+        self._n = memoryview(self.n).cast("B").cast("q")  # type: ignore[arg-type]
+        self._tm = memoryview(self.targets.mean).cast("B").cast("d")  # type: ignore[arg-type]
+        self._ts = memoryview(self.targets.ssd).cast("B").cast("d")  # type: ignore[arg-type]
 
     def q_row(self, state: int) -> list[float]:
         """Q(state, ·) as a new list of floats."""

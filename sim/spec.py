@@ -154,7 +154,7 @@ def from_mapping(cls: type, data: Any, *, source: str = "<dict>", text: str | No
     ``text`` (the TOML source) gives line numbers; ``base`` is the folder that relative file
     references (``param(ref=...)``) are resolved against.
     """
-    loader = _Loader(source, key_lines(text) if text else {}, base)
+    loader = _Loader(source, text, base)
     loader.default_line = 1 if text is not None else 0
     value = loader.convert(cls, data, "", None)
     if loader.problems:
@@ -165,13 +165,16 @@ def from_mapping(cls: type, data: Any, *, source: str = "<dict>", text: str | No
 class _Loader:
     """Converts nested TOML data, recording problems instead of stopping at the first."""
 
-    def __init__(self, source: str, lines: dict[str, int], base: Path | None) -> None:
-        self.source, self.lines, self.base = source, lines, base
+    def __init__(self, source: str, text: str | None, base: Path | None) -> None:
+        self.source, self.text, self.base = source, text, base
+        self._lines: dict[str, int] | None = None  # scanned from the text at the first problem
         self.problems: list[Problem] = []
         self.default_line = 0
 
     def fail(self, key: str, message: str) -> object:
-        self.problems.append(Problem(self.source, line_of(self.lines, key, self.default_line), key, message))
+        if self._lines is None:
+            self._lines = key_lines(self.text) if self.text else {}
+        self.problems.append(Problem(self.source, line_of(self._lines, key, self.default_line), key, message))
         return _BAD
 
     def convert(self, tp: Any, value: Any, key: str, meta: Mapping | None) -> Any:
@@ -257,7 +260,7 @@ class _Loader:
         if all(dataclasses.is_dataclass(a) for a in arms):
             return self.tagged(arms, value, key)
         for arm in arms:  # scalar unions: the first arm that takes the value without complaint
-            trial = _Loader(self.source, self.lines, self.base)
+            trial = _Loader(self.source, None, self.base)  # its problems are discarded: no lines
             trial.default_line = self.default_line
             converted = trial.convert(arm, value, key, meta)
             if not trial.problems:

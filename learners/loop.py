@@ -16,7 +16,7 @@ import numpy as np
 from learners.aggregation import Grid
 from learners.errors import InputError
 from learners.sarsa import SarsaAgent
-from learners.state_convergence import aggregate_p21, p21_per_state, visit_distribution
+from learners.state_convergence import THRESHOLD, aggregate_p21, p21_per_state, visit_distribution
 
 ResetOptions = Mapping[str, Any] | Callable[[int], Mapping[str, Any]] | None
 
@@ -47,6 +47,8 @@ class LearningRecord:
         trajectories: episode → snapshots (reset's first) for the kept episodes.
         stopped_at: episode after which P̄21 reached ``stop_p21`` (None if it never did).
         p21_states: P21(s) per state at the end of learning (S,) (5.6 listing).
+        converged_at: episode after which P21(s) first exceeded 0.95, per state (S,); -1 never.
+            Like the listing's conv(s), it stays marked even if P21(s) later falls back.
     """
 
     lengths: np.ndarray
@@ -58,6 +60,7 @@ class LearningRecord:
     trajectories: dict[int, list] = field(default_factory=dict)
     stopped_at: int | None = None
     p21_states: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    converged_at: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @property
     def episodes(self) -> int:
@@ -75,6 +78,7 @@ class LearningRecord:
             "outcomes": list(self.outcomes), "visits": self.visits.tolist(),
             "q_zero_share": self.q_zero_share.tolist(), "p21_bar": self.p21_bar.tolist(),
             "stopped_at": self.stopped_at, "p21_states": self.p21_states.tolist(),
+            "converged_at": self.converged_at.tolist(),
             "trajectories": {str(k): [snap(s) for s in v] for k, v in sorted(self.trajectories.items())},
         }
 
@@ -158,6 +162,7 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
     trajectories: dict[int, list] = {}
     seed = int(rng.integers(0, 2**31 - 1)) if env_seed is None else int(env_seed)
     stopped = None
+    converged_at = np.full(agent.n_states, -1, dtype=np.int64)
     for ep in range(episodes):
         frames: list | None = [] if keep is not None and keep(ep) else None
         length, ret, outcome = run_episode(env, agent, grid, rng, max_steps=max_steps, visits=visits,
@@ -169,6 +174,7 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
         outcomes.append(outcome)
         zero[ep] = np.count_nonzero(agent.q == 0.0) / agent.q.size
         p21_s = p21_per_state(agent)
+        converged_at[(converged_at < 0) & (p21_s > THRESHOLD)] = ep
         bar[ep] = aggregate_p21(p21_s, visit_distribution(visits))
         if on_episode is not None:
             on_episode(ep, EpisodeResult(ep, length, ret, outcome, float(bar[ep]), float(zero[ep])))
@@ -177,7 +183,7 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
             break
     n = len(outcomes)
     return LearningRecord(lengths[:n], returns[:n], outcomes, visits, zero[:n], bar[:n],
-                          trajectories, stopped, p21_s)
+                          trajectories, stopped, p21_s, converged_at)
 
 
 @dataclass

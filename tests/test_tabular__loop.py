@@ -32,6 +32,9 @@ def test_tabular__record_shapes_and_outcomes():
     assert [s[0] for s in seen] == list(range(40)) and [s[1] for s in seen] == rec.lengths.tolist()
     assert rec.q_zero_share[0] >= rec.q_zero_share[-1]
     assert rec.p21_states.shape == (6,) and rec.p21_states[[0, 5]].tolist() == [0.0, 0.0]
+    assert rec.converged_at[[0, 5]].tolist() == [-1, -1]
+    now = rec.p21_states > 0.95
+    assert np.all(rec.converged_at[now] >= 0) and np.all(rec.converged_at <= 39)
     d = rec.to_dict()
     assert d["lengths"] == rec.lengths.tolist() and list(d["trajectories"]) == ["0", "39"]
 

@@ -50,7 +50,9 @@ class SarsaAgent:
         n: n(s, a), number of updates of each pair, int64 (S, A).
         targets: running mean/variance of the TD targets r + γ·Q(s', a') per pair (2.12.3);
             ``targets.count`` is the same array as ``n``. With α = 1/n, Q(s, a) is exactly the
-            mean of its TD targets.
+            mean of its TD targets, so s²_μ = s²/n is the variance of Q itself. (The 5.6 listing
+            puts the reward r in place of the target in its sum-of-squares line; with γ > 0 that
+            is not the spread of the values Q averages, so the targets are used here.)
         updates: total number of updates u (the UCB clock of the 5.6 listing).
     """
 

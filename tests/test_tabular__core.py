@@ -5,6 +5,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from learners.aggregation import ActionSet, Axis, Grid
 from learners.errors import InputError
@@ -175,3 +177,24 @@ def test_tabular__policy_provenance_hash():
     assert meta["scenario"] == "oval" and meta["seed"] == 7 and meta["rule"] == "ucb"
     assert meta["scenario_sha256"] == hashlib.sha256(b"a = 1\n").hexdigest()
     assert provenance("oval", 7, b"a = 1\n") == {k: meta[k] for k in ("scenario", "seed", "scenario_sha256")}
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.floats(-50, 50), min_size=3, max_size=7, unique=True), st.booleans(), st.booleans(),
+       st.lists(st.floats(-80, 80), min_size=2, max_size=2), st.sampled_from([1, 2, 3]))
+def test_tabular__grid_index_matches_numpy(edges, open_lo, open_hi, point, n_axes):
+    edges = sorted(edges)
+    edges = ([-INF] if open_lo else []) + edges + ([INF] if open_hi else [])
+    axes = [Axis(f"x{k}", "m", tuple(edges)) for k in range(n_axes)]
+    values = (point * 2)[:n_axes]
+    cells = len(edges) - 1
+    raw = [int(np.searchsorted(edges, v, side="right")) - 1 for v in values]
+    for outside in ("clip", "report"):
+        g = Grid(axes, outside)
+        inside = all(0 <= i < cells for i in raw)
+        if outside == "report" and not inside:
+            assert g.index(np.array(values)) == -1
+            continue
+        idx = np.ravel_multi_index([min(max(i, 0), cells - 1) for i in raw], g.shape)
+        assert g.index(np.array(values)) == g.index(list(values)) == idx
+        assert g.index(g.midpoint(idx)) == idx

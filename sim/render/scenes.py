@@ -191,6 +191,7 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     grab = Grabber(pg, raw)
     longest = max((len(s) for _, s in runs), default=1)
     stride, hold = frame_plan([longest], fps, max_frames)
+    hold = hold if max_frames is not None else max(hold, round(1.5 * fps))  # time to read outcomes
     head = title or f"{scene.name}: validation, {outcome_summary(runs)}"
     fs = max(9, round(12 * ren.factor * max(cols, rows) ** 0.5))
     picks = _picks(longest, stride)

@@ -11,12 +11,13 @@ import matplotlib
 matplotlib.use("Agg")
 
 from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
 import matplotlib.pyplot as plt  # noqa: E402
 
 from sim.atomic import atomic_path  # noqa: E402
 
-STYLE = {
+STYLE: dict[str, object] = {
     "figure.figsize": (7.0, 4.5),
     "figure.dpi": 110,
     "axes.grid": True,
@@ -36,12 +37,12 @@ plt.rcParams.update(STYLE)
 __all__ = ["plt", "save", "new_figure"]
 
 
-def new_figure(**kwargs: object):  # noqa: ANN201 - matplotlib types
+def new_figure(**kwargs: Any) -> tuple[Any, Any]:
     """A new (figure, axes) pair in the shared style."""
-    return plt.subplots(**kwargs)  # type: ignore[arg-type]
+    return plt.subplots(**kwargs)
 
 
-def save(fig, path: str | Path) -> Path:  # noqa: ANN001
+def save(fig: Any, path: str | Path) -> Path:
     """Save ``fig`` as PNG atomically (no metadata, so bytes are reproducible); close it."""
     target = Path(path)
     with atomic_path(target) as tmp:

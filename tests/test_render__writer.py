@@ -73,3 +73,12 @@ def test_render__animations_and_still(tmp_path):
     assert iio.imread(gif).shape[1:3] == (120, 160)
     png = overlay_still(scene, eps, tmp_path / "still.png", size=(300, 200))
     assert iio.imread(png).shape == (200, 300, 3)
+
+
+def test_render__same_record_same_file_bytes(tmp_path):
+    scene = caravan_scene()
+    eps = [(0, caravan_run(10)), (2, caravan_run(10, gain=2.0))]
+    for suffix in (".mp4", ".gif"):
+        a = animate_learning(scene, eps, tmp_path / f"a{suffix}", size=(160, 120))
+        b = animate_learning(scene, eps, tmp_path / f"b{suffix}", size=(160, 120))
+        assert a.read_bytes() == b.read_bytes()

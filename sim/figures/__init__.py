@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from sim.atomic import atomic_path  # noqa: E402
 
-STYLE: dict[str, object] = {
+STYLE: dict[str, Any] = {
     "figure.figsize": (7.0, 4.5),
     "figure.dpi": 110,
     "axes.grid": True,
@@ -32,7 +32,7 @@ STYLE: dict[str, object] = {
     # Stable bytes for the same data: no timestamps or software tags in the PNG.
     "svg.hashsalt": "steer",
 }
-plt.rcParams.update(STYLE)
+plt.rcParams.update(STYLE)  # type: ignore[arg-type]
 
 __all__ = ["plt", "save", "new_figure"]
 

@@ -51,8 +51,11 @@ def make_env(rig: RigSpec, exp: ExperimentSpec, model: Model | None = None,
 def rule_of(exp: ExperimentSpec, rule: str | None = None):
     """The selection rule object (ε for ε-greedy, η for η-UCB)."""
     name = rule or exp.rule
-    params = {"egreedy": {"epsilon": exp.epsilon}, "eta-ucb": {"eta": int(exp.eta)}}.get(name, {})
-    return make_rule(name, **params)
+    if name == "egreedy":
+        return make_rule(name, epsilon=exp.epsilon)
+    if name == "eta-ucb":
+        return make_rule(name, eta=exp.eta)
+    return make_rule(name)
 
 
 @dataclass
@@ -163,7 +166,7 @@ def _epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.Gener
 
     def episode_done(ep: int, result) -> None:
         if result.outcome == "jack-knife":
-            arrivals[grid.index(env.observation())] += 1
+            arrivals[grid.index(env.observation().tolist())] += 1
         if done is not None:
             done(ep)
 
@@ -214,7 +217,7 @@ def greedy(policy: Policy) -> Callable[[np.ndarray], int]:
     grid, rows = policy.grid, policy.q.tolist()
 
     def act(obs: np.ndarray) -> int:
-        row = rows[grid.index(obs)]
+        row = rows[grid.index(obs.tolist())]
         return row.index(max(row))
     return act
 

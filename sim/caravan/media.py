@@ -15,7 +15,8 @@ from learners.loop import ValidationRun
 from sim.caravan.experiment import Epoch, Learned, Start
 from sim.snapshot import Scene, Snapshot
 
-FILM = {"mp4": {"size": (640, 480), "max_frames": 600}, "gif": {"size": (480, 360), "max_frames": 240}}
+FILM_SIZE = {"mp4": (640, 480), "gif": (480, 360)}  # [px]
+FILM_FRAMES = {"mp4": 600, "gif": 240}  # at most, at 30 frames/s
 
 
 def learning_figures(learned: Learned, epoch: Epoch, out: Path) -> list[Path]:
@@ -57,7 +58,7 @@ def learning_films(scene: Scene, epoch: Epoch, out: Path, formats: Sequence[str]
     paths = []
     for fmt in formats:
         paths.append(animate_learning(scene, episodes, out / f"learning.{fmt}", lengths=lengths, title=title,
-                                      **FILM[fmt]))
+                                      size=FILM_SIZE[fmt], max_frames=FILM_FRAMES[fmt]))
     runs = [(f"episode {ep}", snaps) for ep, snaps in episodes]
     paths.append(save_record(out / "learning.record.json.gz", "learning", scene, runs,
                              {"task": "caravan", "epoch": epoch.index, "lengths": lengths}))
@@ -82,7 +83,7 @@ def validation_media(scene: Scene, starts: Sequence[Start], runs: Sequence[Valid
     labelled: list[tuple[str, list[Snapshot]]] = [(run_label(s, r), r.trajectory)
                                                   for s, r in zip(starts, runs, strict=True)]
     paths = [animate_validation(scene, labelled, out / f"validation.{fmt}", layout=layout, title=title,
-                                **FILM[fmt]) for fmt in formats]
+                                size=FILM_SIZE[fmt], max_frames=FILM_FRAMES[fmt]) for fmt in formats]
     paths.append(save_record(out / "validation.record.json.gz", "validation", scene, labelled,
                              {"task": "caravan"}))
     return paths

@@ -113,7 +113,7 @@ def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]],
     rig, exp = learned.rig, learned.exp
     starts = X.starts_of(exp)
     counts = np.sum([[r.outcome == "jack-knife" for r in epoch] for epoch in runs], axis=0)
-    failing = sorted(np.nonzero(counts)[0], key=lambda k: (-counts[k], starts[k].thesis))
+    failing = sorted((int(k) for k in np.nonzero(counts)[0]), key=lambda k: (-counts[k], starts[k].thesis))
     hopeless = [k for k in range(len(starts)) if X.hopeless(rig, exp, starts[k])]
     out.say(f"starts that no steering can save (strongest correcting nudges jack-knife too): "
             f"{', '.join(f's0 {starts[k].thesis}' for k in hopeless) or 'none'}")

@@ -152,7 +152,8 @@ def bench(quick: bool) -> list[BenchRow]:
     n = 3000 if quick else 30000
     env = CaravanEnv(rig, nudges=exp.actions)
     kin = CaravanEnv(rig, model="kinematic", nudges=exp.actions)
-    raw = _rate(lambda: [env.rig.space.step(rig.substep_dt) for _ in range(rig.substeps)], n)
+    space = env.rig.space  # type: ignore[union-attr]
+    raw = _rate(lambda: [space.step(rig.substep_dt) for _ in range(rig.substeps)], n)
     rows = [BenchRow("caravan rig.step (physics, cffi loop)", _rate(lambda: env.rig.step(0.05), n), "steps/s",
                      f"raw space.step × {rig.substeps}", raw, "ratio ≥ 0.25", None),
             BenchRow("caravan env.step (physics, no snapshot)", _env_rate(env, n, False), "steps/s",

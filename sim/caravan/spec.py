@@ -97,7 +97,7 @@ class ExperimentSpec:
                                        min_items=2)
     rule: RuleName = param("action selection rule", default="egreedy")
     epsilon: float = param("ε of ε-greedy", default=0.2, ge=0, le=1)
-    eta: float = param("η of η-UCB", default=4.0, gt=0)
+    eta: int = param("η of η-UCB (see learners.selection.EtaUCB)", default=4, ge=1)
     gamma: float = param("discount γ", default=0.9, ge=0, le=1)
     epochs: int = param("independent learning epochs", default=15, ge=1)
     episodes: int = param("episodes per epoch", default=100, ge=1)

@@ -93,7 +93,7 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
         fine = f"no jack-knife in {r.length} steps"
         outcome = reasons.get(k, r.outcome if r.outcome == "jack-knife" else fine)
         cells = [str(s.thesis), str(s.index), str(r.length), f"{r.reward:.1f}", str(s.i + 1), str(s.j + 1),
-                 f"{s.phi:g}", f"{s.psi:g}", str(thesis_number(policy, fin)),
+                 f"{s.phi:g}", f"{s.psi:g}", str(thesis_number(policy, fin.tolist())),
                  f"{fin[0]:+.1f}, {fin[1]:+.1f}", f"{distance(s, exp):.2f}", outcome]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

@@ -85,3 +85,23 @@ def test_race__bad_width_is_exit_2(tmp_path, capsys):
     path.write_text('kind = "track"\nwidth = 0.0\n[[pieces]]\nkind = "straight"\nlength = 1.0\n')
     assert main(["race", "handcrafted", str(path), "--out", str(tmp_path / "o")]) == 2
     assert "width" in capsys.readouterr().err
+
+
+def test_race__handcrafted_command(tmp_path, capsys):
+    assert main(["race", "handcrafted", "--out", str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert "finished 21/25 (84 %)" in text and "s = [1, 2, 24, 25]" in text
+    for name in ("fig_5_5_1.png", "fig_5_5_2.png", "fig_5_5_3.png", "tables.md"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_race__experiment_spec_rejects_tunnelling_and_bad_rule(tmp_path, capsys):
+    path = tmp_path / "exp.toml"
+    path.write_text('kind = "experiment"\ntrack = "thesis"\nsubsteps = 2\nrule = "softmax"\n')
+    assert main(["race", "learn", "thesis", "--experiment", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "rule" in err
+    path.write_text('kind = "experiment"\ntrack = "thesis"\nsubsteps = 2\n')
+    assert main(["race", "learn", "thesis", "--experiment", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "substeps" in err and len(err.strip().splitlines()) == 1

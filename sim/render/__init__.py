@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from sim.render import style
-from sim.render.camera import Camera
+from sim.render.camera import Camera, content_bounds
 from sim.render.draw import Renderer, native_format, overlay_lines, to_array
 from sim.render.scenes import (
     Episodes,
@@ -123,7 +123,7 @@ def animate_validation(scene: Scene, runs: Runs, path: str | Path, *, layout: st
 def overlay_still(scene: Scene, episodes: Episodes, path: str | Path, *,
                   size: tuple[int, int] = (900, 700), title: str = "") -> Path:
     """Thesis Figure 5.7.1's look as a PNG: every episode's path over the scene, coloured by episode."""
-    ren = Renderer(scene, (size[0], size[1]), "fit")
+    ren = Renderer(scene, (size[0], size[1]), "fit", content_bounds(scene, [s for _, s in episodes]))
     surf = ren.pg.Surface(size)
     cam: Camera = ren.layer_cam
     ren.background(surf, cam)

@@ -89,6 +89,23 @@ def follow_scale(scene: Scene, size: tuple[int, int], max_layer_px: int = 3000) 
     return max(fit_scale, min(want, cap))
 
 
+def content_bounds(scene: Scene, runs: Sequence[Sequence[Snapshot]]) -> Bounds:
+    """What a fit camera should show: the scene's bounds if it has kerbs, else where the runs go.
+
+    A scene without kerbs (the caravan's open yard) is mostly empty ground; fitting the bodies'
+    paths (padded by the vehicle's length) shows the vehicles larger.
+    """
+    points = [(p.x, p.y) for snaps in runs for s in snaps for p in s.poses]
+    if scene.kerbs or not points:
+        return scene.bounds
+    xs, ys = [x for x, _ in points], [y for _, y in points]
+    pad = 0.6 * vehicle_extent(scene)
+    cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+    hw = max((max(xs) - min(xs)) / 2 + pad, pad * 2)
+    hh = max((max(ys) - min(ys)) / 2 + pad, pad * 1.5)
+    return (cx - hw, cy - hh, cx + hw, cy + hh)
+
+
 def focus(snapshot: Snapshot) -> tuple[float, float]:
     """The point a follow camera centres on: mean of the body reference points [m]."""
     n = max(len(snapshot.poses), 1)

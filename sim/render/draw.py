@@ -28,9 +28,11 @@ class Renderer:
         scene: what does not move.
         view: (width, height) of the scene view [px].
         camera: ``"fit"`` (whole scene) or ``"follow"`` (centred on the vehicle).
+        bounds: what ``"fit"`` shows [m] (default: the scene's bounds).
     """
 
-    def __init__(self, scene: Scene, view: tuple[int, int], camera: str = "fit") -> None:
+    def __init__(self, scene: Scene, view: tuple[int, int], camera: str = "fit",
+                 bounds: tuple[float, float, float, float] | None = None) -> None:
         if camera not in CAMERAS:
             raise ValueError(f"camera must be one of {CAMERAS}, got {camera!r}")
         self.pg = load()
@@ -39,7 +41,7 @@ class Renderer:
         self._fonts: dict[int, Any] = {}
         self._text: dict[tuple[str, int, tuple[int, int, int]], Any] = {}
         if camera == "fit":
-            self.layer_cam = fit(scene.bounds, view)
+            self.layer_cam = fit(bounds or scene.bounds, view)
         else:
             scale = follow_scale(scene, view)
             xmin, ymin, xmax, ymax = scene.bounds

@@ -8,6 +8,7 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 
 from sim.render import style
+from sim.render.camera import content_bounds
 from sim.render.draw import Grabber, Renderer, overlay_lines
 from sim.snapshot import Scene, Snapshot
 
@@ -119,7 +120,7 @@ def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] 
     w, h = size
     strip_h = max(36, round(0.14 * h))
     view = (w, h - strip_h)
-    ren = Renderer(scene, view, camera)
+    ren = Renderer(scene, view, camera, content_bounds(scene, [s for _, s in episodes]))
     pg = ren.pg
     frame = pg.Surface(size)
     grab = Grabber(pg, raw)
@@ -182,10 +183,11 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     """Every validation run at once, as a grid of small views playing in step."""
     w, h = size
     head_h = max(18, round(0.05 * h))
-    xmin, ymin, xmax, ymax = scene.bounds
+    bounds = content_bounds(scene, [s for _, s in runs])
+    xmin, ymin, xmax, ymax = bounds
     cols, rows = grid_shape(len(runs), (w, h - head_h), max(xmax - xmin, 1e-9) / max(ymax - ymin, 1e-9))
     cw, ch = w // cols, (h - head_h) // rows
-    ren = Renderer(scene, (cw - 2, ch - 2), camera)
+    ren = Renderer(scene, (cw - 2, ch - 2), camera, bounds)
     pg = ren.pg
     frame = pg.Surface(size)
     grab = Grabber(pg, raw)
@@ -222,7 +224,7 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
                         camera: str = "fit", max_frames: int | None = None,
                         title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
     """The validation runs one after another; earlier paths stay, faded (thesis Figure 5.7.3)."""
-    ren = Renderer(scene, size, camera)
+    ren = Renderer(scene, size, camera, content_bounds(scene, [s for _, s in runs]))
     pg = ren.pg
     frame = pg.Surface(size)
     grab = Grabber(pg, raw)

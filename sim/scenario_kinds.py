@@ -8,14 +8,13 @@ with a ``kind`` field typed ``Literal["<kind>"]`` reads files of that kind.
 
 from __future__ import annotations
 
-import dataclasses
 import importlib
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from sim.spec import Problem, ScenarioError, fields_of, from_mapping, read_toml, show
+from sim.spec import Problem, ScenarioError, fields_of, from_mapping, is_spec, read_toml, show
 from sim.spec_lines import key_lines, line_of
 
 SPEC_MODULES = ("sim.track.spec", "sim.caravan.spec", "sim.race.spec")
@@ -46,7 +45,7 @@ def _nested(cls: type) -> set[type]:
     stack = [tp for _, tp in fields_of(cls)]
     while stack:
         tp = stack.pop()
-        if dataclasses.is_dataclass(tp) and tp not in out:
+        if is_spec(tp) and tp not in out:
             out.add(tp)
             stack += [t for _, t in fields_of(tp)]
         stack += [a for a in typing.get_args(tp) if isinstance(a, type) or typing.get_origin(a)]
@@ -54,7 +53,7 @@ def _nested(cls: type) -> set[type]:
 
 
 def _kind_of(value: Any) -> str | None:
-    if not (isinstance(value, type) and dataclasses.is_dataclass(value)):
+    if not is_spec(value):
         return None
     try:
         types = dict((f.name, tp) for f, tp in fields_of(value))

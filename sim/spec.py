@@ -29,7 +29,7 @@ import types
 import typing
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Literal, NamedTuple, Union
+from typing import Any, Literal, NamedTuple, TypeGuard, Union
 
 from learners.errors import InputError
 from sim.spec_lines import key_lines, line_of
@@ -90,9 +90,18 @@ def param(doc: str, unit: str = "", *, default: Any = MISSING, gt: float | None 
     return dataclasses.field(default=default, metadata=meta)
 
 
+def is_spec(tp: Any) -> TypeGuard[type]:
+    """Whether ``tp`` is a spec class (a dataclass type, not an instance)."""
+    return isinstance(tp, type) and dataclasses.is_dataclass(tp)
+
+
+def fields_of(cls: Any) -> tuple[tuple[dataclasses.Field, Any], ...]:
+    """(field, resolved type) pairs of a spec class, in declaration order (cached per class)."""
+    return _fields(cls)
+
+
 @functools.cache
-def fields_of(cls: type) -> tuple[tuple[dataclasses.Field, Any], ...]:
-    """(field, resolved type) pairs of a spec class, in declaration order."""
+def _fields(cls: Any) -> tuple[tuple[dataclasses.Field, Any], ...]:
     hints = typing.get_type_hints(cls)
     return tuple((f, hints[f.name]) for f in dataclasses.fields(cls) if f.init)
 
@@ -189,7 +198,7 @@ class _Loader:
             return self.fail(key, f"must be one of {', '.join(show(c) for c in choices)}, got {show(value)}")
         if origin is tuple:
             return self.array(typing.get_args(tp), value, key, meta or {})
-        if dataclasses.is_dataclass(tp):
+        if is_spec(tp):
             return self.table(tp, value, key)
         return self.scalar(tp, value, key, meta or {})
 
@@ -201,7 +210,8 @@ class _Loader:
         if tp is str:
             if not isinstance(value, str):
                 return self.fail(key, f"expected a string, got {show(value)}")
-            return self.reference(value, key, meta.get("ref")) if meta.get("ref") else value
+            ref = meta.get("ref")
+            return self.reference(value, key, ref) if ref else value
         if tp is int:
             if isinstance(value, bool) or not isinstance(value, int):
                 return self.fail(key, f"expected an integer, got {show(value)}")
@@ -257,7 +267,7 @@ class _Loader:
         arms = [a for a in args if a is not type(None)]
         if len(arms) == 1:
             return self.convert(arms[0], value, key, meta)
-        if all(dataclasses.is_dataclass(a) for a in arms):
+        if all(is_spec(a) for a in arms):
             return self.tagged(arms, value, key)
         for arm in arms:  # scalar unions: the first arm that takes the value without complaint
             trial = _Loader(self.source, None, self.base)  # its problems are discarded: no lines
@@ -404,13 +414,13 @@ def type_name(tp: Any) -> str:
     if origin is tuple:
         args = typing.get_args(tp)
         if len(args) == 2 and args[1] is Ellipsis:
-            tables = [a for a in (typing.get_args(args[0]) or (args[0],)) if dataclasses.is_dataclass(a)]
+            tables = [a for a in (typing.get_args(args[0]) or (args[0],)) if is_spec(a)]
             if tables:
                 return "array of tables " + " or ".join(a.__name__ for a in tables)
             plural = {float: "numbers", int: "integers", bool: "booleans", str: "strings"}
             return f"array of {plural.get(args[0]) or type_name(args[0])}"
         return "array [" + ", ".join(type_name(a) for a in args) + "]"
-    if dataclasses.is_dataclass(tp):
+    if is_spec(tp):
         return f"table {tp.__name__}"
     names = {float: "number", int: "integer", bool: "boolean", str: "string"}
     return names.get(tp, getattr(tp, "__name__", str(tp)))

@@ -8,16 +8,16 @@ import types
 import typing
 from typing import Any, Union
 
-from sim.spec import MISSING, discriminator, fields_of, items_text, range_text, show, type_name
+from sim.spec import MISSING, discriminator, fields_of, is_spec, items_text, range_text, show, type_name
 
 
 def _spec_classes(tp: Any) -> tuple[list[type], bool]:
     """Spec classes inside a field type, and whether they come as an array of tables."""
     origin = typing.get_origin(tp)
-    if dataclasses.is_dataclass(tp):
+    if is_spec(tp):
         return [tp], False
     if origin in (Union, types.UnionType):
-        found = [a for a in typing.get_args(tp) if dataclasses.is_dataclass(a)]
+        found: list[type] = [a for a in typing.get_args(tp) if is_spec(a)]
         if found:
             return found, False
         inner = [_spec_classes(a) for a in typing.get_args(tp) if a is not type(None)]
@@ -33,7 +33,7 @@ def _spec_classes(tp: Any) -> tuple[list[type], bool]:
 def _default(field: dataclasses.Field) -> str:
     if field.default is MISSING and field.default_factory is MISSING:
         return "required"
-    value = field.default if field.default is not MISSING else field.default_factory()
+    value = field.default if field.default is not MISSING else field.default_factory()  # type: ignore[misc,operator]
     if value is None:
         return "absent"
     if dataclasses.is_dataclass(value):

@@ -102,7 +102,10 @@ def run_check(args: argparse.Namespace) -> int:
             try:
                 lines = summary(checked.kind, checked.spec)
             except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback
-                checked.problems = [f"{checked.path}: cannot summarise: {type(error).__name__}: {error}"]
+                from sim.spec import Problem
+
+                checked.problems = [Problem(str(checked.path), 0, "",
+                                            f"cannot summarise: {type(error).__name__}: {error}")]
         if checked.problems:
             failed += 1
             for problem in checked.problems:

@@ -9,14 +9,16 @@ import numpy as np
 
 from sim.race.experiment import Learnt, Validation, greedy_fn, learn, make_env, run_validation
 from sim.race.handcrafted import linear_table, race_grid
-from sim.race.reference import run_handcrafted, write_handcrafted
+from sim.race.reference import reference_runs, run_handcrafted, write_handcrafted
 from sim.race.spec import RaceExperimentSpec, load_experiment
 from sim.race.tables import (
     THESIS_5_5_1,
     THESIS_5_8_3,
     THESIS_CONVERGED,
     THESIS_DIFFERING,
+    THESIS_MEAN_LENGTH,
     THESIS_PLATEAU,
+    THESIS_RARE_PAIRS,
     THESIS_STEPS,
     learnt_cells,
     plateau_episode,
@@ -64,6 +66,13 @@ def reproduce_handcrafted(ctx: RunContext) -> list[ComparisonTable]:
     t2.add("Fig. 5.5.1: Δα* that fail before the first kerb encounter", "Δα* ∈ {6, 9, 12, 15, 18}°, V = 0.7",
            "6", _numbers([n for n, r in result.linear if r in early]),
            verdict=[n for n, r in result.linear if r in early] == [6.0])
+    for radius, substeps in ((0.005, 12), (0.02, 4)):
+        big = replace(spec, car_radius=radius, substeps=substeps)
+        bv = reference_runs(big, track)[1]
+        t2.add(f"car of radius {radius * 1000:g} mm: starts finishing", f"{substeps} substeps", None,
+               bv.finished, verdict=bv.failed == bv.infeasible,
+               note=f"fails at s = {_numbers(bv.failed)}; "
+                    f"infeasible with the radius: {_numbers(bv.infeasible)}")
     t2.notes.append("The thesis's Table 5.5.2 prints ±21°; the nudges of the learning experiments (±20°) are "
                     "used, as R = 0.288 m is quoted for 20°.")
     return [t1, t2]
@@ -151,6 +160,11 @@ def _learning_rows(table: ComparisonTable, rule: str, runs: RuleRuns) -> None:
               plateau if plateau is not None else "never", verdict=plateau is not None)
     table.add(f"{name}: validation finishing (Figs 5.7.3–5.7.4)", "25 midpoints", "21/25 (84 %)", val.share,
               verdict=val.finished >= 20)
+    table.add(f"{name}: validation mean finishing length", "steps", THESIS_MEAN_LENGTH[rule],
+              round(val.mean_length, 1), note="depends on the track length, which the thesis does not print")
+    rare = float(np.mean(learnt.agent.n < 6))
+    table.add(f"{name}: (s, a) pairs visited fewer than 6 times", "share of 75", THESIS_RARE_PAIRS[rule],
+              rare, tolerance=0.1)
 
 
 def _seed_rows(table: ComparisonTable, rule: str, runs: RuleRuns, n: int) -> None:

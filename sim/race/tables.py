@@ -31,6 +31,8 @@ THESIS_DIFFERING = {"egreedy": 4, "ucb": 6}  # Table 5.7.2 cells marked R
 THESIS_5_8_3 = {"egreedy": {"share_above": 0.68, "p21_bar": 0.82416, "episodes": 200, "mean_p21": 0.83864},
                 "ucb": {"share_above": 0.60, "p21_bar": 0.93, "episodes": 300, "mean_p21": 0.90792}}
 THESIS_STEPS = {"egreedy": 9035, "ucb": 6309}  # learning steps over the episodes (5.7)
+THESIS_RARE_PAIRS = {"egreedy": 0.15, "ucb": 0.04}  # share of (s, a) pairs with fewer than 6 visits (5.7)
+THESIS_MEAN_LENGTH = {"egreedy": "over 70", "ucb": "59.4 (also: over 70)"}  # validation, Figs 5.7.3–5.7.4
 THESIS_PLATEAU = {"egreedy": 55, "ucb": 150}  # episode where trajectory length plateaus (Fig. 5.7.2)
 
 

@@ -117,11 +117,18 @@ def figure_4_3_2(eg: X.Learned, ucb: X.Learned, random: np.ndarray) -> Compariso
 def figure_4_3_3(eg: X.Learned) -> ComparisonTable:
     """% of Q still zero: a steady decline that does not reach 0."""
     zero = eg.q_zero().mean(axis=0)
+    grid = eg.epochs[0].policy.grid
+    ends = [s for s in range(grid.n_states) if grid.cell(s)[1] in (0, grid.shape[1] - 1)]
+    inner = np.mean([np.mean(np.delete(e.policy.q, ends, axis=0) == 0) for e in eg.epochs]) * 100
     t = ComparisonTable("Figure 4.3.3: % of Q values still zero (ε-greedy, physics)", unit="%", digits=1,
-                        notes=["Figure: `caravan/fig_4_3_3_q_zero.png`. The thesis shows the curve only."])
+                        notes=["Figure: `caravan/fig_4_3_3_q_zero.png`. The thesis shows the curve only. "
+                               f"The {len(ends)} cells beyond the jack-knife limit "
+                               f"({100 * len(ends) / grid.n_states:.0f} % of Q) are never a decision state, "
+                               "so their Q stays 0 by construction."])
     t.add("after episode 1", "mean over epochs", None, float(zero[0]))
     t.add("after the last episode", "mean over epochs", "> 0 (some Q stay zero)", float(zero[-1]),
           verdict=bool(0 < zero[-1] < zero[0]))
+    t.add("after the last episode, cells inside the limit only", "mean over epochs", None, float(inner))
     return t
 
 

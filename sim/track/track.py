@@ -107,7 +107,7 @@ class Track:
         hint = self._hint
         piece = self.pieces[hint]
         s, lat = piece.local_coordinates(point)
-        if 0.0 <= s <= piece.length and abs(lat) <= self.width / 2:
+        if 0.0 <= s <= piece.length and abs(lat) <= self.width / 2 + 1e-12:
             return Location(hint, self.offsets[hint] + s, lat, True)
         for i, piece in enumerate(self.pieces):
             s, lat = piece.local_coordinates(point)
@@ -119,7 +119,7 @@ class Track:
         _, i, s, lat = best
         self._hint = i
         piece = self.pieces[i]
-        on = -1e-12 <= s <= piece.length + 1e-12 and abs(lat) <= self.width / 2
+        on = -1e-12 <= s <= piece.length + 1e-12 and abs(lat) <= self.width / 2 + 1e-12
         return Location(i, self.offsets[i] + s, lat, on)
 
     def kerb_stations(self, side: str) -> list[float]:
@@ -161,21 +161,28 @@ class Track:
 
         Centre-line points more than 2W apart along the track must be at least W apart in
         the plane, else the two stretches' kerbs overlap. Returns (later piece, earlier piece,
-        distance [m]) of the closest offending pair, or None.
+        distance [m]) of the closest offending pair, or None. Neighbours come from a k-d tree,
+        so long tracks cost O(n log n).
         """
+        from scipy.spatial import cKDTree
+
         w = self.width
         s, xy = self.centre_samples(w / 8)
-        along = np.abs(s[:, None] - s[None, :])
+        pairs = cKDTree(xy).query_pairs(w * (1 - 1e-9), output_type="ndarray")
+        if pairs.size == 0:
+            return None
+        i, j = pairs[:, 0], pairs[:, 1]
+        along = np.abs(s[i] - s[j])
         if self.closed:
             along = np.minimum(along, self.length - along)
-        dist = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])
-        bad = (along > 2 * w) & (dist < w * (1 - 1e-9))
+        bad = along > 2 * w
         if not bad.any():
             return None
-        masked = np.where(bad, dist, np.inf)
-        i, j = np.unravel_index(int(np.argmin(masked)), masked.shape)
-        pi, pj = self.piece_at(float(s[i])), self.piece_at(float(s[j]))
-        return max(pi, pj), min(pi, pj), float(masked[i, j])
+        i, j = i[bad], j[bad]
+        dist = np.hypot(*(xy[i] - xy[j]).T)
+        k = int(np.argmin(dist))
+        pi, pj = self.piece_at(float(s[i[k]])), self.piece_at(float(s[j[k]]))
+        return max(pi, pj), min(pi, pj), float(dist[k])
 
     def bounds(self, margin: float = 0.0) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) of both kerbs, grown by ``margin`` [m]."""

@@ -105,3 +105,14 @@ def test_race__experiment_spec_rejects_tunnelling_and_bad_rule(tmp_path, capsys)
     assert main(["race", "learn", "thesis", "--experiment", str(path), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "substeps" in err and len(err.strip().splitlines()) == 1
+
+
+def test_race__validate_rejects_a_non_race_policy(tmp_path, capsys):
+    from learners.aggregation import ActionSet, Axis, Grid
+    from learners.policy import Policy
+
+    grid = Grid([Axis("φ", "°", (-1.0, 0.0, 1.0)), Axis("Ψ", "°", (-1.0, 1.0))])
+    path = Policy(grid, ActionSet("Δφ", "°", (-1.0, 1.0)), np.zeros((2, 2)), np.zeros((2, 2))).save(
+        tmp_path / "caravan.json")
+    assert main(["race", "validate", str(path), "thesis", "--video", "none", "--out", str(tmp_path)]) == 2
+    assert "not a race policy" in capsys.readouterr().err

@@ -108,9 +108,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from sim.race.outputs import lengths_heatmap, trajectories, validation_markdown, validation_runs
 
     policy = Policy.load(args.policy)
-    if len(policy.grid.axes) != 2:
-        raise InputError(f"{args.policy}: a race policy has a (d, v) grid, this one has "
-                         f"{len(policy.grid.axes)} axes")
+    names = tuple(a.name for a in policy.grid.axes)
+    if names != ("d", "v"):
+        raise InputError(f"{args.policy}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
     spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
     env = make_env(spec, track, policy.grid)
     validation = run_validation(spec, env, policy.grid, greedy_fn(policy))

@@ -157,3 +157,20 @@ def test_check__a_folder_checks_every_file_under_it(capsys, tmp_path):
     assert out[-1] == f"{total} of {total} files ok"
     assert main(["scenario", "check", str(tmp_path)]) == 2
     assert capsys.readouterr().err == f"steer: error: {tmp_path}: no .toml files in this folder\n"
+
+
+def test_check__shipped_hairpin_and_circuit_geometry_in_closed_form():
+    import math
+
+    from sim.scenarios import resolve
+    from sim.spec import load
+    from sim.track.spec import TrackSpec
+
+    hairpin = load(TrackSpec, resolve("hairpin", "tracks")).build()
+    assert math.isclose(hairpin.length, 6 + 0.75 * math.pi, rel_tol=1e-12)
+    assert math.isclose(hairpin.end.x, 1.5, abs_tol=1e-12) and math.isclose(hairpin.end.y, 0, abs_tol=1e-12)
+    circuit = load(TrackSpec, resolve("circuit", "tracks")).build()
+    straights, bends = 10 + 2 * math.sqrt(3) + 3 * math.sqrt(2), 35 * math.pi / 6
+    assert math.isclose(circuit.length, straights + bends, rel_tol=1e-12)
+    gap, turn = circuit.closure_gap()
+    assert gap < 1e-12 and turn < 1e-12

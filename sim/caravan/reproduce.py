@@ -202,7 +202,7 @@ def _env_rate(env, n: int, record: bool) -> float:
 def demo(ctx: RunContext) -> list[Path]:
     """A short learn + validate on physics (``caravan_demo.toml``) with films and figures."""
     rig, exp = pipeline.setup(DEMO_EXPERIMENT)
-    out_dir = Path(ctx.out) / "caravan"
+    out_dir = Path(ctx.out) / "caravan-demo"
     outcome = pipeline.learn(rig, exp, seed=ctx.seed, out_dir=out_dir, validation_films=("mp4", "gif"))
     pipeline.finish(outcome, out_dir, f"caravan demo (seed {ctx.seed})")
     return outcome.paths

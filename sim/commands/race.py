@@ -84,16 +84,19 @@ def cmd_learn(args: argparse.Namespace) -> int:
 
 
 def report_learning(learnt, validation) -> None:  # noqa: ANN001
-    """The one-screen summary of a learning run."""
+    """The one-screen summary of a learning run (thesis numbers beside ours on the thesis track)."""
     from sim.race.tables import THESIS_CONVERGED, THESIS_STEPS, plateau_episode
 
     rec, s = learnt.record, learnt.summary
     rule = learnt.spec.rule
+    on_thesis = learnt.track.name == "thesis" and learnt.grid.n_states == 25 and rule in THESIS_STEPS
+
+    def thesis(table: dict, suffix: str = "") -> str:
+        return f" (thesis {table[rule]}{suffix})" if on_thesis else ""
     stopped = f", stopped at P̄21 ≥ {learnt.spec.stop_p21}" if rec.stopped_at is not None else ""
     say(f"{rule} on {learnt.track.name}: {rec.episodes} episodes{stopped}, {int(rec.lengths.sum())} learning "
-        f"steps (thesis {THESIS_STEPS.get(rule, '—')}), length plateau at episode "
-        f"{plateau_episode(rec.lengths)}")
-    say(f"P21 > 0.95 in {s.converged}/{s.n_states} states (thesis {THESIS_CONVERGED.get(rule, '—')}/25), "
+        f"steps{thesis(THESIS_STEPS)}, length plateau at episode {plateau_episode(rec.lengths)}")
+    say(f"P21 > 0.95 in {s.converged}/{s.n_states} states{thesis(THESIS_CONVERGED, '/25')}, "
         f"P̄21 = {s.p21_bar:.3f}, Σ P21 / S = {s.mean_p21:.3f}")
     say(f"validation: finished {validation.share}, mean length {validation.mean_length:.1f} steps; "
         f"infeasible starts (turning radius): s = {validation.infeasible}; "

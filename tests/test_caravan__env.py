@@ -86,3 +86,26 @@ def test_caravan__scene_to_scale(rig):
     x0, y0, x1, y1 = sc.bounds
     assert x0 < -abs(rig.speed) * rig.dt * 150 and x1 > 0 and y0 < 0 < y1
     assert math.isfinite(sum(sc.bounds))
+
+
+@pytest.mark.parametrize("model", ["physics", "kinematic"])
+def test_caravan__any_actions_stay_in_the_box(rig, model):
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    env = CaravanEnv(rig, model=model, max_steps=40)
+
+    @settings(max_examples=25, deadline=None, derandomize=True)
+    @given(st.floats(-15, 15), st.floats(-6.9, 6.9), st.lists(st.integers(0, 3), min_size=1, max_size=40))
+    def rollout(phi, psi, actions):
+        obs, _ = env.reset(options={"start": (phi, psi), "record": False})
+        for a in actions:
+            obs, reward, terminated, truncated, info = env.step(a)
+            assert env.observation_space.contains(obs)
+            assert abs(obs[0]) <= rig.lock + 1e-9
+            assert reward == (-1.0 if terminated else 0.0)
+            assert terminated == (abs(obs[1]) > rig.jackknife)
+            if terminated or truncated:
+                assert info["outcome"] in ("jack-knife", "truncated")
+                break
+    rollout()

@@ -66,7 +66,7 @@ def test_render__bad_records_one_line_exit_2(tmp_path, learning_record, capsys):
 
 def test_render__render_command_writes_mp4_and_gif(tmp_path, learning_record, capsys):
     out = tmp_path / "learn.mp4"
-    assert main(["render", str(learning_record), "-o", str(out), "--size", "160x120", "--fps", "10",
+    assert main(["render", str(learning_record), "-o", str(out), "--size", "160x120", "--fps", "10", "--cell",
                  "--still"]) == 0
     assert iio.imread(out).shape[1:] == (120, 160, 3) and out.with_suffix(".png").exists()
     val = save_record(tmp_path / "val.json", "validation", track_scene(),

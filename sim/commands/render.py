@@ -50,10 +50,10 @@ def frames_for(record, args: argparse.Namespace, raw: bool = False):  # noqa: AN
         lengths = record.meta.get("lengths")
         return learning_frames(record.scene, episodes, lengths=lengths, fps=fps, size=size,
                                max_frames=args.max_frames, camera=args.camera, raw=raw,
-                               title=str(record.meta.get("title", "")))
+                               title=str(record.meta.get("title", "")), show_cell=args.cell)
     return validation_frames(record.scene, record.runs, layout=args.layout, fps=fps, size=size,
                              camera=args.camera, max_frames=args.max_frames, raw=raw,
-                             title=str(record.meta.get("title", "")))
+                             title=str(record.meta.get("title", "")), show_cell=args.cell)
 
 
 def run_render(args: argparse.Namespace) -> int:
@@ -101,6 +101,8 @@ def _look_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--sample", type=nonnegative_int, default=12,
                    help="learning records: show this many episodes (first, last, turning points); "
                         "0 = every episode in the record")
+    p.add_argument("--cell", action="store_true",
+                   help="show the aggregation cell the state is in, in the overlay panel")
     p.add_argument("--max-frames", type=positive_int, default=None,
                    help="cap on the number of frames [frames]; none given: 20 s of film")
 

@@ -101,13 +101,13 @@ def animate_learning(scene: Scene, episodes: Episodes, path: str | Path, *,
 def validation_frames(scene: Scene, runs: Runs, *, layout: str = "grid", fps: float = 30,
                       size: tuple[int, int] = (640, 480), camera: str = "fit",
                       max_frames: int | None = None, title: str = "",
-                      raw: bool = False):  # noqa: ANN201 - iterator
+                      raw: bool = False, show_cell: bool = False):  # noqa: ANN201 - iterator
     """Frames of a validation scene: ``"grid"`` (small multiples) or ``"sequence"``."""
     if layout not in LAYOUTS:
         raise ValueError(f"layout must be one of {LAYOUTS}, got {layout!r}")
     make = validation_grid if layout == "grid" else validation_sequence
     return make(scene, runs, fps=fps, size=size, camera=camera, max_frames=max_frames, title=title,
-                raw=raw)
+                raw=raw, show_cell=show_cell)
 
 
 def animate_validation(scene: Scene, runs: Runs, path: str | Path, *, layout: str = "grid",

@@ -109,7 +109,8 @@ class Strip:
 
 def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] | None = None,
                     fps: float = 30, size: tuple[int, int] = (640, 480), max_frames: int | None = None,
-                    camera: str = "fit", title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
+                    camera: str = "fit", title: str = "", raw: bool = False,
+                    show_cell: bool = False) -> Iterator[np.ndarray]:
     """Frames of learning: each episode plays over the fading trails of the earlier ones.
 
     Colour runs with the episode number (thesis Figure 5.7.1's look); the strip below shows
@@ -144,7 +145,7 @@ def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] 
             ren.background(area, cam)
             ren.trail(area, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
             ren.vehicle(area, cam, snaps[i])
-            ren.panel(area, overlay_lines(snaps[i], title=heading, episode=ep), (6, 6))
+            ren.panel(area, overlay_lines(snaps[i], title=heading, episode=ep, show_cell=show_cell), (6, 6))
             strip.draw(frame, (0, view[1]), ep)
             yield grab(frame)
         ren.fade_history(0.12)
@@ -179,8 +180,11 @@ def outcome_summary(runs: Runs) -> str:
 
 def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
                     camera: str = "fit", max_frames: int | None = None,
-                    title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
-    """Every validation run at once, as a grid of small views playing in step."""
+                    title: str = "", raw: bool = False, show_cell: bool = False) -> Iterator[np.ndarray]:
+    """Every validation run at once, as a grid of small views playing in step.
+
+    The views are too small for the overlay panel, so ``show_cell`` has no effect here.
+    """
     w, h = size
     head_h = max(18, round(0.05 * h))
     bounds = content_bounds(scene, [s for _, s in runs])
@@ -222,7 +226,7 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
 
 def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
                         camera: str = "fit", max_frames: int | None = None,
-                        title: str = "", raw: bool = False) -> Iterator[np.ndarray]:
+                        title: str = "", raw: bool = False, show_cell: bool = False) -> Iterator[np.ndarray]:
     """The validation runs one after another; earlier paths stay, faded (thesis Figure 5.7.3)."""
     ren = Renderer(scene, size, camera, content_bounds(scene, [s for _, s in runs]))
     pg = ren.pg
@@ -241,7 +245,8 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
             ren.vehicle(frame, cam, snaps[i])
             run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(picks) - 1 else \
                 f"{label.partition(': ')[0]}   ({k + 1}/{len(runs)})"
-            ren.panel(frame, overlay_lines(snaps[i], title=heading, run_label=run), (6, 6))
+            lines = overlay_lines(snaps[i], title=heading, run_label=run, show_cell=show_cell)
+            ren.panel(frame, lines, (6, 6))
             yield grab(frame)
         ren.fade_history(0.05)
         ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))

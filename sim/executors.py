@@ -1,0 +1,270 @@
+"""Run independent tasks in-process, on local processes or on Ray, with identical results.
+
+One small interface, three executors; none schedules anything itself:
+
+- :class:`InProcess` (default): the tasks one after the other, in task order.
+- :class:`Processes`: ``concurrent.futures.ProcessPoolExecutor`` with the forkserver start
+  method (spawn where forkserver is missing).
+- :class:`Ray`: ``ray.remote`` tasks on a local Ray instance (``num_cpus = --workers``) or,
+  with ``--ray-address``, on a running cluster. Ray is the optional dependency group ``ray``.
+
+A task is a picklable top-level function called as ``func(arg, seed)``; every executor yields
+``(index, result)`` as tasks finish, and :mod:`sim.task_store` puts results back in task order.
+A dead worker raises :class:`WorkerDied`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import os
+import signal
+import socket
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from learners.errors import InputError
+
+NAMES = ("inprocess", "process", "ray")
+DEFAULT_WORKERS = 2
+CONNECT_TIMEOUT = 10.0  # [s] to reach a Ray head before giving up (the acceptance asks for < 30 s)
+
+Result = dict[str, np.ndarray]
+
+
+class WorkerDied(RuntimeError):
+    """A worker process was killed or crashed before its task finished."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """One unit of work: ``func(arg, seed)`` is task number ``index``."""
+
+    index: int
+    func: Callable[[Any, Any], dict[str, Any]]
+    arg: Any
+    seed: Any
+
+
+def normalise(result: dict[str, Any]) -> Result:
+    """A task result as plain numpy arrays (what a task file stores and gives back)."""
+    if not isinstance(result, dict):
+        raise TypeError(f"a task must return a dict of arrays, got {type(result).__name__}")
+    out = {str(k): np.asarray(v) for k, v in result.items()}
+    for k, v in out.items():
+        if v.dtype == object:
+            raise TypeError(f"task result {k!r}: object arrays cannot be stored without pickle")
+    return out
+
+
+def call(task: Task) -> tuple[int, Result]:
+    """Run one task (in whichever process) and return ``(index, normalised result)``."""
+    return task.index, normalise(task.func(task.arg, task.seed))
+
+
+class Executor:
+    """Runs tasks and yields ``(index, result)`` as each finishes (any order)."""
+
+    name = "executor"
+    workers = 1
+
+    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # pragma: no cover
+        """Run ``tasks``; yield each result as it is ready."""
+        raise NotImplementedError
+
+    def close(self) -> None:
+        """Release workers (a no-op where there are none)."""
+
+    def describe(self) -> dict[str, Any]:
+        """What ``run.json`` records about this executor."""
+        return {"name": self.name, "workers": self.workers}
+
+
+class InProcess(Executor):
+    """The tasks in this process, in task order."""
+
+    name = "inprocess"
+
+    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # noqa: D102
+        for task in tasks:
+            yield call(task)
+
+
+def _quiet_worker() -> None:
+    # Ctrl-C goes to the whole process group: the parent alone decides what to do with it.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class Processes(Executor):
+    """Local worker processes (``concurrent.futures``; forkserver, else spawn)."""
+
+    name = "process"
+
+    def __init__(self, workers: int = DEFAULT_WORKERS, start_method: str | None = None) -> None:
+        methods = multiprocessing.get_all_start_methods()
+        self.start_method = start_method or ("forkserver" if "forkserver" in methods else "spawn")
+        self.workers = workers
+
+    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # noqa: D102
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        if not tasks:
+            return
+        context = multiprocessing.get_context(self.start_method)
+        pool = ProcessPoolExecutor(max_workers=min(self.workers, len(tasks)), mp_context=context,
+                                   initializer=_quiet_worker)
+        pending = {pool.submit(call, task) for task in tasks}
+        try:
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                broken = None
+                for future in sorted(done, key=lambda f: f.exception() is not None):
+                    if isinstance(future.exception(), BrokenProcessPool):
+                        broken = future.exception()
+                        continue
+                    yield future.result()
+                if broken is not None:
+                    raise WorkerDied(f"a worker process died ({type(broken).__name__})")
+        finally:
+            _stop(pool)
+
+    def describe(self) -> dict[str, Any]:  # noqa: D102
+        return {**super().describe(), "start_method": self.start_method}
+
+
+def _stop(pool: Any) -> None:
+    """Shut ``pool`` down now: cancel queued tasks and end running workers."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
+
+
+class Ray(Executor):
+    """Ray tasks: a local instance with ``workers`` CPUs, or the cluster at ``address``."""
+
+    name = "ray"
+
+    def __init__(self, workers: int = DEFAULT_WORKERS, address: str | None = None) -> None:
+        self.workers, self.address = workers, address
+        self._started = False
+
+    def _init(self) -> Any:
+        import ray
+
+        if not ray.is_initialized():
+            options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
+                                       "configure_logging": False}
+            if self.address:
+                ray.init(address=self.address, **options)
+            else:  # a local instance: its workers inherit this interpreter's import path
+                path = os.pathsep.join(p for p in sys.path if p and os.path.isdir(p))
+                before = os.environ.get("PYTHONPATH")
+                os.environ["PYTHONPATH"] = path
+                try:
+                    ray.init(address="local", num_cpus=self.workers, **options)
+                finally:
+                    if before is None:
+                        os.environ.pop("PYTHONPATH")
+                    else:
+                        os.environ["PYTHONPATH"] = before
+            self._started = True
+        return ray
+
+    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # noqa: D102
+        if not tasks:
+            return
+        ray = self._init()
+        remote = ray.remote(max_retries=0, num_cpus=1)(call)
+        pending = [remote.remote(task) for task in tasks]
+        try:
+            while pending:
+                done, pending = ray.wait(pending, num_returns=1)
+                try:
+                    yield ray.get(done[0])
+                except (ray.exceptions.WorkerCrashedError, ray.exceptions.NodeDiedError,
+                        ray.exceptions.LocalRayletDiedError) as error:
+                    raise WorkerDied(f"a Ray worker died ({type(error).__name__})") from None
+                except ray.exceptions.RayTaskError as error:
+                    raise error.as_instanceof_cause() from None
+        finally:
+            for ref in pending:
+                ray.cancel(ref, force=True)
+
+    def close(self) -> None:  # noqa: D102
+        if self._started:
+            import ray
+
+            ray.shutdown()
+            self._started = False
+
+    def describe(self) -> dict[str, Any]:  # noqa: D102
+        import ray
+
+        return {**super().describe(), "address": self.address or "local", "ray": ray.__version__}
+
+
+# ---------------------------------------------------------------- command options
+
+
+def add_executor_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--executor``, ``--workers``, ``--ray-address`` and ``--resume``."""
+    parser.add_argument("--executor", default="inprocess", metavar="NAME",
+                        help="where tasks (epochs, seeds, sweep points) run: inprocess, process "
+                        "(local processes) or ray; results are identical")
+    parser.add_argument("--workers", type=int, default=None,
+                        help=f"worker processes for process/ray, ≥ 1 (default {DEFAULT_WORKERS}) [processes]")
+    parser.add_argument("--ray-address", default=None, metavar="HOST:PORT",
+                        help="with --executor ray: join this Ray cluster (default: start a local Ray)")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the tasks an interrupted run finished (in OUT/.tasks) and run only "
+                        "the missing ones; refused if the settings differ")
+
+
+def executor_from_args(args: argparse.Namespace) -> Executor:
+    """The executor the options name; :class:`InputError` (one line) for bad options."""
+    name = getattr(args, "executor", "inprocess") or "inprocess"
+    workers = getattr(args, "workers", None)
+    address = getattr(args, "ray_address", None)
+    if name not in NAMES:
+        raise InputError(f"--executor: unknown executor {name!r}; choose one of {', '.join(NAMES)}")
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers: must be ≥ 1, got {workers}")
+    if address and name != "ray":
+        raise InputError("--ray-address: only with --executor ray")
+    workers = workers or DEFAULT_WORKERS
+    if name == "inprocess":
+        return InProcess()
+    if name == "process":
+        return Processes(workers)
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise InputError("--executor ray: Ray is not installed (pip install 'steer[ray]')") from None
+    if address:
+        check_reachable(address)
+    return Ray(workers, address)
+
+
+def check_reachable(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Fail fast (within ``timeout`` seconds) when nothing listens at a Ray head ``address``."""
+    if address == "auto":
+        return
+    hostport = address.removeprefix("ray://")
+    host, _, port = hostport.rpartition(":")
+    if not host or not port.isdigit():
+        raise InputError(f"--ray-address: expected HOST:PORT (or ray://HOST:PORT), got {address!r}")
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout):
+            pass
+    except OSError as error:
+        reason = "timed out" if isinstance(error, TimeoutError) else (error.strerror or type(error).__name__)
+        raise InputError(f"--ray-address: cannot reach a Ray head at {address} ({reason})") from None

@@ -1,0 +1,109 @@
+import argparse
+import os
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from learners.errors import InputError
+from learners.seeding import child_seeds
+from sim.executors import InProcess, Processes, add_executor_options, executor_from_args
+from sim.task_store import Runner, RunStopped, TaskStore, spans
+
+
+def draw(arg, seed):
+    """A tiny task: a few draws from the task's own seed; slower for low indices."""
+    index, flag = arg
+    if flag and Path(flag).exists() and index == 3:
+        os.kill(os.getpid(), signal.SIGKILL)
+    time.sleep(0.02 * (4 - index % 4))
+    rng = np.random.default_rng(seed)
+    return {"index": index, "x": rng.standard_normal(3), "label": f"task {index}"}
+
+
+def _args(n, flag=""):
+    return [(i, flag) for i in range(n)]
+
+
+def test_executors__process_gives_inprocess_results_in_task_order():
+    a = Runner(InProcess(), progress=False).map(draw, _args(6), seed=7)
+    b = Runner(Processes(2), progress=False).map(draw, _args(6), seed=7)
+    assert [int(r["index"]) for r in b] == list(range(6))
+    for ra, rb in zip(a, b, strict=True):
+        assert ra.keys() == rb.keys()
+        assert all(np.array_equal(ra[k], rb[k]) for k in ra)
+    expected = np.random.default_rng(child_seeds(7, 6)[4]).standard_normal(3)
+    assert np.array_equal(a[4]["x"], expected)
+
+
+def test_executors__killed_worker_then_resume_matches_uninterrupted(tmp_path, capsys):
+    flag = tmp_path / "die"
+    flag.touch()
+    store = TaskStore(tmp_path / ".tasks", "demo", {"n": 8}, resume=False)
+    with pytest.raises(RunStopped) as stopped:
+        Runner(Processes(2), store, progress=False).map(draw, _args(8, str(flag)), seed=3, key="k")
+    message = str(stopped.value)
+    assert "--resume" in message and "died" in message and len(message.splitlines()) == 1
+    kept = sorted(p.name for p in (tmp_path / ".tasks" / "k").glob("*.npz"))
+    assert "000003.npz" not in kept
+    flag.unlink()
+    store = TaskStore(tmp_path / ".tasks", "demo", {"n": 8}, resume=True)
+    assert len(store.load("k", 8)) == len(kept)
+    resumed = Runner(Processes(2), store, progress=False).map(draw, _args(8, str(flag)), seed=3, key="k")
+    fresh = Runner(InProcess(), progress=False).map(draw, _args(8, str(flag)), seed=3, key="k")
+    for ra, rb in zip(resumed, fresh, strict=True):
+        assert all(np.array_equal(ra[k], rb[k]) for k in ra)
+
+
+def test_executors__resume_with_other_settings_is_refused(tmp_path):
+    TaskStore(tmp_path, "demo", {"n": 8, "seed": 1}, resume=False)
+    with pytest.raises(InputError, match="seed") as refused:
+        TaskStore(tmp_path, "demo", {"n": 8, "seed": 2}, resume=True)
+    assert len(str(refused.value).splitlines()) == 1
+
+
+def test_executors__store_round_trips_results(tmp_path):
+    store = TaskStore(tmp_path, "demo", {}, resume=False)
+    result = draw((1, ""), child_seeds(0, 1)[0])
+    from sim.executors import normalise
+
+    store.save("key with spaces", 1, normalise(result))
+    back = store.load("key with spaces", 3)
+    assert list(back) == [1] and back[1]["label"] == "task 1"
+    assert np.array_equal(back[1]["x"], result["x"])
+
+
+def test_executors__object_results_are_refused():
+    with pytest.raises(TypeError, match="object"):
+        Runner(progress=False).map(lambda a, s: {"x": [object()]}, [0])
+
+
+def test_executors__spans_do_not_depend_on_workers():
+    assert spans(7, 3) == [(0, 3), (3, 6), (6, 7)]
+    assert spans(0, 3) == []
+
+
+def _parse(argv):
+    p = argparse.ArgumentParser()
+    add_executor_options(p)
+    return p.parse_args(argv)
+
+
+@pytest.mark.parametrize(("argv", "word"), [
+    (["--executor", "cluster"], "--executor"),
+    (["--executor", "process", "--workers", "0"], "--workers"),
+    (["--workers", "-1"], "--workers"),
+    (["--ray-address", "127.0.0.1:1"], "--ray-address"),
+])
+def test_executors__bad_options_one_line(argv, word):
+    with pytest.raises(InputError, match=word) as bad:
+        executor_from_args(_parse(argv))
+    assert len(str(bad.value).splitlines()) == 1
+
+
+def test_executors__options_build_executors():
+    assert executor_from_args(_parse([])).name == "inprocess"
+    ex = executor_from_args(_parse(["--executor", "process", "--workers", "3"]))
+    assert ex.name == "process" and ex.workers == 3 and ex.describe()["start_method"]

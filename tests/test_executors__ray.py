@@ -1,0 +1,39 @@
+import os
+import signal
+
+import numpy as np
+import pytest
+
+ray = pytest.importorskip("ray")
+
+from test_executors__library import _args, draw  # noqa: E402
+
+from sim.executors import InProcess, Ray  # noqa: E402
+from sim.task_store import Runner, RunStopped  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    executor = Ray(2)
+    executor._init()
+    yield executor
+    executor.close()
+
+
+def test_executors__ray_gives_inprocess_results(local_ray):
+    a = Runner(InProcess(), progress=False).map(draw, _args(6), seed=11)
+    b = Runner(local_ray, progress=False).map(draw, _args(6), seed=11)
+    for ra, rb in zip(a, b, strict=True):
+        assert all(np.array_equal(ra[k], rb[k]) for k in ra)
+    assert local_ray.describe()["address"] == "local"
+
+
+def suicide(arg, seed):
+    if arg == 1:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return {"x": arg}
+
+
+def test_executors__ray_dead_worker_stops_with_resume_hint(local_ray):
+    with pytest.raises(RunStopped, match="--resume|run again"):
+        Runner(local_ray, progress=False).map(suicide, [0, 1, 2])

@@ -142,16 +142,16 @@ def trajectories_plot(scene: Scene, paths: Series, path: str | Path, *, title: s
     """Paths over the scene's kerbs and lines, coloured in order (thesis Figs. 5.7.1, 5.7.3)."""
     fig, ax = new_figure(figsize=(7.0, 5.5))
     for kerb in scene.kerbs:
-        k = np.asarray(kerb, dtype=float).reshape(-1, 2)
-        ax.plot(k[:, 0], k[:, 1], color="#333333", linewidth=1.6)
+        pts = np.asarray(kerb, dtype=float).reshape(-1, 2)
+        ax.plot(pts[:, 0], pts[:, 1], color="#333333", linewidth=1.6)
     styles = {"start": ("#2e8c57", "-"), "finish": ("black", "-"), "centre": ("#999999", "--")}
     for line in scene.lines:
         colour, dash = styles.get(line.kind, ("#cccccc", ":"))
         ax.plot([line.a[0], line.b[0]], [line.a[1], line.b[1]], dash, color=colour, linewidth=1.2)
     cmap = plt.get_cmap("plasma")  # over [0, 0.82], as the animations (sim.render.style.ramp)
-    n = max(len(paths) - 1, 1)
+    last = max(len(paths) - 1, 1)
     for k, (label, xs, ys) in enumerate(paths):
-        ax.plot(xs, ys, color=cmap(0.82 * k / n), linewidth=1.0, alpha=0.9,
+        ax.plot(xs, ys, color=cmap(0.82 * k / last), linewidth=1.0, alpha=0.9,
                 label=label if len(paths) <= 8 else None)
     xmin, ymin, xmax, ymax = scene.bounds
     ax.set(title=title, xlabel="x [m]", ylabel="y [m]", xlim=(xmin, xmax), ylim=(ymin, ymax))

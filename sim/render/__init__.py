@@ -35,7 +35,7 @@ _CACHE: dict[tuple[int, tuple[int, int], str], tuple[Scene, Renderer]] = {}
 
 def _renderer(scene: Scene, size: tuple[int, int], camera: str) -> Renderer:
     """A renderer for this scene object (the static layer is drawn once and reused)."""
-    key = (id(scene), tuple(size), camera)
+    key = (id(scene), (int(size[0]), int(size[1])), camera)
     hit = _CACHE.get(key)
     if hit is None or hit[0] is not scene:
         if len(_CACHE) > 8:
@@ -55,7 +55,7 @@ def _as_snapshots(trail: Sequence[object]) -> list[Snapshot]:
             out.append(item)
         else:
             x, y = item  # type: ignore[misc]
-            out.append(Snapshot(step=0, time=0.0, poses=(Pose(float(x), float(y), 0.0),)))
+            out.append(Snapshot(step=0, time=0.0, poses=(Pose(float(x), float(y), 0.0),)))  # type: ignore[has-type]
     return out
 
 

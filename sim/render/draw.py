@@ -326,7 +326,8 @@ class Grabber:
     """
 
     def __init__(self, pg: Any, raw: bool) -> None:
-        self.pg, self.raw, self.buffer = pg, raw, None
+        self.pg, self.raw = pg, raw
+        self.buffer: np.ndarray | None = None
 
     def __call__(self, surface: Any) -> np.ndarray:
         """The surface's current pixels."""

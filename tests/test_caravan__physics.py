@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from sim.caravan.kinematic import KinematicRig, integrate_psi, psi_rate
+from sim.caravan.kinematic import KinematicRig, exact_psi, integrate_psi, psi_rate
 from sim.caravan.rig import CaravanRig, wrap
 from sim.caravan.spec import RigSpec, load_rig
 from sim.scenarios import resolve
@@ -126,3 +126,22 @@ def test_caravan__fast_path_equals_public_api(spec):
             out.append((rig.psi, *rig.poses(), rig.slip()))
         return out
     assert run(True) == run(False)
+
+
+@pytest.mark.parametrize("phi_deg", [-15, -5, 0, 5, 15])
+def test_caravan__closed_form_a2_7_1_matches_rk4(spec, phi_deg):
+    phi, psi0 = math.radians(phi_deg), math.radians(2.0)
+    for duration in (1.0, 4.0, 8.0):
+        exact = exact_psi(spec, psi0, phi, duration)
+        assert abs(wrap(exact - integrate_psi(spec, psi0, phi, duration))) < 1e-9
+    forward = RigSpec(speed=1.0)  # the other branch (C² vs D²) and the stable direction
+    assert abs(wrap(exact_psi(forward, psi0, phi, 5.0) - integrate_psi(forward, psi0, phi, 5.0))) < 1e-9
+
+
+def test_caravan__physics_follows_closed_form(spec):
+    rig = CaravanRig(spec)
+    phi = math.radians(8)
+    rig.reset(phi, 0.0)
+    for k in range(1, 61):
+        rig.step(phi)
+        assert abs(math.degrees(wrap(rig.psi - exact_psi(spec, 0.0, phi, k * spec.dt)))) < 0.1

@@ -5,7 +5,8 @@
   caravan turns by Δψ = asin(v/M) (4.3.3), v the sideways part of BB'; ΔΨ = Δψ − Δθ (4.3.4).
   Same interface as :class:`sim.caravan.rig.CaravanRig`, no pymunk.
 - :func:`psi_rate`, thesis (A2.5.1): Ψ' = −(bq/(LM))·sin φ·cos Ψ − (q/M)·cos φ·sin Ψ − (q/L)·sin φ,
-  and :func:`integrate_psi`, a fine fourth-order Runge–Kutta solution of it.
+  :func:`integrate_psi`, a fine fourth-order Runge–Kutta solution of it, and :func:`exact_psi`,
+  its closed form (A2.7.1), which checks the Runge–Kutta reference itself.
 """
 
 from __future__ import annotations
@@ -36,6 +37,35 @@ def integrate_psi(spec: RigSpec, psi0: float, phi: float, duration: float, h: fl
         k4 = psi_rate(psi + h * k3, *args)
         psi += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     return psi
+
+
+def exact_psi(spec: RigSpec, psi0: float, phi: float, duration: float) -> float:
+    """Ψ(duration) [rad] at constant steering φ [rad], the closed form of thesis (A2.7.1).
+
+    (A2.6.2) is Ψ' = A·sin Ψ + B·cos Ψ + C with A = −(q/M)·cos φ, B = −(b/L)(q/M)·sin φ and
+    C = −(q/L)·sin φ (the thesis prints C = −q·sin φ, dropping the 1/L); with D = √(A² + B²),
+    γ = atan2(B, A) and u = Ψ + γ it reads u' = C + D·sin u. With τ = tan(u/2) this separates:
+    for D² > C² (the reversing case here, two steady turns), (1/k)·ln((τ − τ₊)/(τ − τ₋)) = t + c,
+    k = √(D² − C²), τ± = (−D ± k)/C; for C = 0, tan(u/2) = tan(u₀/2)·e^{Dt}; for C² > D²,
+    (2/k)·atan((C·τ + D)/k) = t + c with k = √(C² − D²). Valid while |u| stays below π.
+    """
+    q, big_l, b, m = spec.speed, spec.wheelbase, spec.hitch_offset, spec.caravan_length
+    a_ = -(q / m) * math.cos(phi)
+    b_ = -(b / big_l) * (q / m) * math.sin(phi)
+    c_ = -(q / big_l) * math.sin(phi)
+    d_ = math.hypot(a_, b_)
+    gamma = math.atan2(b_, a_)
+    tau0 = math.tan((psi0 + gamma) / 2.0)
+    if abs(c_) < 1e-15:
+        return wrap(2.0 * math.atan(tau0 * math.exp(d_ * duration)) - gamma)
+    if d_ * d_ > c_ * c_:
+        k = math.sqrt(d_ * d_ - c_ * c_)
+        hi, lo = (-d_ + k) / c_, (-d_ - k) / c_
+        grow = (tau0 - hi) / (tau0 - lo) * math.exp(k * duration)
+        return wrap(2.0 * math.atan((hi - grow * lo) / (1.0 - grow)) - gamma)
+    k = math.sqrt(c_ * c_ - d_ * d_)
+    angle = math.atan((c_ * tau0 + d_) / k) + k * duration / 2.0
+    return wrap(2.0 * math.atan((k * math.tan(angle) - d_) / c_) - gamma)
 
 
 def chord_factor(half_turn: float) -> float:

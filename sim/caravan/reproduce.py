@@ -151,6 +151,44 @@ def figure_4_3_4(rig, exp, epoch: X.Epoch) -> ComparisonTable:
     return t
 
 
+def appendix_2(ctx: RunContext) -> list[ComparisonTable]:
+    """The rigid bodies and the move-then-turn model against the ODE (A2.5.1) and its closed form."""
+    import math
+
+    from sim.caravan.kinematic import KinematicRig, exact_psi, integrate_psi
+    from sim.caravan.rig import CaravanRig, wrap
+
+    rig, _ = pipeline.setup(EXPERIMENT)
+    t = ComparisonTable("Appendix 2: Ψ of the models against (A2.5.1), 150 reversing steps at constant φ",
+                        unit="°", digits=4, notes=[
+                            "Worst |Ψ − Ψ_ODE| over the run, from Ψ = 2°; (A2.5.1) by RK4 at 1 ms. The "
+                            "move-then-turn row stops when |Ψ_ODE| reaches 15°. The closed form (A2.7.1) "
+                            "uses C = −(q/L)·sin φ (the thesis prints −q·sin φ)."])
+    for phi_deg in (-15, -5, 0, 5, 15):
+        phi, psi0 = math.radians(phi_deg), math.radians(2.0)
+        worst = {"physics": 0.0, "kinematic": 0.0, "closed form": 0.0}
+        models = {"physics": CaravanRig(rig), "kinematic": KinematicRig(rig)}
+        for m in models.values():
+            m.reset(phi, psi0)
+        ref, inside = psi0, True
+        for k in range(1, 151):
+            ref = integrate_psi(rig, ref, phi, rig.dt)
+            inside = inside and abs(math.degrees(ref)) < 15
+            for name, m in models.items():
+                m.step(phi)
+                if name == "physics" or inside:
+                    worst[name] = max(worst[name], abs(math.degrees(wrap(m.psi - ref))))
+            if inside:
+                exact = exact_psi(rig, psi0, phi, k * rig.dt)
+                worst["closed form"] = max(worst["closed form"], abs(math.degrees(wrap(exact - ref))))
+        t.add("rigid bodies (pymunk)", f"φ = {phi_deg}°, {rig.substeps} substeps", 0.0, worst["physics"],
+              tolerance=0.5)
+        t.add("move-then-turn (4.3.1–4.3.4)", f"φ = {phi_deg}°, |Ψ| < 15°", 0.0, worst["kinematic"],
+              tolerance=0.5)
+        t.add("closed form (A2.7.1)", f"φ = {phi_deg}°, |Ψ| < 15°", 0.0, worst["closed form"], tolerance=1e-6)
+    return [t]
+
+
 def bench(quick: bool) -> list[BenchRow]:
     """Decision steps per second: physics env, bare rig, raw ``space.step``; the kinematic env."""
     from sim.caravan.env import CaravanEnv

@@ -138,6 +138,12 @@ def _reproduce(ctx):
     return reproduce.run(ctx)
 
 
+def _appendix_2(ctx):
+    from sim.caravan import reproduce
+
+    return reproduce.appendix_2(ctx)
+
+
 def _bench(quick: bool):
     from sim.caravan import reproduce
 
@@ -150,6 +156,7 @@ def _demo(ctx):
     return reproduce.demo(ctx)
 
 
-REPRODUCTIONS = [Reproduction("Tables 4.3.1-4.3.3, Figures 4.3.2-4.3.4: reversing caravan", _reproduce, 403)]
+REPRODUCTIONS = [Reproduction("Tables 4.3.1-4.3.3, Figures 4.3.2-4.3.4: reversing caravan", _reproduce, 403),
+                 Reproduction("Appendix 2 (A2.5.1, A2.7.1): caravan models vs the ODE", _appendix_2, 404)]
 BENCHMARKS = [Benchmark("caravan physics", _bench)]
 DEMO = [DemoStep(40, "caravan: learn and validate reversing on rigid-body physics", _demo)]

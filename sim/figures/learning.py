@@ -32,10 +32,11 @@ def _band_plot(values: object, path: str | Path, *, title: str, ylabel: str, xla
     mean = np.nanmean(data, axis=0)
     if data.shape[0] > 1:
         sd = np.nanstd(data, axis=0, ddof=1)
-        ax.fill_between(episodes, np.nanmin(data, axis=0), np.nanmax(data, axis=0), color=BAND,
-                        alpha=0.12, linewidth=0, label="min–max over epochs")
-        ax.fill_between(episodes, mean - sd, mean + sd, color=BAND, alpha=0.28, linewidth=0,
-                        label="±1 s.d.")
+        lo, hi = np.nanmin(data, axis=0), np.nanmax(data, axis=0)
+        ax.fill_between(episodes, lo, hi, color=BAND, alpha=0.12, linewidth=0,
+                        label="min–max over epochs")
+        ax.fill_between(episodes, np.maximum(mean - sd, lo), np.minimum(mean + sd, hi), color=BAND,
+                        alpha=0.28, linewidth=0, label="±1 s.d. (within min–max)")
     ax.plot(episodes, mean, color=BAND, linewidth=1.6,
             label=f"mean of {data.shape[0]} epochs" if data.shape[0] > 1 else "one run")
     ax.set(title=title, xlabel=xlabel, ylabel=ylabel, xlim=(1, max(episodes[-1], 2)))
@@ -68,7 +69,10 @@ def share_curve(values: object, path: str | Path, *, title: str, ylabel: str,
 
 def _cell_grid(ax: object, shape: tuple[int, int], row_labels: Sequence[str],
                col_labels: Sequence[str]) -> None:
-    ax.set_xticks(range(shape[1]), [str(c) for c in col_labels])  # type: ignore[attr-defined]
+    cols = [str(c) for c in col_labels]
+    long = max((len(c) for c in cols), default=0) > 6
+    ax.set_xticks(range(shape[1]), cols, rotation=30 if long else 0,  # type: ignore[attr-defined]
+                  ha="right" if long else "center")
     ax.set_yticks(range(shape[0]), [str(r) for r in row_labels])  # type: ignore[attr-defined]
     ax.grid(False)  # type: ignore[attr-defined]
     for spine in ax.spines.values():  # type: ignore[attr-defined]

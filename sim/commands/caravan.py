@@ -61,6 +61,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from sim.caravan import pipeline
 
     rig, exp = pipeline.setup(args.experiment, args.rig)
+    if args.steps is not None:
+        import dataclasses
+        exp = dataclasses.replace(exp, validate_steps=args.steps)
     policy = Policy.load(args.policy)
     if policy.grid.shape != (len(exp.phi_edges) - 1, len(exp.psi_edges) + 1):
         from learners.errors import InputError
@@ -71,6 +74,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     phase = (args.phase_phi, args.phase_psi) if args.phase_phi is not None else None
     pipeline.validation_outputs(rig, exp, policy, args.model, args.out, out, _films(args), args.layout, phase)
     pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
+    common.say((args.out / "table_4_3_3_validation.md").read_text())
     for line in out.lines:
         common.say(line)
     common.wrote(out.paths)
@@ -117,6 +121,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
     _common_options(p)
     p.add_argument("--model", choices=MODELS, default="physics", help="backend to validate on")
+    p.add_argument("--steps", type=common.positive_int, default=None,
+                   help="steps per start [decision steps of Δt] (default: the experiment's, 100)")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
                    help="film layout: all runs at once in small views, or one after another")
     p.add_argument("--phase-phi", type=common.finite_float, default=None,

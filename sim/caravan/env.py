@@ -74,6 +74,7 @@ class CaravanEnv(gym.Env):
             low=np.array([-rig.lock, -180.0]), high=np.array([rig.lock, 180.0]), dtype=np.float64)
         self._limit = math.radians(rig.jackknife)
         self.steps = 0
+        self.phi = 0.0  # [°] steering, the env's own record (the rig holds it in radians)
         self.record_default = True  # record snapshots when reset's options do not say
         self.record = True
 
@@ -81,7 +82,8 @@ class CaravanEnv(gym.Env):
         """Put the rig at the start state (φ, Ψ) [°] from ``options["start"]``."""
         super().reset(seed=seed)
         phi, psi = start_of(options)
-        self.rig.reset(math.radians(phi), math.radians(psi))
+        self.phi = min(self.rig_spec.lock, max(-self.rig_spec.lock, phi))
+        self.rig.reset(math.radians(self.phi), math.radians(psi))
         self.steps = 0
         self.record = bool((options or {}).get("record", self.record_default))
         obs = self._obs()
@@ -90,8 +92,9 @@ class CaravanEnv(gym.Env):
     def step(self, action: int):
         """Nudge the steering, drive Δt, read (φ, Ψ)."""
         a = int(action)
-        rig = self.rig
-        rig.step(rig.phi + math.radians(self.nudges[a]))
+        rig, lock = self.rig, self.rig_spec.lock
+        self.phi = phi = min(lock, max(-lock, self.phi + self.nudges[a]))  # kept in degrees: cell edges exact
+        rig.step(math.radians(phi))
         self.steps += 1
         terminated = abs(rig.psi) > self._limit
         reward = -1.0 if terminated else 0.0
@@ -105,7 +108,7 @@ class CaravanEnv(gym.Env):
         return self._obs()
 
     def _obs(self) -> np.ndarray:
-        return np.array((math.degrees(self.rig.phi), math.degrees(self.rig.psi)))
+        return np.array((self.phi, math.degrees(self.rig.psi)))
 
     def _info(self, obs: np.ndarray, action: str, reward: float, outcome: str) -> dict[str, Any]:
         if not self.record:

@@ -22,6 +22,7 @@ from learners.errors import InputError
 from learners.seeding import SeedLike, generators
 
 Variances = Literal["population", "sample"]
+EpochSeeds = SeedLike | Sequence[np.random.SeedSequence]
 _BLOCK = 256
 
 
@@ -66,7 +67,12 @@ class BanditSetting:
 class EpochBandits:
     """X epochs of one bandit setting sharing the play counter t."""
 
-    def __init__(self, setting: BanditSetting, epochs: int, seed: SeedLike) -> None:
+    def __init__(self, setting: BanditSetting, epochs: int, seed: EpochSeeds) -> None:
+        """``seed``: a root seed (epoch x gets its child x) or one seed sequence per epoch.
+
+        Passing ``child_seeds(root, X)[a:b]`` for ``epochs = b − a`` plays exactly epochs a..b−1
+        of the root seed's run, so epochs can be split into chunks without changing a result.
+        """
         if epochs < 1:
             raise InputError(f"--epochs: must be ≥ 1, got {epochs}")
         self.setting = setting
@@ -76,7 +82,12 @@ class EpochBandits:
         self.t = 0
         self._means = np.asarray(setting.means)
         self._sds = np.asarray(setting.sds)
-        self._rngs = generators(seed, epochs)
+        if isinstance(seed, (list, tuple)):
+            if len(seed) != epochs:
+                raise ValueError(f"{len(seed)} epoch seeds for {epochs} epochs")
+            self._rngs = [np.random.default_rng(s) for s in seed]
+        else:
+            self._rngs = generators(seed, epochs)
         self._noise = np.empty((epochs, _BLOCK, self.n_actions))
 
     def select(self, rows: np.ndarray, rr: int, eta: int = 0,

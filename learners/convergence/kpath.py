@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr
 
-from learners.convergence.engine import BanditSetting, EpochBandits, Variances
+from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds, Variances
 from learners.convergence.p21 import p21
 from learners.convergence.sampling import check_delta
 from learners.errors import InputError
@@ -48,7 +48,7 @@ def _population_p21(setting: BanditSetting, counts: np.ndarray) -> np.ndarray:
 def k_path(setting: BanditSetting, *, eta: int, seed: SeedLike, rr: int = 2, delta: float = 0.05,
            horizon: int = 1000, variances: Variances = "sample") -> KPath:
     """Play one epoch of η-UCB (η = 0: plain UCB) to the horizon, recording the k path."""
-    _check_eta(eta, rr, delta, horizon, len(setting.means))
+    check_eta_options(eta, rr, delta, horizon, len(setting.means))
     game = EpochBandits(setting, 1, seed)
     row = np.zeros(1, dtype=np.int64)
     ks = np.zeros((horizon, len(setting.means)), dtype=np.int64)
@@ -72,7 +72,7 @@ def plays_to_reach(setting: BanditSetting, *, eta: int, epochs: int, seed: SeedL
                            horizon=horizon, variances=variances)[0]
 
 
-def reach_and_share(setting: BanditSetting, *, eta: int, epochs: int, seed: SeedLike, rr: int = 2,
+def reach_and_share(setting: BanditSetting, *, eta: int, epochs: int, seed: EpochSeeds, rr: int = 2,
                     delta: float = 0.05, horizon: int = 5000,
                     variances: Variances = "sample") -> tuple[np.ndarray, np.ndarray]:
     """:func:`plays_to_reach` and the share of those plays spent on the true best action.
@@ -80,7 +80,7 @@ def reach_and_share(setting: BanditSetting, *, eta: int, epochs: int, seed: Seed
     The share shows the price of confidence: a rule that reaches P21 sooner by sampling the
     second action more earns less reward on the way.
     """
-    _check_eta(eta, rr, delta, horizon, len(setting.means))
+    check_eta_options(eta, rr, delta, horizon, len(setting.means))
     game = EpochBandits(setting, epochs, seed)
     reach = np.zeros(epochs, dtype=np.int64)
     share = np.full(epochs, np.nan)
@@ -98,7 +98,8 @@ def reach_and_share(setting: BanditSetting, *, eta: int, epochs: int, seed: Seed
     return reach, share
 
 
-def _check_eta(eta: int, rr: int, delta: float, horizon: int, n_actions: int) -> None:
+def check_eta_options(eta: int, rr: int, delta: float, horizon: int, n_actions: int) -> None:
+    """InputError (one line) for options η-UCB cannot play with."""
     check_delta(delta)
     if eta < 0:
         raise InputError(f"--eta: must be ≥ 0 (0 is plain UCB), got {eta}")

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from learners.convergence.engine import BanditSetting, EpochBandits
+from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds
 from learners.convergence.p21 import p21
 from learners.convergence.pmsmmpm import pmsmmpm
 from learners.convergence.sampling import check_delta
@@ -70,7 +70,8 @@ class StopSummary:
     epochs: int
 
 
-def _check(rr: int, delta: float, horizon: int, min_samples: int, n_actions: int) -> None:
+def check_options(rr: int, delta: float, horizon: int, min_samples: int, n_actions: int) -> None:
+    """InputError (one line) for options the stopping rule cannot play with."""
     check_delta(delta)
     if rr < 1:
         raise InputError(f"--rr: round robin cycles must be ≥ 1, got {rr}")
@@ -80,7 +81,7 @@ def _check(rr: int, delta: float, horizon: int, min_samples: int, n_actions: int
         raise InputError(f"--min-samples: a sample variance needs ≥ 2 samples, got {min_samples}")
 
 
-def run_stopping(setting: BanditSetting, *, epochs: int, seed: SeedLike, rr: int = 5,
+def run_stopping(setting: BanditSetting, *, epochs: int, seed: EpochSeeds, rr: int = 5,
                  delta: float = 0.05, horizon: int = 2000, min_samples: int = 2) -> StopRun:
     """Play ``epochs`` epochs of the section 2.14 algorithm until each stops (or reaches T).
 
@@ -88,7 +89,7 @@ def run_stopping(setting: BanditSetting, *, epochs: int, seed: SeedLike, rr: int
     plays (2 is the least a sample variance allows; the thesis relies on RR instead).
     """
     n_actions = len(setting.means)
-    _check(rr, delta, horizon, min_samples, n_actions)
+    check_options(rr, delta, horizon, min_samples, n_actions)
     game = EpochBandits(setting, epochs, seed)
     t_x = np.zeros(epochs, dtype=np.int64)
     action_x = np.full(epochs, -1, dtype=np.int64)
@@ -184,7 +185,7 @@ def trace_epoch(setting: BanditSetting, *, seed: SeedLike, rr: int = 5, delta: f
     The epoch is epoch 0 of :func:`run_stopping` with the same seed, so its t_x agrees.
     """
     n_actions = len(setting.means)
-    _check(rr, delta, horizon, min_samples, n_actions)
+    check_options(rr, delta, horizon, min_samples, n_actions)
     game = EpochBandits(setting, 1, seed)
     row = np.zeros(1, dtype=np.int64)
     pm, pp, dq = (np.full(horizon, np.nan) for _ in range(3))

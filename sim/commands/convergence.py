@@ -14,8 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from sim.commands import common
+from sim.executors import add_executor_options
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import Comparison, ComparisonTable, markdown_grid
+from sim.task_store import Runner, command_runner
 
 # ---------------------------------------------------------------- pmsmmpm (2.9.5, Table 2.11.1)
 
@@ -85,29 +87,66 @@ def cmd_pmsmmpm(args: argparse.Namespace) -> int:
 
 
 class StopRuns:
-    """Runs of the stopping rule keyed by setting (tables share rows), for one seed."""
+    """Runs of the stopping rule keyed by setting (tables share rows), for one seed.
+
+    Epochs run as chunk tasks (:mod:`learners.convergence.chunks`) on ``runner``'s executor;
+    the results equal one lockstep run of all epochs.
+    """
 
     def __init__(self, seed: int, delta: float, horizon: int, min_samples: int,
-                 rr: int | None = None) -> None:
+                 rr: int | None = None, runner: Runner | None = None) -> None:
         self.seed, self.delta, self.horizon, self.min_samples = seed, delta, horizon, min_samples
         self.rr = rr  # overrides the thesis's RR except where a table varies it
+        self.runner = runner or Runner()
         self._runs: dict[tuple, object] = {}
+
+    def prefetch(self, needs: list[tuple[tuple[float, ...], tuple[float, ...], int, int]]) -> None:
+        """Play every (means, variances, RR, epochs) needed at once: one batch of chunk tasks."""
+        most: dict[tuple, int] = {}
+        for means, variances, rr, epochs in needs:
+            most[(means, variances, rr)] = max(most.get((means, variances, rr), 0), epochs)
+        todo = {k: e for k, e in most.items()
+                if k not in self._runs or self._runs[k].t_x.size < e}  # type: ignore[attr-defined]
+        jobs = [(means, tuple(math.sqrt(v) for v in variances), rr, epochs)
+                for (means, variances, rr), epochs in todo.items()]
+        played = play_stopping(jobs, self.seed, self.delta, self.horizon, self.min_samples, self.runner)
+        self._runs.update(zip(todo, played, strict=True))
 
     def get(self, means: tuple[float, ...], variances: tuple[float, ...], rr: int, epochs: int):  # noqa: ANN201
         """The run for this setting with at least ``epochs`` epochs (the first ``epochs`` kept)."""
-        from learners.convergence.engine import BanditSetting
-        from learners.convergence.stopping import StopRun, run_stopping
+        from learners.convergence.stopping import StopRun
 
-        key = (means, variances, rr)
-        have = self._runs.get(key)
-        if have is None or have.t_x.size < epochs:  # type: ignore[attr-defined]
-            setting = BanditSetting.of(means, [math.sqrt(v) for v in variances])
-            have = run_stopping(setting, epochs=epochs, seed=self.seed, rr=rr, delta=self.delta,
-                                horizon=self.horizon, min_samples=self.min_samples)
-            self._runs[key] = have
-        r = have
+        self.prefetch([(means, variances, rr, epochs)])
+        r = self._runs[(means, variances, rr)]
         return StopRun(r.t_x[:epochs], r.action_x[:epochs], r.t_break[:epochs],  # type: ignore[attr-defined]
                        r.action_break[:epochs], r.best, r.horizon)  # type: ignore[attr-defined]
+
+
+def play_stopping(jobs: list[tuple[tuple[float, ...], tuple[float, ...], int, int]], seed: int, delta: float,
+                  horizon: int, min_samples: int, runner: Runner) -> list:
+    """One StopRun per (means, sds, RR, epochs) job, every job's epochs as chunk tasks on ``runner``."""
+    from learners.convergence.chunks import epoch_chunks, join_stop, stop_chunk
+    from learners.convergence.engine import BanditSetting
+    from learners.convergence.stopping import check_options
+
+    args, seeds, owners = [], [], []
+    for j, (means, sds, rr, epochs) in enumerate(jobs):
+        BanditSetting.of(means, sds)
+        check_options(rr, delta, horizon, min_samples, len(means))
+        for chunk in epoch_chunks(seed, epochs):
+            args.append((tuple(means), tuple(sds), rr, delta, horizon, min_samples))
+            seeds.append(chunk)
+            owners.append(j)
+    results = runner.map(stop_chunk, args, seeds=seeds, desc="stopping rule (chunks of epochs)")
+    parts = [[r for r, o in zip(results, owners, strict=True) if o == j] for j in range(len(jobs))]
+    return [join_stop(part, BanditSetting.of(m, s), horizon)
+            for part, (m, s, _, _) in zip(parts, jobs, strict=True)]
+
+
+def _row_plan(key: str, row, runs: StopRuns, epochs: int) -> tuple[int, int]:  # noqa: ANN001
+    """X and RR of one table row (Table 2.15.1 scales its X by epochs / 500)."""
+    x = max(2, round(row.epochs * epochs / 500)) if key == "2.15.1" else epochs
+    return x, row.rr if runs.rr is None or key == "2.16.1" else runs.rr
 
 
 def _noise_tol(a: float, b: float, floor: float = 1.0) -> float:
@@ -133,8 +172,7 @@ def stop_table(key: str, runs: StopRuns, epochs: int) -> tuple[ComparisonTable, 
                             columns=("row", "column"))
     sums = []
     for row in thesis.STOP_TABLES[key]:
-        x = max(2, round(row.epochs * epochs / 500)) if key == "2.15.1" else epochs
-        rr = row.rr if runs.rr is None or key == "2.16.1" else runs.rr
+        x, rr = _row_plan(key, row, runs, epochs)
         s = summarise(runs.get(row.means, row.variances, rr, x), seed=runs.seed)
         sums.append(s)
         params = f"Q*={row.means}, V={row.variances}, RR={rr}, X={x}"
@@ -216,13 +254,18 @@ def fig_2_15_1(runs: StopRuns, epochs: int, out: Path) -> tuple[ComparisonTable,
 
 def stop_report(seed: int, out: Path, epochs: int, delta: float = 0.05, horizon: int = 2000,
                 min_samples: int = 2, keys: tuple[str, ...] | None = None,
-                rr: int | None = None) -> tuple[list[ComparisonTable], list[Path]]:
-    """Tables 2.15.1–2.17.3, the trend checks and Figure 2.15.1."""
+                rr: int | None = None,
+                runner: Runner | None = None) -> tuple[list[ComparisonTable], list[Path]]:
+    """Tables 2.15.1–2.17.3, the trend checks and Figure 2.15.1 (epochs as tasks on ``runner``)."""
     from learners.convergence import thesis
 
-    runs = StopRuns(seed, delta, horizon, min_samples, rr)
+    runs = StopRuns(seed, delta, horizon, min_samples, rr, runner)
+    keys = keys or tuple(thesis.STOP_TABLES)
+    needs = [(row.means, row.variances, *reversed(_row_plan(key, row, runs, epochs)))
+             for key in keys for row in thesis.STOP_TABLES[key]]
+    runs.prefetch([*needs, ((4.0, 3.5, 2.0), (1.0, 1.0, 1.0), thesis.FIG_2_15_1.rr, epochs)])
     tables, sums = [], {}
-    for key in keys or tuple(thesis.STOP_TABLES):
+    for key in keys:
         table, sums[key] = stop_table(key, runs, epochs)
         tables.append(table)
     tables.append(trend_table(sums))
@@ -231,18 +274,17 @@ def stop_report(seed: int, out: Path, epochs: int, delta: float = 0.05, horizon:
     return tables, [path]
 
 
-def custom_stop(args: argparse.Namespace) -> ComparisonTable:
+def custom_stop(args: argparse.Namespace, runner: Runner | None = None) -> ComparisonTable:
     """The stopping-rule statistics for a setting of one's own (no thesis values)."""
     from learners.convergence.engine import BanditSetting
     from learners.convergence.sampling import optimal_for_means
-    from learners.convergence.stopping import run_stopping, summarise
+    from learners.convergence.stopping import summarise
 
-    if args.sds is None:
-        args.sds = [1.0] * len(args.means)
-    setting = BanditSetting.of(args.means, args.sds)
+    sds = [1.0] * len(args.means) if args.sds is None else args.sds
+    setting = BanditSetting.of(args.means, sds)
     rr = args.rr or 5
-    run = run_stopping(setting, epochs=args.epochs, seed=args.seed, rr=rr, delta=args.delta,
-                       horizon=args.horizon, min_samples=args.min_samples)
+    run = play_stopping([(setting.means, setting.sds, rr, args.epochs)], args.seed, args.delta, args.horizon,
+                        args.min_samples, runner or Runner())[0]
     s = summarise(run, seed=args.seed)
     table = ComparisonTable(f"PMSMMPM stopping rule: Q*={setting.means}, σ={setting.sds}, RR={rr}, "
                             f"X={args.epochs}, δ={args.delta:g}", digits=1, columns=("column", ""))
@@ -257,17 +299,18 @@ def custom_stop(args: argparse.Namespace) -> ComparisonTable:
 def cmd_stop(args: argparse.Namespace) -> int:
     """Reproduce Tables 2.15.1–2.17.3 and Figure 2.15.1."""
     out = Path(args.out)
-    if args.means is not None:
-        tables, paths = [custom_stop(args)], list[Path]()
-    else:
-        keys = None if args.table == "all" else (args.table,)
-        tables, paths = stop_report(args.seed, out, args.epochs, args.delta, args.horizon, args.min_samples,
-                                    keys, args.rr)
-    files = []
-    for i, table in enumerate(tables):
-        common.say(table.markdown())
-        files.append(table.write(out / f"stop_{i + 1}.md"))
-    common.wrote(files + paths)
+    with command_runner(args, "bandit stop") as runner:
+        if args.means is not None:
+            tables, paths = [custom_stop(args, runner)], list[Path]()
+        else:
+            keys = None if args.table == "all" else (args.table,)
+            tables, paths = stop_report(args.seed, out, args.epochs, args.delta, args.horizon,
+                                        args.min_samples, keys, args.rr, runner)
+        files = []
+        for i, table in enumerate(tables):
+            common.say(table.markdown())
+            files.append(table.write(out / f"stop_{i + 1}.md"))
+    common.wrote(files + paths + [out / "run.json"])
     return 0
 
 
@@ -365,18 +408,33 @@ def path_table(setting, seed: int, rr: int, eta: int, delta: float, horizon: int
     return table, paths
 
 
+def reach_runs(setting, rules: list[int], seed: int, rr: int, epochs: int, delta: float, horizon: int,
+               variances: str, runner: Runner | None = None) -> list[tuple[np.ndarray, np.ndarray]]:  # noqa: ANN001
+    """(plays to reach, share on a*) per rule; every rule's epochs as chunk tasks on ``runner``."""
+    from learners.convergence.chunks import epoch_chunks, reach_chunk
+    from learners.convergence.kpath import check_eta_options
+
+    chunks = epoch_chunks(seed, epochs)
+    for e in rules:
+        check_eta_options(e, rr, delta, horizon, len(setting.means))
+    args = [(setting.means, setting.sds, e, rr, delta, horizon, variances) for e in rules for _ in chunks]
+    results = (runner or Runner()).map(reach_chunk, args, seeds=chunks * len(rules),
+                                       desc=f"plays to P21 ({variances} variances, chunks of epochs)")
+    per_rule = [results[i * len(chunks):(i + 1) * len(chunks)] for i in range(len(rules))]
+    return [(np.concatenate([p["reach"] for p in parts]), np.concatenate([p["share"] for p in parts]))
+            for parts in per_rule]
+
+
 def epochs_table(setting, seed: int, rr: int, etas: list[int], epochs: int, delta: float, horizon: int,
-                 variances: str, out: Path):  # noqa: ANN001, ANN201
+                 variances: str, out: Path, runner: Runner | None = None):  # noqa: ANN001, ANN201
     """Beyond the thesis: plays to P21 ≥ 1 − δ over many epochs, UCB against η-UCB."""
-    from learners.convergence.kpath import reach_and_share
     from learners.convergence.sampling import optimal_for_means
     from sim.figures import convergence as figs
 
     k_star = optimal_for_means(list(setting.means), list(setting.variances), delta).k
     rules = [0, *[e for e in etas if e != 0]]
     labels = ["UCB" if e == 0 else f"{e}-UCB" for e in rules]
-    runs = [reach_and_share(setting, eta=e, epochs=epochs, seed=seed, rr=rr, delta=delta,
-                            horizon=horizon, variances=variances) for e in rules]  # type: ignore[arg-type]
+    runs = reach_runs(setting, rules, seed, rr, epochs, delta, horizon, variances, runner)
     plays = [r[0] for r in runs]
     cells = [[*_stats_cells(p, horizon), f"{100 * np.nanmean(share):.0f} %",
               f"{np.nanmean(np.where(p > 0, (1 - share) * p, np.nan)):.1f}"] for p, share in runs]
@@ -441,16 +499,18 @@ def cmd_kpath(args: argparse.Namespace) -> int:
     tables.append(table)
     paths += more
     texts = [t.markdown() for t in tables]
-    if args.epochs:
-        grid, verdicts, path = epochs_table(setting, args.seed, args.rr, args.etas, args.epochs, args.delta,
-                                            args.stat_horizon, args.variances, out)
-        texts += [grid, verdicts.markdown()]
-        paths.append(path)
-    for text in texts:
-        common.say(text)
     from sim import atomic
 
-    common.wrote([atomic.write_text(out / "kpath.md", "\n".join(texts)), *paths])
+    with command_runner(args, "bandit kpath") as runner:
+        if args.epochs:
+            grid, verdicts, path = epochs_table(setting, args.seed, args.rr, args.etas, args.epochs,
+                                                args.delta, args.stat_horizon, args.variances, out, runner)
+            texts += [grid, verdicts.markdown()]
+            paths.append(path)
+        for text in texts:
+            common.say(text)
+        paths.insert(0, atomic.write_text(out / "kpath.md", "\n".join(texts)))
+    common.wrote([*paths, out / "run.json"])
     return 0
 
 
@@ -501,6 +561,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--horizon", type=common.positive_int, default=2000,
                    help="T, most plays per epoch [plays]")
     common.add_run_options(p, "bandit-stop")
+    add_executor_options(p)
     p = common.subcommand(g, "trace", "PMSMMPM and |ΔQ*| on one epoch: Figures 2.14.1–2.14.2", cmd_trace)
     _means_options(p, [4.0, 3.0, 2.0], [1.0, 1.0, 1.0], "population")
     _play_options(p, 6, 200)
@@ -523,6 +584,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--contour-dq", type=common.positive_float, default=1.0,
                    help="ΔQ of Figure 2.19.1 [reward units]")
     common.add_run_options(p, "bandit-kpath")
+    add_executor_options(p)
 
 
 # ---------------------------------------------------------------- reproduce, bench, demo

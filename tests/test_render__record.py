@@ -96,11 +96,34 @@ def test_render__watch_without_display_exits_2(monkeypatch, learning_record, cap
 
 def test_render__watch_plays_frames_in_a_window(monkeypatch):
     import sim.render._pygame as loader
+    from sim.render import learning_frames
     from sim.render.live import play
-    from sim.render.scenes import learning_frames
 
     monkeypatch.setenv("DISPLAY", ":fake")
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")  # a window on SDL's dummy display
     monkeypatch.setattr(loader, "_SET_DUMMY", False)
     frames = list(learning_frames(caravan_scene(), [(0, caravan_run(4))], size=(64, 48)))
     assert play(frames, fps=1000, title="test", hold=False) == len(frames)
+
+
+def test_render__live_learning_window(monkeypatch):
+    import sim.render._pygame as loader
+    from sim.render.live import LiveLearning
+
+    monkeypatch.setenv("DISPLAY", ":fake")
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    monkeypatch.setattr(loader, "_SET_DUMMY", False)
+    live = LiveLearning(caravan_scene(), episodes=3, max_steps=10, fps=1000, size=(96, 72))
+    assert live.episode(0, caravan_run(5)) and live.episode(1, caravan_run(3), length=3)
+    assert live.shown == 6 + 4
+    live.close()
+    assert not live.episode(2, caravan_run(3))
+
+
+def test_render__live_learning_without_display_is_an_input_error(monkeypatch):
+    from sim.render.live import LiveLearning
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(InputError, match="no display"):
+        LiveLearning(caravan_scene(), episodes=3, max_steps=10)

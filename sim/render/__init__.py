@@ -14,20 +14,14 @@ import numpy as np
 from sim.render import style
 from sim.render.camera import Camera, content_bounds
 from sim.render.draw import Renderer, native_format, overlay_lines, to_array
-from sim.render.scenes import (
-    Episodes,
-    Runs,
-    learning_frames,
-    sample_episodes,
-    validation_grid,
-    validation_sequence,
-)
+from sim.render.learning_scene import LearningFilm, learning_frames
+from sim.render.scenes import Episodes, Runs, sample_episodes, validation_grid, validation_sequence
 from sim.render.writer import Written, check_path, write_png, write_video
 from sim.snapshot import Scene, Snapshot
 
 __all__ = ["render_frame", "animate_learning", "animate_validation", "overlay_still",
            "sample_episodes", "learning_frames", "validation_frames", "write_video", "Written",
-           "Renderer", "LAYOUTS"]
+           "Renderer", "LearningFilm", "LAYOUTS"]
 
 LAYOUTS = ("grid", "sequence")
 _CACHE: dict[tuple[int, tuple[int, int], str], tuple[Scene, Renderer]] = {}

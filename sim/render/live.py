@@ -1,4 +1,4 @@
-"""``steer watch``: play frames in a live pygame window (the one place a window opens)."""
+"""Live windows (the only place one opens): `steer watch` replays, :class:`LiveLearning` during learning."""
 
 from __future__ import annotations
 
@@ -60,3 +60,59 @@ def _loop(pg, screen, frames: list[np.ndarray], fps: float, hold: bool) -> int: 
         if not hold and i >= len(frames):
             return shown
         clock.tick(fps)
+
+
+class LiveLearning:
+    """A live window fed while learning runs: call :meth:`episode` from the loop's ``on_episode``.
+
+    The same scene as the learning film (episodes over the fading trails of earlier ones, the
+    strip of episode lengths filling in). Closing the window stops the drawing, not the learning.
+
+    Args:
+        scene: what does not move.
+        episodes: how many episodes the run has (sets the colour ramp and the strip).
+        max_steps: the longest possible episode [steps] (the strip's full scale).
+        fps: playback rate [frames/s]; learning waits for the window, so keep it high.
+        stride: draw every ``stride``-th step.
+        size: window (width, height) [px].
+        title: panel heading and window caption.
+    """
+
+    def __init__(self, scene, *, episodes: int, max_steps: int, fps: float = 120,  # noqa: ANN001
+                 stride: int = 1, size: tuple[int, int] = (640, 480), title: str = "") -> None:
+        from sim.render.learning_scene import LearningFilm
+
+        if not has_display():
+            raise InputError("steer watch: no display (DISPLAY and WAYLAND_DISPLAY are unset)")
+        release_dummy_driver()
+        self.pg = pg = load(headless=False)
+        pg.display.init()
+        self.screen = pg.display.set_mode(size)
+        pg.display.set_caption(title or f"{scene.name}: learning")
+        self.film = LearningFilm(scene, last=max(episodes - 1, 1), top=max_steps, size=size, title=title,
+                                 raw=True)
+        self.clock, self.fps, self.stride, self.open = pg.time.Clock(), fps, stride, True
+        self.shown = 0
+
+    def episode(self, ep: int, snapshots, length: int | None = None) -> bool:  # noqa: ANN001
+        """Play one finished episode; returns False once the window has been closed."""
+        if not self.open or not snapshots:
+            return self.open
+        pg = self.pg
+        self.film.strip.bar(ep, len(snapshots) - 1 if length is None else length, True)
+        for _ in self.film.episode(ep, snapshots, self.stride):
+            for event in pg.event.get():
+                if event.type == pg.QUIT or (event.type == pg.KEYDOWN and event.key in (pg.K_ESCAPE, pg.K_q)):
+                    self.close()
+                    return False
+            self.screen.blit(self.film.frame, (0, 0))
+            pg.display.flip()
+            self.shown += 1
+            self.clock.tick(self.fps)
+        return True
+
+    def close(self) -> None:
+        """Close the window (learning may go on)."""
+        if self.open:
+            self.open = False
+            self.pg.display.quit()

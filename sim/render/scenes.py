@@ -1,4 +1,7 @@
-"""Learning scenes (episodes over one another, progress strip) and validation scenes (grid or sequence)."""
+"""Film planning (episode sampling, frame budget) and validation scenes (grid or sequence).
+
+Learning films are in :mod:`sim.render.learning_scene`.
+"""
 
 from __future__ import annotations
 
@@ -56,100 +59,12 @@ def frame_plan(counts: Sequence[int], fps: float, max_frames: int | None) -> tup
     return max(1, math.ceil(steps / room)), hold
 
 
-def _picks(count: int, stride: int) -> list[int]:
+def picks(count: int, stride: int) -> list[int]:
+    """Step indices of a run of ``count`` snapshots at ``stride``, always ending on the last."""
     idx = list(range(0, count, stride))
     if idx and idx[-1] != count - 1:
         idx.append(count - 1)
     return idx
-
-
-class Strip:
-    """The progress strip: one bar per episode length, the shown episodes coloured."""
-
-    def __init__(self, ren: Renderer, size: tuple[int, int], lengths: Sequence[float],
-                 shown: Sequence[int], last: int) -> None:
-        pg = ren.pg
-        self.ren, self.size, self.last = ren, size, max(last, 1)
-        self.surface = pg.Surface(size)
-        self.surface.fill(style.PANEL)
-        w, h = size
-        fs = max(10, round(13 * ren.factor))
-        self.fs = fs
-        widest = f"episode {self.last + 1} of {self.last + 1}"
-        self.label_w = max(ren.text(t, fs, style.INK).get_width() for t in ("episode length", widest)) + 12
-        self.x0, self.x1, self.y0, self.y1 = self.label_w, w - 8, 6, h - 6
-        self.top = max(max(lengths, default=1), 1)
-        pg.draw.line(self.surface, style.GRID_MAJOR, (0, 0), (w, 0))
-        self.surface.blit(ren.text("episode length", fs, style.MUTED), (6, 6))
-        self.surface.blit(ren.text(f"max {self.top:g}", fs, style.MUTED), (6, 6 + fs))
-        shown_set = set(shown)
-        for ep, value in enumerate(lengths):
-            colour = style.ramp(ep / self.last) if ep in shown_set else style.GRID_MAJOR
-            self._bar(self.surface, ep, value, colour)
-
-    def _x(self, ep: float) -> float:
-        return self.x0 + (self.x1 - self.x0) * ep / self.last
-
-    def _bar(self, surf: object, ep: int, value: float, colour: style.Colour) -> None:
-        x = self._x(ep)
-        top = self.y1 - (self.y1 - self.y0) * value / self.top
-        width = max(1, math.floor((self.x1 - self.x0) / (self.last + 1)))
-        self.ren.pg.draw.rect(surf, colour, (round(x), round(top), width, max(1, round(self.y1 - top))))
-
-    def draw(self, target: object, pos: tuple[int, int], episode: int) -> None:
-        """Blit the strip with a marker at ``episode``."""
-        target.blit(self.surface, pos)  # type: ignore[attr-defined]
-        x = round(self._x(episode)) + pos[0]
-        pg = self.ren.pg
-        pg.draw.line(target, style.INK, (x, pos[1] + 2), (x, pos[1] + self.size[1] - 2), 1)
-        pg.draw.polygon(target, style.INK, [(x - 4, pos[1] + 1), (x + 4, pos[1] + 1), (x, pos[1] + 6)])
-        label = self.ren.text(f"episode {episode} of {self.last + 1}", self.fs, style.INK)
-        target.blit(label, (pos[0] + 6, pos[1] + self.size[1] - label.get_height() - 4))  # type: ignore[attr-defined]
-
-
-def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] | None = None,
-                    fps: float = 30, size: tuple[int, int] = (640, 480), max_frames: int | None = None,
-                    camera: str = "fit", title: str = "", raw: bool = False,
-                    show_cell: bool = False) -> Iterator[np.ndarray]:
-    """Frames of learning: each episode plays over the fading trails of the earlier ones.
-
-    Colour runs with the episode number (thesis Figure 5.7.1's look); the strip below shows
-    every episode's length with the shown episodes coloured. ``raw``: yield the surface's
-    own 4-byte pixels (see :func:`sim.render.draw.native_format`) in one reused buffer (valid
-    until the next frame), the writer's fast path.
-    """
-    w, h = size
-    strip_h = max(36, round(0.14 * h))
-    view = (w, h - strip_h)
-    ren = Renderer(scene, view, camera, content_bounds(scene, [s for _, s in episodes]))
-    pg = ren.pg
-    frame = pg.Surface(size)
-    grab = Grabber(pg, raw)
-    area = frame.subsurface((0, 0) + view)
-    numbers = [ep for ep, _ in episodes]
-    if lengths is None:
-        last = max(numbers, default=0)
-        lengths = [0] * (last + 1)
-        for ep, snaps in episodes:
-            lengths[ep] = max(len(snaps) - 1, 0)
-    last = max(len(lengths) - 1, max(numbers, default=0))
-    strip = Strip(ren, (w, strip_h), lengths, numbers, last)
-    stride, hold = frame_plan([len(s) for _, s in episodes], fps, max_frames)
-    ren.start_history()
-    heading = title or f"{scene.name}: learning"
-    for ep, snaps in episodes:
-        colour = style.ramp(ep / max(last, 1))
-        picks = _picks(len(snaps), stride)
-        for i in picks + [picks[-1]] * hold if picks else []:
-            cam = ren.camera(snaps[i])
-            ren.background(area, cam)
-            ren.trail(area, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
-            ren.vehicle(area, cam, snaps[i])
-            ren.panel(area, overlay_lines(snaps[i], title=heading, episode=ep, show_cell=show_cell), (6, 6))
-            strip.draw(frame, (0, view[1]), ep)
-            yield grab(frame)
-        ren.fade_history(0.12)
-        ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))
 
 
 def grid_shape(n: int, size: tuple[int, int], aspect: float) -> tuple[int, int]:
@@ -200,8 +115,8 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     hold = hold if max_frames is not None else max(hold, round(1.5 * fps))  # time to read outcomes
     head = title or f"{scene.name}: validation, {outcome_summary(runs)}"
     fs = max(9, round(12 * ren.factor * max(cols, rows) ** 0.5))
-    picks = _picks(longest, stride)
-    for t in picks + [picks[-1]] * hold:
+    steps = picks(longest, stride)
+    for t in steps + [steps[-1]] * hold:
         frame.fill(style.GUTTER)
         frame.fill(style.PANEL, (0, 0, w, head_h))
         frame.blit(ren.fitted(head, max(12, round(head_h * 0.7)), w - 12, style.INK), (6, 2))
@@ -237,13 +152,13 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
     heading = title or f"{scene.name}: validation, {outcome_summary(runs)}"
     for k, (label, snaps) in enumerate(runs):
         colour = style.ramp(k / max(len(runs) - 1, 1))
-        picks = _picks(len(snaps), stride)
-        for j, i in enumerate(picks + [picks[-1]] * hold if picks else []):
+        steps = picks(len(snaps), stride)
+        for j, i in enumerate(steps + [steps[-1]] * hold if steps else []):
             cam = ren.camera(snaps[i])
             ren.background(frame, cam)
             ren.trail(frame, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
             ren.vehicle(frame, cam, snaps[i])
-            run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(picks) - 1 else \
+            run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(steps) - 1 else \
                 f"{label.partition(': ')[0]}   ({k + 1}/{len(runs)})"
             lines = overlay_lines(snaps[i], title=heading, run_label=run, show_cell=show_cell)
             ren.panel(frame, lines, (6, 6))

@@ -41,11 +41,14 @@ class Record:
     meta: dict[str, Any] = field(default_factory=dict)
 
     def episodes(self) -> list[tuple[int, list[Snapshot]]]:
-        """Runs as (episode number, snapshots): the number is the label's last integer, else the index."""
+        """Runs as (episode number, snapshots).
+
+        The number is the label's first integer ("episode 12: 45 steps" → 12), else the index.
+        """
         out = []
         for i, (label, snaps) in enumerate(self.runs):
-            numbers = re.findall(r"-?\d+", label)
-            out.append((int(numbers[-1]) if numbers else i, snaps))
+            numbers = re.findall(r"\d+", label)
+            out.append((int(numbers[0]) if numbers else i, snaps))
         return out
 
 

@@ -178,10 +178,13 @@ def write_epoch(learned: X.Learned, epoch: X.Epoch, out_dir: Path, out: Outcome,
             f"(thesis Table 4.3.2: {tables.thesis_symmetry_breaks()})")
     out.figures.update(symmetry_broken=broken, p21_bar=float(epoch.record.p21_bar[-1]))
     tag = f"{learned.rule}, {learned.model}, epoch {epoch.index}"
+    mirror = "thesis, as printed (its Ψ sign is the mirror of ours)"
     paths.append(atomic.write_text(out_dir / "table_4_3_1_visits.md", tables.visits_markdown(
-        epoch.table(), pol, f"Table 4.3.1: visits to states ({tag})")))
+        epoch.table(), pol, f"Table 4.3.1: visits to states ({tag})") + tables.thesis_beside(
+        tables.THESIS_VISITS, pol, f"Table 4.3.1, {mirror}")))
     paths.append(atomic.write_text(out_dir / "table_4_3_2_policy.md", tables.policy_markdown(
-        pol, f"Table 4.3.2: deterministic policy Δφ [°] ({tag})")))
+        pol, f"Table 4.3.2: deterministic policy Δφ [°] ({tag})") + tables.thesis_beside(
+        tables.THESIS_POLICY, pol, f"Table 4.3.2, {mirror}", signed=True)))
     grid = pol.grid
     p21 = [[f"{v:.2f}" for v in row] for row in epoch.p21.reshape(grid.shape)]
     rows = [grid.axes[0].describe(i) for i in range(grid.shape[0])]

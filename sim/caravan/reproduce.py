@@ -40,15 +40,23 @@ def run(ctx: RunContext) -> list[ComparisonTable]:
 
 
 def table_4_3_1(epoch: X.Epoch) -> ComparisonTable:
-    """Visit counts: where the visits concentrate (a single stochastic run: shapes, not numbers)."""
-    ours, thesis = epoch.table().astype(float), tables.THESIS_VISITS.astype(float)
-    t = ComparisonTable("Table 4.3.1: visits to states (ε-greedy, physics)", digits=3,
-                        notes=[f"Our table is `table_4_3_1_visits.md` (epoch {epoch.index}). Thesis rows 3 "
-                               "and 4 are near copies; both tables are one stochastic run each."])
-    named = (("central cell φ ∈ [-2, 0), Ψ ∈ [-1, 0)", (2, 3)), ("cell φ ∈ [-15, -6), Ψ ∈ [-7, -3)", (0, 1)))
+    """Visit counts: where the visits concentrate (a single stochastic run: shapes, not numbers).
+
+    Ours is compared Ψ-mirrored: the thesis's Ψ has the opposite sign (see Table 4.3.2's note).
+    """
+    ours, thesis = epoch.table()[:, ::-1].astype(float), tables.THESIS_VISITS.astype(float)
+    t = ComparisonTable("Table 4.3.1: visits to states (ε-greedy, physics; ours Ψ-mirrored)", digits=3,
+                        notes=[f"Our table is `table_4_3_1_visits.md` (epoch {epoch.index}), in our Ψ sign; "
+                               "here its columns are mirrored to the thesis's sign. Thesis rows 3 and 4 are "
+                               "near copies; both tables are one stochastic run each."])
+    named = (("the thesis's most visited cell (3, 4)", (2, 3)), ("the thesis's rare cell (1, 2)", (0, 1)))
     for name, cell in named:
-        t.add(f"share of visits, {name}", "", thesis[cell] / thesis.sum(), ours[cell] / ours.sum(),
-              verdict=None, note="shape: the centre dominates" if cell == (2, 3) else "")
+        t.add(f"share of visits, {name}", "", thesis[cell] / thesis.sum(), ours[cell] / ours.sum())
+    t.add("most visited cell (φ row, Ψ column)", "", "(3, 4)",
+          str(tuple(int(v) + 1 for v in np.unravel_index(np.argmax(ours), ours.shape))),
+          verdict=bool(np.argmax(ours) in (np.ravel_multi_index((2, 3), ours.shape),
+                                            np.ravel_multi_index((3, 3), ours.shape))),
+          note="rows 3 and 4 both hold φ ≈ 0")
     central = ours[2:4, 3:5].sum() / ours.sum()
     t.add("share in the 4 central cells |φ| < 2°, |Ψ| < 1°", "", thesis[2:4, 3:5].sum() / thesis.sum(),
           central, tolerance=0.25)

@@ -51,6 +51,15 @@ def visits_markdown(table: np.ndarray, policy: Policy, title: str) -> str:
     return markdown_grid(title, rows, cols, cells, corner="φ \\ Ψ")
 
 
+def thesis_beside(table: np.ndarray, policy: Policy, title: str, signed: bool = False) -> str:
+    """The thesis's table in the same layout (its Ψ sign is the mirror of ours, see README)."""
+    rows, cols = _labels(policy)
+    if table.shape != policy.grid.shape:
+        return ""
+    cells = [[f"{v:+g}" if signed else str(int(v)) for v in row] for row in table]
+    return "\n" + markdown_grid(title, rows, cols, cells, corner="φ \\ Ψ")
+
+
 def policy_grid(policy: Policy) -> np.ndarray:
     """Greedy Δφ per cell (lowest index on ties), φ rows × Ψ columns."""
     n_phi, n_psi = policy.grid.shape

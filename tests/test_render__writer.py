@@ -4,7 +4,7 @@ import pytest
 
 from learners.errors import InputError
 from sim.render import animate_learning, animate_validation, learning_frames, overlay_still
-from sim.render.draw import native_format
+from sim.render.pixels import native_format
 from sim.render.synthetic import caravan_run, caravan_scene, track_run, track_scene
 from sim.render.writer import write_video
 

@@ -60,7 +60,7 @@ def run_render(args: argparse.Namespace) -> int:
     """Render RECORD to an MP4 or GIF (and optionally the overlay still)."""
     from sim.record import load_record
     from sim.render import overlay_still
-    from sim.render.draw import native_format
+    from sim.render.pixels import native_format
     from sim.render.writer import check_path, write_video
 
     out = check_path(args.output or MEDIA / "render" / f"{_stem(args.record)}.mp4")
@@ -129,7 +129,7 @@ def _bench(quick: bool) -> list[BenchRow]:
     import tempfile
 
     from sim.render import learning_frames
-    from sim.render.draw import native_format
+    from sim.render.pixels import native_format
     from sim.render.synthetic import caravan_run, caravan_scene
     from sim.render.writer import write_video
 

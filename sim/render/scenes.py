@@ -12,7 +12,9 @@ import numpy as np
 
 from sim.render import style
 from sim.render.camera import content_bounds
-from sim.render.draw import Grabber, Renderer, overlay_lines
+from sim.render.draw import Renderer
+from sim.render.overlay import overlay_lines
+from sim.render.pixels import Grabber
 from sim.snapshot import Scene, Snapshot
 
 Episodes = Sequence[tuple[int, Sequence[Snapshot]]]

@@ -1,0 +1,39 @@
+"""The overlay panel's text: run, episode, step, state variables with units, action, reward, outcome."""
+
+from __future__ import annotations
+
+from sim.render import style
+from sim.snapshot import Snapshot
+
+
+def fmt_value(value: float, unit: str) -> str:
+    """``+3.0°``, ``0.25 m``, ``−1.20 m/s``: sign, three significant figures, unit."""
+    mag = abs(value)
+    digits = 0 if mag >= 100 else 1 if mag >= 10 else 2 if mag >= 0.995 else 3
+    if unit == "°":
+        digits = min(digits, 1)
+    text = f"{value:+.{digits}f}".replace("-", "−")
+    return f"{text}{unit}" if unit in ("°", "%") else f"{text} {unit}".rstrip()
+
+
+def overlay_lines(snapshot: Snapshot, *, title: str = "", run_label: str = "",
+                  episode: int | None = None, show_cell: bool = False) -> list[tuple[str, style.Colour]]:
+    """The overlay panel's text: run, episode/step/time, state, action, reward, outcome, cell."""
+    lines: list[tuple[str, style.Colour]] = []
+    if title:
+        lines.append((title, style.INK))
+    if run_label:
+        lines.append((run_label, style.MUTED))
+    head = [f"episode {episode}"] if episode is not None else []
+    head += [f"step {snapshot.step}", f"t {snapshot.time:.1f} s"]
+    lines.append(("   ".join(head), style.INK))
+    state = [f"{n} {fmt_value(v, u)}" for n, v, u in snapshot.state]
+    for i in range(0, len(state), 2):
+        lines.append(("   ".join(state[i:i + 2]), style.INK))
+    act = f"action {snapshot.action or '—'}   reward {snapshot.reward:+g}".replace("+0 ", "0 ")
+    lines.append((act, style.INK))
+    if snapshot.outcome:
+        lines.append((snapshot.outcome, style.OUTCOME.get(snapshot.outcome, style.INK)))
+    if show_cell and snapshot.cell:
+        lines.append((f"cell {snapshot.cell}", style.MUTED))
+    return lines

@@ -44,6 +44,7 @@ MEASURE_NOTE = ("ours: % optimal action averaged over the last {window} plays an
                 "(exploratory choices).")
 SINGLE_RUN_NOTE = ("Each thesis cell is one run of X = 1000 epochs, with a standard error of 1–2 points like "
                    "ours, so an odd cell a little outside ±3 points is expected by chance alone.")
+DEFAULT_JOBS = 2  # this machine's cores
 SMALL_X_NOTE = (" With X below the thesis's 1000 epochs the standard errors grow (see ±), so verdicts are "
                 "indicative only.")
 RC_MISS = "outside: see the RC note below"
@@ -62,6 +63,7 @@ class Settings:
     tolerance: float = 3.0
     seed: int = common.DEFAULT_SEED
     round_robin: int = 0
+    jobs: int = 1
 
 
 def _params_text(result: BanditResult) -> str:
@@ -72,6 +74,25 @@ def run_rule(name: str, params: dict[str, float], s: Settings) -> BanditResult:
     """Run one rule with the settings' run size and seed."""
     rule = make_rule(name, s.round_robin, **params)
     return run(rule, epochs=s.epochs, plays=s.plays, arms=s.arms, seed=s.seed, window=s.window)
+
+
+def _run_task(task: tuple[str, dict[str, float], Settings]) -> BanditResult:
+    return run_rule(*task)
+
+
+def run_many(tasks: list[tuple[str, dict[str, float]]], s: Settings, desc: str) -> list[BanditResult]:
+    """Run (rule, params) tasks in order; with ``s.jobs`` > 1 in that many worker processes.
+
+    Each run is seeded alone, so the results are the same whatever the number of workers.
+    """
+    jobs = min(s.jobs, len(tasks))
+    if jobs <= 1:
+        return [run_rule(n, p, s) for n, p in progress(tasks, desc=desc)]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork")) as pool:
+        return list(progress(pool.map(_run_task, [(n, p, s) for n, p in tasks]), total=len(tasks), desc=desc))
 
 
 def row(table: ComparisonTable, name: str, params: dict[str, float], result: BanditResult,
@@ -89,9 +110,10 @@ def row(table: ComparisonTable, name: str, params: dict[str, float], result: Ban
 
 def compare(s: Settings, out: Path) -> tuple[ComparisonTable, list[Path]]:
     """Table 2.7.1 and Figure 2.7.1 for ``s``; write table.md, optimal.png, exploration.png."""
+    tasks = [(n, s.params.get(n, {})) for n in s.rules]
+    results = list(zip(s.rules, run_many(tasks, s, "bandit compare"), strict=True))
     from sim.figures.bandit import curves_over_plays
 
-    results = [(n, run_rule(n, s.params.get(n, {}), s)) for n in progress(s.rules, desc="bandit compare")]
     table = ComparisonTable(f"Table 2.7.1: % optimal action (X = {s.epochs}, T = {s.plays})", digits=1,
                             unit="%", columns=("rule", "parameters"))
     for name, result in results:
@@ -116,6 +138,7 @@ def settings_from(args: argparse.Namespace) -> Settings:
     return Settings(
         rules=parse_rules(args.rules), epochs=args.epochs, plays=args.plays, arms=args.arms,
         window=args.window, tolerance=args.tolerance, seed=args.seed, round_robin=args.round_robin,
+        jobs=args.jobs,
         params={"ucb": {"c": args.ucb_c},
                 "rc": {"alpha": args.rc_alpha, "beta": args.rc_beta, "tau": args.rc_tau},
                 "pursuit": {"beta": args.pursuit_beta}, "egreedy": {"epsilon": args.epsilon},
@@ -142,6 +165,9 @@ def _size_options(p: argparse.ArgumentParser, epochs: int, plays: int) -> None:
                    help="final plays averaged for the table's %% optimal [plays]")
     p.add_argument("--tolerance", type=positive_float, default=3.0,
                    help="allowed |ours − thesis| [percentage points]")
+    p.add_argument("--jobs", type=positive_int, default=DEFAULT_JOBS,
+                   help="worker processes, one run each (1: all in this process); results do not "
+                        "depend on it")
 
 
 def register_compare(sub: argparse._SubParsersAction) -> None:
@@ -176,21 +202,22 @@ def register_compare(sub: argparse._SubParsersAction) -> None:
 
 
 def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: ComparisonTable,
-                curves: dict[str, list[tuple[float, float, float]]]) -> float | None:
-    """Run Appendix 0's cells for ``rules`` into ``table``; return greedy's % (the ε = 0 cell)."""
-    greedy = None
+                curves: dict[str, list[tuple[float, float, float]]]) -> None:
+    """Run Appendix 0's cells for ``rules`` into ``table`` (``tau_rc``: RC's softmax temperature)."""
     points = [p for p in appendix0() if p.rule in rules and (tau_rc is None or p.rule == "rc")]
-    for p in progress(points, desc="bandit sweep"):
+    runnable = [p for p in points if not (p.rule == "softmax" and p.params["tau"] <= 0)]
+    tasks = [(p.rule, p.params if tau_rc is None else {**p.params, "tau": tau_rc}) for p in runnable]
+    results = dict(zip(map(id, runnable), run_many(tasks, s, "bandit sweep"), strict=True))
+    greedy = next((results[id(p)].final_percent() for p in runnable
+                   if p.rule == "egreedy" and p.params["epsilon"] == 0), None)
+    for p in points:
         thesis = p.thesis if s.plays == 1000 and s.arms == 10 else None
-        if p.rule == "softmax" and p.params["tau"] <= 0:
+        if id(p) not in results:  # τ = 0
             limit = "" if greedy is None else f", ours {greedy:.1f} % (the ε = 0 row)"
             table.add(RULES[p.rule].title, "τ=0", thesis, "not run", s.tolerance,
                       note=f"τ = 0 is outside (2.3.3), which needs τ > 0; its limit τ → 0⁺ is greedy{limit}")
             continue
-        params = p.params if tau_rc is None else {**p.params, "tau": tau_rc}
-        result = run_rule(p.rule, params, s)
-        if p.rule == "egreedy" and p.params["epsilon"] == 0:
-            greedy = result.final_percent()
+        result = results[id(p)]
         ours = result.final_percent()
         miss = tau_rc is None and p.rule == "rc" and thesis is not None and abs(ours - thesis) > s.tolerance
         parts = (f"±{result.final_stderr():.1f} SE", "thesis best (*)" if p.best else "",
@@ -201,14 +228,11 @@ def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: Comp
         if p.rule != "rc" or p.params["beta"] == 0.01:
             label = RULES[p.rule].title + ("" if tau_rc is None else f" τ={tau_rc:g}")
             symbol = {"epsilon": "ε", "tau": "τ", "beta": "β", "alpha": "α", "c": "c"}[key]
-            curves.setdefault(f"{label}|{symbol}", []).append((value, result.final_percent(), p.thesis))
-    return greedy
+            curves.setdefault(f"{label}|{symbol}", []).append((value, ours, p.thesis))
 
 
 def sweep(s: Settings, out: Path, rules: list[str]) -> tuple[list[ComparisonTable], list[Path]]:
     """Appendix 0 for ``rules``: the table, RC read with τ = 0.1, and the parameter-study plot."""
-    from sim.figures.bandit import parameter_study
-
     size = f"X = {s.epochs}, T = {s.plays}"
     main = ComparisonTable(f"Appendix 0: % optimal action over each rule's parameters ({size})", digits=1,
                            unit="%", columns=("rule", "parameters"))
@@ -225,6 +249,8 @@ def sweep(s: Settings, out: Path, rules: list[str]) -> tuple[list[ComparisonTabl
     main.notes = [MEASURE_NOTE.format(window=min(s.window, s.plays)).split("; non-greedy")[0] + ".", "",
                   f"{size}, A = {s.arms}, seed {s.seed}.",
                   "", SINGLE_RUN_NOTE, "", UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
+    from sim.figures.bandit import parameter_study
+
     series = [(k.split("|")[0], k.split("|")[1], *map(list, zip(*v, strict=True))) for k, v in curves.items()]
     files = [common_write(tables, out / "table.md"),
              parameter_study(series, out / "parameter-study.png",
@@ -243,7 +269,7 @@ def common_write(tables: list[ComparisonTable], path: Path) -> Path:
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Run ``steer bandit sweep``."""
     s = Settings(rules=[], epochs=args.epochs, plays=args.plays, arms=args.arms, window=args.window,
-                 tolerance=args.tolerance, seed=args.seed)
+                 tolerance=args.tolerance, seed=args.seed, jobs=args.jobs)
     start = time.perf_counter()
     tables, files = sweep(s, Path(args.out), parse_rules(args.rules))
     for t in tables:
@@ -276,12 +302,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _repro_compare(ctx: RunContext) -> list[ComparisonTable]:
-    s = Settings(rules=list(TABLE_271_RULES), epochs=200 if ctx.quick else 1000, seed=ctx.seed)
+    s = Settings(rules=list(TABLE_271_RULES), epochs=200 if ctx.quick else 1000, seed=ctx.seed,
+                 jobs=DEFAULT_JOBS)
     return [compare(s, ctx.out / "bandit-compare")[0]]
 
 
 def _repro_sweep(ctx: RunContext) -> list[ComparisonTable]:
-    s = Settings(rules=[], epochs=200 if ctx.quick else 1000, plays=1000, seed=ctx.seed)
+    s = Settings(rules=[], epochs=200 if ctx.quick else 1000, plays=1000, seed=ctx.seed, jobs=DEFAULT_JOBS)
     return sweep(s, ctx.out / "bandit-sweep", list(TABLE_271_RULES))[0]
 
 
@@ -339,7 +366,8 @@ def _bench(quick: bool) -> list[BenchRow]:
                              "random-number floor", floor_long))
         with tempfile.TemporaryDirectory() as tmp:
             cpu = time.process_time()
-            took = _best_time(lambda: compare(Settings(rules=list(TABLE_271_RULES)), Path(tmp)), 1)
+            defaults = Settings(rules=list(TABLE_271_RULES), jobs=DEFAULT_JOBS)
+            took = _best_time(lambda: compare(defaults, Path(tmp)), 1)
             cpu = time.process_time() - cpu
         rows.append(BenchRow(f"steer bandit compare, defaults (6 rules, 1000×10000, table + PNGs; "
                              f"CPU {cpu:.1f} s)", took, "s", target="≤ 20 s wall", ok=took <= 20.0))
@@ -350,7 +378,8 @@ BENCHMARKS = [Benchmark("bandit testbed (thesis 2.1)", _bench)]
 
 
 def _demo(ctx: RunContext) -> list[Path]:
-    s = Settings(rules=list(TABLE_271_RULES), epochs=100 if ctx.quick else 1000, seed=ctx.seed)
+    s = Settings(rules=list(TABLE_271_RULES), epochs=100 if ctx.quick else 1000, seed=ctx.seed,
+                 jobs=DEFAULT_JOBS)
     return compare(s, ctx.out / "bandit-compare")[1]
 
 

@@ -93,7 +93,7 @@ def draw_kerb(pg: Any, surf: Any, cam: Camera, kerb: np.ndarray, width: int) -> 
         return
     px = cam.many(kerb)
     pts = px.tolist()
-    pg.draw.lines(surf, style.KERB, False, pts, width + 2)
+    pg.draw.lines(surf, style.KERB, False, pts, width + 2 if width >= 2 else 1)
     if width < 2:
         return
     pg.draw.lines(surf, style.KERB_RED, False, pts, width)

@@ -48,7 +48,9 @@ def visits_markdown(table: np.ndarray, policy: Policy, title: str) -> str:
     """Table 4.3.1: visits per state (φ rows × Ψ columns)."""
     rows, cols = _labels(policy)
     cells = [[str(int(v)) for v in row] for row in table]
-    return markdown_grid(title, rows, cols, cells, corner="φ \\ Ψ")
+    note = ("\nDecisions taken in each state, plus the episodes that ended there by jack-knife (the open "
+            f"Ψ columns); total {int(table.sum())}.\n")
+    return markdown_grid(title, rows, cols, cells, corner="φ \\ Ψ") + note
 
 
 def thesis_beside(table: np.ndarray, policy: Policy, title: str, signed: bool = False) -> str:

@@ -6,6 +6,7 @@ import pytest
 
 ray = pytest.importorskip("ray")
 
+from executors_helpers import COMMANDS, baseline, run, same_outputs  # noqa: E402
 from test_executors__library import _args, draw  # noqa: E402
 
 from sim.executors import InProcess, Ray  # noqa: E402
@@ -37,3 +38,11 @@ def suicide(arg, seed):
 def test_executors__ray_dead_worker_stops_with_resume_hint(local_ray):
     with pytest.raises(RunStopped, match="--resume|run again"):
         Runner(local_ray, progress=False).map(suicide, [0, 1, 2])
+
+
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+def test_executors__ray_command_output_is_byte_identical(name, local_ray, tmp_path):
+    assert run([*COMMANDS[name], "--out", str(tmp_path), "--executor", "ray"]) == 0
+    same_outputs(baseline(name), tmp_path)
+    assert '"name": "ray"' in (tmp_path / "run.json").read_text()
+    assert ray.is_initialized()  # a command joins the Ray that runs, and leaves it running

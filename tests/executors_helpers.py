@@ -1,0 +1,40 @@
+"""Shared helpers of the executor tests: run a command, compare output folders, cached baselines."""
+
+import functools
+import tempfile
+from pathlib import Path
+
+from sim.commands.main import main
+
+COMMANDS = {
+    "stop": ["bandit", "stop", "--table", "2.17.3", "--epochs", "150", "--horizon", "400"],
+    "kpath": ["bandit", "kpath", "--epochs", "120", "--stat-horizon", "600", "--horizon", "40",
+              "--etas", "4"],
+}
+
+
+def run(argv):
+    try:
+        return main(argv)
+    except SystemExit as exit_:
+        return exit_.code
+
+
+def outputs(folder: Path) -> dict[str, bytes]:
+    """Every output file but run.json (the one file that may differ between executors)."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file() and p.name != "run.json"}
+
+
+def same_outputs(a: Path, b: Path) -> None:
+    fa, fb = outputs(a), outputs(b)
+    assert fa and fa.keys() == fb.keys()
+    assert [k for k in fa if fa[k] != fb[k]] == []
+
+
+@functools.cache
+def baseline(name: str) -> Path:
+    """The in-process output folder of ``COMMANDS[name]`` (computed once per test process)."""
+    out = Path(tempfile.mkdtemp(prefix=f"steer-baseline-{name}-"))
+    assert run([*COMMANDS[name], "--out", str(out)]) == 0
+    return out

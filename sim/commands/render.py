@@ -82,7 +82,7 @@ def run_watch(args: argparse.Namespace) -> int:
     from sim.render.live import has_display, play
 
     if not has_display():
-        raise InputError("steer watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
+        raise InputError("watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
                          "write a file instead: steer render RECORD -o out.mp4")
     record = load_record(args.record)
     play(frames_for(record, args), fps=args.fps, title=f"steer watch {args.record}")
@@ -93,7 +93,7 @@ def _look_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("record", type=Path, help="record file (.json or .json.gz) written by a learning "
                                              "or validation command")
     p.add_argument("--fps", type=positive_float, default=30.0, help="frame rate [frames/s]")
-    p.add_argument("--size", type=frame_size, default=(640, 480), help="frame size WIDTHxHEIGHT [px]")
+    p.add_argument("--size", type=frame_size, default="640x480", help="frame size WIDTHxHEIGHT [px]")
     p.add_argument("--camera", choices=("fit", "follow"), default="fit",
                    help="fit: whole scene in view; follow: centred on the vehicle")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",

@@ -23,7 +23,7 @@ def play(frames: Iterable[np.ndarray], *, fps: float, title: str, hold: bool = T
     the last frame. Returns the number of frames shown. Raises InputError without a display.
     """
     if not has_display():
-        raise InputError("steer watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
+        raise InputError("watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
                          "write a file instead: steer render RECORD -o out.mp4")
     release_dummy_driver()
     pg = load(headless=False)
@@ -83,7 +83,7 @@ class LiveLearning:
         from sim.render.learning_scene import LearningFilm
 
         if not has_display():
-            raise InputError("steer watch: no display (DISPLAY and WAYLAND_DISPLAY are unset)")
+            raise InputError("watch: no display (DISPLAY and WAYLAND_DISPLAY are unset)")
         release_dummy_driver()
         self.pg = pg = load(headless=False)
         pg.display.init()

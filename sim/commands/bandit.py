@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -365,12 +366,14 @@ def _bench(quick: bool) -> list[BenchRow]:
         rows.append(BenchRow("bandit ε-greedy 1000×10000 (Table 2.7.1 size), vectorised", vec_long, "s",
                              "random-number floor", floor_long))
         with tempfile.TemporaryDirectory() as tmp:
-            cpu = time.process_time()
+            before = os.times()
             defaults = Settings(rules=list(TABLE_271_RULES), jobs=DEFAULT_JOBS)
             took = _best_time(lambda: compare(defaults, Path(tmp)), 1)
-            cpu = time.process_time() - cpu
+            after = os.times()
+            cpu = sum(after[:4]) - sum(before[:4])  # this process and its workers
         rows.append(BenchRow(f"steer bandit compare, defaults (6 rules, 1000×10000, table + PNGs; "
-                             f"CPU {cpu:.1f} s)", took, "s", target="≤ 20 s wall", ok=took <= 20.0))
+                             f"CPU {cpu:.1f} s, {DEFAULT_JOBS} workers)", took, "s",
+                             target="≤ 20 s wall", ok=took <= 20.0))
     return rows
 
 

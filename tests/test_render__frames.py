@@ -111,3 +111,16 @@ def test_render__sample_episodes():
     assert picks[0] == 0 and picks[-1] == len(lengths) - 1
     assert len(picks) == 12 and picks == sorted(set(picks))
     assert any(38 <= p <= 45 for p in picks)  # the turning point where learning starts
+
+
+def test_render__overlay_text_has_units_and_signs():
+    from sim.render.overlay import fmt_value, overlay_lines
+
+    assert fmt_value(3.0, "°") == "+3.0°" and fmt_value(-0.25, "m") == "−0.250 m"
+    assert fmt_value(12.345, "m/s") == "+12.3 m/s"
+    snap = Snapshot(step=7, time=0.7, poses=(Pose(0, 0, 0),), state=(("φ", -2.0, "°"), ("Ψ", 1.5, "°")),
+                    action="-4°", reward=-1.0, outcome="jack-knife", cell="φ ∈ [-2°, 0°)")
+    text = [t for t, _ in overlay_lines(snap, title="T", run_label="R", episode=3, show_cell=True)]
+    assert text == ["T", "R", "episode 3   step 7   t 0.7 s", "φ −2.0°   Ψ +1.5°",
+                    "action −4°   reward −1", "jack-knife", "cell φ ∈ [-2°, 0°)"]
+    assert "cell" not in " ".join(t for t, _ in overlay_lines(snap))

@@ -30,7 +30,8 @@ def overlay_lines(snapshot: Snapshot, *, title: str = "", run_label: str = "",
     state = [f"{n} {fmt_value(v, u)}" for n, v, u in snapshot.state]
     for i in range(0, len(state), 2):
         lines.append(("   ".join(state[i:i + 2]), style.INK))
-    act = f"action {snapshot.action or '—'}   reward {snapshot.reward:+g}".replace("+0 ", "0 ")
+    reward = "0" if snapshot.reward == 0 else f"{snapshot.reward:+.4g}".replace("-", "−")
+    act = f"action {(snapshot.action or '—').replace('-', '−')}   reward {reward}"
     lines.append((act, style.INK))
     if snapshot.outcome:
         lines.append((snapshot.outcome, style.OUTCOME.get(snapshot.outcome, style.INK)))

@@ -102,3 +102,15 @@ def test_caravan__greedy_breaks_ties_low(exp):
     assert X.greedy(pol)(np.array([0.0, 0.0])) == 0
     assert X.share_text(29, 36) == "29/36 (81 %)"
     assert math.isclose(tables.THESIS_VISITS[2, 3], 3228)
+
+
+def test_caravan__exploring_starts_tour_the_validation_starts(rig, exp):
+    import dataclasses
+
+    tour = dataclasses.replace(exp, exploring_starts=True)
+    learned = X.learn(rig, tour, seed=1, epochs=1, episodes=6, model="kinematic", keep=lambda e, ep: True)
+    firsts = [learned.epochs[0].record.trajectories[ep][0] for ep in range(6)]
+    starts = [tuple(v for _, v, _ in snap.state) for snap in firsts]
+    tour_starts = [(s.phi, s.psi) for s in X.starts_of(exp)]
+    assert np.allclose(starts[0::2], [(3.0, 2.0)] * 3)  # even episodes from the learning start
+    assert np.allclose(starts[1::2], tour_starts[:3])

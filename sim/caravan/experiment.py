@@ -170,8 +170,14 @@ def _epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.Gener
         if done is not None:
             done(ep)
 
+    tour = starts_of(exp) if exp.exploring_starts else []
+
     def options(ep: int) -> dict:
-        return {"start": start, "record": bool(kept and kept(ep))}
+        first = start
+        if tour and ep % 2 == 1:
+            s = tour[(ep // 2) % len(tour)]
+            first = {"phi": s.phi, "psi": s.psi}
+        return {"start": first, "record": bool(kept and kept(ep))}
 
     record = train(env, agent, grid, episodes=episodes, max_steps=exp.max_steps, rng=rng,
                    reset_options=options, keep=kept, on_episode=episode_done)

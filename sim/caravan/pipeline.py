@@ -95,8 +95,9 @@ def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.nd
     out.say(f"random steering: mean episode length {random.mean():.1f} steps over {random.size} episodes "
             f"(thesis: about 25)")
     aim = "target ≥ 140" if learned.rule == "egreedy" else "UCB-type rules keep exploring"
-    out.say(f"{learned.rule} on {learned.model}: mean length of the last {X.LAST} episodes {spread(last)} "
-            f"of {learned.exp.max_steps} ({aim})")
+    how = ", exploring starts" if learned.exp.exploring_starts else ""
+    out.say(f"{learned.rule} on {learned.model}{how}: mean length of the last {X.LAST} episodes "
+            f"{spread(last)} of {learned.exp.max_steps} ({aim})")
     for model, s in shares.items():
         out.say(f"validation on {model}, each epoch's policy: {spread(s)} of {n} starts reaching "
                 f"{learned.exp.validate_steps} steps (thesis 29/36)")

@@ -16,8 +16,11 @@ from sim.report import ComparisonTable
 EXPERIMENT, DEMO_EXPERIMENT = "caravan_thesis", "caravan_demo"
 
 
-def _learned(ctx: RunContext, rule: str) -> tuple[X.Learned, dict[str, list[int]]]:
+def _learned(ctx: RunContext, rule: str, exploring: bool = False) -> tuple[X.Learned, dict[str, list[int]]]:
+    import dataclasses
+
     rig, exp = pipeline.setup(EXPERIMENT)
+    exp = dataclasses.replace(exp, exploring_starts=exploring)
     learned = X.learn(rig, exp, seed=ctx.seed, rule=rule, epochs=5 if ctx.quick else None)
     shares = [X.survivors(X.validate(rig, exp, X.greedy(e.policy))) for e in learned.epochs]
     return learned, {"physics": shares}
@@ -33,9 +36,10 @@ def run(ctx: RunContext) -> list[ComparisonTable]:
     eg, eg_shares, best = outcome.learned, outcome.shares["physics"], outcome.chosen
     assert eg is not None and best is not None
     ucb, ucb_shares = _learned(ctx, "ucb")
+    explored = _learned(ctx, "egreedy", exploring=True)[1]["physics"]
     random = X.random_lengths(rig, exp, seed=ctx.seed)
     return [table_4_3_1(best), table_4_3_2(best),
-            table_4_3_3(rig, exp, eg_shares, ucb_shares["physics"], outcome),
+            table_4_3_3(rig, exp, eg_shares, ucb_shares["physics"], explored, outcome),
             figure_4_3_2(eg, ucb, random), figure_4_3_3(eg), figure_4_3_4(rig, exp, best)]
 
 
@@ -84,7 +88,8 @@ def table_4_3_2(epoch: X.Epoch) -> ComparisonTable:
     return t
 
 
-def table_4_3_3(rig, exp, eg: list[int], ucb: list[int], outcome: pipeline.Outcome) -> ComparisonTable:
+def table_4_3_3(rig, exp, eg: list[int], ucb: list[int], explored: list[int],
+                outcome: pipeline.Outcome) -> ComparisonTable:
     """Validation share over the epochs' policies, the LQR baseline beside it."""
     base = pipeline.check(rig, exp, lqr_policy(rig, exp.actions)[0], "physics")
     t = ComparisonTable("Table 4.3.3: starts reaching 100 steps without jack-knife, physics", unit="of 36",
@@ -94,6 +99,9 @@ def table_4_3_3(rig, exp, eg: list[int], ucb: list[int], outcome: pipeline.Outco
           float(np.mean(eg)), verdict=bool(np.mean(eg) >= tables.THESIS_SHARE), note="target: mean ≥ 29")
     t.add("UCB, mean over epochs", f"{len(ucb)} epochs, range {min(ucb)}–{max(ucb)}", None,
           float(np.mean(ucb)))
+    t.add("ε-greedy with exploring starts, mean over epochs",
+          f"every other episode from a Table 4.3.3 start; range {min(explored)}–{max(explored)}", None,
+          float(np.mean(explored)), note="the thesis's suggested improvement")
     t.add("LQR baseline (linearised A2.5.1)", "nearest nudge", None, base.ok,
           note="control theory, no learning")
     return t

@@ -105,6 +105,9 @@ class ExperimentSpec:
     start_phi: float = param("learning start steering φ", "°", default=3.0)
     start_psi: float = param("learning start car–caravan angle Ψ", "°", default=2.0)
     validate_steps: int = param("step limit of a validation run (Table 4.3.3)", default=100, ge=1)
+    exploring_starts: bool = param(
+        "every other learning episode starts from the next Table 4.3.3 start in turn (the thesis's "
+        "suggested improvement, end of 4.3); false: all from the learning start", default=False)
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks: increasing boundaries."""

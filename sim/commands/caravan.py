@@ -39,6 +39,9 @@ def cmd_learn(args: argparse.Namespace) -> int:
     from sim.caravan import pipeline
 
     rig, exp = pipeline.setup(args.experiment, args.rig)
+    if args.exploring_starts:
+        import dataclasses
+        exp = dataclasses.replace(exp, exploring_starts=True)
     epochs, episodes = args.epochs or exp.epochs, args.episodes or exp.episodes
     if args.epoch is not None and args.epoch >= epochs:
         from learners.errors import InputError
@@ -114,6 +117,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "(default: the experiment's, 100)")
     p.add_argument("--epoch", type=common.nonnegative_int, default=None, help="epoch whose policy to keep "
                    "(default: the one with most validation survivors on physics)")
+    p.add_argument("--exploring-starts", action="store_true",
+                   help="start every other episode from the next Table 4.3.3 start in turn (the thesis's "
+                   "suggested improvement) instead of always from (3°, 2°)")
     p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
     common.add_run_options(p, "caravan-learn")
     p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",

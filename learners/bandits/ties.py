@@ -15,8 +15,15 @@ import numpy as np
 
 @cache
 def _weights(arms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(lower-triangular ones, arm indices, ones) for ``arms`` arms."""
-    return np.tril(np.ones((arms, arms))), np.arange(arms, dtype=np.float64), np.ones(arms)
+    """(lower-triangular ones, arm indices, ones) for ``arms`` arms, float32 (exact below 2^24)."""
+    return (np.tril(np.ones((arms, arms), dtype=np.float32)), np.arange(arms, dtype=np.float32),
+            np.ones(arms, dtype=np.float32))
+
+
+@cache
+def _tril64(arms: int) -> np.ndarray:
+    """Lower-triangular ones in float64, for cumulative sums of probabilities."""
+    return np.tril(np.ones((arms, arms)))
 
 
 def argmax_random_ties(values: np.ndarray, u: np.ndarray, top: np.ndarray | None = None) -> np.ndarray:
@@ -33,7 +40,7 @@ def argmax_float(values: np.ndarray, u: np.ndarray, top: np.ndarray | None = Non
         top: the column maxima of ``values`` if the caller has them already.
 
     Returns:
-        (X,) arm indices as floats (exact): in each column one of the maximal entries,
+        (X,) arm indices as float32 (exact): in each column one of the maximal entries,
         uniformly at random.
     """
     arms, epochs = values.shape
@@ -42,11 +49,11 @@ def argmax_float(values: np.ndarray, u: np.ndarray, top: np.ndarray | None = Non
         top = np.maximum.reduce(values, axis=0)
     mask = values == top
     if np.count_nonzero(mask) == epochs:  # no column ties: the index of its single maximum
-        return index @ mask.astype(np.float64)
-    hits = tril @ mask.astype(np.float64)  # running count of maxima down each column
+        return index @ mask.astype(np.float32)
+    hits = tril @ mask.astype(np.float32)  # running count of maxima down each column
     n = hits[-1]
     k = np.minimum(np.floor(u * n), n - 1)  # pick the (k+1)-th maximum, k ~ U{0..n-1}
-    return ones @ (hits <= k).astype(np.float64)
+    return ones @ (hits <= k).astype(np.float32)
 
 
 def sample_columns(weights: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -60,7 +67,7 @@ def sample_columns(weights: np.ndarray, u: np.ndarray) -> np.ndarray:
         (X,) arm indices, ``P[a == j] = weights[j] / weights.sum(0)``.
     """
     arms = weights.shape[0]
-    tril, _, ones = _weights(arms)
-    cum = tril @ weights
+    _, _, ones = _weights(arms)
+    cum = _tril64(arms) @ weights
     below = cum <= u * cum[-1]
-    return np.minimum((ones @ below.astype(np.float64)).astype(np.intp), arms - 1)
+    return np.minimum((ones @ below.astype(np.float32)).astype(np.intp), arms - 1)

@@ -10,6 +10,7 @@ COMMANDS = {
     "stop": ["bandit", "stop", "--table", "2.17.3", "--epochs", "150", "--horizon", "400"],
     "kpath": ["bandit", "kpath", "--epochs", "120", "--stat-horizon", "600", "--horizon", "40",
               "--etas", "4"],
+    "race": ["race", "learn", "thesis", "--episodes", "15", "--video", "none"],
 }
 
 

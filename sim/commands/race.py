@@ -16,6 +16,7 @@ from sim.commands.common import (
     subcommand,
     wrote,
 )
+from sim.executors import add_executor_options
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 VIDEO = ("mp4", "gif", "none")
@@ -67,19 +68,23 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
 
 def cmd_learn(args: argparse.Namespace) -> int:
     """SARSA(0) on a track, then validation from every midpoint."""
-    from sim.race.experiment import greedy_fn, learn, run_validation
+    from sim.race.experiment import learn
     from sim.race.outputs import write_learning
+    from sim.race.tasks import run_validation_tasks
+    from sim.task_store import command_runner
 
     spec, track = load_inputs(args.track, args.experiment, rule=args.rule, episodes=args.episodes,
                               stop_p21=args.stop_p21)
-    progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
-    try:
-        learnt = learn(spec, track, args.seed, keep=lambda ep: True, on_episode=tick)
-    finally:
-        progress.close()
-    validation = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy))
-    report_learning(learnt, validation)
-    wrote(write_learning(Path(args.out), learnt, validation, video=args.video))
+    with command_runner(args, "race learn") as runner:
+        progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
+        try:
+            learnt = learn(spec, track, args.seed, keep=lambda ep: True, on_episode=tick)
+        finally:
+            progress.close()
+        validation = run_validation_tasks(spec, track, learnt.policy, runner)
+        report_learning(learnt, validation)
+        paths = write_learning(Path(args.out), learnt, validation, video=args.video)
+    wrote([*paths, Path(args.out) / "run.json"])
     return 0
 
 
@@ -155,6 +160,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
     _video_option(p)
     add_run_options(p, "race-learn")
+    add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)
     p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
     p.add_argument("track", help="track file or shipped track name")

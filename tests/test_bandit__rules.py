@@ -184,3 +184,17 @@ def test_bandit__pursuit_as_printed_learns_nothing():
     pursuit = run(Pursuit(0.01), epochs=300, plays=400, seed=4)
     assert abs(literal.final_percent() - 10.0) < 4.0  # stays at chance, 1/A
     assert pursuit.final_percent() > 60.0
+
+
+def test_bandit__many_arms_use_the_cumsum_path():
+    from learners.bandits import run
+
+    values = np.zeros((100, 3))
+    values[[7, 42, 99], 0] = 1.0
+    picks = [int(argmax_random_ties(values, np.array([u, 0.0, 0.0]))[0]) for u in (0.0, 0.5, 0.99)]
+    assert picks == [7, 42, 99]
+    weights = np.zeros((100, 1))
+    weights[[3, 80]] = 1.0
+    assert [int(sample_columns(weights, np.array([u]))[0]) for u in (0.2, 0.7)] == [3, 80]
+    res = run(make_rule("softmax"), epochs=5, plays=300, arms=100, seed=1)
+    assert res.arms == 100 and 0 <= res.final_percent() <= 100

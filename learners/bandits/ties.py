@@ -12,12 +12,14 @@ from functools import cache
 
 import numpy as np
 
+MANY_ARMS = 64  # above this, column scans use cumsum (O(A·X)) instead of the O(A²·X) product
+
 
 @cache
-def _weights(arms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _weights(arms: int) -> tuple[np.ndarray | None, np.ndarray, np.ndarray]:
     """(lower-triangular ones, arm indices, ones) for ``arms`` arms, float32 (exact below 2^24)."""
-    return (np.tril(np.ones((arms, arms), dtype=np.float32)), np.arange(arms, dtype=np.float32),
-            np.ones(arms, dtype=np.float32))
+    tril = np.tril(np.ones((arms, arms), dtype=np.float32)) if arms <= MANY_ARMS else None
+    return tril, np.arange(arms, dtype=np.float32), np.ones(arms, dtype=np.float32)
 
 
 @cache
@@ -50,7 +52,8 @@ def argmax_float(values: np.ndarray, u: np.ndarray, top: np.ndarray | None = Non
     mask = values == top
     if np.count_nonzero(mask) == epochs:  # no column ties: the index of its single maximum
         return index @ mask.astype(np.float32)
-    hits = tril @ mask.astype(np.float32)  # running count of maxima down each column
+    m = mask.astype(np.float32)
+    hits = tril @ m if arms <= MANY_ARMS else np.cumsum(m, axis=0)  # running count of maxima
     n = hits[-1]
     k = np.minimum(np.floor(u * n), n - 1)  # pick the (k+1)-th maximum, k ~ U{0..n-1}
     return ones @ (hits <= k).astype(np.float32)
@@ -68,6 +71,6 @@ def sample_columns(weights: np.ndarray, u: np.ndarray) -> np.ndarray:
     """
     arms = weights.shape[0]
     _, _, ones = _weights(arms)
-    cum = _tril64(arms) @ weights
+    cum = _tril64(arms) @ weights if arms <= MANY_ARMS else np.cumsum(weights, axis=0)
     below = cum <= u * cum[-1]
     return np.minimum((ones @ below.astype(np.float32)).astype(np.intp), arms - 1)

@@ -93,9 +93,9 @@ def table_4_3_3(rig, exp, eg: list[int], ucb: list[int], explored: list[int],
     """Validation share over the epochs' policies, the LQR baseline beside it."""
     base = pipeline.check(rig, exp, lqr_policy(rig, exp.actions)[0], "physics")
     keys = ("jack-knifes under", "fails", "no steering can save")
-    why = [line.strip() for line in outcome.lines if any(k in line for k in keys)]
+    why = [f"- {line.strip()}" for line in outcome.lines if any(k in line for k in keys)]
     t = ComparisonTable("Table 4.3.3: starts reaching 100 steps without jack-knife, physics", unit="of 36",
-                        notes=["Per-start rows: `caravan/table_4_3_3_validation.md`.", *why])
+                        notes=["Per-start rows: `caravan/table_4_3_3_validation.md`.", "", *why])
     t.add("ε-greedy, mean over epochs", f"{len(eg)} epochs, range {min(eg)}–{max(eg)}", tables.THESIS_SHARE,
           float(np.mean(eg)), verdict=bool(np.mean(eg) >= tables.THESIS_SHARE), note="target: mean ≥ 29")
     t.add("UCB, mean over epochs", f"{len(ucb)} epochs, range {min(ucb)}–{max(ucb)}", None,

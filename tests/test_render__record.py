@@ -127,3 +127,17 @@ def test_render__live_learning_without_display_is_an_input_error(monkeypatch):
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     with pytest.raises(InputError, match="no display"):
         LiveLearning(caravan_scene(), episodes=3, max_steps=10)
+
+
+def test_render__demo_step_rerenders_saved_records(tmp_path, learning_record):
+    from sim.commands.render import DEMO
+    from sim.registry import RunContext
+
+    save_record(tmp_path / "val" / "validation_record.json", "validation", track_scene(),
+                [(f"start {i}: finish", track_run(4, d0=0.1 * i + 0.05)) for i in range(1, 4)], {})
+    (tmp_path / "junk_record.json").write_text("{}")  # not ours: skipped
+    files = DEMO[0].run(RunContext(seed=1, out=tmp_path, quick=True))
+    assert sorted(p.name for p in files) == [f"{tmp_path.name}_learn_follow.mp4",
+                                             "val_validation_record_sequence.mp4"]
+    for p in files:
+        assert iio.imread(p).shape[1:] == (360, 480, 3)

@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 from sim.commands.common import MEDIA, nonnegative_int, positive_float, positive_int, subcommand, wrote
-from sim.registry import Benchmark, BenchRow
+from sim.registry import Benchmark, BenchRow, DemoStep, RunContext
 
 SIZE_LIMITS = (32, 4096)
 
@@ -164,3 +164,40 @@ def _bench(quick: bool) -> list[BenchRow]:
 
 
 BENCHMARKS = [Benchmark("render: 300 frames 640×480 to MP4 and GIF", _bench)]
+
+
+# -- demo --------------------------------------------------------------------------------------
+def _demo(ctx: RunContext) -> list[Path]:
+    """Re-render the records the earlier demo steps saved, with another look (no relearning).
+
+    Learning records get the follow camera, validation records the one-after-another layout.
+    """
+    from learners.errors import InputError
+    from sim.record import load_record
+    from sim.render.pixels import native_format
+    from sim.render.writer import write_video
+
+    out = Path(ctx.out) / "render"
+    found = [*Path(ctx.out).rglob("*.json"), *Path(ctx.out).rglob("*.json.gz")]
+    records = sorted(p for p in found if out not in p.parents)
+    written: list[Path] = []
+    done = {"learning": 0, "validation": 0}
+    for path in records:
+        try:
+            record = load_record(path)
+        except InputError:
+            continue
+        if done[record.kind] >= 2:
+            continue
+        done[record.kind] += 1
+        learning = record.kind == "learning"
+        look = argparse.Namespace(size=(480, 360) if ctx.quick else (640, 480), fps=30.0, sample=8,
+                                  max_frames=300 if ctx.quick else None, cell=True,
+                                  camera="follow" if learning else "fit", layout="sequence")
+        name = f"{path.parent.name}_{_stem(path)}_{'follow' if learning else 'sequence'}.mp4"
+        frames = frames_for(record, look, raw=True)
+        written.append(write_video(out / name, frames, fps=look.fps, pixel_format=native_format()).path)
+    return written
+
+
+DEMO = [DemoStep(90, "re-render saved records with another look (steer render)", _demo)]

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.snapshot import Scene, Snapshot
+from sim.snapshot import BodyOutline, Scene, Snapshot
 
 Bounds = tuple[float, float, float, float]
 
@@ -106,10 +106,15 @@ def content_bounds(scene: Scene, runs: Sequence[Sequence[Snapshot]]) -> Bounds:
     return (cx - hw, cy - hh, cx + hw, cy + hh)
 
 
-def focus(snapshot: Snapshot) -> tuple[float, float]:
-    """The point a follow camera centres on: mean of the body reference points [m]."""
-    n = max(len(snapshot.poses), 1)
-    return (sum(p.x for p in snapshot.poses) / n, sum(p.y for p in snapshot.poses) / n)
+def focus(snapshot: Snapshot, bodies: Sequence[BodyOutline] = ()) -> tuple[float, float]:
+    """The point a follow camera centres on [m]: the mean of the bodies' outline centres.
+
+    Without outlines, the mean of the poses' reference points.
+    """
+    points = [rotate((b.centre,), p.angle, p.x, p.y)[0] for b, p in zip(bodies, snapshot.poses, strict=False)]
+    points = points or [(p.x, p.y) for p in snapshot.poses]
+    n = max(len(points), 1)
+    return (sum(x for x, _ in points) / n, sum(y for _, y in points) / n)
 
 
 def follow(centre: tuple[float, float], scale: float, size: tuple[int, int]) -> Camera:

@@ -74,7 +74,7 @@ class Renderer:
         """The view camera for this snapshot (fixed for fit, centred on the vehicle for follow)."""
         if self.mode == "fit" or snapshot is None or not snapshot.poses:
             return self.layer_cam if self.mode == "fit" else self.layer_cam.shifted(0, 0, self.view)
-        return follow(focus(snapshot), self.layer_cam.scale, self.view)
+        return follow(focus(snapshot, self.scene.bodies), self.layer_cam.scale, self.view)
 
     def background(self, target: Any, cam: Camera) -> None:
         """Blit the static (or history) layer so that it lines up with ``cam``."""

@@ -26,3 +26,11 @@ def test_write_json__rejects_nan(tmp_path):
     with pytest.raises(ValueError):
         atomic.write_json(tmp_path / "x.json", {"a": float("nan")})
     assert not list(tmp_path.iterdir())
+
+
+def test_write_text__ordinary_permissions(tmp_path):
+    import os
+    path = atomic.write_text(tmp_path / "p.txt", "x")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~umask

@@ -116,6 +116,9 @@ class Processes(Executor):
         if not tasks:
             return
         context = multiprocessing.get_context(self.start_method)
+        if self.start_method == "forkserver":
+            # the fork server imports the task's module once; every worker forks with it loaded
+            context.set_forkserver_preload(["sim.executors", tasks[0].func.__module__])
         pool = ProcessPoolExecutor(max_workers=min(self.workers, len(tasks)), mp_context=context,
                                    initializer=_quiet_worker)
         pending = {pool.submit(call, task) for task in tasks}

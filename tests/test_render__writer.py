@@ -82,3 +82,12 @@ def test_render__same_record_same_file_bytes(tmp_path):
         a = animate_learning(scene, eps, tmp_path / f"a{suffix}", size=(160, 120))
         b = animate_learning(scene, eps, tmp_path / f"b{suffix}", size=(160, 120))
         assert a.read_bytes() == b.read_bytes()
+
+
+def test_render__bench_rows_quick():
+    from sim.commands.render import BENCHMARKS
+
+    rows = BENCHMARKS[0].run(True)
+    assert [r.unit for r in rows] == ["s", "s", "s"]
+    assert all(r.value > 0 for r in rows) and all(r.ok is None for r in rows)
+    assert rows[1].baseline_value > 0 and "MP4" in rows[1].name and "GIF" in rows[2].name

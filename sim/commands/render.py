@@ -124,8 +124,21 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 # -- benchmark ---------------------------------------------------------------------------------
+def _best(work, repeats: int = 2) -> float:  # noqa: ANN001 - a callable
+    """Best wall time of ``repeats`` runs [s] (the machine is shared: the minimum is the signal)."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        work()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
 def _bench(quick: bool) -> list[BenchRow]:
-    """300 frames 640×480 of a synthetic caravan scene, drawn and written, against writing only."""
+    """300 frames 640×480 of a synthetic caravan scene, drawn and written, against writing only.
+
+    Each timing is the best of two runs, baseline and measurement alike.
+    """
     import tempfile
 
     from sim.render import learning_frames
@@ -150,12 +163,9 @@ def _bench(quick: bool) -> list[BenchRow]:
     rows = [BenchRow(f"draw {n} frames 640×480 (no writing)", draw, "s", target="informational")]
     with tempfile.TemporaryDirectory() as tmp:
         for suffix, target in ((".mp4", 2.5), (".gif", 6.0)):
-            t0 = time.perf_counter()
-            write_video(Path(tmp) / f"bare{suffix}", made, fps=30, pixel_format=fmt)
-            bare = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            write_video(Path(tmp) / f"full{suffix}", frames(), fps=30, pixel_format=fmt)
-            full = time.perf_counter() - t0
+            bare_path, full_path = Path(tmp) / f"bare{suffix}", Path(tmp) / f"full{suffix}"
+            bare = _best(lambda p=bare_path: write_video(p, made, fps=30, pixel_format=fmt))
+            full = _best(lambda p=full_path: write_video(p, frames(), fps=30, pixel_format=fmt))
             rows.append(BenchRow(f"render+write {n} frames 640×480 → {suffix[1:].upper()}", full, "s",
                                  baseline="write the same pre-made frames", baseline_value=bare,
                                  target=f"< {target:g} s at 300 frames" + note,

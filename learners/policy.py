@@ -108,6 +108,9 @@ class Policy:
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 f.write(self.dumps())
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file ordinary permissions
             os.replace(tmp, path)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)

@@ -146,7 +146,7 @@ def _bench(quick: bool) -> list[BenchRow]:
     from sim.render.synthetic import caravan_run, caravan_scene
     from sim.render.writer import write_video
 
-    n = 60 if quick else 300
+    n, repeats = (60, 1) if quick else (300, 2)
     scene = caravan_scene(with_kerbs=True)
     episodes = [(e, caravan_run(150, gain=0.6 * e, phi0=0.1)) for e in range(1, 5)]
     fmt = native_format()
@@ -164,8 +164,8 @@ def _bench(quick: bool) -> list[BenchRow]:
     with tempfile.TemporaryDirectory() as tmp:
         for suffix, target in ((".mp4", 2.5), (".gif", 6.0)):
             bare_path, full_path = Path(tmp) / f"bare{suffix}", Path(tmp) / f"full{suffix}"
-            bare = _best(lambda p=bare_path: write_video(p, made, fps=30, pixel_format=fmt))
-            full = _best(lambda p=full_path: write_video(p, frames(), fps=30, pixel_format=fmt))
+            bare = _best(lambda p=bare_path: write_video(p, made, fps=30, pixel_format=fmt), repeats)
+            full = _best(lambda p=full_path: write_video(p, frames(), fps=30, pixel_format=fmt), repeats)
             rows.append(BenchRow(f"render+write {n} frames 640×480 → {suffix[1:].upper()}", full, "s",
                                  baseline="write the same pre-made frames", baseline_value=bare,
                                  target=f"< {target:g} s at 300 frames" + note,

@@ -119,6 +119,8 @@ def load_record(path: str | Path) -> Record:
         meta = dict(doc.get("meta") or {})
     except (KeyError, TypeError, ValueError, AttributeError) as error:
         raise InputError(f"{target}: malformed record ({type(error).__name__}: {error})") from None
+    if not runs:
+        raise InputError(f"{target}: record has no runs to show")
     for label, snaps in runs:
         if not snaps or any(len(s.poses) != len(scene.bodies) for s in snaps):
             raise InputError(f"{target}: malformed record (run {label!r} is empty or its poses do not "

@@ -39,6 +39,7 @@ def _bad_files(tmp_path, good):
         "not-json.json": "this is not json",
         "malformed.json": json.dumps({**doc, "runs": [{"label": "x"}]}),
         "empty.json": "",
+        "no-runs.json": json.dumps({**doc, "runs": []}),
     }
     paths = []
     for name, body in cases.items():
@@ -54,7 +55,7 @@ def test_render__bad_records_one_line_exit_2(tmp_path, learning_record, capsys):
     expected = {"truncated.json": "truncated", "other-version.json": "version 99",
                 "not-ours.json": "not a steer",
                 "not-json.json": "not a steer", "malformed.json": "malformed", "empty.json": "truncated",
-                "truncated.json.gz": "truncated", "missing.json": "no such"}
+                "truncated.json.gz": "truncated", "missing.json": "no such", "no-runs.json": "no runs"}
     for path in _bad_files(tmp_path, learning_record):
         with pytest.raises(InputError, match=expected[path.name]):
             load_record(path)

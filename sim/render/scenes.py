@@ -103,6 +103,8 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     The views are too small for the overlay panel, so ``show_cell`` has no effect here.
     """
     w, h = size
+    if not runs:
+        raise ValueError("validation_grid: no runs")
     head_h = max(18, round(0.05 * h))
     bounds = content_bounds(scene, [s for _, s in runs])
     xmin, ymin, xmax, ymax = bounds

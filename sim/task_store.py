@@ -102,17 +102,22 @@ class Runner:
         self.executor = executor or InProcess()
         self.store = store
         self.progress = progress
+        self._calls = 0
 
     def map(self, func: Callable[[Any, Any], dict[str, Any]], args: Sequence[Any], *,
-            seed: SeedLike | None = None, seeds: Sequence[Any] | None = None, key: str = "tasks",
+            seed: SeedLike | None = None, seeds: Sequence[Any] | None = None, key: str | None = None,
             desc: str = "") -> list[Result]:
         """Run ``func(args[i], seeds[i])`` for every i; results in task order.
 
         ``seeds`` default to ``child_seeds(seed, len(args))`` (seed i for task i, fixed before
         dispatch); give ``seeds`` explicitly when a task carries several (e.g. per-epoch) seeds.
+        ``key`` names the folder of the kept results; by default the call's number in this run
+        (a command makes its calls in the same order for the same settings).
         """
         from sim.progress import bar
 
+        self._calls += 1
+        key = key or f"{self._calls:03d}-{desc or 'tasks'}"
         n = len(args)
         if seeds is None:
             seeds = child_seeds(seed, n) if seed is not None else [None] * n

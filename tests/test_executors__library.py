@@ -107,3 +107,18 @@ def test_executors__options_build_executors():
     assert executor_from_args(_parse([])).name == "inprocess"
     ex = executor_from_args(_parse(["--executor", "process", "--workers", "3"]))
     assert ex.name == "process" and ex.workers == 3 and ex.describe()["start_method"]
+
+
+def interrupt_at_two(arg, seed):
+    if arg == 2:
+        raise KeyboardInterrupt
+    return {"x": arg}
+
+
+def test_executors__ctrl_c_keeps_finished_tasks_and_says_resume(tmp_path, capsys):
+    store = TaskStore(tmp_path, "demo", {}, resume=False)
+    with pytest.raises(KeyboardInterrupt):
+        Runner(InProcess(), store, progress=False).map(interrupt_at_two, [0, 1, 2, 3])
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "2 of 4 tasks" in err and "--resume" in err
+    assert sorted(TaskStore(tmp_path, "demo", {}, resume=True).load("001-tasks", 4)) == [0, 1]

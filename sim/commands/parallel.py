@@ -28,6 +28,27 @@ def caravan_epoch(arg: tuple[str, int], seed: Any) -> dict[str, Any]:
     return {"lengths": epoch.record.lengths}
 
 
+def spin(n: int, _seed: Any) -> dict[str, Any]:
+    """Task: a pure-Python busy loop of ``n`` additions (how much parallelism the machine gives now)."""
+    total = 0
+    for i in range(n):
+        total += i
+    return {"total": total}
+
+
+def _free_cores(n: int) -> tuple[float, float]:
+    """Wall time of 2 busy loops on 2 processes and of the same 2 in-process."""
+    from sim.executors import InProcess, Processes
+    from sim.task_store import Runner
+
+    times = []
+    for executor in (InProcess(), Processes(2)):
+        start = time.perf_counter()
+        Runner(executor, progress=False).map(spin, [n, n])
+        times.append(time.perf_counter() - start)
+    return times[1], times[0]
+
+
 def _timed(runner_executor: Any, epochs: int, episodes: int) -> tuple[float, list]:
     from sim.task_store import Runner
 
@@ -47,7 +68,11 @@ def _bench(quick: bool) -> list[BenchRow]:
     if a != b:
         raise RuntimeError("caravan epochs differ between executors")
     speedup = t_one / t_two
-    return [BenchRow(f"{epochs} caravan epochs × {episodes} episodes on 2 local processes (identical "
+    t_par, t_seq = _free_cores(2_000_000 if quick else 10_000_000)
+    return [BenchRow("machine check: 2 pure-Python busy loops on 2 local processes (a ratio near 0.5 means 2 "
+                     "free cores; near 1, the machine is shared and no speed-up can show)", t_par, "s",
+                     "the same 2 loops in-process", t_seq, "informational", None),
+            BenchRow(f"{epochs} caravan epochs × {episodes} episodes on 2 local processes (identical "
                      f"lengths; speed-up {speedup:.2f}×; 1-min load {load:.1f} on {os.cpu_count()} cores)",
                      t_two, "s", "the same epochs in-process", t_one, "≥ 1.6× faster (ratio ≤ 0.625)",
                      speedup >= 1.6)]

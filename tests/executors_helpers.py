@@ -10,6 +10,9 @@ COMMANDS = {
     "stop": ["bandit", "stop", "--table", "2.17.3", "--epochs", "150", "--horizon", "400"],
     "kpath": ["bandit", "kpath", "--epochs", "120", "--stat-horizon", "600", "--horizon", "40",
               "--etas", "4"],
+    "compare": ["bandit", "compare", "--epochs", "12", "--plays", "60", "--window", "10",
+                "--rules", "ucb,egreedy,softmax"],
+    "sweep": ["bandit", "sweep", "--epochs", "8", "--plays", "60", "--window", "10", "--rules", "ucb,rc"],
     "race": ["race", "learn", "thesis", "--episodes", "15", "--video", "none"],
 }
 

@@ -30,10 +30,11 @@ def test_bandit__sweep_bad_rule_exit_2(capsys, tmp_path):
 
 def test_bandit__compare_tiny_run_same_bytes(tmp_path, capsys):
     outs = [tmp_path / "a", tmp_path / "b"]
-    for out, jobs in zip(outs, ("1", "2"), strict=True):  # here, then in two workers: same bytes
+    executors = (["--executor", "inprocess"], ["--executor", "process", "--workers", "2"])
+    for out, options in zip(outs, executors, strict=True):  # here, then in two workers: same bytes
         assert cli(["bandit", "compare", "--epochs", "12", "--plays", "40", "--window", "10",
                     "--rules", "ucb,rc,pursuit,egreedy,constant-alpha,softmax,greedy",
-                    "--round-robin", "1", "--jobs", jobs, "--out", str(out)]) == 0
+                    "--round-robin", "1", *options, "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert "| UCB |" in printed and "| greedy |" in printed
     for name in ("table.md", "optimal.png", "exploration.png"):
@@ -58,7 +59,7 @@ def test_bandit__compare_table_rows(tmp_path):
 
 def test_bandit__sweep_tiny_run(tmp_path, capsys):
     assert cli(["bandit", "sweep", "--epochs", "10", "--plays", "200", "--window", "20",
-                "--rules", "softmax,rc", "--jobs", "1", "--out", str(tmp_path)]) == 0
+                "--rules", "softmax,rc", "--out", str(tmp_path)]) == 0
     text = (tmp_path / "table.md").read_text()
     assert "not run" in text  # τ = 0
     assert "τ = 0.1" in text  # the RC reading evidence table

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import tempfile
 import time
@@ -27,9 +28,10 @@ from sim.commands.common import (
     unit_interval,
     wrote,
 )
-from sim.progress import progress
+from sim.executors import add_executor_options
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
+from sim.task_store import Runner, command_runner
 
 UCB_NOTE = ("UCB uses the bound √(c ln t / k) with c = 2 (UCB1), as the issue asks, +inf for unplayed "
             "arms; the thesis's (2.6.3) √(ln t / (2k)) would be c = 1/2.")
@@ -64,7 +66,7 @@ class Settings:
     tolerance: float = 3.0
     seed: int = common.DEFAULT_SEED
     round_robin: int = 0
-    jobs: int = 1
+    jobs: int = 1  # local worker processes when no runner is given (library callers)
 
 
 def _params_text(result: BanditResult) -> str:
@@ -77,23 +79,35 @@ def run_rule(name: str, params: dict[str, float], s: Settings) -> BanditResult:
     return run(rule, epochs=s.epochs, plays=s.plays, arms=s.arms, seed=s.seed, window=s.window)
 
 
-def _run_task(task: tuple[str, dict[str, float], Settings]) -> BanditResult:
-    return run_rule(*task)
+def rule_task(task: tuple[str, dict[str, float], Settings], _seed: object) -> dict[str, object]:
+    """Executor task: one (rule, parameters) run of X lockstep epochs, as plain arrays.
 
-
-def run_many(tasks: list[tuple[str, dict[str, float]]], s: Settings, desc: str) -> list[BanditResult]:
-    """Run (rule, params) tasks in order; with ``s.jobs`` > 1 in that many worker processes.
-
-    Each run is seeded alone, so the results are the same whatever the number of workers.
+    Every rule runs with the settings' own seed (common random numbers: the same bandits and
+    noise for every rule), so the task takes no seed of its own.
     """
-    jobs = min(s.jobs, len(tasks))
-    if jobs <= 1:
-        return [run_rule(n, p, s) for n, p in progress(tasks, desc=desc)]
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+    r = run_rule(*task)
+    return {"label": r.label, "params": json.dumps(r.params), "size": [r.epochs, r.plays, r.arms, r.window],
+            "optimal": r.optimal, "reward": r.reward, "nongreedy": r.nongreedy,
+            "window_optimal": r.window_optimal}
 
-    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork")) as pool:
-        return list(progress(pool.map(_run_task, [(n, p, s) for n, p in tasks]), total=len(tasks), desc=desc))
+
+def _result(d: dict) -> BanditResult:
+    epochs, plays, arms, window = (int(v) for v in d["size"])
+    return BanditResult(str(d["label"]), json.loads(str(d["params"])), epochs, plays, arms, window,
+                        d["optimal"], d["reward"], d["nongreedy"], d["window_optimal"])
+
+
+def run_many(tasks: list[tuple[str, dict[str, float]]], s: Settings, desc: str,
+             runner: Runner | None = None) -> list[BanditResult]:
+    """Run (rule, params) tasks on ``runner`` (default: ``s.jobs`` local processes, 1: in-process).
+
+    Each run is seeded alone, so the results are the same whatever executor runs them.
+    """
+    from sim.executors import Processes
+
+    if runner is None:
+        runner = Runner(Processes(s.jobs) if min(s.jobs, len(tasks)) > 1 else None)
+    return [_result(d) for d in runner.map(rule_task, [(n, p, s) for n, p in tasks], desc=desc)]
 
 
 def row(table: ComparisonTable, name: str, params: dict[str, float], result: BanditResult,
@@ -109,10 +123,10 @@ def row(table: ComparisonTable, name: str, params: dict[str, float], result: Ban
               note="; ".join(x for x in parts if x))
 
 
-def compare(s: Settings, out: Path) -> tuple[ComparisonTable, list[Path]]:
+def compare(s: Settings, out: Path, runner: Runner | None = None) -> tuple[ComparisonTable, list[Path]]:
     """Table 2.7.1 and Figure 2.7.1 for ``s``; write table.md, optimal.png, exploration.png."""
     tasks = [(n, s.params.get(n, {})) for n in s.rules]
-    results = list(zip(s.rules, run_many(tasks, s, "bandit compare"), strict=True))
+    results = list(zip(s.rules, run_many(tasks, s, "bandit compare", runner), strict=True))
     from sim.figures.bandit import curves_over_plays
 
     table = ComparisonTable(f"Table 2.7.1: % optimal action (X = {s.epochs}, T = {s.plays})", digits=1,
@@ -139,7 +153,6 @@ def settings_from(args: argparse.Namespace) -> Settings:
     return Settings(
         rules=parse_rules(args.rules), epochs=args.epochs, plays=args.plays, arms=args.arms,
         window=args.window, tolerance=args.tolerance, seed=args.seed, round_robin=args.round_robin,
-        jobs=args.jobs,
         params={"ucb": {"c": args.ucb_c},
                 "rc": {"alpha": args.rc_alpha, "beta": args.rc_beta, "tau": args.rc_tau},
                 "pursuit": {"beta": args.pursuit_beta}, "egreedy": {"epsilon": args.epsilon},
@@ -150,9 +163,10 @@ def settings_from(args: argparse.Namespace) -> Settings:
 def cmd_compare(args: argparse.Namespace) -> int:
     """Run ``steer bandit compare``."""
     start = time.perf_counter()
-    table, files = compare(settings_from(args), Path(args.out))
+    with command_runner(args, "bandit compare") as runner:
+        table, files = compare(settings_from(args), Path(args.out), runner)
     say(table.markdown())
-    wrote(files)
+    wrote([*files, Path(args.out) / "run.json"])
     say(f"took {time.perf_counter() - start:.1f} s")
     return 0
 
@@ -166,9 +180,7 @@ def _size_options(p: argparse.ArgumentParser, epochs: int, plays: int) -> None:
                    help="final plays averaged for the table's %% optimal [plays]")
     p.add_argument("--tolerance", type=positive_float, default=3.0,
                    help="allowed |ours − thesis| [percentage points]")
-    p.add_argument("--jobs", type=positive_int, default=DEFAULT_JOBS,
-                   help="worker processes, one run each (1: all in this process); results do not "
-                        "depend on it")
+    add_executor_options(p)
 
 
 def register_compare(sub: argparse._SubParsersAction) -> None:
@@ -203,12 +215,12 @@ def register_compare(sub: argparse._SubParsersAction) -> None:
 
 
 def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: ComparisonTable,
-                curves: dict[str, list[tuple[float, float, float]]]) -> None:
+                curves: dict[str, list[tuple[float, float, float]]], runner: Runner | None = None) -> None:
     """Run Appendix 0's cells for ``rules`` into ``table`` (``tau_rc``: RC's softmax temperature)."""
     points = [p for p in appendix0() if p.rule in rules and (tau_rc is None or p.rule == "rc")]
     runnable = [p for p in points if not (p.rule == "softmax" and p.params["tau"] <= 0)]
     tasks = [(p.rule, p.params if tau_rc is None else {**p.params, "tau": tau_rc}) for p in runnable]
-    results = dict(zip(map(id, runnable), run_many(tasks, s, "bandit sweep"), strict=True))
+    results = dict(zip(map(id, runnable), run_many(tasks, s, "bandit sweep", runner), strict=True))
     greedy = next((results[id(p)].final_percent() for p in runnable
                    if p.rule == "egreedy" and p.params["epsilon"] == 0), None)
     for p in points:
@@ -232,18 +244,19 @@ def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: Comp
             curves.setdefault(f"{label}|{symbol}", []).append((value, ours, p.thesis))
 
 
-def sweep(s: Settings, out: Path, rules: list[str]) -> tuple[list[ComparisonTable], list[Path]]:
+def sweep(s: Settings, out: Path, rules: list[str],
+          runner: Runner | None = None) -> tuple[list[ComparisonTable], list[Path]]:
     """Appendix 0 for ``rules``: the table, RC read with τ = 0.1, and the parameter-study plot."""
     size = f"X = {s.epochs}, T = {s.plays}"
     main = ComparisonTable(f"Appendix 0: % optimal action over each rule's parameters ({size})", digits=1,
                            unit="%", columns=("rule", "parameters"))
     curves: dict[str, list[tuple[float, float, float]]] = {}
-    _sweep_rows(s, rules, None, main, curves)
+    _sweep_rows(s, rules, None, main, curves, runner)
     tables = [main]
     if "rc" in rules:
         alt = ComparisonTable(f"Appendix 0, reinforcement comparison read as π = e^(p/τ), τ = 0.1 ({size})",
                               digits=1, unit="%", columns=("rule", "parameters"))
-        _sweep_rows(s, ["rc"], 0.1, alt, curves)
+        _sweep_rows(s, ["rc"], 0.1, alt, curves, runner)
         alt.notes = ["Evidence for the RC note: the same rule with the temperature of (2.3.3) set to the "
                      "softmax rule's best τ = 0.1."]
         tables.append(alt)
@@ -270,12 +283,13 @@ def common_write(tables: list[ComparisonTable], path: Path) -> Path:
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Run ``steer bandit sweep``."""
     s = Settings(rules=[], epochs=args.epochs, plays=args.plays, arms=args.arms, window=args.window,
-                 tolerance=args.tolerance, seed=args.seed, jobs=args.jobs)
+                 tolerance=args.tolerance, seed=args.seed)
     start = time.perf_counter()
-    tables, files = sweep(s, Path(args.out), parse_rules(args.rules))
+    with command_runner(args, "bandit sweep") as runner:
+        tables, files = sweep(s, Path(args.out), parse_rules(args.rules), runner)
     for t in tables:
         say(t.markdown())
-    wrote(files)
+    wrote([*files, Path(args.out) / "run.json"])
     say(f"took {time.perf_counter() - start:.1f} s")
     return 0
 

@@ -13,6 +13,7 @@ COMMANDS = {
     "compare": ["bandit", "compare", "--epochs", "12", "--plays", "60", "--window", "10",
                 "--rules", "ucb,egreedy,softmax"],
     "sweep": ["bandit", "sweep", "--epochs", "8", "--plays", "60", "--window", "10", "--rules", "ucb,rc"],
+    "caravan": ["caravan", "learn", "--epochs", "3", "--episodes", "8", "--no-films"],
     "race": ["race", "learn", "thesis", "--episodes", "15", "--video", "none"],
 }
 

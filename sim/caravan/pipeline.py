@@ -22,6 +22,7 @@ from sim.caravan.env import scene
 from sim.caravan.spec import ExperimentSpec, RigSpec, load_experiment, load_rig
 from sim.report import markdown_grid
 from sim.scenarios import resolve
+from sim.task_store import Runner
 
 
 def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentSpec]:
@@ -134,19 +135,31 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
           rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
           epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
           validation_films: Sequence[str] = ("mp4",),
-          progress: Callable[[int, int], None] | None = None) -> Outcome:
+          progress: Callable[[int, int], None] | None = None, runner: Runner | None = None) -> Outcome:
     """``steer caravan learn``: learn, validate every epoch, keep the chosen epoch's policy and media.
 
     The learning film is written in every format of ``films``; the validation film of the chosen
     policy in those of ``validation_films`` that are also in ``films`` (MP4 by default, to keep
     the default run short; ``steer caravan validate`` writes both).
+
+    With ``runner`` the epochs (learning + validation) run as tasks on its executor, with the same
+    results (:mod:`sim.caravan.tasks`); ``progress`` then goes unused (the runner counts epochs).
     """
     out = Outcome()
-    learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs, episodes=episodes,  # type: ignore[arg-type]
-                      on_episode=progress)
-    models = ["physics"] if learned.model == "physics" else ["physics", learned.model]
-    runs = {m: [X.validate(rig, exp, X.greedy(e.policy), model=m) for e in learned.epochs]  # type: ignore[arg-type]
-            for m in models}
+    if runner is not None:
+        from sim.caravan.tasks import learn_epochs
+
+        model_name, rule_name = model or exp.model, rule or exp.rule
+        models = ["physics"] if model_name == "physics" else ["physics", model_name]
+        learned, runs = learn_epochs(rig, exp, seed=seed, model=model_name, rule=rule_name,
+                                     epochs=epochs or exp.epochs, episodes=episodes or exp.episodes,
+                                     models=models, runner=runner)
+    else:
+        learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs,  # type: ignore[arg-type]
+                          episodes=episodes, on_episode=progress)
+        models = ["physics"] if learned.model == "physics" else ["physics", learned.model]
+        runs = {m: [X.validate(rig, exp, X.greedy(e.policy), model=m) for e in learned.epochs]  # type: ignore[arg-type]
+                for m in models}
     shares = {m: [X.survivors(r) for r in runs[m]] for m in models}
     learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)  # type: ignore[arg-type]
     failures_report(learned, runs["physics"], out)

@@ -17,6 +17,7 @@ import argparse
 from pathlib import Path
 
 from sim.commands import common
+from sim.executors import add_executor_options
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 EXPERIMENT = "caravan_thesis"
@@ -26,12 +27,6 @@ RULES = ("egreedy", "ucb", "eta-ucb")
 
 def _films(args: argparse.Namespace) -> tuple[str, ...]:
     return () if args.no_films else ("mp4", "gif")
-
-
-def _bar(total: int, desc: str):
-    from sim.progress import bar
-
-    return bar(total, desc)
 
 
 def cmd_learn(args: argparse.Namespace) -> int:
@@ -46,15 +41,16 @@ def cmd_learn(args: argparse.Namespace) -> int:
     if args.epoch is not None and args.epoch >= epochs:
         from learners.errors import InputError
         raise InputError(f"--epoch: must be below the number of epochs ({epochs}), got {args.epoch}")
-    label = f"caravan learn ({args.rule or exp.rule}, {args.model or exp.model})"
-    with _bar(epochs * episodes, label) as bar:
+    from sim.task_store import command_runner
+
+    with command_runner(args, "caravan learn") as runner:
         out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, model=args.model, rule=args.rule,
                              epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
-                             progress=lambda e, ep: bar.update(1))
-    pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})")
+                             runner=runner)
+        pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})")
     for line in out.lines:
         common.say(line)
-    common.wrote(out.paths)
+    common.wrote([*out.paths, args.out / "run.json"])
     return 0
 
 
@@ -122,6 +118,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "suggested improvement) instead of always from (3°, 2°)")
     p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
     common.add_run_options(p, "caravan-learn")
+    add_executor_options(p)
     p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",
                           cmd_validate)
     p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")

@@ -1,0 +1,80 @@
+"""``steer caravan learn``'s epochs as executor tasks (:mod:`sim.executors`).
+
+Epoch e of the thesis 4.3 experiment learns from child seed e of the root seed on its own,
+freshly built world (pymunk replays bit for bit, so the world an epoch runs in does not matter:
+:func:`sim.caravan.experiment.replay` relies on the same), then validates its greedy policy on
+each model. A task returns plain arrays; :func:`learn_epochs` rebuilds the
+:class:`~sim.caravan.experiment.Learned` run and the validation runs in epoch order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from learners.loop import LearningRecord, ValidationRun
+from learners.policy import Policy
+from sim.caravan import experiment as X
+from sim.caravan.spec import ExperimentSpec, RigSpec
+from sim.task_store import Runner
+
+EpochArg = tuple[RigSpec, ExperimentSpec, str, str, int, tuple[str, ...]]  # rig, exp, model, rule, E, models
+
+
+def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
+    """Task: learn one epoch from ``seed``, validate its greedy policy on every model."""
+    rig, exp, model, rule, episodes, models = arg
+    env = X.make_env(rig, exp, model)  # type: ignore[arg-type]
+    epoch = X._epoch(env, exp, rule, np.random.default_rng(seed), episodes, None, None)
+    r = epoch.record
+    out: dict[str, Any] = {
+        "lengths": r.lengths, "returns": r.returns, "outcomes": list(r.outcomes), "visits": r.visits,
+        "q_zero_share": r.q_zero_share, "p21_bar": r.p21_bar,
+        "stopped_at": -1 if r.stopped_at is None else r.stopped_at, "p21_states": r.p21_states,
+        "converged_at": r.converged_at, "q": epoch.policy.q, "counts": epoch.policy.counts,
+        "p21": epoch.p21, "arrivals": epoch.arrivals}
+    for m in models:
+        runs = X.validate(rig, exp, X.greedy(epoch.policy), model=m)  # type: ignore[arg-type]
+        out[f"{m}.length"] = [v.length for v in runs]
+        out[f"{m}.reward"] = [v.reward for v in runs]
+        out[f"{m}.outcome"] = [v.outcome for v in runs]
+        out[f"{m}.final_obs"] = np.array([v.final_obs for v in runs])
+    return out
+
+
+def _epoch(exp: ExperimentSpec, e: int, d: dict[str, np.ndarray], meta: dict[str, Any]) -> X.Epoch:
+    stopped = int(d["stopped_at"])
+    record = LearningRecord(d["lengths"], d["returns"], [str(o) for o in d["outcomes"]], d["visits"],
+                            d["q_zero_share"], d["p21_bar"], {}, None if stopped < 0 else stopped,
+                            d["p21_states"], d["converged_at"])
+    keys = ("task", "rig", "model", "rule", "seed", "epoch", "episodes", "max_steps")  # learn()'s order
+    policy = Policy(X.grid_of(exp), X.actions_of(exp), d["q"], d["counts"],
+                    {k: e if k == "epoch" else meta[k] for k in keys})
+    return X.Epoch(e, record, policy, d["p21"], d["arrivals"])
+
+
+def _runs(exp: ExperimentSpec, d: dict[str, np.ndarray], model: str) -> list[ValidationRun]:
+    starts = X.starts_of(exp)
+    return [ValidationRun({"phi": s.phi, "psi": s.psi}, int(d[f"{model}.length"][k]),
+                          float(d[f"{model}.reward"][k]), str(d[f"{model}.outcome"][k]),
+                          np.array(d[f"{model}.final_obs"][k], dtype=np.float64))
+            for k, s in enumerate(starts)]
+
+
+def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: str, rule: str, epochs: int,
+                 episodes: int, models: Sequence[str],
+                 runner: Runner | None = None) -> tuple[X.Learned, dict[str, list[list[ValidationRun]]]]:
+    """:func:`sim.caravan.experiment.learn` plus every epoch's validation, epochs as tasks.
+
+    Task e gets child seed e of ``seed``, as :func:`~sim.caravan.experiment.learn` gives epoch e.
+    """
+    arg = (rig, exp, model, rule, episodes, tuple(models))
+    parts = (runner or Runner()).map(epoch_task, [arg] * epochs, seed=seed,
+                                     desc=f"caravan epochs ({rule}, {model})")
+    learned = X.Learned(rig, exp, model, rule, seed)
+    meta = {"task": "caravan", "rig": rig.name, "model": model, "rule": rule, "seed": seed,
+            "episodes": episodes, "max_steps": exp.max_steps}
+    learned.epochs = [_epoch(exp, e, d, meta) for e, d in enumerate(parts)]
+    return learned, {m: [_runs(exp, d, m) for d in parts] for m in models}

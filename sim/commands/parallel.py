@@ -15,19 +15,6 @@ from sim.registry import Benchmark, BenchRow
 EPOCHS, EPISODES = 15, 100  # the thesis's caravan experiment (4.3)
 
 
-def caravan_epoch(arg: tuple[str, int], seed: Any) -> dict[str, Any]:
-    """Task: one caravan learning epoch (thesis 4.3) from its child seed; its episode lengths."""
-    import numpy as np
-
-    from sim.caravan import pipeline
-    from sim.caravan.experiment import _epoch, make_env
-
-    experiment, episodes = arg
-    rig, exp = pipeline.setup(experiment)
-    epoch = _epoch(make_env(rig, exp), exp, exp.rule, np.random.default_rng(seed), episodes, None, None)
-    return {"lengths": epoch.record.lengths}
-
-
 def spin(n: int, _seed: Any) -> dict[str, Any]:
     """Task: a pure-Python busy loop of ``n`` additions (how much parallelism the machine gives now)."""
     total = 0
@@ -49,13 +36,20 @@ def _free_cores(n: int) -> tuple[float, float]:
     return times[1], times[0]
 
 
-def _timed(runner_executor: Any, epochs: int, episodes: int) -> tuple[float, list]:
+def _timed(executor: Any, epochs: int, episodes: int) -> tuple[float, list]:
+    """Wall time of ``steer caravan learn``'s epochs (learning + validation) on ``executor``."""
+    from sim.caravan import pipeline
+    from sim.caravan.tasks import learn_epochs
     from sim.task_store import Runner
 
+    rig, exp = pipeline.setup("caravan_thesis")
     start = time.perf_counter()
-    args = [("caravan_thesis", episodes)] * epochs
-    results = Runner(runner_executor, progress=False).map(caravan_epoch, args, seed=2026)
-    return time.perf_counter() - start, [r["lengths"].tolist() for r in results]
+    runner = Runner(executor, progress=False)
+    learned, runs = learn_epochs(rig, exp, seed=2026, model=exp.model, rule=exp.rule, epochs=epochs,
+                                 episodes=episodes, models=["physics"], runner=runner)
+    took = time.perf_counter() - start
+    lengths = [e.record.lengths.tolist() for e in learned.epochs]
+    return took, lengths + [[r.length for r in v] for v in runs["physics"]]
 
 
 def _bench(quick: bool) -> list[BenchRow]:
@@ -68,12 +62,13 @@ def _bench(quick: bool) -> list[BenchRow]:
     if a != b:
         raise RuntimeError("caravan epochs differ between executors")
     speedup = t_one / t_two
-    t_par, t_seq = _free_cores(2_000_000 if quick else 10_000_000)
+    t_par, t_seq = _free_cores(5_000_000 if quick else 20_000_000)
     return [BenchRow("machine check: 2 pure-Python busy loops on 2 local processes (a ratio near 0.5 means 2 "
                      "free cores; near 1, the machine is shared and no speed-up can show)", t_par, "s",
                      "the same 2 loops in-process", t_seq, "informational", None),
-            BenchRow(f"{epochs} caravan epochs × {episodes} episodes on 2 local processes (identical "
-                     f"lengths; speed-up {speedup:.2f}×; 1-min load {load:.1f} on {os.cpu_count()} cores)",
+            BenchRow(f"{epochs} caravan epochs × {episodes} episodes (learning + validation) on 2 "
+                     f"local processes (identical results; speed-up {speedup:.2f}×; 1-min load {load:.1f} "
+                     f"on {os.cpu_count()} cores)",
                      t_two, "s", "the same epochs in-process", t_one, "≥ 1.6× faster (ratio ≤ 0.625)",
                      speedup >= 1.6)]
 

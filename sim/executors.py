@@ -167,7 +167,11 @@ class Ray(Executor):
             options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
                                        "configure_logging": False}
             if self.address:
-                ray.init(address=self.address, **options)
+                try:
+                    ray.init(address=self.address, **options)
+                except (ConnectionError, RuntimeError, ValueError) as error:
+                    first = (str(error).strip().splitlines() or [type(error).__name__])[0]
+                    raise InputError(f"--ray-address: cannot join Ray at {self.address}: {first}") from None
             else:  # a local instance: its workers inherit this interpreter's import path
                 path = os.pathsep.join(p for p in sys.path if p and os.path.isdir(p))
                 before = os.environ.get("PYTHONPATH")
@@ -226,7 +230,8 @@ def add_executor_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=None,
                         help=f"worker processes for process/ray, ≥ 1 (default {DEFAULT_WORKERS}) [processes]")
     parser.add_argument("--ray-address", default=None, metavar="HOST:PORT",
-                        help="with --executor ray: join this Ray cluster (default: start a local Ray)")
+                        help="with --executor ray: join this Ray cluster (default: start a local Ray with "
+                        "--workers CPUs); every node needs Steer installed")
     parser.add_argument("--resume", action="store_true",
                         help="keep the tasks an interrupted run finished (in OUT/.tasks) and run only "
                         "the missing ones; refused if the settings differ")
@@ -243,6 +248,8 @@ def executor_from_args(args: argparse.Namespace) -> Executor:
         raise InputError(f"--workers: must be ≥ 1, got {workers}")
     if address and name != "ray":
         raise InputError("--ray-address: only with --executor ray")
+    if workers is not None and name == "inprocess":
+        raise InputError("--workers: only with --executor process or ray (inprocess runs one task at a time)")
     workers = workers or DEFAULT_WORKERS
     if name == "inprocess":
         return InProcess()

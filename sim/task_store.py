@@ -87,7 +87,7 @@ class TaskStore:
     def save(self, key: str, index: int, result: Result) -> None:
         """Keep one finished task's result (atomic)."""
         with atomic.atomic_path(self._path(key, index)) as tmp, open(tmp, "wb") as handle:
-            np.savez(handle, **result)
+            np.savez(handle, **result)  # type: ignore[arg-type]
 
     def clear(self) -> None:
         """Remove the kept tasks (the command finished)."""

@@ -122,3 +122,22 @@ def test_executors__ctrl_c_keeps_finished_tasks_and_says_resume(tmp_path, capsys
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "2 of 4 tasks" in err and "--resume" in err
     assert sorted(TaskStore(tmp_path, "demo", {}, resume=True).load("001-tasks", 4)) == [0, 1]
+
+
+def test_executors__workers_need_a_parallel_executor():
+    with pytest.raises(InputError, match="--workers: only with"):
+        executor_from_args(_parse(["--workers", "4"]))
+
+
+def test_executors__chunked_epochs_equal_one_lockstep_run():
+    from learners.convergence.chunks import epoch_chunks, join_stop, stop_chunk
+    from learners.convergence.engine import BanditSetting
+    from learners.convergence.stopping import run_stopping
+
+    setting = BanditSetting.of((1.0, 0.5, 0.0), (1.0, 1.0, 1.0))
+    whole = run_stopping(setting, epochs=7, seed=5, rr=2, horizon=300)
+    parts = [stop_chunk(((1.0, 0.5, 0.0), (1.0, 1.0, 1.0), 2, 0.05, 300, 2), c)
+             for c in epoch_chunks(5, 7, size=3)]
+    joined = join_stop(parts, setting, 300)
+    for name in ("t_x", "action_x", "t_break", "action_break"):
+        assert np.array_equal(getattr(whole, name), getattr(joined, name))

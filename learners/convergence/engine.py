@@ -82,12 +82,12 @@ class EpochBandits:
         self.t = 0
         self._means = np.asarray(setting.means)
         self._sds = np.asarray(setting.sds)
-        if isinstance(seed, (list, tuple)):
+        if not isinstance(seed, Sequence):
+            self._rngs = generators(seed, epochs)
+        else:
             if len(seed) != epochs:
                 raise ValueError(f"{len(seed)} epoch seeds for {epochs} epochs")
             self._rngs = [np.random.default_rng(s) for s in seed]
-        else:
-            self._rngs = generators(seed, epochs)
         self._noise = np.empty((epochs, _BLOCK, self.n_actions))
 
     def select(self, rows: np.ndarray, rr: int, eta: int = 0,

@@ -25,12 +25,17 @@ def track_summary(spec: Any) -> list[str]:
     """Pieces, length, min radius, width, closure and start feasibility of a track spec."""
     track = spec.build()
     bends = [p for p in spec.pieces if getattr(p, "kind", "") == "bend"]
+    free = [p for p in track.pieces if hasattr(p, "min_radius")]  # centre lines through points
     left = sum(1 for p in bends if p.turn == "left")
-    radius = f"{min(p.radius for p in bends):g} m" if bends else "none (no bends)"
+    radii = [(p.radius, f"{p.radius:g} m") for p in bends]
+    radii += [(r, f"{r:.3g} m") for r in (p.min_radius()[0] for p in free)]
+    radius = min(radii)[1] if radii else "none (no bends)"
     right = len(bends) - left
+    straight = len(spec.pieces) - len(bends) - len(free)
     lines = [
-        f'track "{spec.name}": {len(spec.pieces)} pieces ({len(spec.pieces) - len(bends)} straight, '
-        f"{left} left bend{'s' * (left != 1)}, {right} right bend{'s' * (right != 1)})",
+        f'track "{spec.name}": {len(spec.pieces)} pieces ({straight} straight, '
+        f"{left} left bend{'s' * (left != 1)}, {right} right bend{'s' * (right != 1)}"
+        + (f", {len(free)} centre line{'s' * (len(free) != 1)} through points)" if free else ")"),
         f"length {track.length:.4g} m, width W = {spec.width:g} m, min radius {radius}",
     ]
     if spec.closed:

@@ -88,7 +88,7 @@ def test_check__unknown_piece_kind_and_key(capsys, tmp_path):
     text = TRACK + "widht = 1\n" + piece("loop", length=1.0)
     assert check(capsys, tmp_path, text)[::2] == (2, [
         't.toml:3: widht: unknown key (did you mean "width"?)',
-        't.toml:6: pieces[0].kind: must be one of "straight", "bend", got "loop"'])
+        't.toml:6: pieces[0].kind: must be one of "straight", "bend", "centreline", got "loop"'])
 
 
 def test_check__experiment_naming_a_missing_file(capsys, tmp_path):

@@ -1,5 +1,8 @@
 """Track pieces: straights and circular bends behind one geometry interface (STYLE.md item 5).
 
+Free-form centre lines through points live in :mod:`sim.track.centreline`; the union of the
+three is ``sim.track.track.Piece``.
+
 Every piece has a centre line parametrised by arc length ``s`` ∈ [0, length] and a signed
 ``lateral`` offset, positive to the LEFT of the direction of travel. The left kerb is at
 ``lateral = +width/2``, the right kerb at ``-width/2``; the thesis's d (distance to the left
@@ -141,5 +144,3 @@ class Bend:
         x, y = self.position(self.length)
         return StartPose(x, y, self.heading_at(self.length))
 
-
-Piece = Straight | Bend

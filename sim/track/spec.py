@@ -23,6 +23,15 @@ A track file is plain TOML::
     angle = 90.0                  # [°] turned angle, in (0, 360)
     turn = "right"                # "left" (anticlockwise) or "right"
 
+    [[pieces]]                    # a free-form stretch: a smooth curve through points
+    kind = "centreline"
+    points = [[1.0, 0.3], [2.0, -0.3], [3.0, 0.0]]  # [m] x along the piece's start heading, y to its left
+    end_heading = 0.0             # [°] optional heading at the last point, relative to the start's
+
+A centre line's points are relative to the end of the previous piece and its heading (the
+start itself is implied); the curve leaves the start along that heading, so it never kinks
+(see :mod:`sim.track.centreline`). Its radius of curvature must stay at least W/2.
+
 Geometry errors name the piece: ``pieces[1].radius: bend radius 0.2 m is under W/2 = 0.25 m``,
 ``pieces[3]: the track crosses itself or its kerbs touch (comes within 0.1 m of pieces[0])``,
 an unknown ``kind`` lists the known ones, a non-positive length or width gives the range.
@@ -36,6 +45,7 @@ from pathlib import Path
 from typing import Literal
 
 from sim.spec import load, param
+from sim.track.centreline import MIN_CHORD, Centreline
 from sim.track.pieces import StartPose
 from sim.track.track import Track, chain
 
@@ -67,7 +77,36 @@ class BendSpec:
     turn: Literal["left", "right"] = param("left = anticlockwise, right = clockwise")
 
 
-PieceSpec = StraightSpec | BendSpec
+@dataclass(frozen=True)
+class CentrelineSpec:
+    """A free-form stretch for tracks that are not arcs and straights: a smooth curve through points.
+
+    Points are in the piece's frame: from the end of the previous piece (the start, implied),
+    x along its heading, y to its left. The curve leaves the start along that heading.
+    """
+
+    kind: Literal["centreline"] = param("piece kind")
+    points: tuple[tuple[float, float], ...] = param(
+        "[x, y] points after the piece's start, x along the start heading, y to its left; the radius of "
+        "curvature must stay at least W/2", "m", min_items=2, max_items=1000, ge=-1e4, le=1e4)
+    end_heading: float | None = param("heading at the last point relative to the start heading (absent: "
+                                      "free, with zero curvature there)", "°", default=None, gt=-360, lt=360)
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Repeated points: each must be at least MIN_CHORD from the one before it (or the start)."""
+        found = []
+        previous = (0.0, 0.0)
+        for i, point in enumerate(self.points):
+            if math.hypot(point[0] - previous[0], point[1] - previous[1]) < MIN_CHORD:
+                before = "the piece's start [0, 0] (implied: list only the points after it)" if i == 0 \
+                    else f"points[{i - 1}]"
+                found.append((f"points[{i}]", f"repeats {before}: consecutive points must be at least "
+                              f"{MIN_CHORD:g} m apart"))
+            previous = point
+        return found
+
+
+PieceSpec = StraightSpec | BendSpec | CentrelineSpec
 
 
 @dataclass(frozen=True)
@@ -95,6 +134,9 @@ class TrackSpec:
         if found:
             return found
         track = self.build()
+        found = self.curvature_problems(track)
+        if found:
+            return found
         if self.closed:
             gap, turn = track.closure_gap()
             if gap > 1e-6 * max(1.0, track.length) or turn > 1e-6:
@@ -107,14 +149,35 @@ class TrackSpec:
                           f"(centre line within {dist:.3g} m < W of pieces[{earlier}])"))
         return found
 
+    def curvature_problems(self, track: Track) -> list[tuple[str, str]]:
+        """Centre-line pieces whose radius of curvature falls under W/2, naming the nearest point."""
+        found = []
+        for i, piece in enumerate(track.pieces):
+            if not isinstance(piece, Centreline):
+                continue
+            radius, near = piece.min_radius()
+            if radius < self.width / 2:
+                where = "points" if near < 0 else f"points[{near}]"
+                found.append((f"pieces[{i}].{where}", f"centre line radius of curvature {radius:.3g} m "
+                              f"{'at the start' if near < 0 else 'near this point'} is under "
+                              f"W/2 = {self.width / 2:g} m (the inner kerb would fold over)"))
+        return found
+
     def build(self) -> Track:
         """The track geometry."""
         start = StartPose(self.start.x, self.start.y, math.radians(self.start.heading))
-        kinds = [{"kind": "straight", "length": p.length} if isinstance(p, StraightSpec) else
-                 {"kind": "bend", "radius": p.radius, "angle": math.radians(p.angle), "turn": p.turn}
-                 for p in self.pieces]
-        return Track(chain(start, self.width, kinds), closed=self.closed,
+        return Track(chain(start, self.width, [piece_kind(p) for p in self.pieces]), closed=self.closed,
                      kerb_tolerance=self.kerb_tolerance, name=self.name)
+
+
+def piece_kind(p: PieceSpec) -> dict:
+    """The plain description :func:`sim.track.track.chain` takes (angles in radians)."""
+    if isinstance(p, StraightSpec):
+        return {"kind": "straight", "length": p.length}
+    if isinstance(p, BendSpec):
+        return {"kind": "bend", "radius": p.radius, "angle": math.radians(p.angle), "turn": p.turn}
+    end = None if p.end_heading is None else math.radians(p.end_heading)
+    return {"kind": "centreline", "points": p.points, "end_heading": end}
 
 
 def load_track(path: str | Path) -> TrackSpec:

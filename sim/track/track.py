@@ -12,7 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.track.pieces import Bend, Piece, Point, StartPose, Straight, wrap
+from sim.track.centreline import Centreline
+from sim.track.pieces import Bend, Point, StartPose, Straight, wrap
+
+Piece = Straight | Bend | Centreline
 
 
 @dataclass(frozen=True)
@@ -28,8 +31,10 @@ class Location:
 def chain(start: StartPose, width: float, kinds: Sequence[dict]) -> list[Piece]:
     """Chain pieces end to start from plain descriptions.
 
-    Each is ``{"kind": "straight", "length": L}`` or
-    ``{"kind": "bend", "radius": R, "angle": a_rad, "turn": "left"|"right"}``.
+    Each is ``{"kind": "straight", "length": L}``,
+    ``{"kind": "bend", "radius": R, "angle": a_rad, "turn": "left"|"right"}`` or
+    ``{"kind": "centreline", "points": [(x, y), ...], "end_heading": rad | None}`` (points in the
+    piece's frame, see :mod:`sim.track.centreline`).
     """
     pieces: list[Piece] = []
     pose = start
@@ -38,6 +43,10 @@ def chain(start: StartPose, width: float, kinds: Sequence[dict]) -> list[Piece]:
             piece: Piece = Straight(pose, float(k["length"]), width)
         elif k["kind"] == "bend":
             piece = Bend(pose, float(k["radius"]), float(k["angle"]), str(k["turn"]), width)
+        elif k["kind"] == "centreline":
+            end = k.get("end_heading")
+            piece = Centreline(pose, tuple((float(x), float(y)) for x, y in k["points"]), width,
+                               None if end is None else float(end))
         else:
             raise ValueError(f"unknown piece kind {k['kind']!r}")
         pieces.append(piece)

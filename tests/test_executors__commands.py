@@ -14,12 +14,28 @@ STOP = COMMANDS["stop"]
 
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))
-def test_executors__process_output_is_byte_identical(name, tmp_path):
-    options = ["--executor", "process", "--workers", "2"]
-    assert run([*COMMANDS[name], "--out", str(tmp_path / "b"), *options]) == 0
-    same_outputs(baseline(name), tmp_path / "b")
-    assert '"name": "process"' in (tmp_path / "b" / "run.json").read_text()
-    assert not (tmp_path / "b" / ".tasks").exists()
+def test_executors__interrupted_then_resumed_on_processes_is_byte_identical(name, tmp_path, monkeypatch,
+                                                                          capsys):
+    """Ctrl-C after the first task (in-process), then --resume on 2 processes: the in-process bytes."""
+    import sim.executors
+
+    real, calls = sim.executors.call, []
+
+    def interrupt_second(task):
+        calls.append(task.index)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(task)
+    monkeypatch.setattr(sim.executors, "call", interrupt_second)
+    out = tmp_path / "b"
+    assert run([*COMMANDS[name], "--out", str(out)]) == 130
+    assert "1 of" in capsys.readouterr().err and len(list(out.glob(".tasks/*/*.npz"))) == 1
+    monkeypatch.setattr(sim.executors, "call", real)
+    options = ["--executor", "process", "--workers", "2", "--resume"]
+    assert run([*COMMANDS[name], "--out", str(out), *options]) == 0
+    same_outputs(baseline(name), out)
+    assert '"name": "process"' in (out / "run.json").read_text()
+    assert not (out / ".tasks").exists()
 
 
 @pytest.mark.parametrize("options", [

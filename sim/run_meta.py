@@ -1,15 +1,16 @@
 """``run.json``: when, where and how a run ran (the one output file that may differ between runs).
 
-Start and end time, host, Python and library versions, and the executor. Every other output
+The command and its settings, start and end time, host, Python and library versions, and the
+executor. Every other output
 file depends only on the settings and the seed.
 """
 
 from __future__ import annotations
 
 import datetime
+import json
 import platform
 import socket
-import sys
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -36,9 +37,10 @@ def versions() -> dict[str, str]:
 
 
 def write(out: Path, *, command: str, started: str, executor: dict[str, Any],
-          seed: int | None = None) -> Path:
+          settings: dict[str, Any] | None = None) -> Path:
     """Write ``out/run.json`` (atomically) and return its path."""
-    document = {"command": command, "argv": sys.argv[1:], "seed": seed, "started": started,
+    plain = json.loads(json.dumps(settings or {}, default=str))
+    document = {"command": command, "settings": plain, "started": started,
                 "finished": now(), "host": socket.gethostname(), "platform": platform.platform(),
                 "versions": versions(), "executor": executor}
     return atomic.write_json(Path(out) / "run.json", document)

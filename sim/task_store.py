@@ -66,6 +66,10 @@ class TaskStore:
                 raise InputError(f"--resume: the tasks kept in {self.folder} were run with other settings "
                                  f"({what}); rerun with the same settings, or without --resume")
             return
+        if resume:
+            from sim.commands.common import warn
+
+            warn(f"--resume: no kept tasks in {self.folder}; running every task")
         if self.folder.exists():
             shutil.rmtree(self.folder)
         atomic.write_json(marker, {"command": command, "hash": self.hash,
@@ -170,7 +174,8 @@ def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
     started = run_meta.now()
     executor = executor_from_args(args)
     out = Path(args.out)
-    store = TaskStore(out / ".tasks", command, settings_of(args), bool(getattr(args, "resume", False)))
+    settings = settings_of(args)
+    store = TaskStore(out / ".tasks", command, settings, bool(getattr(args, "resume", False)))
     runner = Runner(executor, store)
     try:
         yield runner
@@ -178,7 +183,7 @@ def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
     finally:
         runner.close()
     store.clear()
-    run_meta.write(out, command=command, started=started, executor=meta, seed=getattr(args, "seed", None))
+    run_meta.write(out, command=command, started=started, executor=meta, settings=settings)
 
 
 def spans(n: int, size: int) -> list[tuple[int, int]]:

@@ -201,6 +201,9 @@ class Ray(Executor):
                         ray.exceptions.LocalRayletDiedError) as error:
                     raise WorkerDied(f"a Ray worker died ({type(error).__name__})") from None
                 except ray.exceptions.RayTaskError as error:
+                    cause = getattr(error, "cause", None)
+                    if isinstance(cause, InputError):  # bad input found in a task: its one line
+                        raise cause from None
                     raise error.as_instanceof_cause() from None
         finally:
             for ref in pending:

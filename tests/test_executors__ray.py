@@ -46,3 +46,17 @@ def test_executors__ray_command_output_is_byte_identical(name, local_ray, tmp_pa
     same_outputs(baseline(name), tmp_path)
     assert '"name": "ray"' in (tmp_path / "run.json").read_text()
     assert ray.is_initialized()  # a command joins the Ray that runs, and leaves it running
+
+
+def bad_input(arg, seed):
+    from learners.errors import InputError
+
+    raise InputError("--thing: bad in a task")
+
+
+def test_executors__ray_task_input_error_keeps_its_one_line(local_ray):
+    from learners.errors import InputError
+
+    with pytest.raises(InputError) as error:
+        Runner(local_ray, progress=False).map(bad_input, [0])
+    assert str(error.value) == "--thing: bad in a task"

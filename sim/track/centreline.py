@@ -29,6 +29,7 @@ import numpy as np
 from sim.track.pieces import Point, StartPose
 
 MIN_CHORD = 1e-6  # [m] consecutive points closer than this are "repeated"
+KERB_CHORD = 1 / 16  # longest kerb chord over W: keeps v from the blended vertex normals within 1e-3
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
 
 
@@ -116,27 +117,68 @@ class Centreline:
     def local_coordinates(self, point: Point) -> tuple[float, float]:
         """(s, lateral) of a world point: its foot on the nearest stretch of the centre line.
 
-        The nearest sample chord gives a first guess, refined by Newton steps on
-        (point − C(s))·T(s) = 0; beyond the ends s runs on along the tangent straights.
+        A first guess comes from the nearest sample chord, found by walking from the last answer
+        (points come in driving order) and kept if the foot is on the piece within W/2 (on a
+        valid track no other stretch can be nearer), else by a search over all chords; Newton
+        steps on (point − C(s))·T(s) = 0 refine it. Beyond the ends s runs on along the tangent
+        straights.
         """
         t = self._table
+        s, lateral = self._foot(point, self._walk(point))
+        if not (0.0 <= s <= t["s"][-1] and abs(lateral) <= self.width / 2):
+            s, lateral = self._foot(point, self._search(point))
+        return s, lateral
+
+    def _chord(self, k: int, px: float, py: float) -> tuple[float, float]:
+        """(squared distance, fraction along) from a point to sample chord k."""
+        t = self._table
+        dx, dy, ex, ey = px - t["x"][k], py - t["y"][k], t["dx"][k], t["dy"][k]
+        u = min(1.0, max(0.0, (dx * ex + dy * ey) * t["inv_ee"][k]))
+        rx, ry = dx - u * ex, dy - u * ey
+        return rx * rx + ry * ry, u
+
+    def _walk(self, point: Point) -> float:
+        """Arc length at the locally nearest chord, walking downhill from the last answer's chord."""
+        t = self._table
         px, py = point
-        ax, ay, ex, ey, ee = t["ax"], t["ay"], t["ex"], t["ey"], t["ee"]
-        u = np.clip(((px - ax) * ex + (py - ay) * ey) / ee, 0.0, 1.0)
-        k = int(np.argmin((px - ax - u * ex) ** 2 + (py - ay - u * ey) ** 2))
-        ss = t["s"]
-        s = ss[k] + float(u[k]) * (ss[k + 1] - ss[k])
-        kappa = t["kappa"]
-        for _ in range(8):
+        k, last = t["hint"][0], len(t["dx"]) - 1
+        best = self._chord(k, px, py)
+        for step in (1, -1):
+            while 0 <= k + step <= last:
+                trial = self._chord(k + step, px, py)
+                if trial[0] >= best[0]:
+                    break
+                k, best = k + step, trial
+        t["hint"][0] = k
+        return t["s"][k] + best[1] * (t["s"][k + 1] - t["s"][k])
+
+    def _search(self, point: Point) -> float:
+        """Arc length at the nearest chord, over all chords."""
+        t = self._table
+        px, py = point
+        dx, dy = px - t["ax"], py - t["ay"]
+        u = (dx * t["ex"] + dy * t["ey"]) * t["iee"]
+        np.clip(u, 0.0, 1.0, out=u)
+        dx -= u * t["ex"]
+        dy -= u * t["ey"]
+        k = int(np.argmin(dx * dx + dy * dy))
+        t["hint"][0] = k
+        return t["s"][k] + float(u[k]) * (t["s"][k + 1] - t["s"][k])
+
+    def _foot(self, point: Point, s: float) -> tuple[float, float]:
+        """(s, lateral) of the foot of ``point``, by Newton steps from the guess s."""
+        ss, kappa = self._table["s"], self._table["kappa"]
+        px, py = point
+        lateral = 0.0
+        for _ in range(12):
             x, y, tx, ty, k, u = self._at(s)
             dx, dy = px - x, py - y
-            along = dx * tx + dy * ty
-            if abs(along) < 1e-12:
+            along, lateral = dx * tx + dy * ty, dy * tx - dx * ty
+            if abs(along) < 1e-11:
                 break
             bend = kappa[k] * (1 - u) + kappa[k + 1] * u if 0.0 < s < ss[-1] else 0.0
-            s += along / max(0.1, 1.0 - bend * (dy * tx - dx * ty))
-        x, y, tx, ty, _, _ = self._at(s)
-        return s, -(px - x) * ty + (py - y) * tx
+            s += along / max(0.1, 1.0 - bend * lateral)
+        return s, lateral
 
     def min_radius(self) -> tuple[float, int]:
         """(smallest radius of curvature [m] of the spline, index of the data point nearest it).
@@ -157,15 +199,26 @@ class Centreline:
         t = self._table
         ss, kappa = t["s"], t["kappa"]
         f = [abs(k) * abs(1.0 - k * lateral) for k in kappa]
-        cap, total = self.width, ss[-1]
+        cap, total = KERB_CHORD * self.width, ss[-1]
         stations, s = [0.0], 0.0
         while total - s > 1e-9:
-            lo, hi = max(0, bisect_right(ss, s) - 1), bisect_right(ss, s + cap) + 1
-            worst = max(f[lo:hi])
-            step = cap if worst <= 0.0 else min(cap, 0.95 * math.sqrt(8.0 * tolerance / worst))
-            s = total if total - s - step < 1e-6 else s + step
+            step = self._kerb_step(f, s, s + cap, cap, tolerance)
+            left = total - s
+            if left <= step:
+                s = total
+            elif left < 2 * step and left / 2 <= self._kerb_step(f, s, total, cap, tolerance):
+                s += left / 2  # split the rest in two rather than leave a sliver at the end
+            else:
+                s += step
             stations.append(s)
         return stations
+
+    def _kerb_step(self, f: list[float], a: float, b: float, cap: float, tolerance: float) -> float:
+        """Longest chord [m] whose sagitta stays within tolerance over the samples in [a, b]."""
+        ss = self._table["s"]
+        lo, hi = max(0, bisect_right(ss, a) - 1), bisect_right(ss, b) + 1
+        worst = max(f[lo:hi])
+        return cap if worst <= 0.0 else min(cap, 0.95 * math.sqrt(8.0 * tolerance / worst))
 
     @property
     def end(self) -> StartPose:
@@ -205,10 +258,11 @@ def _sample(piece: Centreline) -> dict:
     tx, ty = (c * d1[:, 0] - n * d1[:, 1]) / speed, (n * d1[:, 0] + c * d1[:, 1]) / speed
     x[0], y[0] = piece.start.x, piece.start.y
     ex, ey = np.diff(x), np.diff(y)
+    iee = 1.0 / np.maximum(ex * ex + ey * ey, 1e-300)
     return {"s": s.tolist(), "x": x.tolist(), "y": y.tolist(), "tx": tx.tolist(), "ty": ty.tolist(),
             "heading": (heading + h0).tolist(), "kappa": kappa.tolist(), "min_radius": radius,
-            "min_radius_near": near, "ax": x[:-1], "ay": y[:-1], "ex": ex, "ey": ey,
-            "ee": np.maximum(ex * ex + ey * ey, 1e-300)}
+            "min_radius_near": near, "ax": x[:-1], "ay": y[:-1], "ex": ex, "ey": ey, "iee": iee,
+            "dx": ex.tolist(), "dy": ey.tolist(), "inv_ee": iee.tolist(), "hint": [0]}
 
 
 def _min_radius(spline, nodes: np.ndarray, kappa: np.ndarray, t: np.ndarray,  # noqa: ANN001

@@ -184,3 +184,16 @@ def test_centreline__chicane_checks_learns_and_validates_end_to_end(capsys, tmp_
     assert main(["race", "validate", str(learn / "policy.json"), "chicane", "--video", "none",
                  "--out", str(tmp_path / "val")]) == 0
     assert " on chicane: finished " in capsys.readouterr().out
+
+
+def test_centreline__learnt_policy_finishes_every_feasible_start_of_the_chicane():
+    from sim.race.experiment import greedy_fn, learn, run_validation
+    from sim.race.spec import RaceExperimentSpec
+    from sim.scenarios import resolve
+    from sim.spec import load
+
+    spec = load(RaceExperimentSpec, resolve("race_thesis", "experiments"))  # ε-greedy, 200 episodes
+    learnt = learn(spec, CHICANE, 2026)
+    validation = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy), keep=False)
+    assert validation.infeasible == [1, 2, 24, 25]  # as on the thesis track: the first piece is a straight
+    assert validation.finished >= 20  # issue 7: at least 80 % (10 seeds measured: 21/25 every time)

@@ -29,7 +29,9 @@ import numpy as np
 from sim.track.pieces import Point, StartPose
 
 MIN_CHORD = 1e-6  # [m] consecutive points closer than this are "repeated"
+MAX_SAMPLES = 200_000  # samples of one piece's table, at most
 KERB_CHORD = 1 / 16  # longest kerb chord over W: keeps v from the blended vertex normals within 1e-3
+MAX_KERB_CHORDS = 20_000  # the W/16 cap gives way on pieces longer than 1250 W (curvature still rules)
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
 
 
@@ -194,12 +196,13 @@ class Centreline:
         A chord spanning Δ of centre line on the kerb at ``lateral`` misses it by about
         Δ²·|κ|·|1 − κ·lateral|/8 (the sagitta of the offset curve, whose curvature is
         κ/(1 − κ·lateral)); each chord takes the largest curvature over its span, and is at most
-        W long so the vertex normals stay close.
+        W/16 long (KERB_CHORD) so the normals blended between its vertices stay within 1e-3 rad.
         """
         t = self._table
         ss, kappa = t["s"], t["kappa"]
         f = [abs(k) * abs(1.0 - k * lateral) for k in kappa]
-        cap, total = KERB_CHORD * self.width, ss[-1]
+        total = ss[-1]
+        cap = max(KERB_CHORD * self.width, total / MAX_KERB_CHORDS)
         stations, s = [0.0], 0.0
         while total - s > 1e-9:
             step = self._kerb_step(f, s, s + cap, cap, tolerance)
@@ -237,7 +240,10 @@ def _sample(piece: Centreline) -> dict:
     end = ((2, [0.0, 0.0]) if piece.end_heading is None else
            (1, [math.cos(piece.end_heading), math.sin(piece.end_heading)]))
     spline = CubicSpline(knots, pts, bc_type=((1, [1.0, 0.0]), end))
-    per = np.clip(np.ceil(chords / (piece.width / 32)), 8, 4096).astype(int)
+    per = np.maximum(8, np.ceil(chords / (piece.width / 32)))
+    if per.sum() > MAX_SAMPLES:  # a piece thousands of W long: coarser samples, bounded work
+        per = np.maximum(8, np.floor(per * MAX_SAMPLES / per.sum()))
+    per = per.astype(int)
     t = np.concatenate([np.linspace(a, b, n, endpoint=False) for a, b, n in zip(knots[:-1], knots[1:], per,
                                                                                  strict=True)] + [knots[-1:]])
     h = np.diff(t)

@@ -87,8 +87,9 @@ class CentrelineSpec:
 
     kind: Literal["centreline"] = param("piece kind")
     points: tuple[tuple[float, float], ...] = param(
-        "[x, y] points after the piece's start, x along the start heading, y to its left; the radius of "
-        "curvature must stay at least W/2", "m", min_items=2, max_items=1000, ge=-1e4, le=1e4)
+        "[x, y] points the smooth centre line passes through, relative to the piece's start (the previous "
+        "piece's end, implied, not listed): x along its heading, y to its left; the radius of curvature "
+        "must stay at least W/2", "m", min_items=2, max_items=1000, ge=-1e4, le=1e4)
     end_heading: float | None = param("heading at the last point relative to the start heading (absent: "
                                       "free, with zero curvature there)", "°", default=None, gt=-360, lt=360)
 

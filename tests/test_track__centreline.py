@@ -197,3 +197,19 @@ def test_centreline__learnt_policy_finishes_every_feasible_start_of_the_chicane(
     validation = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy), keep=False)
     assert validation.infeasible == [1, 2, 24, 25]  # as on the thesis track: the first piece is a straight
     assert validation.finished >= 20  # issue 7: at least 80 % (10 seeds measured: 21/25 every time)
+
+
+def test_centreline__closes_a_circuit_as_the_oval_bend_would():
+    semicircle = [list(p) for p in arc_points(1.5, math.pi, 12, 1.0)]
+    semicircle[-1] = [0.0, 3.0]  # exactly opposite the piece's start
+    pieces = [{"kind": "straight", "length": 4.0},
+              {"kind": "bend", "radius": 1.5, "angle": 180.0, "turn": "left"},
+              {"kind": "straight", "length": 4.0},
+              {"kind": "centreline", "points": semicircle, "end_heading": 180.0}]
+    track = from_mapping(TrackSpec, {"kind": "track", "width": W, "closed": True, "pieces": pieces}).build()
+    gap, turn = track.closure_gap()
+    assert gap < 1e-12 and turn < 1e-12
+    assert track.length == pytest.approx(8.0 + 3.0 * math.pi, abs=1e-4)
+    assert track.kerb("left")[0] == track.kerb("left")[-1]
+    where = track.locate(track.position(track.length - 0.01, 0.1))
+    assert where.piece == 3 and where.lateral == pytest.approx(0.1, abs=1e-9)

@@ -57,10 +57,15 @@ def _bench(quick: bool) -> list[BenchRow]:
 
     epochs, episodes = (4, 20) if quick else (EPOCHS, EPISODES)
     load = os.getloadavg()[0]
-    t_one, a = _timed(InProcess(), epochs, episodes)
-    t_two, b = _timed(Processes(2), epochs, episodes)
-    if a != b:
-        raise RuntimeError("caravan epochs differ between executors")
+    one, two = [], []
+    for _ in range(1 if quick else 2):  # interleaved, best of each: the machine's load drifts
+        t, a = _timed(InProcess(), epochs, episodes)
+        one.append(t)
+        t, b = _timed(Processes(2), epochs, episodes)
+        two.append(t)
+        if a != b:
+            raise RuntimeError("caravan epochs differ between executors")
+    t_one, t_two = min(one), min(two)
     speedup = t_one / t_two
     t_par, t_seq = _free_cores(5_000_000 if quick else 20_000_000)
     return [BenchRow("machine check: 2 pure-Python busy loops on 2 local processes (a ratio near 0.5 means 2 "
@@ -69,8 +74,8 @@ def _bench(quick: bool) -> list[BenchRow]:
             BenchRow(f"{epochs} caravan epochs × {episodes} episodes (learning + validation) on 2 "
                      f"local processes (identical results; speed-up {speedup:.2f}×; 1-min load {load:.1f} "
                      f"on {os.cpu_count()} cores)",
-                     t_two, "s", "the same epochs in-process", t_one, "≥ 1.6× faster (ratio ≤ 0.625)",
-                     speedup >= 1.6)]
+                     t_two, "s", "the same epochs in-process (best of each)", t_one,
+                     "≥ 1.6× faster (ratio ≤ 0.625)", speedup >= 1.6)]
 
 
 BENCHMARKS = [Benchmark("executors: caravan epochs on local processes", _bench)]

@@ -1,5 +1,6 @@
 """Acceptance of issue 9 for each integrated command: same bytes on every executor, resumable kills."""
 
+import json
 import os
 import signal
 import subprocess
@@ -34,7 +35,10 @@ def test_executors__interrupted_then_resumed_on_processes_is_byte_identical(name
     options = ["--executor", "process", "--workers", "2", "--resume"]
     assert run([*COMMANDS[name], "--out", str(out), *options]) == 0
     same_outputs(baseline(name), out)
-    assert '"name": "process"' in (out / "run.json").read_text()
+    meta = json.loads((out / "run.json").read_text())
+    assert meta["executor"]["name"] == "process" and meta["executor"]["workers"] == 2
+    assert {"started", "finished", "host", "versions", "settings"} <= meta.keys()
+    assert meta["versions"]["numpy"] and meta["settings"]["seed"] == 2026
     assert not (out / ".tasks").exists()
 
 

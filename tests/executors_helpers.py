@@ -1,6 +1,8 @@
 """Shared helpers of the executor tests: run a command, compare output folders, cached baselines."""
 
+import atexit
 import functools
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -41,5 +43,6 @@ def same_outputs(a: Path, b: Path) -> None:
 def baseline(name: str) -> Path:
     """The in-process output folder of ``COMMANDS[name]`` (computed once per test process)."""
     out = Path(tempfile.mkdtemp(prefix=f"steer-baseline-{name}-"))
+    atexit.register(shutil.rmtree, out, True)
     assert run([*COMMANDS[name], "--out", str(out)]) == 0
     return out

@@ -56,6 +56,7 @@ class TaskStore:
     def __init__(self, folder: Path, command: str, settings: dict[str, Any], resume: bool) -> None:
         self.folder, self.command = Path(folder), command
         self.hash = settings_hash(command, settings)
+        self._settings: dict[str, Any] | None = None  # written with the first kept task
         marker = self.folder / "settings.json"
         if resume and marker.exists():
             kept = json.loads(marker.read_text())
@@ -72,8 +73,8 @@ class TaskStore:
             warn(f"--resume: no kept tasks in {self.folder}; running every task")
         if self.folder.exists():
             shutil.rmtree(self.folder)
-        atomic.write_json(marker, {"command": command, "hash": self.hash,
-                                   "settings": json.loads(json.dumps(settings, default=str))})
+        self._settings = {"command": command, "hash": self.hash,
+                          "settings": json.loads(json.dumps(settings, default=str))}
 
     def _path(self, key: str, index: int) -> Path:
         return self.folder / re.sub(r"[^A-Za-z0-9._=-]+", "_", key) / f"{index:06d}.npz"
@@ -90,6 +91,9 @@ class TaskStore:
 
     def save(self, key: str, index: int, result: Result) -> None:
         """Keep one finished task's result (atomic)."""
+        if self._settings is not None:
+            atomic.write_json(self.folder / "settings.json", self._settings)
+            self._settings = None
         with atomic.atomic_path(self._path(key, index)) as tmp, open(tmp, "wb") as handle:
             np.savez(handle, **result)  # type: ignore[arg-type]
 

@@ -58,10 +58,15 @@ def test_executors__killed_worker_then_resume_matches_uninterrupted(tmp_path, ca
 
 
 def test_executors__resume_with_other_settings_is_refused(tmp_path):
-    TaskStore(tmp_path, "demo", {"n": 8, "seed": 1}, resume=False)
+    TaskStore(tmp_path, "demo", {"n": 8, "seed": 1}, resume=False).save("k", 0, {"x": np.zeros(1)})
     with pytest.raises(InputError, match="seed") as refused:
         TaskStore(tmp_path, "demo", {"n": 8, "seed": 2}, resume=True)
     assert len(str(refused.value).splitlines()) == 1
+
+
+def test_executors__nothing_is_written_before_a_task_finishes(tmp_path):
+    TaskStore(tmp_path / ".tasks", "demo", {}, resume=False)
+    assert not (tmp_path / ".tasks").exists()
 
 
 def test_executors__store_round_trips_results(tmp_path):

@@ -21,7 +21,7 @@ import os
 import signal
 import socket
 import sys
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -72,7 +72,7 @@ class Executor:
     name = "executor"
     workers = 1
 
-    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # pragma: no cover
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # pragma: no cover
         """Run ``tasks``; yield each result as it is ready."""
         raise NotImplementedError
 
@@ -89,7 +89,7 @@ class InProcess(Executor):
 
     name = "inprocess"
 
-    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # noqa: D102
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # noqa: D102
         for task in tasks:
             yield call(task)
 
@@ -109,7 +109,7 @@ class Processes(Executor):
         self.start_method = start_method or ("forkserver" if "forkserver" in methods else "spawn")
         self.workers = workers
 
-    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # noqa: D102
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # noqa: D102
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
         from concurrent.futures.process import BrokenProcessPool
 
@@ -186,7 +186,7 @@ class Ray(Executor):
             self._started = True
         return ray
 
-    def run(self, tasks: Sequence[Task]) -> Iterator[tuple[int, Result]]:  # noqa: D102
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # noqa: D102
         if not tasks:
             return
         ray = self._init()

@@ -136,8 +136,9 @@ class Runner:
         progress = bar(n, desc or key) if self.progress else None
         if progress is not None:
             progress.update(n - len(todo))
+        stream = self.executor.run(todo)
         try:
-            for index, result in self.executor.run(todo):
+            for index, result in stream:
                 if self.store is not None:
                     self.store.save(key, index, result)
                 results[index] = result
@@ -151,6 +152,7 @@ class Runner:
             warn(self._stopped("interrupted", len(results), n))
             raise
         finally:
+            stream.close()  # stops the executor's workers now, whatever interrupted the loop
             if progress is not None:
                 progress.close()
         return [results[i] for i in range(n)]

@@ -30,7 +30,9 @@ FAST_CLASSES = [scenario_specs.Track, scenario_specs.Experiment]
 CLASSES = [*FAST_CLASSES, *REAL.values()]
 NAMES = sorted({f.name for cls in CLASSES for f, _ in fields_of(cls)}
                | {"kind", "length", "radius", "angle", "turn", "x", "y", "heading", "pieces", "start"})
-WORDS = ["straight", "bend", "left", "right", "track", "rig", "experiment", "thesis", "egreedy", ""]
+WORDS = ["straight", "bend", "centreline", "points", "left", "right", "track", "rig", "experiment",
+         "thesis", "egreedy", ""]
+PIECE_WORDS = ["straight", "bend", "centreline", "left", "right"]
 SHIPPED = [p for kind in ("tracks", "rigs", "experiments") for p in shipped(kind)]
 FAST = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
@@ -45,7 +47,7 @@ keys = st.one_of(st.sampled_from(NAMES), st.text(min_size=1, max_size=8))
 values = st.recursive(scalars, lambda inner: st.lists(inner, max_size=4)
                       | st.dictionaries(keys, inner, max_size=4), max_leaves=6)
 pieces = st.lists(st.dictionaries(st.sampled_from(["kind", "length", "radius", "angle", "turn", "extra"]),
-                                  st.one_of(scalars, st.sampled_from(["straight", "bend", "left", "right"])),
+                                  st.one_of(scalars, st.sampled_from(PIECE_WORDS)),
                                   max_size=5), max_size=4)
 documents = st.one_of(
     st.dictionaries(keys, values, max_size=8),

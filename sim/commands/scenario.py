@@ -233,7 +233,7 @@ def _bench_shipped_tracks(quick: bool) -> list[BenchRow]:
 
     spec = load(RaceExperimentSpec, resolve("race_thesis", "experiments"))
     rows = []
-    for name in ("hairpin", "circuit") if quick else ("hairpin", "circuit", "oval", "s_bend"):
+    for name in ("hairpin", "circuit") if quick else ("hairpin", "circuit", "oval", "s_bend", "chicane"):
         track = load(TrackSpec, resolve(name, "tracks")).build()
         learnt = learn(spec, track, 2026)
         val = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy), keep=False)

@@ -261,8 +261,8 @@ def stop_report(seed: int, out: Path, epochs: int, delta: float = 0.05, horizon:
 
     runs = StopRuns(seed, delta, horizon, min_samples, rr, runner)
     keys = keys or tuple(thesis.STOP_TABLES)
-    needs = [(row.means, row.variances, *reversed(_row_plan(key, row, runs, epochs)))
-             for key in keys for row in thesis.STOP_TABLES[key]]
+    plans = [(row, *_row_plan(key, row, runs, epochs)) for key in keys for row in thesis.STOP_TABLES[key]]
+    needs = [(row.means, row.variances, rr, x) for row, x, rr in plans]
     runs.prefetch([*needs, ((4.0, 3.5, 2.0), (1.0, 1.0, 1.0), thesis.FIG_2_15_1.rr, epochs)])
     tables, sums = [], {}
     for key in keys:

@@ -11,8 +11,6 @@ from pathlib import Path
 import pytest
 from executors_helpers import COMMANDS, baseline, run, same_outputs
 
-STOP = COMMANDS["stop"]
-
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 def test_executors__interrupted_then_resumed_on_processes_is_byte_identical(name, tmp_path, monkeypatch,
@@ -42,19 +40,22 @@ def test_executors__interrupted_then_resumed_on_processes_is_byte_identical(name
     assert not (out / ".tasks").exists()
 
 
+@pytest.mark.parametrize("name", sorted(COMMANDS))
 @pytest.mark.parametrize("options", [
     ["--executor", "cluster"],
     ["--executor", "process", "--workers", "0"],
+    ["--workers", "3"],
     ["--executor", "ray", "--ray-address", "127.0.0.1:1"],
     ["--executor", "ray", "--ray-address", "nonsense"],
 ])
-def test_executors__bad_options_exit_2_one_line(options, tmp_path, capsys):
+def test_executors__bad_options_exit_2_one_line(name, options, tmp_path, capsys):
     start = time.monotonic()
-    assert run([*STOP, "--out", str(tmp_path), *options]) == 2
+    assert run([*COMMANDS[name], "--out", str(tmp_path), *options]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     assert any(word in err for word in ("--executor", "--workers", "--ray-address"))
     assert time.monotonic() - start < 30
+    assert not list(tmp_path.rglob("*.npz"))
 
 
 def _grandchildren(pid: int) -> list[int]:

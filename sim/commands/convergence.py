@@ -487,21 +487,20 @@ def cmd_kpath(args: argparse.Namespace) -> int:
     """Figures 2.19.1, 2.20.1, 2.20.2 and (with --epochs) the many-epoch statistics."""
     from learners.convergence.sampling import check_delta
     from learners.errors import InputError
+    from sim import atomic
 
     check_delta(args.delta)
     if any(v <= 0 for v in args.contour_variances):
         raise InputError("--contour-variances: both variances must be > 0")
     out = Path(args.out)
     setting = _setting(args)
-    tables = [kstar_table(args.delta)]
-    paths = [contour_2_19_1(tuple(args.contour_variances), args.contour_dq, args.delta, out)]
-    table, more = path_table(setting, args.seed, args.rr, args.eta, args.delta, args.horizon, out)
-    tables.append(table)
-    paths += more
-    texts = [t.markdown() for t in tables]
-    from sim import atomic
-
     with command_runner(args, "bandit kpath") as runner:
+        tables = [kstar_table(args.delta)]
+        paths = [contour_2_19_1(tuple(args.contour_variances), args.contour_dq, args.delta, out)]
+        table, more = path_table(setting, args.seed, args.rr, args.eta, args.delta, args.horizon, out)
+        tables.append(table)
+        paths += more
+        texts = [t.markdown() for t in tables]
         if args.epochs:
             grid, verdicts, path = epochs_table(setting, args.seed, args.rr, args.etas, args.epochs,
                                                 args.delta, args.stat_horizon, args.variances, out, runner)

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from learners.errors import InputError
 from learners.seeding import child_seeds
@@ -146,3 +148,19 @@ def test_executors__chunked_epochs_equal_one_lockstep_run():
     joined = join_stop(parts, setting, 300)
     for name in ("t_x", "action_x", "t_break", "action_break"):
         assert np.array_equal(getattr(whole, name), getattr(joined, name))
+
+
+@settings(max_examples=15, deadline=None)
+@given(epochs=st.integers(1, 12), size=st.integers(1, 5), seed=st.integers(0, 2**31))
+def test_executors__any_chunking_of_epochs_gives_the_same_reach(epochs, size, seed):
+    from learners.convergence.chunks import epoch_chunks, reach_chunk
+    from learners.convergence.engine import BanditSetting
+    from learners.convergence.kpath import reach_and_share
+
+    whole = reach_and_share(BanditSetting.of((1.0, 0.2), (1.0, 1.0)), eta=2, epochs=epochs, seed=seed,
+                            horizon=80)
+    parts = [reach_chunk(((1.0, 0.2), (1.0, 1.0), 2, 2, 0.05, 80, "sample"), c)
+             for c in epoch_chunks(seed, epochs, size=size)]
+    assert np.array_equal(np.concatenate([p["reach"] for p in parts]), whole[0])
+    assert np.array_equal(np.concatenate([p["share"] for p in parts]), whole[1], equal_nan=True)
+    assert sum(len(c) for c in epoch_chunks(seed, epochs, size=size)) == epochs

@@ -7,7 +7,8 @@ output never depends on which worker finished first.
 
 Every finished task is written at once (atomically, one ``.npz`` per task) under
 ``OUT/.tasks/<key>/``; ``OUT/.tasks/settings.json`` holds the hash of the command's settings.
-A run stopped by Ctrl-C or a dead worker says so in one line; ``--resume`` with the same
+A run stopped by Ctrl-C (exit status 130) or a dead worker (status 2) says so in one line;
+``--resume`` with the same
 settings runs only the missing tasks, other settings are refused. A finished command removes
 ``OUT/.tasks``.
 """
@@ -150,7 +151,9 @@ class Runner:
             from sim.commands.common import warn
 
             warn(self._stopped("interrupted", len(results), n))
-            raise
+            if self.store is None:
+                raise
+            raise SystemExit(130) from None  # a command run: that line, and the usual Ctrl-C status
         finally:
             stream.close()  # stops the executor's workers now, whatever interrupted the loop
             if progress is not None:

@@ -28,7 +28,9 @@ def test_executors__interrupted_then_resumed_on_processes_is_byte_identical(name
     monkeypatch.setattr(sim.executors, "call", interrupt_second)
     out = tmp_path / "b"
     assert run([*COMMANDS[name], "--out", str(out)]) == 130
-    assert "1 of" in capsys.readouterr().err and len(list(out.glob(".tasks/*/*.npz"))) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "1 of" in err and "--resume" in err
+    assert len(list(out.glob(".tasks/*/*.npz"))) == 1
     monkeypatch.setattr(sim.executors, "call", real)
     options = ["--executor", "process", "--workers", "2", "--resume"]
     assert run([*COMMANDS[name], "--out", str(out), *options]) == 0

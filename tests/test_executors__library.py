@@ -82,6 +82,11 @@ def test_executors__store_round_trips_results(tmp_path):
     assert np.array_equal(back[1]["x"], result["x"])
 
 
+def test_executors__ctrl_c_without_a_store_stays_a_keyboard_interrupt():
+    with pytest.raises(KeyboardInterrupt):
+        Runner(InProcess(), progress=False).map(interrupt_at_two, [0, 1, 2, 3])
+
+
 def test_executors__object_results_are_refused():
     with pytest.raises(TypeError, match="object"):
         Runner(progress=False).map(lambda a, s: {"x": [object()]}, [0])
@@ -124,8 +129,9 @@ def interrupt_at_two(arg, seed):
 
 def test_executors__ctrl_c_keeps_finished_tasks_and_says_resume(tmp_path, capsys):
     store = TaskStore(tmp_path, "demo", {}, resume=False)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(SystemExit) as stopped:
         Runner(InProcess(), store, progress=False).map(interrupt_at_two, [0, 1, 2, 3])
+    assert stopped.value.code == 130
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "2 of 4 tasks" in err and "--resume" in err
     assert sorted(TaskStore(tmp_path, "demo", {}, resume=True).load("001-tasks", 4)) == [0, 1]

@@ -159,7 +159,7 @@ class Grid:
         index2.__doc__ = Grid.index.__doc__
         return index2
 
-    def index(self, values: Sequence[float]) -> int:
+    def index(self, values: Sequence[float] | ndarray) -> int:
         """The state index of the raw state variables ``values`` (a sequence or 1-D array)."""
         if type(values) is not list:
             values = values.tolist() if isinstance(values, ndarray) else list(values)

@@ -96,7 +96,7 @@ class TaskStore:
             atomic.write_json(self.folder / "settings.json", self._settings)
             self._settings = None
         with atomic.atomic_path(self._path(key, index)) as tmp, open(tmp, "wb") as handle:
-            np.savez(handle, **result)  # type: ignore[arg-type]
+            np.savez(handle, allow_pickle=False, **result)
 
     def clear(self) -> None:
         """Remove the kept tasks (the command finished)."""

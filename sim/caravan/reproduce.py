@@ -184,7 +184,8 @@ def appendix_2(ctx: RunContext) -> list[ComparisonTable]:
     for phi_deg in (-15, -5, 0, 5, 15):
         phi, psi0 = math.radians(phi_deg), math.radians(2.0)
         worst = {"physics": 0.0, "kinematic": 0.0, "closed form": 0.0}
-        models = {"physics": CaravanRig(rig), "kinematic": KinematicRig(rig)}
+        models: dict[str, CaravanRig | KinematicRig] = {"physics": CaravanRig(rig),
+                                                        "kinematic": KinematicRig(rig)}
         for m in models.values():
             m.reset(phi, psi0)
         ref, inside = psi0, True

@@ -10,7 +10,7 @@ import numpy as np
 from sim.race.experiment import Learnt, Validation, greedy_fn, learn, make_env, run_validation
 from sim.race.handcrafted import linear_table, race_grid
 from sim.race.reference import reference_runs, run_handcrafted, write_handcrafted
-from sim.race.spec import RaceExperimentSpec, load_experiment
+from sim.race.spec import RaceExperimentSpec, RuleName, load_experiment
 from sim.race.tables import (
     THESIS_5_5_1,
     THESIS_5_8_3,
@@ -27,7 +27,7 @@ from sim.registry import RunContext
 from sim.report import ComparisonTable
 from sim.track.track import Track
 
-RULES = ("egreedy", "ucb")
+RULES: tuple[RuleName, ...] = ("egreedy", "ucb")
 NAMES = {"egreedy": "ε-greedy", "ucb": "UCB"}
 
 
@@ -98,7 +98,8 @@ class RuleRuns:
 def seed_runs(spec: RaceExperimentSpec, track: Track, seeds: list[int]) -> RuleRuns:
     """Learn and validate once per seed (one env, built once)."""
     env = make_env(spec, track)
-    first = first_val = None
+    first: Learnt | None = None
+    first_val: Validation | None = None
     finished, converged, steps, complete = [], [], [], 0
     feasible_total = 0
     for seed in seeds:
@@ -111,6 +112,8 @@ def seed_runs(spec: RaceExperimentSpec, track: Track, seeds: list[int]) -> RuleR
         steps.append(int(learnt.record.lengths.sum()))
         if first is None:
             first, first_val = learnt, validation
+    if first is None or first_val is None:
+        raise ValueError("seed_runs: no seeds given")
     return RuleRuns(first, first_val, finished, feasible_total, complete, converged, steps)
 
 

@@ -81,7 +81,7 @@ def render_frame(scene: Scene, snapshot: Snapshot, *, size: tuple[int, int] = (6
 
 
 def animate_learning(scene: Scene, episodes: Episodes, path: str | Path, *,
-                     lengths: Sequence[int] | None = None, fps: float = 30,
+                     lengths: Sequence[int] | np.ndarray | None = None, fps: float = 30,
                      size: tuple[int, int] = (640, 480), max_frames: int | None = None,
                      camera: str = "fit", title: str = "") -> Path:
     """Learning film: ``episodes`` [(episode number, snapshots)] drawn over one another.

@@ -113,8 +113,9 @@ class LearningFilm:
         ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))
 
 
-def learning_frames(scene: Scene, episodes: Episodes, *, lengths: Sequence[int] | None = None,
-                    fps: float = 30, size: tuple[int, int] = (640, 480), max_frames: int | None = None,
+def learning_frames(scene: Scene, episodes: Episodes, *,
+                    lengths: Sequence[int] | np.ndarray | None = None, fps: float = 30,
+                    size: tuple[int, int] = (640, 480), max_frames: int | None = None,
                     camera: str = "fit", title: str = "", raw: bool = False,
                     show_cell: bool = False) -> Iterator[np.ndarray]:
     """Frames of learning: each episode plays over the fading trails of the earlier ones.

@@ -124,8 +124,9 @@ def thesis_value(name: str, params: dict[str, float], plays: int,
     full = full_params(name, **params)
     if arms != 10:
         return None
-    if plays == 10000 and full == RULES[name].best and RULES[name].table_271 is not None:
-        return RULES[name].table_271, "Table 2.7.1"
+    table_271 = RULES[name].table_271
+    if plays == 10000 and full == RULES[name].best and table_271 is not None:
+        return table_271, "Table 2.7.1"
     if plays == 1000:
         for p in appendix0():
             if p.rule == name and full_params(name, **p.params) == full:

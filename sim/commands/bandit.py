@@ -1,21 +1,19 @@
 """``steer bandit compare`` and ``steer bandit sweep``: the n-armed bandit workbench (thesis ch. 2).
 
 ``compare`` reproduces Table 2.7.1 and Figure 2.7.1 (each rule at its best parameters, T = 10000);
-``sweep`` reproduces Appendix 0 (each rule over the thesis's parameter values, T = 1000).
+``sweep`` reproduces Appendix 0 (each rule over the thesis's parameter values, T = 1000). The runs
+and reports live in :mod:`sim.bandit_reports`; this module parses options and registers.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import tempfile
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from learners.bandits.catalog import RULES, TABLE_271_RULES, appendix0, make_rule, parse_rules, thesis_value
-from learners.bandits.runner import BanditResult, run
+from learners.bandits.catalog import RULES, TABLE_271_RULES, parse_rules
+from sim.bandit_reports.compare import DEFAULT_JOBS, Settings, compare, sutton_barto_check
+from sim.bandit_reports.sweep import sweep
 from sim.commands import common
 from sim.commands.common import (
     add_run_options,
@@ -31,121 +29,7 @@ from sim.commands.common import (
 from sim.executors import add_executor_options
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
-from sim.task_store import Runner, command_runner
-
-UCB_NOTE = ("UCB uses the bound √(c ln t / k) with c = 2 (UCB1), as the issue asks, +inf for unplayed "
-            "arms; the thesis's (2.6.3) √(ln t / (2k)) would be c = 1/2.")
-PURSUIT_NOTE = ("Pursuit moves π towards the greedy arm arg max Q (Sutton & Barto 2.9); (2.4.2) as printed "
-                "moves it towards the arm just played, which learns nothing (stays near 10 %).")
-RC_NOTE = ("RC reads (2.5.1) as printed: π = e^p / Σ e^p, with β the preference step and α the "
-           "reference-reward step, p₀ = r̄₀ = 1/A. That reading reproduces Table 2.7.1 at T = 10000 but "
-           "not Appendix 0 at T = 1000; read with the temperature of (2.3.3), π = e^{p/τ} with τ = 0.1, "
-           "it reproduces Appendix 0 "
-           "(steer bandit sweep) and falls short of Table 2.7.1 (about 92 % against 96 %).")
-MEASURE_NOTE = ("ours: % optimal action averaged over the last {window} plays and all epochs; ± one standard "
-                "error over epochs; non-greedy: % of those plays whose arm's value was below the maximum "
-                "(exploratory choices).")
-SINGLE_RUN_NOTE = ("Each thesis cell is one run of X = 1000 epochs, with a standard error of 1–2 points like "
-                   "ours, so an odd cell a little outside ±3 points is expected by chance alone.")
-DEFAULT_JOBS = 2  # this machine's cores
-SMALL_X_NOTE = (" With X below the thesis's 1000 epochs the standard errors grow (see ±), so verdicts are "
-                "indicative only.")
-RC_MISS = "outside: see the RC note below"
-
-
-@dataclass
-class Settings:
-    """One bandit experiment: which rules, their parameters, and the run's size."""
-
-    rules: list[str]
-    params: dict[str, dict[str, float]] = field(default_factory=dict)
-    epochs: int = 1000
-    plays: int = 10000
-    arms: int = 10
-    window: int = 100
-    tolerance: float = 3.0
-    seed: int = common.DEFAULT_SEED
-    round_robin: int = 0
-    jobs: int = 1  # local worker processes when no runner is given (library callers)
-
-
-def _params_text(result: BanditResult) -> str:
-    return ", ".join(f"{k}={v:g}" for k, v in result.params.items())
-
-
-def run_rule(name: str, params: dict[str, float], s: Settings) -> BanditResult:
-    """Run one rule with the settings' run size and seed."""
-    rule = make_rule(name, s.round_robin, **params)
-    return run(rule, epochs=s.epochs, plays=s.plays, arms=s.arms, seed=s.seed, window=s.window)
-
-
-def rule_task(task: tuple[str, dict[str, float], Settings], _seed: object) -> dict[str, object]:
-    """Executor task: one (rule, parameters) run of X lockstep epochs, as plain arrays.
-
-    Every rule runs with the settings' own seed (common random numbers: the same bandits and
-    noise for every rule), so the task takes no seed of its own.
-    """
-    r = run_rule(*task)
-    return {"label": r.label, "params": json.dumps(r.params), "size": [r.epochs, r.plays, r.arms, r.window],
-            "optimal": r.optimal, "reward": r.reward, "nongreedy": r.nongreedy,
-            "window_optimal": r.window_optimal}
-
-
-def _result(d: dict) -> BanditResult:
-    epochs, plays, arms, window = (int(v) for v in d["size"])
-    return BanditResult(str(d["label"]), json.loads(str(d["params"])), epochs, plays, arms, window,
-                        d["optimal"], d["reward"], d["nongreedy"], d["window_optimal"])
-
-
-def run_many(tasks: list[tuple[str, dict[str, float]]], s: Settings, desc: str,
-             runner: Runner | None = None) -> list[BanditResult]:
-    """Run (rule, params) tasks on ``runner`` (default: ``s.jobs`` local processes, 1: in-process).
-
-    Each run is seeded alone, so the results are the same whatever executor runs them.
-    """
-    from sim.executors import Processes
-
-    if runner is None:
-        runner = Runner(Processes(s.jobs) if min(s.jobs, len(tasks)) > 1 else None)
-    return [_result(d) for d in runner.map(rule_task, [(n, p, s) for n, p in tasks], desc=desc)]
-
-
-def row(table: ComparisonTable, name: str, params: dict[str, float], result: BanditResult,
-        s: Settings, note: str = "") -> None:
-    """Add a rule's result to ``table`` beside the thesis's number for it (if it has one)."""
-    found = None if s.round_robin else thesis_value(name, params, s.plays, s.arms)
-    thesis, source = found if found else (None, "")
-    ours = result.final_percent()
-    if name == "rc" and thesis is not None and abs(ours - thesis) > s.tolerance and not note:
-        note = RC_MISS
-    parts = [f"±{result.final_stderr():.1f} SE", f"non-greedy {result.final_nongreedy():.1f} %", source, note]
-    table.add(RULES[name].title, _params_text(result), thesis, ours, s.tolerance,
-              note="; ".join(x for x in parts if x))
-
-
-def compare(s: Settings, out: Path, runner: Runner | None = None) -> tuple[ComparisonTable, list[Path]]:
-    """Table 2.7.1 and Figure 2.7.1 for ``s``; write table.md, optimal.png, exploration.png."""
-    tasks = [(n, s.params.get(n, {})) for n in s.rules]
-    results = list(zip(s.rules, run_many(tasks, s, "bandit compare", runner), strict=True))
-    from sim.figures.bandit import curves_over_plays
-
-    table = ComparisonTable(f"Table 2.7.1: % optimal action (X = {s.epochs}, T = {s.plays})", digits=1,
-                            unit="%", columns=("rule", "parameters"))
-    for name, result in results:
-        row(table, name, s.params.get(name, {}), result, s)
-    table.notes = [MEASURE_NOTE.format(window=min(s.window, s.plays)), "",
-                   f"X = {s.epochs} epochs, T = {s.plays} plays, A = {s.arms} arms, seed {s.seed}, "
-                   f"round-robin cycles {s.round_robin}.{SMALL_X_NOTE if s.epochs < 1000 else ''}", "",
-                   UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
-    labelled = [(f"{RULES[n].title} {_params_text(r)}".strip(), r) for n, r in results]
-    files = [table.write(out / "table.md"),
-             curves_over_plays([(lab, 100 * r.optimal) for lab, r in labelled], out / "optimal.png",
-                               ylabel="% optimal action [%]",
-                               title=f"Figure 2.7.1: % optimal action, {s.arms} arms, X = {s.epochs}"),
-             curves_over_plays([(lab, 100 * r.nongreedy) for lab, r in labelled], out / "exploration.png",
-                               ylabel="non-greedy choices [%]",
-                               title=f"Exploratory (non-greedy) choices per play, X = {s.epochs}")]
-    return table, files
+from sim.task_store import command_runner
 
 
 def settings_from(args: argparse.Namespace) -> Settings:
@@ -213,73 +97,6 @@ def register_compare(sub: argparse._SubParsersAction) -> None:
                    help="round-robin cycles (2.2.1) played before every rule [cycles of A plays]")
     add_run_options(p, "bandit-compare")
 
-
-def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: ComparisonTable,
-                curves: dict[str, list[tuple[float, float, float]]], runner: Runner | None = None) -> None:
-    """Run Appendix 0's cells for ``rules`` into ``table`` (``tau_rc``: RC's softmax temperature)."""
-    points = [p for p in appendix0() if p.rule in rules and (tau_rc is None or p.rule == "rc")]
-    runnable = [p for p in points if not (p.rule == "softmax" and p.params["tau"] <= 0)]
-    tasks = [(p.rule, p.params if tau_rc is None else {**p.params, "tau": tau_rc}) for p in runnable]
-    results = dict(zip(map(id, runnable), run_many(tasks, s, "bandit sweep", runner), strict=True))
-    greedy = next((results[id(p)].final_percent() for p in runnable
-                   if p.rule == "egreedy" and p.params["epsilon"] == 0), None)
-    for p in points:
-        thesis = p.thesis if s.plays == 1000 and s.arms == 10 else None
-        if id(p) not in results:  # τ = 0
-            limit = "" if greedy is None else f", ours {greedy:.1f} % (the ε = 0 row)"
-            table.add(RULES[p.rule].title, "τ=0", thesis, "not run", s.tolerance,
-                      note=f"τ = 0 is outside (2.3.3), which needs τ > 0; its limit τ → 0⁺ is greedy{limit}")
-            continue
-        result = results[id(p)]
-        ours = result.final_percent()
-        miss = tau_rc is None and p.rule == "rc" and thesis is not None and abs(ours - thesis) > s.tolerance
-        parts = (f"±{result.final_stderr():.1f} SE", "thesis best (*)" if p.best else "",
-                 RC_MISS if miss else "")
-        table.add(RULES[p.rule].title, _params_text(result), thesis, ours, s.tolerance,
-                  note="; ".join(x for x in parts if x))
-        key, value = next(iter(p.params.items()))
-        if p.rule != "rc" or p.params["beta"] == 0.01:
-            label = RULES[p.rule].title + ("" if tau_rc is None else f" τ={tau_rc:g}")
-            symbol = {"epsilon": "ε", "tau": "τ", "beta": "β", "alpha": "α", "c": "c"}[key]
-            curves.setdefault(f"{label}|{symbol}", []).append((value, ours, p.thesis))
-
-
-def sweep(s: Settings, out: Path, rules: list[str],
-          runner: Runner | None = None) -> tuple[list[ComparisonTable], list[Path]]:
-    """Appendix 0 for ``rules``: the table, RC read with τ = 0.1, and the parameter-study plot."""
-    size = f"X = {s.epochs}, T = {s.plays}"
-    main = ComparisonTable(f"Appendix 0: % optimal action over each rule's parameters ({size})", digits=1,
-                           unit="%", columns=("rule", "parameters"))
-    curves: dict[str, list[tuple[float, float, float]]] = {}
-    _sweep_rows(s, rules, None, main, curves, runner)
-    tables = [main]
-    if "rc" in rules:
-        alt = ComparisonTable(f"Appendix 0, reinforcement comparison read as π = e^(p/τ), τ = 0.1 ({size})",
-                              digits=1, unit="%", columns=("rule", "parameters"))
-        _sweep_rows(s, ["rc"], 0.1, alt, curves, runner)
-        alt.notes = ["Evidence for the RC note: the same rule with the temperature of (2.3.3) set to the "
-                     "softmax rule's best τ = 0.1."]
-        tables.append(alt)
-    main.notes = [MEASURE_NOTE.format(window=min(s.window, s.plays)).split("; non-greedy")[0] + ".", "",
-                  f"{size}, A = {s.arms}, seed {s.seed}.",
-                  "", SINGLE_RUN_NOTE, "", UCB_NOTE, "", PURSUIT_NOTE, "", RC_NOTE]
-    from sim.figures.bandit import parameter_study
-
-    series = [(k.split("|")[0], k.split("|")[1], *map(list, zip(*v, strict=True))) for k, v in curves.items()]
-    files = [common_write(tables, out / "table.md"),
-             parameter_study(series, out / "parameter-study.png",
-                             title=f"Appendix 0: parameter study, % optimal at T = {s.plays} "
-                                   "(after S&B Fig. 2.6)")]
-    return tables, files
-
-
-def common_write(tables: list[ComparisonTable], path: Path) -> Path:
-    """Write several tables into one Markdown file atomically."""
-    from sim.atomic import write_text
-
-    return write_text(path, "\n".join(t.markdown() for t in tables))
-
-
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Run ``steer bandit sweep``."""
     s = Settings(rules=[], epochs=args.epochs, plays=args.plays, arms=args.arms, window=args.window,
@@ -326,23 +143,6 @@ def _repro_sweep(ctx: RunContext) -> list[ComparisonTable]:
     s = Settings(rules=[], epochs=200 if ctx.quick else 1000, plays=1000, seed=ctx.seed, jobs=DEFAULT_JOBS)
     return sweep(s, ctx.out / "bandit-sweep", list(TABLE_271_RULES))[0]
 
-
-def sutton_barto_check(epochs: int, seed: int) -> ComparisonTable:
-    """Sutton & Barto's Figure 2.2 levels at X = 2000, T = 1000: ε = 0.1 78–82 %, greedy 33–40 %."""
-    s = Settings(rules=["egreedy", "greedy"], epochs=epochs, plays=1000, seed=seed)
-    table = ComparisonTable(f"Sutton & Barto Figure 2.2 levels (X = {epochs}, T = 1000)", digits=1, unit="%",
-                            columns=("rule", "parameters"))
-    levels = (("egreedy", {"epsilon": 0.1}, (78.0, 82.0)), ("greedy", {}, (33.0, 40.0)))
-    for name, params, (low, high) in levels:
-        result = run_rule(name, params, s)
-        table.add(RULES[name].title, _params_text(result) or "ε=0", (low + high) / 2, result.final_percent(),
-                  (high - low) / 2, note=f"range {low:g}–{high:g} % (the issue's reading of S&B Fig. 2.2); "
-                                         f"±{result.final_stderr():.1f} SE")
-    measure = MEASURE_NOTE.format(window=min(s.window, s.plays)).split("; non-greedy")[0]
-    table.notes = [measure + "; the thesis column holds the range's middle and the tolerance its half-width."]
-    return table
-
-
 REPRODUCTIONS = [
     Reproduction("Table 2.7.1 and Figure 2.7.1: selection rules at their best parameters", _repro_compare,
                  207),
@@ -352,43 +152,10 @@ REPRODUCTIONS = [
 ]
 
 
-def _best_time(func, repeats: int) -> float:  # noqa: ANN001
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
 def _bench(quick: bool) -> list[BenchRow]:
-    from learners.bandits.egreedy import EpsilonGreedy
-    from learners.bandits.loop import epsilon_greedy_loop
-    from learners.bandits.runner import random_floor
+    from sim.bandit_reports.bench import bandit_rows
 
-    x, t, sub = (2000, 200, 10) if quick else (2000, 1000, 100)
-    floor = _best_time(lambda: random_floor(EpsilonGreedy(0.1), epochs=x, plays=t, seed=1), 3)
-    vec = _best_time(lambda: run(EpsilonGreedy(0.1), epochs=x, plays=t, seed=1), 3)
-    loop = _best_time(lambda: epsilon_greedy_loop(0.1, epochs=sub, plays=t, seed=1), 1) * x / sub
-    rows = [BenchRow(f"bandit ε-greedy {x}×{t}, vectorised over epochs", vec, "s",
-                     "drawing the same random numbers alone (floor)", floor, "ratio ≤ 3", vec <= 3 * floor),
-            BenchRow(f"bandit ε-greedy {x}×{t}, per-epoch Python loop (timed on {sub} of {x} epochs, "
-                     f"×{x // sub})", loop, "s", "vectorised", vec, "ratio ≥ 20", loop >= 20 * vec)]
-    if not quick:
-        floor_long = _best_time(lambda: random_floor(EpsilonGreedy(0.1), epochs=1000, plays=10000, seed=1), 1)
-        vec_long = _best_time(lambda: run(EpsilonGreedy(0.1), epochs=1000, plays=10000, seed=1), 1)
-        rows.append(BenchRow("bandit ε-greedy 1000×10000 (Table 2.7.1 size), vectorised", vec_long, "s",
-                             "random-number floor", floor_long))
-        with tempfile.TemporaryDirectory() as tmp:
-            before = os.times()
-            defaults = Settings(rules=list(TABLE_271_RULES), jobs=DEFAULT_JOBS)
-            took = _best_time(lambda: compare(defaults, Path(tmp)), 1)
-            after = os.times()
-            cpu = sum(after[:4]) - sum(before[:4])  # this process and its workers
-        rows.append(BenchRow(f"steer bandit compare, defaults (6 rules, 1000×10000, table + PNGs; "
-                             f"CPU {cpu:.1f} s, {DEFAULT_JOBS} workers)", took, "s",
-                             target="≤ 20 s wall", ok=took <= 20.0))
-    return rows
+    return bandit_rows(quick)
 
 
 BENCHMARKS = [Benchmark("bandit testbed (thesis 2.1)", _bench)]

@@ -84,7 +84,7 @@ class Learned:
 
     rig: RigSpec
     exp: ExperimentSpec
-    model: str
+    model: Model  # "physics" | "kinematic"
     rule: str
     seed: int
     epochs: list[Epoch] = field(default_factory=list)
@@ -113,7 +113,7 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None =
     for e, child in enumerate(child_seeds(seed, n_epochs)):
         kept = (lambda ep, e=e: keep(e, ep)) if keep else None
         done = (lambda ep, e=e: on_episode(e, ep)) if on_episode else None
-        epoch = _epoch(env, exp, out.rule, np.random.default_rng(child), n_episodes, kept, done)
+        epoch = learn_epoch(env, exp, out.rule, np.random.default_rng(child), n_episodes, kept, done)
         epoch.index = e
         epoch.policy.meta.update({"task": "caravan", "rig": rig.name, "model": model, "rule": out.rule,
                                   "seed": seed, "epoch": e, "episodes": n_episodes,
@@ -130,8 +130,9 @@ def replay(learned: Learned, e: int, keep: set[int]) -> Epoch:
     exp, n_epochs = learned.exp, len(learned.epochs)
     n_episodes = int(learned.epochs[e].record.lengths.size)
     child = child_seeds(learned.seed, n_epochs)[e]
-    env = make_env(learned.rig, exp, learned.model)  # type: ignore[arg-type]
-    epoch = _epoch(env, exp, learned.rule, np.random.default_rng(child), n_episodes, keep.__contains__, None)
+    env = make_env(learned.rig, exp, learned.model)
+    epoch = learn_epoch(env, exp, learned.rule, np.random.default_rng(child), n_episodes, keep.__contains__,
+                        None)
     if not np.array_equal(epoch.record.lengths, learned.epochs[e].record.lengths):
         raise ValueError(f"replay of epoch {e} differs from the learning run")
     epoch.index, epoch.policy.meta = e, dict(learned.epochs[e].policy.meta)
@@ -156,9 +157,13 @@ def random_lengths(rig: RigSpec, exp: ExperimentSpec, *, seed: int, episodes: in
     return out
 
 
-def _epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.Generator, episodes: int,
-           kept: Callable[[int], bool] | None, done: Callable[[int], None] | None) -> Epoch:
-    """One epoch: a fresh agent learning for ``episodes`` episodes from the learning start."""
+def learn_epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.Generator, episodes: int,
+                kept: Callable[[int], bool] | None, done: Callable[[int], None] | None) -> Epoch:
+    """One epoch: a fresh agent learning for ``episodes`` episodes from the learning start.
+
+    ``kept(episode)`` says which episodes record snapshots, ``done(episode)`` is called after each;
+    :func:`learn` and :mod:`sim.caravan.tasks` (one epoch per task) both call it.
+    """
     grid, acts = grid_of(exp), actions_of(exp)
     agent = SarsaAgent(grid.n_states, len(acts), rule=rule_of(exp, rule), gamma=exp.gamma)
     arrivals = np.zeros(grid.n_states, dtype=np.int64)

@@ -86,18 +86,13 @@ class KinematicRig:
         """Place the rig: rear axle A at (x, y), car heading, steering φ, angle Ψ [rad]."""
         self.ax, self.ay, self.theta = x, y, heading
         self.van = heading + psi  # caravan heading ψ_CB [rad]
-        self.phi = self.clamp(phi)
+        self.phi = self.spec.clamp_steering(phi)
         self.time = 0.0
-
-    def clamp(self, phi: float) -> float:
-        """Steering clamped to the lock [rad]."""
-        lock = math.radians(self.spec.lock)
-        return lock if phi > lock else -lock if phi < -lock else phi
 
     def step(self, phi: float) -> None:
         """Set steering φ [rad] (clamped), then move for Δt and turn the caravan."""
         s = self.spec
-        self.phi = phi = self.clamp(phi)
+        self.phi = phi = self.spec.clamp_steering(phi)
         dt, q, b = s.dt, s.speed, s.hitch_offset
         turn = q * math.sin(phi) / s.wheelbase * dt  # (4.3.1)
         dist = q * math.cos(phi) * dt * chord_factor(turn / 2.0)  # (4.3.2)

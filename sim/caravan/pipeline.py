@@ -19,7 +19,7 @@ from sim.caravan import experiment as X
 from sim.caravan import media, tables
 from sim.caravan.baseline import lqr_policy
 from sim.caravan.env import scene
-from sim.caravan.spec import ExperimentSpec, RigSpec, load_experiment, load_rig
+from sim.caravan.spec import ExperimentSpec, Model, RigSpec, load_experiment, load_rig
 from sim.report import markdown_grid
 from sim.scenarios import resolve
 from sim.task_store import Runner
@@ -65,12 +65,12 @@ class Checked:
         return X.share_text(self.ok, len(self.runs))
 
 
-def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], model: str,
+def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], model: Model,
           keep: bool = False) -> Checked:
     """Validate ``act`` from every start on ``model``; explain each failure."""
     starts = X.starts_of(exp)
-    runs = X.validate(rig, exp, act, model=model, starts=starts, keep=keep)  # type: ignore[arg-type]
-    reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model))  # type: ignore[arg-type]
+    runs = X.validate(rig, exp, act, model=model, starts=starts, keep=keep)
+    reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model))
                for k, r in enumerate(runs) if r.outcome == "jack-knife"}
     return Checked(starts, runs, reasons)
 
@@ -131,7 +131,7 @@ def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]],
                 f"epochs' policies: {kind}; its cell was visited {seen:.0f} times when learning those")
 
 
-def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model: str | None = None,
+def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model: Model | None = None,
           rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
           epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
           validation_films: Sequence[str] = ("mp4",),
@@ -150,18 +150,18 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
         from sim.caravan.tasks import learn_epochs
 
         model_name, rule_name = model or exp.model, rule or exp.rule
-        models = ["physics"] if model_name == "physics" else ["physics", model_name]
+        models: list[Model] = ["physics"] if model_name == "physics" else ["physics", model_name]
         learned, runs = learn_epochs(rig, exp, seed=seed, model=model_name, rule=rule_name,
                                      epochs=epochs or exp.epochs, episodes=episodes or exp.episodes,
                                      models=models, runner=runner)
     else:
-        learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs,  # type: ignore[arg-type]
+        learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs,
                           episodes=episodes, on_episode=progress)
         models = ["physics"] if learned.model == "physics" else ["physics", learned.model]
-        runs = {m: [X.validate(rig, exp, X.greedy(e.policy), model=m) for e in learned.epochs]  # type: ignore[arg-type]
+        runs = {m: [X.validate(rig, exp, X.greedy(e.policy), model=m) for e in learned.epochs]
                 for m in models}
-    shares = {m: [X.survivors(r) for r in runs[m]] for m in models}
-    learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)  # type: ignore[arg-type]
+    shares: dict[str, list[int]] = {m: [X.survivors(r) for r in runs[m]] for m in models}
+    learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)
     failures_report(learned, runs["physics"], out)
     chosen = choose(learned, shares["physics"], epoch)
     kept = learned.epochs[chosen]
@@ -212,7 +212,7 @@ def write_epoch(learned: X.Learned, epoch: X.Epoch, out_dir: Path, out: Outcome,
     return paths
 
 
-def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model: str, out_dir: Path,
+def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model: Model, out_dir: Path,
                        out: Outcome, films: Sequence[str], layout: str = "grid",
                        phase: tuple[float, float] | None = None) -> Checked:
     """Table 4.3.3, share, failures, Figure 4.3.4 and the validation film of ``policy`` on ``model``."""

@@ -80,13 +80,8 @@ class CaravanRig:
         self.joint = pymunk.PivotJoint(car, van, (-s.hitch_offset, 0.0), (0.0, 0.0))
         self.space.add(self.joint)
         self.space.step(0.0)  # flush pymunk's pending checks before the cffi substep loop
-        self.phi = self.clamp(phi)
+        self.phi = self.spec.clamp_steering(phi)
         self.time = 0.0
-
-    def clamp(self, phi: float) -> float:
-        """Steering clamped to the lock [rad] (the thesis reports 19° past a 15° lock; we do not)."""
-        lock = math.radians(self.spec.lock)
-        return lock if phi > lock else -lock if phi < -lock else phi
 
     def step(self, phi: float) -> None:
         """Set steering φ [rad] (clamped) and drive one decision step Δt in ``substeps`` substeps.
@@ -97,7 +92,7 @@ class CaravanRig:
         axle then travels along its mean direction, which cuts the error against (A2.5.1)
         about twentyfold compared with the normal at the start of the substep.
         """
-        self.phi = phi = self.clamp(phi)
+        self.phi = phi = self.spec.clamp_steering(phi)
         q = self.spec.speed
         speed = q * math.cos(phi)
         omega = q * math.sin(phi) / self.spec.wheelbase

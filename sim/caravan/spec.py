@@ -8,6 +8,7 @@ one-line error naming the file, line and key.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -58,6 +59,11 @@ class RigSpec:
         if self.car_rear_overhang > self.car_length:
             found.append(("car_rear_overhang", "must not exceed car_length"))
         return found
+
+    def clamp_steering(self, phi: float) -> float:
+        """Steering φ [rad] clamped to the lock (the thesis reports 19° past a 15° lock; we do not)."""
+        lock = math.radians(self.lock)
+        return lock if phi > lock else -lock if phi < -lock else phi
 
     @property
     def substep_dt(self) -> float:

@@ -17,17 +17,18 @@ import numpy as np
 from learners.loop import LearningRecord, ValidationRun
 from learners.policy import Policy
 from sim.caravan import experiment as X
-from sim.caravan.spec import ExperimentSpec, RigSpec
+from sim.caravan.spec import ExperimentSpec, Model, RigSpec
 from sim.task_store import Runner
 
-EpochArg = tuple[RigSpec, ExperimentSpec, str, str, int, tuple[str, ...]]  # rig, exp, model, rule, E, models
+# rig, exp, model, rule, episodes, models to validate on
+EpochArg = tuple[RigSpec, ExperimentSpec, Model, str, int, tuple[Model, ...]]
 
 
 def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
     """Task: learn one epoch from ``seed``, validate its greedy policy on every model."""
     rig, exp, model, rule, episodes, models = arg
-    env = X.make_env(rig, exp, model)  # type: ignore[arg-type]
-    epoch = X._epoch(env, exp, rule, np.random.default_rng(seed), episodes, None, None)
+    env = X.make_env(rig, exp, model)
+    epoch = X.learn_epoch(env, exp, rule, np.random.default_rng(seed), episodes, None, None)
     r = epoch.record
     out: dict[str, Any] = {
         "lengths": r.lengths, "returns": r.returns, "outcomes": list(r.outcomes), "visits": r.visits,
@@ -36,7 +37,7 @@ def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
         "converged_at": r.converged_at, "q": epoch.policy.q, "counts": epoch.policy.counts,
         "p21": epoch.p21, "arrivals": epoch.arrivals}
     for m in models:
-        runs = X.validate(rig, exp, X.greedy(epoch.policy), model=m)  # type: ignore[arg-type]
+        runs = X.validate(rig, exp, X.greedy(epoch.policy), model=m)
         out[f"{m}.length"] = [v.length for v in runs]
         out[f"{m}.reward"] = [v.reward for v in runs]
         out[f"{m}.outcome"] = [v.outcome for v in runs]
@@ -44,7 +45,7 @@ def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
     return out
 
 
-def _epoch(exp: ExperimentSpec, e: int, d: dict[str, np.ndarray], meta: dict[str, Any]) -> X.Epoch:
+def _stored_epoch(exp: ExperimentSpec, e: int, d: dict[str, np.ndarray], meta: dict[str, Any]) -> X.Epoch:
     stopped = int(d["stopped_at"])
     record = LearningRecord(d["lengths"], d["returns"], [str(o) for o in d["outcomes"]], d["visits"],
                             d["q_zero_share"], d["p21_bar"], {}, None if stopped < 0 else stopped,
@@ -63,8 +64,8 @@ def _runs(exp: ExperimentSpec, d: dict[str, np.ndarray], model: str) -> list[Val
             for k, s in enumerate(starts)]
 
 
-def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: str, rule: str, epochs: int,
-                 episodes: int, models: Sequence[str],
+def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, rule: str, epochs: int,
+                 episodes: int, models: Sequence[Model],
                  runner: Runner | None = None) -> tuple[X.Learned, dict[str, list[list[ValidationRun]]]]:
     """:func:`sim.caravan.experiment.learn` plus every epoch's validation, epochs as tasks.
 
@@ -76,5 +77,5 @@ def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: str, ru
     learned = X.Learned(rig, exp, model, rule, seed)
     meta = {"task": "caravan", "rig": rig.name, "model": model, "rule": rule, "seed": seed,
             "episodes": episodes, "max_steps": exp.max_steps}
-    learned.epochs = [_epoch(exp, e, d, meta) for e, d in enumerate(parts)]
+    learned.epochs = [_stored_epoch(exp, e, d, meta) for e, d in enumerate(parts)]
     return learned, {m: [_runs(exp, d, m) for d in parts] for m in models}

@@ -13,9 +13,10 @@ import numpy as np
 from sim import atomic
 from sim.caravan import experiment as X
 from sim.caravan.pipeline import setup, spread
+from sim.caravan.spec import Model
 from sim.report import markdown_grid
 
-MODELS = ("physics", "kinematic")
+MODELS: tuple[Model, ...] = ("physics", "kinematic")
 
 
 def shares(experiment: str, rig_name: str | None, *, seed: int, rule: str | None = None,
@@ -24,9 +25,9 @@ def shares(experiment: str, rig_name: str | None, *, seed: int, rule: str | None
     rig, exp = setup(experiment, rig_name)
     out: dict[tuple[str, str], list[int]] = {}
     for learn_on in MODELS:
-        learned = X.learn(rig, exp, seed=seed, model=learn_on, rule=rule, epochs=epochs)  # type: ignore[arg-type]
+        learned = X.learn(rig, exp, seed=seed, model=learn_on, rule=rule, epochs=epochs)
         for check_on in MODELS:
-            out[learn_on, check_on] = [X.survivors(X.validate(rig, exp, X.greedy(e.policy), model=check_on))  # type: ignore[arg-type]
+            out[learn_on, check_on] = [X.survivors(X.validate(rig, exp, X.greedy(e.policy), model=check_on))
                                        for e in learned.epochs]
     return out
 

@@ -8,7 +8,22 @@ from learners.bandits.rule import Rule, SampleAverage, check_param
 from learners.bandits.ties import argmax_float, argmax_random_ties
 
 
-class EpsilonGreedy(SampleAverage, Rule):
+class SampleAverageRule(SampleAverage, Rule):
+    """A rule over sample-average action values (2.1.3), learning by (2.1.5): greedy and ε-greedy."""
+
+    def start(self, arms: int, epochs: int) -> None:  # noqa: D102
+        self.arms = arms
+        self.start_values(arms, epochs)
+
+    def values(self) -> np.ndarray:  # noqa: D102
+        return self.q
+
+    def update(self, t: int, index: np.ndarray, rewards: np.ndarray) -> None:
+        """Sample average, (2.1.5)."""
+        self.learn(index, rewards)
+
+
+class EpsilonGreedy(SampleAverageRule):
     """ε-greedy, thesis (2.1.4): with probability ε a uniform arm, else arg max Q with random ties.
 
     Uniform deviates per play: ρ (explore?), the random arm, the tie-break.
@@ -22,13 +37,6 @@ class EpsilonGreedy(SampleAverage, Rule):
 
     def params(self) -> dict[str, float]:  # noqa: D102
         return {"ε": self.epsilon}
-
-    def start(self, arms: int, epochs: int) -> None:  # noqa: D102
-        self.arms = arms
-        self.start_values(arms, epochs)
-
-    def values(self) -> np.ndarray:  # noqa: D102
-        return self.q
 
     def prepare(self, deviates: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """Per play: (explore? ρ < ε, the random arm ⌊u·A⌋ as a float, the tie-break deviate)."""
@@ -44,19 +52,13 @@ class EpsilonGreedy(SampleAverage, Rule):
         np.copyto(greedy, arms, where=explore)
         return greedy.astype(np.intp)
 
-    def update(self, t: int, index: np.ndarray, rewards: np.ndarray) -> None:
-        """Sample average, (2.1.5)."""
-        self.learn(index, rewards)
 
-
-class Greedy(EpsilonGreedy):
+class Greedy(SampleAverageRule):
     """Pure greedy: maxWithRandomTieBreaks(Q) every play (ε = 0), one deviate per play."""
 
     name = "greedy"
     uniforms = 1
-
-    def __init__(self) -> None:
-        super().__init__(0.0)
+    epsilon = 0.0  # never explores
 
     def params(self) -> dict[str, float]:  # noqa: D102
         return {}

@@ -45,7 +45,7 @@ class Rule(ABC):
     def start(self, arms: int, epochs: int) -> None:
         """Reset the rule's estimates for a new run of ``epochs`` epochs of ``arms`` arms."""
 
-    def prepare(self, deviates: np.ndarray) -> Sequence[Any]:
+    def prepare(self, deviates: np.ndarray) -> Sequence[Any] | np.ndarray:
         """Turn a block of deviates (plays, uniforms, X) into what ``select`` takes per play.
 
         The default hands ``select`` each play's (uniforms, X) slice; a rule may precompute

@@ -32,7 +32,7 @@ from learners.seeding import SeedLike, child_seeds
 from sim import atomic
 from sim.executors import Executor, InProcess, Result, Task, WorkerDied, executor_from_args
 
-NOT_SETTINGS = {"func", "executor", "workers", "ray_address", "resume", "out"}
+NOT_SETTINGS = {"func", "executor", "workers", "ray_address", "resume", "out", "watch", "watch_fps"}
 
 
 class RunStopped(InputError):
@@ -40,7 +40,7 @@ class RunStopped(InputError):
 
 
 def settings_of(args: argparse.Namespace) -> dict[str, Any]:
-    """The options that decide a command's results (everything but executor options and --out)."""
+    """The options that decide a command's results (all but executor options, --out and --watch)."""
     return {k: (str(v) if isinstance(v, Path) else v) for k, v in sorted(vars(args).items())
             if k not in NOT_SETTINGS and not callable(v)}
 

@@ -7,7 +7,7 @@ thesis's move-then-turn model (:mod:`sim.caravan.kinematic`); everything else is
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -56,6 +56,9 @@ class CaravanEnv(gym.Env):
     Arguments:
         rig: the rig spec. model: ``"physics"`` or ``"kinematic"``. nudges: Δφ values [°].
         max_steps: step limit (truncation). describe: optional obs → cell text for snapshots.
+
+    Attribute ``watch``: a function given every reset's and step's snapshot, recorded or not
+    (``--watch`` feeds a live window with it); it changes nothing else.
     """
 
     metadata = {"render_modes": []}
@@ -77,6 +80,7 @@ class CaravanEnv(gym.Env):
         self.phi = 0.0  # [°] steering, the env's own record (the rig holds it in radians)
         self.record_default = True  # record snapshots when reset's options do not say
         self.record = True
+        self.watch: Callable[[Snapshot], None] | None = None  # gets every step's snapshot (a live window)
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         """Put the rig at the start state (φ, Ψ) [°] from ``options["start"]``."""
@@ -111,18 +115,20 @@ class CaravanEnv(gym.Env):
         return np.array((self.phi, math.degrees(self.rig.psi)))
 
     def _info(self, obs: np.ndarray, action: str, reward: float, outcome: str) -> dict[str, Any]:
-        if not self.record:
-            info: dict[str, Any] = {"reward_terms": {"jack-knife": reward}}
-            if outcome:
-                info["outcome"] = outcome
-            return info
-        poses = self.rig.poses()
-        phi, psi = float(obs[0]), float(obs[1])
-        snap = Snapshot(step=self.steps, time=self.rig.time, poses=poses, steer=self.rig.phi,
-                        state=(("φ", phi, "°"), ("Ψ", psi, "°")), action=action, reward=reward,
-                        outcome=outcome, cell=self.describe(obs) if self.describe else "")
-        info = {"snapshot": snap, "poses": poses, "reward_terms": {"jack-knife": reward},
-                                "slip": self.rig.slip()}
+        info: dict[str, Any]
+        if self.record or self.watch is not None:
+            poses = self.rig.poses()
+            phi, psi = float(obs[0]), float(obs[1])
+            snap = Snapshot(step=self.steps, time=self.rig.time, poses=poses, steer=self.rig.phi,
+                            state=(("φ", phi, "°"), ("Ψ", psi, "°")), action=action, reward=reward,
+                            outcome=outcome, cell=self.describe(obs) if self.describe else "")
+            if self.watch is not None:
+                self.watch(snap)
+        if self.record:
+            info = {"snapshot": snap, "poses": poses, "reward_terms": {"jack-knife": reward},
+                    "slip": self.rig.slip()}
+        else:
+            info = {"reward_terms": {"jack-knife": reward}}
         if outcome:
             info["outcome"] = outcome
         return info

@@ -158,7 +158,7 @@ def random_lengths(rig: RigSpec, exp: ExperimentSpec, *, seed: int, episodes: in
 
 
 def learn_epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.Generator, episodes: int,
-                kept: Callable[[int], bool] | None, done: Callable[[int], None] | None) -> Epoch:
+                kept: Callable[[int], bool] | None, done: Callable[[int], object] | None) -> Epoch:
     """One epoch: a fresh agent learning for ``episodes`` episodes from the learning start.
 
     ``kept(episode)`` says which episodes record snapshots, ``done(episode)`` is called after each;

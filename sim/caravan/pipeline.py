@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +24,9 @@ from sim.caravan.spec import ExperimentSpec, Model, RigSpec, load_experiment, lo
 from sim.report import markdown_grid
 from sim.scenarios import resolve
 from sim.task_store import Runner
+
+if TYPE_CHECKING:
+    from sim.render.live import LiveLearning
 
 
 def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentSpec]:
@@ -135,7 +139,8 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
           rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
           epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
           validation_films: Sequence[str] = ("mp4",),
-          progress: Callable[[int, int], None] | None = None, runner: Runner | None = None) -> Outcome:
+          progress: Callable[[int, int], None] | None = None, runner: Runner | None = None,
+          live: LiveLearning | None = None) -> Outcome:
     """``steer caravan learn``: learn, validate every epoch, keep the chosen epoch's policy and media.
 
     The learning film is written in every format of ``films``; the validation film of the chosen
@@ -144,16 +149,17 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
 
     With ``runner`` the epochs (learning + validation) run as tasks on its executor, with the same
     results (:mod:`sim.caravan.tasks`); ``progress`` then goes unused (the runner counts epochs).
+    ``live`` (in-process only) shows every episode as it is learnt; the outputs do not change.
     """
     out = Outcome()
-    if runner is not None:
+    if runner is not None or live is not None:
         from sim.caravan.tasks import learn_epochs
 
         model_name, rule_name = model or exp.model, rule or exp.rule
         models: list[Model] = ["physics"] if model_name == "physics" else ["physics", model_name]
         learned, runs = learn_epochs(rig, exp, seed=seed, model=model_name, rule=rule_name,
                                      epochs=epochs or exp.epochs, episodes=episodes or exp.episodes,
-                                     models=models, runner=runner)
+                                     models=models, runner=runner, live=live)
     else:
         learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs,
                           episodes=episodes, on_episode=progress)

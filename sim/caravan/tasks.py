@@ -10,7 +10,8 @@ each model. A task returns plain arrays; :func:`learn_epochs` rebuilds the
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,15 +21,32 @@ from sim.caravan import experiment as X
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
 from sim.task_store import Runner
 
-# rig, exp, model, rule, episodes, models to validate on
-EpochArg = tuple[RigSpec, ExperimentSpec, Model, str, int, tuple[Model, ...]]
+if TYPE_CHECKING:
+    from sim.render.live import LiveLearning
+
+
+@dataclass(frozen=True)
+class EpochWatch:
+    """A live window to show one epoch's learning in, headed ``title`` (in-process only)."""
+
+    live: LiveLearning
+    title: str
+
+
+# rig, exp, model, rule, episodes, models to validate on, live window (None but with --watch)
+EpochArg = tuple[RigSpec, ExperimentSpec, Model, str, int, tuple[Model, ...], EpochWatch | None]
 
 
 def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
     """Task: learn one epoch from ``seed``, validate its greedy policy on every model."""
-    rig, exp, model, rule, episodes, models = arg
+    rig, exp, model, rule, episodes, models, watch = arg
     env = X.make_env(rig, exp, model)
-    epoch = X.learn_epoch(env, exp, rule, np.random.default_rng(seed), episodes, None, None)
+    done = None
+    if watch is not None:
+        watch.live.begin(watch.title)
+        env.watch, done = watch.live.snapshot, watch.live.finished
+    epoch = X.learn_epoch(env, exp, rule, np.random.default_rng(seed), episodes, None, done)
+    env.watch = None
     r = epoch.record
     out: dict[str, Any] = {
         "lengths": r.lengths, "returns": r.returns, "outcomes": list(r.outcomes), "visits": r.visits,
@@ -65,15 +83,18 @@ def _runs(exp: ExperimentSpec, d: dict[str, np.ndarray], model: str) -> list[Val
 
 
 def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, rule: str, epochs: int,
-                 episodes: int, models: Sequence[Model],
-                 runner: Runner | None = None) -> tuple[X.Learned, dict[str, list[list[ValidationRun]]]]:
+                 episodes: int, models: Sequence[Model], runner: Runner | None = None,
+                 live: LiveLearning | None = None) -> tuple[X.Learned, dict[str, list[list[ValidationRun]]]]:
     """:func:`sim.caravan.experiment.learn` plus every epoch's validation, epochs as tasks.
 
     Task e gets child seed e of ``seed``, as :func:`~sim.caravan.experiment.learn` gives epoch e.
+    ``live``: a window showing each episode as it is learnt (the in-process executor only).
     """
-    arg = (rig, exp, model, rule, episodes, tuple(models))
-    parts = (runner or Runner()).map(epoch_task, [arg] * epochs, seed=seed,
-                                     desc=f"caravan epochs ({rule}, {model})")
+    def watch(e: int) -> EpochWatch | None:
+        title = f"{rig.name}: learning, epoch {e + 1} of {epochs} ({rule}, {model})"
+        return None if live is None else EpochWatch(live, title)
+    args = [(rig, exp, model, rule, episodes, tuple(models), watch(e)) for e in range(epochs)]
+    parts = (runner or Runner()).map(epoch_task, args, seed=seed, desc=f"caravan epochs ({rule}, {model})")
     learned = X.Learned(rig, exp, model, rule, seed)
     meta = {"task": "caravan", "rig": rig.name, "model": model, "rule": rule, "seed": seed,
             "episodes": episodes, "max_steps": exp.max_steps}

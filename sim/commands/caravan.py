@@ -17,6 +17,7 @@ import argparse
 from pathlib import Path
 
 from sim.commands import common
+from sim.commands.render import add_watch_options
 from sim.executors import add_executor_options
 from sim.registry import Benchmark, DemoStep, Reproduction
 
@@ -33,6 +34,9 @@ def cmd_learn(args: argparse.Namespace) -> int:
     """Learn, validate each epoch, write the chosen epoch's outputs."""
     from sim.caravan import pipeline
 
+    if args.watch:
+        from sim.render.live import check_watch
+        check_watch(args.executor)
     rig, exp = pipeline.setup(args.experiment, args.rig)
     if args.exploring_starts:
         import dataclasses
@@ -44,14 +48,28 @@ def cmd_learn(args: argparse.Namespace) -> int:
     from sim.task_store import command_runner
 
     with command_runner(args, "caravan learn") as runner:
-        out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, model=args.model, rule=args.rule,
-                             epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
-                             runner=runner)
+        live = _live_window(rig, exp, episodes, args.watch_fps) if args.watch else None
+        try:
+            out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, model=args.model, rule=args.rule,
+                                 epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
+                                 runner=runner, live=live)
+        finally:
+            if live is not None:
+                live.close()
         pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})")
     for line in out.lines:
         common.say(line)
     common.wrote([*out.paths, args.out / "run.json"])
     return 0
+
+
+def _live_window(rig, exp, episodes: int, fps: float):  # noqa: ANN001, ANN202
+    """``--watch``: the live window every learning episode is shown in."""
+    from sim.caravan.env import scene
+    from sim.render.live import LiveLearning
+
+    return LiveLearning(scene(rig, exp.max_steps), episodes=episodes, max_steps=exp.max_steps, fps=fps,
+                        title=f"{rig.name}: learning")
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -117,6 +135,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="start every other episode from the next Table 4.3.3 start in turn (the thesis's "
                    "suggested improvement) instead of always from (3°, 2°)")
     p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
+    add_watch_options(p)
     common.add_run_options(p, "caravan-learn")
     add_executor_options(p)
     p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",

@@ -16,6 +16,7 @@ from sim.commands.common import (
     subcommand,
     wrote,
 )
+from sim.commands.render import add_watch_options
 from sim.executors import add_executor_options
 from sim.registry import Benchmark, DemoStep, Reproduction
 
@@ -73,19 +74,39 @@ def cmd_learn(args: argparse.Namespace) -> int:
     from sim.race.tasks import run_validation_tasks
     from sim.task_store import command_runner
 
+    if args.watch:
+        from sim.render.live import check_watch
+        check_watch(args.executor)
     spec, track = load_inputs(args.track, args.experiment, rule=args.rule, episodes=args.episodes,
                               stop_p21=args.stop_p21)
     with command_runner(args, "race learn") as runner:
         progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
+        env, live = _watched_env(spec, track, args.watch_fps) if args.watch else (None, None)
+        on_episode = tick if live is None else (lambda ep, result: (tick(ep, result), live.finished(ep)))
         try:
-            learnt = learn(spec, track, args.seed, keep=lambda ep: True, on_episode=tick)
+            learnt = learn(spec, track, args.seed, keep=lambda ep: True, on_episode=on_episode, env=env)
         finally:
             progress.close()
+            if live is not None and env is not None:
+                env.watch = None
+                live.close()
         validation = run_validation_tasks(spec, track, learnt.policy, runner)
         report_learning(learnt, validation)
         paths = write_learning(Path(args.out), learnt, validation, video=args.video)
     wrote([*paths, Path(args.out) / "run.json"])
     return 0
+
+
+def _watched_env(spec, track, fps: float):  # noqa: ANN001, ANN202
+    """``--watch``: the env :func:`sim.race.experiment.learn` would build, feeding a live window."""
+    from sim.race.experiment import experiment_grid, make_env
+    from sim.render.live import LiveLearning
+
+    env = make_env(spec, track, experiment_grid(spec, track))
+    live = LiveLearning(env.scene(), episodes=spec.episode_count, max_steps=env.max_steps, fps=fps,
+                        title=f"{track.name}: learning ({spec.rule})")
+    env.watch = live.snapshot
+    return env, live
 
 
 def report_learning(learnt, validation) -> None:  # noqa: ANN001
@@ -159,6 +180,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--stop-p21", type=half_open_unit, default=None,
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
     _video_option(p)
+    add_watch_options(p)
     add_run_options(p, "race-learn")
     add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)

@@ -1,5 +1,7 @@
 """``steer render`` and ``steer watch``: re-render a saved learning or validation record.
 
+``--watch`` of the learning commands (:func:`add_watch_options`) shows learning live instead.
+
 Also the rendering benchmark rows of ``steer bench`` (300 frames 640×480 → MP4 and GIF).
 """
 
@@ -105,6 +107,15 @@ def _look_options(p: argparse.ArgumentParser) -> None:
                    help="show the aggregation cell the state is in, in the overlay panel")
     p.add_argument("--max-frames", type=positive_int, default=None,
                    help="cap on the number of frames [frames]; none given: 20 s of film")
+
+
+def add_watch_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--watch`` and ``--watch-fps`` to a learning command (a live window while it learns)."""
+    parser.add_argument("--watch", action="store_true",
+                        help="show every episode in a live window as it is learnt (needs a display and "
+                        "--executor inprocess; the output files do not change)")
+    parser.add_argument("--watch-fps", type=positive_float, default=120.0,
+                        help="frame rate of the --watch window; learning waits for it [frames/s]")
 
 
 def register(sub: argparse._SubParsersAction) -> None:

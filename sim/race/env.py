@@ -55,6 +55,9 @@ class RaceEnv(gym.Env):
         track: geometry; car: speed, Δt, substeps, radius; actions: nudges [°];
         max_steps: step limit; start: default start; describe: maps an observation to its
         aggregation cell's description for the snapshot overlay.
+
+    Attribute ``watch``: a function given every reset's and step's snapshot (``--watch`` feeds a
+    live window with it); it changes nothing else.
     """
 
     metadata = {"render_modes": []}
@@ -76,6 +79,7 @@ class RaceEnv(gym.Env):
         self.action_space = gym.spaces.Discrete(len(self.actions))
         self.steps = 0
         self.outcome = ""
+        self.watch: Callable[[Snapshot], None] | None = None  # gets every snapshot (a live window)
 
     def start_pose(self, start: Mapping[str, float]) -> tuple[tuple[float, float], float]:
         """Position [m] and heading [rad] of a start given as s, d and v or angle."""
@@ -128,6 +132,8 @@ class RaceEnv(gym.Env):
             state=(("d", float(obs[0]), "m"), ("v", float(obs[1]), "m/s")), action=action,
             reward=reward, outcome=self.outcome, cell=self.describe(obs) if self.describe else "",
             extra={"s": where.s, "lateral": where.lateral, "piece": float(where.piece)})
+        if self.watch is not None:
+            self.watch(snap)
         return {"pose": (x, y, self.world.heading), "piece": where.piece, "s": where.s,
                 "reward_terms": terms, "snapshot": snap, "outcome": self.outcome}
 

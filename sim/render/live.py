@@ -1,4 +1,7 @@
-"""Live windows (the only place one opens): `steer watch` replays, :class:`LiveLearning` during learning."""
+"""Live windows, the only place one opens: ``steer watch`` replays, :class:`LiveLearning` during learning.
+
+:class:`LiveLearning` serves ``steer caravan learn --watch`` and ``steer race learn --watch``.
+"""
 
 from __future__ import annotations
 
@@ -14,6 +17,16 @@ from sim.render._pygame import load, release_dummy_driver
 def has_display() -> bool:
     """Whether an X11 or Wayland display is available."""
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def check_watch(executor: str) -> None:
+    """``--watch``: InputError (one line) unless a live window can show in-process learning."""
+    if executor != "inprocess":
+        raise InputError(f"--watch: only with --executor inprocess (the window shows the learning in this "
+                         f"process), got --executor {executor}")
+    if not has_display():
+        raise InputError("--watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); learn without "
+                         "--watch and open the film it writes, or replay a record: steer watch RECORD")
 
 
 def play(frames: Iterable[np.ndarray], *, fps: float, title: str, hold: bool = True) -> int:
@@ -67,6 +80,9 @@ class LiveLearning:
 
     The same scene as the learning film (episodes over the fading trails of earlier ones, the
     strip of episode lengths filling in). Closing the window stops the drawing, not the learning.
+    Fed from an env and the training loop: give :meth:`snapshot` as the env's ``watch`` (it gets
+    every ``info["snapshot"]``) and call :meth:`finished` from ``on_episode``; :meth:`begin`
+    starts a fresh film (a new epoch).
 
     Args:
         scene: what does not move.
@@ -88,11 +104,31 @@ class LiveLearning:
         self.pg = pg = load(headless=False)
         pg.display.init()
         self.screen = pg.display.set_mode(size)
+        self._film = lambda heading: LearningFilm(scene, last=max(episodes - 1, 1), top=max_steps, size=size,
+                                                  title=heading, raw=True)
+        self.name = scene.name
+        self.film = self._film(title)
         pg.display.set_caption(title or f"{scene.name}: learning")
-        self.film = LearningFilm(scene, last=max(episodes - 1, 1), top=max_steps, size=size, title=title,
-                                 raw=True)
         self.clock, self.fps, self.stride, self.open = pg.time.Clock(), fps, stride, True
         self.shown = 0
+        self.pending: list = []  # the snapshots of the episode running now
+
+    def begin(self, title: str) -> None:
+        """Start a fresh film (no trails, an empty strip) headed ``title``, e.g. for the next epoch."""
+        if self.open:
+            self.film = self._film(title)
+            self.pg.display.set_caption(title or f"{self.name}: learning")
+        self.pending = []
+
+    def snapshot(self, snap) -> None:  # noqa: ANN001
+        """Collect one snapshot of the running episode (an env's ``watch`` hook)."""
+        if self.open:
+            self.pending.append(snap)
+
+    def finished(self, ep: int) -> bool:
+        """Play the collected snapshots as episode ``ep`` (call it from ``on_episode``)."""
+        snaps, self.pending = self.pending, []
+        return self.episode(ep, snaps)
 
     def episode(self, ep: int, snapshots, length: int | None = None) -> bool:  # noqa: ANN001
         """Play one finished episode; returns False once the window has been closed."""

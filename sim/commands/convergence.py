@@ -81,13 +81,8 @@ def cmd_trace(args: argparse.Namespace) -> int:
 
 def cmd_kpath(args: argparse.Namespace) -> int:
     """Figures 2.19.1, 2.20.1, 2.20.2 and (with --epochs) the many-epoch statistics."""
-    from learners.convergence.sampling import check_delta
-    from learners.errors import InputError
     from sim import atomic
 
-    check_delta(args.delta)
-    if any(v <= 0 for v in args.contour_variances):
-        raise InputError("--contour-variances: both variances must be > 0")
     out = Path(args.out)
     setting = _setting(args)
     with command_runner(args, "bandit kpath") as runner:
@@ -182,7 +177,7 @@ def _register_kpath(g: argparse._SubParsersAction) -> None:
                    help="variances in the gradient rule of the statistics: 2.20.4 or 2.20.3")
     p.add_argument("--stat-horizon", type=common.positive_int, default=10000,
                    help="T for the --epochs statistics [plays]")
-    p.add_argument("--contour-variances", nargs=2, type=common.finite_float, default=[1.0, 4.0],
+    p.add_argument("--contour-variances", nargs=2, type=common.positive_float, default=[1.0, 4.0],
                    help="V(1) V(2) of Figure 2.19.1 [reward units²]")
     p.add_argument("--contour-dq", type=common.positive_float, default=1.0,
                    help="ΔQ of Figure 2.19.1 [reward units]")

@@ -54,14 +54,10 @@ def greedy_action(agent: SarsaAgent, state: int, buf: list[float]) -> int:
         return b
     row = agent._rows[state]
     best = max(row)
-    tied = row.count(best)
-    i = row.index(best)
-    if tied == 1:
-        agent._best[state] = i
+    if row.count(best) == 1:
+        agent._best[state] = i = row.index(best)
         return i
-    for _ in range(int(buf.pop() * tied)):
-        i = row.index(best, i + 1)
-    return i
+    return argmax_random(row, buf)
 
 
 def argmax_random(row: list[float], buf: list[float]) -> int:

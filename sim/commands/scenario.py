@@ -7,11 +7,10 @@ key, or its folder (``tracks/``, ``rigs/``, ``experiments/``); see :mod:`sim.sce
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from learners.errors import InputError
-from sim.commands.common import group, say, subcommand, wrote
+from sim.commands.common import MEDIA, group, say, subcommand, warn, wrote
 from sim.registry import Benchmark, BenchRow
 
 TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
@@ -109,7 +108,7 @@ def run_check(args: argparse.Namespace) -> int:
         if checked.problems:
             failed += 1
             for problem in checked.problems:
-                print(problem, file=sys.stderr)
+                warn(str(problem))
             continue
         say(f"{checked.path}: ok ({checked.kind})")
         for line in lines:
@@ -150,7 +149,7 @@ def run_preview(args: argparse.Namespace) -> int:
         if not refs:
             raise InputError(f"{checked.path}: names no track or rig to preview")
         checked = load_checked(str(refs[0][1]))
-    out = args.output or Path("media") / "scenario" / f"{Path(args.file).stem}.png"
+    out = args.output or MEDIA / "scenario" / f"{Path(args.file).stem}.png"
     if out.suffix.lower() != ".png":
         raise InputError(f"--output: must end in .png, got {out}")
     from sim.figures.preview import rig_preview, track_preview
@@ -186,7 +185,7 @@ def run_reference(args: argparse.Namespace) -> int:
     if args.check:
         current = target.read_text(encoding="utf-8") if target.is_file() else ""
         if current != page:
-            print(f"{target}: out of date; run steer scenario reference", file=sys.stderr)
+            warn(f"{target}: out of date; run steer scenario reference")
             return 2
         say(f"{target}: up to date")
         return 0

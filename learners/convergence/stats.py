@@ -25,15 +25,11 @@ class RunningStats:
 
     def push(self, index: int | tuple[int, ...], value: float) -> None:
         """Add one sample ``value`` to cell ``index`` (eq. 2.1.3 and 2.12.3)."""
-        k = self.count[index] + 1
-        old = self.mean[index]
-        new = old + (value - old) / k
-        self.count[index] = k
-        self.mean[index] = new
-        self.ssd[index] += (value - new) * (value - old)
+        self.push_many(index, value)
 
-    def push_many(self, index: tuple[np.ndarray, ...] | np.ndarray, values: np.ndarray) -> None:
-        """Add one sample per listed cell (cells must be distinct), vectorised."""
+    def push_many(self, index: int | tuple[int, ...] | tuple[np.ndarray, ...] | np.ndarray,
+                  values: float | np.ndarray) -> None:
+        """Add one sample per listed cell (cells must be distinct), vectorised (eq. 2.1.3 and 2.12.3)."""
         k = self.count[index] + 1
         old = self.mean[index]
         new = old + (values - old) / k

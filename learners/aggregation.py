@@ -12,10 +12,11 @@ a microsecond, several times less than going through numpy for one observation.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 from bisect import bisect_right
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -50,6 +51,19 @@ def _edge_from_json(x: Any, where: str) -> float:
     if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
         raise InputError(f"{where}: edge must be a finite number or '+inf'/'-inf', got {x!r}")
     return float(x)
+
+
+@contextlib.contextmanager
+def _named_errors(where: str, what: str) -> Iterator[None]:
+    """Re-raise an InputError with ``where`` in front, and a KeyError/TypeError as a malformed ``what``."""
+    try:
+        yield
+    except InputError as exc:
+        if str(exc).startswith(where):
+            raise
+        raise InputError(f"{where}: {exc}") from None
+    except (KeyError, TypeError) as exc:
+        raise InputError(f"{where}: malformed {what} ({type(exc).__name__}: {exc})") from None
 
 
 @dataclass(frozen=True)
@@ -210,17 +224,11 @@ class Grid:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], where: str = "grid") -> Grid:
         """Inverse of :meth:`to_dict`; bad content raises :class:`InputError` naming ``where``."""
-        try:
+        with _named_errors(where, "grid"):
             axes = [Axis(str(a["name"]), str(a["unit"]),
                          tuple(_edge_from_json(e, f"{where}.axes[{k}].edges") for e in a["edges"]))
                     for k, a in enumerate(d["axes"])]
             return cls(axes, d.get("outside", "clip"))
-        except InputError as exc:
-            if str(exc).startswith(where):
-                raise
-            raise InputError(f"{where}: {exc}") from None
-        except (KeyError, TypeError) as exc:
-            raise InputError(f"{where}: malformed grid ({type(exc).__name__}: {exc})") from None
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Grid) and self.axes == other.axes and self.outside == other.outside
@@ -270,14 +278,8 @@ class ActionSet:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], where: str = "actions") -> ActionSet:
         """Inverse of :meth:`to_dict`; bad content raises :class:`InputError`."""
-        try:
+        with _named_errors(where, "action set"):
             values = d["values"]
             if any(isinstance(v, bool) or not isinstance(v, int | float) for v in values):
                 raise InputError(f"{where}.values: must be numbers, got {values!r}")
             return cls(str(d["name"]), str(d["unit"]), tuple(values))
-        except InputError as exc:
-            if str(exc).startswith(where):
-                raise
-            raise InputError(f"{where}: {exc}") from None
-        except (KeyError, TypeError) as exc:
-            raise InputError(f"{where}: malformed action set ({type(exc).__name__}: {exc})") from None

@@ -8,6 +8,7 @@ figure is qualitative (a shape, an order), give it as text and set ``verdict`` y
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -110,13 +111,13 @@ class ComparisonTable:
         u = f" [{self.unit}]" if self.unit else ""
         head = [self.columns[0], self.columns[1], f"thesis{u}", f"ours{u}", "difference",
                 "tolerance", "within tolerance", "note"]
-        lines = [f"### {self.title}", "", "| " + " | ".join(head) + " |",
-                 "|" + "---|" * len(head)]
+        cells = []
         for r in self.rows:
             tol = "—" if r.tolerance is None else f"±{_fmt(r.tolerance, self.digits)}"
-            cells = [r.item, r.params or "—", _fmt(r.thesis, self.digits), _fmt(r.ours, self.digits),
-                     _fmt(r.difference, self.digits), tol, verdict_text(r.within), r.note]
-            lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+            row = [r.item, r.params or "—", _fmt(r.thesis, self.digits), _fmt(r.ours, self.digits),
+                   _fmt(r.difference, self.digits), tol, verdict_text(r.within), r.note]
+            cells.append([c.replace("|", "\\|") for c in row])
+        lines = [f"### {self.title}", "", *table_lines(head, cells)]
         if self.notes:
             lines.append("")
             lines.extend(self.notes)
@@ -130,8 +131,11 @@ class ComparisonTable:
 def markdown_grid(title: str, row_labels: list[str], col_labels: list[str],
                   cells: list[list[str]], corner: str = "") -> str:
     """A plain Markdown grid (e.g. a visit-count or policy table over an aggregation)."""
-    lines = [f"### {title}", "", "| " + " | ".join([corner, *col_labels]) + " |",
-             "|" + "---|" * (len(col_labels) + 1)]
-    for label, row in zip(row_labels, cells, strict=True):
-        lines.append("| " + " | ".join([label, *row]) + " |")
-    return "\n".join(lines) + "\n"
+    rows = [[label, *row] for label, row in zip(row_labels, cells, strict=True)]
+    return "\n".join([f"### {title}", "", *table_lines([corner, *col_labels], rows)]) + "\n"
+
+
+def table_lines(head: list[str], rows: Iterable[list[str]]) -> list[str]:
+    """Lines of a plain Markdown table: the header, its rule, one line per row (cells as given)."""
+    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head),
+            *("| " + " | ".join(row) + " |" for row in rows)]

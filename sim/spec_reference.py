@@ -8,6 +8,7 @@ import types
 import typing
 from typing import Any, Union
 
+from sim.report import table_lines
 from sim.spec import MISSING, discriminator, fields_of, is_spec, items_text, range_text, show, type_name
 
 
@@ -48,7 +49,7 @@ def _cell(text: str) -> str:
 
 
 def _rows(cls: type) -> list[str]:
-    lines = ["| key | type | unit | default | allowed | meaning |", "|---|---|---|---|---|---|"]
+    rows = []
     for field, tp in fields_of(cls):
         meta = field.metadata
         allowed = range_text(meta)
@@ -59,9 +60,9 @@ def _rows(cls: type) -> list[str]:
         if meta.get("ref"):
             allowed = f"a {meta['ref'][:-1]} file (path or shipped name)"
         tname = type_name(tp).replace(" \\| ", " | ")
-        lines.append(f"| `{field.name}` | {_cell(tname)} | {_cell(meta.get('unit', ''))} | "
-                     f"{_cell(_default(field))} | {_cell(allowed)} | {_cell(meta.get('doc', ''))} |")
-    return lines
+        rows.append([f"`{field.name}`", *map(_cell, (tname, meta.get("unit", ""), _default(field), allowed,
+                                                     meta.get("doc", "")))])
+    return table_lines(["key", "type", "unit", "default", "allowed", "meaning"], rows)
 
 
 def _summary(cls: type) -> str:

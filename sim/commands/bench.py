@@ -10,6 +10,7 @@ from sim import atomic
 from sim.commands import command_modules
 from sim.commands.common import MEDIA, say, subcommand
 from sim.registry import Benchmark, BenchRow
+from sim.report import table_lines
 
 
 def all_benchmarks() -> list[Benchmark]:
@@ -26,13 +27,10 @@ def _num(value: float) -> str:
 def bench_markdown(rows: list[BenchRow]) -> str:
     """Rows as a Markdown table."""
     verdict = {True: "yes", False: "**no**", None: "—"}
-    lines = ["| benchmark | measured | unit | baseline | baseline value | ratio | target | met |",
-             "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r.name} | {_num(r.value)} | {r.unit} | {r.baseline or '—'} | "
-                     f"{_num(r.baseline_value)} | {_num(r.ratio)} | {r.target or '—'} | "
-                     f"{verdict[r.ok]} |")
-    return "\n".join(lines) + "\n"
+    head = ["benchmark", "measured", "unit", "baseline", "baseline value", "ratio", "target", "met"]
+    cells = [[r.name, _num(r.value), r.unit, r.baseline or "—", _num(r.baseline_value), _num(r.ratio),
+              r.target or "—", verdict[r.ok]] for r in rows]
+    return "\n".join(table_lines(head, cells)) + "\n"
 
 
 def run(args: argparse.Namespace) -> int:

@@ -46,6 +46,9 @@ class RaceEnv(gym.Env):
         distance to the left kerb [m], and either v [m/s] or ``angle`` [°] between the heading
         and the left kerb's inward normal (90° = along the track). Default ``DEFAULT_START``
         (the thesis listing: d = 0.25, α = 50°, 0.1 m past the start line).
+        ``options={"record": False}`` leaves the snapshot, pose, piece and s out of ``info`` for
+        that episode (learning skips them for the episodes it does not keep); the default is
+        the attribute ``record_default`` (True).
 
     Episode End:
         Terminated on touching a kerb or the start line ("off track") or crossing the finish
@@ -79,6 +82,8 @@ class RaceEnv(gym.Env):
         self.action_space = gym.spaces.Discrete(len(self.actions))
         self.steps = 0
         self.outcome = ""
+        self.record_default = True  # record snapshots when reset's options do not say
+        self.record = True
         self.watch: Callable[[Snapshot], None] | None = None  # gets every snapshot (a live window)
 
     def start_pose(self, start: Mapping[str, float]) -> tuple[tuple[float, float], float]:
@@ -107,6 +112,7 @@ class RaceEnv(gym.Env):
         point, heading = self.start_pose(start)
         self.world.reset(point, heading)
         self.steps, self.outcome = 0, ""
+        self.record = bool((options or {}).get("record", self.record_default))
         obs = self._obs()
         return obs, self._info(obs, "", 0.0, {"off_track": 0.0, "finish": 0.0})
 
@@ -125,6 +131,8 @@ class RaceEnv(gym.Env):
         return obs, reward, terminated, truncated, self._info(obs, f"{turn:+g}°", reward, terms)
 
     def _info(self, obs: np.ndarray, action: str, reward: float, terms: dict) -> dict[str, Any]:
+        if not self.record and self.watch is None:
+            return {"reward_terms": terms, "outcome": self.outcome}
         x, y = self.world.position
         where = self.track.locate((x, y))
         snap = Snapshot(

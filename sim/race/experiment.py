@@ -79,7 +79,8 @@ def learn(spec: RaceExperimentSpec, track: Track, seed: int, *, keep: Callable[[
     (rng,) = generators(seed, 1)
     agent = SarsaAgent(grid.n_states, len(spec.actions), rule=selection_rule(spec), gamma=spec.gamma)
     record = train(env, agent, grid, episodes=spec.episode_count, max_steps=env.max_steps, rng=rng,
-                   keep=keep, on_episode=on_episode, stop_p21=spec.stop_p21, env_seed=0)
+                   reset_options=lambda ep: {"record": bool(keep and keep(ep))}, keep=keep,
+                   on_episode=on_episode, stop_p21=spec.stop_p21, env_seed=0)
     meta = {"task": "race", "experiment": spec.name, "track": track.name, "rule": spec.rule,
             "seed": seed, "episodes": record.episodes, "speed": spec.speed, "dt": spec.dt}
     policy = Policy(grid, action_set(spec), agent.q, agent.n, meta)
@@ -159,7 +160,11 @@ def run_validation(spec: RaceExperimentSpec, env: RaceEnv, grid: Grid, policy_fn
                    *, keep: bool = True) -> Validation:
     """Run ``policy_fn`` from every midpoint start; classify each start by (5.7.1–5.7.2)."""
     starts = validation_starts(grid, spec.validate_s)
-    runs = validate(env, policy_fn, starts=starts, max_steps=env.max_steps, keep=keep)
+    recording, env.record_default = env.record_default, keep  # unkept runs need no snapshots
+    try:
+        runs = validate(env, policy_fn, starts=starts, max_steps=env.max_steps, keep=keep)
+    finally:
+        env.record_default = recording
     lock = max(abs(a) for a in env.actions)
     tests = [feasibility(st["d"], st["v"], width=env.track.width, speed=spec.speed, dt=spec.dt,
                          turn_deg=lock, car_radius=spec.car_radius) for st in starts]

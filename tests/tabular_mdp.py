@@ -112,3 +112,20 @@ def stationary(env: Chain, pi: np.ndarray) -> np.ndarray:
     d = np.zeros(n)
     d[1:n - 1] = d_inner
     return d
+
+
+def replay_one_state(agent, rng: np.random.Generator, steps: int, state: int = 0) -> list[int]:
+    """Choose in ``state``, then ``steps`` times choose again and learn the previous pair.
+
+    Every learnt step has reward 0 and returns to ``state`` (a state that always comes back to itself).
+
+    Returns the ``steps + 1`` actions chosen; the last is still pending (not learnt yet).
+    """
+    a = agent.select_action(state, rng)
+    chosen = [a]
+    for _ in range(steps):
+        a2 = agent.select_action(state, rng)
+        agent.update(state, a, 0.0, state, a2, False)
+        chosen.append(a2)
+        a = a2
+    return chosen

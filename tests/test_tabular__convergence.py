@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.stats import norm
-from tabular_mdp import Chain, chain_grid
+from tabular_mdp import Chain, chain_grid, replay_one_state
 
 from learners.convergence.eta_ucb import gradient_choice
 from learners.loop import train
@@ -88,12 +88,7 @@ def test_tabular__eta_ucb_uses_the_gradient_rule_every_eta_visits():
     assert rule.select(agent, 0, np.random.default_rng(0)) == int(np.argmax(rule.scores(agent, 0)))
     fresh = SarsaAgent(1, 3, rule=make_rule("eta-ucb"))
     rng = np.random.default_rng(1)
-    a, seen = fresh.select_action(0, rng), []
-    for _ in range(3):
-        seen.append(a)
-        a2 = fresh.select_action(0, rng)
-        fresh.update(0, a, 0.0, 0, a2, False)
-        a = a2
+    seen = replay_one_state(fresh, rng, 3)[:-1]  # the three actions learnt
     assert sorted(seen) == [0, 1, 2]  # unplayed actions first, as UCB
 
 

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tabular_mdp import replay_one_state
 
 from learners.aggregation import ActionSet, Axis, Grid
 from learners.errors import InputError
@@ -112,13 +113,7 @@ def test_tabular__ucb_tries_every_action_before_repeating():
     for seed in range(5):
         rng = np.random.default_rng(seed)
         ag = SarsaAgent(1, 5, rule=make_rule("ucb"))
-        a = ag.select_action(0, rng)
-        seen = [a]
-        for _ in range(4):
-            a2 = ag.select_action(0, rng)
-            ag.update(0, a, 0.0, 0, a2, False)
-            seen.append(a2)
-            a = a2
+        seen = replay_one_state(ag, rng, 4)
         assert sorted(seen) == [0, 1, 2, 3, 4]
 
 
@@ -126,12 +121,7 @@ def test_tabular__round_robin_in_front():
     rng = np.random.default_rng(0)
     ag = SarsaAgent(1, 3, rule=make_rule("egreedy", epsilon=0.0, rr=2))
     ag.set_q([[5.0, 0.0, 0.0]])
-    a, seen = ag.select_action(0, rng), []
-    for _ in range(6):
-        seen.append(a)
-        a2 = ag.select_action(0, rng)
-        ag.update(0, a, 0.0, 0, a2, False)
-        a = a2
+    seen = replay_one_state(ag, rng, 6)[:-1]  # the six actions learnt
     assert seen == [0, 1, 2, 0, 1, 2]
     assert ag.n[0].tolist() == [2, 2, 2]
 

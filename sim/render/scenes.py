@@ -120,13 +120,14 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     head = title or f"{scene.name}: validation, {outcome_summary(runs)}"
     fs = max(9, round(12 * ren.factor * max(cols, rows) ** 0.5))
     steps = picks(longest, stride)
+    # The gutter and the heading never change, and every frame redraws each cell whole.
+    frame.fill(style.GUTTER)
+    frame.fill(style.PANEL, (0, 0, w, head_h))
+    frame.blit(ren.fitted(head, max(12, round(head_h * 0.7)), w - 12, style.INK), (6, 2))
+    cells = [frame.subsurface(((k % cols) * cw + 1, head_h + (k // cols) * ch + 1, cw - 2, ch - 2))
+             for k in range(len(runs))]
     for t in steps + [steps[-1]] * hold:
-        frame.fill(style.GUTTER)
-        frame.fill(style.PANEL, (0, 0, w, head_h))
-        frame.blit(ren.fitted(head, max(12, round(head_h * 0.7)), w - 12, style.INK), (6, 2))
-        for k, (label, snaps) in enumerate(runs):
-            x, y = (k % cols) * cw + 1, head_h + (k // cols) * ch + 1
-            cell = frame.subsurface((x, y, cw - 2, ch - 2))
+        for k, ((label, snaps), cell) in enumerate(zip(runs, cells, strict=True)):
             i = min(t, len(snaps) - 1)
             cam = ren.camera(snaps[i])
             ren.background(cell, cam)

@@ -86,3 +86,26 @@ def test_race__oval_lap_is_finished_once_round(track):
     assert outcomes[-1] == "finish"
     env.reset(options={"start": {"s": 0.05, "d": 0.25, "angle": 270.0}})  # backwards over the line
     assert env.step(1)[4]["outcome"] == "off track"
+
+
+def test_race__unrecorded_episode_steps_the_same_without_snapshots(track):
+    env = RaceEnv(track)
+    actions = [0, 2, 1, 1, 0, 2, 2, 1]
+
+    def run(record: bool) -> tuple[list, list]:
+        obs, info = env.reset(options={"record": record})
+        out, infos = [obs], [info]
+        for a in actions:
+            obs, _, terminated, truncated, info = env.step(a)
+            out.append(obs)
+            infos.append(info)
+            if terminated or truncated:
+                break
+        return out, infos
+
+    kept, kept_infos = run(True)
+    bare, bare_infos = run(False)
+    assert all(np.array_equal(a, b) for a, b in zip(kept, bare, strict=True))
+    assert all("snapshot" in i for i in kept_infos)
+    assert not any("snapshot" in i for i in bare_infos)
+    assert [i["outcome"] for i in kept_infos] == [i["outcome"] for i in bare_infos]

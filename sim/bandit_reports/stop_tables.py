@@ -76,9 +76,10 @@ def stop_table(key: str, runs: StopRuns, epochs: int) -> tuple[ComparisonTable, 
     return table, sums
 
 
-def _trend(name: str, thesis_text: str, values: list[float], ok: bool, unit: str = "") -> Comparison:
+def _trend(name: str, thesis_text: str, values: list[float], ok: bool, unit: str = "",
+           note: str = "") -> Comparison:
     shown = " → ".join(f"{v:.1f}" for v in values)
-    return Comparison(name, "", thesis_text, shown + unit, verdict=ok)
+    return Comparison(name, "", thesis_text, shown + unit, verdict=ok, note=note)
 
 
 def trend_table(sums: dict[str, list[StopSummary]]) -> ComparisonTable:
@@ -95,10 +96,8 @@ def trend_table(sums: dict[str, list[StopSummary]]) -> ComparisonTable:
             v = [s.mean_tx for s in sums[key]]
             sdm = max(s.sdm_tx for s in sums[key])
             ok = all(sign * (b - a) > 0 for a, b in zip(v, v[1:], strict=False))
-            row = _trend(what, thesis_text, v, ok)
-            table.rows.append(Comparison(row.item, "", row.thesis, row.ours, verdict=ok,
-                                         note=f"our sdm ≈ {sdm:.1f}" + ("" if ok else "; the change is "
-                                                                        "within noise here")))
+            note = f"our sdm ≈ {sdm:.1f}" + ("" if ok else "; the change is within noise here")
+            table.rows.append(_trend(what, thesis_text, v, ok, note=note))
     every = [s.optx for ss in sums.values() for s in ss]
     table.rows.append(_trend("optx over 90 % in all rows", "over 90 %", [min(every)], min(every) > 90,
                              " (lowest)"))

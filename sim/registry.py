@@ -11,6 +11,8 @@ Nothing here imports the modules; :mod:`sim.commands` discovers them.
 
 from __future__ import annotations
 
+import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -74,6 +76,21 @@ class BenchRow:
         if not self.baseline_value or self.baseline_value != self.baseline_value:
             return float("nan")
         return self.value / self.baseline_value
+
+
+def best_time(func: Callable[[], object], repeats: int,
+              clock: Callable[[], float] = time.perf_counter) -> float:
+    """The shortest of ``repeats`` timed calls of ``func`` on ``clock`` [s].
+
+    The minimum is the signal on a shared machine; pass ``time.process_time`` for this
+    process's CPU time.
+    """
+    best = math.inf
+    for _ in range(repeats):
+        start = clock()
+        func()
+        best = min(best, clock() - start)
+    return best
 
 
 @dataclass(frozen=True)

@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import math
 import os
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -14,17 +11,7 @@ import numpy as np
 from learners.bandits.catalog import TABLE_271_RULES
 from learners.bandits.runner import run
 from sim.bandit_reports.compare import DEFAULT_JOBS, Settings, compare
-from sim.registry import BenchRow
-
-
-def best_time(func: Callable[[], object], repeats: int) -> float:
-    """The shortest of ``repeats`` timed calls of ``func`` [s]."""
-    best = math.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        func()
-        best = min(best, time.perf_counter() - start)
-    return best
+from sim.registry import BenchRow, best_time
 
 
 def bandit_rows(quick: bool) -> list[BenchRow]:

@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from sim.commands import common
-from sim.registry import Benchmark, BenchRow, Reproduction, RunContext
+from sim.registry import Benchmark, BenchRow, Reproduction, RunContext, best_time
 from sim.report import ComparisonTable, markdown_grid
 
 # Table 5.4.1: W = 0.5, Nd = 3, V = 1, Nv = 5, Δt = 0.1; rows V_i, columns Δα = -30, -10, 10, 30.
@@ -150,12 +150,7 @@ def _per_call(loop, n: int, repeats: int) -> float:  # noqa: ANN001
     CPU time of this process (``time.process_time``), so other jobs sharing the cores do not
     inflate the figure; the in-run baseline is measured the same way.
     """
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.process_time()
-        loop()
-        best = min(best, time.process_time() - start)
-    return best / n * 1e6
+    return best_time(loop, repeats, time.process_time) / n * 1e6
 
 
 def _workload(n: int):  # noqa: ANN202

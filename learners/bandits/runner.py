@@ -84,7 +84,7 @@ def run(rule: Rule, *, epochs: int, plays: int, arms: int = 10, seed: SeedLike =
     optimal, reward, nongreedy = np.empty(plays), np.empty(plays), np.empty(plays)
     hits = np.zeros(epochs)
     t = 0
-    columns, best, qstar = bed.columns, bed.best, bed.qstar.reshape(-1)
+    best = bed.best
     for noise, deviates in blocks:
         c = noise.shape[0]
         good, greedy, r = (np.empty((c, epochs), dtype=bool), np.empty((c, epochs), dtype=bool),
@@ -93,10 +93,9 @@ def run(rule: Rule, *, epochs: int, plays: int, arms: int = 10, seed: SeedLike =
         for i in range(c):
             t += 1
             actions = rule.select(t, rows[i])
-            index = actions * epochs
-            index += columns
+            index = bed.flat_index(actions)
             greedy[i] = rule.greedy(index)
-            np.add(qstar[index], noise[i], out=r[i])  # r_t ~ N(Q*(a_t), 1)
+            bed.rewards(index, noise[i], out=r[i])
             rule.update(t, index, r[i])
             np.equal(actions, best, out=good[i])
         done = slice(t - c, t)

@@ -40,12 +40,14 @@ class Testbed:
 
     def flat_index(self, actions: np.ndarray) -> np.ndarray:
         """Flat indices into an (A, X) array of each epoch's chosen arm."""
-        return actions * self.epochs + self.columns
+        index = actions * self.epochs
+        index += self.columns
+        return index
 
     def noise(self, plays: int) -> np.ndarray:
         """(plays, X) standard normal reward noise for the next ``plays`` plays."""
         return self.rng.standard_normal((plays, self.epochs))
 
-    def rewards(self, index: np.ndarray, noise: np.ndarray) -> np.ndarray:
-        """r_t ~ N(Q*(a_t), 1) for the flat indices of the chosen arms, given (X,) noise."""
-        return self._flat[index] + noise
+    def rewards(self, index: np.ndarray, noise: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """r_t ~ N(Q*(a_t), 1) for the flat indices of the chosen arms, given (X,) noise (into ``out``)."""
+        return np.add(self._flat[index], noise, out=out)

@@ -7,7 +7,7 @@ module only parses options and writes files.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -165,7 +165,12 @@ def run_validation(spec: RaceExperimentSpec, env: RaceEnv, grid: Grid, policy_fn
         runs = validate(env, policy_fn, starts=starts, max_steps=env.max_steps, keep=keep)
     finally:
         env.record_default = recording
-    lock = max(abs(a) for a in env.actions)
-    tests = [feasibility(st["d"], st["v"], width=env.track.width, speed=spec.speed, dt=spec.dt,
-                         turn_deg=lock, car_radius=spec.car_radius) for st in starts]
-    return Validation(runs, tests)
+    return Validation(runs, start_feasibility(spec, starts, env.track.width, env.actions))
+
+
+def start_feasibility(spec: RaceExperimentSpec, starts: list[dict], width: float,
+                      actions: Sequence[float]) -> list[Feasibility]:
+    """The turning-radius test (5.7.1–5.7.2) of every start, at the largest of ``actions`` [°]."""
+    lock = max(abs(a) for a in actions)
+    return [feasibility(st["d"], st["v"], width=width, speed=spec.speed, dt=spec.dt,
+                        turn_deg=lock, car_radius=spec.car_radius) for st in starts]

@@ -22,9 +22,9 @@ from sim.race.experiment import (
     experiment_grid,
     greedy_fn,
     make_env,
+    start_feasibility,
     validation_starts,
 )
-from sim.race.feasibility import feasibility
 from sim.race.spec import RaceExperimentSpec
 from sim.snapshot import Snapshot
 from sim.task_store import Runner, spans
@@ -67,7 +67,4 @@ def run_validation_tasks(spec: RaceExperimentSpec, track: Track, policy: Policy,
     args = [(spec, track, policy.q, policy.counts, chunk) for chunk in chunks]
     parts = runner.map(validate_chunk, args, desc="validation starts (chunks)")
     runs = [run for chunk, part in zip(chunks, parts, strict=True) for run in _runs(chunk, part)]
-    lock = max(abs(a) for a in spec.actions)
-    tests = [feasibility(st["d"], st["v"], width=track.width, speed=spec.speed, dt=spec.dt,
-                         turn_deg=lock, car_radius=spec.car_radius) for st in starts]
-    return Validation(runs, tests)
+    return Validation(runs, start_feasibility(spec, starts, track.width, spec.actions))

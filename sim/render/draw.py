@@ -40,6 +40,7 @@ class Renderer:
         self.factor = min(view[0] / 640, view[1] / 480)
         self._fonts: dict[int, Any] = {}
         self._text: dict[tuple[str, int, tuple[int, int, int]], Any] = {}
+        self._boxes: dict[tuple[int, int], Any] = {}
         if camera == "fit":
             self.layer_cam = fit(bounds or scene.bounds, view)
         else:
@@ -212,6 +213,18 @@ class Renderer:
             surf = self.text(cut.rstrip() + "…", sz, colour)
         return surf
 
+    def _box(self, w: int, h: int) -> Any:
+        """The panel's translucent white box of this size (cached: panels repeat every frame)."""
+        box = self._boxes.get((w, h))
+        if box is None:
+            if len(self._boxes) > 256:
+                self._boxes.clear()
+            box = self.pg.Surface((w, h))
+            box.fill(style.PANEL)
+            box.set_alpha(215)
+            self._boxes[(w, h)] = box
+        return box
+
     def panel(self, target: Any, lines: Sequence[tuple[str, style.Colour]], pos: tuple[int, int],
               size: int | None = None) -> tuple[int, int]:
         """A translucent white box with text lines at ``pos``; returns its (width, height)."""
@@ -222,10 +235,7 @@ class Renderer:
         pad = max(3, size // 3)
         w = max(s.get_width() for s in surfs) + 2 * pad
         h = sum(s.get_height() for s in surfs) + 2 * pad
-        box = self.pg.Surface((w, h))
-        box.fill(style.PANEL)
-        box.set_alpha(215)
-        target.blit(box, pos)
+        target.blit(self._box(w, h), pos)
         y = pos[1] + pad
         for s in surfs:
             target.blit(s, (pos[0] + pad, y))

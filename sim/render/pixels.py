@@ -23,18 +23,16 @@ def native_format() -> str:
     return raw_format(load().Surface((2, 2))) or "rgb24"
 
 
-def to_raw(surface: Any, out: np.ndarray | None = None) -> np.ndarray:
-    """(H, W, 4) bytes of a 32-bit surface in its own layout (see :func:`raw_format`).
+def to_raw(surface: Any, out: np.ndarray) -> np.ndarray:
+    """Copy the (H, W, 4) bytes of a 32-bit surface, in its own layout (:func:`raw_format`), into ``out``.
 
-    With ``out`` (an (H, W, 4) uint8 array) the bytes are copied into it and it is returned:
-    reusing one buffer avoids allocating 1.2 MB per 640×480 frame.
+    ``out`` is an (H, W, 4) uint8 array, returned: reusing one buffer avoids allocating 1.2 MB
+    per 640×480 frame.
     """
     w, h = surface.get_size()
     proxy = surface.get_buffer()
     try:
         src = np.frombuffer(proxy, dtype=np.uint8).reshape(h, surface.get_pitch() // 4, 4)[:, :w]
-        if out is None:
-            return src.copy()
         np.copyto(out, src)
         return out
     finally:
@@ -62,12 +60,7 @@ class Grabber:
         return to_raw(surface, self.buffer)
 
 
-def to_array(pg: Any, surface: Any, raw: bool = False) -> np.ndarray:
-    """The surface's pixels: (H, W, 3) RGB, or with ``raw`` its own (H, W, 4) bytes.
-
-    ``raw`` applies only where the surface has a fast path (:func:`raw_format`). Read-only.
-    """
-    if raw and raw_format(surface) is not None:
-        return to_raw(surface)
+def to_array(pg: Any, surface: Any) -> np.ndarray:
+    """The surface's pixels as a read-only (H, W, 3) RGB array."""
     w, h = surface.get_size()
     return np.frombuffer(pg.image.tobytes(surface, "RGB"), dtype=np.uint8).reshape(h, w, 3)

@@ -13,16 +13,17 @@ from sim.figures import new_figure, save
 KERB = ("#c62828", "#ffffff")
 
 
-def _kerb_line(ax: Any, points: list[tuple[float, float]], width: float) -> None:
+def _kerb_line(ax: Any, points: list[tuple[float, float]]) -> None:
     xy = np.asarray(points)
     ax.plot(xy[:, 0], xy[:, 1], color=KERB[0], lw=3.2, solid_capstyle="butt", zorder=3)
     ax.plot(xy[:, 0], xy[:, 1], color=KERB[1], lw=1.6, dashes=(2, 2), zorder=4)
 
 
-def _across(track: Any, s: float, color: str, label: str, ax: Any) -> None:
+def _across(ax: Any, track: Any, s: float, **line: Any) -> None:
+    """The line across the track at arc length ``s`` [m] (start, finish, piece boundary)."""
     w = track.width / 2
     (x0, y0), (x1, y1) = track.position(s, w), track.position(s, -w)
-    ax.plot([x0, x1], [y0, y1], color=color, lw=2.5, zorder=5, label=label)
+    ax.plot([x0, x1], [y0, y1], **line)
 
 
 def track_preview(track: Any, path: str | Path, *, title: str = "") -> Path:
@@ -35,21 +36,22 @@ def track_preview(track: Any, path: str | Path, *, title: str = "") -> Path:
     left, right = track.kerb("left"), track.kerb("right")
     ring = np.asarray(left + right[::-1])
     ax.fill(ring[:, 0], ring[:, 1], color="#9e9e9e", alpha=0.35, lw=0, zorder=1)  # a ring when closed
-    _kerb_line(ax, left, track.width)
-    _kerb_line(ax, right, track.width)
+    _kerb_line(ax, left)
+    _kerb_line(ax, right)
     s = np.linspace(0.0, track.length, max(2, int(track.length / (track.width / 4)) + 1))
     centre = np.array([track.position(v) for v in s])
     ax.plot(centre[:, 0], centre[:, 1], color="#616161", lw=0.8, ls="--", zorder=2)
     for i, start in enumerate(track.offsets[:-1]):
         if i:
-            _tick(ax, track, start)
+            _across(ax, track, start, color="#424242", lw=0.6, ls=":", zorder=2)
         mid = start + track.pieces[i].length / 2
         x, y = track.position(mid)
         ax.text(x, y, str(i), ha="center", va="center", fontsize=8, zorder=6,
                 bbox={"boxstyle": "circle,pad=0.2", "fc": "white", "ec": "#424242", "lw": 0.6})
-    _across(track, 0.0, "#2e7d32", "start/finish" if track.closed else "start", ax)
+    _across(ax, track, 0.0, color="#2e7d32", lw=2.5, zorder=5,
+            label="start/finish" if track.closed else "start")
     if not track.closed:
-        _across(track, track.length, "#212121", "finish", ax)
+        _across(ax, track, track.length, color="#212121", lw=2.5, zorder=5, label="finish")
     _arrow(ax, track)
     xmin, ymin, xmax, ymax = track.bounds(track.width)
     ax.set_xlim(xmin, xmax)
@@ -61,12 +63,6 @@ def track_preview(track: Any, path: str | Path, *, title: str = "") -> Path:
     ax.set_title(title or f"track {track.name}: {len(track.pieces)} pieces, {track.length:.3g} m, "
                  f"W = {track.width:g} m")
     return save(fig, path)
-
-
-def _tick(ax: Any, track: Any, s: float) -> None:
-    w = track.width / 2
-    (x0, y0), (x1, y1) = track.position(s, w), track.position(s, -w)
-    ax.plot([x0, x1], [y0, y1], color="#424242", lw=0.6, ls=":", zorder=2)
 
 
 def _arrow(ax: Any, track: Any) -> None:

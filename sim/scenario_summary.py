@@ -55,17 +55,15 @@ def feasibility_lines(track: Any, experiment: Any = None) -> list[str]:
     (the race experiment spec's defaults: V = 1 m/s, Δt = 0.1 s, nudges ±20°, 5 × 5 starts).
     """
     try:
-        from sim.race.experiment import experiment_grid, validation_starts
-        from sim.race.feasibility import feasibility, turning_radius
+        from sim.race.experiment import experiment_grid, start_feasibility, validation_starts
+        from sim.race.feasibility import turning_radius
         from sim.race.spec import RaceExperimentSpec
     except ImportError as error:
         return [f"start feasibility: not checked ({error})"]
     spec = experiment or RaceExperimentSpec(kind="experiment", track=track.name)
     grid = experiment_grid(spec, track)
-    lock = max(abs(a) for a in spec.actions)
-    starts = validation_starts(grid, spec.validate_s)
-    tests = [feasibility(st["d"], st["v"], width=track.width, speed=spec.speed, dt=spec.dt, turn_deg=lock,
-                         car_radius=spec.car_radius) for st in starts]
+    lock = spec.max_nudge
+    tests = start_feasibility(spec, validation_starts(grid, spec.validate_s), track.width, spec.actions)
     bad = [i + 1 for i, t in enumerate(tests) if not t.feasible]
     first = (f"start feasibility: {len(tests) - len(bad)}/{len(tests)} of the {grid.shape[0]} × "
              f"{grid.shape[1]} validation starts")

@@ -148,7 +148,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         f"did not finish: s = {validation.failed}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    scene, runs = env.scene(), validation_runs(policy.grid, validation)
+    scene, runs = env.scene(), validation_runs(validation)
     paths = [trajectories(scene, runs, out / "fig_5_7_3.png", f"Fig. 5.7.3 — validation: {validation.share}"),
              lengths_heatmap(policy.grid, validation.runs, out / "fig_5_7_4.png",
                              "Fig. 5.7.4 — finishing length per start"),

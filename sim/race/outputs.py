@@ -35,7 +35,7 @@ def trajectories(scene: Scene, runs: Sequence[tuple[str, Sequence[Snapshot]]], p
     return trajectories_plot(scene, [(label, *xy(s)) for label, s in runs], path, title=title)
 
 
-def validation_runs(grid: Grid, validation: Validation) -> list[tuple[str, list[Snapshot]]]:
+def validation_runs(validation: Validation) -> list[tuple[str, list[Snapshot]]]:
     """(label, snapshots) per start: ``s 3: finish``; ``s 1*: off track`` for an infeasible start."""
     out = []
     for state, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True)):
@@ -84,7 +84,7 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     written.append(policy_table(cells, out / "table_5_7_2.png", row_labels=v_labels, col_labels=d_labels,
                                 title=f"Table 5.7.2 — learnt policy ({rule}; R: not Table 5.5.2)",
                                 xlabel="D [m]", ylabel="V [m/s]"))
-    runs = validation_runs(grid, validation)
+    runs = validation_runs(validation)
     written.append(trajectories(scene, runs, out / "fig_5_7_3.png",
                                 f"Fig. 5.7.3 — validation of the {rule} policy: {validation.share}"))
     written.append(lengths_heatmap(grid, validation.runs, out / "fig_5_7_4.png",

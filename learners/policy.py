@@ -16,7 +16,6 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -24,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from learners.aggregation import ActionSet, Grid
+from learners.atomic import atomic_path
 from learners.errors import InputError
 
 FORMAT = "steer-policy"
@@ -102,20 +102,9 @@ class Policy:
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the JSON document atomically (temp file in the same folder, then rename)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(self.dumps())
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file ordinary permissions
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        return path
+        with atomic_path(path) as tmp:
+            tmp.write_text(self.dumps(), encoding="utf-8")
+        return Path(path)
 
     @classmethod
     def from_dict(cls, d: Any, where: str = "policy") -> Policy:

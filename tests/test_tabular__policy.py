@@ -28,7 +28,7 @@ def test_tabular__policy_round_trip_exact(tmp_path):
     assert np.array_equal(back.q, pol.q) and np.array_equal(back.counts, pol.counts)
     assert back.grid == pol.grid and back.actions == pol.actions and back.meta == pol.meta
     assert back.dumps() == pol.dumps() == path.read_text()
-    assert not list(path.parent.glob("*.tmp"))
+    assert [p.name for p in path.parent.iterdir()] == ["policy.json"]  # no temporary file left
 
 
 def _tampered(tmp_path, change):

@@ -226,7 +226,10 @@ class Ray(Executor):
 
 
 def add_executor_options(parser: argparse.ArgumentParser) -> None:
-    """Add ``--executor``, ``--workers``, ``--ray-address`` and ``--resume``."""
+    """Add ``--executor``, ``--workers``, ``--ray-address`` and ``--resume`` (none of them a setting)."""
+    from sim.task_store import run_only
+
+    run_only(parser, "executor", "workers", "ray_address", "resume")
     parser.add_argument("--executor", default="inprocess", metavar="NAME",
                         help="where tasks (epochs, seeds, sweep points) run: inprocess, process "
                         "(local processes) or ray; results are identical")

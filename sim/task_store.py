@@ -32,17 +32,27 @@ from learners.seeding import SeedLike, child_seeds
 from sim import atomic
 from sim.executors import Executor, InProcess, Result, Task, WorkerDied, executor_from_args
 
-NOT_SETTINGS = {"func", "executor", "workers", "ray_address", "resume", "out", "watch", "watch_fps"}
+RUN_ONLY = "run_only_options"  # the namespace entry naming the options marked by run_only()
+NOT_SETTINGS = {"func", "out", RUN_ONLY}
 
 
 class RunStopped(InputError):
     """A run stopped before all its tasks finished (the message says how to resume)."""
 
 
+def run_only(parser: argparse.ArgumentParser, *dests: str) -> None:
+    """Mark options that never change a command's results (where or how it runs, what it shows).
+
+    They stay out of :func:`settings_of`, so ``--resume`` accepts other values for them.
+    """
+    parser.set_defaults(**{RUN_ONLY: (*(parser.get_default(RUN_ONLY) or ()), *dests)})
+
+
 def settings_of(args: argparse.Namespace) -> dict[str, Any]:
-    """The options that decide a command's results (all but executor options, --out and --watch)."""
+    """The options that decide a command's results (all but --out and those marked :func:`run_only`)."""
+    skip = NOT_SETTINGS | set(getattr(args, RUN_ONLY, ()))
     return {k: (str(v) if isinstance(v, Path) else v) for k, v in sorted(vars(args).items())
-            if k not in NOT_SETTINGS and not callable(v)}
+            if k not in skip and not callable(v)}
 
 
 def settings_hash(command: str, settings: dict[str, Any]) -> str:

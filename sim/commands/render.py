@@ -110,7 +110,13 @@ def _look_options(p: argparse.ArgumentParser) -> None:
 
 
 def add_watch_options(parser: argparse.ArgumentParser) -> None:
-    """Add ``--watch`` and ``--watch-fps`` to a learning command (a live window while it learns)."""
+    """Add ``--watch`` and ``--watch-fps`` to a learning command (a live window while it learns).
+
+    Neither is a setting: the output files do not change.
+    """
+    from sim.task_store import run_only
+
+    run_only(parser, "watch", "watch_fps")
     parser.add_argument("--watch", action="store_true",
                         help="show every episode in a live window as it is learnt (needs a display and "
                         "--executor inprocess; the output files do not change)")

@@ -3,19 +3,25 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from sim.spec import fields_of
 
 
-def summary(kind: str, spec: Any) -> list[str]:
-    """Indented summary lines of a valid spec of ``kind``."""
+def summary(kind: str, spec: Any, refs: Mapping[str, Path] | None = None) -> list[str]:
+    """Indented summary lines of a valid spec of ``kind``.
+
+    ``refs``: key → file of the scenarios the spec names (``scenario_kinds.referenced_files``),
+    so a track named relative to its experiment file is found.
+    """
     if kind == "track" and hasattr(spec, "build"):
         return track_summary(spec)
     if kind == "rig":
         return rig_summary(spec)
     if hasattr(spec, "track") and hasattr(spec, "car_settings"):
-        return race_experiment_summary(spec)
+        return race_experiment_summary(spec, (refs or {}).get("track"))
     if "experiment" in kind:
         return experiment_summary(spec)
     return generic_summary(spec)
@@ -73,13 +79,16 @@ def feasibility_lines(track: Any, experiment: Any = None) -> list[str]:
                    f"Δα = {lock:g}°: R = {turning_radius(spec.dt, spec.speed, lock):.3g} m)"]
 
 
-def race_experiment_summary(spec: Any) -> list[str]:
-    """Track, car, grid, learner and start feasibility of a race experiment."""
+def race_experiment_summary(spec: Any, track_file: Path | None = None) -> list[str]:
+    """Track, car, grid, learner and start feasibility of a race experiment.
+
+    The track is ``track_file``, else the shipped track the experiment names.
+    """
     from sim.scenarios import resolve
     from sim.spec import load
     from sim.track.spec import TrackSpec
 
-    track = load(TrackSpec, resolve(spec.track, "tracks")).build()
+    track = load(TrackSpec, track_file or resolve(spec.track, "tracks")).build()
     episodes = spec.episodes if spec.episodes is not None else "200 (ε-greedy) / 300 (UCB)"
     return [
         f'race experiment "{spec.name}" on track "{track.name}" '

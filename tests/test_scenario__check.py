@@ -112,6 +112,13 @@ def test_check__race_experiment_summary_has_feasibility(capsys):
     assert "(V = 1 m/s, Δt = 0.1 s, Δα = 20°: R = 0.288 m)" in out
 
 
+def test_check__race_experiment_summary_reads_a_track_beside_it(capsys, tmp_path):
+    (tmp_path / "mine.toml").write_text(shipped("tracks")[0].read_text().replace("name =", "name = 'mine' #"))
+    status, out, err = check(capsys, tmp_path, 'kind = "experiment"\ntrack = "mine.toml"\n')
+    assert (status, err) == (0, [])
+    assert 'on track "mine"' in out and "start feasibility:" in out
+
+
 def test_check__kind_from_key_folder_or_option(capsys, tmp_path):
     names = ", ".join(f'"{k}"' for k in sorted(spec_kinds()))
     bare = "width = 0.5\n" + piece("straight", length=1.0)

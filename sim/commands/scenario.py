@@ -88,7 +88,7 @@ def locate(name: str) -> Path:
 
 def run_check(args: argparse.Namespace) -> int:
     """Check every file; print summaries to stdout and problems to stderr."""
-    from sim.scenario_kinds import check_file, spec_kinds
+    from sim.scenario_kinds import check_file, referenced_files, spec_kinds
     from sim.scenario_summary import summary
 
     kinds = spec_kinds()
@@ -99,7 +99,7 @@ def run_check(args: argparse.Namespace) -> int:
         lines: list[str] = []
         if not checked.problems:
             try:
-                lines = summary(checked.kind, checked.spec)
+                lines = summary(checked.kind, checked.spec, dict(referenced_files(checked)))
             except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback
                 from sim.spec import Problem
 

@@ -63,12 +63,10 @@ class Policy:
             raise InputError("policy: counts must be ≥ 0")
         self._rows = self.q.tolist()
 
-    def greedy(self, state: int, rng: np.random.Generator | None = None) -> int:
-        """π(s) (3.7.2): argmax of Q(s, ·); ties at random with ``rng``, else the lowest index."""
+    def greedy(self, state: int) -> int:
+        """π(s) (3.7.2): argmax of Q(s, ·), the lowest index on ties."""
         row = self._rows[state]
-        best = max(row)
-        ties = [i for i, x in enumerate(row) if x == best]
-        return ties[int(rng.integers(len(ties)))] if rng is not None and len(ties) > 1 else ties[0]
+        return row.index(max(row))
 
     def stochastic(self, state: int) -> np.ndarray:
         """π*(s, ·) (3.7.1): 1/n on each of the n actions tied at the maximum, 0 elsewhere."""

@@ -11,16 +11,10 @@ from typing import Any
 
 import numpy as np
 
-from learners.convergence.p21 import p21
+from learners.convergence.p21 import p21, top_two
 from learners.sarsa import SarsaAgent
 
 THRESHOLD = 0.95
-
-
-def top_two(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Indices of the largest and second-largest Q per row (ties: lower index ranks first)."""
-    order = np.argsort(-q, axis=1, kind="stable")
-    return order[:, 0], order[:, 1]
 
 
 def p21_table(q: np.ndarray, count: np.ndarray, var_mean: np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ from typing import Literal
 import numpy as np
 
 from learners.convergence.eta_ucb import gradient_choices
+from learners.convergence.p21 import top_two
 from learners.convergence.stats import RunningStats
 from learners.errors import InputError
 from learners.seeding import SeedLike, generators
@@ -135,5 +136,4 @@ class EpochBandits:
 
     def top_two(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """d_t(1), d_t(2): the actions of the largest and second largest sample mean."""
-        order = np.argsort(-self.stats.mean[rows], axis=1, kind="stable")
-        return order[:, 0], order[:, 1]
+        return top_two(self.stats.mean[rows])

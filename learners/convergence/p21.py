@@ -20,3 +20,9 @@ def p21(mean1: np.ndarray | float, var_mean1: np.ndarray | float,
         z = np.where(sd > 0, diff / np.where(sd > 0, sd, 1.0), np.sign(diff) * np.inf)
     out = np.asarray(ndtr(z))
     return np.where((sd == 0) & (diff == 0), 0.5, out)
+
+
+def top_two(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pair P21 compares: indices of the largest and second largest value per row (ties: lower first)."""
+    order = np.argsort(-values, axis=1, kind="stable")
+    return order[:, 0], order[:, 1]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from dataclasses import replace
 from pathlib import Path
 
 from learners.errors import InputError
@@ -25,22 +24,9 @@ VIDEO = ("mp4", "gif", "none")
 
 def load_inputs(track_name: str, experiment_name: str, **overrides):  # noqa: ANN201 - (spec, track)
     """The experiment spec (with overrides that are not None) and the built track."""
-    from sim.race.spec import load_experiment
-    from sim.scenarios import resolve
-    from sim.track.spec import load_track
+    from sim.race.experiment import setup
 
-    spec = load_experiment(resolve(experiment_name, "experiments"))
-    track_spec = load_track(resolve(track_name, "tracks"))
-    spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
-    track = track_spec.build()
-    if not 0 < spec.start_d < track.width:
-        raise InputError(f"{experiment_name}: start_d = {spec.start_d} m is not inside the track (0, W = "
-                         f"{track.width} m)")
-    for key in ("start_s", "validate_s"):
-        if getattr(spec, key) >= track.length:
-            raise InputError(f"{experiment_name}: {key} = {getattr(spec, key)} m is beyond the end of "
-                             f"{track_name} ({track.length:.3g} m)")
-    return spec, track
+    return setup(experiment_name, track_name, **overrides)
 
 
 def _progress(total: int, desc: str):  # noqa: ANN202

@@ -33,14 +33,10 @@ def _raw_rate(world, steps: int) -> float:  # noqa: ANN001
 
 def bench_rows(quick: bool) -> list[BenchRow]:
     """Race env steps/s (reference policy on the thesis track) vs raw space.step steps/s."""
-    from sim.race.experiment import experiment_grid, make_env
+    from sim.race.experiment import experiment_grid, make_env, setup
     from sim.race.handcrafted import TablePolicy, reference_actions
-    from sim.race.spec import load_experiment
-    from sim.scenarios import resolve
-    from sim.track.spec import load_track
 
-    spec = load_experiment(resolve("race_thesis", "experiments"))
-    track = load_track(resolve(spec.track, "tracks")).build()
+    spec, track = setup("race_thesis")
     grid = experiment_grid(spec, track)
     env = make_env(spec, track, grid)
     policy = TablePolicy(grid, reference_actions(env.actions))

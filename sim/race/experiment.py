@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
 from learners.aggregation import ActionSet, Grid
+from learners.errors import InputError
 from learners.loop import LearningRecord, ValidationRun, train, validate
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
@@ -22,8 +24,33 @@ from learners.state_convergence import ConvergenceSummary, p21_per_state, visit_
 from sim.race.env import RaceEnv
 from sim.race.feasibility import Feasibility, feasibility
 from sim.race.handcrafted import race_grid
-from sim.race.spec import RaceExperimentSpec
+from sim.race.spec import RaceExperimentSpec, load_experiment
 from sim.track.track import Track
+
+
+def setup(experiment: str = "race_thesis", track: str | None = None,
+          **overrides: Any) -> tuple[RaceExperimentSpec, Track]:
+    """The experiment spec (with the ``overrides`` that are not None) and its built track.
+
+    ``track`` (a path or shipped stem) overrides the experiment's. Raises ``InputError`` when the
+    learning start or the validation line is not on the track.
+    """
+    from sim.scenarios import resolve
+    from sim.track.spec import load_track
+
+    spec = load_experiment(resolve(experiment, "experiments"))
+    track_name = track or spec.track
+    track_spec = load_track(resolve(track_name, "tracks"))
+    spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
+    built = track_spec.build()
+    if not 0 < spec.start_d < built.width:
+        raise InputError(f"{experiment}: start_d = {spec.start_d} m is not inside the track (0, W = "
+                         f"{built.width} m)")
+    for key in ("start_s", "validate_s"):
+        if getattr(spec, key) >= built.length:
+            raise InputError(f"{experiment}: {key} = {getattr(spec, key)} m is beyond the end of "
+                             f"{track_name} ({built.length:.3g} m)")
+    return spec, built
 
 
 def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None) -> RaceEnv:

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.race.experiment import Learnt, Validation, greedy_fn, learn, make_env, run_validation
+from sim.race.experiment import Learnt, Validation, greedy_fn, learn, make_env, run_validation, setup
 from sim.race.handcrafted import linear_table, race_grid
 from sim.race.reference import reference_runs, run_handcrafted, write_handcrafted
-from sim.race.spec import RaceExperimentSpec, RuleName, load_experiment
+from sim.race.spec import RaceExperimentSpec, RuleName
 from sim.race.tables import (
     THESIS_5_5_1,
     THESIS_5_8_3,
@@ -32,11 +32,7 @@ NAMES = {"egreedy": "ε-greedy", "ucb": "UCB"}
 
 
 def _inputs(track: str = "") -> tuple[RaceExperimentSpec, Track]:
-    from sim.scenarios import resolve
-    from sim.track.spec import load_track
-
-    spec = load_experiment(resolve("race_thesis", "experiments"))
-    return spec, load_track(resolve(track or spec.track, "tracks")).build()
+    return setup("race_thesis", track or None)
 
 
 def reproduce_handcrafted(ctx: RunContext) -> list[ComparisonTable]:

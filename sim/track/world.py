@@ -206,22 +206,23 @@ class RaceWorld:
     def left_kerb(self) -> KerbReading:
         """Nearest point of the left kerb: distance d [m] and inward normal (5.2.4, 5.2.6)."""
         reach = 4 * self.track.width + 1.0
-        q = self.space.point_query_nearest(self.body.position, reach, self._left)
+        p = self.body.position
+        q = self.space.point_query_nearest(p, reach, self._left)
         if q is None:
             return KerbReading(reach, (0.0, 0.0), (math.nan, math.nan))
-        return KerbReading(q.distance, self._normal(q), (q.point.x, q.point.y))
+        return KerbReading(q.distance, self._normal(q, p.x, p.y), (q.point.x, q.point.y))
 
-    def _normal(self, q: pymunk.PointQueryInfo) -> Point:
+    def _normal(self, q: pymunk.PointQueryInfo, px: float, py: float) -> Point:
         """Kerb normal at the nearest point, from the segment's vertex normals (those of the true arc).
 
         A chord's flat normal would bias v by up to half the chord angle; instead the normal is
         blended linearly between the chord's vertex normals (smooth-normal shading) at the
         parameter t where the blended normal's line passes through the car. For a chord of an
         arc that line passes through the arc's centre, so the normal is the exact radial of 5.2.6;
-        on a straight the vertex normals agree and it is the straight's normal.
+        on a straight the vertex normals agree and it is the straight's normal. (px, py): the
+        car's position [m], read once by :meth:`left_kerb`.
         """
         i = self._where[q.shape]
-        px, py = self.body.position
         t, n = _blend(self._chords[i], px, py)
         j = i + 1 if t >= 1.0 else i - 1 if t <= 0.0 else i  # the radial may cross a neighbour chord
         if j != i:

@@ -238,6 +238,12 @@ def survivors(runs: Sequence[ValidationRun]) -> int:
     return sum(r.outcome != "jack-knife" for r in runs)
 
 
+def epoch_survivors(learned: Learned, model: Model | None = None) -> list[int]:
+    """Survivors of every epoch's greedy policy validated on ``model`` (default: the experiment's)."""
+    rig, exp = learned.rig, learned.exp
+    return [survivors(validate(rig, exp, greedy(e.policy), model=model)) for e in learned.epochs]
+
+
 def share_text(ok: int, n: int) -> str:
     """``29/36 (81 %)``."""
     return f"{ok}/{n} ({round(100 * ok / n) if n else 0} %)"

@@ -22,8 +22,7 @@ def _learned(ctx: RunContext, rule: str, exploring: bool = False) -> tuple[X.Lea
     rig, exp = pipeline.setup(EXPERIMENT)
     exp = dataclasses.replace(exp, exploring_starts=exploring)
     learned = X.learn(rig, exp, seed=ctx.seed, rule=rule, epochs=5 if ctx.quick else None)
-    shares = [X.survivors(X.validate(rig, exp, X.greedy(e.policy))) for e in learned.epochs]
-    return learned, {"physics": shares}
+    return learned, {"physics": X.epoch_survivors(learned)}
 
 
 def run(ctx: RunContext) -> list[ComparisonTable]:

@@ -27,8 +27,7 @@ def shares(experiment: str, rig_name: str | None, *, seed: int, rule: str | None
     for learn_on in MODELS:
         learned = X.learn(rig, exp, seed=seed, model=learn_on, rule=rule, epochs=epochs)
         for check_on in MODELS:
-            out[learn_on, check_on] = [X.survivors(X.validate(rig, exp, X.greedy(e.policy), model=check_on))
-                                       for e in learned.epochs]
+            out[learn_on, check_on] = X.epoch_survivors(learned, check_on)
     return out
 
 

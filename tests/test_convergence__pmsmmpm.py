@@ -105,3 +105,20 @@ def test_pmsmmpm__many_rows_match_scalar_calls():
         np.testing.assert_allclose(pmsmmpm_many(m, s), want, atol=1e-9)
     with pytest.raises(InputError):
         pmsmmpm_many(np.zeros((2, 3)), np.ones((2, 2)))
+
+
+def test_p21__unknown_variance_gives_nan_not_certainty():
+    import math
+
+    from learners.convergence.p21 import p21
+    assert math.isnan(float(p21(1.0, float("nan"), 0.0, 1.0)))
+    assert math.isnan(float(p21(1.0, 0.5, 0.0, float("nan"))))
+    assert float(p21(1.0, 0.0, 0.0, 0.0)) == 1.0
+
+
+def test_stopping__one_round_robin_cycle_does_not_stop_at_t_equals_a():
+    import numpy as np
+
+    from learners.convergence.stopping import BanditSetting, run_stopping
+    runs = run_stopping(BanditSetting.of([1, .5, 0], [1, 1, 1]), epochs=50, seed=1, rr=1)
+    assert np.mean(np.asarray(runs.t_break) == 3) < 0.5

@@ -18,6 +18,7 @@ def p21(mean1: np.ndarray | float, var_mean1: np.ndarray | float,
     sd = np.sqrt(v1 + v2)
     with np.errstate(divide="ignore", invalid="ignore"):
         z = np.where(sd > 0, diff / np.where(sd > 0, sd, 1.0), np.sign(diff) * np.inf)
+    z = np.where(np.isnan(sd), np.nan, z)  # an unknown variance (k < 2) leaves P21 unknown
     out = np.asarray(ndtr(z))
     return np.where((sd == 0) & (diff == 0), 0.5, out)
 

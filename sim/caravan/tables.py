@@ -15,7 +15,7 @@ from learners.loop import ValidationRun
 from learners.policy import Policy
 from sim.caravan.experiment import Start
 from sim.caravan.spec import ExperimentSpec
-from sim.report import markdown_grid
+from sim.report import markdown_grid, table_lines
 
 # Table 4.3.1: visit counts, φ rows (6) × Ψ columns (8); rows 3 and 4 are near copies in the thesis.
 THESIS_VISITS = np.array([
@@ -96,8 +96,8 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
     """Table 4.3.3: one row per start, sorted by distance from the learning start."""
     head = ["s0", "ours", "t", "r", "i", "j", "φi [°]", "Ψj [°]", "s1", "final φ, Ψ [°]", "distance",
             "outcome"]
-    lines = [f"### {title}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     order = sorted(range(len(starts)), key=lambda k: (distance(starts[k], exp), starts[k].thesis))
+    rows = []
     for k in order:
         s, r = starts[k], runs[k]
         fin = r.final_obs
@@ -106,8 +106,8 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
         cells = [str(s.thesis), str(s.index), str(r.length), f"{r.reward:.1f}", str(s.i + 1), str(s.j + 1),
                  f"{s.phi:g}", f"{s.psi:g}", str(thesis_number(policy, fin.tolist())),
                  f"{fin[0]:+.1f}, {fin[1]:+.1f}", f"{distance(s, exp):.2f}", outcome]
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+        rows.append(cells)
+    return "\n".join([f"### {title}", "", *table_lines(head, rows)]) + "\n"
 
 
 def failure_reason(run: ValidationRun, hopeless: bool) -> str:

@@ -16,6 +16,7 @@ from learners.loop import ValidationRun
 from sim.atomic import write_text
 from sim.race.experiment import Learnt, Validation, thesis_index
 from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, policy_markdown, summary_markdown
+from sim.report import table_lines
 from sim.snapshot import Scene, Snapshot
 
 FILM_EPISODES = 24  # episodes shown in the learning film (first, last, turning points, evenly spaced)
@@ -125,9 +126,9 @@ def validation_markdown(validation: Validation) -> str:
     lines = ["### Validation from every (D_i, V_j) midpoint", "",
              f"finished {validation.share}, mean finishing length {validation.mean_length:.1f} steps; "
              f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {validation.infeasible or 'none'}; "
-             f"did not finish: s = {validation.failed or 'none'}", "",
-             "| s | d [m] | v [m/s] | outcome | length | feasible |", "|---|---|---|---|---|---|"]
-    for i, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True)):
-        lines.append(f"| {i + 1} | {run.start['d']:.2f} | {run.start['v']:+.1f} | {run.outcome} | "
-                     f"{run.length} | {'yes' if feas.feasible else 'no'} |")
-    return "\n".join(lines) + "\n"
+             f"did not finish: s = {validation.failed or 'none'}", ""]
+    rows = [[f"{i + 1}", f"{run.start['d']:.2f}", f"{run.start['v']:+.1f}", run.outcome, f"{run.length}",
+             "yes" if feas.feasible else "no"]
+            for i, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True))]
+    head = ["s", "d [m]", "v [m/s]", "outcome", "length", "feasible"]
+    return "\n".join([*lines, *table_lines(head, rows)]) + "\n"

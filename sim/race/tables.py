@@ -8,7 +8,7 @@ from learners.aggregation import Grid
 from learners.policy import Policy
 from learners.state_convergence import ConvergenceSummary
 from sim.race.handcrafted import reference_actions
-from sim.report import markdown_grid
+from sim.report import markdown_grid, table_lines
 
 # Table 5.5.1 (rows D = 0.15 … 2.85 of d ∈ [0, 3], columns V = −5 … 5 of v ∈ [−6, 6], Δα* = 9)
 THESIS_5_5_1 = (
@@ -85,15 +85,15 @@ def policy_markdown(policy: Policy, title: str) -> tuple[str, int]:
 def summary_markdown(rows: list[tuple[str, ConvergenceSummary, int]], title: str) -> str:
     """Table 5.8.3: proportion over 0.95, P̄21, episodes, Σ P21 / S per run, thesis rows beside."""
     head = ["selection rule", "source", "proportion > 0.95", "P̄21 (5.8.3)", "episodes", "Σ P21 / S"]
-    lines = [f"### {title}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    cells = []
     for rule, summary, episodes in rows:
         th = THESIS_5_8_3.get(rule)
         if th:
-            lines.append(f"| {rule} | thesis | {th['share_above']:.2f} | {th['p21_bar']:.5f} | "
-                         f"{th['episodes']} | {th['mean_p21']:.5f} |")
-        lines.append(f"| {rule} | ours | {summary.share_above:.2f} | {summary.p21_bar:.5f} | {episodes} | "
-                     f"{summary.mean_p21:.5f} |")
-    return "\n".join(lines) + "\n"
+            cells.append([rule, "thesis", f"{th['share_above']:.2f}", f"{th['p21_bar']:.5f}",
+                          f"{th['episodes']}", f"{th['mean_p21']:.5f}"])
+        cells.append([rule, "ours", f"{summary.share_above:.2f}", f"{summary.p21_bar:.5f}", f"{episodes}",
+                      f"{summary.mean_p21:.5f}"])
+    return "\n".join([f"### {title}", "", *table_lines(head, cells)]) + "\n"
 
 
 def plateau_episode(lengths: np.ndarray, window: int = 10, level: float = 0.9) -> int | None:

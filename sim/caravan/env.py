@@ -100,11 +100,12 @@ class CaravanEnv(gym.Env):
         self.phi = phi = min(lock, max(-lock, self.phi + self.nudges[a]))  # kept in degrees: cell edges exact
         rig.step(math.radians(phi))
         self.steps += 1
-        terminated = abs(rig.psi) > self._limit
+        psi = rig.psi  # read once: the termination test and the observation share it
+        terminated = abs(psi) > self._limit
         reward = -1.0 if terminated else 0.0
         truncated = not terminated and self.steps >= self.max_steps
         outcome = "jack-knife" if terminated else "truncated" if truncated else ""
-        obs = self._obs()
+        obs = np.array((phi, math.degrees(psi)))
         return obs, reward, terminated, truncated, self._info(obs, self.labels[a], reward, outcome)
 
     def observation(self) -> np.ndarray:

@@ -9,16 +9,19 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from learners.aggregation import Grid
 from learners.errors import InputError
 from learners.sarsa import SarsaAgent
+from learners.selection import round_robin_first
 from learners.state_convergence import THRESHOLD, aggregate_p21, p21_per_state, visit_distribution
 
 ResetOptions = Mapping[str, Any] | Callable[[int], Mapping[str, Any]] | None
+FirstAction = Literal["rule", "round-robin"]
+FIRST_ACTIONS: tuple[str, ...] = ("rule", "round-robin")
 
 
 @dataclass(frozen=True)
@@ -100,15 +103,23 @@ def _options(reset_options: ResetOptions, episode: int) -> dict[str, Any] | None
 
 def run_episode(env: Any, agent: SarsaAgent, grid: Grid, rng: np.random.Generator, *, max_steps: int,
                 visits: np.ndarray, options: dict[str, Any] | None, seed: int | None,
-                frames: list | None) -> tuple[int, float, str]:
-    """One SARSA(0) episode (4.2); returns (length, return, outcome)."""
+                frames: list | None, first_action: FirstAction = "rule") -> tuple[int, float, str]:
+    """One SARSA(0) episode (4.2); returns (length, return, outcome).
+
+    ``first_action``: the start state's action by the agent's rule (4.2: "initialise s₀, a₀") or
+    by round robin on its counts (the 5.6 listing, :func:`~learners.selection.round_robin_first`).
+    """
     obs, info = env.reset(seed=seed, options=options)
     if frames is not None:
         frames.append(_frame(info, obs))
     s = _state(grid, obs)
     if s < 0:
         raise InputError(f"train: the start state {list(np.asarray(obs))} lies outside the grid")
-    a = agent.select_action(s, rng)
+    if first_action == "round-robin":
+        a = round_robin_first(agent, s)
+        agent.pending = (s, a)
+    else:
+        a = agent.select_action(s, rng)
     total, outcome, t = 0.0, "truncated", 0
     while t < max_steps:
         obs, r, terminated, truncated, info = env.step(a)
@@ -136,7 +147,8 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
           rng: np.random.Generator, reset_options: ResetOptions = None,
           keep: Callable[[int], bool] | None = None,
           on_episode: Callable[[int, EpisodeResult], None] | None = None,
-          stop_p21: float | None = None, env_seed: int | None = None) -> LearningRecord:
+          stop_p21: float | None = None, env_seed: int | None = None,
+          first_action: FirstAction = "rule") -> LearningRecord:
     """Learn with SARSA(0) for ``episodes`` episodes (the 5.6 listing's loop).
 
     Args:
@@ -151,11 +163,15 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
         on_episode: called after each episode with (episode, result).
         stop_p21: stop once P̄21 ≥ this (the thesis's aggregate stopping rule, 5.8).
         env_seed: seed for the env's first reset; None draws one from ``rng``.
+        first_action: each episode's first action by the rule or by round robin (see :func:`run_episode`).
     """
     if grid.n_states != agent.n_states:
         raise InputError(f"train: grid has {grid.n_states} states, agent {agent.n_states}")
     if episodes < 1 or max_steps < 1:
         raise InputError(f"train: episodes and max_steps must be ≥ 1, got {episodes}, {max_steps}")
+    if first_action not in FIRST_ACTIONS:
+        raise InputError(f"train: first_action must be one of {', '.join(FIRST_ACTIONS)}, "
+                         f"got {first_action!r}")
     visits = np.zeros(agent.n_states, dtype=np.int64)
     lengths, returns, zero, bar = (np.zeros(episodes, dtype=t) for t in (np.int64, float, float, float))
     outcomes: list[str] = []
@@ -167,7 +183,8 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
         frames: list | None = [] if keep is not None and keep(ep) else None
         length, ret, outcome = run_episode(env, agent, grid, rng, max_steps=max_steps, visits=visits,
                                            options=_options(reset_options, ep),
-                                           seed=seed if ep == 0 else None, frames=frames)
+                                           seed=seed if ep == 0 else None, frames=frames,
+                                           first_action=first_action)
         if frames is not None:
             trajectories[ep] = frames
         lengths[ep], returns[ep] = length, ret

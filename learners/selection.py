@@ -223,6 +223,15 @@ class RoundRobin:
         return self.inner.select(agent, state, rng)
 
 
+def round_robin_first(agent: SarsaAgent, state: int) -> int:
+    """An episode's first action by round robin on the start state's counts (5.6 listing).
+
+    ``Qsn = sum(k(s,:)) + 1; i = mod(Qsn − 1, Na) + 1``: with 0-based actions, Σₐ n(s₀, a) mod A,
+    so the episodes that begin in s₀ cycle through its actions whatever the rule would pick.
+    """
+    return sum(agent.visits(state)) % agent.n_actions
+
+
 _RULES: dict[str, type] = {"egreedy": EpsilonGreedy, "ucb": UCB, "eta-ucb": EtaUCB, "greedy": Greedy}
 
 

@@ -96,7 +96,7 @@ def race_experiment_summary(spec: Any, track_file: Path | None = None) -> list[s
         f"car V = {spec.speed:g} m/s, Δt = {spec.dt:g} s in {spec.substeps} substeps, radius "
         f"{spec.car_radius:g} m; grid {spec.nd} × {spec.nv} (d × v), nudges "
         f"{', '.join(f'{a:+g}°' for a in spec.actions)}",
-        f"rule {spec.rule}, γ = {spec.gamma:g}, episodes {episodes}",
+        f"rule {spec.rule} (first action: {spec.first_action}), γ = {spec.gamma:g}, episodes {episodes}",
         *feasibility_lines(track, spec),
     ]
 

@@ -116,3 +116,12 @@ def test_race__validate_rejects_a_non_race_policy(tmp_path, capsys):
         tmp_path / "caravan.json")
     assert main(["race", "validate", str(path), "thesis", "--video", "none", "--out", str(tmp_path)]) == 2
     assert "not a race policy" in capsys.readouterr().err
+
+
+def test_race__first_action_option_is_used_and_recorded(thesis):
+    spec, track = thesis
+    assert spec.first_action == "rule"  # the thesis's learning-step counts reproduce with it (5.7)
+    rr, rule = learn(replace(spec, first_action="round-robin"), track, 5), learn(spec, track, 5)
+    assert json.loads(rr.policy.dumps())["meta"]["first_action"] == "round-robin"
+    assert json.loads(rule.policy.dumps())["meta"]["first_action"] == "rule"
+    assert not np.array_equal(rr.agent.n, rule.agent.n)

@@ -79,3 +79,16 @@ def test_tabular__train_rejects_mismatched_grid():
     agent = SarsaAgent(3, 2, rule=make_rule("greedy"))
     with pytest.raises(InputError, match="grid has 6 states"):
         train(env, agent, grid, episodes=1, max_steps=5, rng=np.random.default_rng(0))
+
+
+def test_tabular__round_robin_first_action_cycles_the_start_state():
+    # one decision per episode from pos 3 (no slip): the 5.6 listing's ι₀ = Σₐ n(s₀, a) mod A
+    env, grid = Chain(n=7, slip=0.0), chain_grid(7)
+    agent = SarsaAgent(grid.n_states, 2, rule=make_rule("greedy"))
+    rec = train(env, agent, grid, episodes=7, max_steps=1, rng=np.random.default_rng(0),
+                reset_options={"start": {"pos": 3}}, keep=lambda e: True, first_action="round-robin")
+    after = [float(rec.trajectories[e][1][0]) for e in range(7)]
+    assert after == [2.5, 4.5] * 3 + [2.5]  # action 0 steps left, action 1 right, in turn
+    assert agent.n[grid.index(np.array([3.5]))].tolist() == [4, 3]
+    with pytest.raises(InputError, match="first_action"):
+        train(env, agent, grid, episodes=1, max_steps=1, rng=np.random.default_rng(0), first_action="first")

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from learners.errors import InputError
+from learners.loop import FIRST_ACTIONS
 from sim.commands.common import (
     add_run_options,
     group,
@@ -64,7 +65,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
         from sim.render.live import check_watch
         check_watch(args.executor)
     spec, track = load_inputs(args.track, args.experiment, rule=args.rule, episodes=args.episodes,
-                              stop_p21=args.stop_p21)
+                              stop_p21=args.stop_p21, first_action=args.first_action)
     with command_runner(args, "race learn") as runner:
         progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
         env, live = _watched_env(spec, track, args.watch_fps) if args.watch else (None, None)
@@ -165,6 +166,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--stop-p21", type=half_open_unit, default=None,
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
+    p.add_argument("--first-action", choices=FIRST_ACTIONS, default=None,
+                   help="each episode's first action: round-robin on the start state's counts (the 5.6 "
+                        "listing) or by the selection rule (default: the experiment file's, rule)")
     _video_option(p)
     add_watch_options(p)
     add_run_options(p, "race-learn")

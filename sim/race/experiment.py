@@ -107,8 +107,10 @@ def learn(spec: RaceExperimentSpec, track: Track, seed: int, *, keep: Callable[[
     agent = SarsaAgent(grid.n_states, len(spec.actions), rule=selection_rule(spec), gamma=spec.gamma)
     record = train(env, agent, grid, episodes=spec.episode_count, max_steps=env.max_steps, rng=rng,
                    reset_options=lambda ep: {"record": bool(keep and keep(ep))}, keep=keep,
-                   on_episode=on_episode, stop_p21=spec.stop_p21, env_seed=0)
+                   on_episode=on_episode, stop_p21=spec.stop_p21, env_seed=0,
+                   first_action=spec.first_action)
     meta = {"task": "race", "experiment": spec.name, "track": track.name, "rule": spec.rule,
+            "first_action": spec.first_action,
             "seed": seed, "episodes": record.episodes, "speed": spec.speed, "dt": spec.dt}
     policy = Policy(grid, action_set(spec), agent.q, agent.n, meta)
     p21 = p21_per_state(agent)

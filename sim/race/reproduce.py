@@ -29,6 +29,7 @@ from sim.track.track import Track
 
 RULES: tuple[RuleName, ...] = ("egreedy", "ucb")
 NAMES = {"egreedy": "ε-greedy", "ucb": "UCB"}
+WIDE_SEEDS = 50  # the S-bend share again over this many seeds (the 10-seed mean is noisy near 0.80)
 
 
 def _inputs(track: str = "") -> tuple[RaceExperimentSpec, Track]:
@@ -121,7 +122,8 @@ def reproduce_learning(ctx: RunContext) -> list[ComparisonTable]:
     n = 3 if ctx.quick else 10
     seeds = [ctx.seed + i for i in range(n)]
     table = ComparisonTable("Tables 5.7.1–5.7.2, 5.8.3 — learning on the thesis track", digits=3)
-    checks = ComparisonTable(f"Learnt policies over {n} seeds (thesis track and S-bend)", digits=2)
+    also = "" if ctx.quick else f"; the S-bend also over {WIDE_SEEDS}"
+    checks = ComparisonTable(f"Learnt policies over {n} seeds (thesis track and S-bend{also})", digits=2)
     for rule in RULES:
         rs = replace(spec, rule=rule)
         runs = seed_runs(rs, track, seeds)
@@ -130,10 +132,21 @@ def reproduce_learning(ctx: RunContext) -> list[ComparisonTable]:
         _seed_rows(checks, rule, runs, n)
         s_track = _inputs("s_bend")[1]
         s_runs = seed_runs(rs, s_track, seeds)
-        share = float(np.mean(s_runs.finished)) / len(s_runs.first_validation.runs)
+        starts = len(s_runs.first_validation.runs)
+        share = float(np.mean(s_runs.finished)) / starts
         checks.add(f"{NAMES[rule]} on the S-bend: mean share finishing", f"{n} seeds, no code change",
                    "≥ 0.80", share, verdict=share >= 0.8,
                    note=f"all-feasible in {s_runs.all_feasible}/{n} seeds")
+        if not ctx.quick:
+            more = seed_runs(rs, s_track, [ctx.seed + i for i in range(n, WIDE_SEEDS)]).finished
+            wide = np.array(s_runs.finished + more, dtype=float) / starts
+            half = 1.96 * wide.std(ddof=1) / np.sqrt(wide.size)
+            ten = 1.96 * wide.std(ddof=1) / np.sqrt(n)
+            checks.add(f"{NAMES[rule]} on the S-bend: mean share finishing, wider sample",
+                       f"{wide.size} seeds (the {n} above and {wide.size - n} more)", "≥ 0.80",
+                       float(wide.mean()), verdict=bool(wide.mean() >= 0.8),
+                       note=f"95 % interval {wide.mean() - half:.3f}–{wide.mean() + half:.3f}; a {n}-seed "
+                            f"mean is only good to about ±{ten:.3f}")
     table.notes.append("The thesis's numbers are single runs; ours are seed "
                        f"{ctx.seed}. Figures: race-5.7/<rule>/fig_5_7_*.png, tables in tables.md.")
     return [table, checks]

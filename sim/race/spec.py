@@ -44,6 +44,10 @@ class RaceExperimentSpec:
     actions: tuple[float, ...] = param("steering nudges Δα (positive anticlockwise)", "°",
                                        default=(-20.0, 0.0, 20.0), min_items=2)
     rule: RuleName = param("action selection rule", default="egreedy")
+    first_action: Literal["rule", "round-robin"] = param(
+        "each learning episode's first action: by the selection rule, or round-robin (Σₐ n(s₀, a) mod Na, "
+        "a line of the 5.6 listing; it gives ≈ 27 % fewer learning steps than the thesis's 9035 and "
+        "6309, which the rule reproduces)", default="rule")
     epsilon: float = param("ε of ε-greedy", default=0.2, ge=0, le=1)
     eta: int = param("η of η-UCB", default=4, ge=1)
     gamma: float = param("discount γ", default=0.9, ge=0, le=1)

@@ -129,6 +129,13 @@ def reproduce_learning(ctx: RunContext) -> list[ComparisonTable]:
         runs = seed_runs(rs, track, seeds)
         write_learning(ctx.out / "race-5.7" / rule, runs.first, runs.first_validation, video="none")
         _learning_rows(table, rule, runs)
+        if not ctx.quick:
+            rr = seed_runs(replace(rs, first_action="round-robin"), track, seeds)
+            table.add(f"{NAMES[rule]}: learning steps, each episode's first action by round robin",
+                      f"{rs.episode_count} episodes", THESIS_STEPS[rule], float(np.mean(rr.steps)),
+                      tolerance=0.25 * THESIS_STEPS[rule],
+                      note=f"a line of the 5.6 listing; not our default (first_action = \"rule\"), since the "
+                           f"thesis's steps reproduce without it; finishing {np.mean(rr.finished):.1f}/25")
         _seed_rows(checks, rule, runs, n)
         s_track = _inputs("s_bend")[1]
         s_runs = seed_runs(rs, s_track, seeds)

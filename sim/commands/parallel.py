@@ -6,6 +6,7 @@ options of the commands that run epochs, seeds or sweep points as tasks.
 
 from __future__ import annotations
 
+import math
 import os
 import time
 from typing import Any
@@ -67,13 +68,14 @@ def _bench(quick: bool) -> list[BenchRow]:
             raise RuntimeError("caravan epochs differ between executors")
     t_one, t_two = min(one), min(two)
     speedup = t_one / t_two
+    bound = epochs / math.ceil(epochs / 2)  # equal epochs, no start-up: 15 on 2 workers is 8 rounds
     t_par, t_seq = _free_cores(5_000_000 if quick else 20_000_000)
     return [BenchRow("machine check: 2 pure-Python busy loops on 2 local processes (a ratio near 0.5 means 2 "
                      "free cores; near 1, the machine is shared and no speed-up can show)", t_par, "s",
                      "the same 2 loops in-process", t_seq, "informational", None),
-            BenchRow(f"{epochs} caravan epochs × {episodes} episodes (learning + validation) on 2 "
-                     f"local processes (identical results; speed-up {speedup:.2f}×; 1-min load {load:.1f} "
-                     f"on {os.cpu_count()} cores)",
+            BenchRow(f"{epochs} caravan epochs × {episodes} episodes (learning + validation) on 2 local "
+                     f"processes (identical results; speed-up {speedup:.2f}×, at most {bound:.2f}× for "
+                     f"{epochs} equal tasks on 2 workers; 1-min load {load:.1f} on {os.cpu_count()} cores)",
                      t_two, "s", "the same epochs in-process (best of each)", t_one,
                      "≥ 1.6× faster (ratio ≤ 0.625)", speedup >= 1.6)]
 

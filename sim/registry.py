@@ -28,11 +28,13 @@ class RunContext:
         seed: root seed.
         out: folder to write into (the step makes its own subfolder).
         quick: smaller runs (fewer epochs) where the step supports it.
+        written: files the earlier steps of this ``steer demo`` run wrote, in order.
     """
 
     seed: int
     out: Path
     quick: bool = False
+    written: tuple[Path, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -134,10 +134,13 @@ def test_render__demo_step_rerenders_saved_records(tmp_path, learning_record):
     from sim.commands.render import DEMO
     from sim.registry import RunContext
 
-    save_record(tmp_path / "val" / "validation_record.json", "validation", track_scene(),
-                [(f"start {i}: finish", track_run(4, d0=0.1 * i + 0.05)) for i in range(1, 4)], {})
-    (tmp_path / "junk_record.json").write_text("{}")  # not ours: skipped
-    files = DEMO[0].run(RunContext(seed=1, out=tmp_path, quick=True))
+    val = save_record(tmp_path / "val" / "validation_record.json", "validation", track_scene(),
+                      [(f"start {i}: finish", track_run(4, d0=0.1 * i + 0.05)) for i in range(1, 4)], {})
+    junk = tmp_path / "junk_record.json"
+    junk.write_text("{}")  # not a record: skipped
+    save_record(tmp_path / "old" / "validation_record.json", "validation", track_scene(),
+                [("start 1: finish", track_run(4, d0=0.15))], {})  # not written by this run: ignored
+    files = DEMO[0].run(RunContext(seed=1, out=tmp_path, quick=True, written=(learning_record, junk, val)))
     assert sorted(p.name for p in files) == [f"{tmp_path.name}_learn_follow.mp4",
                                              "val_validation_record_sequence.mp4"]
     for p in files:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from sim.commands import command_modules
@@ -27,7 +28,7 @@ def run(args: argparse.Namespace) -> int:
     for step in steps:
         progress.set_description(step.title)
         start = time.perf_counter()
-        files = step.run(ctx)
+        files = step.run(replace(ctx, written=tuple(f for _, done, _ in written for f in done)))
         written.append((step.title, files, time.perf_counter() - start))
         progress.update(1)
     progress.close()

@@ -195,9 +195,10 @@ BENCHMARKS = [Benchmark("render: 300 frames 640×480 to MP4 and GIF", _bench)]
 
 # -- demo --------------------------------------------------------------------------------------
 def _demo(ctx: RunContext) -> list[Path]:
-    """Re-render the records the earlier demo steps saved, with another look (no relearning).
+    """Re-render the records the earlier steps of this demo run saved, with another look.
 
-    Learning records get the follow camera, validation records the one-after-another layout.
+    Only ``ctx.written`` is read (not older files under ``--out``); no relearning. Learning
+    records get the follow camera, validation records the one-after-another layout.
     """
     from learners.errors import InputError
     from sim.record import load_record
@@ -205,8 +206,7 @@ def _demo(ctx: RunContext) -> list[Path]:
     from sim.render.writer import write_video
 
     out = Path(ctx.out) / "render"
-    found = [*Path(ctx.out).rglob("*.json"), *Path(ctx.out).rglob("*.json.gz")]
-    records = sorted(p for p in found if out not in p.parents)
+    records = [p for p in ctx.written if p.name.endswith((".json", ".json.gz")) and out not in p.parents]
     written: list[Path] = []
     done = {"learning": 0, "validation": 0}
     for path in records:

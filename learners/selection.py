@@ -1,9 +1,10 @@
 """Action selection rules for a state's actions (thesis 3.9, 5.6; η-UCB of 2.20 applied per state).
 
 Every rule is a small object with ``.select(agent, state, rng) -> int``; build one with
-:func:`make_rule`. Ties are broken at random. Uniform draws come from a buffer refilled from the
-given generator in blocks (one ``Generator.random()`` call costs about a microsecond, a buffered
-draw some tens of nanoseconds); the same generator gives the same choices.
+:func:`make_rule` (:func:`rule_for` from an experiment's ε and η). Ties are broken at random.
+Uniform draws come from a buffer refilled from the given generator in blocks (one
+``Generator.random()`` call costs about a microsecond, a buffered draw some tens of nanoseconds);
+the same generator gives the same choices.
 """
 
 from __future__ import annotations
@@ -253,3 +254,18 @@ def make_rule(name: str, *, rr: int = 0, **params: Any) -> Any:
     except TypeError:
         raise InputError(f"selection rule {name!r}: unknown parameter in {sorted(params)}") from None
     return RoundRobin(rule, int(rr)) if rr else rule
+
+
+def rule_for(name: str, *, epsilon: float, eta: int) -> Any:
+    """The rule ``name`` with an experiment's parameters: ε for ε-greedy (3.9.1), η for η-UCB (2.20).
+
+    Other rules (UCB of the 5.6 listing, greedy) take neither and keep their defaults.
+
+    Raises:
+        InputError: unknown name, or ε / η out of range.
+    """
+    if name == "egreedy":
+        return make_rule(name, epsilon=epsilon)
+    if name == "eta-ucb":
+        return make_rule(name, eta=eta)
+    return make_rule(name)

@@ -21,7 +21,7 @@ from learners.loop import validate as run_validation
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
 from learners.seeding import child_seeds
-from learners.selection import make_rule
+from learners.selection import rule_for
 from learners.state_convergence import p21_per_state
 from sim.caravan.env import CaravanEnv
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
@@ -46,16 +46,6 @@ def make_env(rig: RigSpec, exp: ExperimentSpec, model: Model | None = None,
     grid = grid_of(exp)
     return CaravanEnv(rig, model=model or exp.model, nudges=exp.actions,
                       max_steps=max_steps or exp.max_steps, describe=lambda o: grid.describe(grid.index(o)))
-
-
-def rule_of(exp: ExperimentSpec, rule: str | None = None):
-    """The selection rule object (ε for ε-greedy, η for η-UCB)."""
-    name = rule or exp.rule
-    if name == "egreedy":
-        return make_rule(name, epsilon=exp.epsilon)
-    if name == "eta-ucb":
-        return make_rule(name, eta=exp.eta)
-    return make_rule(name)
 
 
 @dataclass
@@ -165,7 +155,8 @@ def learn_epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.
     :func:`learn` and :mod:`sim.caravan.tasks` (one epoch per task) both call it.
     """
     grid, acts = grid_of(exp), actions_of(exp)
-    agent = SarsaAgent(grid.n_states, len(acts), rule=rule_of(exp, rule), gamma=exp.gamma)
+    selection = rule_for(rule or exp.rule, epsilon=exp.epsilon, eta=exp.eta)
+    agent = SarsaAgent(grid.n_states, len(acts), rule=selection, gamma=exp.gamma)
     arrivals = np.zeros(grid.n_states, dtype=np.int64)
     start = {"phi": exp.start_phi, "psi": exp.start_psi}
 

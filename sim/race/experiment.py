@@ -19,7 +19,7 @@ from learners.loop import LearningRecord, ValidationRun, train, validate
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
 from learners.seeding import generators
-from learners.selection import make_rule
+from learners.selection import rule_for
 from learners.state_convergence import ConvergenceSummary, p21_per_state, visit_distribution
 from sim.race.env import RaceEnv
 from sim.race.feasibility import Feasibility, feasibility
@@ -74,15 +74,6 @@ def action_set(spec: RaceExperimentSpec) -> ActionSet:
     return ActionSet("Δα", "°", tuple(spec.actions))
 
 
-def selection_rule(spec: RaceExperimentSpec):  # noqa: ANN201 - a learners rule object
-    """The experiment's selection rule (ε-greedy with ε, UCB, η-UCB with η)."""
-    if spec.rule == "egreedy":
-        return make_rule("egreedy", epsilon=spec.epsilon)
-    if spec.rule == "eta-ucb":
-        return make_rule("eta-ucb", eta=spec.eta)
-    return make_rule("ucb")
-
-
 @dataclass
 class Learnt:
     """What one learning run produced."""
@@ -104,7 +95,8 @@ def learn(spec: RaceExperimentSpec, track: Track, seed: int, *, keep: Callable[[
     grid = experiment_grid(spec, track)
     env = env or make_env(spec, track, grid)
     (rng,) = generators(seed, 1)
-    agent = SarsaAgent(grid.n_states, len(spec.actions), rule=selection_rule(spec), gamma=spec.gamma)
+    selection = rule_for(spec.rule, epsilon=spec.epsilon, eta=spec.eta)
+    agent = SarsaAgent(grid.n_states, len(spec.actions), rule=selection, gamma=spec.gamma)
     record = train(env, agent, grid, episodes=spec.episode_count, max_steps=env.max_steps, rng=rng,
                    reset_options=lambda ep: {"record": bool(keep and keep(ep))}, keep=keep,
                    on_episode=on_episode, stop_p21=spec.stop_p21, env_seed=0,

@@ -139,3 +139,8 @@ def table_lines(head: list[str], rows: Iterable[list[str]]) -> list[str]:
     """Lines of a plain Markdown table: the header, its rule, one line per row (cells as given)."""
     return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head),
             *("| " + " | ".join(row) + " |" for row in rows)]
+
+
+def share_text(ok: int, n: int) -> str:
+    """``29/36 (81 %)``: ``ok`` of ``n`` runs and the percentage (``round``, half to even; 0 % if n = 0)."""
+    return f"{ok}/{n} ({round(100 * ok / n) if n else 0} %)"

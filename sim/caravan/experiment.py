@@ -25,6 +25,7 @@ from learners.selection import rule_for
 from learners.state_convergence import p21_per_state
 from sim.caravan.env import CaravanEnv
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
+from sim.report import share_text as share_text  # re-exported: tests call X.share_text
 
 LAST = 20  # episodes at the end of an epoch whose mean length is the acceptance figure
 
@@ -233,11 +234,6 @@ def epoch_survivors(learned: Learned, model: Model | None = None) -> list[int]:
     """Survivors of every epoch's greedy policy validated on ``model`` (default: the experiment's)."""
     rig, exp = learned.rig, learned.exp
     return [survivors(validate(rig, exp, greedy(e.policy), model=model)) for e in learned.epochs]
-
-
-def share_text(ok: int, n: int) -> str:
-    """``29/36 (81 %)``."""
-    return f"{ok}/{n} ({round(100 * ok / n) if n else 0} %)"
 
 
 def symmetry(policy: Policy) -> tuple[int, int, list[tuple[int, int]]]:

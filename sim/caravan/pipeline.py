@@ -21,7 +21,7 @@ from sim.caravan import media, tables
 from sim.caravan.baseline import lqr_policy
 from sim.caravan.env import scene
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec, load_experiment, load_rig
-from sim.report import markdown_grid
+from sim.report import markdown_grid, share_text
 from sim.scenarios import resolve
 from sim.task_store import Runner
 
@@ -66,7 +66,7 @@ class Checked:
 
     def text(self) -> str:
         """``29/36 (81 %)``."""
-        return X.share_text(self.ok, len(self.runs))
+        return share_text(self.ok, len(self.runs))
 
 
 def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], model: Model,

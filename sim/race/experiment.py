@@ -25,6 +25,7 @@ from sim.race.env import RaceEnv
 from sim.race.feasibility import Feasibility, feasibility
 from sim.race.handcrafted import race_grid
 from sim.race.spec import RaceExperimentSpec, load_experiment
+from sim.report import share_text
 from sim.track.track import Track
 
 
@@ -151,8 +152,7 @@ class Validation:
     @property
     def share(self) -> str:
         """``21/25 (84 %)``."""
-        n = len(self.runs)
-        return f"{self.finished}/{n} ({round(100 * self.finished / n)} %)"
+        return share_text(self.finished, len(self.runs))
 
     @property
     def mean_length(self) -> float:

@@ -20,6 +20,7 @@ from learners.policy import Policy
 from sim.caravan import experiment as X
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
 from sim.task_store import Runner
+from sim.validation_arrays import pack_runs, unpack_runs
 
 if TYPE_CHECKING:
     from sim.render.live import LiveLearning
@@ -55,11 +56,7 @@ def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
         "converged_at": r.converged_at, "q": epoch.policy.q, "counts": epoch.policy.counts,
         "p21": epoch.p21, "arrivals": epoch.arrivals}
     for m in models:
-        runs = X.validate(rig, exp, X.greedy(epoch.policy), model=m)
-        out[f"{m}.length"] = [v.length for v in runs]
-        out[f"{m}.reward"] = [v.reward for v in runs]
-        out[f"{m}.outcome"] = [v.outcome for v in runs]
-        out[f"{m}.final_obs"] = np.array([v.final_obs for v in runs])
+        out.update(pack_runs(X.validate(rig, exp, X.greedy(epoch.policy), model=m), f"{m}."))
     return out
 
 
@@ -72,14 +69,6 @@ def _stored_epoch(exp: ExperimentSpec, e: int, d: dict[str, np.ndarray], meta: d
     policy = Policy(X.grid_of(exp), X.actions_of(exp), d["q"], d["counts"],
                     {k: e if k == "epoch" else meta[k] for k in keys})
     return X.Epoch(e, record, policy, d["p21"], d["arrivals"])
-
-
-def _runs(exp: ExperimentSpec, d: dict[str, np.ndarray], model: str) -> list[ValidationRun]:
-    starts = X.starts_of(exp)
-    return [ValidationRun({"phi": s.phi, "psi": s.psi}, int(d[f"{model}.length"][k]),
-                          float(d[f"{model}.reward"][k]), str(d[f"{model}.outcome"][k]),
-                          np.array(d[f"{model}.final_obs"][k], dtype=np.float64))
-            for k, s in enumerate(starts)]
 
 
 def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, rule: str, epochs: int,
@@ -99,4 +88,5 @@ def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, 
     meta = {"task": "caravan", "rig": rig.name, "model": model, "rule": rule, "seed": seed,
             "episodes": episodes, "max_steps": exp.max_steps}
     learned.epochs = [_stored_epoch(exp, e, d, meta) for e, d in enumerate(parts)]
-    return learned, {m: [_runs(exp, d, m) for d in parts] for m in models}
+    starts = [{"phi": s.phi, "psi": s.psi} for s in X.starts_of(exp)]
+    return learned, {m: [unpack_runs(d, starts, f"{m}.") for d in parts] for m in models}

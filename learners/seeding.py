@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 SeedLike = int | np.random.SeedSequence
+DEFAULT_SEED = 2026  # the root seed when none is given (``steer``'s ``--seed`` default)
 
 
 def seed_sequence(seed: SeedLike) -> np.random.SeedSequence:

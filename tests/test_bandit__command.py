@@ -50,7 +50,7 @@ def test_bandit__thesis_values_by_plays():
 
 
 def test_bandit__compare_table_rows(tmp_path):
-    s = bandit.Settings(rules=["egreedy", "greedy"], epochs=5, plays=1000, window=100, jobs=1)
+    s = bandit.Settings(rules=["egreedy", "greedy"], epochs=5, plays=1000, window=100)
     table, files = bandit.compare(s, tmp_path)
     assert [r.thesis for r in table.rows] == [81, None]  # Appendix 0 has ε = 0.1 at T = 1000
     assert table.rows[0].tolerance == 3.0 and table.rows[0].within is not None

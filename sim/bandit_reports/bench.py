@@ -10,8 +10,10 @@ import numpy as np
 
 from learners.bandits.catalog import TABLE_271_RULES
 from learners.bandits.runner import run
-from sim.bandit_reports.compare import DEFAULT_JOBS, Settings, compare
+from sim.bandit_reports.compare import Settings, compare
+from sim.executors import DEFAULT_WORKERS, Processes
 from sim.registry import BenchRow, best_time
+from sim.task_store import Runner
 
 
 def bandit_rows(quick: bool) -> list[BenchRow]:
@@ -35,12 +37,12 @@ def bandit_rows(quick: bool) -> list[BenchRow]:
                              "random-number floor", floor_long))
         with tempfile.TemporaryDirectory() as tmp:
             before = os.times()
-            defaults = Settings(rules=list(TABLE_271_RULES), jobs=DEFAULT_JOBS)
-            took = best_time(lambda: compare(defaults, Path(tmp)), 1)
+            defaults, runner = Settings(rules=list(TABLE_271_RULES)), Runner(Processes(DEFAULT_WORKERS))
+            took = best_time(lambda: compare(defaults, Path(tmp), runner), 1)
             after = os.times()
             cpu = sum(after[:4]) - sum(before[:4])  # this process and its workers
         rows.append(BenchRow(f"steer bandit compare, defaults (6 rules, 1000×10000, table + PNGs; "
-                             f"CPU {cpu:.1f} s, {DEFAULT_JOBS} workers)", took, "s",
+                             f"CPU {cpu:.1f} s, {DEFAULT_WORKERS} workers)", took, "s",
                              target="≤ 20 s wall", ok=took <= 20.0))
     return rows
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from learners.bandits.catalog import RULES, make_rule, thesis_value
 from learners.bandits.runner import BanditResult, run
-from sim.commands import common
+from learners.seeding import DEFAULT_SEED
 from sim.report import ComparisonTable
 from sim.task_store import Runner
 
@@ -30,7 +30,6 @@ MEASURE_NOTE = ("ours: % optimal action averaged over the last {window} plays an
                 "(exploratory choices).")
 SINGLE_RUN_NOTE = ("Each thesis cell is one run of X = 1000 epochs, with a standard error of 1–2 points like "
                    "ours, so an odd cell a little outside ±3 points is expected by chance alone.")
-DEFAULT_JOBS = 2  # this machine's cores
 SMALL_X_NOTE = (" With X below the thesis's 1000 epochs the standard errors grow (see ±), so verdicts are "
                 "indicative only.")
 RC_MISS = "outside: see the RC note below"
@@ -47,9 +46,8 @@ class Settings:
     arms: int = 10
     window: int = 100
     tolerance: float = 3.0
-    seed: int = common.DEFAULT_SEED
+    seed: int = DEFAULT_SEED
     round_robin: int = 0
-    jobs: int = 1  # local worker processes when no runner is given (library callers)
 
 
 
@@ -84,15 +82,11 @@ def _result(d: dict) -> BanditResult:
 
 def run_many(tasks: list[tuple[str, dict[str, float]]], s: Settings, desc: str,
              runner: Runner | None = None) -> list[BanditResult]:
-    """Run (rule, params) tasks on ``runner`` (default: ``s.jobs`` local processes, 1: in-process).
+    """Run (rule, params) tasks on ``runner`` (default: in-process).
 
     Each run is seeded alone, so the results are the same whatever executor runs them.
     """
-    from sim.executors import Processes
-
-    if runner is None:
-        runner = Runner(Processes(s.jobs) if min(s.jobs, len(tasks)) > 1 else None)
-    return [_result(d) for d in runner.map(rule_task, [(n, p, s) for n, p in tasks], desc=desc)]
+    return [_result(d) for d in (runner or Runner()).map(rule_task, [(n, p, s) for n, p in tasks], desc=desc)]
 
 
 def row(table: ComparisonTable, name: str, params: dict[str, float], result: BanditResult,

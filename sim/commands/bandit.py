@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 from learners.bandits.catalog import RULES, TABLE_271_RULES, parse_rules
-from sim.bandit_reports.compare import DEFAULT_JOBS, Settings, compare, sutton_barto_check
+from sim.bandit_reports.compare import Settings, compare, sutton_barto_check
 from sim.bandit_reports.sweep import sweep
 from sim.commands import common
 from sim.commands.common import (
@@ -26,10 +26,10 @@ from sim.commands.common import (
     unit_interval,
     wrote,
 )
-from sim.executors import add_executor_options
+from sim.executors import Processes, add_executor_options
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
-from sim.task_store import command_runner
+from sim.task_store import Runner, command_runner
 
 
 def settings_from(args: argparse.Namespace) -> Settings:
@@ -133,15 +133,19 @@ def register(sub: argparse._SubParsersAction) -> None:
 # --- steer reproduce, steer bench, steer demo ------------------------------------------------------
 
 
+def _local_runner() -> Runner:
+    """Reproductions, benchmarks and the demo: local worker processes (they take no --executor)."""
+    return Runner(Processes())
+
+
 def _repro_compare(ctx: RunContext) -> list[ComparisonTable]:
-    s = Settings(rules=list(TABLE_271_RULES), epochs=200 if ctx.quick else 1000, seed=ctx.seed,
-                 jobs=DEFAULT_JOBS)
-    return [compare(s, ctx.out / "bandit-compare")[0]]
+    s = Settings(rules=list(TABLE_271_RULES), epochs=200 if ctx.quick else 1000, seed=ctx.seed)
+    return [compare(s, ctx.out / "bandit-compare", _local_runner())[0]]
 
 
 def _repro_sweep(ctx: RunContext) -> list[ComparisonTable]:
-    s = Settings(rules=[], epochs=200 if ctx.quick else 1000, plays=1000, seed=ctx.seed, jobs=DEFAULT_JOBS)
-    return sweep(s, ctx.out / "bandit-sweep", list(TABLE_271_RULES))[0]
+    s = Settings(rules=[], epochs=200 if ctx.quick else 1000, plays=1000, seed=ctx.seed)
+    return sweep(s, ctx.out / "bandit-sweep", list(TABLE_271_RULES), _local_runner())[0]
 
 REPRODUCTIONS = [
     Reproduction("Table 2.7.1 and Figure 2.7.1: selection rules at their best parameters", _repro_compare,
@@ -162,9 +166,8 @@ BENCHMARKS = [Benchmark("bandit testbed (thesis 2.1)", _bench)]
 
 
 def _demo(ctx: RunContext) -> list[Path]:
-    s = Settings(rules=list(TABLE_271_RULES), epochs=100 if ctx.quick else 1000, seed=ctx.seed,
-                 jobs=DEFAULT_JOBS)
-    return compare(s, ctx.out / "bandit-compare")[1]
+    s = Settings(rules=list(TABLE_271_RULES), epochs=100 if ctx.quick else 1000, seed=ctx.seed)
+    return compare(s, ctx.out / "bandit-compare", _local_runner())[1]
 
 
 DEMO = [DemoStep(10, "bandit comparison (Table 2.7.1, Figure 2.7.1)", _demo)]

@@ -9,7 +9,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import NoReturn
 
-DEFAULT_SEED = 2026
+from learners.seeding import DEFAULT_SEED  # the --seed default (also importable from here)
+
 MEDIA = Path("media")
 
 

@@ -1,8 +1,9 @@
-"""Progress bars for long runs (tqdm on stderr; silent when stderr is not a terminal)."""
+"""Progress bars (tqdm on stderr; silent when stderr is not a terminal) and one-line notices."""
 
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Iterable, Iterator
 from typing import TypeVar
 
@@ -24,3 +25,8 @@ def progress(iterable: Iterable[T], *, total: int | None = None, desc: str = "")
 def bar(total: int, desc: str = "") -> tqdm:
     """A manual progress bar: call ``.update(n)`` and ``.close()``."""
     return tqdm(total=total, desc=desc, leave=False, disable=_disabled())
+
+
+def warn(text: str) -> None:
+    """Print a one-line notice to stderr."""
+    print(text, file=sys.stderr, flush=True)

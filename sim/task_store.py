@@ -79,7 +79,7 @@ class TaskStore:
                                  f"({what}); rerun with the same settings, or without --resume")
             return
         if resume:
-            from sim.commands.common import warn
+            from sim.progress import warn
 
             warn(f"--resume: no kept tasks in {self.folder}; running every task")
         if self.folder.exists():
@@ -158,7 +158,7 @@ class Runner:
         except WorkerDied as error:
             raise RunStopped(self._stopped(str(error), len(results), n)) from None
         except KeyboardInterrupt:
-            from sim.commands.common import warn
+            from sim.progress import warn
 
             warn(self._stopped("interrupted", len(results), n))
             if self.store is None:

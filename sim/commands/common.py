@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import NoReturn
 
 from learners.seeding import DEFAULT_SEED  # the --seed default (also importable from here)
+from sim.progress import warn  # noqa: F401 - commands import it from here
 
 MEDIA = Path("media")
 
@@ -84,11 +84,6 @@ finite_float = _checked(float, lambda v: math.isfinite(v), "a finite number")
 def say(text: str = "") -> None:
     """Print to stdout (the command's report)."""
     print(text, flush=True)
-
-
-def warn(text: str) -> None:
-    """Print a one-line notice to stderr."""
-    print(text, file=sys.stderr, flush=True)
 
 
 def wrote(paths: list[Path]) -> None:

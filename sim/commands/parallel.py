@@ -59,7 +59,7 @@ def _bench(quick: bool) -> list[BenchRow]:
     epochs, episodes = (4, 20) if quick else (EPOCHS, EPISODES)
     load = os.getloadavg()[0]
     one, two = [], []
-    for _ in range(1 if quick else 2):  # interleaved, best of each: the machine's load drifts
+    for _ in range(1 if quick else 3):  # interleaved, best of each: the machine's speed drifts
         t, a = _timed(InProcess(), epochs, episodes)
         one.append(t)
         t, b = _timed(Processes(2), epochs, episodes)
@@ -74,8 +74,8 @@ def _bench(quick: bool) -> list[BenchRow]:
                      "free cores; near 1, the machine is shared and no speed-up can show)", t_par, "s",
                      "the same 2 loops in-process", t_seq, "informational", None),
             BenchRow(f"{epochs} caravan epochs × {episodes} episodes (learning + validation) on 2 local "
-                     f"processes (identical results; speed-up {speedup:.2f}×, at most {bound:.2f}× for "
-                     f"{epochs} equal tasks on 2 workers; 1-min load {load:.1f} on {os.cpu_count()} cores)",
+                     f"processes (identical results; speed-up {speedup:.2f}×; {epochs} equal tasks on 2 "
+                     f"workers would give {bound:.2f}×; 1-min load {load:.1f} on {os.cpu_count()} cores)",
                      t_two, "s", "the same epochs in-process (best of each)", t_one,
                      "≥ 1.6× faster (ratio ≤ 0.625)", speedup >= 1.6)]
 

@@ -17,6 +17,7 @@ COMMANDS = {
     "sweep": ["bandit", "sweep", "--epochs", "8", "--plays", "60", "--window", "10", "--rules", "ucb,rc"],
     "caravan": ["caravan", "learn", "--epochs", "3", "--episodes", "8", "--no-films"],
     "race": ["race", "learn", "thesis", "--episodes", "15", "--video", "none"],
+    "transfer": ["caravan", "transfer", "--epochs", "2"],
 }
 
 

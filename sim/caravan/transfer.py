@@ -14,28 +14,32 @@ from sim import atomic
 from sim.caravan import experiment as X
 from sim.caravan.pipeline import setup, spread
 from sim.caravan.spec import Model
+from sim.caravan.tasks import learn_epochs
 from sim.report import markdown_grid
+from sim.task_store import Runner
 
 MODELS: tuple[Model, ...] = ("physics", "kinematic")
 
 
 def shares(experiment: str, rig_name: str | None, *, seed: int, rule: str | None = None,
-           epochs: int | None = None) -> dict[tuple[str, str], list[int]]:
-    """(learnt on, validated on) → survivors per epoch."""
+           epochs: int | None = None, runner: Runner | None = None) -> dict[tuple[str, str], list[int]]:
+    """(learnt on, validated on) → survivors per epoch; the epochs of each model run as tasks."""
     rig, exp = setup(experiment, rig_name)
     out: dict[tuple[str, str], list[int]] = {}
     for learn_on in MODELS:
-        learned = X.learn(rig, exp, seed=seed, model=learn_on, rule=rule, epochs=epochs)
+        _, runs = learn_epochs(rig, exp, seed=seed, model=learn_on, rule=rule or exp.rule,
+                               epochs=epochs or exp.epochs, episodes=exp.episodes, models=MODELS,
+                               runner=runner)
         for check_on in MODELS:
-            out[learn_on, check_on] = X.epoch_survivors(learned, check_on)
+            out[learn_on, check_on] = [X.survivors(r) for r in runs[check_on]]
     return out
 
 
 def run(experiment: str, rig_name: str | None, *, seed: int, out_dir: Path, rule: str | None = None,
-        epochs: int | None = None) -> str:
+        epochs: int | None = None, runner: Runner | None = None) -> str:
     """Learn on each model, validate on both, write ``transfer.md``; return its text."""
     rig, exp = setup(experiment, rig_name)
-    table = shares(experiment, rig_name, seed=seed, rule=rule, epochs=epochs)
+    table = shares(experiment, rig_name, seed=seed, rule=rule, epochs=epochs, runner=runner)
     n = len(X.starts_of(exp))
     cells = [[f"{spread(table[a, b])} of {n}" for b in MODELS] for a in MODELS]
     text = markdown_grid(f"Transfer: validation survivors per epoch ({rule or exp.rule}, seed {seed}, "

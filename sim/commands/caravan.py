@@ -101,11 +101,13 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_transfer(args: argparse.Namespace) -> int:
     """Learn on each model and validate every epoch's policy on both."""
     from sim.caravan import transfer
+    from sim.task_store import command_runner
 
-    text = transfer.run(args.experiment, args.rig, seed=args.seed, rule=args.rule, epochs=args.epochs,
-                        out_dir=args.out)
+    with command_runner(args, "caravan transfer") as runner:
+        text = transfer.run(args.experiment, args.rig, seed=args.seed, rule=args.rule, epochs=args.epochs,
+                            out_dir=args.out, runner=runner)
     common.say(text)
-    common.wrote([args.out / "transfer.md"])
+    common.wrote([args.out / "transfer.md", args.out / "run.json"])
     return 0
 
 
@@ -158,6 +160,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule")
     p.add_argument("--epochs", type=common.positive_int, default=None, help="epochs per model")
     common.add_run_options(p, "caravan-transfer")
+    add_executor_options(p)
 
 
 def _reproduce(ctx):

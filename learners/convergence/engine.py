@@ -25,6 +25,7 @@ from learners.seeding import SeedLike, generators
 Variances = Literal["population", "sample"]
 EpochSeeds = SeedLike | Sequence[np.random.SeedSequence]
 _BLOCK = 256
+_LIMIT = 1e50  # largest |mean| and standard deviation (and 1/smallest) accepted
 
 
 @dataclass(frozen=True)
@@ -43,6 +44,12 @@ class BanditSetting:
             raise InputError(f"--means: must be finite, got {list(self.means)}")
         if not all(np.isfinite(s) and s > 0 for s in self.sds):
             raise InputError(f"--sds: every standard deviation must be > 0, got {list(self.sds)}")
+        # squares and differences of these enter P21 (2.10.2) and k* (2.19.6): keep them finite
+        if not all(abs(m) <= _LIMIT for m in self.means):
+            raise InputError(f"--means: each |mean| must be ≤ {_LIMIT:g}, got {list(self.means)}")
+        if not all(1 / _LIMIT <= s <= _LIMIT for s in self.sds):
+            raise InputError(f"--sds: each standard deviation must be in [{1 / _LIMIT:g}, {_LIMIT:g}], "
+                             f"got {list(self.sds)}")
 
     @classmethod
     def of(cls, means: Sequence[float], sds: Sequence[float]) -> BanditSetting:

@@ -53,8 +53,12 @@ def optimal_sample(delta_q: float, v1: float, v2: float, delta: float = 0.05) ->
     if not (v1 > 0 and v2 > 0):
         raise InputError(f"variances must be > 0, got V(1)={v1}, V(2)={v2}")
     c = c_value(delta_q, delta)
-    k1 = (v1 + math.sqrt(v1 * v2)) / c
-    return OptimalSample(k1=k1, k2=math.sqrt(v2 / v1) * k1, c=c)
+    k1 = (v1 + math.sqrt(v1) * math.sqrt(v2)) / c if c > 0 else math.inf
+    k2 = math.sqrt(v2 / v1) * k1
+    if not (math.isfinite(k1) and math.isfinite(k2)):
+        raise InputError(f"k* (2.19.6): ΔQ = {delta_q:g} is too small for V(1) = {v1:g}, V(2) = {v2:g} "
+                         "(the optimal sample is not a finite number)")
+    return OptimalSample(k1=k1, k2=k2, c=c)
 
 
 def optimal_for_means(means: list[float], variances: list[float], delta: float = 0.05) -> OptimalSample:

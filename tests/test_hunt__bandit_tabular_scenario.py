@@ -31,3 +31,11 @@ def test_hunt__extreme_numbers_one_line_exit_2(argv, capsys, tmp_path):
     one_line_error(capsys)
 
 
+
+@pytest.mark.parametrize("sd", [1e-4, 1e-8, 1e-50])
+def test_hunt__pmsmmpm_thesis_range_narrow_sample_means(sd):
+    """[-8, 8] holds all the mass of N(0.5σ, σ) and N(0, σ): the thesis-range value equals the whole line."""
+    from learners.convergence.pmsmmpm import pmsmmpm
+
+    whole = pmsmmpm([0.5 * sd, 0.0], [sd, sd])
+    assert pmsmmpm([0.5 * sd, 0.0], [sd, sd], bounds=(-8.0, 8.0)) == pytest.approx(whole, abs=1e-9)

@@ -24,6 +24,7 @@ from learners.errors import InputError
 
 _SQRT2 = math.sqrt(2.0)
 _INV_SQRT2PI = 1.0 / math.sqrt(2.0 * math.pi)
+_U_MAX = 40.0  # φ(40) ≈ 1e-348: zero in double precision
 
 
 def _cdf(x: float) -> float:
@@ -75,8 +76,9 @@ def pmsmmpm(means: Sequence[float], sds: Sequence[float], *,
             lower = max(lower, (ma - m1) / s1)
     if bounds is not None:
         lo_z, hi_z = bounds
-        lower = max(lower, (lo_z - m1) / s1)
-        upper = (hi_z - m1) / s1
+        # φ(u) underflows to 0 beyond |u| = _U_MAX: clip there, or quad misses the peak of a narrow σ(1)
+        lower = max(lower, (lo_z - m1) / s1, -_U_MAX)
+        upper = min((hi_z - m1) / s1, _U_MAX)
     else:
         upper = math.inf
     if lower >= upper:

@@ -43,7 +43,8 @@ def test_hunt__pmsmmpm_thesis_range_narrow_sample_means(sd):
 
 def test_hunt__trace_when_no_epoch_stops(capsys, tmp_path):
     """δ so small that no epoch of the 200-epoch spread stops: the table says so, no IndexError."""
-    argv = ["bandit", "trace", "--means", "1", "0.99", "--delta", "1e-9", "--horizon", "20"]
+    argv = ["bandit", "trace", "--means", "1", "0.99", "--sds", "1", "1", "--delta", "1e-9",
+            "--horizon", "20"]
     assert run([*argv, "--out", str(tmp_path)]) == 0
     text = (tmp_path / "trace.md").read_text()
     assert "no epoch stopped" in text

@@ -48,3 +48,14 @@ def test_hunt__trace_when_no_epoch_stops(capsys, tmp_path):
     assert run([*argv, "--out", str(tmp_path)]) == 0
     text = (tmp_path / "trace.md").read_text()
     assert "no epoch stopped" in text
+
+
+def test_hunt__kpath_unreached_is_not_zero_plays(capsys, tmp_path):
+    """With T too short to reach P21 ≥ 1 − δ, the one-path table must not report 0 plays."""
+    assert run(["bandit", "kpath", "--horizon", "10", "--out", str(tmp_path)]) == 0
+    rows = [line for line in (tmp_path / "kpath.md").read_text().splitlines() if "one seeded path" in line]
+    assert len(rows) == 4
+    for row in rows:
+        cells = [c.strip() for c in row.split("|")]
+        assert cells[4] == "not reached by T = 10", row
+

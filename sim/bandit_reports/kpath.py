@@ -58,10 +58,12 @@ def path_table(setting: BanditSetting, seed: int, rr: int, eta: int, delta: floa
                         variances=kind)
             stop = kp.t_reach or horizon
             ref = thesis.FIG_2_20_PATHS[kind]["ucb" if e == 0 else "eta4"] if e in (0, 4) else None
-            table.add(label, f"{kind} ({fig})", sum(ref) if ref else None, kp.t_reach,
+            ours = kp.t_reach or f"not reached by T = {horizon}"
+            table.add(label, f"{kind} ({fig})", sum(ref) if ref else None, ours,
                       note=f"ours at (k1, k2) = ({kp.k[stop - 1, a1]}, {kp.k[stop - 1, a2]})"
                       + (f", thesis {ref}" if ref else "") + "; one seeded path")
-            lines.append((f"{label} (P21 ≥ {1 - delta:g} at t = {kp.t_reach})",
+            when = f"at t = {kp.t_reach}" if kp.t_reach else f"not by T = {horizon}"
+            lines.append((f"{label} (P21 ≥ {1 - delta:g} {when})",
                           kp.k[:stop, a1], kp.k[:stop, a2]))
         v = setting.variances
         paths.append(figs.p21_contour(setting.means[a1] - setting.means[a2], v[a1], v[a2],

@@ -133,6 +133,8 @@ class Policy:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise InputError(f"{path}: cannot read policy ({exc.strerror})") from None
+        except UnicodeDecodeError:
+            raise InputError(f"{path}: not a policy JSON file (not UTF-8 text; gzip or binary?)") from None
         try:
             d = json.loads(text, parse_constant=_reject_constant)
         except ValueError as exc:

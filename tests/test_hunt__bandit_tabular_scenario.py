@@ -59,3 +59,11 @@ def test_hunt__kpath_unreached_is_not_zero_plays(capsys, tmp_path):
         cells = [c.strip() for c in row.split("|")]
         assert cells[4] == "not reached by T = 10", row
 
+
+@pytest.mark.parametrize("command", [["policy", "show"], ["policy", "decide"]])
+def test_hunt__policy_file_not_utf8(command, capsys, tmp_path):
+    path = tmp_path / "policy.json.gz"
+    path.write_bytes(b"\x1f\x8b\x08\x00 not text")
+    values = ["0.1", "1"] if command[1] == "decide" else []
+    assert run([*command, str(path), *values]) == 2
+    assert "policy.json.gz" in one_line_error(capsys)

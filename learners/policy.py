@@ -75,8 +75,14 @@ class Policy:
         return tied / np.count_nonzero(tied)
 
     def expected_action(self, state: int) -> float:
-        """Σ_a π*(s, a)·value(a), the deterministic control of the 5.6 listing."""
-        return float(np.dot(self.stochastic(state), np.asarray(self.actions.values)))
+        """Σ_a π*(s, a)·value(a), the deterministic control of the 5.6 listing.
+
+        Summed as the runner does (tied values, then ÷ n), so both give the same float.
+        """
+        row = self._rows[state]
+        best = max(row)
+        tied = [float(self.actions.values[i]) for i, q in enumerate(row) if q == best]
+        return sum(tied) / len(tied)
 
     def act(self, values: Any, *, expected: bool = False) -> float:
         """Action value for raw state variables ``values`` (greedy, lowest index on ties; or expected)."""

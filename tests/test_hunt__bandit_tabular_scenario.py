@@ -1,7 +1,11 @@
 """Bug hunt: bandit, tabular, policy and scenario commands on edge input (one-line errors, exit 2)."""
 
+import numpy as np
 import pytest
 
+from learners.aggregation import ActionSet, Axis, Grid
+from learners.policy import Policy
+from learners.policy_runner import PolicyRunner
 from sim.commands.main import main
 
 
@@ -60,6 +64,14 @@ def test_hunt__kpath_unreached_is_not_zero_plays(capsys, tmp_path):
         assert cells[4] == "not reached by T = 10", row
 
 
+def _policy(tmp_path, actions=(-10.0, 0.0, 10.0)):
+    grid = Grid([Axis("d", "m", (0.0, 0.25, 0.5)), Axis("v", "m/s", (float("-inf"), 0.0, float("inf")))])
+    q = np.zeros((4, len(actions)))
+    q[1, -1] = 1.0
+    return Policy(grid, ActionSet("Δα", "°", actions), q, np.ones(q.shape, dtype=np.int64)).save(
+        tmp_path / "policy.json")
+
+
 @pytest.mark.parametrize("command", [["policy", "show"], ["policy", "decide"]])
 def test_hunt__policy_file_not_utf8(command, capsys, tmp_path):
     path = tmp_path / "policy.json.gz"
@@ -67,3 +79,12 @@ def test_hunt__policy_file_not_utf8(command, capsys, tmp_path):
     values = ["0.1", "1"] if command[1] == "decide" else []
     assert run([*command, str(path), *values]) == 2
     assert "policy.json.gz" in one_line_error(capsys)
+
+
+def test_hunt__expected_action_matches_runner(tmp_path):
+    """Policy.expected_action and the runner's expected value agree exactly (−10, 0, 10 tied → 0)."""
+    pol = Policy.load(_policy(tmp_path))
+    runner = PolicyRunner(tmp_path / "policy.json", expected=True)
+    for s, raw in enumerate(([0.1, -1.0], [0.1, 1.0], [0.3, -1.0], [0.3, 1.0])):
+        assert pol.expected_action(s) == runner.decide(raw)
+    assert pol.expected_action(0) == 0.0

@@ -88,3 +88,17 @@ def test_hunt__expected_action_matches_runner(tmp_path):
     for s, raw in enumerate(([0.1, -1.0], [0.1, 1.0], [0.3, -1.0], [0.3, 1.0])):
         assert pol.expected_action(s) == runner.decide(raw)
     assert pol.expected_action(0) == 0.0
+
+
+@pytest.mark.parametrize("command", [["scenario", "preview", "thesis"], ["scenario", "reference"]])
+@pytest.mark.parametrize("where", ["folder", "under_a_file"])
+def test_hunt__scenario_output_not_writable(command, where, capsys, tmp_path):
+    """-o naming a folder, or a path under a plain file: one-line error, exit 2, nothing written."""
+    (tmp_path / "file").write_text("keep")
+    (tmp_path / "out.png").mkdir()
+    target = tmp_path / "out.png" if where == "folder" else tmp_path / "file" / "out.png"
+    assert run([*command, "-o", str(target)]) == 2
+    assert "--output" in one_line_error(capsys)
+    assert (tmp_path / "file").read_text() == "keep"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "out.png"]
+    assert not any((tmp_path / "out.png").iterdir())

@@ -7,6 +7,8 @@ key, or its folder (``tracks/``, ``rigs/``, ``experiments/``); see :mod:`sim.sce
 from __future__ import annotations
 
 import argparse
+import contextlib
+from collections.abc import Iterator
 from pathlib import Path
 
 from learners.errors import InputError
@@ -149,19 +151,36 @@ def run_preview(args: argparse.Namespace) -> int:
         if not refs:
             raise InputError(f"{checked.path}: names no track or rig to preview")
         checked = load_checked(str(refs[0][1]))
-    out = args.output or MEDIA / "scenario" / f"{Path(args.file).stem}.png"
+    out = output_file(args.output or MEDIA / "scenario" / f"{Path(args.file).stem}.png")
     if out.suffix.lower() != ".png":
         raise InputError(f"--output: must end in .png, got {out}")
     from sim.figures.preview import rig_preview, track_preview
 
-    if checked.kind == "track":
-        path = track_preview(checked.spec.build(), out)
-    elif checked.kind == "rig":
-        path = rig_preview(checked.spec, out)
-    else:
+    if checked.kind not in ("track", "rig"):
         raise InputError(f"{checked.path}: no preview for kind {checked.kind}")
+    with writing(out):
+        if checked.kind == "track":
+            path = track_preview(checked.spec.build(), out)
+        else:
+            path = rig_preview(checked.spec, out)
     wrote([path])
     return 0
+
+
+def output_file(path: Path) -> Path:
+    """``--output`` must name a file: an existing folder there is a one-line error."""
+    if path.is_dir():
+        raise InputError(f"--output: {path} is a folder; give a file name")
+    return path
+
+
+@contextlib.contextmanager
+def writing(path: Path) -> Iterator[None]:
+    """Turn an OS error while writing ``path`` (a parent that is a file, no permission) into one line."""
+    try:
+        yield
+    except OSError as error:
+        raise InputError(f"--output: cannot write {path} ({error.strerror or error})") from None
 
 
 def reference_page() -> str:
@@ -180,7 +199,7 @@ def run_reference(args: argparse.Namespace) -> int:
     from sim.atomic import write_text
     from sim.scenarios import shipped_dir
 
-    target = args.output or shipped_dir() / "README.md"
+    target = output_file(args.output or shipped_dir() / "README.md")
     page = reference_page()
     if args.check:
         current = target.read_text(encoding="utf-8") if target.is_file() else ""
@@ -189,7 +208,8 @@ def run_reference(args: argparse.Namespace) -> int:
             return 2
         say(f"{target}: up to date")
         return 0
-    write_text(target, page)
+    with writing(target):
+        write_text(target, page)
     wrote([target])
     return 0
 

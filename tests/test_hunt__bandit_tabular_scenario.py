@@ -102,3 +102,14 @@ def test_hunt__scenario_output_not_writable(command, where, capsys, tmp_path):
     assert (tmp_path / "file").read_text() == "keep"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "out.png"]
     assert not any((tmp_path / "out.png").iterdir())
+
+
+@pytest.mark.parametrize("argv", [
+    ["bandit", "stop", "--sds", "1", "1", "--epochs", "2", "--horizon", "30"],
+    ["bandit", "stop", "--means", "1", "0", "--table", "2.16.1", "--epochs", "2", "--horizon", "30"],
+])
+def test_hunt__stop_ignored_options_are_errors(argv, capsys, tmp_path):
+    """--sds without --means, and --table with --means, were silently ignored."""
+    assert run([*argv, "--out", str(tmp_path / "out")]) == 2
+    one_line_error(capsys)
+    assert not (tmp_path / "out").exists()

@@ -11,6 +11,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from learners.errors import InputError
 from sim.bandit_reports.kpath import contour_2_19_1, epochs_table, fig_2_20_report, kstar_table, path_table
 from sim.bandit_reports.pmsmmpm import pmsmmpm_table, sharma_table, table_2_11_1, trace_report
 from sim.bandit_reports.stop_tables import stop_report
@@ -53,6 +54,10 @@ def cmd_pmsmmpm(args: argparse.Namespace) -> int:
 def cmd_stop(args: argparse.Namespace) -> int:
     """Reproduce Tables 2.15.1–2.17.3 and Figure 2.15.1."""
     out = Path(args.out)
+    if args.means is None and args.sds is not None:
+        raise InputError("--sds: only with --means (the thesis tables use their own variances)")
+    if args.means is not None and args.table != "all":
+        raise InputError("--table: not with --means (--means replaces the thesis tables)")
     with command_runner(args, "bandit stop") as runner:
         if args.means is not None:
             tables = [custom_stop(args.means, args.sds, args.rr, args.epochs, args.seed, args.delta,

@@ -113,3 +113,14 @@ def test_hunt__stop_ignored_options_are_errors(argv, capsys, tmp_path):
     assert run([*argv, "--out", str(tmp_path / "out")]) == 2
     one_line_error(capsys)
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("option", [
+    ["--speed", "1e308"], ["--dt", "1e-300", "--width", "1e300", "--model", "exact"],
+    ["--nd", "1" + "0" * 400],
+    ["--nv", "100000000000"],
+])
+def test_hunt__self_transition_extreme_scales(option, capsys):
+    """NaN cells, ZeroDivisionError, OverflowError or a 745 GiB allocation before: now exit 2, one line."""
+    assert run(["tabular", "self-transition", *option]) == 2
+    one_line_error(capsys)

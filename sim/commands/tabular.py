@@ -72,6 +72,11 @@ def cmd_self_transition(args: argparse.Namespace) -> int:
     return 0
 
 
+# (5.4.5)-(5.4.6) overflow or divide by zero for extreme scales (e.g. V = 1e308): keep them physical
+_scale = common._checked(float, lambda v: 1e-6 <= v <= 1e6, "in [1e-6, 1e6]")
+_cells = common._checked(int, lambda v: 1 <= v <= 10_000, "an integer in [1, 10000]")
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add ``steer policy show|decide`` and ``steer tabular self-transition``."""
     g = common.group(sub, "policy", "learnt policy files (versioned JSON)")
@@ -87,11 +92,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     g = common.group(sub, "tabular", "tabular learner tools (thesis 3–5)")
     p = common.subcommand(g, "self-transition", "P[S' = S | S, Δα] of the racing aggregation (5.4.7)",
                           cmd_self_transition)
-    p.add_argument("--dt", type=common.positive_float, default=0.1, help="decision step Δt [s]")
-    p.add_argument("--speed", type=common.positive_float, default=1.0, help="car speed V [m/s]")
-    p.add_argument("--width", type=common.positive_float, default=0.5, help="track width W [m]")
-    p.add_argument("--nd", type=common.positive_int, default=3, help="cells of d across the track Nd")
-    p.add_argument("--nv", type=common.positive_int, default=5, help="cells of v over [-V, V] Nv")
+    p.add_argument("--dt", type=_scale, default=0.1, help="decision step Δt, in [1e-6, 1e6] [s]")
+    p.add_argument("--speed", type=_scale, default=1.0, help="car speed V, in [1e-6, 1e6] [m/s]")
+    p.add_argument("--width", type=_scale, default=0.5, help="track width W, in [1e-6, 1e6] [m]")
+    p.add_argument("--nd", type=_cells, default=3, help="cells of d across the track Nd, 1 to 10000 [cells]")
+    p.add_argument("--nv", type=_cells, default=5, help="cells of v over [-V, V] Nv, 1 to 10000 [cells]")
     p.add_argument("--delta-alpha", type=common.finite_float, nargs="+", default=[-30.0, -10.0, 10.0, 30.0],
                    help="heading changes Δα per step [°]")
     p.add_argument("--model", choices=("thesis", "exact"), default="thesis",

@@ -6,6 +6,7 @@ import argparse
 import math
 from pathlib import Path
 
+from learners.errors import InputError
 from sim import atomic
 from sim.commands import command_modules
 from sim.commands.common import MEDIA, say, subcommand
@@ -37,6 +38,9 @@ def run(args: argparse.Namespace) -> int:
     """Run the selected benchmarks, print and save the table."""
     rows: list[BenchRow] = []
     benches = [b for b in all_benchmarks() if not args.only or args.only in b.name]
+    if not benches:  # an empty table must not replace the last BENCH.md
+        names = "; ".join(b.name for b in all_benchmarks())
+        raise InputError(f"--only {args.only!r}: no benchmark name contains it (names: {names})")
     for bench in benches:
         say(f"… {bench.name}")
         rows.extend(bench.run(args.quick))

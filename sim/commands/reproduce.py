@@ -6,6 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
+from learners.errors import InputError
 from sim import atomic
 from sim.commands import command_modules
 from sim.commands.common import MEDIA, add_run_options, say, subcommand
@@ -37,10 +38,12 @@ def report_markdown(sections: list[tuple[Reproduction, list[ComparisonTable], fl
 def run(args: argparse.Namespace) -> int:
     """Run the selected reproductions and write the report."""
     ctx = RunContext(seed=args.seed, out=Path(args.out), quick=args.quick)
+    chosen = [rep for rep in all_reproductions() if not args.only or args.only in rep.key]
+    if not chosen:  # an empty report must not replace the last one
+        keys = "; ".join(rep.key for rep in all_reproductions())
+        raise InputError(f"--only {args.only!r}: no reproduction key contains it (keys: {keys})")
     sections = []
-    for rep in all_reproductions():
-        if args.only and args.only not in rep.key:
-            continue
+    for rep in chosen:
         say(f"… {rep.key}")
         start = time.perf_counter()
         tables = rep.run(ctx)

@@ -30,9 +30,14 @@ class Written:
 def check_path(path: str | Path) -> Path:
     """The path if its extension is a supported animation format, else InputError."""
     target = Path(path)
+    if target.is_dir():
+        raise InputError(f"{target}: is a folder; give the output file, e.g. {target / 'film.mp4'}")
     if target.suffix.lower() not in FORMATS:
         raise InputError(f"{target}: unsupported animation format {target.suffix or '(none)'!r}; "
                          f"use one of {', '.join(FORMATS)}")
+    blocker = next((p for p in target.parents if p.exists()), None)
+    if blocker is not None and not blocker.is_dir():
+        raise InputError(f"{target}: cannot write it, {blocker} is a file, not a folder")
     return target
 
 

@@ -124,3 +124,20 @@ def test_hunt__self_transition_extreme_scales(option, capsys):
     """NaN cells, ZeroDivisionError, OverflowError or a 745 GiB allocation before: now exit 2, one line."""
     assert run(["tabular", "self-transition", *option]) == 2
     one_line_error(capsys)
+
+
+@pytest.mark.parametrize("argv", [
+    ["bandit", "compare", "--rules", "greedy", "--plays", "10", "--epochs", "1000000000000"],
+    ["bandit", "compare", "--rules", "greedy", "--epochs", "2", "--plays", "1000000000000"],
+    ["bandit", "compare", "--rules", "greedy", "--epochs", "2", "--plays", "10", "--arms", "1000000000000"],
+    ["bandit", "sweep", "--rules", "ucb", "--plays", "10", "--epochs", "1000000000000"],
+    ["bandit", "stop", "--means", "1", "0", "--epochs", "1000000000000", "--horizon", "30"],
+    ["bandit", "stop", "--means", "1", "0", "--epochs", "2", "--horizon", "1000000000000"],
+    ["bandit", "trace", "--horizon", "1000000000000"],
+    ["bandit", "kpath", "--horizon", "1000000000000"],
+    ["bandit", "kpath", "--horizon", "20", "--epochs", "1000000000000"],
+])
+def test_hunt__huge_run_sizes_one_line_exit_2(argv, capsys, tmp_path):
+    """MemoryError tracebacks (or a spawn of 10¹² seed sequences) before: now a one-line error."""
+    assert run([*argv, "--out", str(tmp_path)]) == 2
+    one_line_error(capsys)

@@ -14,9 +14,12 @@ import numpy as np
 
 from learners.bandits.rule import Rule
 from learners.bandits.testbed import Testbed, check_count
+from learners.errors import InputError
 from learners.seeding import SeedLike, generators
 
 CHUNK = 100  # plays per block of random draws
+MAX_PLAYS = 10_000_000  # T: three (T,) float arrays
+MAX_CELLS = 10_000_000  # X·A: each (A, X) array of the lockstep run is 80 MB at this size
 
 
 @dataclass(frozen=True)
@@ -71,6 +74,11 @@ def _setup(rule: Rule, epochs: int, plays: int, arms: int, seed: SeedLike, windo
     check_count("epochs", epochs)
     check_count("plays", plays)
     check_count("window", window)
+    if plays > MAX_PLAYS:
+        raise InputError(f"--plays: at most {MAX_PLAYS} (the run keeps per-play arrays), got {plays}")
+    if epochs * max(int(arms), 1) > MAX_CELLS:
+        raise InputError(f"--epochs × --arms: at most {MAX_CELLS} (X × A arrays in memory), "
+                         f"got {epochs} × {arms}")
     problem, strategy = generators(seed, 2)
     bed = Testbed(arms, epochs, problem)
     return bed, _blocks(bed, strategy, rule.uniforms, plays), min(window, plays)

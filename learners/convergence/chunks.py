@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from learners.convergence.engine import BanditSetting
+from learners.convergence.engine import BanditSetting, check_epochs
 from learners.convergence.kpath import reach_and_share
 from learners.convergence.stopping import StopRun, run_stopping
 from learners.seeding import SeedLike, child_seeds
@@ -29,7 +29,7 @@ ReachArg = tuple[tuple[float, ...], tuple[float, ...], int, int, float, int, str
 
 def epoch_chunks(seed: SeedLike, epochs: int, size: int = CHUNK) -> list[list[np.random.SeedSequence]]:
     """The per-epoch seeds of ``epochs`` epochs of ``seed``, cut into chunks of ``size``."""
-    seeds = child_seeds(seed, epochs)
+    seeds = child_seeds(seed, check_epochs(epochs))
     return [seeds[a:a + size] for a in range(0, epochs, size)]
 
 

@@ -25,7 +25,16 @@ from learners.seeding import SeedLike, generators
 Variances = Literal["population", "sample"]
 EpochSeeds = SeedLike | Sequence[np.random.SeedSequence]
 _BLOCK = 256
+MAX_HORIZON = 10_000_000  # plays per epoch: per-play arrays and the play loop stay within memory and hours
+MAX_EPOCHS = 1_000_000  # epochs of one run: their seed sequences and per-epoch arrays stay in memory
 _LIMIT = 1e50  # largest |mean| and standard deviation (and 1/smallest) accepted
+
+
+def check_epochs(epochs: int) -> int:
+    """X must be in [1, MAX_EPOCHS]; raise InputError otherwise."""
+    if not 1 <= epochs <= MAX_EPOCHS:
+        raise InputError(f"--epochs: must be in [1, {MAX_EPOCHS}], got {epochs}")
+    return epochs
 
 
 @dataclass(frozen=True)
@@ -81,8 +90,7 @@ class EpochBandits:
         Passing ``child_seeds(root, X)[a:b]`` for ``epochs = b − a`` plays exactly epochs a..b−1
         of the root seed's run, so epochs can be split into chunks without changing a result.
         """
-        if epochs < 1:
-            raise InputError(f"--epochs: must be ≥ 1, got {epochs}")
+        check_epochs(epochs)
         self.setting = setting
         self.n_actions = len(setting.means)
         self.epochs = epochs

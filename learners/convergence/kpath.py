@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr
 
-from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds, Variances
+from learners.convergence.engine import MAX_HORIZON, BanditSetting, EpochBandits, EpochSeeds, Variances
 from learners.convergence.p21 import p21
 from learners.convergence.sampling import check_delta
 from learners.errors import InputError
@@ -107,3 +107,5 @@ def check_eta_options(eta: int, rr: int, delta: float, horizon: int, n_actions: 
         raise InputError(f"--rr: round robin cycles must be ≥ 1, got {rr}")
     if horizon < rr * n_actions:
         raise InputError(f"--horizon: must be ≥ RR·A = {rr * n_actions}, got {horizon}")
+    if horizon > MAX_HORIZON:
+        raise InputError(f"--horizon: at most {MAX_HORIZON} plays (per-play arrays), got {horizon}")

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds
+from learners.convergence.engine import MAX_HORIZON, BanditSetting, EpochBandits, EpochSeeds
 from learners.convergence.p21 import p21
 from learners.convergence.pmsmmpm import pmsmmpm
 from learners.convergence.sampling import check_delta
@@ -77,6 +77,8 @@ def check_options(rr: int, delta: float, horizon: int, min_samples: int, n_actio
         raise InputError(f"--rr: round robin cycles must be ≥ 1, got {rr}")
     if horizon < rr * n_actions:
         raise InputError(f"--horizon: must be ≥ RR·A = {rr * n_actions}, got {horizon}")
+    if horizon > MAX_HORIZON:
+        raise InputError(f"--horizon: at most {MAX_HORIZON} plays (per-play arrays), got {horizon}")
     if min_samples < 2:
         raise InputError(f"--min-samples: a sample variance needs ≥ 2 samples, got {min_samples}")
 

@@ -121,6 +121,11 @@ def load_record(path: str | Path) -> Record:
         raise InputError(f"{target}: malformed record ({type(error).__name__}: {error})") from None
     if not runs:
         raise InputError(f"{target}: record has no runs to show")
+    lengths = meta.get("lengths")
+    if lengths is not None and not (isinstance(lengths, list) and all(
+            isinstance(n, int) and not isinstance(n, bool) and n >= 0 for n in lengths)):
+        raise InputError(f"{target}: malformed record (meta.lengths must be a list of episode lengths, "
+                         f"whole numbers ≥ 0)")
     for label, snaps in runs:
         if not snaps or any(len(s.poses) != len(scene.bodies) for s in snaps):
             raise InputError(f"{target}: malformed record (run {label!r} is empty or its poses do not "

@@ -8,6 +8,7 @@ counter-clockwise from +x.
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -114,13 +115,22 @@ class Snapshot:
 
     @staticmethod
     def from_dict(d: dict[str, Any]) -> Snapshot:
-        """Inverse of :meth:`to_dict` (raises KeyError/TypeError on a malformed dict)."""
+        """Inverse of :meth:`to_dict` (KeyError/TypeError/ValueError if malformed or not finite)."""
         return Snapshot(
-            step=int(d["step"]), time=float(d["time"]),
-            poses=tuple(Pose(**p) for p in d["poses"]), steer=float(d["steer"]),
-            state=tuple((str(n), float(v), str(u)) for n, v, u in d["state"]),
-            action=str(d["action"]), reward=float(d["reward"]), outcome=str(d["outcome"]),
-            cell=str(d["cell"]), extra={str(k): float(v) for k, v in d["extra"].items()})
+            step=int(number(d["step"], "step")), time=number(d["time"], "time"),
+            poses=tuple(Pose(number(p["x"], "pose x"), number(p["y"], "pose y"),
+                             number(p["angle"], "pose angle")) for p in d["poses"]),
+            steer=number(d["steer"], "steer"),
+            state=tuple((str(n), number(v, f"state {n}"), str(u)) for n, v, u in d["state"]),
+            action=str(d["action"]), reward=number(d["reward"], "reward"), outcome=str(d["outcome"]),
+            cell=str(d["cell"]), extra={str(k): number(v, f"extra {k}") for k, v in d["extra"].items()})
+
+
+def number(x: Any, what: str) -> float:
+    """``x`` as a float if it is a finite JSON number, else ValueError naming ``what``."""
+    if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
+        raise ValueError(f"{what} must be a finite number, got {x!r}")
+    return float(x)
 
 
 def scene_to_dict(scene: Scene) -> dict[str, Any]:
@@ -131,15 +141,20 @@ def scene_to_dict(scene: Scene) -> dict[str, Any]:
 def scene_from_dict(d: dict[str, Any]) -> Scene:
     """Inverse of :func:`scene_to_dict`."""
     def pt(p: Any) -> Point:
-        return (float(p[0]), float(p[1]))
+        x, y = p
+        return (number(x, "point x"), number(y, "point y"))
     bodies = tuple(BodyOutline(
-        name=str(b["name"]), length=float(b["length"]), width=float(b["width"]),
+        name=str(b["name"]), length=number(b["length"], "body length"),
+        width=number(b["width"], "body width"),
         centre=pt(b["centre"]), wheels=tuple(pt(w) for w in b["wheels"]),
-        steered=tuple(int(i) for i in b["steered"]), wheel_length=float(b["wheel_length"]),
-        wheel_width=float(b["wheel_width"]),
-        hitch=None if b["hitch"] is None else pt(b["hitch"]), radius=float(b["radius"]))
+        steered=tuple(int(i) for i in b["steered"]), wheel_length=number(b["wheel_length"], "wheel length"),
+        wheel_width=number(b["wheel_width"], "wheel width"),
+        hitch=None if b["hitch"] is None else pt(b["hitch"]), radius=number(b["radius"], "body radius"))
         for b in d["bodies"])
+    xmin, ymin, xmax, ymax = (number(v, "bounds") for v in d["bounds"])
+    if xmax < xmin or ymax < ymin:
+        raise ValueError(f"bounds (xmin, ymin, xmax, ymax) must not be inverted, got {d['bounds']}")
     return Scene(name=str(d["name"]),
                  kerbs=tuple(tuple(pt(p) for p in k) for k in d["kerbs"]),
                  lines=tuple(Line(pt(x["a"]), pt(x["b"]), str(x["kind"])) for x in d["lines"]),
-                 bodies=bodies, bounds=tuple(float(v) for v in d["bounds"]))  # type: ignore[arg-type]
+                 bodies=bodies, bounds=(xmin, ymin, xmax, ymax))

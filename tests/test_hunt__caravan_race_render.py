@@ -1,5 +1,6 @@
 """Bug hunt: caravan, race, render, watch, reproduce, bench on edge input (one line, exit 2, no traceback)."""
 
+import json
 from pathlib import Path
 
 import pytest
@@ -42,3 +43,34 @@ def test_hunt__render_output_under_a_file_exits_2(tmp_path, learning_record, cap
     folder.mkdir()
     assert main(["render", str(learning_record), "--max-frames", "2", "-o", str(folder)]) == 2
     _one_line_error(capsys, "is a folder")
+
+
+def _edited(tmp_path: Path, record: Path, name: str, edit) -> Path:  # noqa: ANN001
+    doc = json.loads(record.read_text())
+    edit(doc)
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps(doc))  # json.dumps writes NaN/Infinity as Python's json reads them back
+    return path
+
+
+EDITS = {
+    "pose-text": lambda d: d["runs"][0]["snapshots"][0]["poses"][0].update(x="a"),
+    "pose-nan": lambda d: d["runs"][0]["snapshots"][1]["poses"][0].update(y=float("nan")),
+    "steer-inf": lambda d: d["runs"][1]["snapshots"][0].update(steer=float("inf")),
+    "bounds-three": lambda d: d["scene"].update(bounds=[0.0, 0.0, 1.0]),
+    "bounds-inverted": lambda d: d["scene"].update(bounds=[5.0, 5.0, 0.0, 0.0]),
+    "bounds-inf": lambda d: d["scene"].update(bounds=[0.0, 0.0, float("inf"), 1.0]),
+    "lengths-text": lambda d: d["meta"].update(lengths="abc"),
+    "lengths-mixed": lambda d: d["meta"].update(lengths=[3, "4"]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(EDITS))
+@pytest.mark.parametrize("camera", ["fit", "follow"])
+def test_hunt__hand_edited_record_exits_2(name, camera, tmp_path, learning_record, capsys):
+    path = _edited(tmp_path, learning_record, name, EDITS[name])
+    out = tmp_path / "out.gif"
+    assert main(["render", str(path), "--camera", camera, "--max-frames", "3", "--size", "64x48",
+                 "-o", str(out)]) == 2
+    _one_line_error(capsys, str(path), "malformed record")
+    assert not out.exists()

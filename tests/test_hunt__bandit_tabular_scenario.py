@@ -141,3 +141,10 @@ def test_hunt__huge_run_sizes_one_line_exit_2(argv, capsys, tmp_path):
     """MemoryError tracebacks (or a spawn of 10¹² seed sequences) before: now a one-line error."""
     assert run([*argv, "--out", str(tmp_path)]) == 2
     one_line_error(capsys)
+
+
+@pytest.mark.parametrize("command", ["compare", "sweep"])
+def test_hunt__one_arm_names_the_option(command, capsys, tmp_path):
+    argv = ["bandit", command, "--arms", "1", "--epochs", "2", "--plays", "5"]
+    assert run([*argv, "--out", str(tmp_path)]) == 2
+    assert "--arms" in one_line_error(capsys)

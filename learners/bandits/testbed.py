@@ -30,7 +30,7 @@ class Testbed:
     """
 
     def __init__(self, arms: int, epochs: int, rng: np.random.Generator) -> None:
-        self.arms = check_count("arms", arms, 2)
+        self.arms = check_count("--arms", arms, 2)
         self.epochs = check_count("epochs", epochs)
         self.rng = rng
         self.qstar = rng.standard_normal((self.arms, self.epochs))

@@ -74,3 +74,32 @@ def test_hunt__hand_edited_record_exits_2(name, camera, tmp_path, learning_recor
                  "-o", str(out)]) == 2
     _one_line_error(capsys, str(path), "malformed record")
     assert not out.exists()
+
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+
+def _copy_with(tmp_path: Path, shipped: str, key: str, value: str) -> Path:
+    """A shipped scenario file with one ``key = value`` line replaced."""
+    lines = (SCENARIOS / shipped).read_text().splitlines()
+    hits = [i for i, line in enumerate(lines) if line.split("=")[0].strip() == key]
+    assert hits, key
+    lines[hits[0]] = f"{key} = {value}"
+    path = tmp_path / f"{key}.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_hunt__caravan_one_inner_psi_edge_exits_2(tmp_path, capsys):
+    exp = _copy_with(tmp_path, "experiments/caravan_thesis.toml", "psi_edges", "[0.0]")
+    assert main(["caravan", "learn", "--experiment", str(exp), "--epochs", "1", "--episodes", "1",
+                 "--no-films", "--out", str(tmp_path / "out")]) == 2
+    _one_line_error(capsys, "psi_edges")
+
+
+@pytest.mark.parametrize(("key", "value"), [("speed", "-1e6"), ("dt", "100.0")])
+def test_hunt__caravan_rig_moving_far_per_step_exits_2(key, value, tmp_path, capsys):
+    rig = _copy_with(tmp_path, "rigs/thesis_caravan.toml", key, value)
+    assert main(["caravan", "learn", "--rig", str(rig), "--epochs", "1", "--episodes", "1",
+                 "--no-films", "--out", str(tmp_path / "out")]) == 2
+    _one_line_error(capsys, str(rig), "speed")

@@ -56,6 +56,9 @@ class RigSpec:
         if not 0 < self.caravan_cog < self.caravan_length:
             found.append(("caravan_cog", f"must lie inside (0, caravan_length = {self.caravan_length}),"
                           f" got {self.caravan_cog}"))
+        if abs(self.speed) * self.dt > self.caravan_length:
+            found.append(("speed", f"|speed|·dt = {abs(self.speed) * self.dt:g} m per decision step exceeds "
+                          f"caravan_length = {self.caravan_length:g} m (lower |speed| or dt)"))
         if self.car_rear_overhang > self.car_length:
             found.append(("car_rear_overhang", "must not exceed car_length"))
         return found
@@ -116,12 +119,15 @@ class ExperimentSpec:
         "suggested improvement, end of 4.3); false: all from the learning start", default=False)
 
     def problems(self) -> list[tuple[str, str]]:
-        """Cross-field checks: increasing boundaries."""
+        """Cross-field checks: increasing boundaries, a closed Ψ cell, distinct actions."""
         found = []
         for key in ("phi_edges", "psi_edges"):
             edges = getattr(self, key)
             if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
                 found.append((key, f"must be strictly increasing, got {list(edges)}"))
+        if len(self.psi_edges) < 2:
+            found.append(("psi_edges", f"needs at least 2 inner boundaries (a closed Ψ cell: Table 4.3.3's "
+                          f"starts are the closed cells' midpoints), got {list(self.psi_edges)}"))
         if len(set(self.actions)) != len(self.actions):
             found.append(("actions", "must be distinct"))
         return found

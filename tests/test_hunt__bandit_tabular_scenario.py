@@ -148,3 +148,15 @@ def test_hunt__one_arm_names_the_option(command, capsys, tmp_path):
     argv = ["bandit", command, "--arms", "1", "--epochs", "2", "--plays", "5"]
     assert run([*argv, "--out", str(tmp_path)]) == 2
     assert "--arms" in one_line_error(capsys)
+
+
+def test_hunt__kpath_epochs_none_reached_no_report_warnings(tmp_path):
+    """No epoch reaches P21 ≥ 1 − δ by T: the grid says so without numpy 'Mean of empty slice' warnings."""
+    import warnings
+
+    argv = ["bandit", "kpath", "--horizon", "10", "--epochs", "1", "--stat-horizon", "10"]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert run([*argv, "--out", str(tmp_path)]) == 0
+    assert not [w for w in caught if w.filename.endswith("bandit_reports/kpath.py")]
+    assert "| UCB | — | — | — | — | 1 | 10 | nan % | nan |" in (tmp_path / "kpath.md").read_text()

@@ -103,8 +103,8 @@ def epochs_table(setting: BanditSetting, seed: int, rr: int, etas: list[int], ep
     labels = ["UCB" if e == 0 else f"{e}-UCB" for e in rules]
     runs = reach_runs(setting, rules, seed, rr, epochs, delta, horizon, variances, runner)
     plays = [r[0] for r in runs]
-    cells = [[*_stats_cells(p, horizon), f"{100 * np.nanmean(share):.0f} %",
-              f"{np.nanmean(np.where(p > 0, (1 - share) * p, np.nan)):.1f}"] for p, share in runs]
+    cells = [[*_stats_cells(p, horizon), f"{100 * _nanmean(share):.0f} %",
+              f"{_nanmean(np.where(p > 0, (1 - share) * p, np.nan)):.1f}"] for p, share in runs]
     head = ["mean", "95 % CI of the mean", "2.5–97.5 % of epochs", "median", "not reached by T",
             "mean with unreached = T", "share on the best action", "mean plays of the others"]
     grid = markdown_grid(f"Plays until P21 (2.20.1) ≥ {1 - delta:g} over {epochs} epochs "
@@ -126,6 +126,12 @@ def epochs_table(setting: BanditSetting, seed: int, rr: int, etas: list[int], ep
     return grid, table, path
 
 
+def _nanmean(x: np.ndarray) -> float:
+    """Mean of the non-NaN values; NaN (without numpy's empty-slice warning) when there are none."""
+    kept = x[~np.isnan(x)]
+    return float(kept.mean()) if kept.size else float("nan")
+
+
 def _capped_mean(p: np.ndarray, horizon: int) -> float:
     return float(np.where(p > 0, p, horizon).mean())
 
@@ -133,7 +139,7 @@ def _capped_mean(p: np.ndarray, horizon: int) -> float:
 def _stats_cells(p: np.ndarray, horizon: int) -> list[str]:
     ok = p[p > 0].astype(float)
     if ok.size == 0:
-        return ["—"] * 5 + [f"{horizon}"]
+        return ["—"] * 4 + [f"{p.size}", f"{horizon}"]
     half = 1.96 * ok.std(ddof=1) / math.sqrt(ok.size) if ok.size > 1 else float("nan")
     lo, hi = np.percentile(ok, [2.5, 97.5])
     return [f"{ok.mean():.1f}", f"[{ok.mean() - half:.1f}, {ok.mean() + half:.1f}]", f"[{lo:.0f}, {hi:.0f}]",

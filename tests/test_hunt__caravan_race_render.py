@@ -103,3 +103,33 @@ def test_hunt__caravan_rig_moving_far_per_step_exits_2(key, value, tmp_path, cap
     assert main(["caravan", "learn", "--rig", str(rig), "--epochs", "1", "--episodes", "1",
                  "--no-films", "--out", str(tmp_path / "out")]) == 2
     _one_line_error(capsys, str(rig), "speed")
+
+
+def _caravan_policy(path: Path, **changes) -> Path:  # noqa: ANN003
+    """A caravan_thesis-shaped policy (zeros) with grid edges / actions replaced."""
+    import numpy as np
+
+    from learners.aggregation import ActionSet, Axis, Grid
+    from learners.policy import Policy
+
+    phi = changes.get("phi", (-15.0, -6.0, -2.0, 0.0, 2.0, 6.0, 15.0))
+    psi = (-float("inf"), -7.0, -3.0, -1.0, 0.0, 1.0, 3.0, 7.0, float("inf"))
+    grid = Grid([Axis("φ", "°", phi), Axis("Ψ", "°", psi)])
+    actions = ActionSet("Δφ", "°", changes.get("actions", (-4.0, -1.0, 1.0, 4.0)))
+    shape = (grid.n_states, len(actions))
+    Policy(grid, actions, np.zeros(shape), np.zeros(shape, dtype=np.int64), {"task": "caravan"}).save(path)
+    return path
+
+
+@pytest.mark.parametrize(("changes", "word"), [
+    ({"phi": (-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0)}, "boundaries"),
+    ({"actions": (-8.0, -2.0, 2.0, 8.0)}, "actions"),
+])
+def test_hunt__caravan_validate_refuses_a_policy_of_another_grid_or_actions(changes, word, tmp_path, capsys):
+    policy = _caravan_policy(tmp_path / "policy.json", **changes)
+    out = tmp_path / "val"
+    assert main(["caravan", "validate", str(policy), "--steps", "2", "--no-films", "--out", str(out)]) == 2
+    _one_line_error(capsys, str(policy), word, "--experiment")
+    assert not out.exists()
+    good = _caravan_policy(tmp_path / "good.json")
+    assert main(["caravan", "validate", str(good), "--steps", "2", "--no-films", "--out", str(out)]) == 0

@@ -82,10 +82,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         import dataclasses
         exp = dataclasses.replace(exp, validate_steps=args.steps)
     policy = Policy.load(args.policy)
-    if policy.grid.shape != (len(exp.phi_edges) - 1, len(exp.psi_edges) + 1):
-        from learners.errors import InputError
-        raise InputError(f"{args.policy}: grid {policy.grid.shape} does not match the experiment "
-                         f"{args.experiment}")
+    _check_matches(policy, exp, args)
     out = pipeline.Outcome()
     args.out.mkdir(parents=True, exist_ok=True)
     phase = (args.phase_phi, args.phase_psi) if args.phase_phi is not None else None
@@ -96,6 +93,25 @@ def cmd_validate(args: argparse.Namespace) -> int:
         common.say(line)
     common.wrote(out.paths)
     return 0
+
+
+def _check_matches(policy, exp, args: argparse.Namespace) -> None:  # noqa: ANN001
+    """InputError unless the policy's grid and actions are the experiment's (validation uses those)."""
+    from learners.errors import InputError
+    from sim.caravan.experiment import grid_of
+
+    expected = grid_of(exp)
+    if policy.grid.shape != expected.shape:
+        raise InputError(f"{args.policy}: grid {policy.grid.shape} does not match the experiment "
+                         f"{args.experiment}")
+    hint = "validate with the experiment it was learnt with (--experiment)"
+    for ours, theirs in zip(policy.grid.axes, expected.axes, strict=True):
+        if ours.edges != theirs.edges:
+            raise InputError(f"{args.policy}: its {ours.name} boundaries {list(ours.edges)} are not the "
+                             f"experiment {args.experiment}'s {list(theirs.edges)}; {hint}")
+    if policy.actions.values != tuple(float(a) for a in exp.actions):
+        raise InputError(f"{args.policy}: its actions {list(policy.actions.values)} are not the experiment "
+                         f"{args.experiment}'s {list(exp.actions)}; {hint}")
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:

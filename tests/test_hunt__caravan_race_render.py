@@ -133,3 +133,12 @@ def test_hunt__caravan_validate_refuses_a_policy_of_another_grid_or_actions(chan
     assert not out.exists()
     good = _caravan_policy(tmp_path / "good.json")
     assert main(["caravan", "validate", str(good), "--steps", "2", "--no-films", "--out", str(out)]) == 0
+
+
+@pytest.mark.parametrize("command", [["race", "handcrafted", "thesis"],
+                                     ["race", "learn", "thesis", "--episodes", "1", "--video", "none"]])
+def test_hunt__race_car_wider_than_the_track_exits_2(command, tmp_path, capsys):
+    exp = _copy_with(tmp_path, "experiments/race_thesis.toml", "car_radius", "0.3")
+    assert main([*command, "--experiment", str(exp), "--out", str(tmp_path / "out")]) == 2
+    _one_line_error(capsys, "car_radius", "does not fit")
+    assert not (tmp_path / "out").exists()

@@ -34,7 +34,7 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     """The experiment spec (with the ``overrides`` that are not None) and its built track.
 
     ``track`` (a path or shipped stem) overrides the experiment's. Raises ``InputError`` when the
-    learning start or the validation line is not on the track.
+    learning start or the validation line is not on the track, or the car does not fit it.
     """
     from sim.scenarios import resolve
     from sim.track.spec import load_track
@@ -44,9 +44,13 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     track_spec = load_track(resolve(track_name, "tracks"))
     spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
     built = track_spec.build()
-    if not 0 < spec.start_d < built.width:
-        raise InputError(f"{experiment}: start_d = {spec.start_d} m is not inside the track (0, W = "
-                         f"{built.width} m)")
+    r = spec.car_radius
+    if 2 * r >= built.width:
+        raise InputError(f"{experiment}: car_radius = {r:g} m: the car ({2 * r:g} m across) does not fit "
+                         f"{track_name} (W = {built.width:g} m)")
+    if not r < spec.start_d < built.width - r:
+        raise InputError(f"{experiment}: start_d = {spec.start_d} m is not inside the track ({r:g}, W − "
+                         f"car_radius = {built.width - r:g} m)")
     for key in ("start_s", "validate_s"):
         if getattr(spec, key) >= built.length:
             raise InputError(f"{experiment}: {key} = {getattr(spec, key)} m is beyond the end of "

@@ -160,3 +160,12 @@ def test_hunt__kpath_epochs_none_reached_no_report_warnings(tmp_path):
         assert run([*argv, "--out", str(tmp_path)]) == 0
     assert not [w for w in caught if w.filename.endswith("bandit_reports/kpath.py")]
     assert "| UCB | — | — | — | — | 1 | 10 | nan % | nan |" in (tmp_path / "kpath.md").read_text()
+
+
+@pytest.mark.parametrize("rule", ["greedy", "ucb,greedy"])
+def test_hunt__sweep_rule_without_appendix0_cells(rule, capsys, tmp_path):
+    """sweep --rules greedy wrote an empty table and plot with exit 0; now a one-line error."""
+    argv = ["bandit", "sweep", "--rules", rule, "--epochs", "2", "--plays", "5"]
+    assert run([*argv, "--out", str(tmp_path / "out")]) == 2
+    assert "--rules" in one_line_error(capsys)
+    assert not (tmp_path / "out" / "table.md").exists()

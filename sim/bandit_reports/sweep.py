@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from learners.bandits.catalog import RULES, appendix0
+from learners.errors import InputError
 from sim.bandit_reports.compare import (
     MEASURE_NOTE,
     PURSUIT_NOTE,
@@ -53,6 +54,11 @@ def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: Comp
 def sweep(s: Settings, out: Path, rules: list[str],
           runner: Runner | None = None) -> tuple[list[ComparisonTable], list[Path]]:
     """Appendix 0 for ``rules``: the table, RC read with τ = 0.1, and the parameter-study plot."""
+    swept = list(dict.fromkeys(p.rule for p in appendix0()))
+    for name in rules:
+        if name not in swept:
+            raise InputError(f"--rules: Appendix 0 sweeps no parameter of {name!r} (choose from "
+                             f"{', '.join(swept)})")
     size = f"X = {s.epochs}, T = {s.plays}"
     main = ComparisonTable(f"Appendix 0: % optimal action over each rule's parameters ({size})", digits=1,
                            unit="%", columns=("rule", "parameters"))

@@ -169,3 +169,15 @@ def test_hunt__sweep_rule_without_appendix0_cells(rule, capsys, tmp_path):
     assert run([*argv, "--out", str(tmp_path / "out")]) == 2
     assert "--rules" in one_line_error(capsys)
     assert not (tmp_path / "out" / "table.md").exists()
+
+
+def test_hunt__kpath_help_units(capsys):
+    assert run(["bandit", "kpath", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "η values compared with UCB in the --epochs statistics [plays]" in text
+
+
+def test_hunt__trace_spread_row_states_its_own_horizon(tmp_path):
+    """The 200-epoch spread always plays to T = 2000, whatever --horizon: the row must say so."""
+    assert run(["bandit", "trace", "--horizon", "30", "--out", str(tmp_path)]) == 0
+    assert "2.14.1, 200 epochs, T = 2000" in (tmp_path / "trace.md").read_text()

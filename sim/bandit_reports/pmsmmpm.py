@@ -84,8 +84,9 @@ def trace_report(setting: BanditSetting, seed: int, out: Path, rr: int, delta: f
         ours, inside = f"[{lo:.0f}, {hi:.0f}], median {med:.0f}", bool(lo <= thesis.FIG_2_14_1.t_x <= hi)
     else:
         ours, inside = "no epoch stopped by T = 2000", False
-    table.add("thesis t_x inside our 5–95 % range of t_x", "2.14.1, 200 epochs", thesis.FIG_2_14_1.t_x,
-              ours, verdict=inside, note="where one path falls is luck; the range is what reproduces")
+    table.add("thesis t_x inside our 5–95 % range of t_x", "2.14.1, 200 epochs, T = 2000",
+              thesis.FIG_2_14_1.t_x, ours, verdict=inside,
+              note="where one path falls is luck; the range is what reproduces")
     table.add("ΔQ*_t at t_x", "2.14.2", None, float(tr.dq_star[tr.t_x - 1]) if tr.t_x else float("nan"),
               note="successive differences stay noisy, no use as a stop test (thesis)")
     paths = [figs.trace(tr.pmsmmpm, out / "fig_2_14_1.png", t_x=tr.t_x, delta=delta,

@@ -177,7 +177,7 @@ def _register_kpath(g: argparse._SubParsersAction) -> None:
     p.add_argument("--epochs", type=common.nonnegative_int, default=0,
                    help="also run this many epochs per rule for plays-to-P21 statistics (0: off) [epochs]")
     p.add_argument("--etas", nargs="+", type=common.positive_int, default=[2, 4, 8],
-                   help="η values compared with UCB in the --epochs statistics")
+                   help="η values compared with UCB in the --epochs statistics [plays]")
     p.add_argument("--variances", choices=["sample", "population"], default="sample",
                    help="variances in the gradient rule of the statistics: 2.20.4 or 2.20.3")
     p.add_argument("--stat-horizon", type=common.positive_int, default=10000,

@@ -181,3 +181,10 @@ def test_hunt__trace_spread_row_states_its_own_horizon(tmp_path):
     """The 200-epoch spread always plays to T = 2000, whatever --horizon: the row must say so."""
     assert run(["bandit", "trace", "--horizon", "30", "--out", str(tmp_path)]) == 0
     assert "2.14.1, 200 epochs, T = 2000" in (tmp_path / "trace.md").read_text()
+
+
+def test_hunt__compare_description_follows_arms(capsys):
+    """The description said '10-armed' while --arms sets A."""
+    assert run(["bandit", "compare", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "10-armed" not in text and "A-armed bandits (--arms" in text

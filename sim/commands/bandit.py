@@ -71,7 +71,8 @@ def register_compare(sub: argparse._SubParsersAction) -> None:
     """Add ``steer bandit compare``."""
     p = subcommand(sub, "compare", "Table 2.7.1 / Figure 2.7.1: the selection rules side by side",
                    cmd_compare,
-                   description="Run each selection rule on X fresh 10-armed bandits (Q*(a) ~ N(0,1), "
+                   description="Run each selection rule on X fresh A-armed bandits (--arms; the thesis's "
+                               "A = 10; Q*(a) ~ N(0,1), "
                                "r ~ N(Q*(a),1)) for T plays, all epochs in lockstep; write a PNG of "
                                "% optimal action against plays and the thesis-beside-ours table.")
     _size_options(p, 1000, 10000)

@@ -142,3 +142,18 @@ def test_hunt__race_car_wider_than_the_track_exits_2(command, tmp_path, capsys):
     assert main([*command, "--experiment", str(exp), "--out", str(tmp_path / "out")]) == 2
     _one_line_error(capsys, "car_radius", "does not fit")
     assert not (tmp_path / "out").exists()
+
+
+def test_hunt__watch_on_an_unreachable_display_exits_2(monkeypatch, tmp_path, learning_record, capsys):
+    import sim.render._pygame as loader
+    from learners.errors import InputError
+    from sim.render.live import LiveLearning
+
+    monkeypatch.setenv("DISPLAY", ":hunt-no-such-display")
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.delenv("SDL_VIDEODRIVER", raising=False)
+    monkeypatch.setattr(loader, "_SET_DUMMY", False)
+    assert main(["watch", str(learning_record), "--max-frames", "2", "--size", "64x48"]) == 2
+    _one_line_error(capsys, "cannot open a window", ":hunt-no-such-display")
+    with pytest.raises(InputError, match="cannot open a window"):
+        LiveLearning(caravan_scene(), episodes=2, max_steps=5)

@@ -29,6 +29,29 @@ def check_watch(executor: str) -> None:
                          "--watch and open the film it writes, or replay a record: steer watch RECORD")
 
 
+def open_window(pg, size: tuple[int, int]):  # noqa: ANN001, ANN201 - pygame module → Surface
+    """Open the window; InputError (one line) if it cannot show on the display.
+
+    With DISPLAY set but no server reachable, SDL falls back to its offscreen driver and the
+    window would show nowhere (``steer watch`` then waits, invisibly, for a key). A dummy or
+    offscreen driver is accepted only when SDL_VIDEODRIVER asks for it.
+    """
+    where = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    asked = os.environ.get("SDL_VIDEODRIVER")
+    try:
+        pg.display.init()
+        screen = pg.display.set_mode(size)
+    except pg.error as error:
+        pg.display.quit()
+        raise InputError(f"watch: cannot open a window on display {where!r} ({error})") from None
+    driver = pg.display.get_driver()
+    if driver in ("offscreen", "dummy") and driver != asked:
+        pg.display.quit()
+        raise InputError(f"watch: cannot open a window on display {where!r} (no display server answers; "
+                         f"SDL fell back to its {driver} driver)")
+    return screen
+
+
 def play(frames: Iterable[np.ndarray], *, fps: float, title: str, hold: bool = True) -> int:
     """Show RGB frames at ``fps`` in a window; space pauses, r replays, Esc or q closes.
 
@@ -44,9 +67,8 @@ def play(frames: Iterable[np.ndarray], *, fps: float, title: str, hold: bool = T
     if not frames:
         return 0
     h, w = frames[0].shape[:2]
-    pg.display.init()
+    screen = open_window(pg, (w, h))
     try:
-        screen = pg.display.set_mode((w, h))
         pg.display.set_caption(title)
         return _loop(pg, screen, frames, fps, hold)
     finally:
@@ -102,8 +124,7 @@ class LiveLearning:
             raise InputError("watch: no display (DISPLAY and WAYLAND_DISPLAY are unset)")
         release_dummy_driver()
         self.pg = pg = load(headless=False)
-        pg.display.init()
-        self.screen = pg.display.set_mode(size)
+        self.screen = open_window(pg, size)
         self._film = lambda heading: LearningFilm(scene, last=max(episodes - 1, 1), top=max_steps, size=size,
                                                   title=heading, raw=True)
         self.name = scene.name

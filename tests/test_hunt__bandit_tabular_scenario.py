@@ -188,3 +188,14 @@ def test_hunt__compare_description_follows_arms(capsys):
     assert run(["bandit", "compare", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "10-armed" not in text and "A-armed bandits (--arms" in text
+
+
+@pytest.mark.parametrize(("argv", "option"), [
+    (["--horizon", "20", "--epochs", "3", "--stat-horizon", "3"], "--stat-horizon"),
+    (["--horizon", "2"], "--horizon"),
+])
+def test_hunt__kpath_checks_options_before_writing(argv, option, capsys, tmp_path):
+    """A short T failed after Figures 2.19.1–2.20.2 were written, naming --horizon for --stat-horizon."""
+    assert run(["bandit", "kpath", *argv, "--out", str(tmp_path / "out")]) == 2
+    assert one_line_error(capsys).startswith(f"steer: error: {option}:")
+    assert not (tmp_path / "out").exists()

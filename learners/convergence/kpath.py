@@ -98,14 +98,15 @@ def reach_and_share(setting: BanditSetting, *, eta: int, epochs: int, seed: Epoc
     return reach, share
 
 
-def check_eta_options(eta: int, rr: int, delta: float, horizon: int, n_actions: int) -> None:
-    """InputError (one line) for options η-UCB cannot play with."""
+def check_eta_options(eta: int, rr: int, delta: float, horizon: int, n_actions: int,
+                      horizon_option: str = "--horizon") -> None:
+    """InputError (one line) for options η-UCB cannot play with (``horizon_option`` names T's option)."""
     check_delta(delta)
     if eta < 0:
         raise InputError(f"--eta: must be ≥ 0 (0 is plain UCB), got {eta}")
     if rr < 1:
         raise InputError(f"--rr: round robin cycles must be ≥ 1, got {rr}")
     if horizon < rr * n_actions:
-        raise InputError(f"--horizon: must be ≥ RR·A = {rr * n_actions}, got {horizon}")
+        raise InputError(f"{horizon_option}: must be ≥ RR·A = {rr * n_actions}, got {horizon}")
     if horizon > MAX_HORIZON:
-        raise InputError(f"--horizon: at most {MAX_HORIZON} plays (per-play arrays), got {horizon}")
+        raise InputError(f"{horizon_option}: at most {MAX_HORIZON} plays (per-play arrays), got {horizon}")

@@ -90,6 +90,7 @@ def cmd_kpath(args: argparse.Namespace) -> int:
 
     out = Path(args.out)
     setting = _setting(args)
+    _check_kpath(args, len(setting.means))
     with command_runner(args, "bandit kpath") as runner:
         tables = [kstar_table(args.delta)]
         paths = [contour_2_19_1(tuple(args.contour_variances), args.contour_dq, args.delta, out)]
@@ -107,6 +108,21 @@ def cmd_kpath(args: argparse.Namespace) -> int:
         paths.insert(0, atomic.write_text(out / "kpath.md", "\n".join(texts)))
     common.wrote([*paths, out / "run.json"])
     return 0
+
+
+def _check_kpath(args: argparse.Namespace, n_actions: int) -> None:
+    """Every kpath option before anything is written (a late error left some figures behind)."""
+    from learners.convergence.engine import check_epochs
+    from learners.convergence.kpath import check_eta_options
+    from learners.convergence.sampling import optimal_sample
+
+    optimal_sample(args.contour_dq, *args.contour_variances, args.delta)
+    for eta in (0, args.eta):
+        check_eta_options(eta, args.rr, args.delta, args.horizon, n_actions)
+    if args.epochs:
+        check_epochs(args.epochs)
+        for eta in (0, *args.etas):
+            check_eta_options(eta, args.rr, args.delta, args.stat_horizon, n_actions, "--stat-horizon")
 
 
 # ---------------------------------------------------------------- registration

@@ -199,3 +199,16 @@ def test_hunt__kpath_checks_options_before_writing(argv, option, capsys, tmp_pat
     assert run(["bandit", "kpath", *argv, "--out", str(tmp_path / "out")]) == 2
     assert one_line_error(capsys).startswith(f"steer: error: {option}:")
     assert not (tmp_path / "out").exists()
+
+
+def test_hunt__gibbs_weights_tiny_temperature_no_overflow_warning():
+    """--rc-tau 1e-300 printed 'RuntimeWarning: overflow encountered in divide' on every run."""
+    import warnings
+
+    from learners.bandits.softmax import gibbs_weights
+
+    values = np.array([[1.0, 0.0], [0.5, 0.0], [0.0, 0.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        w = gibbs_weights(values, 1e-300)
+    assert w.tolist() == [[1.0, 1.0], [0.0, 1.0], [0.0, 1.0]]

@@ -12,7 +12,8 @@ def gibbs_weights(values: np.ndarray, tau: float = 1.0, top: np.ndarray | None =
     """Unnormalised e^{(v − max v)/τ} per column; proportional to π of thesis (2.3.3)."""
     if top is None:
         top = np.maximum.reduce(values, axis=0)
-    return np.exp((values - top) / tau)
+    with np.errstate(over="ignore"):  # (v − max v)/τ → −inf for a tiny τ: weight 0, the right limit
+        return np.exp((values - top) / tau)
 
 
 def gibbs_probabilities(values: np.ndarray, tau: float = 1.0) -> np.ndarray:

@@ -157,3 +157,27 @@ def test_hunt__watch_on_an_unreachable_display_exits_2(monkeypatch, tmp_path, le
     _one_line_error(capsys, "cannot open a window", ":hunt-no-such-display")
     with pytest.raises(InputError, match="cannot open a window"):
         LiveLearning(caravan_scene(), episodes=2, max_steps=5)
+
+
+@pytest.mark.parametrize("cap", [1, 3, 7, 40])
+@pytest.mark.parametrize("layout", ["grid", "sequence"])
+def test_hunt__render_max_frames_is_a_cap(cap, layout, tmp_path, learning_record, capsys):
+    from sim.render.synthetic import track_run, track_scene
+
+    val = save_record(tmp_path / "val.json", "validation", track_scene(),
+                      [(f"start {i}: finish", track_run(12, d0=0.1 * i + 0.05)) for i in range(1, 5)], {})
+    for record in (learning_record, val):
+        capsys.readouterr()
+        assert main(["render", str(record), "--max-frames", str(cap), "--size", "64x48", "--layout", layout,
+                     "-o", str(tmp_path / "out.gif")]) == 0
+        frames = int(capsys.readouterr().out.splitlines()[-1].split()[0])
+        assert 1 <= frames <= cap
+
+
+def test_hunt__frame_plan_fits_the_cap_when_it_allows_two_frames_per_run():
+    from sim.render.scenes import frame_plan, picks
+
+    for counts in ([150] * 12, [3, 200, 41, 7], [11, 21], [1, 1, 1]):
+        for cap in range(2 * len(counts), 700, 37):
+            stride, hold = frame_plan(counts, 30, cap)
+            assert sum(len(picks(c, stride)) + hold for c in counts) <= cap, (counts, cap)

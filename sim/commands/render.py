@@ -40,7 +40,12 @@ def _stem(path: Path) -> str:
 
 
 def frames_for(record, args: argparse.Namespace, raw: bool = False):  # noqa: ANN001, ANN201
-    """The frames of a record with the command's look options."""
+    """The frames of a record with the command's look options, at most ``args.max_frames``."""
+    frames = _frames(record, args, raw)
+    return frames if args.max_frames is None else itertools.islice(frames, args.max_frames)
+
+
+def _frames(record, args: argparse.Namespace, raw: bool):  # noqa: ANN001, ANN202
     from sim.render import learning_frames, sample_episodes, validation_frames
 
     size, fps = tuple(args.size), args.fps
@@ -106,7 +111,8 @@ def _look_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--cell", action="store_true",
                    help="show the aggregation cell the state is in, in the overlay panel")
     p.add_argument("--max-frames", type=positive_int, default=None,
-                   help="cap on the number of frames [frames]; none given: 20 s of film")
+                   help="cap on the number of frames [frames] (under 2 per shown run, the later runs are cut "
+                        "off); none given: 20 s of film")
 
 
 def add_watch_options(parser: argparse.ArgumentParser) -> None:

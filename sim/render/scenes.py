@@ -51,13 +51,20 @@ def sample_episodes(lengths: Sequence[int], k: int = 12) -> list[int]:
 
 
 def frame_plan(counts: Sequence[int], fps: float, max_frames: int | None) -> tuple[int, int]:
-    """(step stride, hold frames per run) so that the film fits ``max_frames``."""
+    """(step stride, hold frames per run) so that the film fits ``max_frames``.
+
+    A run of ``c`` snapshots shows ``len(picks(c, stride)) ≤ c / stride + 2`` frames (the rounded-up
+    pick and the always-shown last step), plus ``hold``: so the film fits whenever the cap allows
+    two frames per run. Below that every run shows its first and last step only.
+    """
     cap = max_frames if max_frames is not None else int(SECONDS_CAP * fps)
     hold = max(1, round(0.4 * fps))
     n = max(len(counts), 1)
     hold = max(0, min(hold, cap // (3 * n)))
     steps = sum(counts)
-    room = max(cap - hold * n, n)
+    room = cap - hold * n - 2 * n
+    if room <= 0:
+        return max(1, max(counts, default=1)), hold
     return max(1, math.ceil(steps / room)), hold
 
 

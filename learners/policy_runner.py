@@ -19,10 +19,17 @@ class PolicyRunner:
     """Raw state variables → action value, from a steer-policy JSON file (version 1)."""
 
     def __init__(self, path, expected=False):
+        """Load ``path``; any malformed content raises ValueError (a game catches just that)."""
         with open(path, encoding="utf-8") as f:
             doc = json.load(f, parse_constant=_reject)
-        if doc.get("format") != "steer-policy" or doc.get("version") != 1:
+        if not isinstance(doc, dict) or doc.get("format") != "steer-policy" or doc.get("version") != 1:
             raise ValueError(f"{path}: not a version-1 steer-policy file")
+        try:
+            self._build(doc, expected, path)
+        except (KeyError, TypeError, IndexError, AttributeError) as exc:
+            raise ValueError(f"{path}: malformed steer-policy file ({type(exc).__name__}: {exc})") from None
+
+    def _build(self, doc, expected, path):
         self.edges = [[float(e) for e in axis["edges"]] for axis in doc["grid"]["axes"]]
         self.cells = [len(e) - 1 for e in self.edges]
         self.strides = [1] * len(self.cells)
@@ -31,10 +38,12 @@ class PolicyRunner:
         values = [float(v) for v in doc["actions"]["values"]]
         self.table = []
         for row in doc["q"]:
+            if not values or len(row) != len(values):
+                raise ValueError(f"{path}: table shape does not match the grid and actions")
             best = max(row)
             tied = [i for i, q in enumerate(row) if q == best]
             self.table.append(sum(values[i] for i in tied) / len(tied) if expected else values[tied[0]])
-        if len(self.table) != self.strides[0] * self.cells[0] or len(row) != len(values):
+        if not self.cells or len(self.table) != self.strides[0] * self.cells[0]:
             raise ValueError(f"{path}: table shape does not match the grid and actions")
         self._plan = list(zip(self.edges, self.cells, self.strides, strict=True))
         if len(self.cells) == 2:

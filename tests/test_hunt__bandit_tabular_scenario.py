@@ -212,3 +212,30 @@ def test_hunt__gibbs_weights_tiny_temperature_no_overflow_warning():
         warnings.simplefilter("error")
         w = gibbs_weights(values, 1e-300)
     assert w.tolist() == [[1.0, 1.0], [0.0, 1.0], [0.0, 1.0]]
+
+
+@pytest.mark.parametrize("change", [
+    lambda d: d.update(q=[]),                           # UnboundLocalError before
+    lambda d: d["q"][0].append(5.0),                    # a long row: IndexError
+    lambda d: d["q"][0].pop(),                          # a short first row passed unnoticed
+    lambda d: d.pop("grid"),                            # KeyError
+    lambda d: d["actions"].update(values=None),         # TypeError
+    lambda d: d["grid"].update(axes=[]),                # no axes: IndexError
+])
+def test_hunt__runner_malformed_file_raises_value_error(change, tmp_path):
+    """A game catches ValueError around PolicyRunner(path): every malformed file must raise just that."""
+    import json
+
+    path = _policy(tmp_path)
+    doc = json.loads(path.read_text())
+    change(doc)
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match="policy.json"):
+        PolicyRunner(path)
+
+
+def test_hunt__runner_top_level_not_an_object(tmp_path):
+    path = tmp_path / "list.json"
+    path.write_text("[1, 2]")
+    with pytest.raises(ValueError, match="not a version-1"):
+        PolicyRunner(path)

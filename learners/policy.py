@@ -169,7 +169,7 @@ def _table(rows: Any, shape: tuple[int, int], where: str, kind: type) -> list[li
         for x in row:
             number = isinstance(x, int) if kind is int else isinstance(x, int | float)
             ok = not isinstance(x, bool) and number
-            if not ok or (kind is float and not math.isfinite(x)) or (kind is int and x < 0):
+            if not ok or (kind is float and not math.isfinite(x)) or (kind is int and not 0 <= x < 2**63):
                 raise InputError(f"{where}[{i}]: bad value {x!r} (expected a finite "
-                                 f"{'count ≥ 0' if kind is int else 'number'})")
+                                 f"{'count in [0, 2⁶³)' if kind is int else 'number'})")
     return rows

@@ -239,3 +239,17 @@ def test_hunt__runner_top_level_not_an_object(tmp_path):
     path.write_text("[1, 2]")
     with pytest.raises(ValueError, match="not a version-1"):
         PolicyRunner(path)
+
+
+@pytest.mark.parametrize("command", [["policy", "show"], ["policy", "decide"]])
+def test_hunt__policy_count_beyond_int64(command, capsys, tmp_path):
+    """A visit count of 10³⁰ raised OverflowError (numpy int64) with a traceback."""
+    import json
+
+    path = _policy(tmp_path)
+    doc = json.loads(path.read_text())
+    doc["counts"][0][0] = 10**30
+    path.write_text(json.dumps(doc))
+    values = ["0.1", "1"] if command[1] == "decide" else []
+    assert run([*command, str(path), *values]) == 2
+    assert "counts[0]" in one_line_error(capsys)

@@ -253,3 +253,12 @@ def test_hunt__policy_count_beyond_int64(command, capsys, tmp_path):
     values = ["0.1", "1"] if command[1] == "decide" else []
     assert run([*command, str(path), *values]) == 2
     assert "counts[0]" in one_line_error(capsys)
+
+
+@pytest.mark.parametrize("command", ["compare", "sweep"])
+def test_hunt__one_epoch_tables_have_no_nan(command, tmp_path):
+    """With --epochs 1 every note read '±nan SE'."""
+    argv = ["bandit", command, "--epochs", "1", "--plays", "5", "--rules", "ucb,egreedy"]
+    assert run([*argv, "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "table.md").read_text()
+    assert "nan" not in text and "no SE with X = 1" in text

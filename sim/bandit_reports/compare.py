@@ -51,6 +51,11 @@ class Settings:
 
 
 
+def stderr_text(result: BanditResult) -> str:
+    """``±1.2 SE``; with one epoch there is no standard error, and the note says so (not ``±nan``)."""
+    return "no SE with X = 1" if result.epochs < 2 else f"±{result.final_stderr():.1f} SE"
+
+
 def params_text(result: BanditResult) -> str:
     """The result's parameters as ``k=v, ...``."""
     return ", ".join(f"{k}={v:g}" for k, v in result.params.items())
@@ -97,7 +102,7 @@ def row(table: ComparisonTable, name: str, params: dict[str, float], result: Ban
     ours = result.final_percent()
     if name == "rc" and thesis is not None and abs(ours - thesis) > s.tolerance and not note:
         note = RC_MISS
-    parts = [f"±{result.final_stderr():.1f} SE", f"non-greedy {result.final_nongreedy():.1f} %", source, note]
+    parts = [stderr_text(result), f"non-greedy {result.final_nongreedy():.1f} %", source, note]
     table.add(RULES[name].title, params_text(result), thesis, ours, s.tolerance,
               note="; ".join(x for x in parts if x))
 
@@ -138,7 +143,7 @@ def sutton_barto_check(epochs: int, seed: int) -> ComparisonTable:
         result = run_rule(name, params, s)
         table.add(RULES[name].title, params_text(result) or "ε=0", (low + high) / 2, result.final_percent(),
                   (high - low) / 2, note=f"range {low:g}–{high:g} % (the issue's reading of S&B Fig. 2.2); "
-                                         f"±{result.final_stderr():.1f} SE")
+                                         f"{stderr_text(result)}")
     measure = MEASURE_NOTE.format(window=min(s.window, s.plays)).split("; non-greedy")[0]
     table.notes = [measure + "; the thesis column holds the range's middle and the tolerance its half-width."]
     return table

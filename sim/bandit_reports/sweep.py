@@ -16,6 +16,7 @@ from sim.bandit_reports.compare import (
     Settings,
     params_text,
     run_many,
+    stderr_text,
 )
 from sim.report import ComparisonTable
 from sim.task_store import Runner
@@ -40,7 +41,7 @@ def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: Comp
         result = results[id(p)]
         ours = result.final_percent()
         miss = tau_rc is None and p.rule == "rc" and thesis is not None and abs(ours - thesis) > s.tolerance
-        parts = (f"±{result.final_stderr():.1f} SE", "thesis best (*)" if p.best else "",
+        parts = (stderr_text(result), "thesis best (*)" if p.best else "",
                  RC_MISS if miss else "")
         table.add(RULES[p.rule].title, params_text(result), thesis, ours, s.tolerance,
                   note="; ".join(x for x in parts if x))

@@ -262,3 +262,11 @@ def test_hunt__one_epoch_tables_have_no_nan(command, tmp_path):
     assert run([*argv, "--out", str(tmp_path)]) == 0
     text = (tmp_path / "table.md").read_text()
     assert "nan" not in text and "no SE with X = 1" in text
+
+
+def test_hunt__preview_caravan_experiment_draws_its_rig(capsys, tmp_path):
+    """A race experiment previews its track; a caravan experiment said 'no preview' instead of its rig."""
+    out = tmp_path / "exp.png"
+    assert run(["scenario", "preview", "caravan_thesis", "-o", str(out)]) == 0
+    assert run(["scenario", "preview", "thesis_caravan", "-o", str(tmp_path / "rig.png")]) == 0
+    assert out.read_bytes() == (tmp_path / "rig.png").read_bytes()

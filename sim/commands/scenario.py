@@ -146,7 +146,7 @@ def run_preview(args: argparse.Namespace) -> int:
     from sim.scenario_kinds import referenced_files
 
     checked = load_checked(args.file, args.kind)
-    if checked.kind == "experiment":
+    if checked.kind not in ("track", "rig"):  # an experiment (race or caravan): the track or rig it names
         refs = referenced_files(checked)
         if not refs:
             raise InputError(f"{checked.path}: names no track or rig to preview")

@@ -181,3 +181,17 @@ def test_hunt__frame_plan_fits_the_cap_when_it_allows_two_frames_per_run():
         for cap in range(2 * len(counts), 700, 37):
             stride, hold = frame_plan(counts, 30, cap)
             assert sum(len(picks(c, stride)) + hold for c in counts) <= cap, (counts, cap)
+
+
+@pytest.mark.parametrize("size", ["32x32", "33x33", "4096x32", "32x40"])
+def test_hunt__render_smallest_sizes_render_or_exit_2(size, tmp_path, learning_record, capsys):
+    from sim.render.synthetic import track_run, track_scene
+
+    val = save_record(tmp_path / "val.json", "validation", track_scene(),
+                      [(f"start {i}: finish", track_run(4, d0=0.018 * i + 0.01)) for i in range(1, 26)], {})
+    for record, layout in ((learning_record, "grid"), (val, "sequence")):
+        assert main(["render", str(record), "--size", size, "--layout", layout, "--max-frames", "2",
+                     "-o", str(tmp_path / "out.gif")]) == 0
+    grid = ["render", str(val), "--size", "32x32", "--max-frames", "2", "-o", str(tmp_path / "g.gif")]
+    assert main(grid) == 2
+    _one_line_error(capsys, "too small", "sequence layout")

@@ -80,7 +80,7 @@ class LearningFilm:
                  camera: str = "fit", bounds: tuple[float, float, float, float] | None = None,
                  title: str = "", show_cell: bool = False, raw: bool = False) -> None:
         w, h = size
-        strip_h = max(36, round(0.14 * h))
+        strip_h = min(max(36, round(0.14 * h)), h // 3)  # h // 3 binds only under 108 px
         self.view = (w, h - strip_h)
         self.ren = ren = Renderer(scene, self.view, camera, bounds)
         self.frame = ren.pg.Surface(size)

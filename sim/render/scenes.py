@@ -10,6 +10,7 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
+from learners.errors import InputError
 from sim.render import style
 from sim.render.camera import content_bounds
 from sim.render.draw import Renderer
@@ -19,6 +20,7 @@ from sim.snapshot import Scene, Snapshot
 
 Episodes = Sequence[tuple[int, Sequence[Snapshot]]]
 Runs = Sequence[tuple[str, Sequence[Snapshot]]]
+MIN_CELL = 3  # smallest small-multiple cell of the grid layout [px] (a 1 px view inside its border)
 SECONDS_CAP = 20  # max_frames=None: at most this long a film [s]
 
 
@@ -117,6 +119,9 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     xmin, ymin, xmax, ymax = bounds
     cols, rows = grid_shape(len(runs), (w, h - head_h), max(xmax - xmin, 1e-9) / max(ymax - ymin, 1e-9))
     cw, ch = w // cols, (h - head_h) // rows
+    if min(cw, ch) < MIN_CELL:
+        raise InputError(f"frame size {w}x{h} px is too small for {len(runs)} runs side by side (views of "
+                         f"{cw}x{ch} px, under {MIN_CELL}); use a larger size or the sequence layout")
     ren = Renderer(scene, (cw - 2, ch - 2), camera, bounds)
     pg = ren.pg
     frame = pg.Surface(size)

@@ -115,6 +115,9 @@ class Policy:
         """Rebuild from :meth:`to_dict`; any problem raises a one-line :class:`InputError`."""
         if not isinstance(d, dict):
             raise InputError(f"{where}: not a JSON object")
+        if "format" not in d:
+            raise InputError(f"{where}: not a {FORMAT} file (no 'format' key; a policy is the "
+                             "policy.json a learning run writes)")
         for key in ("format", "version", "grid", "actions", "q", "counts", "meta"):
             if key not in d:
                 raise InputError(f"{where}: missing key {key!r}")

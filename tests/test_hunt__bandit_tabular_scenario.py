@@ -270,3 +270,12 @@ def test_hunt__preview_caravan_experiment_draws_its_rig(capsys, tmp_path):
     assert run(["scenario", "preview", "caravan_thesis", "-o", str(out)]) == 0
     assert run(["scenario", "preview", "thesis_caravan", "-o", str(tmp_path / "rig.png")]) == 0
     assert out.read_bytes() == (tmp_path / "rig.png").read_bytes()
+
+
+def test_hunt__policy_show_on_another_commands_json(capsys, tmp_path):
+    """run.json of a bandit run given as a policy: say it is not a policy file (not just 'missing key')."""
+    argv = ["bandit", "compare", "--epochs", "2", "--plays", "5", "--rules", "ucb"]
+    assert run([*argv, "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    assert run(["policy", "show", str(tmp_path / "run.json")]) == 2
+    assert "not a steer-policy file" in one_line_error(capsys)

@@ -279,3 +279,27 @@ def test_hunt__policy_show_on_another_commands_json(capsys, tmp_path):
     capsys.readouterr()
     assert run(["policy", "show", str(tmp_path / "run.json")]) == 2
     assert "not a steer-policy file" in one_line_error(capsys)
+
+
+def test_hunt__runner_and_policy_agree_on_random_tied_tables(tmp_path):
+    """Property: greedy and expected actions of the runner equal Policy's bit for bit, ties included."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    grid = Grid([Axis("d", "m", (0.0, 0.5, 1.0)), Axis("v", "m/s", (-1.0, 0.0, 1.0))])
+    values = st.lists(st.floats(-30, 30, allow_nan=False), min_size=3, max_size=3, unique=True)
+    rows = st.lists(st.lists(st.sampled_from([0.0, 0.1, 0.1, 0.2]), min_size=3, max_size=3), min_size=4,
+                    max_size=4)
+
+    @settings(max_examples=40, deadline=None)
+    @given(values, rows)
+    def check(action_values, q):
+        pol = Policy(grid, ActionSet("Δα", "°", tuple(action_values)), np.array(q), np.ones((4, 3), int))
+        path = pol.save(tmp_path / "p.json")
+        greedy, expected = PolicyRunner(path), PolicyRunner(path, expected=True)
+        for s in range(4):
+            raw = grid.midpoint(s)
+            assert greedy.decide(raw) == pol.actions.values[pol.greedy(s)]
+            assert expected.decide(raw) == pol.expected_action(s)
+
+    check()

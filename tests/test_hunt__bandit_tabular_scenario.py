@@ -303,3 +303,12 @@ def test_hunt__runner_and_policy_agree_on_random_tied_tables(tmp_path):
             assert expected.decide(raw) == pol.expected_action(s)
 
     check()
+
+
+@pytest.mark.parametrize("command", [["scenario", "check"], ["scenario", "preview"]])
+def test_hunt__scenario_empty_name(command, capsys, tmp_path, monkeypatch):
+    """'' became Path('.') : check walked the whole current folder instead of saying the name is empty."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "x.toml").write_text('kind = "track"\n')
+    assert run([*command, ""]) == 2
+    assert "empty name" in one_line_error(capsys)

@@ -78,6 +78,8 @@ def locate(name: str) -> Path:
     """A path as given, else the one shipped scenario with that stem (tracks, rigs, experiments)."""
     from sim.scenarios import KINDS, shipped_dir
 
+    if not name.strip():
+        raise InputError("FILE: empty name (give a TOML file, a folder or a shipped stem)")
     path = Path(name)
     if path.exists() or path.suffix:
         return path

@@ -312,3 +312,15 @@ def test_hunt__scenario_empty_name(command, capsys, tmp_path, monkeypatch):
     (tmp_path / "x.toml").write_text('kind = "track"\n')
     assert run([*command, ""]) == 2
     assert "empty name" in one_line_error(capsys)
+
+
+def test_hunt__scenario_check_folder_skips_subfolder_named_toml(capsys, tmp_path):
+    """A subfolder called old.toml made 'check FOLDER' fail with 'cannot read: Is a directory'."""
+    import shutil
+
+    from sim.scenarios import shipped_dir
+
+    shutil.copy(shipped_dir("tracks") / "thesis.toml", tmp_path / "thesis.toml")
+    (tmp_path / "old.toml").mkdir()
+    assert run(["scenario", "check", str(tmp_path)]) == 0
+    assert "ok (track)" in capsys.readouterr().out

@@ -125,7 +125,7 @@ def run_check(args: argparse.Namespace) -> int:
 def expand(path: Path) -> list[Path]:
     """A folder stands for every TOML file under it (sorted); a file for itself."""
     if path.is_dir():
-        found = sorted(path.rglob("*.toml"))
+        found = sorted(p for p in path.rglob("*.toml") if p.is_file())  # not a folder named x.toml
         if not found:
             raise InputError(f"{path}: no .toml files in this folder")
         return found

@@ -195,3 +195,15 @@ def test_hunt__render_smallest_sizes_render_or_exit_2(size, tmp_path, learning_r
     grid = ["render", str(val), "--size", "32x32", "--max-frames", "2", "-o", str(tmp_path / "g.gif")]
     assert main(grid) == 2
     _one_line_error(capsys, "too small", "sequence layout")
+
+
+def test_hunt__race_learn_one_episode_prints_no_nan_or_none(tmp_path, capsys):
+    out = tmp_path / "learn"
+    assert main(["race", "learn", "thesis", "--episodes", "1", "--video", "none", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "no start finished" in text and "no length plateau yet" in text
+    for words in (text, (out / "tables.md").read_text()):
+        assert "nan" not in words and "None" not in words
+    assert main(["race", "validate", str(out / "policy.json"), "thesis", "--video", "none",
+                 "--out", str(tmp_path / "val")]) == 0
+    assert "nan" not in capsys.readouterr().out + (tmp_path / "val" / "validation.md").read_text()

@@ -45,7 +45,7 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
     result = run_handcrafted(spec, track)
     v = result.validation
     say(f"reference policy (Table 5.5.2) on {track.name}: finished {v.share} (thesis 21/25 (84 %)), "
-        f"mean finishing length {v.mean_length:.1f} steps")
+        f"mean finishing length {v.mean_text}")
     say(f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {v.infeasible}; "
         f"did not finish: s = {v.failed} (thesis: s = 1, 2, 24, 25)")
     for nudge, run in result.linear:
@@ -107,11 +107,13 @@ def report_learning(learnt, validation) -> None:  # noqa: ANN001
     def thesis(table: dict, suffix: str = "") -> str:
         return f" (thesis {table[rule]}{suffix})" if on_thesis else ""
     stopped = f", stopped at P̄21 ≥ {learnt.spec.stop_p21}" if rec.stopped_at is not None else ""
+    plateau = plateau_episode(rec.lengths)
+    plateau_text = "no length plateau yet" if plateau is None else f"length plateau at episode {plateau}"
     say(f"{rule} on {learnt.track.name}: {rec.episodes} episodes{stopped}, {int(rec.lengths.sum())} learning "
-        f"steps{thesis(THESIS_STEPS)}, length plateau at episode {plateau_episode(rec.lengths)}")
+        f"steps{thesis(THESIS_STEPS)}, {plateau_text}")
     say(f"P21 > 0.95 in {s.converged}/{s.n_states} states{thesis(THESIS_CONVERGED, '/25')}, "
         f"P̄21 = {s.p21_bar:.3f}, Σ P21 / S = {s.mean_p21:.3f}")
-    say(f"validation: finished {validation.share}, mean length {validation.mean_length:.1f} steps; "
+    say(f"validation: finished {validation.share}, mean length {validation.mean_text}; "
         f"infeasible starts (turning radius): s = {validation.infeasible}; "
         f"did not finish: s = {validation.failed}")
 
@@ -131,7 +133,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     env = make_env(spec, track, policy.grid)
     validation = run_validation(spec, env, policy.grid, greedy_fn(policy))
     say(f"{args.policy} on {track.name}: finished {validation.share}, mean length "
-        f"{validation.mean_length:.1f} steps; infeasible starts: s = {validation.infeasible}; "
+        f"{validation.mean_text}; infeasible starts: s = {validation.infeasible}; "
         f"did not finish: s = {validation.failed}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -165,6 +165,12 @@ class Validation:
         return float(np.mean(lengths)) if lengths else math.nan
 
     @property
+    def mean_text(self) -> str:
+        """``"123.4 steps"``, or ``"— (no start finished)"``."""
+        mean = self.mean_length
+        return "— (no start finished)" if math.isnan(mean) else f"{mean:.1f} steps"
+
+    @property
     def infeasible(self) -> list[int]:
         """Thesis numbers s of the starts the turning-radius test calls infeasible."""
         return [i + 1 for i, f in enumerate(self.feasible) if not f.feasible]

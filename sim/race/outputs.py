@@ -124,7 +124,7 @@ def learning_markdown(learnt: Learnt, validation: Validation) -> str:
 def validation_markdown(validation: Validation) -> str:
     """One line per start and the share finishing."""
     lines = ["### Validation from every (D_i, V_j) midpoint", "",
-             f"finished {validation.share}, mean finishing length {validation.mean_length:.1f} steps; "
+             f"finished {validation.share}, mean finishing length {validation.mean_text}; "
              f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {validation.infeasible or 'none'}; "
              f"did not finish: s = {validation.failed or 'none'}", ""]
     rows = [[f"{i + 1}", f"{run.start['d']:.2f}", f"{run.start['v']:+.1f}", run.outcome, f"{run.length}",

@@ -180,7 +180,8 @@ def _learning_rows(table: ComparisonTable, rule: str, runs: RuleRuns) -> None:
     table.add(f"{name}: validation finishing (Figs 5.7.3–5.7.4)", "25 midpoints", "21/25 (84 %)", val.share,
               verdict=val.finished >= 20)
     table.add(f"{name}: validation mean finishing length", "steps", THESIS_MEAN_LENGTH[rule],
-              round(val.mean_length, 1), note="depends on the track length, which the thesis does not print")
+              round(val.mean_length, 1) if val.finished else "none finished",
+              note="depends on the track length, which the thesis does not print")
     rare = float(np.mean(learnt.agent.n < 6))
     table.add(f"{name}: (s, a) pairs visited fewer than 6 times", "share of 75", THESIS_RARE_PAIRS[rule],
               rare, tolerance=0.1)

@@ -324,3 +324,12 @@ def test_hunt__scenario_check_folder_skips_subfolder_named_toml(capsys, tmp_path
     (tmp_path / "old.toml").mkdir()
     assert run(["scenario", "check", str(tmp_path)]) == 0
     assert "ok (track)" in capsys.readouterr().out
+
+
+def test_hunt__reference_check_on_binary_file(capsys, tmp_path):
+    """--check against a non-UTF-8 file raised UnicodeDecodeError; it is simply out of date."""
+    target = tmp_path / "README.md"
+    target.write_bytes(b"\xff\xfe binary")
+    assert run(["scenario", "reference", "--check", "-o", str(target)]) == 2
+    assert "out of date" in one_line_error(capsys)
+    assert target.read_bytes() == b"\xff\xfe binary"

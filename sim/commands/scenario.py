@@ -204,7 +204,7 @@ def run_reference(args: argparse.Namespace) -> int:
     target = output_file(args.output or shipped_dir() / "README.md")
     page = reference_page()
     if args.check:
-        current = target.read_text(encoding="utf-8") if target.is_file() else ""
+        current = target.read_bytes().decode("utf-8", errors="replace") if target.is_file() else ""
         if current != page:
             warn(f"{target}: out of date; run steer scenario reference")
             return 2

@@ -207,3 +207,30 @@ def test_hunt__race_learn_one_episode_prints_no_nan_or_none(tmp_path, capsys):
     assert main(["race", "validate", str(out / "policy.json"), "thesis", "--video", "none",
                  "--out", str(tmp_path / "val")]) == 0
     assert "nan" not in capsys.readouterr().out + (tmp_path / "val" / "validation.md").read_text()
+
+
+def _race_policy(path: Path, width: float, speed: float) -> Path:
+    import numpy as np
+
+    from learners.policy import Policy
+    from sim.race.experiment import action_set
+    from sim.race.handcrafted import race_grid
+
+    class Spec:
+        actions = (-20.0, 0.0, 20.0)
+    grid = race_grid(width, speed, 5, 5)
+    shape = (grid.n_states, 3)
+    counts = np.zeros(shape, dtype=np.int64)
+    Policy(grid, action_set(Spec), np.zeros(shape), counts, {"task": "race"}).save(path)
+    return path
+
+
+@pytest.mark.parametrize(("width", "speed", "word"), [(0.5, 2.0, "speed V"), (1.0, 1.0, "track width W")])
+def test_hunt__race_validate_refuses_cells_of_another_width_or_speed(width, speed, word, tmp_path, capsys):
+    policy = _race_policy(tmp_path / "policy.json", width, speed)
+    out = tmp_path / "val"
+    assert main(["race", "validate", str(policy), "thesis", "--video", "none", "--out", str(out)]) == 2
+    _one_line_error(capsys, str(policy), word, "--experiment")
+    assert not out.exists()
+    good = _race_policy(tmp_path / "good.json", 0.5, 1.0)
+    assert main(["race", "validate", str(good), "s_bend", "--video", "none", "--out", str(out)]) == 0

@@ -130,6 +130,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     if names != ("d", "v"):
         raise InputError(f"{args.policy}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
     spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
+    _check_span(args, policy.grid, track.width, spec.speed)
     env = make_env(spec, track, policy.grid)
     validation = run_validation(spec, env, policy.grid, greedy_fn(policy))
     say(f"{args.policy} on {track.name}: finished {validation.share}, mean length "
@@ -149,6 +150,23 @@ def cmd_validate(args: argparse.Namespace) -> int:
                                         title=f"validation: {validation.share}"))
     wrote(paths)
     return 0
+
+
+def _check_span(args: argparse.Namespace, grid, width: float, speed: float) -> None:  # noqa: ANN001
+    """InputError unless the policy's cells span [0, W] × [−V, V] of this track and experiment (5.3).
+
+    Validation starts from the midpoints of the policy's cells: cells of another width or speed
+    would start the car off its track or faster sideways than it drives.
+    """
+    import math
+
+    for axis, (lo, hi), what in zip(grid.axes, ((0.0, width), (-speed, speed)),
+                                    ("the track width W", "the experiment's speed V"), strict=True):
+        first, last = axis.edges[0], axis.edges[-1]
+        if not (math.isclose(first, lo, abs_tol=1e-12) and math.isclose(last, hi, abs_tol=1e-12)):
+            raise InputError(f"{args.policy}: its {axis.name} cells span [{first:g}, {last:g}] {axis.unit}, "
+                             f"not [{lo:g}, {hi:g}] ({what} here); validate on the track and --experiment "
+                             f"it was learnt for")
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -333,3 +333,22 @@ def test_hunt__reference_check_on_binary_file(capsys, tmp_path):
     assert run(["scenario", "reference", "--check", "-o", str(target)]) == 2
     assert "out of date" in one_line_error(capsys)
     assert target.read_bytes() == b"\xff\xfe binary"
+
+
+def test_hunt__kstar_for_delta_at_least_half_is_zero():
+    """δ ≥ ½: P21 > ½ ≥ 1 − δ for any counts when ΔQ > 0, so k* = 0 (the squared z gave k* = 162 at δ ≈ 1)."""
+    from learners.convergence.sampling import optimal_sample
+
+    for delta in (0.5, 0.9, 0.9999999999):
+        assert optimal_sample(1.0, 1.0, 1.0, delta).k == 0.0
+    assert optimal_sample(1.0, 1.0, 1.0, 0.4).k > 0
+
+
+@pytest.mark.parametrize("command", [
+    ["bandit", "stop", "--means", "1", "0", "--epochs", "2", "--horizon", "30"],
+    ["bandit", "kpath", "--horizon", "30"],
+])
+def test_hunt__delta_below_double_precision(command, capsys, tmp_path):
+    """δ = 1e-300: 1 − δ == 1, and the error blamed ΔQ."""
+    assert run([*command, "--delta", "1e-300", "--out", str(tmp_path)]) == 2
+    assert one_line_error(capsys).startswith("steer: error: --delta:")

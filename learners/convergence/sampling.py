@@ -37,6 +37,9 @@ def check_delta(delta: float) -> float:
     """δ must lie in (0, 1); raise InputError otherwise."""
     if not 0.0 < float(delta) < 1.0:
         raise InputError(f"delta: must be in (0, 1), got {delta}")
+    if 1.0 - float(delta) == 1.0:
+        raise InputError(f"--delta: {delta:g} is too small: 1 − δ rounds to 1 in double precision "
+                         "(use ≥ 1e-15)")
     return float(delta)
 
 
@@ -45,7 +48,8 @@ def c_value(delta_q: float, delta: float = 0.05) -> float:
     check_delta(delta)
     if not delta_q > 0:
         raise InputError(f"ΔQ = Q(1) − Q(2) must be > 0, got {delta_q}")
-    return (delta_q / float(ndtri(1.0 - delta))) ** 2
+    z = float(ndtri(1.0 - delta))
+    return (delta_q / z) ** 2 if z != 0.0 else math.inf  # δ = ½: z = 0
 
 
 def optimal_sample(delta_q: float, v1: float, v2: float, delta: float = 0.05) -> OptimalSample:
@@ -53,11 +57,13 @@ def optimal_sample(delta_q: float, v1: float, v2: float, delta: float = 0.05) ->
     if not (v1 > 0 and v2 > 0):
         raise InputError(f"variances must be > 0, got V(1)={v1}, V(2)={v2}")
     c = c_value(delta_q, delta)
+    if delta >= 0.5:  # 1 − δ ≤ ½ < P21 for any counts when ΔQ > 0: no sample is needed
+        return OptimalSample(k1=0.0, k2=0.0, c=math.inf)
     k1 = (v1 + math.sqrt(v1) * math.sqrt(v2)) / c if c > 0 else math.inf
     k2 = math.sqrt(v2 / v1) * k1
     if not (math.isfinite(k1) and math.isfinite(k2)):
         raise InputError(f"k* (2.19.6): ΔQ = {delta_q:g} is too small for V(1) = {v1:g}, V(2) = {v2:g} "
-                         "(the optimal sample is not a finite number)")
+                         f"and δ = {delta:g} (the optimal sample is not a finite number)")
     return OptimalSample(k1=k1, k2=k2, c=c)
 
 

@@ -234,3 +234,14 @@ def test_hunt__race_validate_refuses_cells_of_another_width_or_speed(width, spee
     assert not out.exists()
     good = _race_policy(tmp_path / "good.json", 0.5, 1.0)
     assert main(["race", "validate", str(good), "s_bend", "--video", "none", "--out", str(out)]) == 0
+
+
+def test_hunt__caravan_validate_phase_psi_alone_moves_the_phase_start(tmp_path):
+    policy = _caravan_policy(tmp_path / "policy.json")
+    figures = []
+    for extra in ([], ["--phase-psi", "-5"], ["--phase-phi", "3", "--phase-psi", "-5"]):
+        out = tmp_path / f"val{len(figures)}"
+        assert main(["caravan", "validate", str(policy), "--steps", "3", "--no-films", "--out", str(out),
+                     *extra]) == 0
+        figures.append((out / "fig_4_3_4_phase.png").read_bytes())
+    assert figures[1] != figures[0] and figures[1] == figures[2]

@@ -85,7 +85,10 @@ def cmd_validate(args: argparse.Namespace) -> int:
     _check_matches(policy, exp, args)
     out = pipeline.Outcome()
     args.out.mkdir(parents=True, exist_ok=True)
-    phase = (args.phase_phi, args.phase_psi) if args.phase_phi is not None else None
+    phase = None
+    if args.phase_phi is not None or args.phase_psi is not None:  # either alone moves the start
+        phase = (exp.start_phi if args.phase_phi is None else args.phase_phi,
+                 exp.start_psi if args.phase_psi is None else args.phase_psi)
     pipeline.validation_outputs(rig, exp, policy, args.model, args.out, out, _films(args), args.layout, phase)
     pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
     common.say((args.out / "table_4_3_3_validation.md").read_text())
@@ -166,8 +169,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
                    help="film layout: all runs at once in small views, or one after another")
     p.add_argument("--phase-phi", type=common.finite_float, default=None,
-                   help="Figure 4.3.4's start: φ [°] (nearest start midpoint; default the learning start)")
-    p.add_argument("--phase-psi", type=common.finite_float, default=2.0, help="Figure 4.3.4's start: Ψ [°]")
+                   help="Figure 4.3.4's start: φ [°] (the start midpoint nearest (φ, Ψ); default: the "
+                   "learning start's φ)")
+    p.add_argument("--phase-psi", type=common.finite_float, default=None,
+                   help="Figure 4.3.4's start: Ψ [°] (default: the learning start's Ψ)")
     p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
     common.add_run_options(p, "caravan-validate")
     p = common.subcommand(g, "transfer", "learn on each model, validate on both (rigid-body physics vs "

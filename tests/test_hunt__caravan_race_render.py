@@ -245,3 +245,12 @@ def test_hunt__caravan_validate_phase_psi_alone_moves_the_phase_start(tmp_path):
                      *extra]) == 0
         figures.append((out / "fig_4_3_4_phase.png").read_bytes())
     assert figures[1] != figures[0] and figures[1] == figures[2]
+
+
+@pytest.mark.parametrize("phi", ["1e300", "-1e308"])
+def test_hunt__caravan_validate_huge_phase_phi_picks_the_nearest_start(phi, tmp_path, capsys):
+    policy = _caravan_policy(tmp_path / "policy.json")
+    out = tmp_path / "val"
+    assert main(["caravan", "validate", str(policy), "--steps", "2", "--no-films", "--out", str(out),
+                 f"--phase-phi={phi}"]) == 0
+    assert (out / "fig_4_3_4_phase.png").stat().st_size > 0

@@ -6,6 +6,7 @@ into ``summary.md`` and the files written.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -248,8 +249,8 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
 def _phase_start(starts: Sequence[X.Start], exp: ExperimentSpec, phase: tuple[float, float] | None) -> int:
     """Index of the start nearest ``phase`` (default: nearest the learning start, thesis s0 = 35)."""
     phi, psi = phase or (exp.start_phi, exp.start_psi)
-    return min(range(len(starts)), key=lambda k: ((starts[k].phi - phi) ** 2 + (starts[k].psi - psi) ** 2,
-                                                  starts[k].thesis))
+    return min(range(len(starts)), key=lambda k: (math.hypot(starts[k].phi - phi, starts[k].psi - psi),
+                                                  starts[k].thesis))  # hypot: no overflow at ±1e300°
 
 
 def finish(out: Outcome, out_dir: Path, title: str) -> Path:

@@ -254,3 +254,15 @@ def test_hunt__caravan_validate_huge_phase_phi_picks_the_nearest_start(phi, tmp_
     assert main(["caravan", "validate", str(policy), "--steps", "2", "--no-films", "--out", str(out),
                  f"--phase-phi={phi}"]) == 0
     assert (out / "fig_4_3_4_phase.png").stat().st_size > 0
+
+
+def test_hunt__race_commands_use_the_experiment_track_when_none_is_given(tmp_path, capsys):
+    exp = _copy_with(tmp_path, "experiments/race_thesis.toml", "track", '"s_bend"')
+    assert main(["race", "handcrafted", "--experiment", str(exp), "--out", str(tmp_path / "hand")]) == 0
+    assert "Table 5.5.2) on s_bend" in capsys.readouterr().out
+    assert main(["race", "learn", "--experiment", str(exp), "--episodes", "1", "--video", "none",
+                 "--out", str(tmp_path / "learn")]) == 0
+    assert "egreedy on s_bend" in capsys.readouterr().out
+    assert main(["race", "validate", str(tmp_path / "learn" / "policy.json"), "--experiment", str(exp),
+                 "--video", "none", "--out", str(tmp_path / "val")]) == 0
+    assert "on s_bend: finished" in capsys.readouterr().out

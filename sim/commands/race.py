@@ -23,7 +23,7 @@ from sim.registry import Benchmark, DemoStep, Reproduction
 VIDEO = ("mp4", "gif", "none")
 
 
-def load_inputs(track_name: str, experiment_name: str, **overrides):  # noqa: ANN201 - (spec, track)
+def load_inputs(track_name: str | None, experiment_name: str, **overrides):  # noqa: ANN201 - (spec, track)
     """The experiment spec (with overrides that are not None) and the built track."""
     from sim.race.experiment import setup
 
@@ -174,11 +174,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     race = group(sub, "race", "the kerb-avoiding racing car (thesis chapter 5)")
     p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's",
                    cmd_handcrafted)
-    p.add_argument("track", nargs="?", default="thesis", help="track file or shipped track name")
+    p.add_argument("track", nargs="?", default=None,
+                   help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     add_run_options(p, "race-handcrafted")
     p = subcommand(race, "learn", "learn kerb avoidance with SARSA(0) (5.6–5.8), then validate", cmd_learn)
-    p.add_argument("track", help="track file or shipped track name (thesis, s_bend, oval, ...)")
+    p.add_argument("track", nargs="?", default=None, help="track file or shipped track name (thesis, s_bend, "
+                   "oval, ...; default: the experiment's track, thesis)")
     _experiment_option(p)
     p.add_argument("--rule", choices=("egreedy", "ucb", "eta-ucb"), default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
@@ -195,7 +197,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)
     p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
-    p.add_argument("track", help="track file or shipped track name")
+    p.add_argument("track", nargs="?", default=None,
+                   help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     _video_option(p)
     add_run_options(p, "race-validate")

@@ -266,3 +266,9 @@ def test_hunt__race_commands_use_the_experiment_track_when_none_is_given(tmp_pat
     assert main(["race", "validate", str(tmp_path / "learn" / "policy.json"), "--experiment", str(exp),
                  "--video", "none", "--out", str(tmp_path / "val")]) == 0
     assert "on s_bend: finished" in capsys.readouterr().out
+
+
+def test_hunt__race_handcrafted_help_is_a_whole_sentence(capsys):
+    with pytest.raises(SystemExit):
+        main(["race", "handcrafted", "--help"])
+    assert "Table 5.5.2's reference policy" in " ".join(capsys.readouterr().out.split())

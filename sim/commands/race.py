@@ -172,7 +172,8 @@ def _check_span(args: argparse.Namespace, grid, width: float, speed: float) -> N
 def register(sub: argparse._SubParsersAction) -> None:
     """``steer race handcrafted | learn | validate``."""
     race = group(sub, "race", "the kerb-avoiding racing car (thesis chapter 5)")
-    p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's",
+    p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's "
+                   "reference policy, validated from every midpoint",
                    cmd_handcrafted)
     p.add_argument("track", nargs="?", default=None,
                    help="track file or shipped track name (default: the experiment's track, thesis)")

@@ -272,3 +272,11 @@ def test_hunt__race_handcrafted_help_is_a_whole_sentence(capsys):
     with pytest.raises(SystemExit):
         main(["race", "handcrafted", "--help"])
     assert "Table 5.5.2's reference policy" in " ".join(capsys.readouterr().out.split())
+
+
+def test_hunt__caravan_transfer_help_says_what_no_rule_or_epochs_means(capsys):
+    with pytest.raises(SystemExit):
+        main(["caravan", "transfer", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "action selection rule (default: the experiment's, egreedy)" in text
+    assert "epochs per model (default: the experiment's, 15)" in text

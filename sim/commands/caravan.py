@@ -178,8 +178,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "transfer", "learn on each model, validate on both (rigid-body physics vs "
                           "the thesis's kinematics)", cmd_transfer)
     _common_options(p)
-    p.add_argument("--rule", choices=RULES, default=None, help="action selection rule")
-    p.add_argument("--epochs", type=common.positive_int, default=None, help="epochs per model")
+    p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
+                   "experiment's, egreedy)")
+    p.add_argument("--epochs", type=common.positive_int, default=None, help="epochs per model (default: the "
+                   "experiment's, 15)")
     common.add_run_options(p, "caravan-transfer")
     add_executor_options(p)
 

@@ -52,6 +52,8 @@ def test_hunt__trace_when_no_epoch_stops(capsys, tmp_path):
     assert run([*argv, "--out", str(tmp_path)]) == 0
     text = (tmp_path / "trace.md").read_text()
     assert "no epoch stopped" in text
+    # the one path did not stop either: its rows say so (they read t_x = 0 and nan before)
+    assert text.count("no stop by T = 20") == 3 and "nan" not in text
 
 
 def test_hunt__kpath_unreached_is_not_zero_plays(capsys, tmp_path):

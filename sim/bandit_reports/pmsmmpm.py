@@ -70,11 +70,12 @@ def trace_report(setting: BanditSetting, seed: int, out: Path, rr: int, delta: f
     from sim.figures import convergence as figs
 
     tr = trace_epoch(setting, seed=seed, rr=rr, delta=delta, horizon=horizon)
-    at = float(tr.pmsmmpm[tr.t_x - 1]) if tr.t_x else float("nan")
+    never = f"no stop by T = {horizon}"  # t_x = 0: the path never passed 1 − δ
+    at = float(tr.pmsmmpm[tr.t_x - 1]) if tr.t_x else never
     table = ComparisonTable("Figures 2.14.1–2.14.2: PMSMMPM on one epoch", digits=3,
                             columns=("quantity", "figure"))
     params = f"Q*={setting.means}, σ={setting.sds}, RR={rr}"
-    table.add("t_x [plays]", f"2.14.1 ({params})", thesis.FIG_2_14_1.t_x, tr.t_x,
+    table.add("t_x [plays]", f"2.14.1 ({params})", thesis.FIG_2_14_1.t_x, tr.t_x or never,
               note="one seeded path; the thesis does not state this figure's Q*")
     table.add("PMSMMPM at t_x", "2.14.1", thesis.FIG_2_14_1.pmsmmpm, at)
     spread = run_stopping(setting, epochs=200, seed=seed, rr=rr, delta=delta, horizon=2000).t_x
@@ -87,7 +88,7 @@ def trace_report(setting: BanditSetting, seed: int, out: Path, rr: int, delta: f
     table.add("thesis t_x inside our 5–95 % range of t_x", "2.14.1, 200 epochs, T = 2000",
               thesis.FIG_2_14_1.t_x, ours, verdict=inside,
               note="where one path falls is luck; the range is what reproduces")
-    table.add("ΔQ*_t at t_x", "2.14.2", None, float(tr.dq_star[tr.t_x - 1]) if tr.t_x else float("nan"),
+    table.add("ΔQ*_t at t_x", "2.14.2", None, float(tr.dq_star[tr.t_x - 1]) if tr.t_x else never,
               note="successive differences stay noisy, no use as a stop test (thesis)")
     paths = [figs.trace(tr.pmsmmpm, out / "fig_2_14_1.png", t_x=tr.t_x, delta=delta,
                         title=f"Figure 2.14.1: PMSMMPM against plays ({params})"),

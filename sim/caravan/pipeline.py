@@ -31,9 +31,16 @@ if TYPE_CHECKING:
 
 
 def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentSpec]:
-    """Load the experiment file and its rig (``rig`` overrides the experiment's)."""
-    exp = load_experiment(resolve(experiment, "experiments"))
-    return load_rig(resolve(rig or exp.rig, "rigs")), exp
+    """Load the experiment file and its rig (``rig`` overrides the experiment's).
+
+    The experiment's own ``rig`` is looked up beside the experiment file first (as ``steer
+    scenario check`` does), then as a path or shipped stem.
+    """
+    path = resolve(experiment, "experiments")
+    exp = load_experiment(path)
+    beside = path.parent / exp.rig
+    rig_path = resolve(rig, "rigs") if rig else beside if beside.is_file() else resolve(exp.rig, "rigs")
+    return load_rig(rig_path), exp
 
 
 @dataclass

@@ -39,9 +39,12 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     from sim.scenarios import resolve
     from sim.track.spec import load_track
 
-    spec = load_experiment(resolve(experiment, "experiments"))
+    path = resolve(experiment, "experiments")
+    spec = load_experiment(path)
     track_name = track or spec.track
-    track_spec = load_track(resolve(track_name, "tracks"))
+    beside = path.parent / spec.track  # the experiment's own track: beside it first, as scenario check
+    track_spec = load_track(resolve(track, "tracks") if track else beside if beside.is_file()
+                            else resolve(spec.track, "tracks"))
     spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
     built = track_spec.build()
     r = spec.car_radius

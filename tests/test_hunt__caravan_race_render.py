@@ -292,3 +292,9 @@ def test_hunt__experiment_finds_its_rig_and_track_beside_it(tmp_path, capsys):
                  "--no-films", "--out", str(tmp_path / "c")]) == 0
     assert main(["race", "handcrafted", "--experiment", str(race), "--out", str(tmp_path / "r")]) == 0
     assert "Table 5.5.2) on s_bend" in capsys.readouterr().out
+
+
+def test_hunt__caravan_validate_names_a_race_policy(tmp_path, capsys):
+    policy = _race_policy(tmp_path / "race_policy.json", 0.5, 1.0)
+    assert main(["caravan", "validate", str(policy), "--no-films", "--out", str(tmp_path / "v")]) == 2
+    _one_line_error(capsys, "not a caravan policy", "d, v")

@@ -104,6 +104,10 @@ def _check_matches(policy, exp, args: argparse.Namespace) -> None:  # noqa: ANN0
     from sim.caravan.experiment import grid_of
 
     expected = grid_of(exp)
+    names = tuple(a.name for a in policy.grid.axes)
+    if names != tuple(a.name for a in expected.axes):
+        raise InputError(f"{args.policy}: not a caravan policy: its grid is over {', '.join(names)}, "
+                         f"not (φ, Ψ)")
     if policy.grid.shape != expected.shape:
         raise InputError(f"{args.policy}: grid {policy.grid.shape} does not match the experiment "
                          f"{args.experiment}")

@@ -298,3 +298,10 @@ def test_hunt__caravan_validate_names_a_race_policy(tmp_path, capsys):
     policy = _race_policy(tmp_path / "race_policy.json", 0.5, 1.0)
     assert main(["caravan", "validate", str(policy), "--no-films", "--out", str(tmp_path / "v")]) == 2
     _one_line_error(capsys, "not a caravan policy", "d, v")
+
+
+def test_hunt__render_learning_record_numbering_an_episode_1e9_without_lengths(tmp_path, capsys):
+    runs = [("episode 0", caravan_run(4)), ("episode 1000000000", caravan_run(5, gain=1.0))]
+    record = save_record(tmp_path / "far.json", "learning", caravan_scene(), runs, {})
+    assert main(["render", str(record), "--size", "64x48", "-o", str(tmp_path / "far.gif")]) == 0
+    assert capsys.readouterr().out.splitlines()[-1].split()[0] != "0"

@@ -127,16 +127,17 @@ def learning_frames(scene: Scene, episodes: Episodes, *,
     the writer's fast path.
     """
     numbers = [ep for ep, _ in episodes]
-    if lengths is None:
-        lengths = [0] * (max(numbers, default=0) + 1)
-        for ep, snaps in episodes:
-            lengths[ep] = max(len(snaps) - 1, 0)
-    last = max(len(lengths) - 1, max(numbers, default=0))
-    film = LearningFilm(scene, last=last, top=max(lengths, default=1), size=size, camera=camera,
+    if lengths is None:  # bars of the given episodes only (a label may number an episode 10⁹)
+        bars = {ep: max(len(snaps) - 1, 0) for ep, snaps in episodes}
+        last = max(numbers, default=0)
+    else:
+        bars = dict(enumerate(lengths))
+        last = max(len(lengths) - 1, max(numbers, default=0))
+    film = LearningFilm(scene, last=last, top=max(bars.values(), default=1), size=size, camera=camera,
                         bounds=content_bounds(scene, [s for _, s in episodes]), title=title,
                         show_cell=show_cell, raw=raw)
     shown = set(numbers)
-    for ep, value in enumerate(lengths):
+    for ep, value in sorted(bars.items()):
         film.strip.bar(ep, value, ep in shown)
     stride, hold = frame_plan([len(s) for _, s in episodes], fps, max_frames)
     for ep, snaps in episodes:

@@ -305,3 +305,16 @@ def test_hunt__render_learning_record_numbering_an_episode_1e9_without_lengths(t
     record = save_record(tmp_path / "far.json", "learning", caravan_scene(), runs, {})
     assert main(["render", str(record), "--size", "64x48", "-o", str(tmp_path / "far.gif")]) == 0
     assert capsys.readouterr().out.splitlines()[-1].split()[0] != "0"
+
+
+@pytest.mark.parametrize(("key", "value", "word"), [("start_psi", "7.0", "jack-knife"),
+                                                    ("start_phi", "30.0", "steering lock"),
+                                                    ("psi_edges", "[-10.0, 0.0, 10.0]", "jack-knife"),
+                                                    ("phi_edges", "[-30.0, 0.0, 30.0]", "steering lock")])
+def test_hunt__caravan_experiment_beyond_the_rig_exits_2(key, value, word, tmp_path, capsys):
+    exp = _copy_with(tmp_path, "experiments/caravan_thesis.toml", key, value)
+    out = tmp_path / "out"
+    assert main(["caravan", "learn", "--experiment", str(exp), "--epochs", "1", "--episodes", "1",
+                 "--no-films", "--out", str(out)]) == 2
+    _one_line_error(capsys, str(exp), key, word)
+    assert not out.exists()

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from learners.errors import InputError
 from learners.loop import ValidationRun
 from learners.policy import Policy
 from sim import atomic
@@ -40,7 +41,26 @@ def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentS
     exp = load_experiment(path)
     beside = path.parent / exp.rig
     rig_path = resolve(rig, "rigs") if rig else beside if beside.is_file() else resolve(exp.rig, "rigs")
-    return load_rig(rig_path), exp
+    loaded = load_rig(rig_path)
+    for key, problem in mismatches(loaded, exp):
+        raise InputError(f"{path}: {key}: {problem} of the rig {rig_path}")
+    return loaded, exp
+
+
+def mismatches(rig: RigSpec, exp: ExperimentSpec) -> list[tuple[str, str]]:
+    """(key, problem) where the experiment leaves the rig's range: φ beyond the lock, Ψ beyond the jack-knife.
+
+    Learning would start jack-knifed or steered past the lock, and validation starts there fail at once.
+    """
+    found = []
+    for key, values, limit, what in (("start_phi", [exp.start_phi], rig.lock, "steering lock"),
+                                     ("phi_edges", exp.phi_edges, rig.lock, "steering lock"),
+                                     ("start_psi", [exp.start_psi], rig.jackknife, "jack-knife limit"),
+                                     ("psi_edges", exp.psi_edges, rig.jackknife, "jack-knife limit")):
+        worst = max(abs(v) for v in values)
+        if worst > limit or (key == "start_psi" and worst >= limit):
+            found.append((key, f"|{worst:g}°| is beyond the {what} {limit:g}°"))
+    return found
 
 
 @dataclass

@@ -92,7 +92,7 @@ def run_watch(args: argparse.Namespace) -> int:
         raise InputError("watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
                          "write a file instead: steer render RECORD -o out.mp4")
     record = load_record(args.record)
-    play(frames_for(record, args), fps=args.fps, title=f"steer watch {args.record}")
+    play(lambda: frames_for(record, args), fps=args.fps, title=f"steer watch {args.record}")
     return 0
 
 

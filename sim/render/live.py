@@ -5,8 +5,9 @@
 
 from __future__ import annotations
 
+import itertools
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Iterator
 
 import numpy as np
 
@@ -52,48 +53,60 @@ def open_window(pg, size: tuple[int, int]):  # noqa: ANN001, ANN201 - pygame mod
     return screen
 
 
-def play(frames: Iterable[np.ndarray], *, fps: float, title: str, hold: bool = True) -> int:
+def play(frames: Iterable[np.ndarray] | Callable[[], Iterable[np.ndarray]], *, fps: float, title: str,
+         hold: bool = True) -> int:
     """Show RGB frames at ``fps`` in a window; space pauses, r replays, Esc or q closes.
 
-    With ``hold`` the last frame stays until the window is closed; without, it returns after
-    the last frame. Returns the number of frames shown. Raises InputError without a display.
+    ``frames`` may be a callable giving a fresh iterable: the frames are then drawn as they are
+    shown (the window opens at once, memory holds one frame, not the film) and r calls it again.
+    A plain iterable is kept in a list for the replays. With ``hold`` the last frame stays until
+    the window is closed; without, it returns after the last frame. Returns the number of frames
+    shown. Raises InputError without a display.
     """
     if not has_display():
         raise InputError("watch: no display (DISPLAY and WAYLAND_DISPLAY are unset); "
                          "write a file instead: steer render RECORD -o out.mp4")
     release_dummy_driver()
     pg = load(headless=False)
-    frames = list(frames)
-    if not frames:
+    if callable(frames):
+        source = frames
+    else:
+        kept = list(frames)
+        source = lambda: kept  # noqa: E731
+    stream = iter(source())
+    first = next(stream, None)
+    if first is None:
         return 0
-    h, w = frames[0].shape[:2]
+    h, w = first.shape[:2]
     screen = open_window(pg, (w, h))
     try:
         pg.display.set_caption(title)
-        return _loop(pg, screen, frames, fps, hold)
+        return _loop(pg, screen, source, itertools.chain((first,), stream), fps, hold)
     finally:
         pg.display.quit()
 
 
-def _loop(pg, screen, frames: list[np.ndarray], fps: float, hold: bool) -> int:  # noqa: ANN001
-    clock, i, shown, paused = pg.time.Clock(), 0, 0, False
+def _loop(pg, screen, source: Callable[[], Iterable[np.ndarray]], stream: Iterator[np.ndarray],  # noqa: ANN001
+          fps: float, hold: bool) -> int:
+    clock, shown, paused, frame = pg.time.Clock(), 0, False, None
     while True:
+        fresh = False
         for event in pg.event.get():
             if event.type == pg.QUIT or (event.type == pg.KEYDOWN and event.key in (pg.K_ESCAPE, pg.K_q)):
                 return shown
             if event.type == pg.KEYDOWN and event.key == pg.K_SPACE:
                 paused = not paused
             if event.type == pg.KEYDOWN and event.key == pg.K_r:
-                i = 0
-        frame = frames[min(i, len(frames) - 1)]
-        image = pg.image.frombuffer(np.ascontiguousarray(frame).tobytes(), frame.shape[1::-1], "RGB")
+                stream, fresh = iter(source()), True
+        if fresh or not paused or frame is None:
+            following = next(stream, None)
+            if following is not None:
+                frame, shown = np.ascontiguousarray(following), shown + 1
+            elif not hold:
+                return shown
+        image = pg.image.frombuffer(frame.tobytes(), frame.shape[1::-1], "RGB")
         screen.blit(image, (0, 0))
         pg.display.flip()
-        if not paused and i < len(frames):
-            i += 1
-            shown += 1
-        if not hold and i >= len(frames):
-            return shown
         clock.tick(fps)
 
 

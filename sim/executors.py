@@ -121,8 +121,13 @@ class Processes(Executor):
             context.set_forkserver_preload(["sim.executors", tasks[0].func.__module__])
         pool = ProcessPoolExecutor(max_workers=min(self.workers, len(tasks)), mp_context=context,
                                    initializer=_quiet_worker)
-        pending = {pool.submit(call, task) for task in tasks}
         try:
+            try:
+                pending = {pool.submit(call, task) for task in tasks}
+            except BrokenProcessPool as error:
+                # a worker died while the pool was still starting the others (CPython then waits
+                # for a worker it never told to stop: _stop ends it, or exit would hang)
+                raise WorkerDied(f"a worker process died ({type(error).__name__})") from None
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 broken = None

@@ -86,7 +86,7 @@ def test_executors__killed_worker_then_resume_gives_uninterrupted_files(tmp_path
     os.kill(workers[0], signal.SIGKILL)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 2
-    assert len(err.strip().splitlines()) == 1 and "--resume" in err and "died" in err
+    assert len(err.strip().splitlines()) == 1 and "--resume" in err and "died" in err, err
     kept = list(out.glob(".tasks/*/*.npz"))
     assert kept
     assert run([*argv, "--out", str(out), "--seed", "1", "--resume"]) == 2

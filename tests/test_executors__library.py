@@ -170,3 +170,33 @@ def test_executors__any_chunking_of_epochs_gives_the_same_reach(epochs, size, se
     assert np.array_equal(np.concatenate([p["reach"] for p in parts]), whole[0])
     assert np.array_equal(np.concatenate([p["share"] for p in parts]), whole[1], equal_nan=True)
     assert sum(len(c) for c in epoch_chunks(seed, epochs, size=size)) == epochs
+
+
+def test_executors__a_worker_dying_while_the_pool_starts_is_worker_died(monkeypatch):
+    """CPython's pool can break during submit (a worker died while it spawned the next one); the
+    run must say WorkerDied and end the pool's workers (left running, they hung the exit)."""
+    import concurrent.futures
+    from concurrent.futures.process import BrokenProcessPool
+
+    from sim.executors import Task, WorkerDied
+
+    pools = []
+
+    class BreaksOnSecondSubmit:
+        def __init__(self, **kwargs):
+            self._processes, self.submitted, self.stopped = {}, 0, False
+            pools.append(self)
+
+        def submit(self, fn, task):
+            self.submitted += 1
+            if self.submitted == 2:
+                raise BrokenProcessPool("a child process terminated abruptly")
+            return concurrent.futures.Future()
+
+        def shutdown(self, wait=True, cancel_futures=False):
+            self.stopped = cancel_futures
+    monkeypatch.setattr(concurrent.futures, "ProcessPoolExecutor", BreaksOnSecondSubmit)
+    tasks = [Task(i, draw, (i, ""), s) for i, s in enumerate(child_seeds(1, 3))]
+    with pytest.raises(WorkerDied, match="a worker process died"):
+        list(Processes(2).run(tasks))
+    assert pools[0].submitted == 2 and pools[0].stopped

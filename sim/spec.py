@@ -124,7 +124,7 @@ def read_toml(path: str | Path) -> tuple[str, dict[str, Any]]:
         reason = getattr(error, "strerror", None) or str(error)
         raise ScenarioError([Problem(source, 0, "", f"cannot read: {reason}")]) from None
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")  # a byte-order mark (Windows editors add one) is not TOML
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
         raise ScenarioError([Problem(source, line, "", "not UTF-8 text")]) from None

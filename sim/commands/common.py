@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 from collections.abc import Callable
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from learners.seeding import DEFAULT_SEED  # the --seed default (also importable from here)
 from sim.progress import warn  # noqa: F401 - commands import it from here
@@ -14,22 +15,47 @@ from sim.progress import warn  # noqa: F401 - commands import it from here
 MEDIA = Path("media")
 
 
+# argparse reads "-1" and "-.5" as numbers, not options; this also takes "-1e-3" and "-2.5E+4"
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr and exit status 2."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:  # noqa: D102
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 class Formatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
-    """Show defaults in --help and keep description line breaks."""
+    """Show defaults in --help (unless None, False or already in the help) and keep line breaks."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if action.default is None or action.default is False or "default" in text:
+            return text
+        return super()._get_help_string(action)
+
+
+def out_folder(text: str) -> Path:
+    """``--out``: a folder to write into (made if missing); an existing file is refused."""
+    path = Path(text)
+    for folder in (path, *path.parents):  # the nearest existing one must be a folder
+        if folder.exists():
+            if not folder.is_dir():
+                raise argparse.ArgumentTypeError(f"{folder} is a file, not a folder")
+            break
+    return path
 
 
 def add_run_options(parser: argparse.ArgumentParser, command: str) -> None:
     """Add ``--seed`` and ``--out`` (default ``media/<command>``)."""
-    parser.add_argument("--seed", type=int, default=DEFAULT_SEED,
-                        help="root seed; the same seed gives the same bytes")
-    parser.add_argument("--out", type=Path, default=MEDIA / command,
+    parser.add_argument("--seed", type=nonnegative_int, default=DEFAULT_SEED,
+                        help="root seed (an integer ≥ 0); the same seed gives the same bytes")
+    parser.add_argument("--out", type=out_folder, default=MEDIA / command,
                         help="folder the command writes into")
 
 

@@ -116,7 +116,8 @@ def _check_kpath(args: argparse.Namespace, n_actions: int) -> None:
     from learners.convergence.kpath import check_eta_options
     from learners.convergence.sampling import optimal_sample
 
-    optimal_sample(args.contour_dq, *args.contour_variances, args.delta)
+    v1, v2 = args.contour_variances
+    optimal_sample(args.contour_dq, v1, v2, args.delta)
     for eta in (0, args.eta):
         check_eta_options(eta, args.rr, args.delta, args.horizon, n_actions)
     if args.epochs:

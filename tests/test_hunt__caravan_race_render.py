@@ -342,3 +342,13 @@ def test_hunt__watch_streams_frames_and_r_replays(monkeypatch):
             yield np.full((24, 32, 3), 40 * k, dtype=np.uint8)
     assert play(film, fps=1000, title="test", hold=False) == 3 + 4
     assert len(calls) == 2
+
+
+@pytest.mark.parametrize("fps", ["1e9", "1000", "0.001", "nan", "inf"])
+def test_hunt__render_fps_out_of_range_exits_2(fps, tmp_path, learning_record, capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["render", str(learning_record), "--fps", fps, "-o", str(tmp_path / "x.mp4")])
+    assert stop.value.code == 2
+    _one_line_error(capsys, "--fps", "0.1…120")
+    assert main(["render", str(learning_record), "--fps", "120", "--max-frames", "2", "--size", "64x48",
+                 "-o", str(tmp_path / "ok.mp4")]) == 0

@@ -16,6 +16,19 @@ from sim.commands.common import MEDIA, nonnegative_int, positive_float, positive
 from sim.registry import Benchmark, BenchRow, DemoStep, RunContext
 
 SIZE_LIMITS = (32, 4096)
+FPS_LIMITS = (0.1, 120.0)  # [frames/s]; ffmpeg rewrites an MP4 rate above a few hundred, a GIF caps at 100
+
+
+def frame_rate(text: str) -> float:
+    """Parse ``--fps`` [frames/s], in 0.1…120 (a film honours it: the printed rate is the file's)."""
+    try:
+        fps = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a frame rate [frames/s], got {text!r}") from None
+    lo, hi = FPS_LIMITS
+    if not lo <= fps <= hi:
+        raise argparse.ArgumentTypeError(f"must be in {lo:g}…{hi:g} frames/s, got {text}")
+    return fps
 
 
 def frame_size(text: str) -> tuple[int, int]:
@@ -99,7 +112,7 @@ def run_watch(args: argparse.Namespace) -> int:
 def _look_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("record", type=Path, help="record file (.json or .json.gz) written by a learning "
                                              "or validation command")
-    p.add_argument("--fps", type=positive_float, default=30.0, help="frame rate [frames/s]")
+    p.add_argument("--fps", type=frame_rate, default=30.0, help="frame rate [frames/s], 0.1…120")
     p.add_argument("--size", type=frame_size, default="640x480", help="frame size WIDTHxHEIGHT [px]")
     p.add_argument("--camera", choices=("fit", "follow"), default="fit",
                    help="fit: whole scene in view; follow: centred on the vehicle")

@@ -352,3 +352,12 @@ def test_hunt__render_fps_out_of_range_exits_2(fps, tmp_path, learning_record, c
     _one_line_error(capsys, "--fps", "0.1…120")
     assert main(["render", str(learning_record), "--fps", "120", "--max-frames", "2", "--size", "64x48",
                  "-o", str(tmp_path / "ok.mp4")]) == 0
+
+
+def test_hunt__bench_out_a_file_exits_2_before_measuring(tmp_path, capsys):
+    blocker = tmp_path / "BENCH.md"
+    blocker.write_text("x")
+    assert main(["bench", "--quick", "--only", "render", "--out", str(blocker)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""  # no "… render" line: nothing was measured
+    assert captured.err.count("\n") == 1 and "is a file, not a folder" in captured.err

@@ -167,7 +167,9 @@ def from_mapping(cls: type, data: Any, *, source: str = "<dict>", text: str | No
     loader.default_line = 1 if text is not None else 0
     value = loader.convert(cls, data, "", None)
     if loader.problems:
-        raise ScenarioError(sorted(loader.problems, key=lambda p: p.line))
+        wrong_kind = [p for p in loader.problems if p.key == "kind"]
+        # a file of another kind: its other keys are not mistakes, only the kind is
+        raise ScenarioError(wrong_kind or sorted(loader.problems, key=lambda p: p.line))
     return value
 
 

@@ -21,6 +21,8 @@ import hashlib
 import json
 import re
 import shutil
+import zipfile
+import zlib
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -91,13 +93,18 @@ class TaskStore:
         return self.folder / re.sub(r"[^A-Za-z0-9._=-]+", "_", key) / f"{index:06d}.npz"
 
     def load(self, key: str, n: int) -> dict[int, Result]:
-        """The kept results of tasks ``0..n-1`` under ``key``."""
+        """The kept results of tasks ``0..n-1`` under ``key``; an unreadable file is run again."""
+        from sim.progress import warn
+
         out = {}
         for i in range(n):
             path = self._path(key, i)
             if path.exists():
-                with np.load(path, allow_pickle=False) as data:
-                    out[i] = {name: data[name] for name in data.files}
+                try:
+                    with np.load(path, allow_pickle=False) as data:
+                        out[i] = {name: data[name] for name in data.files}
+                except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as error:  # damaged
+                    warn(f"--resume: {path} cannot be read ({type(error).__name__}); running that task again")
         return out
 
     def save(self, key: str, index: int, result: Result) -> None:

@@ -200,3 +200,17 @@ def test_executors__a_worker_dying_while_the_pool_starts_is_worker_died(monkeypa
     with pytest.raises(WorkerDied, match="a worker process died"):
         list(Processes(2).run(tasks))
     assert pools[0].submitted == 2 and pools[0].stopped
+
+
+def test_executors__a_damaged_kept_task_is_run_again(tmp_path, capsys):
+    from sim.executors import normalise
+
+    store = TaskStore(tmp_path, "demo", {}, resume=False)
+    for i in range(2):
+        store.save("k", i, normalise(draw((i, ""), child_seeds(0, 2)[i])))
+    damaged = store._path("k", 1)
+    damaged.write_bytes(damaged.read_bytes()[:40])  # truncated on disk after it was written
+    back = store.load("k", 2)
+    assert list(back) == [0]
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(damaged) in err and "running that task again" in err

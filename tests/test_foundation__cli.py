@@ -101,3 +101,9 @@ def test_scenario_files__a_byte_order_mark_is_read_as_utf8(tmp_path):
     bom = tmp_path / "bom.toml"
     bom.write_bytes(b"\xef\xbb\xbf" + shipped.read_bytes())
     assert read_toml(bom)[1] == read_toml(shipped)[1]
+
+
+def test_scenario_files__a_file_of_another_kind_is_one_line_naming_kind(capsys):
+    assert main(["caravan", "learn", "--experiment", "race_thesis", "--no-films"]) == 2
+    err = _error_line(capsys)
+    assert 'kind: must be one of "caravan-experiment", got "experiment"' in err

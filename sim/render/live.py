@@ -104,6 +104,8 @@ def _loop(pg, screen, source: Callable[[], Iterable[np.ndarray]], stream: Iterat
                 frame, shown = np.ascontiguousarray(following), shown + 1
             elif not hold:
                 return shown
+        if frame is None:  # an empty film: nothing to hold on
+            return shown
         image = pg.image.frombuffer(frame.tobytes(), frame.shape[1::-1], "RGB")
         screen.blit(image, (0, 0))
         pg.display.flip()

@@ -25,3 +25,21 @@ def test_render__figure_helpers_write_pngs(tmp_path):
         assert p.stat().st_size > 2000 and p.read_bytes()[:4] == b"\x89PNG"
     again = fig.learning_curve(lengths, tmp_path / "a2.png", title="Fig. 4.3.2")
     assert again.read_bytes() == paths[0].read_bytes()
+
+
+def test_figures__plays_summary_with_no_epoch_reaching_the_level(tmp_path, monkeypatch):
+    import warnings
+
+    import numpy as np
+
+    import sim.figures.convergence as figs
+
+    labels = []
+    real_save = figs.save
+    monkeypatch.setattr(figs, "save", lambda fig, path: (labels.append(fig.axes[0].get_ylabel()),
+                                                         real_save(fig, path))[1])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # "Mean of empty slice" before the fix
+        path = figs.plays_summary(["UCB", "η-UCB"], [np.zeros(5), np.array([3.0, 4.0, 0.0])],
+                                  tmp_path / "p.png", optimum=12.0, title="t", delta=0.01)
+    assert path.exists() and labels[0].startswith("plays to P21 ≥ 0.99 ")

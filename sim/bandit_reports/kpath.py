@@ -122,7 +122,7 @@ def epochs_table(setting: BanditSetting, seed: int, rr: int, etas: list[int], ep
                   "plays of the worse action = more regret on the way)")
     path = figs.plays_summary(labels, plays, out / "fig_2_20_epochs.png", optimum=k_star,
                               title=f"Plays to P21 ≥ {1 - delta:g} over {epochs} epochs "
-                              f"({variances} variances)")
+                              f"({variances} variances)", delta=delta)
     return grid, table, path
 
 

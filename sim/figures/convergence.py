@@ -85,15 +85,16 @@ def p21_contour(delta_q: float, v1: float, v2: float, path: Path, *, optimum: tu
 
 
 def plays_summary(labels: Sequence[str], plays: Sequence[np.ndarray], path: Path, *, optimum: float,
-                  title: str) -> Path:
-    """Box plot of plays to reach P21 ≥ 1 − δ over epochs, with the means marked and k*."""
+                  title: str, delta: float = 0.05) -> Path:
+    """Box plot of plays to reach P21 ≥ 1 − δ over epochs (epochs that reached it), means and k*."""
     fig, ax = new_figure()
     data = [p[p > 0] for p in plays]
     ax.boxplot(data, whis=(2.5, 97.5), showfliers=False)
     ax.set_xticks(range(1, len(labels) + 1), labels)
-    ax.plot(range(1, len(data) + 1), [d.mean() for d in data], "rD", label="mean")
+    ax.plot(range(1, len(data) + 1), [d.mean() if d.size else np.nan for d in data], "rD", label="mean")
     ax.axhline(optimum, color="grey", ls="--", lw=0.8, label=f"k* = {optimum:.1f} (2.19.8)")
-    ax.set(title=title, ylabel="plays to P21 ≥ 0.95 (box: quartiles, whiskers: 2.5–97.5 %)", yscale="log")
+    ax.set(title=title, ylabel=f"plays to P21 ≥ {1 - delta:g} (box: quartiles, whiskers: 2.5–97.5 %)",
+           yscale="log")
     ax.legend()
     return save(fig, path)
 

@@ -37,6 +37,16 @@ def check_epochs(epochs: int) -> int:
     return epochs
 
 
+def check_round_robin(rr: int, horizon: int, n_actions: int, horizon_option: str = "--horizon") -> None:
+    """RR ≥ 1 cycles must fit in T ≤ MAX_HORIZON plays; InputError naming ``horizon_option`` otherwise."""
+    if rr < 1:
+        raise InputError(f"--rr: round robin cycles must be ≥ 1, got {rr}")
+    if horizon < rr * n_actions:
+        raise InputError(f"{horizon_option}: must be ≥ RR·A = {rr * n_actions}, got {horizon}")
+    if horizon > MAX_HORIZON:
+        raise InputError(f"{horizon_option}: at most {MAX_HORIZON} plays (per-play arrays), got {horizon}")
+
+
 @dataclass(frozen=True)
 class BanditSetting:
     """Population means Q*(a) and reward standard deviations Q^σ(a) = √V(a)."""

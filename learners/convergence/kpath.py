@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr
 
-from learners.convergence.engine import MAX_HORIZON, BanditSetting, EpochBandits, EpochSeeds, Variances
+from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds, Variances, check_round_robin
 from learners.convergence.p21 import p21
 from learners.convergence.sampling import check_delta
 from learners.errors import InputError
@@ -104,9 +104,4 @@ def check_eta_options(eta: int, rr: int, delta: float, horizon: int, n_actions: 
     check_delta(delta)
     if eta < 0:
         raise InputError(f"--eta: must be ≥ 0 (0 is plain UCB), got {eta}")
-    if rr < 1:
-        raise InputError(f"--rr: round robin cycles must be ≥ 1, got {rr}")
-    if horizon < rr * n_actions:
-        raise InputError(f"{horizon_option}: must be ≥ RR·A = {rr * n_actions}, got {horizon}")
-    if horizon > MAX_HORIZON:
-        raise InputError(f"{horizon_option}: at most {MAX_HORIZON} plays (per-play arrays), got {horizon}")
+    check_round_robin(rr, horizon, n_actions, horizon_option)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from learners.convergence.engine import MAX_HORIZON, BanditSetting, EpochBandits, EpochSeeds
+from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds, check_round_robin
 from learners.convergence.p21 import p21
 from learners.convergence.pmsmmpm import pmsmmpm
 from learners.convergence.sampling import check_delta
@@ -73,12 +73,7 @@ class StopSummary:
 def check_options(rr: int, delta: float, horizon: int, min_samples: int, n_actions: int) -> None:
     """InputError (one line) for options the stopping rule cannot play with."""
     check_delta(delta)
-    if rr < 1:
-        raise InputError(f"--rr: round robin cycles must be ≥ 1, got {rr}")
-    if horizon < rr * n_actions:
-        raise InputError(f"--horizon: must be ≥ RR·A = {rr * n_actions}, got {horizon}")
-    if horizon > MAX_HORIZON:
-        raise InputError(f"--horizon: at most {MAX_HORIZON} plays (per-play arrays), got {horizon}")
+    check_round_robin(rr, horizon, n_actions)
     if min_samples < 2:
         raise InputError(f"--min-samples: a sample variance needs ≥ 2 samples, got {min_samples}")
 

@@ -13,7 +13,16 @@ from typing import Any
 
 from learners.atomic import atomic_path  # the one mechanism; learners cannot import sim
 
-__all__ = ["atomic_path", "write_bytes", "write_text", "write_json"]
+__all__ = ["atomic_path", "file_in_the_way", "write_bytes", "write_text", "write_json"]
+
+
+def file_in_the_way(folder: str | os.PathLike[str]) -> Path | None:
+    """The nearest existing one of ``folder`` and its parents if it is a file (nothing fits under it)."""
+    folder = Path(folder)
+    for p in (folder, *folder.parents):
+        if p.exists():
+            return None if p.is_dir() else p
+    return None
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:

@@ -37,8 +37,8 @@ def bench_markdown(rows: list[BenchRow]) -> str:
 def run(args: argparse.Namespace) -> int:
     """Run the selected benchmarks, print and save the table."""
     rows: list[BenchRow] = []
-    blocker = next((p for p in (args.out, *args.out.parents) if p.exists()), None)
-    if blocker is not None and not blocker.is_dir():  # refuse before minutes of measuring, not after
+    blocker = atomic.file_in_the_way(args.out)
+    if blocker is not None:  # refuse before minutes of measuring, not after
         raise InputError(f"--out {args.out}: {blocker} is a file, not a folder")
     benches = [b for b in all_benchmarks() if not args.only or args.only in b.name]
     if not benches:  # an empty table must not replace the last BENCH.md

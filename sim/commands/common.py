@@ -42,12 +42,12 @@ class Formatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionH
 
 def out_folder(text: str) -> Path:
     """``--out``: a folder to write into (made if missing); an existing file is refused."""
+    from sim.atomic import file_in_the_way
+
     path = Path(text)
-    for folder in (path, *path.parents):  # the nearest existing one must be a folder
-        if folder.exists():
-            if not folder.is_dir():
-                raise argparse.ArgumentTypeError(f"{folder} is a file, not a folder")
-            break
+    blocker = file_in_the_way(path)
+    if blocker is not None:
+        raise argparse.ArgumentTypeError(f"{blocker} is a file, not a folder")
     return path
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from learners.errors import InputError
-from sim.atomic import atomic_path
+from sim.atomic import atomic_path, file_in_the_way
 
 FORMATS = (".mp4", ".gif")
 
@@ -35,8 +35,8 @@ def check_path(path: str | Path) -> Path:
     if target.suffix.lower() not in FORMATS:
         raise InputError(f"{target}: unsupported animation format {target.suffix or '(none)'!r}; "
                          f"use one of {', '.join(FORMATS)}")
-    blocker = next((p for p in target.parents if p.exists()), None)
-    if blocker is not None and not blocker.is_dir():
+    blocker = file_in_the_way(target.parent)
+    if blocker is not None:
         raise InputError(f"{target}: cannot write it, {blocker} is a file, not a folder")
     return target
 

@@ -28,9 +28,15 @@ def shipped(kind: str) -> list[Path]:
     return sorted(shipped_dir(kind).glob("*.toml"))
 
 
-def resolve(name: str | Path, kind: str) -> Path:
-    """Map a path or a shipped stem to an existing file; InputError naming the choices if neither."""
+def resolve(name: str | Path, kind: str, beside: Path | None = None) -> Path:
+    """Map a path or a shipped stem to an existing file; InputError naming the choices if neither.
+
+    ``beside``: the folder of the file that names this one; a relative name is looked for there
+    first (an experiment's rig or track sits beside it).
+    """
     path = Path(name)
+    if beside is not None and not path.is_absolute() and (beside / path).is_file():
+        return beside / path
     if path.is_file():
         return path
     candidate = shipped_dir(kind) / f"{path.name}.toml"

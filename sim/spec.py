@@ -238,10 +238,7 @@ class _Loader:
         from sim.scenarios import resolve
 
         try:
-            candidate = Path(value)
-            if self.base is not None and not candidate.is_absolute() and (self.base / candidate).is_file():
-                return value
-            resolve(value, kind)
+            resolve(value, kind, beside=self.base)
         except InputError as error:
             return self.fail(key, str(error).removeprefix(f"{value}: "))
         except (OSError, ValueError):

@@ -39,8 +39,7 @@ def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentS
     """
     path = resolve(experiment, "experiments")
     exp = load_experiment(path)
-    beside = path.parent / exp.rig
-    rig_path = resolve(rig, "rigs") if rig else beside if beside.is_file() else resolve(exp.rig, "rigs")
+    rig_path = resolve(rig, "rigs") if rig else resolve(exp.rig, "rigs", beside=path.parent)
     loaded = load_rig(rig_path)
     for key, problem in mismatches(loaded, exp):
         raise InputError(f"{path}: {key}: {problem} of the rig {rig_path}")

@@ -42,9 +42,8 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     path = resolve(experiment, "experiments")
     spec = load_experiment(path)
     track_name = track or spec.track
-    beside = path.parent / spec.track  # the experiment's own track: beside it first, as scenario check
-    track_spec = load_track(resolve(track, "tracks") if track else beside if beside.is_file()
-                            else resolve(spec.track, "tracks"))
+    track_spec = load_track(resolve(track, "tracks") if track
+                            else resolve(spec.track, "tracks", beside=path.parent))
     spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
     built = track_spec.build()
     r = spec.car_radius

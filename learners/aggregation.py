@@ -114,7 +114,11 @@ class Axis:
                 half = 0.5 * (e[neighbour + 1] - e[neighbour])
             else:
                 half = 0.0
-            out.append(finite - half if math.isinf(lo) else finite + half)
+            # inside the open cell even when half is 0 or below the finite edge's float spacing
+            if math.isinf(lo):
+                out.append(min(finite - half, math.nextafter(finite, -math.inf)))
+            else:
+                out.append(max(finite + half, finite))  # [finite, +inf) holds finite itself
         return out
 
     def describe(self, i: int) -> str:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from sim.spec import param
+from sim.scenario.schema import param
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -6,7 +6,7 @@ import pytest
 from learners.bandits import Testbed as Bed
 from learners.bandits import run
 from learners.bandits.catalog import RULES, make_rule
-from learners.bandits.loop import epsilon_greedy_loop
+from learners.bandits.plays import epsilon_greedy_loop
 from learners.errors import InputError
 
 

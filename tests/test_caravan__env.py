@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env
 
 from sim.caravan.env import CaravanEnv, scene
 from sim.caravan.spec import load_rig
-from sim.scenarios import resolve
+from sim.scenario.files import resolve
 from sim.snapshot import Scene, Snapshot
 
 

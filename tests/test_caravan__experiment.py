@@ -11,7 +11,7 @@ from sim.caravan import experiment as X
 from sim.caravan import tables
 from sim.caravan.baseline import closed_loop_poles, lqr_policy
 from sim.caravan.spec import ExperimentSpec, load_rig
-from sim.scenarios import resolve
+from sim.scenario.files import resolve
 
 
 @pytest.fixture(scope="module")

@@ -5,9 +5,9 @@ import math
 import pytest
 
 from sim.caravan.kinematic import KinematicRig, exact_psi, integrate_psi, psi_rate
-from sim.caravan.rig import CaravanRig, wrap
+from sim.caravan.physics import CaravanRig, wrap
 from sim.caravan.spec import RigSpec, load_rig
-from sim.scenarios import resolve
+from sim.scenario.files import resolve
 
 
 @pytest.fixture(scope="module")

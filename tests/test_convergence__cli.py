@@ -1,6 +1,6 @@
 import pytest
 
-from sim.commands import convergence
+from sim.commands import bandit_convergence as convergence
 from sim.commands.main import main
 from sim.registry import RunContext
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from learners.convergence.engine import BanditSetting
 from learners.convergence.kpath import k_path, plays_to_reach
+from learners.convergence.lockstep import BanditSetting
 from learners.convergence.sampling import optimal_for_means
 from learners.errors import InputError
 

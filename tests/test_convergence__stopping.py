@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from learners.convergence.engine import BanditSetting, EpochBandits
+from learners.convergence.lockstep import BanditSetting, EpochBandits
 from learners.convergence.pmsmmpm import pmsmmpm
 from learners.convergence.stopping import run_stopping, summarise, trace_epoch
 from learners.errors import InputError

@@ -16,22 +16,22 @@ from executors_helpers import COMMANDS, baseline, run, same_outputs
 def test_executors__interrupted_then_resumed_on_processes_is_byte_identical(name, tmp_path, monkeypatch,
                                                                           capsys):
     """Ctrl-C after the first task (in-process), then --resume on 2 processes: the in-process bytes."""
-    import sim.executors
+    import sim.tasks.executors
 
-    real, calls = sim.executors.call, []
+    real, calls = sim.tasks.executors.call, []
 
     def interrupt_second(task):
         calls.append(task.index)
         if len(calls) == 2:
             raise KeyboardInterrupt
         return real(task)
-    monkeypatch.setattr(sim.executors, "call", interrupt_second)
+    monkeypatch.setattr(sim.tasks.executors, "call", interrupt_second)
     out = tmp_path / "b"
     assert run([*COMMANDS[name], "--out", str(out)]) == 130
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "1 of" in err and "--resume" in err
     assert len(list(out.glob(".tasks/*/*.npz"))) == 1
-    monkeypatch.setattr(sim.executors, "call", real)
+    monkeypatch.setattr(sim.tasks.executors, "call", real)
     options = ["--executor", "process", "--workers", "2", "--resume"]
     assert run([*COMMANDS[name], "--out", str(out), *options]) == 0
     same_outputs(baseline(name), out)

@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 from learners.errors import InputError
 from learners.seeding import child_seeds
-from sim.executors import InProcess, Processes, add_executor_options, executor_from_args
-from sim.task_store import Runner, RunStopped, TaskStore, spans
+from sim.tasks.executors import InProcess, Processes, add_executor_options, executor_from_args
+from sim.tasks.store import Runner, RunStopped, TaskStore, spans
 
 
 def draw(arg, seed):
@@ -74,7 +74,7 @@ def test_executors__nothing_is_written_before_a_task_finishes(tmp_path):
 def test_executors__store_round_trips_results(tmp_path):
     store = TaskStore(tmp_path, "demo", {}, resume=False)
     result = draw((1, ""), child_seeds(0, 1)[0])
-    from sim.executors import normalise
+    from sim.tasks.executors import normalise
 
     store.save("key with spaces", 1, normalise(result))
     back = store.load("key with spaces", 3)
@@ -144,7 +144,7 @@ def test_executors__workers_need_a_parallel_executor():
 
 def test_executors__chunked_epochs_equal_one_lockstep_run():
     from learners.convergence.chunks import epoch_chunks, join_stop, stop_chunk
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
     from learners.convergence.stopping import run_stopping
 
     setting = BanditSetting.of((1.0, 0.5, 0.0), (1.0, 1.0, 1.0))
@@ -160,8 +160,8 @@ def test_executors__chunked_epochs_equal_one_lockstep_run():
 @given(epochs=st.integers(1, 12), size=st.integers(1, 5), seed=st.integers(0, 2**31))
 def test_executors__any_chunking_of_epochs_gives_the_same_reach(epochs, size, seed):
     from learners.convergence.chunks import epoch_chunks, reach_chunk
-    from learners.convergence.engine import BanditSetting
     from learners.convergence.kpath import reach_and_share
+    from learners.convergence.lockstep import BanditSetting
 
     whole = reach_and_share(BanditSetting.of((1.0, 0.2), (1.0, 1.0)), eta=2, epochs=epochs, seed=seed,
                             horizon=80)
@@ -178,7 +178,7 @@ def test_executors__a_worker_dying_while_the_pool_starts_is_worker_died(monkeypa
     import concurrent.futures
     from concurrent.futures.process import BrokenProcessPool
 
-    from sim.executors import Task, WorkerDied
+    from sim.tasks.executors import Task, WorkerDied
 
     pools = []
 
@@ -203,7 +203,7 @@ def test_executors__a_worker_dying_while_the_pool_starts_is_worker_died(monkeypa
 
 
 def test_executors__a_damaged_kept_task_is_run_again(tmp_path, capsys):
-    from sim.executors import normalise
+    from sim.tasks.executors import normalise
 
     store = TaskStore(tmp_path, "demo", {}, resume=False)
     for i in range(2):

@@ -9,8 +9,8 @@ ray = pytest.importorskip("ray")
 from executors_helpers import COMMANDS, baseline, run, same_outputs  # noqa: E402
 from test_executors__library import _args, draw  # noqa: E402
 
-from sim.executors import InProcess, Ray  # noqa: E402
-from sim.task_store import Runner, RunStopped  # noqa: E402
+from sim.tasks.executors import InProcess, Ray  # noqa: E402
+from sim.tasks.store import Runner, RunStopped  # noqa: E402
 
 
 @pytest.fixture(scope="module")

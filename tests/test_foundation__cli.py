@@ -95,7 +95,7 @@ def test_steer__file_system_errors_are_one_line_exit_2(monkeypatch, capsys):
 def test_scenario_files__a_byte_order_mark_is_read_as_utf8(tmp_path):
     from pathlib import Path
 
-    from sim.spec import read_toml
+    from sim.scenario.schema import read_toml
 
     shipped = Path(__file__).resolve().parents[1] / "scenarios" / "tracks" / "thesis.toml"
     bom = tmp_path / "bom.toml"

@@ -1,7 +1,7 @@
 import pytest
 
 from learners.errors import InputError
-from sim.scenarios import resolve, shipped_dir
+from sim.scenario.files import resolve, shipped_dir
 
 
 def test_resolve__missing_name_lists_choices():

@@ -320,7 +320,7 @@ def test_hunt__scenario_check_folder_skips_subfolder_named_toml(capsys, tmp_path
     """A subfolder called old.toml made 'check FOLDER' fail with 'cannot read: Is a directory'."""
     import shutil
 
-    from sim.scenarios import shipped_dir
+    from sim.scenario.files import shipped_dir
 
     shutil.copy(shipped_dir("tracks") / "thesis.toml", tmp_path / "thesis.toml")
     (tmp_path / "old.toml").mkdir()

@@ -175,7 +175,7 @@ def test_hunt__render_max_frames_is_a_cap(cap, layout, tmp_path, learning_record
 
 
 def test_hunt__frame_plan_fits_the_cap_when_it_allows_two_frames_per_run():
-    from sim.render.scenes import frame_plan, picks
+    from sim.render.films import frame_plan, picks
 
     for counts in ([150] * 12, [3, 200, 41, 7], [11, 21], [1, 1, 1]):
         for cap in range(2 * len(counts), 700, 37):

@@ -5,8 +5,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from sim.race.env import RaceEnv
+from sim.race.physics import CarSettings
 from sim.track.spec import load_track
-from sim.track.world import CarSettings
 
 
 @pytest.fixture(scope="module")

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from learners.loop import validate
+from learners.episodes import validate
 from sim.race.env import RaceEnv
 from sim.race.experiment import run_validation, thesis_index, validation_starts
 from sim.race.feasibility import feasibility, turning_radius

@@ -6,7 +6,7 @@ import pytest
 import sim.render as render
 from sim.render import learning_frames, render_frame, sample_episodes, style, validation_frames
 from sim.render.camera import fit, rotate
-from sim.render.scenes import frame_plan
+from sim.render.films import frame_plan
 from sim.render.synthetic import caravan_run, caravan_scene, track_run, track_scene
 from sim.snapshot import Pose, Snapshot
 

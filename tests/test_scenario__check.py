@@ -3,9 +3,9 @@
 import pytest
 
 from sim.commands.main import main
-from sim.scenario_kinds import spec_kinds
-from sim.scenario_tracks import zigzag_track
-from sim.scenarios import shipped
+from sim.scenario.files import shipped
+from sim.scenario.kinds import spec_kinds
+from sim.track.generated import zigzag_track
 
 TRACK = 'kind = "track"\nwidth = 0.5\n'
 
@@ -156,7 +156,7 @@ def test_check__long_generated_track_is_valid(capsys, tmp_path):
 
 
 def test_check__a_folder_checks_every_file_under_it(capsys, tmp_path):
-    from sim.scenarios import shipped_dir
+    from sim.scenario.files import shipped_dir
 
     assert main(["scenario", "check", str(shipped_dir())]) == 0
     out = capsys.readouterr().out.splitlines()
@@ -169,8 +169,8 @@ def test_check__a_folder_checks_every_file_under_it(capsys, tmp_path):
 def test_check__shipped_hairpin_and_circuit_geometry_in_closed_form():
     import math
 
-    from sim.scenarios import resolve
-    from sim.spec import load
+    from sim.scenario.files import resolve
+    from sim.scenario.schema import load
     from sim.track.spec import TrackSpec
 
     hairpin = load(TrackSpec, resolve("hairpin", "tracks")).build()

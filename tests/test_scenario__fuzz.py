@@ -21,9 +21,9 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from sim.commands.main import main
-from sim.scenario_kinds import spec_kinds
-from sim.scenarios import shipped
-from sim.spec import ScenarioError, fields_of, load, loads
+from sim.scenario.files import shipped
+from sim.scenario.kinds import spec_kinds
+from sim.scenario.schema import ScenarioError, fields_of, load, loads
 
 REAL = spec_kinds()
 FAST_CLASSES = [scenario_specs.Track, scenario_specs.Experiment]

@@ -2,7 +2,7 @@
 
 from sim.commands.main import main
 from sim.commands.scenario import reference_page
-from sim.scenarios import shipped_dir
+from sim.scenario.files import shipped_dir
 
 
 def test_reference__committed_readme_matches_the_specs():

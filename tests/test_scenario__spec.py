@@ -4,8 +4,8 @@ import pytest
 from scenario_specs import Bend, Crashing, Experiment, Start, Straight, Track
 
 from learners.errors import InputError
-from sim.spec import Problem, ScenarioError, from_mapping, load, reference_markdown
-from sim.spec_lines import key_lines
+from sim.scenario.lines import key_lines
+from sim.scenario.schema import Problem, ScenarioError, from_mapping, load, reference_markdown
 
 GOOD = """\
 name = "toy"

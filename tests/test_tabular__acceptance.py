@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from tabular_mdp import Chain, chain_grid, q_star, stationary
 
-from learners.loop import train
+from learners.episodes import train
 from learners.sarsa import SarsaAgent
 from learners.selection import EpsilonGreedy, make_rule
 from learners.state_convergence import ConvergenceSummary

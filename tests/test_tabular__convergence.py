@@ -10,7 +10,7 @@ from scipy.stats import norm
 from tabular_mdp import Chain, chain_grid, replay_one_state
 
 from learners.convergence.eta_ucb import gradient_choice
-from learners.loop import train
+from learners.episodes import train
 from learners.sarsa import SarsaAgent
 from learners.selection import argmax_random, greedy_action, make_rule
 from learners.state_convergence import (

@@ -188,3 +188,12 @@ def test_tabular__grid_index_matches_numpy(edges, open_lo, open_hi, point, n_axe
         idx = np.ravel_multi_index([min(max(i, 0), cells - 1) for i in raw], g.shape)
         assert g.index(np.array(values)) == g.index(list(values)) == idx
         assert g.index(g.midpoint(idx)) == idx
+
+
+def test_tabular__open_cell_midpoint_lies_inside_its_cell():
+    # found by hypothesis: a neighbour narrower than -50's float spacing put the midpoint on the edge
+    tight = Axis("x", "m", (-INF, -50.0, -49.99999999999999))
+    assert tight.midpoints()[0] < -50.0
+    halves = Axis("x", "m", (-INF, 0.0, INF))  # no finite neighbour: half-width 0
+    lo, hi = halves.midpoints()
+    assert lo < 0.0 <= hi

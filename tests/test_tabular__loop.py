@@ -5,8 +5,8 @@ import pytest
 from tabular_mdp import Chain, chain_grid
 
 from learners.aggregation import ActionSet
+from learners.episodes import train, validate
 from learners.errors import InputError
-from learners.loop import train, validate
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
 from learners.selection import make_rule

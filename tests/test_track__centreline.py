@@ -9,12 +9,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sim.commands.main import main
+from sim.race.physics import CarSettings, RaceWorld
 from sim.record import load_record
-from sim.spec import ScenarioError, from_mapping
+from sim.scenario.schema import ScenarioError, from_mapping
 from sim.track.centreline import KERB_CHORD, Centreline
 from sim.track.pieces import Bend, StartPose, Straight
 from sim.track.spec import TrackSpec, load_track
-from sim.track.world import CarSettings, RaceWorld
 
 START = StartPose(1.0, 2.0, 0.7)
 W = 0.5
@@ -189,8 +189,8 @@ def test_centreline__chicane_checks_learns_and_validates_end_to_end(capsys, tmp_
 def test_centreline__learnt_policy_finishes_every_feasible_start_of_the_chicane():
     from sim.race.experiment import greedy_fn, learn, run_validation
     from sim.race.spec import RaceExperimentSpec
-    from sim.scenarios import resolve
-    from sim.spec import load
+    from sim.scenario.files import resolve
+    from sim.scenario.schema import load
 
     spec = load(RaceExperimentSpec, resolve("race_thesis", "experiments"))  # ε-greedy, 200 episodes
     learnt = learn(spec, CHICANE, 2026)

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sim.spec import ScenarioError, from_mapping
+from sim.scenario.schema import ScenarioError, from_mapping
 from sim.track.spec import TrackSpec, load_track
 from sim.track.track import Track
 

@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
+from sim.race.physics import CarSettings, RaceWorld
 from sim.track.spec import load_track
-from sim.track.world import CarSettings, RaceWorld
 
 V = 1.0
 

@@ -1,7 +1,7 @@
 """Epochs of the lockstep bandit runs as independent tasks (chunks of epochs).
 
 Epoch x of a run with root seed s always plays with child seed x of s, whatever epochs run
-beside it (see :class:`~learners.convergence.engine.EpochBandits`), so a run of X epochs can be
+beside it (see :class:`~learners.convergence.lockstep.EpochBandits`), so a run of X epochs can be
 cut into chunks of :data:`CHUNK` epochs, each played on its own (any process, any machine) and
 joined in epoch order, with results identical to one lockstep run. The chunk size is fixed,
 never derived from the number of workers.
@@ -16,8 +16,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from learners.convergence.engine import BanditSetting, check_epochs
 from learners.convergence.kpath import reach_and_share
+from learners.convergence.lockstep import BanditSetting, check_epochs
 from learners.convergence.stopping import StopRun, run_stopping
 from learners.seeding import SeedLike, child_seeds
 

@@ -11,7 +11,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr
 
-from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds, Variances, check_round_robin
+from learners.convergence.lockstep import (
+    BanditSetting,
+    EpochBandits,
+    EpochSeeds,
+    Variances,
+    check_round_robin,
+)
 from learners.convergence.p21 import p21
 from learners.convergence.sampling import check_delta
 from learners.errors import InputError

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from learners.convergence.engine import BanditSetting, EpochBandits, EpochSeeds, check_round_robin
+from learners.convergence.lockstep import BanditSetting, EpochBandits, EpochSeeds, check_round_robin
 from learners.convergence.p21 import p21
 from learners.convergence.pmsmmpm import pmsmmpm
 from learners.convergence.sampling import check_delta

@@ -11,15 +11,15 @@ import numpy as np
 from learners.bandits.catalog import TABLE_271_RULES
 from learners.bandits.runner import run
 from sim.bandit_reports.compare import Settings, compare
-from sim.executors import DEFAULT_WORKERS, Processes
 from sim.registry import BenchRow, best_time
-from sim.task_store import Runner
+from sim.tasks.executors import DEFAULT_WORKERS, Processes
+from sim.tasks.store import Runner
 
 
 def bandit_rows(quick: bool) -> list[BenchRow]:
     """Vectorised ε-greedy against its random-number floor and a per-epoch loop; the full compare run."""
     from learners.bandits.egreedy import EpsilonGreedy
-    from learners.bandits.loop import epsilon_greedy_loop
+    from learners.bandits.plays import epsilon_greedy_loop
     from learners.bandits.runner import random_floor
 
     x, t, sub = (2000, 200, 10) if quick else (2000, 1000, 100)

@@ -14,7 +14,7 @@ from learners.bandits.catalog import RULES, make_rule, thesis_value
 from learners.bandits.runner import BanditResult, run
 from learners.seeding import DEFAULT_SEED
 from sim.report import ComparisonTable
-from sim.task_store import Runner
+from sim.tasks.store import Runner
 
 UCB_NOTE = ("UCB uses the bound √(c ln t / k) with c = 2 (UCB1), as the issue asks, +inf for unplayed "
             "arms; the thesis's (2.6.3) √(ln t / (2k)) would be c = 1/2.")

@@ -12,10 +12,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sim.report import ComparisonTable, markdown_grid
-from sim.task_store import Runner
+from sim.tasks.store import Runner
 
 if TYPE_CHECKING:
-    from learners.convergence.engine import BanditSetting, Variances
+    from learners.convergence.lockstep import BanditSetting, Variances
 
 
 def kstar_table(delta: float) -> ComparisonTable:
@@ -160,7 +160,7 @@ def contour_2_19_1(v: tuple[float, float], dq: float, delta: float, out: Path) -
 def fig_2_20_report(seed: int, epochs: int, out: Path) -> list[ComparisonTable]:
     """Figures 2.20.1–2.20.2 and the many-epoch verdicts for both variance readings (2.20.3, 2.20.4)."""
     from learners.convergence import thesis
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
 
     g = thesis.FIG_2_20
     setting = BanditSetting.of(g.means, [math.sqrt(v) for v in g.variances])

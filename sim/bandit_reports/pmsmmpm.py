@@ -15,7 +15,7 @@ import numpy as np
 from sim.report import ComparisonTable
 
 if TYPE_CHECKING:
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
 
 
 def table_2_11_1() -> ComparisonTable:

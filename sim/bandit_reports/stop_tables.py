@@ -10,7 +10,7 @@ import numpy as np
 
 from sim.bandit_reports.stopping import StopRuns
 from sim.report import Comparison, ComparisonTable
-from sim.task_store import Runner
+from sim.tasks.store import Runner
 
 if TYPE_CHECKING:
     from learners.convergence.stopping import StopSummary

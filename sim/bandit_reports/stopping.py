@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from sim.report import ComparisonTable
-from sim.task_store import Runner
+from sim.tasks.store import Runner
 
 if TYPE_CHECKING:
     from learners.convergence.stopping import StopRun
@@ -61,7 +61,7 @@ def play_stopping(jobs: Sequence[Job], seed: int, delta: float, horizon: int, mi
                   runner: Runner) -> list[StopRun]:
     """One StopRun per (means, sds, RR, epochs) job, every job's epochs as chunk tasks on ``runner``."""
     from learners.convergence.chunks import epoch_chunks, join_stop, stop_chunk
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
     from learners.convergence.stopping import check_options
 
     args, seeds, owners = [], [], []
@@ -82,7 +82,7 @@ def custom_stop(means: Sequence[float], sds: Sequence[float] | None, rr: int | N
                 seed: int, delta: float, horizon: int, min_samples: int,
                 runner: Runner | None = None) -> ComparisonTable:
     """The stopping-rule statistics for a setting of one's own (no thesis values; sds default 1, RR 5)."""
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
     from learners.convergence.sampling import optimal_for_means
     from learners.convergence.stopping import summarise
 

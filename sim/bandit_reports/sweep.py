@@ -19,7 +19,7 @@ from sim.bandit_reports.compare import (
     stderr_text,
 )
 from sim.report import ComparisonTable
-from sim.task_store import Runner
+from sim.tasks.store import Runner
 
 
 def _sweep_rows(s: Settings, rules: list[str], tau_rc: float | None, table: ComparisonTable,

@@ -1,6 +1,6 @@
 """Gymnasium env of the reversing caravan (thesis 4.3) on either backend.
 
-``model="physics"`` steps the pymunk rig (:mod:`sim.caravan.rig`), ``model="kinematic"`` the
+``model="physics"`` steps the pymunk rig (:mod:`sim.caravan.physics`), ``model="kinematic"`` the
 thesis's move-then-turn model (:mod:`sim.caravan.kinematic`); everything else is shared.
 """
 
@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 
 from sim.caravan.kinematic import KinematicRig
-from sim.caravan.rig import CaravanRig
+from sim.caravan.physics import CaravanRig
 from sim.caravan.spec import Model, RigSpec
 from sim.snapshot import BodyOutline, Line, Scene, Snapshot
 

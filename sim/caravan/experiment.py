@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from learners.aggregation import ActionSet, Axis, Grid
-from learners.loop import LearningRecord, ValidationRun, train
-from learners.loop import validate as run_validation
+from learners.episodes import LearningRecord, ValidationRun, train
+from learners.episodes import validate as run_validation
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
 from learners.seeding import child_seeds

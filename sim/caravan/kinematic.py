@@ -3,7 +3,7 @@
 - :class:`KinematicRig`, thesis (4.3.1)–(4.3.4): per decision step the car moves along an arc
   (Δθ = (q sin φ / L)·Δt, the rear axle A by the chord (4.3.2)), the tow ball B follows, and the
   caravan turns by Δψ = asin(v/M) (4.3.3), v the sideways part of BB'; ΔΨ = Δψ − Δθ (4.3.4).
-  Same interface as :class:`sim.caravan.rig.CaravanRig`, no pymunk.
+  Same interface as :class:`sim.caravan.physics.CaravanRig`, no pymunk.
 - :func:`psi_rate`, thesis (A2.5.1): Ψ' = −(bq/(LM))·sin φ·cos Ψ − (q/M)·cos φ·sin Ψ − (q/L)·sin φ,
   :func:`integrate_psi`, a fine fourth-order Runge–Kutta solution of it, and :func:`exact_psi`,
   its closed form (A2.7.1), which checks the Runge–Kutta reference itself.
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from sim.caravan.rig import wrap
+from sim.caravan.physics import wrap
 from sim.caravan.spec import RigSpec
 from sim.snapshot import Pose
 

@@ -14,18 +14,18 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from learners.episodes import ValidationRun
 from learners.errors import InputError
-from learners.loop import ValidationRun
 from learners.policy import Policy
 from sim import atomic
 from sim.caravan import experiment as X
-from sim.caravan import media, tables
+from sim.caravan import outputs, tables
 from sim.caravan.baseline import lqr_policy
 from sim.caravan.env import scene
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec, load_experiment, load_rig
 from sim.report import markdown_grid, share_text
-from sim.scenarios import resolve
-from sim.task_store import Runner
+from sim.scenario.files import resolve
+from sim.tasks.store import Runner
 
 if TYPE_CHECKING:
     from sim.render.live import LiveLearning
@@ -238,9 +238,9 @@ def write_epoch(learned: X.Learned, epoch: X.Epoch, out_dir: Path, out: Outcome,
     cols = [grid.axes[1].describe(j).replace("Ψ ∈ ", "") for j in range(grid.shape[1])]
     paths.append(atomic.write_text(out_dir / "p21.md", markdown_grid(
         f"P21 per state ({tag}); P̄21 = {epoch.record.p21_bar[-1]:.4f}", rows, cols, p21, "φ \\ Ψ")))
-    paths += media.learning_figures(learned, epoch, out_dir)
+    paths += outputs.learning_figures(learned, epoch, out_dir)
     if films:
-        paths += media.learning_films(scene(learned.rig, learned.exp.max_steps), epoch, out_dir, films,
+        paths += outputs.learning_films(scene(learned.rig, learned.exp.max_steps), epoch, out_dir, films,
                                       title=f"caravan learning ({tag})")
     return paths
 
@@ -263,10 +263,10 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
         checked.starts, checked.runs, policy, exp, checked.reasons, title) + f"\nshare: {checked.text()}; "
         f"LQR baseline: {base.text()}\n"))
     k = _phase_start(checked.starts, exp, phase)
-    out.paths.append(media.phase_figure(checked.starts[k], checked.runs[k], out_dir,
+    out.paths.append(outputs.phase_figure(checked.starts[k], checked.runs[k], out_dir,
                                         [("LQR baseline", base.runs[k])]))
     if films:
-        out.paths += media.validation_media(scene(rig, exp.validate_steps), checked.starts, checked.runs,
+        out.paths += outputs.validation_media(scene(rig, exp.validate_steps), checked.starts, checked.runs,
                                             out_dir, layout=layout, formats=films,
                                             title=f"caravan validation on {model}: {checked.text()}")
     return checked

@@ -172,7 +172,7 @@ def appendix_2(ctx: RunContext) -> list[ComparisonTable]:
     import math
 
     from sim.caravan.kinematic import KinematicRig, exact_psi, integrate_psi
-    from sim.caravan.rig import CaravanRig, wrap
+    from sim.caravan.physics import CaravanRig, wrap
 
     rig, _ = pipeline.setup(EXPERIMENT)
     t = ComparisonTable("Appendix 2: Ψ of the models against (A2.5.1), 150 reversing steps at constant φ",

@@ -1,7 +1,7 @@
 """Frozen specs of the reversing caravan: the rig (car + caravan) and the experiment (thesis 4.3).
 
 Both load from TOML under ``scenarios/`` (``rigs/`` and ``experiments/``) with
-:func:`sim.spec.load`; every field carries its unit and allowed range, so a bad value
+:func:`sim.scenario.schema.load`; every field carries its unit and allowed range, so a bad value
 (negative length, zero substeps, a lock ≤ 0, a jack-knife limit outside (0°, 180°)) is a
 one-line error naming the file, line and key.
 """
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from sim.spec import load, param
+from sim.scenario.schema import load, param
 
 Model = Literal["physics", "kinematic"]
 RuleName = Literal["egreedy", "ucb", "eta-ucb"]
@@ -79,7 +79,7 @@ class RigSpec:
 
         With it, the caravan axle is the centre of percussion of the tow ball: a sideways
         impulse at the ball leaves the axle's sideways velocity unchanged, as a caravan whose
-        wheels do not slip needs (see :mod:`sim.caravan.rig`).
+        wheels do not slip needs (see :mod:`sim.caravan.physics`).
         """
         d = self.caravan_cog
         return self.caravan_mass * d * (self.caravan_length - d)

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from learners.loop import ValidationRun
+from learners.episodes import ValidationRun
 from learners.policy import Policy
 from sim.caravan.experiment import Start
 from sim.caravan.spec import ExperimentSpec

@@ -1,4 +1,4 @@
-"""``steer caravan learn``'s epochs as executor tasks (:mod:`sim.executors`).
+"""``steer caravan learn``'s epochs as executor tasks (:mod:`sim.tasks.executors`).
 
 Epoch e of the thesis 4.3 experiment learns from child seed e of the root seed on its own,
 freshly built world (pymunk replays bit for bit, so the world an epoch runs in does not matter:
@@ -15,12 +15,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from learners.loop import LearningRecord, ValidationRun
+from learners.episodes import LearningRecord, ValidationRun
 from learners.policy import Policy
 from sim.caravan import experiment as X
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
-from sim.task_store import Runner
-from sim.validation_arrays import pack_runs, unpack_runs
+from sim.tasks.packing import pack_runs, unpack_runs
+from sim.tasks.store import Runner
 
 if TYPE_CHECKING:
     from sim.render.live import LiveLearning

@@ -16,7 +16,7 @@ from sim.caravan.pipeline import setup, spread
 from sim.caravan.spec import Model
 from sim.caravan.tasks import learn_epochs
 from sim.report import markdown_grid
-from sim.task_store import Runner
+from sim.tasks.store import Runner
 
 MODELS: tuple[Model, ...] = ("physics", "kinematic")
 

@@ -26,10 +26,10 @@ from sim.commands.common import (
     unit_interval,
     wrote,
 )
-from sim.executors import Processes, add_executor_options
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
-from sim.task_store import Runner, command_runner
+from sim.tasks.executors import Processes, add_executor_options
+from sim.tasks.store import Runner, command_runner
 
 
 def settings_from(args: argparse.Namespace) -> Settings:

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from learners.seeding import DEFAULT_SEED  # the --seed default (also importable from here)
-from sim.progress import warn  # noqa: F401 - commands import it from here
+from sim.tasks.progress import warn  # noqa: F401 - commands import it from here
 
 MEDIA = Path("media")
 

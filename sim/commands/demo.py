@@ -9,8 +9,8 @@ from pathlib import Path
 
 from sim.commands import command_modules
 from sim.commands.common import MEDIA, add_run_options, say, subcommand
-from sim.progress import bar
 from sim.registry import DemoStep, RunContext
+from sim.tasks.progress import bar
 
 
 def all_steps() -> list[DemoStep]:

@@ -1,4 +1,4 @@
-"""Benchmarks of the executors (:mod:`sim.executors`): local processes against in-process.
+"""Benchmarks of the executors (:mod:`sim.tasks.executors`): local processes against in-process.
 
 No command of its own: ``--executor``, ``--workers``, ``--ray-address`` and ``--resume`` are
 options of the commands that run epochs, seeds or sweep points as tasks.
@@ -26,8 +26,8 @@ def spin(n: int, _seed: Any) -> dict[str, Any]:
 
 def _free_cores(n: int) -> tuple[float, float]:
     """Wall time of 2 busy loops on 2 processes and of the same 2 in-process."""
-    from sim.executors import InProcess, Processes
-    from sim.task_store import Runner
+    from sim.tasks.executors import InProcess, Processes
+    from sim.tasks.store import Runner
 
     times = []
     for executor in (InProcess(), Processes(2)):
@@ -41,7 +41,7 @@ def _timed(executor: Any, epochs: int, episodes: int) -> tuple[float, list]:
     """Wall time of ``steer caravan learn``'s epochs (learning + validation) on ``executor``."""
     from sim.caravan import pipeline
     from sim.caravan.tasks import learn_epochs
-    from sim.task_store import Runner
+    from sim.tasks.store import Runner
 
     rig, exp = pipeline.setup("caravan_thesis")
     start = time.perf_counter()
@@ -54,7 +54,7 @@ def _timed(executor: Any, epochs: int, episodes: int) -> tuple[float, list]:
 
 
 def _bench(quick: bool) -> list[BenchRow]:
-    from sim.executors import InProcess, Processes
+    from sim.tasks.executors import InProcess, Processes
 
     epochs, episodes = (4, 20) if quick else (EPOCHS, EPISODES)
     load = os.getloadavg()[0]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from learners.episodes import FIRST_ACTIONS
 from learners.errors import InputError
-from learners.loop import FIRST_ACTIONS
 from sim.commands.common import (
     add_run_options,
     group,
@@ -17,8 +17,8 @@ from sim.commands.common import (
     wrote,
 )
 from sim.commands.render import add_watch_options
-from sim.executors import add_executor_options
 from sim.registry import Benchmark, DemoStep, Reproduction
+from sim.tasks.executors import add_executor_options
 
 VIDEO = ("mp4", "gif", "none")
 
@@ -31,7 +31,7 @@ def load_inputs(track_name: str | None, experiment_name: str, **overrides):  # n
 
 
 def _progress(total: int, desc: str):  # noqa: ANN202
-    from sim.progress import bar
+    from sim.tasks.progress import bar
 
     progress = bar(total, desc)
     return progress, (lambda ep, result: progress.update(1))
@@ -59,7 +59,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
     from sim.race.experiment import learn
     from sim.race.outputs import write_learning
     from sim.race.tasks import run_validation_tasks
-    from sim.task_store import command_runner
+    from sim.tasks.store import command_runner
 
     if args.watch:
         from sim.render.live import check_watch

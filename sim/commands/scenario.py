@@ -1,7 +1,7 @@
 """``steer scenario check | preview | reference``: scenario files as checked data (issue 8).
 
 A file's kind (track, rig, experiment) comes from ``--kind``, its top-level ``kind = "..."``
-key, or its folder (``tracks/``, ``rigs/``, ``experiments/``); see :mod:`sim.scenario_kinds`.
+key, or its folder (``tracks/``, ``rigs/``, ``experiments/``); see :mod:`sim.scenario.kinds`.
 """
 
 from __future__ import annotations
@@ -76,7 +76,7 @@ def _kind_option(p: argparse.ArgumentParser) -> None:
 
 def locate(name: str) -> Path:
     """A path as given, else the one shipped scenario with that stem (tracks, rigs, experiments)."""
-    from sim.scenarios import KINDS, shipped_dir
+    from sim.scenario.files import KINDS, shipped_dir
 
     if not name.strip():
         raise InputError("FILE: empty name (give a TOML file, a folder or a shipped stem)")
@@ -92,8 +92,8 @@ def locate(name: str) -> Path:
 
 def run_check(args: argparse.Namespace) -> int:
     """Check every file; print summaries to stdout and problems to stderr."""
-    from sim.scenario_kinds import check_file, referenced_files, spec_kinds
-    from sim.scenario_summary import summary
+    from sim.scenario.kinds import check_file, referenced_files, spec_kinds
+    from sim.scenario.summary import summary
 
     kinds = spec_kinds()
     failed = 0
@@ -105,7 +105,7 @@ def run_check(args: argparse.Namespace) -> int:
             try:
                 lines = summary(checked.kind, checked.spec, dict(referenced_files(checked)))
             except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback
-                from sim.spec import Problem
+                from sim.scenario.schema import Problem
 
                 checked.problems = [Problem(str(checked.path), 0, "",
                                             f"cannot summarise: {type(error).__name__}: {error}")]
@@ -134,8 +134,8 @@ def expand(path: Path) -> list[Path]:
 
 def load_checked(name: str, kind: str | None = None):  # noqa: ANN201 - (Checked, kinds)
     """Check one file and raise the problems as one InputError; return the Checked result."""
-    from sim.scenario_kinds import check_file, spec_kinds
-    from sim.spec import ScenarioError
+    from sim.scenario.kinds import check_file, spec_kinds
+    from sim.scenario.schema import ScenarioError
 
     checked = check_file(locate(name), spec_kinds(), kind)
     if checked.problems:
@@ -145,7 +145,7 @@ def load_checked(name: str, kind: str | None = None):  # noqa: ANN201 - (Checked
 
 def run_preview(args: argparse.Namespace) -> int:
     """Draw the file's track or rig (an experiment: the track or rig it names)."""
-    from sim.scenario_kinds import referenced_files
+    from sim.scenario.kinds import referenced_files
 
     checked = load_checked(args.file, args.kind)
     if checked.kind not in ("track", "rig"):  # an experiment (race or caravan): the track or rig it names
@@ -187,8 +187,8 @@ def writing(path: Path) -> Iterator[None]:
 
 def reference_page() -> str:
     """The whole ``scenarios/README.md``: the introduction and one reference per kind."""
-    from sim.scenario_kinds import spec_kinds
-    from sim.spec import reference_markdown
+    from sim.scenario.kinds import spec_kinds
+    from sim.scenario.schema import reference_markdown
 
     kinds = spec_kinds()
     order = [k for k in TITLES if k in kinds] + sorted(k for k in kinds if k not in TITLES)
@@ -199,7 +199,7 @@ def reference_page() -> str:
 def run_reference(args: argparse.Namespace) -> int:
     """Write (or, with --check, compare) the reference page."""
     from sim.atomic import write_text
-    from sim.scenarios import shipped_dir
+    from sim.scenario.files import shipped_dir
 
     target = output_file(args.output or shipped_dir() / "README.md")
     page = reference_page()
@@ -222,8 +222,8 @@ def _bench_big_track(quick: bool) -> list[BenchRow]:
     import time
     import tomllib
 
-    from sim.scenario_kinds import check_file, spec_kinds
-    from sim.scenario_tracks import zigzag_track
+    from sim.scenario.kinds import check_file, spec_kinds
+    from sim.track.generated import zigzag_track
 
     kinds = spec_kinds()
     text = zigzag_track(200)
@@ -248,8 +248,8 @@ def _bench_shipped_tracks(quick: bool) -> list[BenchRow]:
     """Learn (ε-greedy, race_thesis settings) and validate on shipped tracks: a new track is data only."""
     from sim.race.experiment import greedy_fn, learn, run_validation
     from sim.race.spec import RaceExperimentSpec
-    from sim.scenarios import resolve
-    from sim.spec import load
+    from sim.scenario.files import resolve
+    from sim.scenario.schema import load
     from sim.track.spec import TrackSpec
 
     spec = load(RaceExperimentSpec, resolve("race_thesis", "experiments"))

@@ -9,9 +9,9 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sim.race.physics import CarSettings, RaceWorld
 from sim.snapshot import BodyOutline, Line, Pose, Scene, Snapshot
 from sim.track.track import Track
-from sim.track.world import CarSettings, RaceWorld
 
 DEFAULT_START = {"s": 0.1, "d": 0.25, "angle": 50.0}
 

@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 
 from learners.aggregation import ActionSet, Grid
+from learners.episodes import LearningRecord, ValidationRun, train, validate
 from learners.errors import InputError
-from learners.loop import LearningRecord, ValidationRun, train, validate
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
 from learners.seeding import generators
@@ -36,7 +36,7 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     ``track`` (a path or shipped stem) overrides the experiment's. Raises ``InputError`` when the
     learning start or the validation line is not on the track, or the car does not fit it.
     """
-    from sim.scenarios import resolve
+    from sim.scenario.files import resolve
     from sim.track.spec import load_track
 
     path = resolve(experiment, "experiments")

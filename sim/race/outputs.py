@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from learners.aggregation import Grid
-from learners.loop import ValidationRun
+from learners.episodes import ValidationRun
 from sim.atomic import write_text
 from sim.race.experiment import Learnt, Validation, thesis_index
 from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, policy_markdown, summary_markdown

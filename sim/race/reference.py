@@ -6,7 +6,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from learners.aggregation import Grid
-from learners.loop import ValidationRun, validate
+from learners.episodes import ValidationRun, validate
 from sim.race.env import RaceEnv
 from sim.race.experiment import Validation, experiment_grid, make_env, run_validation
 from sim.race.handcrafted import TablePolicy, linear_policy, race_grid, reference_actions

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from sim.spec import load, param
-from sim.track.world import CarSettings
+from sim.race.physics import CarSettings
+from sim.scenario.schema import load, param
 
 RuleName = Literal["egreedy", "ucb", "eta-ucb"]
 

@@ -1,10 +1,10 @@
-"""``steer race learn``'s validation starts as executor tasks (:mod:`sim.executors`).
+"""``steer race learn``'s validation starts as executor tasks (:mod:`sim.tasks.executors`).
 
 A learning run is one sequential SARSA(0) epoch, so the part of ``race learn`` that splits into
 independent tasks is the validation: the greedy policy from each (D_i, V_j) midpoint (5.7).
 Greedy validation has no randomness and a freshly built world replays a start bit for bit, so a
 chunk of starts run in any process gives the runs the learning env gives. Each task gets the
-spec, the track and the Q table, and returns plain arrays (:mod:`sim.validation_arrays`;
+spec, the track and the Q table, and returns plain arrays (:mod:`sim.tasks.packing`;
 snapshots travel as JSON text).
 """
 
@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from learners.loop import validate
+from learners.episodes import validate
 from learners.policy import Policy
 from sim.race.experiment import (
     Validation,
@@ -26,9 +26,9 @@ from sim.race.experiment import (
     validation_starts,
 )
 from sim.race.spec import RaceExperimentSpec
-from sim.task_store import Runner, spans
+from sim.tasks.packing import pack_runs, unpack_runs
+from sim.tasks.store import Runner, spans
 from sim.track.track import Track
-from sim.validation_arrays import pack_runs, unpack_runs
 
 CHUNK = 5  # [starts] per task; fixed, never derived from the number of workers
 

@@ -14,10 +14,10 @@ import numpy as np
 from sim.render import style
 from sim.render.camera import Camera, content_bounds
 from sim.render.draw import Renderer
-from sim.render.learning_scene import LearningFilm, learning_frames
+from sim.render.films import Episodes, Runs, sample_episodes, validation_grid, validation_sequence
+from sim.render.learning_film import LearningFilm, learning_frames
 from sim.render.overlay import overlay_lines
 from sim.render.pixels import native_format, to_array
-from sim.render.scenes import Episodes, Runs, sample_episodes, validation_grid, validation_sequence
 from sim.render.writer import Written, check_path, write_png, write_video
 from sim.snapshot import Scene, Snapshot
 

@@ -133,7 +133,7 @@ class LiveLearning:
 
     def __init__(self, scene, *, episodes: int, max_steps: int, fps: float = 120,  # noqa: ANN001
                  stride: int = 1, size: tuple[int, int] = (640, 480), title: str = "") -> None:
-        from sim.render.learning_scene import LearningFilm
+        from sim.render.learning_film import LearningFilm
 
         if not has_display():
             raise InputError("watch: no display (DISPLAY and WAYLAND_DISPLAY are unset)")

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from sim.spec import load, param
+from sim.scenario.schema import load, param
 from sim.track.centreline import MIN_CHORD, Centreline
 from sim.track.pieces import StartPose
 from sim.track.track import Track, chain

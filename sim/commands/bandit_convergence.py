@@ -17,17 +17,17 @@ from sim.bandit_reports.pmsmmpm import pmsmmpm_table, sharma_table, table_2_11_1
 from sim.bandit_reports.stop_tables import stop_report
 from sim.bandit_reports.stopping import custom_stop
 from sim.commands import common
-from sim.executors import add_executor_options
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
-from sim.task_store import command_runner
+from sim.tasks.executors import add_executor_options
+from sim.tasks.store import command_runner
 
 if TYPE_CHECKING:
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
 
 
 def _setting(args: argparse.Namespace) -> BanditSetting:
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
 
     return BanditSetting.of(args.means, args.sds)
 
@@ -112,8 +112,8 @@ def cmd_kpath(args: argparse.Namespace) -> int:
 
 def _check_kpath(args: argparse.Namespace, n_actions: int) -> None:
     """Every kpath option before anything is written (a late error left some figures behind)."""
-    from learners.convergence.engine import check_epochs
     from learners.convergence.kpath import check_eta_options
+    from learners.convergence.lockstep import check_epochs
     from learners.convergence.sampling import optimal_sample
 
     v1, v2 = args.contour_variances
@@ -218,7 +218,7 @@ def _rep_2_11(ctx: RunContext) -> list[ComparisonTable]:
 
 
 def _rep_2_14(ctx: RunContext) -> list[ComparisonTable]:
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
 
     setting = BanditSetting.of((4, 3, 2), (1, 1, 1))
     table, _ = trace_report(setting, ctx.seed, ctx.out / "bandit", 6, 0.05, 200)
@@ -256,7 +256,7 @@ BENCHMARKS = [Benchmark("convergence statistics (2.10, 2.9.5)", _bench)]
 
 
 def _demo(ctx: RunContext) -> list[Path]:
-    from learners.convergence.engine import BanditSetting
+    from learners.convergence.lockstep import BanditSetting
 
     out = ctx.out / "bandit"
     table = table_2_11_1()

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from sim.spec import Problem, ScenarioError, fields_of, from_mapping, is_spec, read_toml, show
-from sim.spec_lines import key_lines, line_of
+from sim.scenario.lines import key_lines, line_of
+from sim.scenario.schema import Problem, ScenarioError, fields_of, from_mapping, is_spec, read_toml, show
 
 SPEC_MODULES = ("sim.track.spec", "sim.caravan.spec", "sim.race.spec")
 FOLDERS = {"tracks": "track", "rigs": "rig", "experiments": "experiment"}
@@ -124,7 +124,7 @@ def check_file(path: str | Path, kinds: dict[str, type], forced: str | None = No
 
 def referenced_files(checked: Checked) -> list[tuple[str, Path]]:
     """(key, path) of every scenario file a valid spec names through ``param(ref=...)``."""
-    from sim.scenarios import resolve
+    from sim.scenario.files import resolve
 
     out = []
     for f, _ in fields_of(type(checked.spec)):

@@ -9,7 +9,16 @@ import typing
 from typing import Any, Union
 
 from sim.report import table_lines
-from sim.spec import MISSING, discriminator, fields_of, is_spec, items_text, range_text, show, type_name
+from sim.scenario.schema import (
+    MISSING,
+    discriminator,
+    fields_of,
+    is_spec,
+    items_text,
+    range_text,
+    show,
+    type_name,
+)
 
 
 def _spec_classes(tp: Any) -> tuple[list[type], bool]:

@@ -32,7 +32,7 @@ import numpy as np
 from learners.errors import InputError
 from learners.seeding import SeedLike, child_seeds
 from sim import atomic
-from sim.executors import Executor, InProcess, Result, Task, WorkerDied, executor_from_args
+from sim.tasks.executors import Executor, InProcess, Result, Task, WorkerDied, executor_from_args
 
 RUN_ONLY = "run_only_options"  # the namespace entry naming the options marked by run_only()
 NOT_SETTINGS = {"func", "out", RUN_ONLY}
@@ -81,7 +81,7 @@ class TaskStore:
                                  f"({what}); rerun with the same settings, or without --resume")
             return
         if resume:
-            from sim.progress import warn
+            from sim.tasks.progress import warn
 
             warn(f"--resume: no kept tasks in {self.folder}; running every task")
         if self.folder.exists():
@@ -94,7 +94,7 @@ class TaskStore:
 
     def load(self, key: str, n: int) -> dict[int, Result]:
         """The kept results of tasks ``0..n-1`` under ``key``; an unreadable file is run again."""
-        from sim.progress import warn
+        from sim.tasks.progress import warn
 
         out = {}
         for i in range(n):
@@ -140,7 +140,7 @@ class Runner:
         ``key`` names the folder of the kept results; by default the call's number in this run
         (a command makes its calls in the same order for the same settings).
         """
-        from sim.progress import bar
+        from sim.tasks.progress import bar
 
         self._calls += 1
         key = key or f"{self._calls:03d}-{desc or 'tasks'}"
@@ -165,7 +165,7 @@ class Runner:
         except WorkerDied as error:
             raise RunStopped(self._stopped(str(error), len(results), n)) from None
         except KeyboardInterrupt:
-            from sim.progress import warn
+            from sim.tasks.progress import warn
 
             warn(self._stopped("interrupted", len(results), n))
             if self.store is None:
@@ -195,7 +195,7 @@ def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
     On success the kept tasks are removed and ``OUT/run.json`` is written; on failure the
     kept tasks stay for ``--resume``.
     """
-    from sim import run_meta
+    from sim.tasks import run_meta
 
     started = run_meta.now()
     executor = executor_from_args(args)

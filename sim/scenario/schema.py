@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any, Literal, NamedTuple, TypeGuard, Union
 
 from learners.errors import InputError
-from sim.spec_lines import key_lines, line_of
+from sim.scenario.lines import key_lines, line_of
 
 MISSING = dataclasses.MISSING
 _BAD = object()  # conversion failed (a problem has been recorded)
@@ -235,7 +235,7 @@ class _Loader:
         return value
 
     def reference(self, value: str, key: str, kind: str) -> Any:
-        from sim.scenarios import resolve
+        from sim.scenario.files import resolve
 
         try:
             resolve(value, kind, beside=self.base)
@@ -427,6 +427,6 @@ def type_name(tp: Any) -> str:
 
 def reference_markdown(cls: type, title: str) -> str:
     """Markdown reference of spec ``cls``: one field table per table type (see spec_reference)."""
-    from sim.spec_reference import markdown
+    from sim.scenario.reference import markdown
 
     return markdown(cls, title)

@@ -1,6 +1,6 @@
-"""Validation runs (:class:`learners.loop.ValidationRun`) to and from a task's named arrays.
+"""Validation runs (:class:`learners.episodes.ValidationRun`) to and from a task's named arrays.
 
-A task returns plain arrays (:func:`sim.executors.normalise`), so the runs a task validates
+A task returns plain arrays (:func:`sim.tasks.executors.normalise`), so the runs a task validates
 travel as one array per field, ``<prefix>length``, ``<prefix>reward``, ``<prefix>outcome`` and
 ``<prefix>final_obs`` (one row per run), plus, with ``frames``, ``<prefix>frames``: each run's
 trajectory as JSON text (snapshots as their dicts). The starts do not travel: the caller
@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from learners.loop import ValidationRun
+from learners.episodes import ValidationRun
 from sim.snapshot import Snapshot
 
 

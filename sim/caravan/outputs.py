@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from learners.loop import ValidationRun
+from learners.episodes import ValidationRun
 from sim.caravan.experiment import Epoch, Learned, Start
 from sim.snapshot import Scene, Snapshot
 

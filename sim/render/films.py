@@ -1,6 +1,6 @@
 """Film planning (episode sampling, frame budget) and validation scenes (grid or sequence).
 
-Learning films are in :mod:`sim.render.learning_scene`.
+Learning films are in :mod:`sim.render.learning_film`.
 """
 
 from __future__ import annotations

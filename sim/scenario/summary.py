@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from sim.spec import fields_of
+from sim.scenario.schema import fields_of
 
 
 def summary(kind: str, spec: Any, refs: Mapping[str, Path] | None = None) -> list[str]:
@@ -84,8 +84,8 @@ def race_experiment_summary(spec: Any, track_file: Path | None = None) -> list[s
 
     The track is ``track_file``, else the shipped track the experiment names.
     """
-    from sim.scenarios import resolve
-    from sim.spec import load
+    from sim.scenario.files import resolve
+    from sim.scenario.schema import load
     from sim.track.spec import TrackSpec
 
     track = load(TrackSpec, track_file or resolve(spec.track, "tracks")).build()

@@ -15,9 +15,9 @@ import numpy as np
 from sim.render import style
 from sim.render.camera import content_bounds
 from sim.render.draw import Renderer
+from sim.render.films import Episodes, frame_plan, picks
 from sim.render.overlay import overlay_lines
 from sim.render.pixels import Grabber
-from sim.render.scenes import Episodes, frame_plan, picks
 from sim.snapshot import Scene, Snapshot
 
 

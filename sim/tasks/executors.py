@@ -9,7 +9,7 @@ One small interface, three executors; none schedules anything itself:
   with ``--ray-address``, on a running cluster. Ray is the optional dependency group ``ray``.
 
 A task is a picklable top-level function called as ``func(arg, seed)``; every executor yields
-``(index, result)`` as tasks finish, and :mod:`sim.task_store` puts results back in task order.
+``(index, result)`` as tasks finish, and :mod:`sim.tasks.store` puts results back in task order.
 A dead worker raises :class:`WorkerDied`.
 """
 
@@ -118,7 +118,7 @@ class Processes(Executor):
         context = multiprocessing.get_context(self.start_method)
         if self.start_method == "forkserver":
             # the fork server imports the task's module once; every worker forks with it loaded
-            context.set_forkserver_preload(["sim.executors", tasks[0].func.__module__])
+            context.set_forkserver_preload(["sim.tasks.executors", tasks[0].func.__module__])
         pool = ProcessPoolExecutor(max_workers=min(self.workers, len(tasks)), mp_context=context,
                                    initializer=_quiet_worker)
         try:
@@ -232,7 +232,7 @@ class Ray(Executor):
 
 def add_executor_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--executor``, ``--workers``, ``--ray-address`` and ``--resume`` (none of them a setting)."""
-    from sim.task_store import run_only
+    from sim.tasks.store import run_only
 
     run_only(parser, "executor", "workers", "ray_address", "resume")
     parser.add_argument("--executor", default="inprocess", metavar="NAME",

@@ -16,9 +16,9 @@ import hashlib
 import json
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -27,6 +27,7 @@ from learners.atomic import atomic_path
 from learners.errors import InputError
 
 FORMAT = "steer-policy"
+Ties = Literal["lowest-index", "smallest-nudge"]
 VERSION = 1
 
 
@@ -62,11 +63,25 @@ class Policy:
         if np.any(self.counts < 0):
             raise InputError("policy: counts must be ≥ 0")
         self._rows = self.q.tolist()
+        values = self.actions.values
+        self._by_magnitude = sorted(range(len(values)), key=lambda a: (abs(values[a]), a))
 
-    def greedy(self, state: int) -> int:
-        """π(s) (3.7.2): argmax of Q(s, ·), the lowest index on ties."""
+    def greedy(self, state: int, ties: Ties = "lowest-index") -> int:
+        """π(s) (3.7.2): argmax of Q(s, ·); ties to the lowest index, or to the smallest |value| first.
+
+        ``"smallest-nudge"`` is the racing car's rule: a state never learnt (all Q equal) keeps its
+        heading (Δα = 0) instead of steering hard; among equal |value| the lowest index wins.
+        """
         row = self._rows[state]
-        return row.index(max(row))
+        best = max(row)
+        if ties == "lowest-index":
+            return row.index(best)
+        return next(a for a in self._by_magnitude if row[a] == best)
+
+    def controller(self, ties: Ties = "lowest-index") -> Callable[[np.ndarray], int]:
+        """Observation → greedy action index (:meth:`greedy` of the observation's state)."""
+        index, greedy = self.grid.index, self.greedy
+        return lambda obs: greedy(index(obs), ties)
 
     def stochastic(self, state: int) -> np.ndarray:
         """π*(s, ·) (3.7.1): 1/n on each of the n actions tied at the maximum, 0 elsewhere."""

@@ -99,7 +99,7 @@ def test_caravan__hopeless_probe(rig, exp):
 def test_caravan__greedy_breaks_ties_low(exp):
     grid, acts = X.grid_of(exp), ActionSet("Δφ", "°", exp.actions)
     pol = Policy(grid, acts, np.zeros((grid.n_states, 4)), np.zeros((grid.n_states, 4), dtype=np.int64))
-    assert X.greedy(pol)(np.array([0.0, 0.0])) == 0
+    assert pol.controller()(np.array([0.0, 0.0])) == 0
     assert X.share_text(29, 36) == "29/36 (81 %)"
     assert math.isclose(tables.THESIS_VISITS[2, 3], 3228)
 

@@ -51,3 +51,11 @@ def test_sharma__appendix_1_curve_levels_out_by_five():
 def test_sharma__safeguard_counts():
     assert MIN_SAMPLES == 5
     assert enough_samples(np.array([[5, 6, 7], [5, 4, 9]])).tolist() == [True, False]
+
+
+def test_sharma__values_equal_to_rounding_give_valid_bounds():
+    # found by hypothesis: H rounded onto min y and (2.13.2) divided by zero
+    y = [0.010000000000000002, 0.01]
+    lower, upper = sharma_bounds(y)
+    assert lower == 0.0 and upper == 0.25 * (y[0] - y[1]) ** 2  # Popoviciu: var ≤ (max − min)²/4
+    assert upper - 1e-9 <= float(np.var(y)) <= upper + 1e-9

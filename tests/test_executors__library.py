@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 
 from learners.errors import InputError
 from learners.seeding import child_seeds
-from sim.tasks.executors import InProcess, Processes, add_executor_options, executor_from_args
+from sim.commands.runs import add_executor_options, executor_from_args
+from sim.tasks.executors import InProcess, Processes
 from sim.tasks.store import Runner, RunStopped, TaskStore, spans
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sim.commands.main import main
-from sim.race.experiment import greedy_fn, learn, run_validation
+from sim.race.experiment import learn, run_validation
 from sim.race.spec import load_experiment
 from sim.track.spec import load_track
 
@@ -32,7 +32,8 @@ def test_race__learning_improves_on_the_thesis_track(thesis):
     lengths = learnt.record.lengths
     assert lengths[-20:].mean() > 2 * lengths[:10].mean()
     assert learnt.record.outcomes.count("finish") > 10
-    validation = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy), keep=False)
+    act = learnt.policy.controller("smallest-nudge")
+    validation = run_validation(spec, learnt.env, learnt.grid, act, keep=False)
     assert validation.finished >= 15
 
 

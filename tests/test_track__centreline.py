@@ -187,14 +187,15 @@ def test_centreline__chicane_checks_learns_and_validates_end_to_end(capsys, tmp_
 
 
 def test_centreline__learnt_policy_finishes_every_feasible_start_of_the_chicane():
-    from sim.race.experiment import greedy_fn, learn, run_validation
+    from sim.race.experiment import learn, run_validation
     from sim.race.spec import RaceExperimentSpec
     from sim.scenario.files import resolve
     from sim.scenario.schema import load
 
     spec = load(RaceExperimentSpec, resolve("race_thesis", "experiments"))  # ε-greedy, 200 episodes
     learnt = learn(spec, CHICANE, 2026)
-    validation = run_validation(spec, learnt.env, learnt.grid, greedy_fn(learnt.policy), keep=False)
+    act = learnt.policy.controller("smallest-nudge")
+    validation = run_validation(spec, learnt.env, learnt.grid, act, keep=False)
     assert validation.infeasible == [1, 2, 24, 25]  # as on the thesis track: the first piece is a straight
     assert validation.finished >= 20  # issue 7: at least 80 % (10 seeds measured: 21/25 every time)
 

@@ -36,13 +36,17 @@ def arithmetic_harmonic(y: np.ndarray | list[float]) -> tuple[float, float]:
 def sharma_bounds(y: np.ndarray | list[float]) -> tuple[float, float]:
     """(lower, upper) bounds (2.13.2) on the (1/N) variance of the positive sample ``y``.
 
-    Both are 0 when all values are equal (A = H).
+    Both are 0 when all values are equal (A = H). Where the values differ by less than rounding
+    can resolve (H rounds onto min y or max y, so (2.13.2) would divide by zero), the bounds are
+    0 and Popoviciu's (max y − min y)²/4, which hold for any sample.
     """
     values = _positive(y)
     a, h = arithmetic_harmonic(values)
     lo, hi = float(values.min()), float(values.max())
     if a - h <= 0 or hi == lo:
         return 0.0, 0.0
+    if h <= lo or h >= hi:
+        return 0.0, 0.25 * (hi - lo) ** 2
     lower = lo * (a - h) * (a - lo) / (h - lo)
     upper = hi * (a - h) * (hi - a) / (hi - h)
     return lower, upper

@@ -215,16 +215,6 @@ def validate(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int]
     return run_validation(env, act, starts=options, max_steps=exp.validate_steps, keep=keep)
 
 
-def greedy(policy: Policy) -> Callable[[np.ndarray], int]:
-    """Observation → greedy action index (lowest index on ties; learning and exploration off)."""
-    grid, rows = policy.grid, policy.q.tolist()
-
-    def act(obs: np.ndarray) -> int:
-        row = rows[grid.index(obs.tolist())]
-        return row.index(max(row))
-    return act
-
-
 def survivors(runs: Sequence[ValidationRun]) -> int:
     """Runs that did not jack-knife."""
     return sum(r.outcome != "jack-knife" for r in runs)
@@ -233,7 +223,7 @@ def survivors(runs: Sequence[ValidationRun]) -> int:
 def epoch_survivors(learned: Learned, model: Model | None = None) -> list[int]:
     """Survivors of every epoch's greedy policy validated on ``model`` (default: the experiment's)."""
     rig, exp = learned.rig, learned.exp
-    return [survivors(validate(rig, exp, greedy(e.policy), model=model)) for e in learned.epochs]
+    return [survivors(validate(rig, exp, e.policy.controller(), model=model)) for e in learned.epochs]
 
 
 def symmetry(policy: Policy) -> tuple[int, int, list[tuple[int, int]]]:

@@ -191,7 +191,7 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
         learned = X.learn(rig, exp, seed=seed, model=model, rule=rule, epochs=epochs,
                           episodes=episodes, on_episode=progress)
         models = ["physics"] if learned.model == "physics" else ["physics", learned.model]
-        runs = {m: [X.validate(rig, exp, X.greedy(e.policy), model=m) for e in learned.epochs]
+        runs = {m: [X.validate(rig, exp, e.policy.controller(), model=m) for e in learned.epochs]
                 for m in models}
     shares: dict[str, list[int]] = {m: [X.survivors(r) for r in runs[m]] for m in models}
     learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)
@@ -249,7 +249,7 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
                        out: Outcome, films: Sequence[str], layout: str = "grid",
                        phase: tuple[float, float] | None = None) -> Checked:
     """Table 4.3.3, share, failures, Figure 4.3.4 and the validation film of ``policy`` on ``model``."""
-    checked = check(rig, exp, X.greedy(policy), model, keep=True)
+    checked = check(rig, exp, policy.controller(), model, keep=True)
     base = check(rig, exp, lqr_policy(rig, exp.actions)[0], model, keep=True)
     out.say(f"validation of the policy on {model}: {checked.text()} starts reach {exp.validate_steps} steps; "
             f"LQR baseline (linearised A2.5.1, nearest nudge): {base.text()}")

@@ -150,7 +150,7 @@ def figure_4_3_3(eg: X.Learned) -> ComparisonTable:
 
 def figure_4_3_4(rig, exp, epoch: X.Epoch) -> ComparisonTable:
     """Successive (φ, Ψ) from the start nearest the learning start."""
-    checked = pipeline.check(rig, exp, X.greedy(epoch.policy), "physics", keep=True)
+    checked = pipeline.check(rig, exp, epoch.policy.controller(), "physics", keep=True)
     k = pipeline._phase_start(checked.starts, exp, None)
     traj = checked.runs[k].trajectory
     phi = [dict((n, v) for n, v, _ in s.state)["φ"] for s in traj]

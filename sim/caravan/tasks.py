@@ -56,7 +56,7 @@ def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
         "converged_at": r.converged_at, "q": epoch.policy.q, "counts": epoch.policy.counts,
         "p21": epoch.p21, "arrivals": epoch.arrivals}
     for m in models:
-        out.update(pack_runs(X.validate(rig, exp, X.greedy(epoch.policy), model=m), f"{m}."))
+        out.update(pack_runs(X.validate(rig, exp, epoch.policy.controller(), model=m), f"{m}."))
     return out
 
 

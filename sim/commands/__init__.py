@@ -1,6 +1,6 @@
 """The ``steer`` command: the one composition root.
 
-Every module in this package (except ``main`` and ``common``) is a command module: it defines
+Every module in this package (except ``main``, ``common`` and ``runs``) is a command module: it defines
 ``register(subparsers)`` and optionally ``REPRODUCTIONS``, ``BENCHMARKS`` and ``DEMO``
 (see :mod:`sim.registry`). Modules are discovered, so adding a command touches no shared file.
 Command modules import heavy libraries (pygame, matplotlib, pymunk) inside functions only.
@@ -12,7 +12,7 @@ import importlib
 import pkgutil
 from types import ModuleType
 
-_NOT_COMMANDS = {"main", "common"}
+_NOT_COMMANDS = {"main", "common", "runs"}
 
 
 def command_modules() -> list[ModuleType]:

@@ -26,10 +26,11 @@ from sim.commands.common import (
     unit_interval,
     wrote,
 )
+from sim.commands.runs import add_executor_options, command_runner
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
-from sim.tasks.executors import Processes, add_executor_options
-from sim.tasks.store import Runner, command_runner
+from sim.tasks.executors import Processes
+from sim.tasks.store import Runner
 
 
 def settings_from(args: argparse.Namespace) -> Settings:

@@ -17,10 +17,9 @@ from sim.bandit_reports.pmsmmpm import pmsmmpm_table, sharma_table, table_2_11_1
 from sim.bandit_reports.stop_tables import stop_report
 from sim.bandit_reports.stopping import custom_stop
 from sim.commands import common
+from sim.commands.runs import add_executor_options, command_runner
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
-from sim.tasks.executors import add_executor_options
-from sim.tasks.store import command_runner
 
 if TYPE_CHECKING:
     from learners.convergence.lockstep import BanditSetting

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from sim.commands import common
 from sim.commands.render import add_watch_options
+from sim.commands.runs import add_executor_options
 from sim.registry import Benchmark, DemoStep, Reproduction
-from sim.tasks.executors import add_executor_options
 
 EXPERIMENT = "caravan_thesis"
 MODELS = ("physics", "kinematic")
@@ -45,7 +45,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
     if args.epoch is not None and args.epoch >= epochs:
         from learners.errors import InputError
         raise InputError(f"--epoch: must be below the number of epochs ({epochs}), got {args.epoch}")
-    from sim.tasks.store import command_runner
+    from sim.commands.runs import command_runner
 
     with command_runner(args, "caravan learn") as runner:
         live = _live_window(rig, exp, episodes, args.watch_fps) if args.watch else None
@@ -124,7 +124,7 @@ def _check_matches(policy, exp, args: argparse.Namespace) -> None:  # noqa: ANN0
 def cmd_transfer(args: argparse.Namespace) -> int:
     """Learn on each model and validate every epoch's policy on both."""
     from sim.caravan import transfer
-    from sim.tasks.store import command_runner
+    from sim.commands.runs import command_runner
 
     with command_runner(args, "caravan transfer") as runner:
         text = transfer.run(args.experiment, args.rig, seed=args.seed, rule=args.rule, epochs=args.epochs,

@@ -17,8 +17,8 @@ from sim.commands.common import (
     wrote,
 )
 from sim.commands.render import add_watch_options
+from sim.commands.runs import add_executor_options
 from sim.registry import Benchmark, DemoStep, Reproduction
-from sim.tasks.executors import add_executor_options
 
 VIDEO = ("mp4", "gif", "none")
 
@@ -56,10 +56,10 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
 
 def cmd_learn(args: argparse.Namespace) -> int:
     """SARSA(0) on a track, then validation from every midpoint."""
+    from sim.commands.runs import command_runner
     from sim.race.experiment import learn
     from sim.race.outputs import write_learning
     from sim.race.tasks import run_validation_tasks
-    from sim.tasks.store import command_runner
 
     if args.watch:
         from sim.render.live import check_watch
@@ -122,7 +122,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     """A saved policy from every (D_i, V_j) midpoint of its grid."""
     from learners.policy import Policy
     from sim.atomic import write_text
-    from sim.race.experiment import greedy_fn, make_env, run_validation
+    from sim.race.experiment import make_env, run_validation
     from sim.race.outputs import lengths_heatmap, trajectories, validation_markdown, validation_runs
 
     policy = Policy.load(args.policy)
@@ -132,7 +132,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
     _check_span(args, policy.grid, track.width, spec.speed)
     env = make_env(spec, track, policy.grid)
-    validation = run_validation(spec, env, policy.grid, greedy_fn(policy))
+    validation = run_validation(spec, env, policy.grid, policy.controller("smallest-nudge"))
     say(f"{args.policy} on {track.name}: finished {validation.share}, mean length "
         f"{validation.mean_text}; infeasible starts: s = {validation.infeasible}; "
         f"did not finish: s = {validation.failed}")

@@ -133,7 +133,7 @@ def add_watch_options(parser: argparse.ArgumentParser) -> None:
 
     Neither is a setting: the output files do not change.
     """
-    from sim.tasks.store import run_only
+    from sim.commands.runs import run_only
 
     run_only(parser, "watch", "watch_fps")
     parser.add_argument("--watch", action="store_true",

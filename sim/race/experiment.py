@@ -130,19 +130,6 @@ def validation_starts(grid: Grid, s: float) -> list[dict]:
     return [{"s": s, "d": dm[i], "v": vm[j]} for j in range(nv) for i in range(nd)]
 
 
-def greedy_fn(policy: Policy) -> Callable[[np.ndarray], int]:
-    """Greedy action (3.7.2); ties go to the smallest |nudge| (an unlearnt state keeps its heading)."""
-    values = policy.actions.values
-    rank = sorted(range(len(values)), key=lambda a: (abs(values[a]), a))
-    rows = policy.q.tolist()
-
-    def act(obs: np.ndarray) -> int:
-        row = rows[policy.grid.index(obs)]
-        best = max(row)
-        return next(a for a in rank if row[a] == best)
-    return act
-
-
 @dataclass(frozen=True)
 class Validation:
     """Validation from every (D_i, V_j) midpoint (5.7, Figures 5.7.3–5.7.4)."""

@@ -20,7 +20,6 @@ from sim.race.experiment import (
     Validation,
     action_set,
     experiment_grid,
-    greedy_fn,
     make_env,
     start_feasibility,
     validation_starts,
@@ -40,8 +39,9 @@ def validate_chunk(arg: tuple[RaceExperimentSpec, Track, np.ndarray, np.ndarray,
     grid = experiment_grid(spec, track)
     env = make_env(spec, track, grid)
     policy = Policy(grid, action_set(spec), np.asarray(q), np.asarray(n), {})
-    return pack_runs(validate(env, greedy_fn(policy), starts=starts, max_steps=env.max_steps, keep=True),
-                     frames=True)
+    act = policy.controller("smallest-nudge")
+    runs = validate(env, act, starts=starts, max_steps=env.max_steps, keep=True)
+    return pack_runs(runs, frames=True)
 
 
 def run_validation_tasks(spec: RaceExperimentSpec, track: Track, policy: Policy,

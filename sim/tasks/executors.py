@@ -15,7 +15,6 @@ A dead worker raises :class:`WorkerDied`.
 
 from __future__ import annotations
 
-import argparse
 import multiprocessing
 import os
 import signal
@@ -225,54 +224,6 @@ class Ray(Executor):
         import ray
 
         return {**super().describe(), "address": self.address or "local", "ray": ray.__version__}
-
-
-# ---------------------------------------------------------------- command options
-
-
-def add_executor_options(parser: argparse.ArgumentParser) -> None:
-    """Add ``--executor``, ``--workers``, ``--ray-address`` and ``--resume`` (none of them a setting)."""
-    from sim.tasks.store import run_only
-
-    run_only(parser, "executor", "workers", "ray_address", "resume")
-    parser.add_argument("--executor", default="inprocess", metavar="NAME",
-                        help="where tasks (epochs, seeds, sweep points) run: inprocess, process "
-                        "(local processes) or ray; results are identical")
-    parser.add_argument("--workers", type=int, default=None,
-                        help=f"worker processes for process/ray, ≥ 1 (default {DEFAULT_WORKERS}) [processes]")
-    parser.add_argument("--ray-address", default=None, metavar="HOST:PORT",
-                        help="with --executor ray: join this Ray cluster (default: start a local Ray with "
-                        "--workers CPUs); every node needs Steer installed")
-    parser.add_argument("--resume", action="store_true",
-                        help="keep the tasks an interrupted run finished (in OUT/.tasks) and run only "
-                        "the missing ones; refused if the settings differ")
-
-
-def executor_from_args(args: argparse.Namespace) -> Executor:
-    """The executor the options name; :class:`InputError` (one line) for bad options."""
-    name = getattr(args, "executor", "inprocess") or "inprocess"
-    workers = getattr(args, "workers", None)
-    address = getattr(args, "ray_address", None)
-    if name not in NAMES:
-        raise InputError(f"--executor: unknown executor {name!r}; choose one of {', '.join(NAMES)}")
-    if workers is not None and workers < 1:
-        raise InputError(f"--workers: must be ≥ 1, got {workers}")
-    if address and name != "ray":
-        raise InputError("--ray-address: only with --executor ray")
-    if workers is not None and name == "inprocess":
-        raise InputError("--workers: only with --executor process or ray (inprocess runs one task at a time)")
-    workers = workers or DEFAULT_WORKERS
-    if name == "inprocess":
-        return InProcess()
-    if name == "process":
-        return Processes(workers)
-    try:
-        import ray  # noqa: F401
-    except ImportError:
-        raise InputError("--executor ray: Ray is not installed (pip install 'steer[ray]')") from None
-    if address:
-        check_reachable(address)
-    return Ray(workers, address)
 
 
 def check_reachable(address: str, timeout: float = CONNECT_TIMEOUT) -> None:

@@ -15,15 +15,13 @@ settings runs only the missing tasks, other settings are refused. A finished com
 
 from __future__ import annotations
 
-import argparse
-import contextlib
 import hashlib
 import json
 import re
 import shutil
 import zipfile
 import zlib
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -32,29 +30,11 @@ import numpy as np
 from learners.errors import InputError
 from learners.seeding import SeedLike, child_seeds
 from sim import atomic
-from sim.tasks.executors import Executor, InProcess, Result, Task, WorkerDied, executor_from_args
-
-RUN_ONLY = "run_only_options"  # the namespace entry naming the options marked by run_only()
-NOT_SETTINGS = {"func", "out", RUN_ONLY}
+from sim.tasks.executors import Executor, InProcess, Result, Task, WorkerDied
 
 
 class RunStopped(InputError):
     """A run stopped before all its tasks finished (the message says how to resume)."""
-
-
-def run_only(parser: argparse.ArgumentParser, *dests: str) -> None:
-    """Mark options that never change a command's results (where or how it runs, what it shows).
-
-    They stay out of :func:`settings_of`, so ``--resume`` accepts other values for them.
-    """
-    parser.set_defaults(**{RUN_ONLY: (*(parser.get_default(RUN_ONLY) or ()), *dests)})
-
-
-def settings_of(args: argparse.Namespace) -> dict[str, Any]:
-    """The options that decide a command's results (all but --out and those marked :func:`run_only`)."""
-    skip = NOT_SETTINGS | set(getattr(args, RUN_ONLY, ()))
-    return {k: (str(v) if isinstance(v, Path) else v) for k, v in sorted(vars(args).items())
-            if k not in skip and not callable(v)}
 
 
 def settings_hash(command: str, settings: dict[str, Any]) -> str:
@@ -186,30 +166,6 @@ class Runner:
     def close(self) -> None:
         """Release the executor's workers."""
         self.executor.close()
-
-
-@contextlib.contextmanager
-def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
-    """The runner of one ``steer`` command run (executor options, task store, ``run.json``).
-
-    On success the kept tasks are removed and ``OUT/run.json`` is written; on failure the
-    kept tasks stay for ``--resume``.
-    """
-    from sim.tasks import run_meta
-
-    started = run_meta.now()
-    executor = executor_from_args(args)
-    out = Path(args.out)
-    settings = settings_of(args)
-    store = TaskStore(out / ".tasks", command, settings, bool(getattr(args, "resume", False)))
-    runner = Runner(executor, store)
-    try:
-        yield runner
-        meta = executor.describe()
-    finally:
-        runner.close()
-    store.clear()
-    run_meta.write(out, command=command, started=started, executor=meta, settings=settings)
 
 
 def spans(n: int, size: int) -> list[tuple[int, int]]:

@@ -1,0 +1,102 @@
+"""Argparse glue of running tasks: the executor options, a run's settings and the command runner.
+
+``--executor``, ``--workers``, ``--ray-address`` and ``--resume`` choose where and how tasks run
+(:mod:`sim.tasks.executors`), never what they compute; :func:`run_only` marks such options so
+that :func:`settings_of` (what ``--resume`` compares, :mod:`sim.tasks.store`) leaves them out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from learners.errors import InputError
+from sim.tasks import run_meta
+from sim.tasks.executors import DEFAULT_WORKERS, NAMES, Executor, InProcess, Processes, Ray, check_reachable
+from sim.tasks.store import Runner, TaskStore
+
+RUN_ONLY = "run_only_options"  # the namespace entry naming the options marked by run_only()
+NOT_SETTINGS = {"func", "out", RUN_ONLY}
+
+
+def run_only(parser: argparse.ArgumentParser, *dests: str) -> None:
+    """Mark options that never change a command's results (where or how it runs, what it shows).
+
+    They stay out of :func:`settings_of`, so ``--resume`` accepts other values for them.
+    """
+    parser.set_defaults(**{RUN_ONLY: (*(parser.get_default(RUN_ONLY) or ()), *dests)})
+
+
+def settings_of(args: argparse.Namespace) -> dict[str, Any]:
+    """The options that decide a command's results (all but --out and those marked :func:`run_only`)."""
+    skip = NOT_SETTINGS | set(getattr(args, RUN_ONLY, ()))
+    return {k: (str(v) if isinstance(v, Path) else v) for k, v in sorted(vars(args).items())
+            if k not in skip and not callable(v)}
+
+
+def add_executor_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--executor``, ``--workers``, ``--ray-address`` and ``--resume`` (none of them a setting)."""
+    run_only(parser, "executor", "workers", "ray_address", "resume")
+    parser.add_argument("--executor", default="inprocess", metavar="NAME",
+                        help="where tasks (epochs, seeds, sweep points) run: inprocess, process "
+                        "(local processes) or ray; results are identical")
+    parser.add_argument("--workers", type=int, default=None,
+                        help=f"worker processes for process/ray, ≥ 1 (default {DEFAULT_WORKERS}) [processes]")
+    parser.add_argument("--ray-address", default=None, metavar="HOST:PORT",
+                        help="with --executor ray: join this Ray cluster (default: start a local Ray with "
+                        "--workers CPUs); every node needs Steer installed")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the tasks an interrupted run finished (in OUT/.tasks) and run only "
+                        "the missing ones; refused if the settings differ")
+
+
+def executor_from_args(args: argparse.Namespace) -> Executor:
+    """The executor the options name; :class:`InputError` (one line) for bad options."""
+    name = getattr(args, "executor", "inprocess") or "inprocess"
+    workers = getattr(args, "workers", None)
+    address = getattr(args, "ray_address", None)
+    if name not in NAMES:
+        raise InputError(f"--executor: unknown executor {name!r}; choose one of {', '.join(NAMES)}")
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers: must be ≥ 1, got {workers}")
+    if address and name != "ray":
+        raise InputError("--ray-address: only with --executor ray")
+    if workers is not None and name == "inprocess":
+        raise InputError("--workers: only with --executor process or ray (inprocess runs one task at a time)")
+    workers = workers or DEFAULT_WORKERS
+    if name == "inprocess":
+        return InProcess()
+    if name == "process":
+        return Processes(workers)
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise InputError("--executor ray: Ray is not installed (pip install 'steer[ray]')") from None
+    if address:
+        check_reachable(address)
+    return Ray(workers, address)
+
+
+@contextlib.contextmanager
+def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
+    """The runner of one ``steer`` command run (executor options, task store, ``run.json``).
+
+    On success the kept tasks are removed and ``OUT/run.json`` is written; on failure the
+    kept tasks stay for ``--resume``.
+    """
+    started = run_meta.now()
+    executor = executor_from_args(args)
+    out = Path(args.out)
+    settings = settings_of(args)
+    store = TaskStore(out / ".tasks", command, settings, bool(getattr(args, "resume", False)))
+    runner = Runner(executor, store)
+    try:
+        yield runner
+        meta = executor.describe()
+    finally:
+        runner.close()
+    store.clear()
+    run_meta.write(out, command=command, started=started, executor=meta, settings=settings)

@@ -58,14 +58,16 @@ def bench_rows(quick: bool) -> list[BenchRow]:
 
 
 def _learn_seconds() -> float:
-    """Wall time of ``steer race learn thesis`` with its defaults, into a temporary folder."""
-    import contextlib
-    import io
+    """Wall time of ``steer race learn thesis``'s work with its defaults (learn, validate, figures, MP4)."""
     import tempfile
+    from pathlib import Path
 
-    from sim.commands.main import main
+    from sim.race.experiment import setup
+    from sim.race.pipeline import learn_and_validate
+    from sim.tasks.store import Runner
 
-    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
+    with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
-        main(["race", "learn", "thesis", "--out", tmp])
+        spec, track = setup("race_thesis")
+        learn_and_validate(spec, track, 2026, Runner(progress=False), Path(tmp), video="mp4")
         return time.perf_counter() - start

@@ -14,12 +14,12 @@ from typing import Any
 
 import numpy as np
 
+from learners.aggregation import Grid
 from learners.episodes import validate
 from learners.policy import Policy
 from sim.race.experiment import (
     Validation,
     action_set,
-    experiment_grid,
     make_env,
     start_feasibility,
     validation_starts,
@@ -29,27 +29,27 @@ from sim.tasks.packing import pack_runs, unpack_runs
 from sim.tasks.store import Runner, spans
 from sim.track.track import Track
 
+TIES = "smallest-nudge"  # the race's greedy tie rule (an unlearnt state keeps its heading)
 CHUNK = 5  # [starts] per task; fixed, never derived from the number of workers
 
 
-def validate_chunk(arg: tuple[RaceExperimentSpec, Track, np.ndarray, np.ndarray, list[dict]],
+def validate_chunk(arg: tuple[RaceExperimentSpec, Track, Grid, np.ndarray, np.ndarray, list[dict]],
                    _seed: Any) -> dict[str, Any]:
     """Task: greedy runs from ``starts`` on a freshly built world (no seed: validation is deterministic)."""
-    spec, track, q, n, starts = arg
-    grid = experiment_grid(spec, track)
+    spec, track, grid, q, n, starts = arg
     env = make_env(spec, track, grid)
     policy = Policy(grid, action_set(spec), np.asarray(q), np.asarray(n), {})
-    act = policy.controller("smallest-nudge")
+    act = policy.controller(TIES)
     runs = validate(env, act, starts=starts, max_steps=env.max_steps, keep=True)
     return pack_runs(runs, frames=True)
 
 
 def run_validation_tasks(spec: RaceExperimentSpec, track: Track, policy: Policy,
                          runner: Runner) -> Validation:
-    """:func:`sim.race.experiment.run_validation` with the starts as chunk tasks on ``runner``."""
+    """The greedy policy from every midpoint start, in chunk tasks on ``runner`` (learn and validate)."""
     starts = validation_starts(policy.grid, spec.validate_s)
     chunks = [starts[a:b] for a, b in spans(len(starts), CHUNK)]
-    args = [(spec, track, policy.q, policy.counts, chunk) for chunk in chunks]
+    args = [(spec, track, policy.grid, policy.q, policy.counts, chunk) for chunk in chunks]
     parts = runner.map(validate_chunk, args, desc="validation starts (chunks)")
     runs = [run for chunk, part in zip(chunks, parts, strict=True)
             for run in unpack_runs(part, chunk, frames=True)]

@@ -33,10 +33,11 @@ TIES = "smallest-nudge"  # the race's greedy tie rule (an unlearnt state keeps i
 CHUNK = 5  # [starts] per task; fixed, never derived from the number of workers
 
 
-def validate_chunk(arg: tuple[RaceExperimentSpec, Track, Grid, np.ndarray, np.ndarray, list[dict]],
+def validate_chunk(arg: tuple[RaceExperimentSpec, Track, dict, np.ndarray, np.ndarray, list[dict]],
                    _seed: Any) -> dict[str, Any]:
     """Task: greedy runs from ``starts`` on a freshly built world (no seed: validation is deterministic)."""
-    spec, track, grid, q, n, starts = arg
+    spec, track, grid_doc, q, n, starts = arg
+    grid = Grid.from_dict(grid_doc)  # a Grid holds closures, so it travels as its JSON form
     env = make_env(spec, track, grid)
     policy = Policy(grid, action_set(spec), np.asarray(q), np.asarray(n), {})
     act = policy.controller(TIES)
@@ -49,7 +50,7 @@ def run_validation_tasks(spec: RaceExperimentSpec, track: Track, policy: Policy,
     """The greedy policy from every midpoint start, in chunk tasks on ``runner`` (learn and validate)."""
     starts = validation_starts(policy.grid, spec.validate_s)
     chunks = [starts[a:b] for a, b in spans(len(starts), CHUNK)]
-    args = [(spec, track, policy.grid, policy.q, policy.counts, chunk) for chunk in chunks]
+    args = [(spec, track, policy.grid.to_dict(), policy.q, policy.counts, chunk) for chunk in chunks]
     parts = runner.map(validate_chunk, args, desc="validation starts (chunks)")
     runs = [run for chunk, part in zip(chunks, parts, strict=True)
             for run in unpack_runs(part, chunk, frames=True)]

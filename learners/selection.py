@@ -12,7 +12,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
@@ -232,6 +232,9 @@ def round_robin_first(agent: SarsaAgent, state: int) -> int:
     """
     return sum(agent.visits(state)) % agent.n_actions
 
+
+RuleName = Literal["egreedy", "ucb", "eta-ucb"]  # the rules a scenario file or --rule may name
+RULE_NAMES: tuple[str, ...] = get_args(RuleName)
 
 _RULES: dict[str, type] = {"egreedy": EpsilonGreedy, "ucb": UCB, "eta-ucb": EtaUCB, "greedy": Greedy}
 

@@ -8,7 +8,7 @@ and says in its commit which outputs changed and why. What is digested per case:
 ``.json`` (except ``run.json``, which records host and versions), ``.csv``, ``.txt`` and ``.gz``
 (learning and validation records: every snapshot) file the run wrote (films and PNGs depend
 on codec and matplotlib builds, so they are listed by name only), and the run's stdout, with
-timings and the output folder's path masked (in Markdown files too).
+timings, the output folder's and the checkout's paths masked (in Markdown files too).
 """
 
 from __future__ import annotations
@@ -86,8 +86,11 @@ def _argv(argv: list[str], out: Path, tiny: Path, policies: dict[str, Path]) -> 
     return [subst.get(a, a.replace("OUT", str(out))) for a in argv]
 
 
+REPO = Path(__file__).resolve().parents[1]  # shipped scenario paths appear in outputs
+
+
 def _mask(text: str, root: Path) -> str:
-    text = text.replace(str(root), "<root>")
+    text = text.replace(str(root), "<root>").replace(str(REPO), "<repo>")
     return _TIMING.sub("<t>", text)
 
 

@@ -4,8 +4,9 @@ import math
 
 import pytest
 
+from sim.angles import wrap
 from sim.caravan.kinematic import KinematicRig, exact_psi, integrate_psi, psi_rate
-from sim.caravan.physics import CaravanRig, wrap
+from sim.caravan.physics import CaravanRig
 from sim.caravan.spec import RigSpec, load_rig
 from sim.scenario.files import resolve
 

@@ -5,7 +5,8 @@ from scenario_specs import Bend, Crashing, Experiment, Start, Straight, Track
 
 from learners.errors import InputError
 from sim.scenario.lines import key_lines
-from sim.scenario.schema import Problem, ScenarioError, from_mapping, load, reference_markdown
+from sim.scenario.reference import markdown as reference_markdown
+from sim.scenario.schema import Problem, ScenarioError, from_mapping, load
 
 GOOD = """\
 name = "toy"

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from sim.caravan.physics import wrap
+from sim.angles import wrap
 from sim.caravan.spec import RigSpec
 from sim.snapshot import Pose
 

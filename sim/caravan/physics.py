@@ -25,6 +25,7 @@ import math
 
 import pymunk
 
+from sim.angles import wrap
 from sim.caravan.spec import RigSpec
 
 try:  # pymunk's own cffi binding: 3–5× less overhead per call than the Python properties
@@ -32,11 +33,6 @@ try:  # pymunk's own cffi binding: 3–5× less overhead per call than the Pytho
 except ImportError:  # pragma: no cover - another pymunk layout: use the public API
     _lib = None
 from sim.snapshot import Pose
-
-
-def wrap(angle: float) -> float:
-    """Angle folded into [−π, π) [rad]."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class CaravanRig:

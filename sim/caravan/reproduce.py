@@ -171,8 +171,9 @@ def appendix_2(ctx: RunContext) -> list[ComparisonTable]:
     """The rigid bodies and the move-then-turn model against the ODE (A2.5.1) and its closed form."""
     import math
 
+    from sim.angles import wrap
     from sim.caravan.kinematic import KinematicRig, exact_psi, integrate_psi
-    from sim.caravan.physics import CaravanRig, wrap
+    from sim.caravan.physics import CaravanRig
 
     rig, _ = pipeline.setup(EXPERIMENT)
     t = ComparisonTable("Appendix 2: Ψ of the models against (A2.5.1), 150 reversing steps at constant φ",

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+from learners.selection import RuleName
 from sim.scenario.schema import load, param
 
 Model = Literal["physics", "kinematic"]
-RuleName = Literal["egreedy", "ucb", "eta-ucb"]
 
 
 @dataclass(frozen=True)

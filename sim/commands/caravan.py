@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from learners.selection import RULE_NAMES
 from sim.commands import common
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
@@ -23,7 +24,7 @@ from sim.registry import Benchmark, DemoStep, Reproduction
 
 EXPERIMENT = "caravan_thesis"
 MODELS = ("physics", "kinematic")
-RULES = ("egreedy", "ucb", "eta-ucb")
+RULES = RULE_NAMES
 
 
 def _films(args: argparse.Namespace) -> tuple[str, ...]:

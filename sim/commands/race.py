@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from learners.episodes import FIRST_ACTIONS
+from learners.selection import RULE_NAMES
 from sim.commands.common import (
     add_run_options,
     group,
@@ -104,7 +105,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("track", nargs="?", default=None, help="track file or shipped track name (thesis, s_bend, "
                    "oval, ...; default: the experiment's track, thesis)")
     _experiment_option(p)
-    p.add_argument("--rule", choices=("egreedy", "ucb", "eta-ucb"), default=None,
+    p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
     p.add_argument("--episodes", type=positive_int, default=None,
                    help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")

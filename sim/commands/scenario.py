@@ -188,7 +188,7 @@ def writing(path: Path) -> Iterator[None]:
 def reference_page() -> str:
     """The whole ``scenarios/README.md``: the introduction and one reference per kind."""
     from sim.scenario.kinds import spec_kinds
-    from sim.scenario.schema import reference_markdown
+    from sim.scenario.reference import markdown as reference_markdown
 
     kinds = spec_kinds()
     order = [k for k in TITLES if k in kinds] + sorted(k for k in kinds if k not in TITLES)

@@ -21,34 +21,12 @@ try:  # pymunk's own cffi binding: the substep loop calls cpSpaceStep without Sp
 except ImportError:  # pragma: no cover - other pymunk builds
     _lib = None
 
+from sim.race.spec import CarSettings
 from sim.track.pieces import Point
 from sim.track.track import Track
 
 LEFT, RIGHT, LINES, CAR = 1, 2, 4, 8
 CAR_TYPE, KERB_TYPE, FINISH_TYPE, START_TYPE = 1, 2, 3, 4
-
-
-@dataclass(frozen=True)
-class CarSettings:
-    """The point-vector car of 5.2 as a small disc.
-
-    Attributes:
-        speed: V, constant speed along the heading [m/s].
-        dt: Δt, decision step [s].
-        substeps: physics substeps per decision step.
-        radius: collision radius [m] (the thesis's car is a point: keep it small).
-        kerb_thickness: thickness of the kerb segments [m].
-    """
-
-    speed: float = 1.0
-    dt: float = 0.1
-    substeps: int = 12
-    radius: float = 0.005
-    kerb_thickness: float = 0.01
-
-    def tunnelling_margin(self) -> float:
-        """Travel per substep [m] minus the car's diameter plus the kerb's thickness (< 0 is safe)."""
-        return self.speed * self.dt / self.substeps - (2 * self.radius + self.kerb_thickness)
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,7 @@ _BAD = object()  # conversion failed (a problem has been recorded)
 
 __all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "loads", "read_toml", "parse_toml",
            "from_mapping", "fields_of",
-           "reference_markdown", "type_name"]
+           "type_name"]
 
 
 class Problem(NamedTuple):
@@ -423,10 +423,3 @@ def type_name(tp: Any) -> str:
         return f"table {tp.__name__}"
     names = {float: "number", int: "integer", bool: "boolean", str: "string"}
     return names.get(tp, getattr(tp, "__name__", str(tp)))
-
-
-def reference_markdown(cls: type, title: str) -> str:
-    """Markdown reference of spec ``cls``: one field table per table type (see spec_reference)."""
-    from sim.scenario.reference import markdown
-
-    return markdown(cls, title)

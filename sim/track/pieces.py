@@ -14,15 +14,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from sim.angles import wrap
+
 Point = tuple[float, float]
-
-
-def wrap(angle: float) -> float:
-    """Angle wrapped into (-π, π]."""
-    a = math.fmod(angle + math.pi, 2.0 * math.pi)
-    if a <= 0.0:
-        a += 2.0 * math.pi
-    return a - math.pi
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim.angles import wrap
 from sim.track.centreline import Centreline
-from sim.track.pieces import Bend, Point, StartPose, Straight, wrap
+from sim.track.pieces import Bend, Point, StartPose, Straight
 
 Piece = Straight | Bend | Centreline
 

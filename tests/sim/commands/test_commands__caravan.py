@@ -69,7 +69,7 @@ def test_caravan__transfer_prints_both_models(tmp_path, tiny, capsys):
     ("jackknife = 0.0", "jackknife"),
 ])
 def test_caravan__bad_rig_is_one_line_exit_2(tmp_path, tiny, capsys, line, key):
-    shipped = Path(__file__).resolve().parents[1] / "scenarios" / "rigs" / "thesis_caravan.toml"
+    shipped = Path(__file__).resolve().parents[3] / "scenarios" / "rigs" / "thesis_caravan.toml"
     name = line.split(" = ")[0]
     text = "\n".join(line if row.startswith(name + " ") else row for row in shipped.read_text().splitlines())
     bad = tmp_path / "bad_rig.toml"

@@ -97,7 +97,7 @@ def test_scenario_files__a_byte_order_mark_is_read_as_utf8(tmp_path):
 
     from sim.scenario.schema import read_toml
 
-    shipped = Path(__file__).resolve().parents[1] / "scenarios" / "tracks" / "thesis.toml"
+    shipped = Path(__file__).resolve().parents[3] / "scenarios" / "tracks" / "thesis.toml"
     bom = tmp_path / "bom.toml"
     bom.write_bytes(b"\xef\xbb\xbf" + shipped.read_bytes())
     assert read_toml(bom)[1] == read_toml(shipped)[1]

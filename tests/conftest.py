@@ -1,6 +1,6 @@
 """Test layout: ``tests/`` mirrors the packages (``tests/sim/caravan/`` tests ``sim/caravan/``, ...).
 
-Shared helper modules (``executors_helpers``, ``command_helpers``, ``scenario_specs``,
+Shared helper modules (``command_helpers``, ``executors_helpers``, ``scenario_specs``,
 ``tabular_mdp``, ``golden_outputs``) sit here at the top of ``tests/`` and are imported by their
 plain names from test files in any folder, so this folder is put on ``sys.path`` before any test
 module is imported (pytest's default "prepend" import mode only adds each test file's own folder).

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from command_helpers import small_policy
 
 import learners.policy_runner as runner_module
 from learners.aggregation import ActionSet, Axis, Grid
@@ -70,3 +71,63 @@ def test_tabular__policy_commands(tmp_path, capsys):
     assert main(["policy", "show", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     assert "missing key 'counts'" in err and "\n" not in err and "Traceback" not in err
+
+
+def test_hunt__expected_action_matches_runner(tmp_path):
+    """Policy.expected_action and the runner's expected value agree exactly (−10, 0, 10 tied → 0)."""
+    pol = Policy.load(small_policy(tmp_path))
+    runner = PolicyRunner(tmp_path / "policy.json", expected=True)
+    for s, raw in enumerate(([0.1, -1.0], [0.1, 1.0], [0.3, -1.0], [0.3, 1.0])):
+        assert pol.expected_action(s) == runner.decide(raw)
+    assert pol.expected_action(0) == 0.0
+
+
+@pytest.mark.parametrize("change", [
+    lambda d: d.update(q=[]),                           # UnboundLocalError before
+    lambda d: d["q"][0].append(5.0),                    # a long row: IndexError
+    lambda d: d["q"][0].pop(),                          # a short first row passed unnoticed
+    lambda d: d.pop("grid"),                            # KeyError
+    lambda d: d["actions"].update(values=None),         # TypeError
+    lambda d: d["grid"].update(axes=[]),                # no axes: IndexError
+])
+def test_hunt__runner_malformed_file_raises_value_error(change, tmp_path):
+    """A game catches ValueError around PolicyRunner(path): every malformed file must raise just that."""
+    import json
+
+    path = small_policy(tmp_path)
+    doc = json.loads(path.read_text())
+    change(doc)
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match="policy.json"):
+        PolicyRunner(path)
+
+
+def test_hunt__runner_top_level_not_an_object(tmp_path):
+    path = tmp_path / "list.json"
+    path.write_text("[1, 2]")
+    with pytest.raises(ValueError, match="not a version-1"):
+        PolicyRunner(path)
+
+
+def test_hunt__runner_and_policy_agree_on_random_tied_tables(tmp_path):
+    """Property: greedy and expected actions of the runner equal Policy's bit for bit, ties included."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    grid = Grid([Axis("d", "m", (0.0, 0.5, 1.0)), Axis("v", "m/s", (-1.0, 0.0, 1.0))])
+    values = st.lists(st.floats(-30, 30, allow_nan=False), min_size=3, max_size=3, unique=True)
+    rows = st.lists(st.lists(st.sampled_from([0.0, 0.1, 0.1, 0.2]), min_size=3, max_size=3), min_size=4,
+                    max_size=4)
+
+    @settings(max_examples=40, deadline=None)
+    @given(values, rows)
+    def check(action_values, q):
+        pol = Policy(grid, ActionSet("Δα", "°", tuple(action_values)), np.array(q), np.ones((4, 3), int))
+        path = pol.save(tmp_path / "p.json")
+        greedy, expected = PolicyRunner(path), PolicyRunner(path, expected=True)
+        for s in range(4):
+            raw = grid.midpoint(s)
+            assert greedy.decide(raw) == pol.actions.values[pol.greedy(s)]
+            assert expected.decide(raw) == pol.expected_action(s)
+
+    check()

@@ -198,3 +198,16 @@ def test_bandit__many_arms_use_the_cumsum_path():
     assert [int(sample_columns(weights, np.array([u]))[0]) for u in (0.2, 0.7)] == [3, 80]
     res = run(make_rule("softmax"), epochs=5, plays=300, arms=100, seed=1)
     assert res.arms == 100 and 0 <= res.final_percent() <= 100
+
+
+def test_hunt__gibbs_weights_tiny_temperature_no_overflow_warning():
+    """--rc-tau 1e-300 printed 'RuntimeWarning: overflow encountered in divide' on every run."""
+    import warnings
+
+    from learners.bandits.softmax import gibbs_weights
+
+    values = np.array([[1.0, 0.0], [0.5, 0.0], [0.0, 0.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        w = gibbs_weights(values, 1e-300)
+    assert w.tolist() == [[1.0, 1.0], [0.0, 1.0], [0.0, 1.0]]

@@ -122,3 +122,12 @@ def test_stopping__one_round_robin_cycle_does_not_stop_at_t_equals_a():
     from learners.convergence.stopping import BanditSetting, run_stopping
     runs = run_stopping(BanditSetting.of([1, .5, 0], [1, 1, 1]), epochs=50, seed=1, rr=1)
     assert np.mean(np.asarray(runs.t_break) == 3) < 0.5
+
+
+@pytest.mark.parametrize("sd", [1e-4, 1e-8, 1e-50])
+def test_hunt__pmsmmpm_thesis_range_narrow_sample_means(sd):
+    """[-8, 8] holds all the mass of N(0.5σ, σ) and N(0, σ): the thesis-range value equals the whole line."""
+    from learners.convergence.pmsmmpm import pmsmmpm
+
+    whole = pmsmmpm([0.5 * sd, 0.0], [sd, sd])
+    assert pmsmmpm([0.5 * sd, 0.0], [sd, sd], bounds=(-8.0, 8.0)) == pytest.approx(whole, abs=1e-9)

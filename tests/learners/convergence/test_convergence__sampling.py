@@ -47,3 +47,12 @@ def test_sampling__bad_gap_or_variance():
         optimal_sample(0.0, 1.0, 1.0)
     with pytest.raises(InputError):
         optimal_sample(1.0, 0.0, 1.0)
+
+
+def test_hunt__kstar_for_delta_at_least_half_is_zero():
+    """δ ≥ ½: P21 > ½ ≥ 1 − δ for any counts when ΔQ > 0, so k* = 0 (the squared z gave k* = 162 at δ ≈ 1)."""
+    from learners.convergence.sampling import optimal_sample
+
+    for delta in (0.5, 0.9, 0.9999999999):
+        assert optimal_sample(1.0, 1.0, 1.0, delta).k == 0.0
+    assert optimal_sample(1.0, 1.0, 1.0, 0.4).k > 0

@@ -1,6 +1,7 @@
 """``steer bandit compare`` / ``sweep``: tiny end-to-end runs, same bytes, bad options exit 2."""
 
 import pytest
+from command_helpers import one_line_error, run
 
 from learners.bandits.catalog import thesis_value
 from sim.commands import bandit
@@ -69,3 +70,52 @@ def test_bandit__sweep_tiny_run(tmp_path, capsys):
 def test_bandit__registered_for_reproduce_bench_demo():
     assert {r.order for r in bandit.REPRODUCTIONS} == {201, 207, 1000}
     assert bandit.BENCHMARKS and bandit.DEMO[0].order == 10
+
+
+@pytest.mark.parametrize("argv", [
+    ["bandit", "compare", "--rules", "greedy", "--plays", "10", "--epochs", "1000000000000"],
+    ["bandit", "compare", "--rules", "greedy", "--epochs", "2", "--plays", "1000000000000"],
+    ["bandit", "compare", "--rules", "greedy", "--epochs", "2", "--plays", "10", "--arms", "1000000000000"],
+    ["bandit", "sweep", "--rules", "ucb", "--plays", "10", "--epochs", "1000000000000"],
+    ["bandit", "stop", "--means", "1", "0", "--epochs", "1000000000000", "--horizon", "30"],
+    ["bandit", "stop", "--means", "1", "0", "--epochs", "2", "--horizon", "1000000000000"],
+    ["bandit", "trace", "--horizon", "1000000000000"],
+    ["bandit", "kpath", "--horizon", "1000000000000"],
+    ["bandit", "kpath", "--horizon", "20", "--epochs", "1000000000000"],
+])
+def test_hunt__huge_run_sizes_one_line_exit_2(argv, capsys, tmp_path):
+    """MemoryError tracebacks (or a spawn of 10¹² seed sequences) before: now a one-line error."""
+    assert run([*argv, "--out", str(tmp_path)]) == 2
+    one_line_error(capsys)
+
+
+@pytest.mark.parametrize("command", ["compare", "sweep"])
+def test_hunt__one_arm_names_the_option(command, capsys, tmp_path):
+    argv = ["bandit", command, "--arms", "1", "--epochs", "2", "--plays", "5"]
+    assert run([*argv, "--out", str(tmp_path)]) == 2
+    assert "--arms" in one_line_error(capsys)
+
+
+@pytest.mark.parametrize("rule", ["greedy", "ucb,greedy"])
+def test_hunt__sweep_rule_without_appendix0_cells(rule, capsys, tmp_path):
+    """sweep --rules greedy wrote an empty table and plot with exit 0; now a one-line error."""
+    argv = ["bandit", "sweep", "--rules", rule, "--epochs", "2", "--plays", "5"]
+    assert run([*argv, "--out", str(tmp_path / "out")]) == 2
+    assert "--rules" in one_line_error(capsys)
+    assert not (tmp_path / "out" / "table.md").exists()
+
+
+def test_hunt__compare_description_follows_arms(capsys):
+    """The description said '10-armed' while --arms sets A."""
+    assert run(["bandit", "compare", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "10-armed" not in text and "A-armed bandits (--arms" in text
+
+
+@pytest.mark.parametrize("command", ["compare", "sweep"])
+def test_hunt__one_epoch_tables_have_no_nan(command, tmp_path):
+    """With --epochs 1 every note read '±nan SE'."""
+    argv = ["bandit", command, "--epochs", "1", "--plays", "5", "--rules", "ucb,egreedy"]
+    assert run([*argv, "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "table.md").read_text()
+    assert "nan" not in text and "no SE with X = 1" in text

@@ -4,6 +4,7 @@ import json
 from pathlib import Path
 
 import pytest
+from command_helpers import copy_with, one_line_error_with, race_policy
 
 from sim.commands.main import main
 
@@ -88,3 +89,95 @@ def test_caravan__bad_options_exit_2(tmp_path, tiny, capsys):
     bad.write_text("{}")
     assert main(["caravan", "validate", str(bad), "--out", str(tmp_path)]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_hunt__caravan_one_inner_psi_edge_exits_2(tmp_path, capsys):
+    exp = copy_with(tmp_path, "experiments/caravan_thesis.toml", "psi_edges", "[0.0]")
+    assert main(["caravan", "learn", "--experiment", str(exp), "--epochs", "1", "--episodes", "1",
+                 "--no-films", "--out", str(tmp_path / "out")]) == 2
+    one_line_error_with(capsys, "psi_edges")
+
+
+@pytest.mark.parametrize(("key", "value"), [("speed", "-1e6"), ("dt", "100.0")])
+def test_hunt__caravan_rig_moving_far_per_step_exits_2(key, value, tmp_path, capsys):
+    rig = copy_with(tmp_path, "rigs/thesis_caravan.toml", key, value)
+    assert main(["caravan", "learn", "--rig", str(rig), "--epochs", "1", "--episodes", "1",
+                 "--no-films", "--out", str(tmp_path / "out")]) == 2
+    one_line_error_with(capsys, str(rig), "speed")
+
+
+def _caravan_policy(path: Path, **changes) -> Path:  # noqa: ANN003
+    """A caravan_thesis-shaped policy (zeros) with grid edges / actions replaced."""
+    import numpy as np
+
+    from learners.aggregation import ActionSet, Axis, Grid
+    from learners.policy import Policy
+
+    phi = changes.get("phi", (-15.0, -6.0, -2.0, 0.0, 2.0, 6.0, 15.0))
+    psi = (-float("inf"), -7.0, -3.0, -1.0, 0.0, 1.0, 3.0, 7.0, float("inf"))
+    grid = Grid([Axis("φ", "°", phi), Axis("Ψ", "°", psi)])
+    actions = ActionSet("Δφ", "°", changes.get("actions", (-4.0, -1.0, 1.0, 4.0)))
+    shape = (grid.n_states, len(actions))
+    Policy(grid, actions, np.zeros(shape), np.zeros(shape, dtype=np.int64), {"task": "caravan"}).save(path)
+    return path
+
+
+@pytest.mark.parametrize(("changes", "word"), [
+    ({"phi": (-15.0, -10.0, -5.0, 0.0, 5.0, 10.0, 15.0)}, "boundaries"),
+    ({"actions": (-8.0, -2.0, 2.0, 8.0)}, "actions"),
+])
+def test_hunt__caravan_validate_refuses_a_policy_of_another_grid_or_actions(changes, word, tmp_path, capsys):
+    policy = _caravan_policy(tmp_path / "policy.json", **changes)
+    out = tmp_path / "val"
+    assert main(["caravan", "validate", str(policy), "--steps", "2", "--no-films", "--out", str(out)]) == 2
+    one_line_error_with(capsys, str(policy), word, "--experiment")
+    assert not out.exists()
+    good = _caravan_policy(tmp_path / "good.json")
+    assert main(["caravan", "validate", str(good), "--steps", "2", "--no-films", "--out", str(out)]) == 0
+
+
+def test_hunt__caravan_validate_phase_psi_alone_moves_the_phase_start(tmp_path):
+    policy = _caravan_policy(tmp_path / "policy.json")
+    figures = []
+    for extra in ([], ["--phase-psi", "-5"], ["--phase-phi", "3", "--phase-psi", "-5"]):
+        out = tmp_path / f"val{len(figures)}"
+        assert main(["caravan", "validate", str(policy), "--steps", "3", "--no-films", "--out", str(out),
+                     *extra]) == 0
+        figures.append((out / "fig_4_3_4_phase.png").read_bytes())
+    assert figures[1] != figures[0] and figures[1] == figures[2]
+
+
+@pytest.mark.parametrize("phi", ["1e300", "-1e308"])
+def test_hunt__caravan_validate_huge_phase_phi_picks_the_nearest_start(phi, tmp_path, capsys):
+    policy = _caravan_policy(tmp_path / "policy.json")
+    out = tmp_path / "val"
+    assert main(["caravan", "validate", str(policy), "--steps", "2", "--no-films", "--out", str(out),
+                 f"--phase-phi={phi}"]) == 0
+    assert (out / "fig_4_3_4_phase.png").stat().st_size > 0
+
+
+def test_hunt__caravan_transfer_help_says_what_no_rule_or_epochs_means(capsys):
+    with pytest.raises(SystemExit):
+        main(["caravan", "transfer", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "action selection rule (default: the experiment's, egreedy)" in text
+    assert "epochs per model (default: the experiment's, 15)" in text
+
+
+def test_hunt__caravan_validate_names_a_race_policy(tmp_path, capsys):
+    policy = race_policy(tmp_path / "race_policy.json", 0.5, 1.0)
+    assert main(["caravan", "validate", str(policy), "--no-films", "--out", str(tmp_path / "v")]) == 2
+    one_line_error_with(capsys, "not a caravan policy", "d, v")
+
+
+@pytest.mark.parametrize(("key", "value", "word"), [("start_psi", "7.0", "jack-knife"),
+                                                    ("start_phi", "30.0", "steering lock"),
+                                                    ("psi_edges", "[-10.0, 0.0, 10.0]", "jack-knife"),
+                                                    ("phi_edges", "[-30.0, 0.0, 30.0]", "steering lock")])
+def test_hunt__caravan_experiment_beyond_the_rig_exits_2(key, value, word, tmp_path, capsys):
+    exp = copy_with(tmp_path, "experiments/caravan_thesis.toml", key, value)
+    out = tmp_path / "out"
+    assert main(["caravan", "learn", "--experiment", str(exp), "--epochs", "1", "--episodes", "1",
+                 "--no-films", "--out", str(out)]) == 2
+    one_line_error_with(capsys, str(exp), key, word)
+    assert not out.exists()

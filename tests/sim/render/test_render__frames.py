@@ -124,3 +124,12 @@ def test_render__overlay_text_has_units_and_signs():
     assert text == ["T", "R", "episode 3   step 7   t 0.7 s", "φ −2.0°   Ψ +1.5°",
                     "action −4°   reward −1", "jack-knife", "cell φ ∈ [-2°, 0°)"]
     assert "cell" not in " ".join(t for t, _ in overlay_lines(snap))
+
+
+def test_hunt__frame_plan_fits_the_cap_when_it_allows_two_frames_per_run():
+    from sim.render.films import frame_plan, picks
+
+    for counts in ([150] * 12, [3, 200, 41, 7], [11, 21], [1, 1, 1]):
+        for cap in range(2 * len(counts), 700, 37):
+            stride, hold = frame_plan(counts, 30, cap)
+            assert sum(len(picks(c, stride)) + hold for c in counts) <= cap, (counts, cap)

@@ -145,3 +145,27 @@ def test_render__demo_step_rerenders_saved_records(tmp_path, learning_record):
                                              "val_validation_record_sequence.mp4"]
     for p in files:
         assert iio.imread(p).shape[1:] == (360, 480, 3)
+
+
+def test_hunt__watch_streams_frames_and_r_replays(monkeypatch):
+    import numpy as np
+
+    import sim.render._pygame as loader
+    from sim.render.live import play
+
+    monkeypatch.setenv("DISPLAY", ":fake")
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    monkeypatch.setattr(loader, "_SET_DUMMY", False)
+    pg = loader.load(headless=False)
+    calls = []
+
+    def film():
+        calls.append(1)
+        for k in range(4):
+            if k >= 1:  # drawn while the window shows: not all rendered before it opens
+                assert pg.display.get_surface() is not None
+            if len(calls) == 1 and k == 2:
+                pg.event.post(pg.event.Event(pg.KEYDOWN, key=pg.K_r))
+            yield np.full((24, 32, 3), 40 * k, dtype=np.uint8)
+    assert play(film, fps=1000, title="test", hold=False) == 3 + 4
+    assert len(calls) == 2

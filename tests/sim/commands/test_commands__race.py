@@ -1,0 +1,56 @@
+"""`steer race handcrafted|learn|validate` on edge input: one-line errors, the experiment's track, help."""
+
+import pytest
+from command_helpers import copy_with, one_line_error_with, race_policy
+
+from sim.commands.main import main
+
+
+@pytest.mark.parametrize("command", [["race", "handcrafted", "thesis"],
+                                     ["race", "learn", "thesis", "--episodes", "1", "--video", "none"]])
+def test_hunt__race_car_wider_than_the_track_exits_2(command, tmp_path, capsys):
+    exp = copy_with(tmp_path, "experiments/race_thesis.toml", "car_radius", "0.3")
+    assert main([*command, "--experiment", str(exp), "--out", str(tmp_path / "out")]) == 2
+    one_line_error_with(capsys, "car_radius", "does not fit")
+    assert not (tmp_path / "out").exists()
+
+
+def test_hunt__race_learn_one_episode_prints_no_nan_or_none(tmp_path, capsys):
+    out = tmp_path / "learn"
+    assert main(["race", "learn", "thesis", "--episodes", "1", "--video", "none", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "no start finished" in text and "no length plateau yet" in text
+    for words in (text, (out / "tables.md").read_text()):
+        assert "nan" not in words and "None" not in words
+    assert main(["race", "validate", str(out / "policy.json"), "thesis", "--video", "none",
+                 "--out", str(tmp_path / "val")]) == 0
+    assert "nan" not in capsys.readouterr().out + (tmp_path / "val" / "validation.md").read_text()
+
+
+@pytest.mark.parametrize(("width", "speed", "word"), [(0.5, 2.0, "speed V"), (1.0, 1.0, "track width W")])
+def test_hunt__race_validate_refuses_cells_of_another_width_or_speed(width, speed, word, tmp_path, capsys):
+    policy = race_policy(tmp_path / "policy.json", width, speed)
+    out = tmp_path / "val"
+    assert main(["race", "validate", str(policy), "thesis", "--video", "none", "--out", str(out)]) == 2
+    one_line_error_with(capsys, str(policy), word, "--experiment")
+    assert not out.exists()
+    good = race_policy(tmp_path / "good.json", 0.5, 1.0)
+    assert main(["race", "validate", str(good), "s_bend", "--video", "none", "--out", str(out)]) == 0
+
+
+def test_hunt__race_commands_use_the_experiment_track_when_none_is_given(tmp_path, capsys):
+    exp = copy_with(tmp_path, "experiments/race_thesis.toml", "track", '"s_bend"')
+    assert main(["race", "handcrafted", "--experiment", str(exp), "--out", str(tmp_path / "hand")]) == 0
+    assert "Table 5.5.2) on s_bend" in capsys.readouterr().out
+    assert main(["race", "learn", "--experiment", str(exp), "--episodes", "1", "--video", "none",
+                 "--out", str(tmp_path / "learn")]) == 0
+    assert "egreedy on s_bend" in capsys.readouterr().out
+    assert main(["race", "validate", str(tmp_path / "learn" / "policy.json"), "--experiment", str(exp),
+                 "--video", "none", "--out", str(tmp_path / "val")]) == 0
+    assert "on s_bend: finished" in capsys.readouterr().out
+
+
+def test_hunt__race_handcrafted_help_is_a_whole_sentence(capsys):
+    with pytest.raises(SystemExit):
+        main(["race", "handcrafted", "--help"])
+    assert "Table 5.5.2's reference policy" in " ".join(capsys.readouterr().out.split())

@@ -60,8 +60,8 @@ def small_policy(tmp_path, actions=(-10.0, 0.0, 10.0)):
 
 def race_policy(path: Path, width: float, speed: float) -> Path:
     """A race policy (zeros) on the cells of track width ``width`` and speed ``speed``."""
-    from sim.race.experiment import action_set
     from sim.race.handcrafted import race_grid
+    from sim.race.starts import action_set
 
     class Spec:
         actions = (-20.0, 0.0, 20.0)

@@ -13,5 +13,11 @@ import sys
 from pathlib import Path
 
 HERE = str(Path(__file__).resolve().parent)
+REPO = str(Path(__file__).resolve().parents[1])
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
+# tests/sim and tests/learners (folders without __init__.py) would otherwise be found as namespace
+# packages named sim and learners before the editable install's finder runs: the checkout goes first.
+if REPO in sys.path:
+    sys.path.remove(REPO)
+sys.path.insert(0, REPO)

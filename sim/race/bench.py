@@ -33,8 +33,9 @@ def _raw_rate(world, steps: int) -> float:  # noqa: ANN001
 
 def bench_rows(quick: bool) -> list[BenchRow]:
     """Race env steps/s (reference policy on the thesis track) vs raw space.step steps/s."""
-    from sim.race.experiment import experiment_grid, make_env, setup
+    from sim.race.experiment import make_env, setup
     from sim.race.handcrafted import TablePolicy, reference_actions
+    from sim.race.starts import experiment_grid
 
     spec, track = setup("race_thesis")
     grid = experiment_grid(spec, track)

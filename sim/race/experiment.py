@@ -7,13 +7,13 @@ module only parses options and writes files.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
-from learners.aggregation import ActionSet, Grid
+from learners.aggregation import Grid
 from learners.episodes import LearningRecord, ValidationRun, train, validate
 from learners.errors import InputError
 from learners.policy import Policy
@@ -22,9 +22,9 @@ from learners.seeding import generators
 from learners.selection import rule_for
 from learners.state_convergence import ConvergenceSummary, p21_per_state, visit_distribution
 from sim.race.env import RaceEnv
-from sim.race.feasibility import Feasibility, feasibility
-from sim.race.handcrafted import race_grid
+from sim.race.feasibility import Feasibility
 from sim.race.spec import RaceExperimentSpec, load_experiment
+from sim.race.starts import action_set, experiment_grid, start_feasibility, validation_starts
 from sim.report import share_text
 from sim.track.track import Track
 
@@ -71,16 +71,6 @@ def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None) -
                    start=start, describe=describe if grid is not None else None)
 
 
-def experiment_grid(spec: RaceExperimentSpec, track: Track) -> Grid:
-    """(Nd, Nv) equispaced cells over [0, W] × [−V, V] (5.3)."""
-    return race_grid(track.width, spec.speed, spec.nd, spec.nv)
-
-
-def action_set(spec: RaceExperimentSpec) -> ActionSet:
-    """The nudges Δα [°]."""
-    return ActionSet("Δα", "°", tuple(spec.actions))
-
-
 @dataclass
 class Learnt:
     """What one learning run produced."""
@@ -121,13 +111,6 @@ def thesis_index(grid: Grid, state: int) -> int:
     """The thesis's state number s = D_i + (V_j − 1)·Nd (1-based, d fastest: sub2ind([Nd, Nv]))."""
     di, vj = grid.cell(state)
     return di + vj * grid.shape[0] + 1
-
-
-def validation_starts(grid: Grid, s: float) -> list[dict]:
-    """One start per (D_i, V_j) midpoint, in the thesis's order s = 1 … Nd·Nv (5.7)."""
-    nd, nv = grid.shape
-    dm, vm = grid.axis_midpoints(0), grid.axis_midpoints(1)
-    return [{"s": s, "d": dm[i], "v": vm[j]} for j in range(nv) for i in range(nd)]
 
 
 @dataclass(frozen=True)
@@ -186,11 +169,3 @@ def run_validation(spec: RaceExperimentSpec, env: RaceEnv, grid: Grid, policy_fn
     finally:
         env.record_default = recording
     return Validation(runs, start_feasibility(spec, starts, env.track.width, env.actions))
-
-
-def start_feasibility(spec: RaceExperimentSpec, starts: list[dict], width: float,
-                      actions: Sequence[float]) -> list[Feasibility]:
-    """The turning-radius test (5.7.1–5.7.2) of every start, at the largest of ``actions`` [°]."""
-    lock = max(abs(a) for a in actions)
-    return [feasibility(st["d"], st["v"], width=width, speed=spec.speed, dt=spec.dt,
-                        turn_deg=lock, car_radius=spec.car_radius) for st in starts]

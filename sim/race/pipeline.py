@@ -16,8 +16,9 @@ from learners.errors import InputError
 from learners.policy import Policy
 from sim.atomic import write_text
 from sim.race.env import RaceEnv
-from sim.race.experiment import Learnt, Validation, experiment_grid, learn, make_env, setup
+from sim.race.experiment import Learnt, Validation, learn, make_env, setup
 from sim.race.spec import RaceExperimentSpec
+from sim.race.starts import experiment_grid
 from sim.tasks.store import Runner
 from sim.track.track import Track
 

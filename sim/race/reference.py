@@ -8,9 +8,10 @@ from pathlib import Path
 from learners.aggregation import Grid
 from learners.episodes import ValidationRun, validate
 from sim.race.env import RaceEnv
-from sim.race.experiment import Validation, experiment_grid, make_env, run_validation
+from sim.race.experiment import Validation, make_env, run_validation
 from sim.race.handcrafted import TablePolicy, linear_policy, race_grid, reference_actions
 from sim.race.spec import RaceExperimentSpec
+from sim.race.starts import experiment_grid
 from sim.track.track import Track
 
 FIG_5_5_1_NUDGES = (6.0, 9.0, 12.0, 15.0, 18.0)  # Δα* [°]

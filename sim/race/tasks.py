@@ -17,14 +17,9 @@ import numpy as np
 from learners.aggregation import Grid
 from learners.episodes import validate
 from learners.policy import Policy
-from sim.race.experiment import (
-    Validation,
-    action_set,
-    make_env,
-    start_feasibility,
-    validation_starts,
-)
+from sim.race.experiment import Validation, make_env
 from sim.race.spec import RaceExperimentSpec
+from sim.race.starts import action_set, start_feasibility, validation_starts
 from sim.tasks.packing import pack_runs, unpack_runs
 from sim.tasks.store import Runner, spans
 from sim.track.track import Track

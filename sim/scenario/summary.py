@@ -61,9 +61,9 @@ def feasibility_lines(track: Any, experiment: Any = None) -> list[str]:
     (the race experiment spec's defaults: V = 1 m/s, Δt = 0.1 s, nudges ±20°, 5 × 5 starts).
     """
     try:
-        from sim.race.experiment import experiment_grid, start_feasibility, validation_starts
         from sim.race.feasibility import turning_radius
         from sim.race.spec import RaceExperimentSpec
+        from sim.race.starts import experiment_grid, start_feasibility, validation_starts
     except ImportError as error:
         return [f"start feasibility: not checked ({error})"]
     spec = experiment or RaceExperimentSpec(kind="experiment", track=track.name)

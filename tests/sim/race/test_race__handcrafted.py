@@ -3,10 +3,11 @@ import pytest
 
 from learners.episodes import validate
 from sim.race.env import RaceEnv
-from sim.race.experiment import run_validation, thesis_index, validation_starts
+from sim.race.experiment import run_validation, thesis_index
 from sim.race.feasibility import feasibility, turning_radius
 from sim.race.handcrafted import TablePolicy, linear_policy, linear_table, race_grid, reference_actions
 from sim.race.spec import load_experiment
+from sim.race.starts import validation_starts
 from sim.race.tables import THESIS_5_5_1
 from sim.track.spec import load_track
 

@@ -1,0 +1,41 @@
+"""An experiment's grid, nudges and validation starts, and each start's feasibility (no physics).
+
+What ``steer scenario check`` reports before any learning: the (Nd, Nv) cells over [0, W] × [−V, V]
+(5.3), one start per cell midpoint in the thesis's order (5.7), and the turning-radius test
+(5.7.1–5.7.2) of each start.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from learners.aggregation import ActionSet, Grid
+from sim.race.feasibility import Feasibility, feasibility
+from sim.race.handcrafted import race_grid
+from sim.race.spec import RaceExperimentSpec
+from sim.track.track import Track
+
+
+def experiment_grid(spec: RaceExperimentSpec, track: Track) -> Grid:
+    """(Nd, Nv) equispaced cells over [0, W] × [−V, V] (5.3)."""
+    return race_grid(track.width, spec.speed, spec.nd, spec.nv)
+
+
+def action_set(spec: RaceExperimentSpec) -> ActionSet:
+    """The nudges Δα [°]."""
+    return ActionSet("Δα", "°", tuple(spec.actions))
+
+
+def validation_starts(grid: Grid, s: float) -> list[dict]:
+    """One start per (D_i, V_j) midpoint, in the thesis's order s = 1 … Nd·Nv (5.7)."""
+    nd, nv = grid.shape
+    dm, vm = grid.axis_midpoints(0), grid.axis_midpoints(1)
+    return [{"s": s, "d": dm[i], "v": vm[j]} for j in range(nv) for i in range(nd)]
+
+
+def start_feasibility(spec: RaceExperimentSpec, starts: list[dict], width: float,
+                      actions: Sequence[float]) -> list[Feasibility]:
+    """The turning-radius test (5.7.1–5.7.2) of every start, at the largest of ``actions`` [°]."""
+    lock = max(abs(a) for a in actions)
+    return [feasibility(st["d"], st["v"], width=width, speed=spec.speed, dt=spec.dt,
+                        turn_deg=lock, car_radius=spec.car_radius) for st in starts]

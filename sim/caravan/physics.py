@@ -27,11 +27,7 @@ import pymunk
 
 from sim.angles import wrap
 from sim.caravan.spec import RigSpec
-
-try:  # pymunk's own cffi binding: 3–5× less overhead per call than the Python properties
-    from pymunk._chipmunk_cffi import lib as _lib
-except ImportError:  # pragma: no cover - another pymunk layout: use the public API
-    _lib = None
+from sim.dynamics._chipmunk import lib as _lib
 from sim.snapshot import Pose
 
 

@@ -16,11 +16,7 @@ from dataclasses import dataclass
 
 import pymunk
 
-try:  # pymunk's own cffi binding: the substep loop calls cpSpaceStep without Space.step's Python work
-    from pymunk._chipmunk_cffi import lib as _lib
-except ImportError:  # pragma: no cover - other pymunk builds
-    _lib = None
-
+from sim.dynamics._chipmunk import lib as _lib
 from sim.race.spec import CarSettings
 from sim.track.pieces import Point
 from sim.track.track import Track

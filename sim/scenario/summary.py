@@ -13,7 +13,7 @@ from sim.scenario.schema import fields_of
 def summary(kind: str, spec: Any, refs: Mapping[str, Path] | None = None) -> list[str]:
     """Indented summary lines of a valid spec of ``kind``.
 
-    ``refs``: key → file of the scenarios the spec names (``scenario_kinds.referenced_files``),
+    ``refs``: key → file of the scenarios the spec names (``sim.scenario.kinds.referenced_files``),
     so a track named relative to its experiment file is found.
     """
     if kind == "track" and hasattr(spec, "build"):

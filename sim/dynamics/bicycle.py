@@ -1,0 +1,248 @@
+"""The car as a rigid bicycle: drive and tyre impulses at its two axles for one substep (no pymunk).
+
+The car is one rigid body (mass m, moment I about its centre of mass G), rear axle A at a_r
+behind G, front axle F at a_f = L − a_r ahead, steered by δ. Per substep h three impulses act:
+
+- the drive J_d along the heading at A, holding A's ground speed at the commanded speed
+  (a rigid constraint, |J_d| ≤ h·min(F_drive, μN_r));
+- the rear tyre J_r along the rear axle's normal, and the front tyre J_f along the front
+  wheel's normal: the backward-Euler tyre law of :mod:`sim.dynamics.tyre`, i.e. soft
+  constraints on the lateral velocity with compliance |v_long|/(C·h), |J_r| ≤ h·√((μN_r)² −
+  F_d²) (friction circle, drive first: F_d the drive this substep asks, within its limit)
+  and |J_f| ≤ h·μN_f. So the three never pass μ·(N_f + N_r) together.
+
+The three are coupled through the body: with each impulse's direction d_i and its angular
+lever g_i = (x_i − x_G) × d_i (g_d = 0, g_r = −a_r, g_f = a_f·cos δ), the velocity errors c
+change by K·J with K_ij = d_i·d_j/m + g_i·g_j/I (d_d·d_r = 0, d_d·d_f = −sin δ,
+d_r·d_f = cos δ). The solve is (K + diag(0, ε_r, ε_f))·J = −c, then clamp and resolve: an
+impulse beyond its bound is fixed at the bound and the others solved again (at most three
+passes; the box-constrained problem's usual approximation), and the rear tyre is held inside
+the circle the drive leaves. With C → ∞ and μ → ∞ the result is the kinematic bicycle: A
+moves along the heading at the commanded speed and θ' = v_A·tan δ / L.
+
+Directions and levers are taken at the middle of the substep, heading θ + ω·h/2 (ω the yaw
+rate read before the substep): the axle velocities are then the substep's mean velocities,
+so each axle moves along the chord of its arc (the device of :mod:`sim.caravan.rig`'s caravan
+axle). At the start of the substep instead the error against (A2.5.1) is first order in h
+with a larger constant.
+"""
+
+from __future__ import annotations
+
+import math
+
+from sim.dynamics.tyre import friction_circle
+
+
+def solve3(a11: float, a12: float, a13: float, a22: float, a23: float, a33: float,
+           b1: float, b2: float, b3: float) -> tuple[float, float, float]:
+    """The solution x of A·x = b for a symmetric positive definite 3 × 3 A (Cramer's rule, cofactors)."""
+    c11 = a22 * a33 - a23 * a23
+    c12 = a13 * a23 - a12 * a33
+    c13 = a12 * a23 - a13 * a22
+    det = a11 * c11 + a12 * c12 + a13 * c13
+    c22 = a11 * a33 - a13 * a13
+    c23 = a12 * a13 - a11 * a23
+    c33 = a11 * a22 - a12 * a12
+    return ((c11 * b1 + c12 * b2 + c13 * b3) / det, (c12 * b1 + c22 * b2 + c23 * b3) / det,
+            (c13 * b1 + c23 * b2 + c33 * b3) / det)
+
+
+def solve_bounded(a: list[list[float]], b: list[float], limit: list[float],
+                  x: list[float]) -> list[float]:
+    """Clamp and resolve: A·x = b with |x_i| ≤ limit_i (A symmetric positive definite, n ≤ 3).
+
+    ``x`` is the unbounded solution. Each pass fixes every free x_i beyond its limit at
+    ±limit_i (the sign it had) and solves the free ones again with the fixed ones moved to the
+    right-hand side; it stops when no free x_i is beyond its limit.
+    """
+    n = len(b)
+    free = list(range(n))
+    for _ in range(n):
+        over = [i for i in free if abs(x[i]) > limit[i]]
+        if not over:
+            return x
+        for i in over:
+            x[i] = math.copysign(limit[i], x[i])
+            free.remove(i)
+        fixed = [j for j in range(n) if j not in free]
+        rhs = [b[i] - sum(a[i][j] * x[j] for j in fixed) for i in free]
+        for i, value in zip(free, _gauss([[a[i][j] for j in free] for i in free], rhs), strict=True):
+            x[i] = value
+    return x
+
+
+def _gauss(a: list[list[float]], b: list[float]) -> list[float]:
+    """The solution x of A·x = b by Gaussian elimination without pivoting (A symmetric positive definite)."""
+    n = len(b)
+    for k in range(n):
+        for i in range(k + 1, n):
+            f = a[i][k] / a[k][k]
+            for j in range(k, n):
+                a[i][j] -= f * a[k][j]
+            b[i] -= f * b[k]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        x[i] = (b[i] - sum(a[i][j] * x[j] for j in range(i + 1, n))) / a[i][i]
+    return x
+
+
+class Bicycle:
+    """Drive and tyre impulses of a two-axle car, one substep at a time.
+
+    Args:
+        mass: m [kg]. moment: I about the centre of mass [kg·m²].
+        cog_from_rear: a_r, rear axle to the centre of mass [m], inside (0, L).
+        wheelbase: L [m].
+        h: substep [s].
+        front_stiffness, rear_stiffness: C_f, C_r [N/rad] (0: no lateral grip).
+        front_load, rear_load: N_f, N_r [N].
+        mu: friction coefficient [-].
+        drive_force: drive limit [N].
+
+    After :meth:`solve` the attributes ``drive``, ``rear``, ``front`` hold the last impulses
+    [N·s] and ``saturated`` (front, rear) whether each tyre sat at its friction limit.
+    """
+
+    def __init__(self, *, mass: float, moment: float, cog_from_rear: float, wheelbase: float, h: float,
+                 front_stiffness: float, rear_stiffness: float, front_load: float, rear_load: float,
+                 mu: float, drive_force: float) -> None:
+        if not 0.0 < cog_from_rear < wheelbase:
+            raise ValueError(f"the centre of mass must lie between the axles: 0 < {cog_from_rear:g} < "
+                             f"{wheelbase:g} m")
+        if front_load <= 0.0 or rear_load <= 0.0:
+            raise ValueError(f"both axles need a positive normal load, got front {front_load:.4g} N, "
+                             f"rear {rear_load:.4g} N")
+        self.inv_mass, self.inv_moment = 1.0 / mass, 1.0 / moment
+        self.a_r, self.a_f, self.wheelbase, self.h = cog_from_rear, wheelbase - cog_from_rear, wheelbase, h
+        self.front_ch, self.rear_ch = front_stiffness * h, rear_stiffness * h  # C·h [N·s/rad]
+        self.mu_nf, self.mu_nr = mu * front_load, mu * rear_load  # friction limits [N]
+        self.drive_limit = min(drive_force, mu * rear_load) * h  # [N·s]
+        self.drive = self.rear = self.front = 0.0
+        self.rear_slip = 0.0  # [m/s] rear axle's sideways velocity after the last committed substep
+        self.saturated = (False, False)
+        self.last = (0.0, 0.0, 0.0)  # (vx, vy, r) after the last committed substep
+        self.prepare(0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def reset(self) -> None:
+        """Forget the last impulses (the friction circle's drive force among them) and the rear slip."""
+        self.drive = self.rear = self.front = self.rear_slip = 0.0
+        self.saturated = (False, False)
+        self.last = (0.0, 0.0, 0.0)
+        self.prepare(0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def solve(self, vx: float, vy: float, r: float, theta: float, steer: float, speed: float,
+              commit: bool = True, mid_rate: float | None = None) -> tuple[float, float, float]:
+        """The centre of mass velocity (vx, vy) [m/s] and yaw rate r [rad/s] after this substep's impulses.
+
+        :meth:`prepare` then :meth:`apply` at the same velocity.
+
+        Args:
+            vx: velocity of the centre of mass, x [m/s].
+            vy: velocity of the centre of mass, y [m/s].
+            r: yaw rate [rad/s].
+            theta: heading [rad].
+            steer: δ, front wheel angle to the heading [rad].
+            speed: commanded ground speed of the rear axle [m/s] (negative: reversing); the
+                drive holds the rear axle's longitudinal speed at sign·√(speed² − v_lat²), v_lat
+                the rear axle's sideways velocity after the previous substep (0 while it grips).
+            commit: keep the impulses (the next substep's friction circle and the readings);
+                False for a prediction.
+            mid_rate: see :meth:`prepare`.
+        """
+        self.prepare(vx, vy, r, theta, steer, mid_rate)
+        return self.apply(vx, vy, r, speed, commit)
+
+    def prepare(self, vx: float, vy: float, r: float, theta: float, steer: float,
+                mid_rate: float | None = None) -> None:
+        """This substep's geometry, coupling K (+ compliance at this velocity) and bounds.
+
+        Several :meth:`apply` calls of one substep (a prediction, then the solve carrying a
+        joint impulse) share them; the compliance |v_long|/(C·h) is taken at the velocity given
+        here, the substep's start. ``mid_rate`` [rad/s]: the yaw rate that sets the mid-substep
+        pose θ + mid_rate·h/2 (default r; a caller whose steering just changed passes the rate
+        the new steering asks for, v·tan δ/L, which rigid tyres then give exactly).
+        """
+        h, im, ii, a_r, a_f = self.h, self.inv_mass, self.inv_moment, self.a_r, self.a_f
+        mid = theta + 0.5 * (r if mid_rate is None else mid_rate) * h
+        c, s = math.cos(mid), math.sin(mid)
+        cd, sd = math.cos(steer), math.sin(steer)
+        cf, sf = c * cd - s * sd, s * cd + c * sd  # front wheel direction at mid-substep
+        gf = a_f * cd  # angular lever of the front tyre; the drive's is 0, the rear tyre's −a_r
+        k11, k22, k33 = im, im + a_r * a_r * ii, im + gf * gf * ii
+        k13, k23 = -sd * im, cd * im - a_r * gf * ii  # k12 = 0: drive and rear tyre act at A, ⟂
+        if self.rear_ch > 0.0:
+            k22 += abs(vx * c + vy * s) / self.rear_ch
+        if self.front_ch > 0.0:
+            k33 += abs(vx * cf + vy * sf + r * a_f * sd) / self.front_ch
+        c11, c13, c22 = k22 * k33 - k23 * k23, -k13 * k22, k11 * k33 - k13 * k13
+        c12, c23, c33 = k13 * k23, -k11 * k23, k11 * k22
+        det = k11 * c11 + k13 * c13
+        lf = self.mu_nf * h if self.front_ch > 0.0 else 0.0
+        self._k = (c, s, cf, sf, gf, k11, k22, k33, k13, k23, c11 / det, c12 / det, c13 / det,
+                   c22 / det, c23 / det, c33 / det, lf)
+        self._front_long = a_f * sd  # the front axle's longitudinal lever
+
+    def apply(self, vx: float, vy: float, r: float, speed: float,
+              commit: bool = True) -> tuple[float, float, float]:
+        """The velocity (vx, vy, r) after the drive and tyre impulses of the substep set by :meth:`prepare`.
+
+        Args:
+            vx: velocity of the centre of mass, x [m/s].
+            vy: velocity of the centre of mass, y [m/s].
+            r: yaw rate [rad/s].
+            speed: commanded ground speed of the rear axle [m/s] (see :meth:`solve`).
+            commit: keep the impulses (see :meth:`solve`).
+        """
+        c, s, cf, sf, gf, k11, k22, k33, k13, k23, i11, i12, i13, i22, i23, i33, lf = self._k
+        a_r, im = self.a_r, self.inv_mass
+        u_r = vx * c + vy * s  # rear axle: longitudinal, lateral [m/s]
+        w_r = -vx * s + vy * c - r * a_r
+        w_f = -vx * sf + vy * cf + r * gf  # front axle, lateral in its wheel frame
+        lat = self.rear_slip * self.rear_slip
+        target = math.copysign(math.sqrt(speed * speed - lat) if speed * speed > lat else 0.0, speed)
+        b1, b2, b3 = target - u_r, -w_r, -w_f
+        jd = i11 * b1 + i12 * b2 + i13 * b3
+        jr = i12 * b1 + i22 * b2 + i23 * b3
+        jf = i13 * b1 + i23 * b2 + i33 * b3
+        ld, mu_nr_h = self.drive_limit, self.mu_nr * self.h
+        grip = self.rear_ch > 0.0
+        lr = friction_circle(mu_nr_h, min(abs(jd), ld)) if grip else 0.0  # drive first
+        if abs(jd) > ld or abs(jr) > lr or abs(jf) > lf:
+            jd, jr, jf = solve_bounded([[k11, 0.0, k13], [0.0, k22, k23], [k13, k23, k33]], [b1, b2, b3],
+                                       [ld, lr, lf], [jd, jr, jf])
+            lr = friction_circle(mu_nr_h, jd) if grip else 0.0  # the drive the solve settled on
+            if abs(jr) > lr:
+                jr = math.copysign(lr, jr)
+        vx, vy, r = (vx + (jd * c - jr * s - jf * sf) * im, vy + (jd * s + jr * c + jf * cf) * im,
+                     r + (gf * jf - a_r * jr) * self.inv_moment)
+        if commit:
+            self.drive, self.rear, self.front = jd, jr, jf
+            self.saturated = (lf > 0.0 and abs(jf) >= lf * (1.0 - 1e-9),
+                              lr > 0.0 and abs(jr) >= lr * (1.0 - 1e-9))
+            self.rear_slip = -vx * s + vy * c - r * a_r
+            self.last = (vx, vy, r)
+        return vx, vy, r
+
+    def slip_velocities(self) -> tuple[float, float, float, float]:
+        """(u_r, w_r, u_f, w_f) [m/s]: each axle's longitudinal and lateral velocity, last committed substep.
+
+        Taken in the frames the tyres act in (the mid-substep pose, the front one turned by δ),
+        after the impulses: what the tyre law saw, so 0 lateral while a rigid tyre grips. (The
+        instantaneous velocity of a body point at the substep's end is turned by ω·h/2 from
+        this, an artefact of the mid-substep frame, not a slip.)
+        """
+        c, s, cf, sf, gf = self._k[:5]
+        vx, vy, r = self.last
+        return (vx * c + vy * s, -vx * s + vy * c - r * self.a_r, vx * cf + vy * sf + r * self._front_long,
+                -vx * sf + vy * cf + r * gf)
+
+    def axle_velocities(self, vx: float, vy: float, r: float, theta: float,
+                        steer: float) -> tuple[float, float, float, float]:
+        """(u_r, w_r, u_f, w_f) [m/s]: longitudinal and lateral velocity of each axle in its wheel frame."""
+        c, s = math.cos(theta), math.sin(theta)
+        cf, sf = math.cos(theta + steer), math.sin(theta + steer)
+        u_r, w_r = vx * c + vy * s, -vx * s + vy * c - r * self.a_r
+        u_f = vx * cf + vy * sf + r * self.a_f * math.sin(steer)
+        w_f = -vx * sf + vy * cf + r * self.a_f * math.cos(steer)
+        return u_r, w_r, u_f, w_f

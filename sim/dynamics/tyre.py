@@ -1,0 +1,247 @@
+"""The tyre law of the ``tyre`` model: slip angle, a linear-then-saturated lateral force, loads.
+
+Sign conventions (every axle, steered or not, forwards or reversing):
+
+- The axle frame: ``e`` the wheel's rolling direction (the body heading, plus the steering
+  angle at a steered axle), ``n`` = ``e`` turned +90° (to the wheel's left). For the velocity
+  ``v`` of the axle centre, v_long = v·e and v_lat = v·n [m/s].
+- Slip angle α = atan2(v_lat, |v_long|) [rad], in (−π/2, π/2]: positive when the axle slides
+  to its left, whichever way the wheel rolls. Reversing (v_long < 0) uses |v_long|, so the
+  sign of α always names the side the tyre slides to, and the force below always opposes it.
+- Lateral force along ``n``: F = −C·α while |C·α| ≤ μ·N, else −sign(α)·μ·N [N]: linear up to
+  the friction limit, then flat (the simplest saturating law; no brush-model curvature and no
+  drop past the peak). C [N/rad] is the axle's cornering stiffness (both tyres), μ the
+  friction coefficient [-], N = m·g·share the axle's static normal load [N] (the world is
+  top-down; g only sets the load).
+- A driven axle shares one friction circle, F_x² + F_y² ≤ (μ·N)²: the drive force takes what
+  it needs first (up to its own limit), the lateral force gets √((μN)² − F_x²).
+
+Discrete form, substep h [s] (:func:`lateral_impulse`): the lateral velocity in the law is the
+one *after* the impulse (backward Euler), J = F·h = −C·h·v_lat⁺/|v_long| with
+v_lat⁺ = v_lat + J/m_eff, so J = −v_lat / (1/m_eff + |v_long|/(C·h)), then clamped to ±μ·N·h.
+m_eff is the effective mass of the body at the axle along ``n`` (translation plus rotation,
+:func:`effective_mass`). This is unconditionally stable for any C, never exceeds m_eff·|v_lat|
+(the impulse that cancels the slip within one substep), so C → ∞ is exactly the no-slip
+constraint; for C·h ≪ m_eff·|v_long| it is the explicit F = −C·α. The steady slip angle it
+settles to is the physical one, α = F/C. The implicit step linearises α ≈ v_lat/|v_long|,
+which is exact to O(α³) and irrelevant once the force saturates.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import operator
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+G = 9.81  # [m/s²] gravity: sets the normal loads only (the world is top-down, gravity off)
+
+SURFACES: dict[str, float] = {  # surface → μ [-]; the lead moves these into scenario data
+    "dry": 0.9,  # dry asphalt
+    "wet": 0.5,  # wet asphalt
+    "snow": 0.2,  # packed snow
+    "ice": 0.1,  # ice
+}
+
+
+def slip_angle(v_lat: float, v_long: float) -> float:
+    """Slip angle α = atan2(v_lat, |v_long|) [rad]; velocities [m/s] in the axle frame.
+
+    Positive when the axle slides to the wheel's left, forwards or reversing; ±π/2 for a
+    sideways slide at standstill, 0 at rest.
+    """
+    return math.atan2(v_lat, abs(v_long))
+
+
+def lateral_force(alpha: float, stiffness: float, mu_n: float) -> float:
+    """F = −C·α [N] limited to ±μN (linear then saturated); α [rad], C [N/rad], μN [N]."""
+    f = -stiffness * alpha
+    return mu_n if f > mu_n else -mu_n if f < -mu_n else f
+
+
+def normal_load(mass: float, share: float, g: float = G) -> float:
+    """N = m·g·share [N]: the part ``share`` [-] of the weight of ``mass`` [kg] that an axle carries."""
+    return mass * g * share
+
+
+def axle_shares(cog_from_rear: float, wheelbase: float) -> tuple[float, float]:
+    """(front, rear) static shares [-] of a two-axle body: front = a_r/L, rear = a_f/L.
+
+    Args:
+        cog_from_rear: a_r, rear axle to the centre of mass [m], inside (0, L).
+        wheelbase: L [m].
+    """
+    front = cog_from_rear / wheelbase
+    return front, 1.0 - front
+
+
+def towing_loads(car_mass: float, cog_from_rear: float, wheelbase: float, hitch: float, van_mass: float,
+                 van_cog: float, van_length: float, g: float = G) -> tuple[float, float, float]:
+    """Static normal loads (front, rear, caravan axle) [N] of a car towing a single-axle caravan.
+
+    The caravan's weight splits between its axle (share d/M) and the tow ball (the tongue
+    load T = m_c·g·(M − d)/M); the ball sits b behind the car's rear axle, so T loads the rear
+    axle by T·(L + b)/L and lifts the front by T·b/L (moments about each axle).
+
+    Args:
+        car_mass: car mass [kg].
+        cog_from_rear: a_r, the car's rear axle to its centre of mass [m].
+        wheelbase: L [m].
+        hitch: b, rear axle to the tow ball [m].
+        van_mass: caravan mass [kg].
+        van_cog: d, tow ball to the caravan's centre of mass [m].
+        van_length: M, tow ball to the caravan axle [m].
+        g: gravity [m/s²].
+    """
+    front_share, rear_share = axle_shares(cog_from_rear, wheelbase)
+    tongue = van_mass * g * (van_length - van_cog) / van_length
+    front = car_mass * g * front_share - tongue * hitch / wheelbase
+    rear = car_mass * g * rear_share + tongue * (wheelbase + hitch) / wheelbase
+    return front, rear, van_mass * g * van_cog / van_length
+
+
+def effective_mass(mass: float, moment: float, arm: float) -> float:
+    """m_eff = 1/(1/m + r²/I) [kg] of a free body for an impulse whose line passes ``arm`` from its centre.
+
+    Translation gives 1/m, rotation r²/I (r the perpendicular distance [m] of the impulse's
+    line from the centre of mass, I [kg·m²] the moment about it).
+    """
+    return 1.0 / (1.0 / mass + arm * arm / moment)
+
+
+def compliance(v_long: float, stiffness: float, h: float) -> float:
+    """|v_long|/(C·h) [1/kg]: the backward-Euler tyre as a soft constraint on v_lat (inf for C = 0)."""
+    if stiffness <= 0.0:
+        return math.inf
+    return abs(v_long) / (stiffness * h)
+
+
+def lateral_impulse(v_lat: float, v_long: float, stiffness: float, eff_mass: float, mu_n: float,
+                    h: float) -> float:
+    """Lateral tyre impulse J [N·s] over one substep h [s], backward Euler, clamped to ±μN·h.
+
+    J = −v_lat / (1/m_eff + |v_long|/(C·h)) (module docstring): velocities [m/s], C [N/rad],
+    m_eff [kg] (:func:`effective_mass`), μN [N].
+    """
+    if stiffness <= 0.0:
+        return 0.0
+    j = -v_lat / (1.0 / eff_mass + abs(v_long) / (stiffness * h))
+    cap = mu_n * h
+    return cap if j > cap else -cap if j < -cap else j
+
+
+def friction_circle(mu_n: float, fx: float) -> float:
+    """√((μN)² − F_x²) [N]: the lateral force left at an axle transmitting F_x [N] (0 if none)."""
+    left = mu_n * mu_n - fx * fx
+    return math.sqrt(left) if left > 0.0 else 0.0
+
+
+def health(values: Iterable[float], speeds: Iterable[float], max_speed: float,
+           joint_gap: float = 0.0, max_gap: float = math.inf) -> str:
+    """Why the physics diverged, or "" if it did not.
+
+    Args:
+        values: every state number to check for NaN/inf (positions, angles, velocities).
+        speeds: speeds [m/s] (or ω·length) to hold under ``max_speed`` [m/s].
+        max_speed: the bound of an exploding velocity [m/s].
+        joint_gap: distance between the two anchors of a joint [m].
+        max_gap: the bound of a joint drifting apart [m].
+
+    Returns:
+        "non-finite state", "speed over {max_speed} m/s", "joint drifted {gap} m apart" or "".
+    """
+    if not all(math.isfinite(x) for x in values):
+        return "non-finite state"
+    fast = max((abs(s) for s in speeds), default=0.0)
+    if not fast <= max_speed:
+        return f"speed {fast:.3g} m/s over {max_speed:.3g} m/s"
+    if not math.isfinite(joint_gap) or joint_gap > max_gap:
+        return f"joint drifted {joint_gap:.3g} m apart (limit {max_gap:.3g} m)"
+    return ""
+
+
+def _param(doc: str, unit: str = "", *, default: Any, gt: float | None = None, ge: float | None = None,
+           lt: float | None = None, le: float | None = None) -> Any:
+    """A field with the metadata keys of ``sim.spec.param`` (doc, unit, range), without importing it."""
+    meta = {"doc": doc, "unit": unit, "gt": gt, "ge": ge, "lt": lt, "le": le,
+            "min_items": None, "max_items": None, "ref": None}
+    return dataclasses.field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class TyreSettings:
+    """Parameters of the ``tyre`` model for both vehicles (defaults: dry asphalt).
+
+    Each field's unit and allowed range are in its metadata (the keys of ``sim.spec.param``)
+    and checked by :meth:`check` on construction. Fields prefixed ``car_``/``caravan_`` belong
+    to the caravan rig (a 1500 kg car, 1200 kg caravan: its dimensions and masses come from
+    the ``RigSpec``); ``race_`` to the racing car, a 0.1 kg model car of 5 cm wheelbase
+    (1:40-ish) that suits the thesis's 0.5 m track and 1 m/s. Stiffness per axle is for both
+    tyres of the axle; a zero stiffness is a tyre without lateral grip.
+    """
+
+    mu: float = _param("friction coefficient μ (SURFACES: dry 0.9, wet 0.5, snow 0.2, ice 0.1; "
+                       "values ≫ 1 approximate the no-slip limit)", "", default=0.9, gt=0)
+    car_front_stiffness: float = _param("cornering stiffness C of the car's front axle", "N/rad",
+                                        default=90_000.0, ge=0)
+    car_rear_stiffness: float = _param("cornering stiffness C of the car's rear axle", "N/rad",
+                                       default=120_000.0, ge=0)
+    caravan_stiffness: float = _param("cornering stiffness C of the caravan's axle", "N/rad",
+                                      default=60_000.0, ge=0)
+    car_cog: float = _param("car: rear axle to the centre of mass, inside (0, wheelbase)", "m",
+                            default=1.5, gt=0)
+    car_moment: float = _param("car: moment of inertia about its centre of mass", "kg·m²",
+                               default=2500.0, gt=0)
+    car_drive_force: float = _param("car: drive force limit at the rear (driven) axle", "N",
+                                    default=6000.0, gt=0)
+    rig_substeps: int = _param("physics substeps per decision step of the tyre rig (0: the rig's)", "",
+                               default=0, ge=0, le=1000)
+    race_wheelbase: float = _param("racing car: wheelbase L", "m", default=0.05, gt=0)
+    race_cog: float = _param("racing car: rear axle to the centre of mass, inside (0, L)", "m",
+                             default=0.025, gt=0)
+    race_mass: float = _param("racing car: mass", "kg", default=0.1, gt=0)
+    race_moment: float = _param("racing car: moment of inertia about its centre of mass", "kg·m²",
+                                default=6.25e-5, gt=0)
+    race_front_stiffness: float = _param("racing car: front axle cornering stiffness", "N/rad",
+                                         default=7.5, ge=0)
+    race_rear_stiffness: float = _param("racing car: rear axle cornering stiffness", "N/rad",
+                                        default=7.5, ge=0)
+    race_drive_force: float = _param("racing car: drive force limit at the rear axle", "N",
+                                     default=1.0, gt=0)
+    race_lock: float = _param("racing car: steering lock", "°", default=40.0, gt=0, lt=90)
+    race_tyre_substeps: int = _param("racing car: tyre and drive updates per decision step (they divide the "
+                                     "world's collision substeps; even, so the heading profile's knot at "
+                                     "mid-step falls on one)", "", default=4, ge=2, le=1000)
+
+    def __post_init__(self) -> None:
+        self.check()
+
+    def check(self) -> None:
+        """Raise ValueError naming the field of a non-finite or out-of-range value (μ ≤ 0, C < 0, m ≤ 0 …)."""
+        for f in dataclasses.fields(self):
+            value, meta = getattr(self, f.name), f.metadata
+            unit = f" {meta['unit']}" if meta.get("unit") else ""
+            if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+                raise ValueError(f"TyreSettings.{f.name} must be a finite number, got {value!r}")
+            for key, ok, word in (("gt", operator.gt, ">"), ("ge", operator.ge, "≥"),
+                                  ("lt", operator.lt, "<"), ("le", operator.le, "≤")):
+                bound = meta.get(key)
+                if bound is not None and not ok(value, bound):
+                    raise ValueError(f"TyreSettings.{f.name} must be {word} {bound:g}{unit}, got {value!r}")
+        if not self.race_cog < self.race_wheelbase:
+            raise ValueError(f"TyreSettings.race_cog must lie inside (0, race_wheelbase = "
+                             f"{self.race_wheelbase:g} m), got {self.race_cog!r}")
+        for name in ("rig_substeps", "race_tyre_substeps"):
+            if not isinstance(getattr(self, name), int):
+                raise ValueError(f"TyreSettings.{name} must be an integer, got {getattr(self, name)!r}")
+        if self.race_tyre_substeps % 2:
+            raise ValueError(f"TyreSettings.race_tyre_substeps must be even, got {self.race_tyre_substeps}")
+
+    @classmethod
+    def on(cls, surface: str, **overrides: Any) -> TyreSettings:
+        """Settings with μ of a :data:`SURFACES` preset (KeyError listing the names if unknown)."""
+        if surface not in SURFACES:
+            raise KeyError(f"unknown surface {surface!r}; known: {', '.join(SURFACES)}")
+        return cls(mu=SURFACES[surface], **overrides)

@@ -118,6 +118,7 @@ class Bicycle:
         self.front_ch, self.rear_ch = front_stiffness * h, rear_stiffness * h  # C·h [N·s/rad]
         self.mu_nf, self.mu_nr = mu * front_load, mu * rear_load  # friction limits [N]
         self.drive_limit = min(drive_force, mu * rear_load) * h  # [N·s]
+        self._mu_nr_h = self.mu_nr * h if rear_stiffness > 0.0 else 0.0  # [N·s] rear friction limit
         self.drive = self.rear = self.front = 0.0
         self.rear_slip = 0.0  # [m/s] rear axle's sideways velocity after the last committed substep
         self.saturated = (False, False)
@@ -205,9 +206,10 @@ class Bicycle:
         jd = i11 * b1 + i12 * b2 + i13 * b3
         jr = i12 * b1 + i22 * b2 + i23 * b3
         jf = i13 * b1 + i23 * b2 + i33 * b3
-        ld, mu_nr_h = self.drive_limit, self.mu_nr * self.h
-        grip = self.rear_ch > 0.0
-        lr = friction_circle(mu_nr_h, min(abs(jd), ld)) if grip else 0.0  # drive first
+        ld, mu_nr_h = self.drive_limit, self._mu_nr_h
+        grip = mu_nr_h > 0.0
+        left = mu_nr_h * mu_nr_h - min(jd * jd, ld * ld)  # the friction circle, drive first
+        lr = math.sqrt(left) if left > 0.0 else 0.0
         if abs(jd) > ld or abs(jr) > lr or abs(jf) > lf:
             jd, jr, jf = solve_bounded([[k11, 0.0, k13], [0.0, k22, k23], [k13, k23, k33]], [b1, b2, b3],
                                        [ld, lr, lf], [jd, jr, jf])
@@ -236,13 +238,3 @@ class Bicycle:
         vx, vy, r = self.last
         return (vx * c + vy * s, -vx * s + vy * c - r * self.a_r, vx * cf + vy * sf + r * self._front_long,
                 -vx * sf + vy * cf + r * gf)
-
-    def axle_velocities(self, vx: float, vy: float, r: float, theta: float,
-                        steer: float) -> tuple[float, float, float, float]:
-        """(u_r, w_r, u_f, w_f) [m/s]: longitudinal and lateral velocity of each axle in its wheel frame."""
-        c, s = math.cos(theta), math.sin(theta)
-        cf, sf = math.cos(theta + steer), math.sin(theta + steer)
-        u_r, w_r = vx * c + vy * s, -vx * s + vy * c - r * self.a_r
-        u_f = vx * cf + vy * sf + r * self.a_f * math.sin(steer)
-        w_f = -vx * sf + vy * cf + r * self.a_f * math.cos(steer)
-        return u_r, w_r, u_f, w_f

@@ -196,8 +196,9 @@ class TyreSettings:
                                default=2500.0, gt=0)
     car_drive_force: float = _param("car: drive force limit at the rear (driven) axle", "N",
                                     default=6000.0, gt=0)
-    rig_substeps: int = _param("physics substeps per decision step of the tyre rig (0: the rig's)", "",
-                               default=0, ge=0, le=1000)
+    rig_substeps: int = _param("physics substeps per decision step of the tyre rig (0: the rig's own); "
+                               "2 keeps Ψ within 0.015° of (A2.5.1) in the no-slip limit", "",
+                               default=2, ge=0, le=1000)
     race_wheelbase: float = _param("racing car: wheelbase L", "m", default=0.05, gt=0)
     race_cog: float = _param("racing car: rear axle to the centre of mass, inside (0, L)", "m",
                              default=0.025, gt=0)

@@ -1,0 +1,366 @@
+"""The ``tyre`` caravan: car and caravan both dynamic pymunk bodies on tyres of finite grip.
+
+- The car is a dynamic body (mass from the rig, moment and centre of mass from
+  :class:`~sim.dynamics.tyre.TyreSettings`) with its origin at the rear axle A, steered by φ
+  at its front axle F. Per substep :class:`~sim.dynamics.bicycle.Bicycle` applies the drive
+  at A (holding A's ground speed at q·cos φ, the bicycle model's speed for a front-wheel
+  speed q) and the front and rear tyre impulses (linear-then-saturated law, backward Euler,
+  friction circle at the driven rear axle).
+- The caravan is a dynamic body with its origin at the tow ball B, axle C at (−M, 0), centre
+  of mass at (−d, 0) and the rig's moment m·d·(M − d) (the axle is the centre of percussion
+  of the ball, as in :mod:`sim.caravan.rig`); a ``PivotJoint`` holds B to the car at (−b, 0).
+  Its axle's tyre impulse is :func:`~sim.dynamics.tyre.lateral_impulse` with the axle's
+  effective mass, along the axle normal at the middle of the substep; nothing stops it
+  sliding once μ·N is reached.
+- Normal loads are static (:func:`~sim.dynamics.tyre.towing_loads`): the tongue load of the
+  caravan moves weight from the car's front to its rear axle.
+- Order in a substep: tyre and drive impulses on the velocities pymunk left, then
+  ``space.step`` (positions move with the corrected velocities, then the joint is solved).
+  With μ and C very large this is the no-slip rig: Ψ follows (A2.5.1).
+- Physics health: every substep's new velocities are checked before pymunk sees them (finite,
+  speeds under 10·|q| + 1 m/s, ω·length likewise), and every decision step's end (finite
+  poses, the joint's anchors under 5 cm apart). A diverged rig keeps the last healthy state
+  (bad velocities are never written), sets :attr:`TyreCaravanRig.diverged` with the reason in
+  :attr:`TyreCaravanRig.divergence`, and ignores further steps.
+
+The substep loop reads and writes the bodies through pymunk's cffi ``lib`` when available
+(:meth:`TyreCaravanRig._substeps_fast`); :meth:`TyreCaravanRig._substeps_public` is the same
+loop on the public API, and a test checks the two agree bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pymunk
+
+from sim.caravan.spec import RigSpec
+from sim.dynamics.bicycle import Bicycle
+from sim.dynamics.tyre import TyreSettings, effective_mass, health, lateral_impulse, slip_angle, towing_loads
+from sim.snapshot import Pose
+
+try:  # pymunk's own cffi binding: less overhead per call than the Body properties
+    from pymunk._chipmunk_cffi import lib as _lib
+except ImportError:  # pragma: no cover - another pymunk layout: use the public API
+    _lib = None
+
+MAX_GAP = 0.05  # [m] joint anchors further apart than this: the physics diverged
+CLOSE = 0.5  # share of the joint's gap closed within a decision step
+
+
+def _gap(x: float, y: float, angle: float, bx: float, by: float, hitch: float) -> tuple[float, float]:
+    """Caravan's ball (bx, by) minus the car's ball, for the car's rear axle at (x, y) heading ``angle``."""
+    return bx - (x - hitch * math.cos(angle)), by - (y - hitch * math.sin(angle))
+
+
+def wrap(angle: float) -> float:
+    """Angle folded into [−π, π) [rad]."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class TyreCaravanRig:
+    """Car + caravan on tyres of finite grip; same interface as :class:`sim.caravan.rig.CaravanRig`.
+
+    Args:
+        spec: the rig (dimensions, masses, speed q, lock, Δt; substeps unless
+            ``tyre.rig_substeps`` sets them).
+        tyre: friction, stiffness, the car's moment and centre of mass, drive limit.
+
+    Raises:
+        ValueError: bad tyre settings, a centre of mass outside the wheelbase, or a tongue
+            load that lifts the front axle.
+    """
+
+    def __init__(self, spec: RigSpec, tyre: TyreSettings) -> None:
+        tyre.check()
+        self.spec, self.tyre = spec, tyre
+        self.substeps = tyre.rig_substeps or spec.substeps
+        self._h = h = spec.dt / self.substeps
+        a_r, length = tyre.car_cog, spec.caravan_length
+        if not a_r < spec.wheelbase:
+            raise ValueError(f"TyreSettings.car_cog = {a_r:g} m must lie inside (0, wheelbase = "
+                             f"{spec.wheelbase:g} m)")
+        n_f, n_r, n_c = towing_loads(spec.car_mass, a_r, spec.wheelbase, spec.hitch_offset,
+                                     spec.caravan_mass, spec.caravan_cog, length)
+        if n_f <= 0:
+            raise ValueError(f"the caravan's tongue load lifts the car's front axle (load {n_f:.4g} N): "
+                             "raise car_mass or move TyreSettings.car_cog forward")
+        self.loads = (n_f, n_r, n_c)  # [N] front, rear, caravan axle
+        self.bike = Bicycle(mass=spec.car_mass, moment=tyre.car_moment, cog_from_rear=a_r,
+                            wheelbase=spec.wheelbase, h=h, front_stiffness=tyre.car_front_stiffness,
+                            rear_stiffness=tyre.car_rear_stiffness, front_load=n_f, rear_load=n_r,
+                            mu=tyre.mu, drive_force=tyre.car_drive_force)
+        self._arm = arm = length - spec.caravan_cog  # caravan: centre of mass → axle [m]
+        self._van_mu_n = tyre.mu * n_c
+        self._inv_car_mass, self._inv_van_mass = 1.0 / spec.car_mass, 1.0 / spec.caravan_mass
+        self._inv_van_moment = 1.0 / spec.caravan_moment
+        self._axle_eff_mass = effective_mass(spec.caravan_mass, spec.caravan_moment, arm)
+        self._ball_eff_mass = effective_mass(spec.caravan_mass, spec.caravan_moment, spec.caravan_cog)
+        self._ball_from_car_cog = spec.hitch_offset + a_r  # [m] car centre of mass → tow ball
+        self._car_ball_arm_i = self._ball_from_car_cog / tyre.car_moment
+        self._joint_turn = 0.0
+        self._close_x = self._close_y = 0.0  # [m/s] ball velocity closing the joint's gap
+        self._gap_x = self._gap_y = 0.0  # [m] the joint's gap at the end of the last step
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.car = pymunk.Body(spec.car_mass, tyre.car_moment)
+        self.car.center_of_gravity = (a_r, 0.0)
+        self.caravan = pymunk.Body(spec.caravan_mass, spec.caravan_moment)
+        self.caravan.center_of_gravity = (-spec.caravan_cog, 0.0)
+        self.space.add(self.car, self.caravan)
+        self.joint: pymunk.PivotJoint | None = None
+        self.max_speed = top = 10.0 * abs(spec.speed) + 1.0  # [m/s] health bound
+        self._max_speed2 = top * top
+        self._max_car_turn, self._max_van_turn = top / spec.wheelbase, top / length  # [rad/s]
+        self.fast = _lib is not None
+        self.phi = 0.0  # [rad]
+        self.time = 0.0  # [s]
+        self.diverged = False
+        self.divergence = ""  # why, once diverged
+        self.van_impulse = 0.0  # [N·s] caravan axle, last substep
+        self.skids = [False, False, False]  # (front, rear, caravan) saturated in any substep of the step
+        self.reset(0.0, 0.0)
+
+    def reset(self, phi: float, psi: float, x: float = 0.0, y: float = 0.0, heading: float = 0.0) -> None:
+        """Place the rig (rear axle A at (x, y), heading, steering φ, Ψ [rad]), rolling as the no-slip rig."""
+        s = self.spec
+        if self.joint is not None:
+            self.space.remove(self.joint)
+        self.phi = phi = s.clamp_steering(phi)
+        car, van = self.car, self.caravan
+        car.angle, car.position = heading, (x, y)
+        van.angle = heading + psi
+        van.position = (x - s.hitch_offset * math.cos(heading), y - s.hitch_offset * math.sin(heading))
+        for body, (vx, vy, w) in zip((car, van), self._rolling(phi, psi, heading), strict=True):
+            body.velocity, body.angular_velocity = (vx, vy), w
+        self.joint = pymunk.PivotJoint(car, van, (-s.hitch_offset, 0.0), (0.0, 0.0))
+        self.space.add(self.joint)
+        self.space.step(0.0)  # pymunk's pending checks before the cffi loop
+        self.bike.reset()
+        self.time, self.diverged, self.divergence, self.van_impulse = 0.0, False, "", 0.0
+        self._gap_x = self._gap_y = 0.0
+        self._van_slip = (0.0, 0.0)  # caravan axle (v_long, v_lat) [m/s] after the last substep
+        self.skids = [False, False, False]
+
+    def _rolling(self, phi: float, psi: float, heading: float) -> list[tuple[float, float, float]]:
+        """Centre-of-mass velocities and yaw rates (car, caravan) of the no-slip rig at speed q."""
+        s, a_r = self.spec, self.tyre.car_cog
+        q = s.speed
+        c, sn = math.cos(heading), math.sin(heading)
+        u, w_car = q * math.cos(phi), q * math.sin(phi) / s.wheelbase  # (A2.0.2), (A2.1.1)
+        car = (u * c - w_car * a_r * sn, u * sn + w_car * a_r * c, w_car)
+        bx, by = u * c + w_car * s.hitch_offset * sn, u * sn - w_car * s.hitch_offset * c  # ball B
+        van_angle = heading + psi
+        nx, ny = -math.sin(van_angle), math.cos(van_angle)
+        w_van = (bx * nx + by * ny) / s.caravan_length  # the axle C does not slip
+        d = s.caravan_cog
+        return [car, (bx - d * w_van * nx, by - d * w_van * ny, w_van)]
+
+    def step(self, phi: float) -> None:
+        """Set steering φ [rad] (clamped) and drive one decision step Δt; a diverged rig stays put."""
+        self.phi = phi = self.spec.clamp_steering(phi)
+        self.skids = [False, False, False]
+        if not self.diverged:
+            rate = -CLOSE / self.spec.dt
+            self._close_x, self._close_y = self._gap_x * rate, self._gap_y * rate
+            reason = self._substeps_fast(phi) if self.fast else self._substeps_public(phi)
+            reason = reason or self._check_end()
+            if reason:
+                self.diverged, self.divergence = True, reason
+        self.time += self.spec.dt
+
+    def _substep(self, car: tuple[float, float, float, float], van: tuple[float, float, float, float],
+                 phi: float, speed: float) -> tuple[float, float, float, float, float, float] | None:
+        """This substep's velocities (car vx, vy, ω, caravan vx, vy, ω) from each body's (vx, vy, ω, angle).
+
+        1. predict the car under its drive and tyres alone (:meth:`Bicycle.solve`);
+        2. the joint impulse P at the ball that gives the caravan's ball the predicted car's
+           ball velocity (the caravan's free-body mobility at the ball), +P on the caravan,
+           −P on the car;
+        3. the car's drive and tyres again, now carrying −P (with rigid tyres this returns the
+           prediction, so both ends of the joint move alike and pymunk's joint has nothing left
+           to correct; with soft or sliding tyres pymunk's joint solve takes the rest);
+        4. the caravan axle's tyre (the axle being the ball's centre of percussion, it leaves
+           the ball's velocity alone).
+        All at the mid-substep pose. None if a velocity is not finite or over the health bounds.
+        """
+        vx, vy, w, theta = car
+        ux, uy, wv, psi = van
+        bike, h = self.bike, self._h
+        bike.prepare(vx, vy, w, theta, phi)
+        px, py, pw = bike.apply(vx, vy, w, speed, commit=False)
+        jx, jy, lever_n = self._joint(px, py, pw, theta + 0.5 * w * h, ux, uy, wv, psi + 0.5 * wv * h)
+        im_c, im_v = self._inv_car_mass, self._inv_van_mass
+        cx, cy, cw = bike.apply(vx - jx * im_c, vy - jy * im_c, w + lever_n * self._car_ball_arm_i, speed)
+        ux, uy, wv = ux + jx * im_v, uy + jy * im_v, wv + self._joint_turn
+        ux, uy, wv = self._van_axle(ux, uy, wv, psi + 0.5 * wv * h)
+        sat = bike.saturated
+        self.skids[0] = self.skids[0] or sat[0]
+        self.skids[1] = self.skids[1] or sat[1]
+        top = self._max_speed2
+        if not (cx * cx + cy * cy <= top and ux * ux + uy * uy <= top and abs(cw) <= self._max_car_turn
+                and abs(wv) <= self._max_van_turn):
+            return None
+        return cx, cy, cw, ux, uy, wv
+
+    def _joint(self, vx: float, vy: float, w: float, theta: float, ux: float, uy: float, wv: float,
+               psi: float) -> tuple[float, float, float]:
+        """Joint impulse P = (Px, Py) [N·s] on the caravan matching its ball to the car's, and P·n(θ) [N·s].
+
+        Mean ball velocities at the mid-substep pose: car v_G − ω·(b + a_r)·n(θ), caravan
+        v_G + ω_c·d·n(ψ); the caravan's target is the car's plus ``_close``, the velocity that
+        closes half the joint's gap within the decision step (pymunk's own drift correction
+        acts on velocities this matching overwrites, so the gap is closed here).
+        P = −W⁻¹·(v_van − v_car − close) with the caravan's mobility at the ball
+        W = 1/m + (d²/I)·n(ψ)n(ψ)ᵀ: along e(ψ) the mass m, along n(ψ) the effective mass
+        1/(1/m + d²/I). Sets the caravan's yaw change d·P_n/I in ``_joint_turn``.
+        """
+        back = self._ball_from_car_cog
+        cn_x, cn_y = -math.sin(theta), math.cos(theta)
+        bx, by = vx - w * back * cn_x + self._close_x, vy - w * back * cn_y + self._close_y
+        d = self.spec.caravan_cog
+        en_x, en_y = math.cos(psi), math.sin(psi)  # caravan e; its n is (−en_y, en_x)
+        dx, dy = ux - wv * d * en_y - bx, uy + wv * d * en_x - by
+        p_e = -self.spec.caravan_mass * (dx * en_x + dy * en_y)
+        p_n = -self._ball_eff_mass * (-dx * en_y + dy * en_x)
+        jx, jy = p_e * en_x - p_n * en_y, p_e * en_y + p_n * en_x
+        self._joint_turn = d * p_n / self.spec.caravan_moment
+        return jx, jy, jx * cn_x + jy * cn_y
+
+    def _van_axle(self, vx: float, vy: float, w: float, mid: float) -> tuple[float, float, float]:
+        """Caravan velocity and yaw rate after its axle's tyre impulse, along the axle normal at ``mid``."""
+        nx, ny = -math.sin(mid), math.cos(mid)
+        arm = self._arm  # the axle's lever about the centre of mass is −arm
+        j = lateral_impulse(vx * nx + vy * ny - w * arm, vx * ny - vy * nx, self.tyre.caravan_stiffness,
+                            self._axle_eff_mass, self._van_mu_n, self._h)
+        self.van_impulse = j
+        self._van_slip = (vx * ny - vy * nx, vx * nx + vy * ny - w * arm + j / self._axle_eff_mass)
+        if abs(j) >= self._van_mu_n * self._h * (1.0 - 1e-9):
+            self.skids[2] = True
+        im = self._inv_van_mass
+        return vx + j * nx * im, vy + j * ny * im, w - j * arm * self._inv_van_moment
+
+    def _substeps_public(self, phi: float) -> str:
+        """The substep loop on pymunk's public API (the reference for :meth:`_substeps_fast`)."""
+        car, van, space, h = self.car, self.caravan, self.space, self._h
+        speed = self.spec.speed * math.cos(phi)
+        for _ in range(self.substeps):
+            new = self._substep((*car.velocity, car.angular_velocity, car.angle),
+                                (*van.velocity, van.angular_velocity, van.angle), phi, speed)
+            if new is None:
+                return self._why((*car.velocity, car.angular_velocity), (*van.velocity, van.angular_velocity))
+            car.velocity, car.angular_velocity = (new[0], new[1]), new[2]
+            van.velocity, van.angular_velocity = (new[3], new[4]), new[5]
+            space.step(h)
+        return ""
+
+    # -- private: the same loop through pymunk's cffi lib ------------------------------------------
+    def _substeps_fast(self, phi: float) -> str:
+        """:meth:`_substeps_public` calling Chipmunk's C functions directly (bit-identical)."""
+        lib, h = _lib, self._h
+        cp_car, cp_van, cp_space = self.car._body, self.caravan._body, self.space._space
+        get_v, set_v = lib.cpBodyGetVelocity, lib.cpBodySetVelocity
+        get_w, set_w = lib.cpBodyGetAngularVelocity, lib.cpBodySetAngularVelocity
+        get_a, step, substep = lib.cpBodyGetAngle, lib.cpSpaceStep, self._substep
+        speed = self.spec.speed * math.cos(phi)
+        for _ in range(self.substeps):
+            a, b = get_v(cp_car), get_v(cp_van)
+            new = substep((a.x, a.y, get_w(cp_car), get_a(cp_car)), (b.x, b.y, get_w(cp_van), get_a(cp_van)),
+                          phi, speed)
+            if new is None:
+                return self._why((a.x, a.y, get_w(cp_car)), (b.x, b.y, get_w(cp_van)))
+            set_v(cp_car, (new[0], new[1]))
+            set_w(cp_car, new[2])
+            set_v(cp_van, (new[3], new[4]))
+            set_w(cp_van, new[5])
+            step(cp_space, h)
+        return ""
+
+    def _poses_public(self) -> tuple[float, float, float, float, float, float]:
+        """(x, y, θ) of the car's rear axle and (x, y, ψ) of the caravan's ball (public API)."""
+        (x, y), (bx, by) = self.car.position, self.caravan.position
+        return x, y, self.car.angle, bx, by, self.caravan.angle
+
+    def _poses_fast(self) -> tuple[float, float, float, float, float, float]:
+        """:meth:`_poses_public` through cffi."""
+        car, van = self.car._body, self.caravan._body
+        a, b = _lib.cpBodyGetPosition(car), _lib.cpBodyGetPosition(van)
+        return a.x, a.y, _lib.cpBodyGetAngle(car), b.x, b.y, _lib.cpBodyGetAngle(van)
+
+    # -- health ----------------------------------------------------------------------------------
+    def _why(self, car: tuple[float, float, float], van: tuple[float, float, float]) -> str:
+        """The health verdict of a substep that failed the inline check (velocities read before it)."""
+        s = self.spec
+        reason = health((*car, *van), (math.hypot(car[0], car[1]), math.hypot(van[0], van[1]),
+                                       car[2] * s.wheelbase, van[2] * s.caravan_length), self.max_speed)
+        return reason or "velocity update not finite or over the bounds"
+
+    def joint_gap(self) -> float:
+        """Distance [m] between the tow ball on the car and on the caravan (0 for a held joint)."""
+        ball = self.car.local_to_world((-self.spec.hitch_offset, 0.0))
+        return math.dist(ball, self.caravan.position)
+
+    def _check_end(self) -> str:
+        """Health at the end of a decision step (finite poses, a held joint); keeps the joint's gap."""
+        x, y, angle, bx, by, van_angle = self._poses_fast() if self.fast else self._poses_public()
+        self._gap_x, self._gap_y = gx, gy = _gap(x, y, angle, bx, by, self.spec.hitch_offset)
+        gap = math.hypot(gx, gy)
+        if gap <= MAX_GAP and math.isfinite(van_angle):  # also False for NaN
+            return ""
+        return health((x, y, bx, by, angle, van_angle), (), self.max_speed, gap, MAX_GAP)
+
+    # -- readings ----------------------------------------------------------------------------------
+    @property
+    def psi(self) -> float:
+        """Ψ: caravan heading minus car heading [rad], in [−π, π)."""
+        return wrap(self.caravan.angle - self.car.angle)
+
+    def poses(self) -> tuple[Pose, Pose]:
+        """Car pose at the rear axle A, caravan pose at the tow ball B."""
+        a, b = self.car.position, self.caravan.position
+        return Pose(a.x, a.y, self.car.angle), Pose(b.x, b.y, self.caravan.angle)
+
+    def slip(self) -> float:
+        """Sideways velocity of the caravan axle [m/s] (as :meth:`CaravanRig.slip`)."""
+        van = self.caravan
+        vx, vy = van.velocity
+        return vx * -math.sin(van.angle) + vy * math.cos(van.angle) - van.angular_velocity * self._arm
+
+    def axle_velocities(self) -> dict[str, tuple[float, float]]:
+        """(v_long, v_lat) [m/s] of each axle in its wheel frame, after the last substep's tyre impulses.
+
+        Keys "front", "rear", "caravan"; frames at the mid-substep pose the tyres act in
+        (:meth:`Bicycle.slip_velocities`).
+        """
+        u_r, w_r, u_f, w_f = self.bike.slip_velocities()
+        return {"front": (u_f, w_f), "rear": (u_r, w_r), "caravan": self._van_slip}
+
+    def slip_angles(self) -> dict[str, float]:
+        """Slip angle α [rad] of each axle in the last substep (:func:`~sim.dynamics.tyre.slip_angle`)."""
+        return {k: slip_angle(w, u) for k, (u, w) in self.axle_velocities().items()}
+
+    def saturated(self) -> dict[str, bool]:
+        """Whether each axle's tyre reached μ·N in some substep of the last decision step (skid marks)."""
+        return dict(zip(("front", "rear", "caravan"), self.skids, strict=True))
+
+    def velocities(self) -> dict[str, tuple[float, float]]:
+        """World velocity [m/s] of the car's rear axle A and of the caravan's axle C."""
+        car, van = self.car, self.caravan
+        axle = van.local_to_world((-self.spec.caravan_length, 0.0))
+        return {"car": tuple(car.velocity_at_local_point((0.0, 0.0))),
+                "caravan": tuple(van.velocity_at_world_point(axle))}
+
+    def readings(self) -> dict[str, float]:
+        """Film readings as plain floats (for ``Snapshot.extra``).
+
+        Keys: ``alpha_front``, ``alpha_rear``, ``alpha_caravan`` [rad]; ``skid_front``,
+        ``skid_rear``, ``skid_caravan`` (1.0 if the tyre saturated during the last step);
+        ``vx_car``, ``vy_car`` (rear axle A), ``vx_caravan``, ``vy_caravan`` (axle C) [m/s];
+        ``diverged`` (1.0 once the physics diverged).
+        """
+        out = {f"alpha_{k}": v for k, v in self.slip_angles().items()}
+        out.update({f"skid_{k}": float(v) for k, v in self.saturated().items()})
+        for k, (vx, vy) in self.velocities().items():
+            out[f"vx_{k}"], out[f"vy_{k}"] = vx, vy
+        out["diverged"] = float(self.diverged)
+        return out

@@ -1,0 +1,179 @@
+"""The tyre caravan rig: its no-slip limit against (A2.5.1), grip effects, health, determinism."""
+
+import math
+from dataclasses import replace
+
+import pytest
+
+from sim.caravan.kinematic import exact_psi, integrate_psi
+from sim.caravan.rig import CaravanRig, wrap
+from sim.caravan.spec import RigSpec, load_rig
+from sim.caravan.tyre_physics import TyreCaravanRig
+from sim.dynamics.tyre import TyreSettings
+
+BIG = 1e9
+
+
+@pytest.fixture(scope="module")
+def spec() -> RigSpec:
+    return load_rig("scenarios/rigs/thesis_caravan.toml")
+
+
+def high_grip(**overrides) -> TyreSettings:
+    return TyreSettings(mu=1e6, car_front_stiffness=BIG, car_rear_stiffness=BIG, caravan_stiffness=BIG,
+                        car_drive_force=BIG, **overrides)
+
+
+def worst_error(rig, spec: RigSpec, phi_deg: float, steps: int = 150) -> float:
+    """Largest |Ψ_rig − Ψ_ODE| [°] over ``steps`` reversing steps at constant steering from Ψ = 2°."""
+    phi, psi0 = math.radians(phi_deg), math.radians(2.0)
+    rig.reset(phi, psi0)
+    ref, worst = psi0, 0.0
+    for _ in range(steps):
+        rig.step(phi)
+        ref = integrate_psi(spec, ref, phi, spec.dt, h=2e-3)
+        worst = max(worst, abs(math.degrees(wrap(rig.psi - ref))))
+    return worst
+
+
+@pytest.mark.parametrize("phi_deg", [-15, -5, 0, 5, 15])
+def test_tyre_caravan__high_grip_follows_a2_5_1(spec, phi_deg):
+    # acceptance: within 0.5° over 150 reversing steps; measured 0.015° worst at 2 substeps (0.004° at 4)
+    rig = TyreCaravanRig(spec, high_grip())
+    assert spec.speed < 0
+    assert worst_error(rig, spec, phi_deg) < 0.05
+    assert not rig.diverged and rig.joint_gap() < 1e-4
+
+
+def test_tyre_caravan__error_shrinks_with_substeps(spec):
+    coarse = worst_error(TyreCaravanRig(spec, high_grip(rig_substeps=2)), spec, 0, steps=100)
+    fine = worst_error(TyreCaravanRig(spec, high_grip(rig_substeps=8)), spec, 0, steps=100)
+    assert fine < coarse / 4  # second order
+
+
+def test_tyre_caravan__realistic_grip_at_thesis_speed_changes_little(spec):
+    # a steady 8° turn at 1 m/s asks ≈ 0.05 m/s² of the car: dry asphalt's tyres slip by hundredths
+    # of a degree (α = F/C, no saturation), and Ψ (unstable when reversing) departs from (A2.5.1) by
+    # under 1 % of itself (0.44° at Ψ = 56° after 6 s)
+    rig = TyreCaravanRig(spec, TyreSettings())
+    phi = math.radians(8)
+    rig.reset(phi, 0.0)
+    for k in range(1, 61):
+        rig.step(phi)
+        exact = exact_psi(spec, 0.0, phi, k * spec.dt)
+        assert abs(wrap(rig.psi - exact)) < 0.01 * abs(exact) + math.radians(0.01)
+        assert not any(rig.saturated().values())
+        assert max(abs(a) for a in rig.slip_angles().values()) < math.radians(0.2)
+
+
+def test_tyre_caravan__straight_back_worked_answer(spec):
+    rig = TyreCaravanRig(spec, TyreSettings())
+    rig.reset(0.0, 0.0)
+    for _ in range(20):  # straight back at 1 m/s for 2 s is 2 m
+        rig.step(0.0)
+    car, van = rig.poses()
+    assert car.x == pytest.approx(-2.0, abs=1e-6) and abs(car.y) < 1e-9
+    assert van.x == pytest.approx(-2.0 - spec.hitch_offset, abs=1e-6)
+    assert abs(rig.slip()) < 1e-9
+    vx, vy = rig.velocities()["car"]
+    assert vx == pytest.approx(-1.0, abs=1e-9)  # the drive holds q
+
+
+def test_tyre_caravan__ice_at_4_m_s_slides(spec):
+    fast = replace(spec, speed=-4.0)
+    dry, ice = TyreCaravanRig(fast, TyreSettings()), TyreCaravanRig(fast, TyreSettings.on("ice"))
+    phi = math.radians(15)  # full lock asks q²·sin φ/L ≈ 1.5 m/s² > μg on ice (0.98)
+    slid = False
+    for rig in (dry, ice):
+        rig.reset(phi, 0.0)
+        for _ in range(10):
+            rig.step(phi)
+            slid = slid or (rig is ice and rig.saturated()["front"])
+    assert slid
+    assert not any(dry.saturated().values())
+    assert abs(ice.car.angle) < abs(dry.car.angle)  # the car ploughs: it turns less than asked
+    assert abs(ice.slip_angles()["front"]) > math.radians(1)
+
+
+def test_tyre_caravan__same_interface_as_physics_rig(spec):
+    tyre, physics = TyreCaravanRig(spec, high_grip()), CaravanRig(spec)
+    for rig in (tyre, physics):
+        rig.reset(math.radians(40), 0.0)
+        assert math.degrees(rig.phi) == pytest.approx(spec.lock)
+        rig.step(math.radians(3))
+    assert tyre.time == physics.time and tyre.psi == pytest.approx(physics.psi, abs=2e-4)
+    assert tyre.poses()[0].x == pytest.approx(physics.poses()[0].x, abs=1e-5)  # the car (physics' caravan
+    # starts at rest and its joint stretches 1.5 cm in the first step; the tyre rig starts it rolling)
+    dry = TyreCaravanRig(spec, TyreSettings())
+    dry.reset(0.05, 0.02)
+    dry.step(0.05)
+    readings = dry.readings()
+    assert set(readings) >= {"alpha_front", "alpha_rear", "alpha_caravan", "skid_front", "skid_rear",
+                             "skid_caravan", "vx_car", "vy_car", "vx_caravan", "vy_caravan", "diverged"}
+    assert all(math.isfinite(v) for v in readings.values())
+
+
+def run(spec: RigSpec, fast: bool, tyre: TyreSettings) -> list:
+    rig = TyreCaravanRig(spec, tyre)
+    rig.fast = fast and rig.fast
+    out = []
+    for episode in range(2):
+        rig.reset(math.radians(3), math.radians(2 + episode))
+        for k in range(40):
+            rig.step(math.radians(12 * math.sin(k / 4)))
+            out.append((rig.psi, *rig.poses(), rig.slip(), *rig.readings().values()))
+    return out
+
+
+def test_tyre_caravan__replays_bit_for_bit_and_fast_path_equals_public_api(spec):
+    for tyre in (TyreSettings(), TyreSettings(mu=0.1), high_grip()):
+        fast = run(spec, True, tyre)
+        assert fast == run(spec, True, tyre)
+        assert fast == run(spec, False, tyre)
+
+
+def test_tyre_caravan__reset_forgets_history(spec):
+    fresh = TyreCaravanRig(spec, TyreSettings(mu=0.2))
+    fresh.reset(0.1, 0.05)
+    fresh.step(0.1)
+    used = TyreCaravanRig(spec, TyreSettings(mu=0.2))
+    used.reset(-0.2, 0.1)
+    for _ in range(20):
+        used.step(-0.2)
+    used.reset(0.1, 0.05)
+    used.step(0.1)
+    assert used.psi == fresh.psi and used.poses() == fresh.poses()
+
+
+@pytest.mark.parametrize("fast", [True, False])
+@pytest.mark.parametrize("bad", [math.nan, 1e6])
+def test_tyre_caravan__divergence_is_detected_not_raised(spec, fast, bad):
+    rig = TyreCaravanRig(spec, TyreSettings())
+    rig.fast = fast and rig.fast
+    rig.reset(0.0, 0.0)
+    rig.step(0.0)
+    before = rig.poses()
+    rig.caravan.velocity = (bad, 0.0)  # a blown-up solver
+    rig.step(0.0)
+    assert rig.diverged and rig.divergence
+    assert rig.poses() == before  # the bad velocity never reached pymunk
+    rig.step(0.0)  # further steps are ignored, never raise
+    assert rig.poses() == before and math.isfinite(rig.psi)
+    assert rig.readings()["diverged"] == 1.0
+    rig.reset(0.0, 0.0)
+    assert not rig.diverged
+
+
+def test_tyre_caravan__joint_drifting_apart_is_divergence(spec):
+    rig = TyreCaravanRig(spec, TyreSettings())
+    rig.reset(0.0, 0.0)
+    rig.caravan.position = (rig.caravan.position.x - 0.2, rig.caravan.position.y)
+    rig.step(0.0)
+    assert rig.diverged and "joint" in rig.divergence
+
+
+def test_tyre_caravan__bad_values_raise(spec):
+    with pytest.raises(ValueError, match="car_cog"):
+        TyreCaravanRig(spec, TyreSettings(car_cog=3.0))
+    with pytest.raises(ValueError, match="mu"):
+        TyreCaravanRig(spec, TyreSettings(mu=-1.0))

@@ -14,9 +14,14 @@
   sliding once μ·N is reached.
 - Normal loads are static (:func:`~sim.dynamics.tyre.towing_loads`): the tongue load of the
   caravan moves weight from the car's front to its rear axle.
-- Order in a substep: tyre and drive impulses on the velocities pymunk left, then
-  ``space.step`` (positions move with the corrected velocities, then the joint is solved).
-  With μ and C very large this is the no-slip rig: Ψ follows (A2.5.1).
+- Order in a substep (:meth:`TyreCaravanRig._substep`), on the velocities pymunk left: the
+  car's drive and tyre impulses, a joint impulse that gives the caravan's tow ball the car's
+  ball velocity (repeated while soft or sliding tyres let the car yield to it), the caravan
+  axle's tyre impulse, then ``space.step``: positions move with these velocities and
+  pymunk's joint solve (one iteration) has next to nothing left. A residual gap of the joint
+  is closed by half per decision step (pymunk's own drift correction would be overwritten).
+  With μ and C very large this is the no-slip rig: Ψ within 0.015° of (A2.5.1) over 150
+  reversing steps at the default 2 substeps (0.004° at 4); the physics rig: 0.037° at 4.
 - Physics health: every substep's new velocities are checked before pymunk sees them (finite,
   speeds under 10·|q| + 1 m/s, ω·length likewise), and every decision step's end (finite
   poses, the joint's anchors under 5 cm apart). A diverged rig keeps the last healthy state
@@ -24,8 +29,9 @@
   :attr:`TyreCaravanRig.divergence`, and ignores further steps.
 
 The substep loop reads and writes the bodies through pymunk's cffi ``lib`` when available
-(:meth:`TyreCaravanRig._substeps_fast`); :meth:`TyreCaravanRig._substeps_public` is the same
-loop on the public API, and a test checks the two agree bit for bit.
+(:meth:`TyreCaravanRig._substeps_fast`, which also keeps the angles itself, a + ω·h as
+Chipmunk turns them); :meth:`TyreCaravanRig._substeps_public` is the same loop on the public
+API, and a test checks the two agree bit for bit.
 """
 
 from __future__ import annotations
@@ -41,11 +47,18 @@ from sim.snapshot import Pose
 
 try:  # pymunk's own cffi binding: less overhead per call than the Body properties
     from pymunk._chipmunk_cffi import lib as _lib
+    _CALLS = (_lib.cpBodyGetVelocity, _lib.cpBodySetVelocity, _lib.cpBodyGetAngularVelocity,
+              _lib.cpBodySetAngularVelocity, _lib.cpBodyGetAngle, _lib.cpSpaceStep)
 except ImportError:  # pragma: no cover - another pymunk layout: use the public API
     _lib = None
 
 MAX_GAP = 0.05  # [m] joint anchors further apart than this: the physics diverged
+NO_SKID = (False, False)
+ROUNDS = 4  # joint-matching rounds per substep, at most
+ITERATIONS = 1  # pymunk's solver iterations: one joint, whose 2 × 2 solve is exact in one
+MATCHED = 1e-4  # [m²/s²] (1 cm/s)²: the balls' velocities agree (gaps < 1 mm at 1 m/s, 6 mm on ice at 4 m/s)
 CLOSE = 0.5  # share of the joint's gap closed within a decision step
+_Velocities = tuple[float, float, float, float, float, float]  # car vx, vy, ω; caravan vx, vy, ω
 
 
 def _gap(x: float, y: float, angle: float, bx: float, by: float, hitch: float) -> tuple[float, float]:
@@ -91,18 +104,25 @@ class TyreCaravanRig:
                             rear_stiffness=tyre.car_rear_stiffness, front_load=n_f, rear_load=n_r,
                             mu=tyre.mu, drive_force=tyre.car_drive_force)
         self._arm = arm = length - spec.caravan_cog  # caravan: centre of mass → axle [m]
-        self._van_mu_n = tyre.mu * n_c
+        self._van_mu_n, self._van_stiffness = tyre.mu * n_c, tyre.caravan_stiffness
         self._inv_car_mass, self._inv_van_mass = 1.0 / spec.car_mass, 1.0 / spec.caravan_mass
         self._inv_van_moment = 1.0 / spec.caravan_moment
         self._axle_eff_mass = effective_mass(spec.caravan_mass, spec.caravan_moment, arm)
+        self._van_limit = self._van_mu_n * h * (1.0 - 1e-9)  # [N·s] the axle's impulse at μ·N (skids)
         self._ball_eff_mass = effective_mass(spec.caravan_mass, spec.caravan_moment, spec.caravan_cog)
         self._ball_from_car_cog = spec.hitch_offset + a_r  # [m] car centre of mass → tow ball
         self._car_ball_arm_i = self._ball_from_car_cog / tyre.car_moment
-        self._joint_turn = 0.0
+        self._joint_constants = (self._ball_from_car_cog, spec.caravan_cog, spec.caravan_mass,
+                                 self._ball_eff_mass)
+        self._back = self._ball_from_car_cog
+        self._car_ball_rot = self._ball_from_car_cog ** 2 / tyre.car_moment  # [1/kg]
+        self._van_ball_rot = spec.caravan_cog ** 2 / spec.caravan_moment  # [1/kg]
         self._close_x = self._close_y = 0.0  # [m/s] ball velocity closing the joint's gap
         self._gap_x = self._gap_y = 0.0  # [m] the joint's gap at the end of the last step
+        self._close_rate = -CLOSE / spec.dt  # [1/s]
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
+        self.space.iterations = ITERATIONS
         self.car = pymunk.Body(spec.car_mass, tyre.car_moment)
         self.car.center_of_gravity = (a_r, 0.0)
         self.caravan = pymunk.Body(spec.caravan_mass, spec.caravan_moment)
@@ -161,7 +181,7 @@ class TyreCaravanRig:
         self.phi = phi = self.spec.clamp_steering(phi)
         self.skids = [False, False, False]
         if not self.diverged:
-            rate = -CLOSE / self.spec.dt
+            rate = self._close_rate
             self._close_x, self._close_y = self._gap_x * rate, self._gap_y * rate
             reason = self._substeps_fast(phi) if self.fast else self._substeps_public(phi)
             reason = reason or self._check_end()
@@ -169,73 +189,108 @@ class TyreCaravanRig:
                 self.diverged, self.divergence = True, reason
         self.time += self.spec.dt
 
-    def _substep(self, car: tuple[float, float, float, float], van: tuple[float, float, float, float],
-                 phi: float, speed: float) -> tuple[float, float, float, float, float, float] | None:
-        """This substep's velocities (car vx, vy, ω, caravan vx, vy, ω) from each body's (vx, vy, ω, angle).
+    def _substep(self, vx: float, vy: float, w: float, theta: float, ux: float, uy: float, wv: float,
+                 psi: float, phi: float, speed: float, first: bool) -> _Velocities | None:
+        """This substep's velocities (car vx, vy, ω, caravan vx, vy, ω) from each body's vx, vy, ω, angle.
 
-        1. predict the car under its drive and tyres alone (:meth:`Bicycle.solve`);
+        ``first``: the decision step's first substep, where the car's coupling and tyre
+        compliance are made (:meth:`Bicycle.prepare`); the later substeps keep them.
+
+        1. predict the car under its drive and tyres alone (:meth:`Bicycle.rigid`, the kinematic
+           bicycle, while no tyre saturated in the last substep: what :meth:`Bicycle.apply` gives
+           for gripping tyres up to their slip angles; else ``apply`` itself);
         2. the joint impulse P at the ball that gives the caravan's ball the predicted car's
-           ball velocity (the caravan's free-body mobility at the ball), +P on the caravan,
-           −P on the car;
-        3. the car's drive and tyres again, now carrying −P (with rigid tyres this returns the
-           prediction, so both ends of the joint move alike and pymunk's joint has nothing left
-           to correct; with soft or sliding tyres pymunk's joint solve takes the rest);
+           ball velocity (:meth:`_joint`), +P on the caravan, −P on the car;
+        3. the car's drive and tyres again, now carrying −P: rigid tyres return the
+           prediction, both ends of the joint move alike and pymunk's joint has nothing left
+           to correct; soft or saturated tyres let the car yield to P, and steps 2–3 repeat
+           (at most ``ROUNDS`` in all) until the car's ball stays within 1 cm/s of the
+           caravan's, the later rounds counting the free car's mobility at the ball with the
+           caravan's (the car yields somewhere between not at all and freely, so this
+           under-relaxes and converges, by a factor ≤ W_car/(W_car + W_van) ≈ 0.45 a round);
         4. the caravan axle's tyre (the axle being the ball's centre of percussion, it leaves
            the ball's velocity alone).
         All at the mid-substep pose. None if a velocity is not finite or over the health bounds.
         """
-        vx, vy, w, theta = car
-        ux, uy, wv, psi = van
         bike, h = self.bike, self._h
-        bike.prepare(vx, vy, w, theta, phi)
-        px, py, pw = bike.apply(vx, vy, w, speed, commit=False)
-        jx, jy, lever_n = self._joint(px, py, pw, theta + 0.5 * w * h, ux, uy, wv, psi + 0.5 * wv * h)
-        im_c, im_v = self._inv_car_mass, self._inv_van_mass
-        cx, cy, cw = bike.apply(vx - jx * im_c, vy - jy * im_c, w + lever_n * self._car_ball_arm_i, speed)
-        ux, uy, wv = ux + jx * im_v, uy + jy * im_v, wv + self._joint_turn
+        bike.prepare(vx, vy, w, theta, phi, refresh=first)
+        if bike.saturated == NO_SKID:  # gripping: the kinematic bicycle predicts the car
+            cx, cy, cw = bike.rigid(speed)
+        else:
+            cx, cy, cw = bike.apply(vx, vy, w, speed, commit=False)
+        mid_c, mid_v = theta + 0.5 * w * h, psi + 0.5 * wv * h
+        frames = (-math.sin(mid_c), math.cos(mid_c), math.cos(mid_v), math.sin(mid_v))  # n(θ), e(ψ)
+        im_c, im_v, arm_c, back = self._inv_car_mass, self._inv_van_mass, self._car_ball_arm_i, self._back
+        px = py = pn = 0.0  # the joint impulse so far, and its part along the car's n
+        for rounds in range(ROUNDS):
+            jx, jy, lever_n, turn = self._joint(cx, cy, cw, ux, uy, wv, frames, rounds > 0)
+            ux, uy, wv = ux + jx * im_v, uy + jy * im_v, wv + turn
+            px, py, pn = px + jx, py + jy, pn + lever_n
+            ex, ey, ew = bike.apply(vx - px * im_c, vy - py * im_c, w + pn * arm_c, speed)
+            spin = (ew - cw) * back
+            # how far the car's ball moved since it was matched: v_G − ω·(b + a_r)·n(θ)
+            moved_x, moved_y = ex - cx - spin * frames[0], ey - cy - spin * frames[1]
+            cx, cy, cw = ex, ey, ew
+            if moved_x * moved_x + moved_y * moved_y < MATCHED:
+                break
         ux, uy, wv = self._van_axle(ux, uy, wv, psi + 0.5 * wv * h)
-        sat = bike.saturated
-        self.skids[0] = self.skids[0] or sat[0]
-        self.skids[1] = self.skids[1] or sat[1]
+        if bike.saturated != NO_SKID:
+            skids = self.skids
+            skids[0], skids[1] = skids[0] or bike.saturated[0], skids[1] or bike.saturated[1]
         top = self._max_speed2
         if not (cx * cx + cy * cy <= top and ux * ux + uy * uy <= top and abs(cw) <= self._max_car_turn
                 and abs(wv) <= self._max_van_turn):
             return None
         return cx, cy, cw, ux, uy, wv
 
-    def _joint(self, vx: float, vy: float, w: float, theta: float, ux: float, uy: float, wv: float,
-               psi: float) -> tuple[float, float, float]:
-        """Joint impulse P = (Px, Py) [N·s] on the caravan matching its ball to the car's, and P·n(θ) [N·s].
+    def _joint(self, vx: float, vy: float, w: float, ux: float, uy: float, wv: float,
+               frames: tuple[float, float, float, float], both: bool) -> tuple[float, float, float, float]:
+        """Joint impulse P [N·s] on the caravan matching its ball to the car's; P·n(θ) [N·s], Δω_c [rad/s].
 
-        Mean ball velocities at the mid-substep pose: car v_G − ω·(b + a_r)·n(θ), caravan
+        Velocities (vx, vy, ω) of the car, (ux, uy, ωc) of the caravan; ``frames`` = (n(θ), e(ψ))
+        at the mid-substep pose. Mean ball velocities: car v_G − ω·(b + a_r)·n(θ), caravan
         v_G + ω_c·d·n(ψ); the caravan's target is the car's plus ``_close``, the velocity that
         closes half the joint's gap within the decision step (pymunk's own drift correction
         acts on velocities this matching overwrites, so the gap is closed here).
-        P = −W⁻¹·(v_van − v_car − close) with the caravan's mobility at the ball
-        W = 1/m + (d²/I)·n(ψ)n(ψ)ᵀ: along e(ψ) the mass m, along n(ψ) the effective mass
-        1/(1/m + d²/I). Sets the caravan's yaw change d·P_n/I in ``_joint_turn``.
+        P = −W⁻¹·(v_van − v_car − close), W the caravan's mobility at the ball,
+        1/m + (d²/I)·n(ψ)n(ψ)ᵀ (along e(ψ) the mass m, along n(ψ) the effective mass
+        1/(1/m + d²/I)); ``both``: plus the free car's, 1/m_c + ((b + a_r)²/I_c)·n(θ)n(θ)ᵀ
+        (a car whose tyres saturated yields to the joint). Δω_c = d·(P·n(ψ))/I.
         """
-        back = self._ball_from_car_cog
-        cn_x, cn_y = -math.sin(theta), math.cos(theta)
+        back, d, m, m_ball = self._joint_constants
+        cn_x, cn_y, en_x, en_y = frames  # the car's n(θ), the caravan's e(ψ) (its n is (−en_y, en_x))
         bx, by = vx - w * back * cn_x + self._close_x, vy - w * back * cn_y + self._close_y
-        d = self.spec.caravan_cog
-        en_x, en_y = math.cos(psi), math.sin(psi)  # caravan e; its n is (−en_y, en_x)
         dx, dy = ux - wv * d * en_y - bx, uy + wv * d * en_x - by
-        p_e = -self.spec.caravan_mass * (dx * en_x + dy * en_y)
-        p_n = -self._ball_eff_mass * (-dx * en_y + dy * en_x)
-        jx, jy = p_e * en_x - p_n * en_y, p_e * en_y + p_n * en_x
-        self._joint_turn = d * p_n / self.spec.caravan_moment
-        return jx, jy, jx * cn_x + jy * cn_y
+        if both:
+            jx, jy = self._two_body(dx, dy, cn_x, cn_y, en_x, en_y)
+            p_n = -jx * en_y + jy * en_x
+        else:
+            p_e = -m * (dx * en_x + dy * en_y)
+            p_n = -m_ball * (-dx * en_y + dy * en_x)
+            jx, jy = p_e * en_x - p_n * en_y, p_e * en_y + p_n * en_x
+        return jx, jy, jx * cn_x + jy * cn_y, d * p_n * self._inv_van_moment
+
+    def _two_body(self, dx: float, dy: float, cn_x: float, cn_y: float, en_x: float,
+                  en_y: float) -> tuple[float, float]:
+        """P = −(W_van + W_car)⁻¹·(dx, dy) [N·s], both free bodies' 2 × 2 mobilities at the ball."""
+        iso = self._inv_car_mass + self._inv_van_mass
+        kc, kv = self._car_ball_rot, self._van_ball_rot  # (lever²/I) of each body at the ball
+        vn_x, vn_y = -en_y, en_x
+        a11 = iso + kc * cn_x * cn_x + kv * vn_x * vn_x
+        a12 = kc * cn_x * cn_y + kv * vn_x * vn_y
+        a22 = iso + kc * cn_y * cn_y + kv * vn_y * vn_y
+        det = a11 * a22 - a12 * a12
+        return -(a22 * dx - a12 * dy) / det, -(a11 * dy - a12 * dx) / det
 
     def _van_axle(self, vx: float, vy: float, w: float, mid: float) -> tuple[float, float, float]:
         """Caravan velocity and yaw rate after its axle's tyre impulse, along the axle normal at ``mid``."""
         nx, ny = -math.sin(mid), math.cos(mid)
-        arm = self._arm  # the axle's lever about the centre of mass is −arm
-        j = lateral_impulse(vx * nx + vy * ny - w * arm, vx * ny - vy * nx, self.tyre.caravan_stiffness,
-                            self._axle_eff_mass, self._van_mu_n, self._h)
+        arm, m_eff = self._arm, self._axle_eff_mass  # the axle's lever about the centre of mass is −arm
+        v_lat, v_long = vx * nx + vy * ny - w * arm, vx * ny - vy * nx
+        j = lateral_impulse(v_lat, v_long, self._van_stiffness, m_eff, self._van_mu_n, self._h)
         self.van_impulse = j
-        self._van_slip = (vx * ny - vy * nx, vx * nx + vy * ny - w * arm + j / self._axle_eff_mass)
-        if abs(j) >= self._van_mu_n * self._h * (1.0 - 1e-9):
+        self._van_slip = (v_long, v_lat + j / m_eff)
+        if abs(j) >= self._van_limit:
             self.skids[2] = True
         im = self._inv_van_mass
         return vx + j * nx * im, vy + j * ny * im, w - j * arm * self._inv_van_moment
@@ -244,9 +299,9 @@ class TyreCaravanRig:
         """The substep loop on pymunk's public API (the reference for :meth:`_substeps_fast`)."""
         car, van, space, h = self.car, self.caravan, self.space, self._h
         speed = self.spec.speed * math.cos(phi)
-        for _ in range(self.substeps):
-            new = self._substep((*car.velocity, car.angular_velocity, car.angle),
-                                (*van.velocity, van.angular_velocity, van.angle), phi, speed)
+        for i in range(self.substeps):
+            new = self._substep(*car.velocity, car.angular_velocity, car.angle, *van.velocity,
+                                van.angular_velocity, van.angle, phi, speed, i == 0)
             if new is None:
                 return self._why((*car.velocity, car.angular_velocity), (*van.velocity, van.angular_velocity))
             car.velocity, car.angular_velocity = (new[0], new[1]), new[2]
@@ -257,16 +312,14 @@ class TyreCaravanRig:
     # -- private: the same loop through pymunk's cffi lib ------------------------------------------
     def _substeps_fast(self, phi: float) -> str:
         """:meth:`_substeps_public` calling Chipmunk's C functions directly (bit-identical)."""
-        lib, h = _lib, self._h
+        h, substep = self._h, self._substep
         cp_car, cp_van, cp_space = self.car._body, self.caravan._body, self.space._space
-        get_v, set_v = lib.cpBodyGetVelocity, lib.cpBodySetVelocity
-        get_w, set_w = lib.cpBodyGetAngularVelocity, lib.cpBodySetAngularVelocity
-        get_a, step, substep = lib.cpBodyGetAngle, lib.cpSpaceStep, self._substep
+        get_v, set_v, get_w, set_w, get_a, step = _CALLS
         speed = self.spec.speed * math.cos(phi)
-        for _ in range(self.substeps):
+        theta, psi = get_a(cp_car), get_a(cp_van)
+        for i in range(self.substeps):
             a, b = get_v(cp_car), get_v(cp_van)
-            new = substep((a.x, a.y, get_w(cp_car), get_a(cp_car)), (b.x, b.y, get_w(cp_van), get_a(cp_van)),
-                          phi, speed)
+            new = substep(a.x, a.y, get_w(cp_car), theta, b.x, b.y, get_w(cp_van), psi, phi, speed, i == 0)
             if new is None:
                 return self._why((a.x, a.y, get_w(cp_car)), (b.x, b.y, get_w(cp_van)))
             set_v(cp_car, (new[0], new[1]))
@@ -274,6 +327,7 @@ class TyreCaravanRig:
             set_v(cp_van, (new[3], new[4]))
             set_w(cp_van, new[5])
             step(cp_space, h)
+            theta, psi = theta + new[2] * h, psi + new[5] * h  # as Chipmunk turns them: a + ω·h
         return ""
 
     def _poses_public(self) -> tuple[float, float, float, float, float, float]:
@@ -313,6 +367,8 @@ class TyreCaravanRig:
     @property
     def psi(self) -> float:
         """Ψ: caravan heading minus car heading [rad], in [−π, π)."""
+        if self.fast:
+            return wrap(_lib.cpBodyGetAngle(self.caravan._body) - _lib.cpBodyGetAngle(self.car._body))
         return wrap(self.caravan.angle - self.car.angle)
 
     def poses(self) -> tuple[Pose, Pose]:

@@ -33,6 +33,9 @@ import math
 
 from sim.dynamics.tyre import friction_circle
 
+_sqrt, _copysign = math.sqrt, math.copysign
+_NEAR = 1.0 - 1e-9  # an impulse this close to its bound counts as saturated
+
 
 def solve3(a11: float, a12: float, a13: float, a22: float, a23: float, a33: float,
            b1: float, b2: float, b3: float) -> tuple[float, float, float]:
@@ -123,6 +126,7 @@ class Bicycle:
         self.rear_slip = 0.0  # [m/s] rear axle's sideways velocity after the last committed substep
         self.saturated = (False, False)
         self.last = (0.0, 0.0, 0.0)  # (vx, vy, r) after the last committed substep
+        self._steer = math.nan  # the steering K was made for
         self.prepare(0.0, 0.0, 0.0, 0.0, 0.0)
 
     def reset(self) -> None:
@@ -155,7 +159,7 @@ class Bicycle:
         return self.apply(vx, vy, r, speed, commit)
 
     def prepare(self, vx: float, vy: float, r: float, theta: float, steer: float,
-                mid_rate: float | None = None) -> None:
+                mid_rate: float | None = None, refresh: bool = True) -> None:
         """This substep's geometry, coupling K (+ compliance at this velocity) and bounds.
 
         Several :meth:`apply` calls of one substep (a prediction, then the solve carrying a
@@ -163,25 +167,35 @@ class Bicycle:
         here, the substep's start. ``mid_rate`` [rad/s]: the yaw rate that sets the mid-substep
         pose θ + mid_rate·h/2 (default r; a caller whose steering just changed passes the rate
         the new steering asks for, v·tan δ/L, which rigid tyres then give exactly).
+        ``refresh=False`` keeps K and its compliance from the last call if the steering is the
+        same (K is a body-frame matrix: only the frames turn with the car), so a caller may
+        take the compliance at the decision step's start.
         """
-        h, im, ii, a_r, a_f = self.h, self.inv_mass, self.inv_moment, self.a_r, self.a_f
-        mid = theta + 0.5 * (r if mid_rate is None else mid_rate) * h
+        mid = theta + 0.5 * (r if mid_rate is None else mid_rate) * self.h
         c, s = math.cos(mid), math.sin(mid)
+        if refresh or steer != self._steer:
+            self._couple(vx, vy, r, c, s, steer)
+        cd, sd = self._cd, self._sd
+        self._frame = (c, s, c * cd - s * sd, s * cd + c * sd)  # the rear's e, the front wheel's e
+
+    def _couple(self, vx: float, vy: float, r: float, c: float, s: float, steer: float) -> None:
+        """K + compliance, its inverse (cofactors) and the front bound, for steering δ and this velocity."""
+        h, im, ii, a_r, a_f = self.h, self.inv_mass, self.inv_moment, self.a_r, self.a_f
         cd, sd = math.cos(steer), math.sin(steer)
-        cf, sf = c * cd - s * sd, s * cd + c * sd  # front wheel direction at mid-substep
         gf = a_f * cd  # angular lever of the front tyre; the drive's is 0, the rear tyre's −a_r
         k11, k22, k33 = im, im + a_r * a_r * ii, im + gf * gf * ii
         k13, k23 = -sd * im, cd * im - a_r * gf * ii  # k12 = 0: drive and rear tyre act at A, ⟂
         if self.rear_ch > 0.0:
             k22 += abs(vx * c + vy * s) / self.rear_ch
         if self.front_ch > 0.0:
-            k33 += abs(vx * cf + vy * sf + r * a_f * sd) / self.front_ch
+            k33 += abs(vx * (c * cd - s * sd) + vy * (s * cd + c * sd) + r * a_f * sd) / self.front_ch
         c11, c13, c22 = k22 * k33 - k23 * k23, -k13 * k22, k11 * k33 - k13 * k13
         c12, c23, c33 = k13 * k23, -k11 * k23, k11 * k22
         det = k11 * c11 + k13 * c13
         lf = self.mu_nf * h if self.front_ch > 0.0 else 0.0
-        self._k = (c, s, cf, sf, gf, k11, k22, k33, k13, k23, c11 / det, c12 / det, c13 / det,
-                   c22 / det, c23 / det, c33 / det, lf)
+        self._k = (gf, k11, k22, k33, k13, k23, c11 / det, c12 / det, c13 / det, c22 / det, c23 / det,
+                   c33 / det, lf, a_r, im, ii, self.drive_limit, self._mu_nr_h)
+        self._steer, self._cd, self._sd = steer, cd, sd
         self._front_long = a_f * sd  # the front axle's longitudinal lever
 
     def apply(self, vx: float, vy: float, r: float, speed: float,
@@ -195,36 +209,48 @@ class Bicycle:
             speed: commanded ground speed of the rear axle [m/s] (see :meth:`solve`).
             commit: keep the impulses (see :meth:`solve`).
         """
-        c, s, cf, sf, gf, k11, k22, k33, k13, k23, i11, i12, i13, i22, i23, i33, lf = self._k
-        a_r, im = self.a_r, self.inv_mass
+        c, s, cf, sf = self._frame
+        gf, k11, k22, k33, k13, k23, i11, i12, i13, i22, i23, i33, lf, a_r, im, ii, ld, mu_nr_h = self._k
         u_r = vx * c + vy * s  # rear axle: longitudinal, lateral [m/s]
         w_r = -vx * s + vy * c - r * a_r
         w_f = -vx * sf + vy * cf + r * gf  # front axle, lateral in its wheel frame
-        lat = self.rear_slip * self.rear_slip
-        target = math.copysign(math.sqrt(speed * speed - lat) if speed * speed > lat else 0.0, speed)
+        lat, square = self.rear_slip * self.rear_slip, speed * speed
+        target = _copysign(_sqrt(square - lat) if square > lat else 0.0, speed)
         b1, b2, b3 = target - u_r, -w_r, -w_f
         jd = i11 * b1 + i12 * b2 + i13 * b3
         jr = i12 * b1 + i22 * b2 + i23 * b3
         jf = i13 * b1 + i23 * b2 + i33 * b3
-        ld, mu_nr_h = self.drive_limit, self._mu_nr_h
-        grip = mu_nr_h > 0.0
         left = mu_nr_h * mu_nr_h - min(jd * jd, ld * ld)  # the friction circle, drive first
-        lr = math.sqrt(left) if left > 0.0 else 0.0
+        lr = _sqrt(left) if left > 0.0 else 0.0
         if abs(jd) > ld or abs(jr) > lr or abs(jf) > lf:
             jd, jr, jf = solve_bounded([[k11, 0.0, k13], [0.0, k22, k23], [k13, k23, k33]], [b1, b2, b3],
                                        [ld, lr, lf], [jd, jr, jf])
-            lr = friction_circle(mu_nr_h, jd) if grip else 0.0  # the drive the solve settled on
+            lr = friction_circle(mu_nr_h, jd) if mu_nr_h > 0.0 else 0.0  # the drive the solve settled on
             if abs(jr) > lr:
-                jr = math.copysign(lr, jr)
+                jr = _copysign(lr, jr)
         vx, vy, r = (vx + (jd * c - jr * s - jf * sf) * im, vy + (jd * s + jr * c + jf * cf) * im,
-                     r + (gf * jf - a_r * jr) * self.inv_moment)
+                     r + (gf * jf - a_r * jr) * ii)
         if commit:
             self.drive, self.rear, self.front = jd, jr, jf
-            self.saturated = (lf > 0.0 and abs(jf) >= lf * (1.0 - 1e-9),
-                              lr > 0.0 and abs(jr) >= lr * (1.0 - 1e-9))
+            self.saturated = (lf > 0.0 and abs(jf) >= lf * _NEAR, lr > 0.0 and abs(jr) >= lr * _NEAR)
             self.rear_slip = -vx * s + vy * c - r * a_r
             self.last = (vx, vy, r)
         return vx, vy, r
+
+    def rigid(self, speed: float) -> tuple[float, float, float]:
+        """The velocity (vx, vy, r) :meth:`apply` gives for tyres that grip rigidly (C, μ → ∞), cheaply.
+
+        The kinematic bicycle at the mid-substep pose of :meth:`prepare`: the rear axle at the
+        drive's target speed along the heading, θ' = v·tan δ/L. A prediction, exact in the
+        no-slip limit.
+        """
+        c, s = self._frame[:2]
+        gf = self._k[0]
+        lat, square = self.rear_slip * self.rear_slip, speed * speed
+        target = _copysign(_sqrt(square - lat) if square > lat else 0.0, speed)
+        r = target * self._front_long / (gf * self.wheelbase)  # v·tan δ/L
+        spin = r * self.a_r
+        return target * c - spin * s, target * s + spin * c, r
 
     def slip_velocities(self) -> tuple[float, float, float, float]:
         """(u_r, w_r, u_f, w_f) [m/s]: each axle's longitudinal and lateral velocity, last committed substep.
@@ -234,7 +260,8 @@ class Bicycle:
         instantaneous velocity of a body point at the substep's end is turned by ω·h/2 from
         this, an artefact of the mid-substep frame, not a slip.)
         """
-        c, s, cf, sf, gf = self._k[:5]
+        c, s, cf, sf = self._frame
+        gf = self._k[0]
         vx, vy, r = self.last
         return (vx * c + vy * s, -vx * s + vy * c - r * self.a_r, vx * cf + vy * sf + r * self._front_long,
                 -vx * sf + vy * cf + r * gf)

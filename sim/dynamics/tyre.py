@@ -212,9 +212,9 @@ class TyreSettings:
     race_drive_force: float = _param("racing car: drive force limit at the rear axle", "N",
                                      default=1.0, gt=0)
     race_lock: float = _param("racing car: steering lock", "°", default=40.0, gt=0, lt=90)
-    race_tyre_substeps: int = _param("racing car: tyre and drive updates per decision step (they divide the "
-                                     "world's collision substeps; even, so the heading profile's knot at "
-                                     "mid-step falls on one)", "", default=4, ge=2, le=1000)
+    race_tyre_substeps: int = _param("racing car: tyre and drive updates per decision step (even, so the "
+                                     "heading profile's mid-step knot falls on one; they divide the world's "
+                                     "collision substeps)", "", default=2, ge=2, le=1000)
 
     def __post_init__(self) -> None:
         self.check()

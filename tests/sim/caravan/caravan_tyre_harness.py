@@ -2,7 +2,7 @@
 
 Run as a script for the issue's two caravan experiments::
 
-    PYTHONPATH=. python tests/sim/caravan/tyre_harness.py [epochs] [substeps]
+    PYTHONPATH=. python tests/sim/caravan/caravan_tyre_harness.py [epochs] [substeps]
 
 1. Policies learnt on ``kinematic`` (the project's own learner, thesis settings, seed 2026),
    validated at 1 m/s on ``physics`` and on ``tyre`` at μ = 0.9: survivors of Table 4.3.3's 36
@@ -94,15 +94,16 @@ def shares(speed: float, models: dict[str, TyreSettings | None], epochs: int = 1
     return out
 
 
-def step_times(n: int = 3000, repeats: int = 7, substeps: int = 0) -> tuple[float, float]:
+def step_times(n: int = 3000, repeats: int = 7, substeps: int | None = None) -> tuple[float, float]:
     """(physics, tyre) caravan env step [µs], random nudges, no snapshots; best of interleaved repeats."""
     import time
 
     import numpy as np
 
     rig, exp = thesis()
-    envs = [CaravanEnv(rig, nudges=exp.actions), TyreCaravanEnv(rig, TyreSettings(rig_substeps=substeps),
-                                                                nudges=exp.actions)]
+    tyre = TyreSettings() if substeps is None else TyreSettings(rig_substeps=substeps)
+    envs = [CaravanEnv(rig, nudges=exp.actions), CaravanEnv(rig, nudges=exp.actions)]
+    envs[1].rig = TyreCaravanRig(rig, tyre)  # the env as it is, its rig swapped (no divergence check)
     best = [math.inf, math.inf]
     for _ in range(repeats):
         for i, env in enumerate(envs):
@@ -120,7 +121,7 @@ def step_times(n: int = 3000, repeats: int = 7, substeps: int = 0) -> tuple[floa
 
 if __name__ == "__main__":
     epochs = int(sys.argv[1]) if len(sys.argv) > 1 else 15
-    sub = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+    sub = int(sys.argv[2]) if len(sys.argv) > 2 else TyreSettings().rig_substeps
     slow = shares(1.0, {"physics": None, "tyre μ=0.9": TyreSettings(rig_substeps=sub)}, epochs)
     for name, row in slow.items():
         print(f"1 m/s, {name}: {row} (mean {sum(row) / len(row):.2f} of 36)")

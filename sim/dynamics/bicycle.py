@@ -37,20 +37,6 @@ _sqrt, _copysign = math.sqrt, math.copysign
 _NEAR = 1.0 - 1e-9  # an impulse this close to its bound counts as saturated
 
 
-def solve3(a11: float, a12: float, a13: float, a22: float, a23: float, a33: float,
-           b1: float, b2: float, b3: float) -> tuple[float, float, float]:
-    """The solution x of A·x = b for a symmetric positive definite 3 × 3 A (Cramer's rule, cofactors)."""
-    c11 = a22 * a33 - a23 * a23
-    c12 = a13 * a23 - a12 * a33
-    c13 = a12 * a23 - a13 * a22
-    det = a11 * c11 + a12 * c12 + a13 * c13
-    c22 = a11 * a33 - a13 * a13
-    c23 = a12 * a13 - a11 * a23
-    c33 = a11 * a22 - a12 * a12
-    return ((c11 * b1 + c12 * b2 + c13 * b3) / det, (c12 * b1 + c22 * b2 + c23 * b3) / det,
-            (c13 * b1 + c23 * b2 + c33 * b3) / det)
-
-
 def solve_bounded(a: list[list[float]], b: list[float], limit: list[float],
                   x: list[float]) -> list[float]:
     """Clamp and resolve: A·x = b with |x_i| ≤ limit_i (A symmetric positive definite, n ≤ 3).

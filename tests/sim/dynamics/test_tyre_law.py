@@ -2,9 +2,10 @@
 
 import math
 
+import numpy as np
 import pytest
 
-from sim.dynamics.bicycle import Bicycle, solve3, solve_bounded
+from sim.dynamics.bicycle import Bicycle, solve_bounded
 from sim.dynamics.tyre import (
     SURFACES,
     G,
@@ -109,11 +110,11 @@ def test_tyre__bad_settings_raise_naming_the_field(field, value, words):
         TyreSettings(**{field: value})
 
 
-def test_bicycle__solve3_and_bounded_solve():
+def test_bicycle__bounded_solve():
     a = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]]
     b = [1.0, 2.0, 3.0]
-    x = solve3(a[0][0], a[0][1], a[0][2], a[1][1], a[1][2], a[2][2], *b)
-    assert [sum(a[i][j] * x[j] for j in range(3)) for i in range(3)] == pytest.approx(b)
+    x = solve_bounded([row[:] for row in a], b, [10.0] * 3, list(np.linalg.solve(a, b)))
+    assert [sum(a[i][j] * x[j] for j in range(3)) for i in range(3)] == pytest.approx(b)  # inside: unchanged
     bounded = solve_bounded(a, b, [10.0, 10.0, 1.0], list(x))
     assert bounded[2] == pytest.approx(1.0)  # x3 was 1.36: fixed at its bound, the others re-solved
     assert [sum(a[i][j] * bounded[j] for j in range(3)) for i in range(2)] == pytest.approx(b[:2])

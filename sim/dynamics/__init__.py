@@ -1,1 +1,1 @@
-"""Vehicle dynamics shared by both vehicles: the private cffi fast path into Chipmunk."""
+"""Vehicle dynamics: the tyre law and the bicycle's impulses (pure), and the cffi fast path into Chipmunk."""

@@ -26,7 +26,7 @@ function main(argv) {
     runner = PolicyRunner.fromText(readFileSync(path, "utf8"), path, { expected });
   } catch (exc) {
     if (exc instanceof PolicyError) process.stderr.write(exc.message + "\n");
-    else process.stderr.write(`${path}: cannot read the policy file (${exc.code || exc.message})\n`);
+    else process.stderr.write(`${path}: cannot read the policy file\n`);
     return 2;
   }
   const lines = readFileSync(0, "utf8").split("\n");

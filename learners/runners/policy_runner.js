@@ -14,6 +14,7 @@
 export class PolicyError extends Error {}
 
 const NUMBER = /^[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)$/i;
+const CONSTANT = /"(?:[^"\\]|\\.)*"|(-?Infinity|NaN)/g; // outside strings: what Python's json calls constants
 const SPACE = /^[ \t\n\r\v\f]+|[ \t\n\r\v\f]+$/g;
 
 /** Decimal text to the number Python's float() gives ("1e-3", "-inf", "nan"); undefined if not a number. */
@@ -59,7 +60,9 @@ export class PolicyRunner {
       // JSON "-0" is Python's int 0, which is +0.0 (JSON.parse would give -0)
       doc = JSON.parse(text.replace(/([[,:]\s*)-0(?=\s*[,\]}])/g, "$10"));
     } catch (exc) {
-      throw new PolicyError(`${name}: not valid JSON (${exc.message})`);
+      const constant = [...text.matchAll(CONSTANT)].find((m) => m[1]);
+      if (constant) throw new PolicyError(`${constant[1]} is not allowed in a policy file`);
+      throw new PolicyError(`${name}: not valid JSON (${exc.message.split("\n")[0]})`);
     }
     return new PolicyRunner(doc, name, expected);
   }

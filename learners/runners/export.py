@@ -1,0 +1,194 @@
+"""``steer policy export``: a folder a game project can take, with a runner in its language.
+
+The folder holds the runner (one source file, or a .c and a .h), a small example driver, a copy
+of the policy JSON, ``README.md`` (this policy's state variables, actions and provenance),
+``GUIDE.md`` (how a game computes the state and applies the action) with its figures, and
+``run``: a POSIX shell script that builds the example with the stock toolchain on first use and
+runs it, one state per line on standard input, one action value per line on standard output,
+printed as Python's ``repr(float)``. Standard library and :mod:`learners` only.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+from pathlib import Path
+from typing import Any
+
+from learners.errors import InputError
+from learners.policy import Policy
+from learners.runners import LANGUAGES, source
+
+GUIDE_FILES: tuple[str, ...] = ()  # the integration guide and its figures
+
+_PRELUDE = r"""#!/bin/sh
+# Steer policy runner, {language}: one state per line on standard input ({names}, whitespace-
+# separated), one action value per line on standard output. Builds the example on first use.
+#     ./run [--expected] [--policy FILE] < states.txt
+# --expected: the expected action (sum of the tied values / their number) instead of the greedy
+# one (lowest index on ties); --policy FILE: another policy file than policy.json beside this.
+here=$(CDPATH= cd -- "$(dirname -- "$0")" && pwd) || exit 2
+policy=$here/policy.json
+n=$#
+while [ "$n" -gt 0 ]; do
+    a=$1
+    shift
+    n=$((n - 1))
+    if [ "$a" = --policy ] && [ "$n" -gt 0 ]; then
+        policy=$1
+        shift
+        n=$((n - 1))
+    else
+        set -- "$@" "$a"
+    fi
+done
+need() {{
+    command -v "$1" >/dev/null 2>&1 || {{ echo "run: needs $1 ($2)" >&2; exit 127; }}
+}}
+"""
+
+_BUILD = {
+    "c": r"""cc=${{CC:-cc}}
+need "$cc" "a C99 compiler; Debian: apt-get install gcc"
+bin=$here/.build/example
+if [ ! -x "$bin" ] || [ "$here/example.c" -nt "$bin" ] || [ "$here/policy_runner.c" -nt "$bin" ] \
+        || [ "$here/policy_runner.h" -nt "$bin" ]; then
+    mkdir -p "$here/.build" && "$cc" -O2 -std=c99 -o "$bin.$$" "$here/example.c" "$here/policy_runner.c" -lm \
+        && mv -f "$bin.$$" "$bin" || exit 2
+fi
+exec "$bin" "$policy" "$@"
+""",
+    "cs": r"""need mcs "the Mono C# compiler; Debian: apt-get install mono-mcs"
+need mono "the Mono runtime; Debian: apt-get install mono-runtime"
+exe=$here/.build/example.exe
+if [ ! -f "$exe" ] || [ "$here/example.cs" -nt "$exe" ] || [ "$here/policy_runner.cs" -nt "$exe" ]; then
+    mkdir -p "$here/.build" && mcs -nologo -optimize+ -r:System.Numerics.dll -out:"$exe.$$.exe" \
+        "$here/example.cs" "$here/policy_runner.cs" >&2 && mv -f "$exe.$$.exe" "$exe" || exit 2
+fi
+exec mono "$exe" "$policy" "$@"
+""",
+    "js": r"""need node "Node.js 18 or later; Debian: apt-get install nodejs"
+exec node "$here/example.js" "$policy" "$@"
+""",
+    "gd": r"""godot=${{GODOT:-}}
+if [ -z "$godot" ]; then
+    for g in godot3-server godot3; do
+        if command -v "$g" >/dev/null 2>&1; then godot=$g; break; fi
+    done
+fi
+if [ -z "$godot" ]; then
+    echo "run: needs Godot 3 (Debian: apt-get install godot3-server; or GODOT=/path/to/godot3)" >&2
+    exit 127
+fi
+case $policy in /*) ;; *) policy=$PWD/$policy ;; esac
+tmp=$(mktemp -d) || exit 2
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 130' INT TERM
+# Godot 3 scripts read no standard input and --quiet silences print(): pass both through files
+cat > "$tmp/in" || exit 2
+(cd "$here" && LANG=en "$godot" --no-window --quiet -s example.gd -- "$policy" "$tmp/in" "$tmp/out" "$@")
+status=$?
+if [ -f "$tmp/out" ]; then cat "$tmp/out"; fi
+exit $status
+""",
+}
+
+_EXTRA = {"js": {"package.json": '{\n  "type": "module"\n}\n'}}
+
+
+def _folder(out_dir: Path) -> None:
+    """Refuse an existing file or non-empty folder at ``out_dir`` (an export never overwrites)."""
+    for p in (out_dir, *out_dir.parents):
+        if p.exists() and not p.is_dir():
+            raise InputError(f"{out_dir}: {p} is a file, not a folder")
+        if p.exists():
+            break
+    if out_dir.is_dir() and any(out_dir.iterdir()):
+        raise InputError(f"{out_dir}: the folder exists and is not empty (an export writes into a new or "
+                         "empty folder)")
+
+
+def _number(x: float, unit: str) -> str:
+    return ("+∞" if x > 0 else "-∞") if math.isinf(x) else f"{x:g} {unit}".rstrip()
+
+
+def readme(policy: Policy, language: str, meta_text: str) -> str:
+    """The exported folder's README: this policy's state variables, actions, provenance and usage."""
+    name, files, example = LANGUAGES[language]
+    axes = policy.grid.axes
+    rows = "\n".join(f"| {k + 1} | {a.name} | {a.unit} | {a.cells} | "
+                     + ", ".join(_number(e, "") for e in a.edges) + " |" for k, a in enumerate(axes))
+    values = ", ".join(f"{v:g}" for v in policy.actions.values)
+    line = " ".join(a.name for a in axes)
+    return f"""# A learnt steering policy, with its runner in {name}
+
+| file | what |
+|---|---|
+| `policy.json` | the policy: aggregation grid, action values, Q, visit counts, provenance |
+| {", ".join(f"`{f}`" for f in files)} | the runner: load the policy, map raw state variables to an action |
+| `{example}` | an example: one state per line in, one action per line out |
+| `run` | builds the example with the stock toolchain if needed and runs it |
+| `GUIDE.md` | how a game computes the state variables and applies the action |
+
+```sh
+printf '{" ".join("0" for _ in axes)}\\n' | ./run              # greedy action (lowest index on ties)
+./run --expected < states.txt            # expected action (mean of the tied values)
+```
+
+Each input line holds the state variables in this order, whitespace-separated: `{line}`.
+Each output line is the action value, printed as Python's `repr(float)` (e.g. `-20.0`), the
+same text in every language and the value `steer policy decide` prints.
+
+## State variables
+
+| # | variable | unit | cells | cell edges (cells are [edge, next edge); values outside go to the end cells) |
+|---|---|---|---|---|
+{rows}
+
+## Action
+
+{policy.actions.name} [{policy.actions.unit}], one of: {values}.
+
+## Provenance
+
+{meta_text}
+"""
+
+
+def _meta_text(meta: dict[str, Any]) -> str:
+    if not meta:
+        return "(the policy file records none)"
+    return "\n".join(f"- {k}: {json.dumps(v, ensure_ascii=False)}" for k, v in sorted(meta.items()))
+
+
+def export(policy_path: str | os.PathLike[str], lang: str, out_dir: str | os.PathLike[str]) -> list[Path]:
+    """Write the runner for ``lang`` (c, cs, gd, js), its example, the policy and ``run`` into ``out_dir``.
+
+    Returns the files written. A bad policy (as :meth:`learners.policy.Policy.load` finds it), an
+    unknown language, or an existing file or non-empty folder at ``out_dir`` raise a one-line
+    :class:`~learners.errors.InputError`; nothing is written then.
+    """
+    if lang not in LANGUAGES:
+        raise InputError(f"--lang: expected one of {', '.join(sorted(LANGUAGES))}, got {lang!r}")
+    policy_path, out = Path(policy_path), Path(out_dir)
+    policy = Policy.load(policy_path)
+    _folder(out)
+    name, files, example = LANGUAGES[lang]
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for f in (*files, example, *GUIDE_FILES):
+        written.append(Path(shutil.copyfile(source(f), out / f)))
+    written.append(Path(shutil.copyfile(policy_path, out / "policy.json")))
+    for f, text in _EXTRA.get(lang, {}).items():
+        (out / f).write_text(text, encoding="utf-8")
+        written.append(out / f)
+    (out / "README.md").write_text(readme(policy, lang, _meta_text(policy.meta)), encoding="utf-8")
+    written.append(out / "README.md")
+    names = ", ".join(a.name for a in policy.grid.axes)
+    run = out / "run"
+    run.write_text(_PRELUDE.format(language=name, names=names) + _BUILD[lang].format(), encoding="utf-8")
+    run.chmod(0o755)
+    written.append(run)
+    return written

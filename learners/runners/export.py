@@ -21,7 +21,7 @@ from learners.errors import InputError
 from learners.policy import Policy
 from learners.runners import LANGUAGES, source
 
-GUIDE_FILES: tuple[str, ...] = ()  # the integration guide and its figures
+GUIDE_FILES = ("GUIDE.md", "guide_race.svg", "guide_caravan.svg")  # the integration guide and its figures
 
 _PRELUDE = r"""#!/bin/sh
 # Steer policy runner, {language}: one state per line on standard input ({names}, whitespace-
@@ -88,7 +88,9 @@ trap 'rm -rf "$tmp"' EXIT
 trap 'exit 130' INT TERM
 # Godot 3 scripts read no standard input and --quiet silences print(): pass both through files
 cat > "$tmp/in" || exit 2
-(cd "$here" && LANG=en "$godot" --no-window --quiet -s example.gd -- "$policy" "$tmp/in" "$tmp/out" "$@")
+# (from the temporary folder, where Godot leaves its logs/)
+(cd "$tmp" && LANG=en "$godot" --no-window --quiet -s "$here/example.gd" -- "$policy" "$tmp/in" "$tmp/out" \
+    "$@")
 status=$?
 if [ -f "$tmp/out" ]; then cat "$tmp/out"; fi
 exit $status
@@ -110,8 +112,8 @@ def _folder(out_dir: Path) -> None:
                          "empty folder)")
 
 
-def _number(x: float, unit: str) -> str:
-    return ("+∞" if x > 0 else "-∞") if math.isinf(x) else f"{x:g} {unit}".rstrip()
+def _edge(x: float) -> str:
+    return ("-∞" if x < 0 else "+∞") if math.isinf(x) else repr(x)
 
 
 def readme(policy: Policy, language: str, meta_text: str) -> str:
@@ -119,7 +121,7 @@ def readme(policy: Policy, language: str, meta_text: str) -> str:
     name, files, example = LANGUAGES[language]
     axes = policy.grid.axes
     rows = "\n".join(f"| {k + 1} | {a.name} | {a.unit} | {a.cells} | "
-                     + ", ".join(_number(e, "") for e in a.edges) + " |" for k, a in enumerate(axes))
+                     + ", ".join(_edge(e) for e in a.edges) + " |" for k, a in enumerate(axes))
     values = ", ".join(f"{v:g}" for v in policy.actions.values)
     line = " ".join(a.name for a in axes)
     return f"""# A learnt steering policy, with its runner in {name}
@@ -133,13 +135,13 @@ def readme(policy: Policy, language: str, meta_text: str) -> str:
 | `GUIDE.md` | how a game computes the state variables and applies the action |
 
 ```sh
-printf '{" ".join("0" for _ in axes)}\\n' | ./run              # greedy action (lowest index on ties)
-./run --expected < states.txt            # expected action (mean of the tied values)
+printf '{" ".join("0" for _ in axes)}\\n' | ./run        # the greedy action (lowest index on ties)
+./run --expected < states.txt     # the expected action (mean of the tied values)
 ```
 
 Each input line holds the state variables in this order, whitespace-separated: `{line}`.
-Each output line is the action value, printed as Python's `repr(float)` (e.g. `-20.0`), the
-same text in every language and the value `steer policy decide` prints.
+Each output line is the action value, printed as Python's `repr(float)` (e.g. `-20.0`): the
+same text in every language, the value `steer policy decide` prints.
 
 ## State variables
 
@@ -147,7 +149,7 @@ same text in every language and the value `steer policy decide` prints.
 |---|---|---|---|---|
 {rows}
 
-## Action
+{_VEHICLE.get(str(policy.meta.get("task")), "")}## Action
 
 {policy.actions.name} [{policy.actions.unit}], one of: {values}.
 
@@ -155,6 +157,16 @@ same text in every language and the value `steer policy decide` prints.
 
 {meta_text}
 """
+
+
+_VEHICLE = {
+    "race": "d: distance to the left kerb, v: velocity away from it (V·cos of the heading's angle to the "
+            "kerb's inward normal); decide every Δt = meta.dt, apply the nudge to the heading after driving "
+            "Δt: see GUIDE.md, the racing car.\n\n",
+    "caravan": "φ: steering angle (left positive), Ψ: caravan heading − car heading; decide every "
+               "Δt = 0.1 s, add the nudge to φ (clamped to the lock) before reversing Δt: see GUIDE.md, "
+               "the reversing caravan.\n\n",
+}
 
 
 def _meta_text(meta: dict[str, Any]) -> str:

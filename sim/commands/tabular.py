@@ -2,6 +2,7 @@
 
 - ``steer policy show FILE``: a policy file's greedy action per state, in words.
 - ``steer policy decide FILE VALUE...``: the action the dependency-free runner takes.
+- ``steer policy export FILE --lang c|cs|gd|js -o OUT``: a runner in a game's language, in a folder.
 - ``steer tabular self-transition``: P[S' = S | S, Δα] (5.4.7) for an aggregation.
 
 Reproductions: Tables 5.4.1 and 5.5.3 (5.4.7). Benchmarks: the runner's decision and the
@@ -57,6 +58,16 @@ def cmd_decide(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    """Write a policy runner in C, C#, GDScript or JavaScript, with the policy and ``run``, into a folder."""
+    from learners.runners.export import export
+
+    out = args.out if args.out is not None else common.MEDIA / f"policy-export-{args.lang}"
+    common.wrote(export(args.file, args.lang, out))
+    common.say(f"try: {out / 'run'} < states.txt   (one state per line, one action per line out)")
+    return 0
+
+
 def cmd_self_transition(args: argparse.Namespace) -> int:
     """Print (5.4.7) for the given aggregation."""
     from learners.self_transition import table, velocity_edges
@@ -78,7 +89,7 @@ _cells = common._checked(int, lambda v: 1 <= v <= 10_000, "an integer in [1, 100
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add ``steer policy show|decide`` and ``steer tabular self-transition``."""
+    """Add ``steer policy show|decide|export`` and ``steer tabular self-transition``."""
     g = common.group(sub, "policy", "learnt policy files (versioned JSON)")
     p = common.subcommand(g, "show", "print a policy file's action per state", cmd_show)
     p.add_argument("file", type=Path, help="policy JSON written by a learning run")
@@ -89,6 +100,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="raw state variables in the policy's display units, in grid order")
     p.add_argument("--expected", action="store_true",
                    help="return Σ π*(s, a)·value(a) instead of the greedy action value")
+    p = common.subcommand(g, "export", "write the policy runner in a game's language, with the policy and an "
+                          "executable run script, into a folder", cmd_export)
+    p.add_argument("file", type=Path, help="policy JSON written by a learning run")
+    p.add_argument("--lang", required=True, choices=("c", "cs", "gd", "js"),
+                   help="C (C99), C# (Unity, Godot 4 .NET), GDScript (Godot 3) or JavaScript (ES module)")
+    p.add_argument("-o", "--out", type=common.out_folder, default=None,
+                   help="a new or empty folder to write (default: media/policy-export-LANG)")
     g = common.group(sub, "tabular", "tabular learner tools (thesis 3–5)")
     p = common.subcommand(g, "self-transition", "P[S' = S | S, Δα] of the racing aggregation (5.4.7)",
                           cmd_self_transition)

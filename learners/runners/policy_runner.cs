@@ -110,6 +110,8 @@ namespace Steer
         /// <summary>The state index of the raw state variables (clipped to the grid's end cells).</summary>
         public int State(params double[] variables)
         {
+            if (variables.Length != edges.Length)
+                throw new ArgumentException("the policy has " + edges.Length + " state variables, got " + variables.Length);
             int s = 0;
             for (int k = 0; k < edges.Length; k++) s += strides[k] * Cell(k, variables[k]);
             return s;
@@ -119,7 +121,12 @@ namespace Steer
         public double Decide(params double[] variables) { return At(State(variables)); }
 
         /// <summary>The action value for a two-variable grid (the race's (d, v), the caravan's (φ, Ψ)).</summary>
-        public double Decide(double x0, double x1) { return At(strides[0] * Cell(0, x0) + strides[1] * Cell(1, x1)); }
+        public double Decide(double x0, double x1)
+        {
+            if (edges.Length != 2)
+                throw new ArgumentException("the policy has " + edges.Length + " state variables, got 2");
+            return At(strides[0] * Cell(0, x0) + strides[1] * Cell(1, x1));
+        }
 
         int Cell(int k, double x)
         {

@@ -79,7 +79,10 @@ func load_text(text, name, expected = false):
 
 
 func state(x):
-	# The state index of the raw state variables (clipped to the grid's end cells).
+	# The state index of the raw state variables (clipped to the grid's end cells); -1 (and
+	# decide() NAN) when x does not hold one value per variable.
+	if x.size() != _edges.size():
+		return -1
 	var s = 0
 	for k in range(_edges.size()):
 		var a = _edges[k]
@@ -103,7 +106,9 @@ func state(x):
 
 
 func decide(x):
-	# The action value for the raw state variables.
+	# The action value for the raw state variables (NAN when x does not hold one per variable).
+	if x.size() != _edges.size():
+		return NAN
 	var s = state(x)
 	var n = _table.size()
 	if s < 0:

@@ -146,6 +146,9 @@ export class PolicyRunner {
 
   /** The state index of the raw state variables (clipped to the grid's end cells). */
   state(variables) {
+    if (variables.length !== this.edges.length) {
+      throw new RangeError(`the policy has ${this.edges.length} state variables, got ${variables.length}`);
+    }
     let s = 0;
     for (let k = 0; k < this.edges.length; k++) {
       const a = this.edges[k], x = variables[k], c = this.cells[k];

@@ -119,10 +119,12 @@ def inputs(path: Path, n: int = 10_000, seed: int = 0) -> tuple[str, ...]:
         span = hi - lo or 1.0
         ranges.append((lo - 0.25 * span, hi + 0.25 * span))
     special = [specials(edges) for edges in axes]
+    # the exact halfway points next to an edge at 0 have ~1100 digits: each once, on the first lines
+    short = [[s for s in values if len(s) <= 60] for values in special]
 
     def value(k: int) -> str:
         if rng.random() < 0.3:
-            return rng.choice(special[k])
+            return rng.choice(short[k])
         return _forms(rng.uniform(*ranges[k]), rng)
 
     lines = []

@@ -2,6 +2,8 @@
 
 import json
 import re
+import shutil
+import subprocess
 
 import pytest
 from runners_harness import LANGS, run
@@ -91,3 +93,17 @@ def test_runners__bad_input_lines_stop_with_one_message(lang, exported):
     for token in ("1e", "--1", "0x10", "1_0", ".", "1,5"):
         got = run(folder, f"0.1 {token}\n")
         assert (got.returncode, got.stderr) == (2, f"line 1: not a number: '{token}'\n"), token
+
+
+@pytest.mark.parametrize("lang", LANGS)
+def test_runners__run_says_which_toolchain_is_missing(lang, exported, tmp_path):
+    folder = exported(lang)
+    bin_ = tmp_path / "bin"  # a PATH with the shell's tools and no compiler, runtime or Godot
+    bin_.mkdir()
+    for tool in ("sh", "dirname", "cat", "mktemp", "rm"):
+        (bin_ / tool).symlink_to(shutil.which(tool))
+    got = subprocess.run([str(folder / "run")], input="0.1 0.2\n", capture_output=True, text=True, timeout=60,
+                         env={"PATH": str(bin_)}, check=False)
+    assert got.returncode == 127 and got.stdout == "", got.stderr
+    assert got.stderr.startswith("run: needs ") and "apt-get install" in got.stderr
+    assert got.stderr.count("\n") == 1

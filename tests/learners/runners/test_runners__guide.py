@@ -63,7 +63,7 @@ def test_runners__guide_race_state_is_the_envs_d_and_v():
 def test_runners__guide_caravan_loop_is_the_kinematic_env():
     from sim.caravan.env import CaravanEnv
     from sim.caravan.spec import load_rig
-    from sim.scenarios import resolve
+    from sim.scenario.files import resolve
 
     path = DATA / "caravan_policy.json"
     trace = _module("caravan_loop.py")["reverse"](path, steps=150)

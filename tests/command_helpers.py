@@ -1,7 +1,8 @@
 """Shared helpers of the end-to-end command tests: run ``steer``, check one-line errors, make inputs.
 
 Used by test files in several folders (``tests/sim/commands/``, ``tests/learners/``,
-``tests/sim/scenario/``), so this module sits at the top of ``tests/`` (see ``conftest.py``).
+``tests/sim/scenario/``), so this module sits at the top of ``tests/`` (put on the path by
+``pythonpath`` in pyproject.toml).
 """
 
 from pathlib import Path

@@ -11,7 +11,6 @@ The C figure is CPU time (``clock``), the others wall-clock time, after a warm-u
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import random
 import re
@@ -19,6 +18,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from learners.policy import Policy
 from learners.runners import LANGUAGES
 from learners.runners.export import export
 
@@ -28,11 +28,10 @@ DEFAULT_N = {"c": 20_000_000, "cs": 20_000_000, "js": 20_000_000, "gd": 200_000}
 
 def states(policy_path: Path, n: int = 4096, seed: int = 0) -> list[str]:
     """``n`` state lines spread over the policy's grid, 10 % of each axis's span beyond its ends."""
-    doc = json.loads(Path(policy_path).read_text(encoding="utf-8"))
     rng = random.Random(seed)
     spans = []
-    for axis in doc["grid"]["axes"]:
-        finite = [float(e) for e in axis["edges"] if math.isfinite(float(e))] or [-1.0, 1.0]
+    for axis in Policy.load(policy_path).grid.axes:
+        finite = [e for e in axis.edges if math.isfinite(e)] or [-1.0, 1.0]
         lo, hi = min(finite), max(finite)
         pad = 0.1 * (hi - lo or 1.0)
         spans.append((lo - pad, hi + pad))

@@ -13,10 +13,10 @@ from __future__ import annotations
 import json
 import math
 import os
-import shutil
 from pathlib import Path
 from typing import Any
 
+from learners.atomic import copy_file, file_in_the_way, write_text
 from learners.errors import InputError
 from learners.policy import Policy
 from learners.runners import LANGUAGES, source
@@ -50,7 +50,7 @@ need() {{
 """
 
 _BUILD = {
-    "c": r"""cc=${{CC:-cc}}
+    "c": r"""cc=${CC:-cc}
 need "$cc" "a C99 compiler; Debian: apt-get install gcc"
 bin=$here/.build/example
 if [ ! -x "$bin" ] || [ "$here/example.c" -nt "$bin" ] || [ "$here/policy_runner.c" -nt "$bin" ] \
@@ -72,7 +72,7 @@ exec mono "$exe" "$policy" "$@"
     "js": r"""need node "Node.js 18 or later; Debian: apt-get install nodejs"
 exec node "$here/example.js" "$policy" "$@"
 """,
-    "gd": r"""godot=${{GODOT:-}}
+    "gd": r"""godot=${GODOT:-}
 if [ -z "$godot" ]; then
     for g in godot3-server godot3; do
         if command -v "$g" >/dev/null 2>&1; then godot=$g; break; fi
@@ -102,11 +102,9 @@ _EXTRA = {"js": {"package.json": '{\n  "type": "module"\n}\n'}}
 
 def _folder(out_dir: Path) -> None:
     """Refuse an existing file or non-empty folder at ``out_dir`` (an export never overwrites)."""
-    for p in (out_dir, *out_dir.parents):
-        if p.exists() and not p.is_dir():
-            raise InputError(f"{out_dir}: {p} is a file, not a folder")
-        if p.exists():
-            break
+    blocker = file_in_the_way(out_dir)
+    if blocker is not None:
+        raise InputError(f"{out_dir}: {blocker} is a file, not a folder")
     if out_dir.is_dir() and any(out_dir.iterdir()):
         raise InputError(f"{out_dir}: the folder exists and is not empty (an export writes into a new or "
                          "empty folder)")
@@ -189,18 +187,12 @@ def export(policy_path: str | os.PathLike[str], lang: str, out_dir: str | os.Pat
     _folder(out)
     name, files, example = LANGUAGES[lang]
     out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for f in (*files, example, *GUIDE_FILES):
-        written.append(Path(shutil.copyfile(source(f), out / f)))
-    written.append(Path(shutil.copyfile(policy_path, out / "policy.json")))
-    for f, text in _EXTRA.get(lang, {}).items():
-        (out / f).write_text(text, encoding="utf-8")
-        written.append(out / f)
-    (out / "README.md").write_text(readme(policy, lang, _meta_text(policy.meta)), encoding="utf-8")
-    written.append(out / "README.md")
+    written = [copy_file(source(f), out / f) for f in (*files, example, *GUIDE_FILES)]
+    written.append(copy_file(policy_path, out / "policy.json"))
+    written += [write_text(out / f, text) for f, text in _EXTRA.get(lang, {}).items()]
+    written.append(write_text(out / "README.md", readme(policy, lang, _meta_text(policy.meta))))
     names = ", ".join(a.name for a in policy.grid.axes)
-    run = out / "run"
-    run.write_text(_PRELUDE.format(language=name, names=names) + _BUILD[lang].format(), encoding="utf-8")
+    run = write_text(out / "run", _PRELUDE.format(language=name, names=names) + _BUILD[lang])
     run.chmod(0o755)
     written.append(run)
     return written

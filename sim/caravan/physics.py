@@ -31,7 +31,44 @@ from sim.dynamics._chipmunk import lib as _lib
 from sim.snapshot import Pose
 
 
-class CaravanRig:
+class RigReadings:
+    """Ψ, the poses and the caravan axle's slip of a rig of two pymunk bodies, ``car`` and ``caravan``.
+
+    Shared by :class:`CaravanRig` and :class:`sim.caravan.tyre_physics.TyreCaravanRig`: each has
+    ``car`` (origin at the rear axle A), ``caravan`` (origin at the tow ball B), ``_arm`` (the
+    caravan's centre of mass → axle [m]) and ``fast`` (read through cffi).
+    """
+
+    car: pymunk.Body
+    caravan: pymunk.Body
+    _arm: float
+    fast: bool
+
+    @property
+    def psi(self) -> float:
+        """Ψ: caravan heading minus car heading [rad], in (−π, π] (:func:`sim.angles.wrap`)."""
+        if self.fast:
+            return wrap(_lib.cpBodyGetAngle(self.caravan._body) - _lib.cpBodyGetAngle(self.car._body))
+        return wrap(self.caravan.angle - self.car.angle)
+
+    def poses(self) -> tuple[Pose, Pose]:
+        """Car pose at the rear axle A, caravan pose at the tow ball B."""
+        if self.fast:
+            car, van = self.car._body, self.caravan._body
+            a, b = _lib.cpBodyGetPosition(car), _lib.cpBodyGetPosition(van)
+            return Pose(a.x, a.y, _lib.cpBodyGetAngle(car)), Pose(b.x, b.y, _lib.cpBodyGetAngle(van))
+        a, b = self.car.position, self.caravan.position
+        return Pose(a.x, a.y, self.car.angle), Pose(b.x, b.y, self.caravan.angle)
+
+    def slip(self) -> float:
+        """Sideways velocity of the caravan axle [m/s] (0 for wheels that do not slip)."""
+        van = self.caravan
+        psi = van.angle
+        vx, vy = van.velocity
+        return vx * -math.sin(psi) + vy * math.cos(psi) - van.angular_velocity * self._arm
+
+
+class CaravanRig(RigReadings):
     """Car + caravan on pymunk; state φ (steering) and Ψ (caravan angle − car angle)."""
 
     def __init__(self, spec: RigSpec) -> None:
@@ -130,26 +167,3 @@ class CaravanRig:
             van.angular_velocity = w - j * arm_i
             space.step(h)
         self.time += self.spec.dt
-
-    @property
-    def psi(self) -> float:
-        """Ψ: caravan heading minus car heading [rad], in [−π, π)."""
-        if self.fast:
-            return wrap(_lib.cpBodyGetAngle(self.caravan._body) - _lib.cpBodyGetAngle(self.car._body))
-        return wrap(self.caravan.angle - self.car.angle)
-
-    def poses(self) -> tuple[Pose, Pose]:
-        """Car pose at the rear axle A, caravan pose at the tow ball B."""
-        if self.fast:
-            car, van = self.car._body, self.caravan._body
-            a, b = _lib.cpBodyGetPosition(car), _lib.cpBodyGetPosition(van)
-            return Pose(a.x, a.y, _lib.cpBodyGetAngle(car)), Pose(b.x, b.y, _lib.cpBodyGetAngle(van))
-        a, b = self.car.position, self.caravan.position
-        return Pose(a.x, a.y, self.car.angle), Pose(b.x, b.y, self.caravan.angle)
-
-    def slip(self) -> float:
-        """Sideways velocity of the caravan axle [m/s] (0 for wheels that do not slip)."""
-        van = self.caravan
-        psi = van.angle
-        vx, vy = van.velocity
-        return vx * -math.sin(psi) + vy * math.cos(psi) - van.angular_velocity * self._arm

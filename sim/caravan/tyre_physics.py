@@ -41,11 +41,19 @@ from typing import Any
 
 import pymunk
 
+from sim.caravan.physics import RigReadings
 from sim.caravan.spec import RigSpec
 from sim.dynamics._chipmunk import lib as _lib
 from sim.dynamics.bicycle import Bicycle
-from sim.dynamics.tyre import TyreSettings, effective_mass, health, lateral_impulse, slip_angle, towing_loads
-from sim.snapshot import Pose
+from sim.dynamics.tyre import (
+    TyreSettings,
+    effective_mass,
+    health,
+    lateral_impulse,
+    slip_angle,
+    towing_loads,
+    tyre_readings,
+)
 
 _CALLS: Any = None if _lib is None else (
     _lib.cpBodyGetVelocity, _lib.cpBodySetVelocity, _lib.cpBodyGetAngularVelocity,
@@ -65,12 +73,7 @@ def _gap(x: float, y: float, angle: float, bx: float, by: float, hitch: float) -
     return bx - (x - hitch * math.cos(angle)), by - (y - hitch * math.sin(angle))
 
 
-def wrap(angle: float) -> float:
-    """Angle folded into [−π, π) [rad]."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
-class TyreCaravanRig:
+class TyreCaravanRig(RigReadings):
     """Car + caravan on tyres of finite grip; same interface as :class:`sim.caravan.physics.CaravanRig`.
 
     Args:
@@ -84,7 +87,6 @@ class TyreCaravanRig:
     """
 
     def __init__(self, spec: RigSpec, tyre: TyreSettings) -> None:
-        tyre.check()
         self.spec, self.tyre = spec, tyre
         self.substeps = tyre.rig_substeps or spec.substeps
         self._h = h = spec.dt / self.substeps
@@ -113,7 +115,6 @@ class TyreCaravanRig:
         self._car_ball_arm_i = self._ball_from_car_cog / tyre.car_moment
         self._joint_constants = (self._ball_from_car_cog, spec.caravan_cog, spec.caravan_mass,
                                  self._ball_eff_mass)
-        self._back = self._ball_from_car_cog
         self._car_ball_rot = self._ball_from_car_cog ** 2 / tyre.car_moment  # [1/kg]
         self._van_ball_rot = spec.caravan_cog ** 2 / spec.caravan_moment  # [1/kg]
         self._close_x = self._close_y = 0.0  # [m/s] ball velocity closing the joint's gap
@@ -219,7 +220,8 @@ class TyreCaravanRig:
             cx, cy, cw = bike.apply(vx, vy, w, speed, commit=False)
         mid_c, mid_v = theta + 0.5 * w * h, psi + 0.5 * wv * h
         frames = (-math.sin(mid_c), math.cos(mid_c), math.cos(mid_v), math.sin(mid_v))  # n(θ), e(ψ)
-        im_c, im_v, arm_c, back = self._inv_car_mass, self._inv_van_mass, self._car_ball_arm_i, self._back
+        im_c, im_v, arm_c = self._inv_car_mass, self._inv_van_mass, self._car_ball_arm_i
+        back = self._ball_from_car_cog
         px = py = pn = 0.0  # the joint impulse so far, and its part along the car's n
         for rounds in range(ROUNDS):
             jx, jy, lever_n, turn = self._joint(cx, cy, cw, ux, uy, wv, frames, rounds > 0)
@@ -329,17 +331,6 @@ class TyreCaravanRig:
             theta, psi = theta + new[2] * h, psi + new[5] * h  # as Chipmunk turns them: a + ω·h
         return ""
 
-    def _poses_public(self) -> tuple[float, float, float, float, float, float]:
-        """(x, y, θ) of the car's rear axle and (x, y, ψ) of the caravan's ball (public API)."""
-        (x, y), (bx, by) = self.car.position, self.caravan.position
-        return x, y, self.car.angle, bx, by, self.caravan.angle
-
-    def _poses_fast(self) -> tuple[float, float, float, float, float, float]:
-        """:meth:`_poses_public` through cffi."""
-        car, van = self.car._body, self.caravan._body
-        a, b = _lib.cpBodyGetPosition(car), _lib.cpBodyGetPosition(van)
-        return a.x, a.y, _lib.cpBodyGetAngle(car), b.x, b.y, _lib.cpBodyGetAngle(van)
-
     # -- health ----------------------------------------------------------------------------------
     def _why(self, car: tuple[float, float, float], van: tuple[float, float, float]) -> str:
         """The health verdict of a substep that failed the inline check (velocities read before it)."""
@@ -355,7 +346,8 @@ class TyreCaravanRig:
 
     def _check_end(self) -> str:
         """Health at the end of a decision step (finite poses, a held joint); keeps the joint's gap."""
-        x, y, angle, bx, by, van_angle = self._poses_fast() if self.fast else self._poses_public()
+        car, van = self.poses()
+        x, y, angle, bx, by, van_angle = car.x, car.y, car.angle, van.x, van.y, van.angle
         self._gap_x, self._gap_y = gx, gy = _gap(x, y, angle, bx, by, self.spec.hitch_offset)
         gap = math.hypot(gx, gy)
         if gap <= MAX_GAP and math.isfinite(van_angle):  # also False for NaN
@@ -363,24 +355,6 @@ class TyreCaravanRig:
         return health((x, y, bx, by, angle, van_angle), (), self.max_speed, gap, MAX_GAP)
 
     # -- readings ----------------------------------------------------------------------------------
-    @property
-    def psi(self) -> float:
-        """Ψ: caravan heading minus car heading [rad], in [−π, π)."""
-        if self.fast:
-            return wrap(_lib.cpBodyGetAngle(self.caravan._body) - _lib.cpBodyGetAngle(self.car._body))
-        return wrap(self.caravan.angle - self.car.angle)
-
-    def poses(self) -> tuple[Pose, Pose]:
-        """Car pose at the rear axle A, caravan pose at the tow ball B."""
-        a, b = self.car.position, self.caravan.position
-        return Pose(a.x, a.y, self.car.angle), Pose(b.x, b.y, self.caravan.angle)
-
-    def slip(self) -> float:
-        """Sideways velocity of the caravan axle [m/s] (as :meth:`CaravanRig.slip`)."""
-        van = self.caravan
-        vx, vy = van.velocity
-        return vx * -math.sin(van.angle) + vy * math.cos(van.angle) - van.angular_velocity * self._arm
-
     def axle_velocities(self) -> dict[str, tuple[float, float]]:
         """(v_long, v_lat) [m/s] of each axle in its wheel frame, after the last substep's tyre impulses.
 
@@ -413,8 +387,7 @@ class TyreCaravanRig:
         ``vx_car``, ``vy_car`` (rear axle A), ``vx_caravan``, ``vy_caravan`` (axle C) [m/s];
         ``diverged`` (1.0 once the physics diverged).
         """
-        out = {f"alpha_{k}": v for k, v in self.slip_angles().items()}
-        out.update({f"skid_{k}": float(v) for k, v in self.saturated().items()})
+        out = tyre_readings(self.slip_angles(), self.saturated())
         for k, (vx, vy) in self.velocities().items():
             out[f"vx_{k}"], out[f"vy_{k}"] = vx, vy
         out["diverged"] = float(self.diverged)

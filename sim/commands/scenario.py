@@ -246,7 +246,7 @@ def _bench_big_track(quick: bool) -> list[BenchRow]:
 
 def _bench_shipped_tracks(quick: bool) -> list[BenchRow]:
     """Learn (ε-greedy, race_thesis settings) and validate on shipped tracks: a new track is data only."""
-    from sim.race.experiment import learn, run_validation
+    from sim.race.experiment import TIES, learn, run_validation
     from sim.race.spec import RaceExperimentSpec
     from sim.scenario.files import resolve
     from sim.scenario.schema import load
@@ -257,7 +257,7 @@ def _bench_shipped_tracks(quick: bool) -> list[BenchRow]:
     for name in ("hairpin", "circuit") if quick else ("hairpin", "circuit", "oval", "s_bend", "chicane"):
         track = load(TrackSpec, resolve(name, "tracks")).build()
         learnt = learn(spec, track, 2026)
-        act = learnt.policy.controller("smallest-nudge")
+        act = learnt.policy.controller(TIES)
         val = run_validation(spec, learnt.env, learnt.grid, act, keep=False)
         n = len(val.runs)
         rows.append(BenchRow(f"learn + validate on {name}: starts finished (seed 2026, {spec.episode_count} "

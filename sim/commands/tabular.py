@@ -15,6 +15,7 @@ import argparse
 import time
 from pathlib import Path
 
+from learners.runners import LANGUAGES
 from sim.commands import common
 from sim.registry import Benchmark, BenchRow, Reproduction, RunContext, best_time
 from sim.report import ComparisonTable, markdown_grid
@@ -103,7 +104,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "export", "write the policy runner in a game's language, with the policy and an "
                           "executable run script, into a folder", cmd_export)
     p.add_argument("file", type=Path, help="policy JSON written by a learning run")
-    p.add_argument("--lang", required=True, choices=("c", "cs", "gd", "js"),
+    p.add_argument("--lang", required=True, choices=sorted(LANGUAGES),
                    help="C (C99), C# (Unity, Godot 4 .NET), GDScript (Godot 3) or JavaScript (ES module)")
     p.add_argument("-o", "--out", type=common.out_folder, default=None,
                    help="a new or empty folder to write (default: media/policy-export-LANG)")

@@ -200,9 +200,7 @@ class Bicycle:
         u_r = vx * c + vy * s  # rear axle: longitudinal, lateral [m/s]
         w_r = -vx * s + vy * c - r * a_r
         w_f = -vx * sf + vy * cf + r * gf  # front axle, lateral in its wheel frame
-        lat, square = self.rear_slip * self.rear_slip, speed * speed
-        target = _copysign(_sqrt(square - lat) if square > lat else 0.0, speed)
-        b1, b2, b3 = target - u_r, -w_r, -w_f
+        b1, b2, b3 = self.drive_target(speed) - u_r, -w_r, -w_f
         jd = i11 * b1 + i12 * b2 + i13 * b3
         jr = i12 * b1 + i22 * b2 + i23 * b3
         jf = i13 * b1 + i23 * b2 + i33 * b3
@@ -223,6 +221,14 @@ class Bicycle:
             self.last = (vx, vy, r)
         return vx, vy, r
 
+    def drive_target(self, speed: float) -> float:
+        """The rear axle's longitudinal speed [m/s] the drive holds: sign(q)·√(q² − v_lat²), 0 past a slide.
+
+        ``speed`` q [m/s]; v_lat the rear axle's sideways velocity after the last committed substep.
+        """
+        lat, square = self.rear_slip * self.rear_slip, speed * speed
+        return _copysign(_sqrt(square - lat) if square > lat else 0.0, speed)
+
     def rigid(self, speed: float) -> tuple[float, float, float]:
         """The velocity (vx, vy, r) :meth:`apply` gives for tyres that grip rigidly (C, μ → ∞), cheaply.
 
@@ -232,8 +238,7 @@ class Bicycle:
         """
         c, s = self._frame[:2]
         gf = self._k[0]
-        lat, square = self.rear_slip * self.rear_slip, speed * speed
-        target = _copysign(_sqrt(square - lat) if square > lat else 0.0, speed)
+        target = self.drive_target(speed)
         r = target * self._front_long / (gf * self.wheelbase)  # v·tan δ/L
         spin = r * self.a_r
         return target * c - spin * s, target * s + spin * c, r

@@ -31,14 +31,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import operator
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from sim.scenario.schema import broken_bound, param
+
 G = 9.81  # [m/s²] gravity: sets the normal loads only (the world is top-down, gravity off)
 
-SURFACES: dict[str, float] = {  # surface → μ [-]; the lead moves these into scenario data
+SURFACES: dict[str, float] = {  # surface → μ [-]
     "dry": 0.9,  # dry asphalt
     "wet": 0.5,  # wet asphalt
     "snow": 0.2,  # packed snow
@@ -97,8 +98,8 @@ def towing_loads(car_mass: float, cog_from_rear: float, wheelbase: float, hitch:
     """
     front_share, rear_share = axle_shares(cog_from_rear, wheelbase)
     tongue = van_mass * g * (van_length - van_cog) / van_length
-    front = car_mass * g * front_share - tongue * hitch / wheelbase
-    rear = car_mass * g * rear_share + tongue * (wheelbase + hitch) / wheelbase
+    front = normal_load(car_mass, front_share, g) - tongue * hitch / wheelbase
+    rear = normal_load(car_mass, rear_share, g) + tongue * (wheelbase + hitch) / wheelbase
     return front, rear, van_mass * g * van_cog / van_length
 
 
@@ -138,6 +139,13 @@ def friction_circle(mu_n: float, fx: float) -> float:
     return math.sqrt(left) if left > 0.0 else 0.0
 
 
+def tyre_readings(slip_angles: dict[str, float], saturated: dict[str, bool]) -> dict[str, float]:
+    """``alpha_<axle>`` [rad] and ``skid_<axle>`` (1.0 if saturated) for a film's snapshot ``extra``."""
+    out = {f"alpha_{k}": v for k, v in slip_angles.items()}
+    out.update({f"skid_{k}": float(v) for k, v in saturated.items()})
+    return out
+
+
 def health(values: Iterable[float], speeds: Iterable[float], max_speed: float,
            joint_gap: float = 0.0, max_gap: float = math.inf) -> str:
     """Why the physics diverged, or "" if it did not.
@@ -162,19 +170,11 @@ def health(values: Iterable[float], speeds: Iterable[float], max_speed: float,
     return ""
 
 
-def _param(doc: str, unit: str = "", *, default: Any, gt: float | None = None, ge: float | None = None,
-           lt: float | None = None, le: float | None = None) -> Any:
-    """A field with the metadata keys of ``sim.scenario.schema.param`` (doc, unit, range); no import."""
-    meta = {"doc": doc, "unit": unit, "gt": gt, "ge": ge, "lt": lt, "le": le,
-            "min_items": None, "max_items": None, "ref": None}
-    return dataclasses.field(default=default, metadata=meta)
-
-
 @dataclass(frozen=True)
 class TyreSettings:
     """Parameters of the ``tyre`` model for both vehicles (defaults: dry asphalt).
 
-    Each field's unit and allowed range are in its metadata (the keys of ``sim.scenario.schema.param``)
+    Each field's unit and allowed range are in its metadata (:func:`sim.scenario.schema.param`)
     and checked by :meth:`check` on construction. Fields prefixed ``car_``/``caravan_`` belong
     to the caravan rig (a 1500 kg car, 1200 kg caravan: its dimensions and masses come from
     the ``RigSpec``); ``race_`` to the racing car, a 0.1 kg model car of 5 cm wheelbase
@@ -182,37 +182,37 @@ class TyreSettings:
     tyres of the axle; a zero stiffness is a tyre without lateral grip.
     """
 
-    mu: float = _param("friction coefficient μ (SURFACES: dry 0.9, wet 0.5, snow 0.2, ice 0.1; "
+    mu: float = param("friction coefficient μ (SURFACES: dry 0.9, wet 0.5, snow 0.2, ice 0.1; "
                        "values ≫ 1 approximate the no-slip limit)", "", default=0.9, gt=0)
-    car_front_stiffness: float = _param("cornering stiffness C of the car's front axle", "N/rad",
+    car_front_stiffness: float = param("cornering stiffness C of the car's front axle", "N/rad",
                                         default=90_000.0, ge=0)
-    car_rear_stiffness: float = _param("cornering stiffness C of the car's rear axle", "N/rad",
+    car_rear_stiffness: float = param("cornering stiffness C of the car's rear axle", "N/rad",
                                        default=120_000.0, ge=0)
-    caravan_stiffness: float = _param("cornering stiffness C of the caravan's axle", "N/rad",
+    caravan_stiffness: float = param("cornering stiffness C of the caravan's axle", "N/rad",
                                       default=60_000.0, ge=0)
-    car_cog: float = _param("car: rear axle to the centre of mass, inside (0, wheelbase)", "m",
+    car_cog: float = param("car: rear axle to the centre of mass, inside (0, wheelbase)", "m",
                             default=1.5, gt=0)
-    car_moment: float = _param("car: moment of inertia about its centre of mass", "kg·m²",
+    car_moment: float = param("car: moment of inertia about its centre of mass", "kg·m²",
                                default=2500.0, gt=0)
-    car_drive_force: float = _param("car: drive force limit at the rear (driven) axle", "N",
+    car_drive_force: float = param("car: drive force limit at the rear (driven) axle", "N",
                                     default=6000.0, gt=0)
-    rig_substeps: int = _param("physics substeps per decision step of the tyre rig (0: the rig's own); "
+    rig_substeps: int = param("physics substeps per decision step of the tyre rig (0: the rig's own); "
                                "2 keeps Ψ within 0.015° of (A2.5.1) in the no-slip limit", "",
                                default=2, ge=0, le=1000)
-    race_wheelbase: float = _param("racing car: wheelbase L", "m", default=0.05, gt=0)
-    race_cog: float = _param("racing car: rear axle to the centre of mass, inside (0, L)", "m",
+    race_wheelbase: float = param("racing car: wheelbase L", "m", default=0.05, gt=0)
+    race_cog: float = param("racing car: rear axle to the centre of mass, inside (0, L)", "m",
                              default=0.025, gt=0)
-    race_mass: float = _param("racing car: mass", "kg", default=0.1, gt=0)
-    race_moment: float = _param("racing car: moment of inertia about its centre of mass", "kg·m²",
+    race_mass: float = param("racing car: mass", "kg", default=0.1, gt=0)
+    race_moment: float = param("racing car: moment of inertia about its centre of mass", "kg·m²",
                                 default=6.25e-5, gt=0)
-    race_front_stiffness: float = _param("racing car: front axle cornering stiffness", "N/rad",
+    race_front_stiffness: float = param("racing car: front axle cornering stiffness", "N/rad",
                                          default=7.5, ge=0)
-    race_rear_stiffness: float = _param("racing car: rear axle cornering stiffness", "N/rad",
+    race_rear_stiffness: float = param("racing car: rear axle cornering stiffness", "N/rad",
                                         default=7.5, ge=0)
-    race_drive_force: float = _param("racing car: drive force limit at the rear axle", "N",
+    race_drive_force: float = param("racing car: drive force limit at the rear axle", "N",
                                      default=1.0, gt=0)
-    race_lock: float = _param("racing car: steering lock", "°", default=40.0, gt=0, lt=90)
-    race_tyre_substeps: int = _param("racing car: tyre and drive updates per decision step (even, so the "
+    race_lock: float = param("racing car: steering lock", "°", default=40.0, gt=0, lt=90)
+    race_tyre_substeps: int = param("racing car: tyre and drive updates per decision step (even, so the "
                                      "heading profile's mid-step knot falls on one; they divide the world's "
                                      "collision substeps)", "", default=2, ge=2, le=1000)
 
@@ -226,11 +226,10 @@ class TyreSettings:
             unit = f" {meta['unit']}" if meta.get("unit") else ""
             if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
                 raise ValueError(f"TyreSettings.{f.name} must be a finite number, got {value!r}")
-            for key, ok, word in (("gt", operator.gt, ">"), ("ge", operator.ge, "≥"),
-                                  ("lt", operator.lt, "<"), ("le", operator.le, "≤")):
-                bound = meta.get(key)
-                if bound is not None and not ok(value, bound):
-                    raise ValueError(f"TyreSettings.{f.name} must be {word} {bound:g}{unit}, got {value!r}")
+            broken = broken_bound(value, meta)
+            if broken is not None:
+                word, bound = broken
+                raise ValueError(f"TyreSettings.{f.name} must be {word} {bound:g}{unit}, got {value!r}")
         if not self.race_cog < self.race_wheelbase:
             raise ValueError(f"TyreSettings.race_cog must lie inside (0, race_wheelbase = "
                              f"{self.race_wheelbase:g} m), got {self.race_cog!r}")

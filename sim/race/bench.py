@@ -8,7 +8,7 @@ import time
 from sim.registry import BenchRow
 
 
-def _env_rate(env, policy, steps: int) -> float:  # noqa: ANN001
+def env_rate(env, policy, steps: int) -> float:  # noqa: ANN001
     """Decision steps per second of ``env`` driven by ``policy`` (episodes restarted as needed)."""
     obs, _ = env.reset()
     start = time.perf_counter()
@@ -42,14 +42,14 @@ def bench_rows(quick: bool) -> list[BenchRow]:
     env = make_env(spec, track, grid)
     policy = TablePolicy(grid, reference_actions(env.actions))
     steps = 2000 if quick else 20000
-    env_rate = _env_rate(env, policy, steps)
+    rate = env_rate(env, policy, steps)
     raw_rate = _raw_rate(env.world, steps)
     rows = [
-        BenchRow(f"race env step ({spec.substeps} substeps, d/v query, snapshot)", env_rate, "steps/s",
+        BenchRow(f"race env step ({spec.substeps} substeps, d/v query, snapshot)", rate, "steps/s",
                  f"raw space.step × {spec.substeps}", raw_rate, "ratio ≥ 0.2 (Python around the step "
-                 "costs at most 5× the physics)", env_rate / raw_rate >= 0.2),
-        BenchRow("race env step time", 1e6 / env_rate, "µs/step", "", math.nan,
-                 "learn defaults < 20 s (about 10 000 steps)", 1e6 / env_rate * 10000 * 1e-6 < 5.0),
+                 "costs at most 5× the physics)", rate / raw_rate >= 0.2),
+        BenchRow("race env step time", 1e6 / rate, "µs/step", "", math.nan,
+                 "learn defaults < 20 s (about 10 000 steps)", 1e6 / rate * 10000 * 1e-6 < 5.0),
     ]
     if not quick:
         seconds = _learn_seconds()

@@ -146,14 +146,19 @@ class RaceEnv(gym.Env):
                 "reward_terms": terms, "snapshot": snap, "outcome": self.outcome}
 
     def scene(self) -> Scene:
-        """Kerbs (left first), start/finish lines and a point-car outline."""
-        t = self.track
-        lines = []
-        for s, kind in ((0.0, "start"), (t.length, "finish")):
-            if t.closed and kind == "start":
-                continue
-            lines.append(Line(t.position(s, t.width / 2), t.position(s, -t.width / 2), kind))
-        drawn = max(self.car.radius, t.width / 25)
-        car = BodyOutline(name="car", length=0.0, width=0.0, radius=drawn)
-        return Scene(name=t.name, kerbs=(tuple(t.kerb("left")), tuple(t.kerb("right"))),
-                     lines=tuple(lines), bodies=(car,), bounds=t.bounds(margin=t.width / 2))
+        """Kerbs (left first), start/finish lines and a point-car outline (:func:`scene`)."""
+        return scene(self.track, self.car)
+
+
+def scene(track: Track, car: CarSettings) -> Scene:
+    """Kerbs (left first), start/finish lines and a point-car outline of ``track`` (no physics built)."""
+    t = track
+    lines = []
+    for s, kind in ((0.0, "start"), (t.length, "finish")):
+        if t.closed and kind == "start":
+            continue
+        lines.append(Line(t.position(s, t.width / 2), t.position(s, -t.width / 2), kind))
+    drawn = max(car.radius, t.width / 25)
+    outline = BodyOutline(name="car", length=0.0, width=0.0, radius=drawn)
+    return Scene(name=t.name, kerbs=(tuple(t.kerb("left")), tuple(t.kerb("right"))),
+                 lines=tuple(lines), bodies=(outline,), bounds=t.bounds(margin=t.width / 2))

@@ -16,7 +16,7 @@ import numpy as np
 from learners.aggregation import Grid
 from learners.episodes import LearningRecord, ValidationRun, train, validate
 from learners.errors import InputError
-from learners.policy import Policy
+from learners.policy import Policy, Ties
 from learners.sarsa import SarsaAgent
 from learners.seeding import generators
 from learners.selection import rule_for
@@ -27,6 +27,8 @@ from sim.race.spec import RaceExperimentSpec, load_experiment
 from sim.race.starts import action_set, experiment_grid, start_feasibility, validation_starts
 from sim.report import share_text
 from sim.track.track import Track
+
+TIES: Ties = "smallest-nudge"  # the race's greedy tie rule: an unlearnt state keeps its heading
 
 
 def setup(experiment: str = "race_thesis", track: str | None = None,

@@ -16,6 +16,7 @@ from learners.errors import InputError
 from learners.policy import Policy
 from sim.atomic import write_text
 from sim.race.env import RaceEnv
+from sim.race.env import scene as race_scene
 from sim.race.experiment import Learnt, Validation, learn, make_env, setup
 from sim.race.spec import RaceExperimentSpec
 from sim.race.starts import experiment_grid
@@ -106,13 +107,12 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         raise InputError(f"{policy_path}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
     spec, track = setup(experiment, track_name, actions=policy.actions.values)
     check_span(policy_path, policy.grid, track.width, spec.speed)
-    env = make_env(spec, track, policy.grid)
     validation = run_validation_tasks(spec, track, policy, Runner(progress=False))
     lines = [f"{policy_path} on {track.name}: finished {validation.share}, mean length "
              f"{validation.mean_text}; infeasible starts: s = {validation.infeasible}; "
              f"did not finish: s = {validation.failed}"]
     out.mkdir(parents=True, exist_ok=True)
-    scene, runs = env.scene(), validation_runs(validation)
+    scene, runs = race_scene(track, spec.car_settings()), validation_runs(validation)
     paths = [trajectories(scene, runs, out / "fig_5_7_3.png", f"Fig. 5.7.3 — validation: {validation.share}"),
              lengths_heatmap(policy.grid, validation.runs, out / "fig_5_7_4.png",
                              "Fig. 5.7.4 — finishing length per start"),

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.race.experiment import Learnt, Validation, learn, make_env, run_validation, setup
+from sim.race.experiment import TIES, Learnt, Validation, learn, make_env, run_validation, setup
 from sim.race.handcrafted import linear_table, race_grid
 from sim.race.reference import reference_runs, run_handcrafted, write_handcrafted
 from sim.race.spec import RaceExperimentSpec, RuleName
@@ -101,7 +101,7 @@ def seed_runs(spec: RaceExperimentSpec, track: Track, seeds: list[int]) -> RuleR
     feasible_total = 0
     for seed in seeds:
         learnt = learn(spec, track, seed, keep=(lambda ep: True) if first is None else None, env=env)
-        act = learnt.policy.controller("smallest-nudge")
+        act = learnt.policy.controller(TIES)
         validation = run_validation(spec, env, learnt.grid, act, keep=first is None)
         feasible_total = len(validation.runs) - len(validation.infeasible)
         complete += validation.feasible_finished == feasible_total
@@ -203,5 +203,5 @@ def demo(ctx: RunContext) -> list[Path]:
 
     spec, track = _inputs()
     learnt = learn(spec, track, ctx.seed, keep=lambda ep: True)
-    validation = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller("smallest-nudge"))
+    validation = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller(TIES))
     return write_learning(ctx.out / "race", learnt, validation, video="mp4")

@@ -46,6 +46,11 @@ class CarSettings:
         """Travel per substep [m] minus the car's diameter plus the kerb's thickness (< 0 is safe)."""
         return self.speed * self.dt / self.substeps - (2 * self.radius + self.kerb_thickness)
 
+    @property
+    def tunnelling_speed(self) -> float:
+        """The speed [m/s] whose travel per substep equals the car's diameter plus the kerb's thickness."""
+        return (2 * self.radius + self.kerb_thickness) * self.substeps / self.dt
+
 
 
 @dataclass(frozen=True)

@@ -16,15 +16,14 @@ import numpy as np
 
 from learners.aggregation import Grid
 from learners.episodes import validate
-from learners.policy import Policy, Ties
-from sim.race.experiment import Validation, make_env
+from learners.policy import Policy
+from sim.race.experiment import TIES, Validation, make_env
 from sim.race.spec import RaceExperimentSpec
 from sim.race.starts import action_set, start_feasibility, validation_starts
 from sim.tasks.packing import pack_runs, unpack_runs
 from sim.tasks.store import Runner, spans
 from sim.track.track import Track
 
-TIES: Ties = "smallest-nudge"  # the race's greedy tie rule (an unlearnt state keeps its heading)
 CHUNK = 5  # [starts] per task; fixed, never derived from the number of workers
 
 

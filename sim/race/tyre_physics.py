@@ -61,7 +61,7 @@ import math
 
 from sim.dynamics._chipmunk import lib as _lib
 from sim.dynamics.bicycle import Bicycle
-from sim.dynamics.tyre import G, TyreSettings, axle_shares, health, slip_angle
+from sim.dynamics.tyre import TyreSettings, axle_shares, health, normal_load, slip_angle, tyre_readings
 from sim.race.physics import RaceWorld
 from sim.race.spec import CarSettings
 from sim.track.pieces import Point
@@ -105,7 +105,6 @@ class TyreRaceWorld(RaceWorld):
     """
 
     def __init__(self, track: Track, car: CarSettings, tyre: TyreSettings, profile: str = "mean") -> None:
-        tyre.check()
         if profile not in PROFILES:
             raise ValueError(f"profile must be one of {PROFILES}, got {profile!r}")
         if car.substeps % tyre.race_tyre_substeps:
@@ -117,7 +116,7 @@ class TyreRaceWorld(RaceWorld):
         body.mass, body.moment = tyre.race_mass, tyre.race_moment
         body.center_of_gravity = (tyre.race_cog, 0.0)
         front, rear = axle_shares(tyre.race_cog, tyre.race_wheelbase)
-        self.loads = (tyre.race_mass * G * front, tyre.race_mass * G * rear)  # [N]
+        self.loads = (normal_load(tyre.race_mass, front), normal_load(tyre.race_mass, rear))  # [N]
         self._hc = car.dt / car.substeps  # [s] collision substep
         self._per = car.substeps // tyre.race_tyre_substeps  # collision substeps per tyre substep
         self.bike = Bicycle(mass=tyre.race_mass, moment=tyre.race_moment, cog_from_rear=tyre.race_cog,
@@ -126,7 +125,7 @@ class TyreRaceWorld(RaceWorld):
                             rear_stiffness=tyre.race_rear_stiffness,
                             front_load=self.loads[0], rear_load=self.loads[1], mu=tyre.mu,
                             drive_force=tyre.race_drive_force)
-        self.guard_speed = (2 * car.radius + car.kerb_thickness) * car.substeps / car.dt  # [m/s]
+        self.guard_speed = car.tunnelling_speed  # [m/s] faster tunnels through a kerb
         self.fast = _lib is not None
         self.alpha = 0.0  # [rad] the point car's heading α_k
         self.before = 0.0  # [rad] Δα_{k−1}
@@ -267,8 +266,7 @@ class TyreRaceWorld(RaceWorld):
         body's; ``target`` [rad] the point car's α; ``steer`` [rad] δ; ``diverged`` (1.0 once
         the physics diverged).
         """
-        out = {f"alpha_{k}": v for k, v in self.slip_angles().items()}
-        out.update({f"skid_{k}": float(v) for k, v in self.saturated().items()})
+        out = tyre_readings(self.slip_angles(), self.saturated())
         out["vx"], out["vy"] = self.reference_velocity()
         out.update(heading=self.body.angle, target=self.alpha, steer=self.steer,
                    diverged=float(self.diverged))

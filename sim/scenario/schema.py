@@ -24,6 +24,7 @@ import dataclasses
 import difflib
 import functools
 import math
+import operator
 import tomllib
 import types
 import typing
@@ -38,7 +39,7 @@ MISSING = dataclasses.MISSING
 _BAD = object()  # conversion failed (a problem has been recorded)
 
 __all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "loads", "read_toml", "parse_toml",
-           "from_mapping", "fields_of",
+           "from_mapping", "fields_of", "broken_bound",
            "type_name"]
 
 
@@ -228,9 +229,7 @@ class _Loader:
         raise TypeError(f"spec field {key!r}: unsupported type {tp!r}")
 
     def bounded(self, value: float, key: str, meta: Mapping) -> Any:
-        gt, ge, lt, le = (meta.get(k) for k in ("gt", "ge", "lt", "le"))
-        if ((gt is not None and not value > gt) or (ge is not None and not value >= ge)
-                or (lt is not None and not value < lt) or (le is not None and not value <= le)):
+        if broken_bound(value, meta) is not None:
             return self.fail(key, f"must be {range_text(meta)}, got {show(value)}")
         return value
 
@@ -363,6 +362,21 @@ def show(value: Any) -> str:
         text = str(value)
     text = text.encode("unicode_escape").decode("ascii") if not text.isprintable() else text
     return text if len(text) <= 40 else text[:39] + "…"
+
+
+def broken_bound(value: float, meta: Mapping) -> tuple[str, float] | None:
+    """The first bound of a field's metadata that ``value`` breaks, as (``">"``, bound) etc., or None.
+
+    Checked in the order gt, ge, lt, le (a NaN breaks the first bound there is).
+    """
+    for key, word in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤")):
+        bound = meta.get(key)
+        if bound is not None and not _HOLDS[key](value, bound):
+            return word, bound
+    return None
+
+
+_HOLDS = {"gt": operator.gt, "ge": operator.ge, "lt": operator.lt, "le": operator.le}
 
 
 def range_text(meta: Mapping) -> str:

@@ -13,6 +13,7 @@ import math
 import sys
 
 from sim.dynamics.tyre import TyreSettings
+from sim.race.bench import env_rate
 from sim.race.env import RaceEnv
 from sim.race.experiment import Validation, run_validation
 from sim.race.handcrafted import TablePolicy, race_grid, reference_actions
@@ -106,7 +107,6 @@ def bend_errors(tyre: TyreSettings, from_s: float = 4.8) -> list[float]:
 
 def step_times(n: int = 3000, repeats: int = 7) -> tuple[float, float]:
     """(today's, tyre) race env step [µs], reference policy, no snapshots; best of interleaved repeats."""
-    import time
 
     spec, track = thesis()
     envs = [tyre_env(spec, track, None), tyre_env(spec, track, TyreSettings())]
@@ -116,13 +116,7 @@ def step_times(n: int = 3000, repeats: int = 7) -> tuple[float, float]:
         for i, env in enumerate(envs):
             env.record_default = False
             policy = TablePolicy(grid, reference_actions(env.actions))
-            obs, _ = env.reset()
-            start = time.perf_counter()
-            for _ in range(n):
-                obs, _, terminated, truncated, _ = env.step(policy(obs))
-                if terminated or truncated:
-                    obs, _ = env.reset()
-            best[i] = min(best[i], (time.perf_counter() - start) / n * 1e6)
+            best[i] = min(best[i], 1e6 / env_rate(env, policy, n))  # [µs/step]
     return best[0], best[1]
 
 

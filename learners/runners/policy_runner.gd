@@ -299,6 +299,15 @@ func _bits(x):
 	return _buf.get_64()
 
 
+func _significand(bits):
+	# [m, k] with x = m x 2^k exactly, for the bits of a finite x >= 0 (the hidden bit made explicit).
+	var field = bits >> 52
+	var m = bits & 4503599627370495
+	if field != 0:
+		m |= 4503599627370496
+	return [m, -1074 if field == 0 else field - 1075]
+
+
 func _from_bits(b):
 	_buf.seek(0)
 	_buf.put_64(b)
@@ -362,10 +371,9 @@ func _exact(d, e):
 	for _i in range(200):  # then exact comparisons with the halfway points move it
 		var bits = _bits(x)
 		var field = bits >> 52
-		var m = bits & 4503599627370495
-		var k = -1074 if field == 0 else field - 1075
-		if field != 0:
-			m |= 4503599627370496
+		var mk = _significand(bits)
+		var m = mk[0]
+		var k = mk[1]
 		var c = _compare(left, e, p5, 2 * m + 1, k - 1)
 		if c > 0 or (c == 0 and (m & 1) == 1):
 			if bits + 1 >= 0x7FF0000000000000:
@@ -396,12 +404,9 @@ func _compare(left, e, p5, h, j):
 func _shortest(x):
 	# [digits, e]: the shortest digits that read back as x > 0, the nearest to x of those
 	# (Python's repr, David Gay's mode 0), x ~ d.ddd x 10^e.
-	var bits = _bits(x)
-	var field = bits >> 52
-	var m = bits & 4503599627370495
-	var k = -1074 if field == 0 else field - 1075
-	if field != 0:
-		m |= 4503599627370496
+	var mk = _significand(_bits(x))
+	var m = mk[0]
+	var k = mk[1]
 	var all = _decimal(_shl(_big(m), k)) if k >= 0 else _decimal(_mul(_big(m), _pow5_big(-k)))
 	var e = all.length() - 1 + (0 if k >= 0 else k)
 	var t = all

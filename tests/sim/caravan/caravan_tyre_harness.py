@@ -1,6 +1,6 @@
 """Helpers for the tyre caravan experiments (not a test): kinematic-learnt policies validated on tyre.
 
-Run as a script for the issue's two caravan experiments::
+Run as a script for the high-grip limit against (A2.5.1) and the issue's two caravan experiments::
 
     PYTHONPATH=. python tests/sim/caravan/caravan_tyre_harness.py [epochs] [substeps]
 
@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 from sim.caravan import experiment as X
@@ -119,7 +120,22 @@ def step_times(n: int = 3000, repeats: int = 7, substeps: int | None = None) -> 
     return best[0], best[1]
 
 
+def high_grip_errors() -> dict[str, list[float]]:
+    """Worst |ΔΨ| [°] against (A2.5.1) over 150 reversing steps at φ = −15, −5, 0, 5, 15°, both rigs."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_tyre_caravan import high_grip, worst_error
+
+    from sim.caravan.physics import CaravanRig
+
+    spec = load_rig("scenarios/rigs/thesis_caravan.toml")
+    rigs = {"tyre, high grip": lambda: TyreCaravanRig(spec, high_grip()), "physics": lambda: CaravanRig(spec)}
+    return {name: [round(worst_error(make(), spec, p), 4) for p in (-15, -5, 0, 5, 15)]
+            for name, make in rigs.items()}
+
+
 if __name__ == "__main__":
+    for name, errors in high_grip_errors().items():
+        print(f"{name}: worst |ΔΨ| [°] at φ = −15, −5, 0, 5, 15°: {errors}")
     epochs = int(sys.argv[1]) if len(sys.argv) > 1 else 15
     sub = int(sys.argv[2]) if len(sys.argv) > 2 else TyreSettings().rig_substeps
     slow = shares(1.0, {"physics": None, "tyre μ=0.9": TyreSettings(rig_substeps=sub)}, epochs)

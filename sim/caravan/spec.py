@@ -14,9 +14,10 @@ from pathlib import Path
 from typing import Literal
 
 from learners.selection import RuleName
+from sim.dynamics.tyre import RigTyres
 from sim.scenario.schema import load, param
 
-Model = Literal["physics", "kinematic"]
+Model = Literal["physics", "kinematic", "tyre"]
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,8 @@ class RigSpec:
     caravan_body_length: float = param("caravan box length (drawing)", "m", default=5.0, gt=0)
     caravan_width: float = param("caravan box width (drawing)", "m", default=2.2, gt=0)
     drawbar: float = param("tow ball B to the front of the caravan box (drawing)", "m", default=0.9, ge=0)
+    tyre: RigTyres = param("the tyre model's grip, stiffness and car inertia (a [tyre] table; used by "
+                           "model = \"tyre\")", default=RigTyres())
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks."""
@@ -61,6 +64,9 @@ class RigSpec:
                           f"caravan_length = {self.caravan_length:g} m (lower |speed| or dt)"))
         if self.car_rear_overhang > self.car_length:
             found.append(("car_rear_overhang", "must not exceed car_length"))
+        if not self.tyre.car_cog < self.wheelbase:
+            found.append(("tyre.car_cog", f"must lie inside (0, wheelbase = {self.wheelbase:g} m), "
+                          f"got {self.tyre.car_cog:g}"))
         return found
 
     def clamp_steering(self, phi: float) -> float:
@@ -94,7 +100,8 @@ class ExperimentSpec:
     name: str = param("experiment name", default="caravan")
     rig: str = param("rig file (path or shipped stem under scenarios/rigs)", default="thesis_caravan",
                      ref="rigs")
-    model: Model = param("backend: rigid-body physics or the thesis's move-then-turn kinematics",
+    model: Model = param("backend: rigid-body physics without slip, the thesis's move-then-turn kinematics, "
+                         "or tyres of finite grip (the rig's [tyre] table)",
                          default="physics")
     phi_edges: tuple[float, ...] = param(
         "φ sub-range boundaries (Table 4.3.1 rows); φ stays within the lock", "°",

@@ -1,7 +1,7 @@
 """The ``tyre`` caravan: car and caravan both dynamic pymunk bodies on tyres of finite grip.
 
 - The car is a dynamic body (mass from the rig, moment and centre of mass from
-  :class:`~sim.dynamics.tyre.TyreSettings`) with its origin at the rear axle A, steered by φ
+  :class:`~sim.dynamics.tyre.RigTyres`) with its origin at the rear axle A, steered by φ
   at its front axle F. Per substep :class:`~sim.dynamics.bicycle.Bicycle` applies the drive
   at A (holding A's ground speed at q·cos φ, the bicycle model's speed for a front-wheel
   speed q) and the front and rear tyre impulses (linear-then-saturated law, backward Euler,
@@ -46,7 +46,7 @@ from sim.caravan.spec import RigSpec
 from sim.dynamics._chipmunk import lib as _lib
 from sim.dynamics.bicycle import Bicycle
 from sim.dynamics.tyre import (
-    TyreSettings,
+    RigTyres,
     effective_mass,
     health,
     lateral_impulse,
@@ -78,7 +78,7 @@ class TyreCaravanRig(RigReadings):
 
     Args:
         spec: the rig (dimensions, masses, speed q, lock, Δt; substeps unless
-            ``tyre.rig_substeps`` sets them).
+            ``tyre.substeps`` sets them).
         tyre: friction, stiffness, the car's moment and centre of mass, drive limit.
 
     Raises:
@@ -86,24 +86,25 @@ class TyreCaravanRig(RigReadings):
             load that lifts the front axle.
     """
 
-    def __init__(self, spec: RigSpec, tyre: TyreSettings) -> None:
+    def __init__(self, spec: RigSpec, tyre: RigTyres) -> None:
+        tyre.check()
         self.spec, self.tyre = spec, tyre
-        self.substeps = tyre.rig_substeps or spec.substeps
+        self.substeps = tyre.substeps or spec.substeps
         self._h = h = spec.dt / self.substeps
         a_r, length = tyre.car_cog, spec.caravan_length
         if not a_r < spec.wheelbase:
-            raise ValueError(f"TyreSettings.car_cog = {a_r:g} m must lie inside (0, wheelbase = "
+            raise ValueError(f"RigTyres.car_cog = {a_r:g} m must lie inside (0, wheelbase = "
                              f"{spec.wheelbase:g} m)")
         n_f, n_r, n_c = towing_loads(spec.car_mass, a_r, spec.wheelbase, spec.hitch_offset,
                                      spec.caravan_mass, spec.caravan_cog, length)
         if n_f <= 0:
             raise ValueError(f"the caravan's tongue load lifts the car's front axle (load {n_f:.4g} N): "
-                             "raise car_mass or move TyreSettings.car_cog forward")
+                             "raise car_mass or move RigTyres.car_cog forward")
         self.loads = (n_f, n_r, n_c)  # [N] front, rear, caravan axle
         self.bike = Bicycle(mass=spec.car_mass, moment=tyre.car_moment, cog_from_rear=a_r,
-                            wheelbase=spec.wheelbase, h=h, front_stiffness=tyre.car_front_stiffness,
-                            rear_stiffness=tyre.car_rear_stiffness, front_load=n_f, rear_load=n_r,
-                            mu=tyre.mu, drive_force=tyre.car_drive_force)
+                            wheelbase=spec.wheelbase, h=h, front_stiffness=tyre.front_stiffness,
+                            rear_stiffness=tyre.rear_stiffness, front_load=n_f, rear_load=n_r,
+                            mu=tyre.mu, drive_force=tyre.drive_force)
         self._arm = arm = length - spec.caravan_cog  # caravan: centre of mass → axle [m]
         self._van_mu_n, self._van_stiffness = tyre.mu * n_c, tyre.caravan_stiffness
         self._inv_car_mass, self._inv_van_mass = 1.0 / spec.car_mass, 1.0 / spec.caravan_mass

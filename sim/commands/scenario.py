@@ -19,12 +19,14 @@ TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
           "rig": 'Rigs (`scenarios/rigs/*.toml`, `kind = "rig"`)',
           "experiment": 'Race experiments (`scenarios/experiments/*.toml`, `kind = "experiment"`)',
           "caravan-experiment": 'Caravan experiments (`scenarios/experiments/*.toml`, '
-                                '`kind = "caravan-experiment"`)'}
+                                '`kind = "caravan-experiment"`)',
+          "surface": 'Road surfaces (`scenarios/surfaces/*.toml`, `kind = "surface"`)'}
 
 INTRO = """\
 # Scenario files
 
-Tracks, rigs and experiments are TOML files in this folder; adding a track is adding a file.
+Tracks, rigs, experiments and road surfaces are TOML files in this folder; adding a track is adding
+a file.
 This page is generated from the spec classes by `steer scenario reference` (a test fails if it
 is out of date), so every key, unit, default and range below is what the loader enforces.
 
@@ -32,6 +34,10 @@ is out of date), so every key, unit, default and range below is what the loader 
   `"experiment"` (a race experiment: a track and a learner) or `"caravan-experiment"` (a rig
   and a learner). Where the spec gives `kind` a default, a file under `tracks/` or `rigs/` may
   leave it out; `steer scenario check --kind track FILE` forces a kind.
+- **Models.** Rigs and race experiments run on three models: `kinematic` (the thesis's
+  equations, no physics engine), `physics` (pymunk rigid bodies without slip: the thesis's car)
+  and `tyre` (pymunk bodies with mass, inertia, a drive force and tyres of finite grip, set by
+  the `[tyre]` table). A surface file sets the tyres' μ: `--surface ice` or `--surface FILE`.
 - **References.** An experiment names its track or rig by path (relative to the experiment
   file) or by shipped stem; `steer scenario check` checks the named file too.
 - **Strict.** An unknown key is an error (with the nearest spelling suggested), never ignored.
@@ -43,7 +49,8 @@ is out of date), so every key, unit, default and range below is what the loader 
 - **Names.** A command taking a scenario accepts a path or the stem of a shipped file
   (`thesis` means `tracks/thesis.toml` for `steer race learn`).
 
-Units: lengths in metres, angles in degrees, times in seconds, masses in kilograms.
+Units: lengths in metres, angles in degrees, times in seconds, masses in kilograms, forces in
+newtons, cornering stiffness in newtons per radian of slip angle.
 """
 
 

@@ -33,19 +33,12 @@ import dataclasses
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, Literal
 
-from sim.scenario.schema import broken_bound, param
+from sim.scenario.schema import broken_bound, load, param
 
 G = 9.81  # [m/s²] gravity: sets the normal loads only (the world is top-down, gravity off)
-
-SURFACES: dict[str, float] = {  # surface → μ [-]
-    "dry": 0.9,  # dry asphalt
-    "wet": 0.5,  # wet asphalt
-    "snow": 0.2,  # packed snow
-    "ice": 0.1,  # ice
-}
-
 
 def slip_angle(v_lat: float, v_long: float) -> float:
     """Slip angle α = atan2(v_lat, |v_long|) [rad]; velocities [m/s] in the axle frame.
@@ -170,78 +163,126 @@ def health(values: Iterable[float], speeds: Iterable[float], max_speed: float,
     return ""
 
 
-@dataclass(frozen=True)
-class TyreSettings:
-    """Parameters of the ``tyre`` model for both vehicles (defaults: dry asphalt).
-
-    Each field's unit and allowed range are in its metadata (:func:`sim.scenario.schema.param`)
-    and checked by :meth:`check` on construction. Fields prefixed ``car_``/``caravan_`` belong
-    to the caravan rig (a 1500 kg car, 1200 kg caravan: its dimensions and masses come from
-    the ``RigSpec``); ``race_`` to the racing car, a 0.1 kg model car of 5 cm wheelbase
-    (1:40-ish) that suits the thesis's 0.5 m track and 1 m/s. Stiffness per axle is for both
-    tyres of the axle; a zero stiffness is a tyre without lateral grip.
-    """
-
-    mu: float = param("friction coefficient μ (SURFACES: dry 0.9, wet 0.5, snow 0.2, ice 0.1; "
-                       "values ≫ 1 approximate the no-slip limit)", "", default=0.9, gt=0)
-    car_front_stiffness: float = param("cornering stiffness C of the car's front axle", "N/rad",
-                                        default=90_000.0, ge=0)
-    car_rear_stiffness: float = param("cornering stiffness C of the car's rear axle", "N/rad",
-                                       default=120_000.0, ge=0)
-    caravan_stiffness: float = param("cornering stiffness C of the caravan's axle", "N/rad",
-                                      default=60_000.0, ge=0)
-    car_cog: float = param("car: rear axle to the centre of mass, inside (0, wheelbase)", "m",
-                            default=1.5, gt=0)
-    car_moment: float = param("car: moment of inertia about its centre of mass", "kg·m²",
-                               default=2500.0, gt=0)
-    car_drive_force: float = param("car: drive force limit at the rear (driven) axle", "N",
-                                    default=6000.0, gt=0)
-    rig_substeps: int = param("physics substeps per decision step of the tyre rig (0: the rig's own); "
-                               "2 keeps Ψ within 0.015° of (A2.5.1) in the no-slip limit", "",
-                               default=2, ge=0, le=1000)
-    race_wheelbase: float = param("racing car: wheelbase L", "m", default=0.05, gt=0)
-    race_cog: float = param("racing car: rear axle to the centre of mass, inside (0, L)", "m",
-                             default=0.025, gt=0)
-    race_mass: float = param("racing car: mass", "kg", default=0.1, gt=0)
-    race_moment: float = param("racing car: moment of inertia about its centre of mass", "kg·m²",
-                                default=6.25e-5, gt=0)
-    race_front_stiffness: float = param("racing car: front axle cornering stiffness", "N/rad",
-                                         default=7.5, ge=0)
-    race_rear_stiffness: float = param("racing car: rear axle cornering stiffness", "N/rad",
-                                        default=7.5, ge=0)
-    race_drive_force: float = param("racing car: drive force limit at the rear axle", "N",
-                                     default=1.0, gt=0)
-    race_lock: float = param("racing car: steering lock", "°", default=40.0, gt=0, lt=90)
-    race_tyre_substeps: int = param("racing car: tyre and drive updates per decision step (even, so the "
-                                     "heading profile's mid-step knot falls on one; they divide the world's "
-                                     "collision substeps)", "", default=2, ge=2, le=1000)
+class _Tyres:
+    """What both tyre tables share: bound checks on construction and surface presets."""
 
     def __post_init__(self) -> None:
-        self.check()
+        check_bounds(self)
+
+    def cross_problems(self) -> list[tuple[str, str]]:  # pragma: no cover - overridden
+        return []
 
     def check(self) -> None:
-        """Raise ValueError naming the field of a non-finite or out-of-range value (μ ≤ 0, C < 0, m ≤ 0 …)."""
-        for f in dataclasses.fields(self):
-            value, meta = getattr(self, f.name), f.metadata
-            unit = f" {meta['unit']}" if meta.get("unit") else ""
-            if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-                raise ValueError(f"TyreSettings.{f.name} must be a finite number, got {value!r}")
-            broken = broken_bound(value, meta)
-            if broken is not None:
-                word, bound = broken
-                raise ValueError(f"TyreSettings.{f.name} must be {word} {bound:g}{unit}, got {value!r}")
-        if not self.race_cog < self.race_wheelbase:
-            raise ValueError(f"TyreSettings.race_cog must lie inside (0, race_wheelbase = "
-                             f"{self.race_wheelbase:g} m), got {self.race_cog!r}")
-        for name in ("rig_substeps", "race_tyre_substeps"):
-            if not isinstance(getattr(self, name), int):
-                raise ValueError(f"TyreSettings.{name} must be an integer, got {getattr(self, name)!r}")
-        if self.race_tyre_substeps % 2:
-            raise ValueError(f"TyreSettings.race_tyre_substeps must be even, got {self.race_tyre_substeps}")
+        """Raise ValueError naming the field of a bad value (bounds, then the cross-field checks)."""
+        check_bounds(self)
+        for key, message in self.cross_problems():
+            raise ValueError(f"{type(self).__name__}.{key} {message}")
 
     @classmethod
-    def on(cls, surface: str, **overrides: Any) -> TyreSettings:
-        """Settings with μ of a :data:`SURFACES` preset (KeyError listing the names if unknown)."""
-        if surface not in SURFACES:
-            raise KeyError(f"unknown surface {surface!r}; known: {', '.join(SURFACES)}")
-        return cls(mu=SURFACES[surface], **overrides)
+    def on(cls, surface: str, **overrides: Any) -> Any:
+        """These settings with μ of a surface preset (a shipped name or a surface file)."""
+        return cls(mu=load_surface(surface).mu, **overrides)
+
+
+def check_bounds(spec: Any) -> None:
+    """Raise ValueError naming the first field of ``spec`` that is not finite or breaks its range."""
+    for f in dataclasses.fields(spec):
+        value, meta = getattr(spec, f.name), f.metadata
+        unit = f" {meta['unit']}" if meta.get("unit") else ""
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            raise ValueError(f"{type(spec).__name__}.{f.name} must be a finite number, got {value!r}")
+        if f.type in ("int", int) and not isinstance(value, int):
+            raise ValueError(f"{type(spec).__name__}.{f.name} must be an integer, got {value!r}")
+        broken = broken_bound(value, meta)
+        if broken is not None:
+            word, bound = broken
+            raise ValueError(f"{type(spec).__name__}.{f.name} must be {word} {bound:g}{unit}, got {value!r}")
+
+
+_MU_DOC = ("friction coefficient μ of the tyres on the road (surface presets: dry 0.9, wet 0.5, snow 0.2, "
+           "ice 0.1; values ≫ 1 approach the no-slip limit)")
+
+
+@dataclass(frozen=True)
+class RigTyres(_Tyres):
+    """The ``[tyre]`` table of a rig file: the caravan rig on the ``tyre`` model (defaults: dry asphalt).
+
+    Dimensions and masses come from the rig itself (a 1500 kg car, a 1200 kg caravan);
+    stiffness per axle is for both tyres of the axle; 0 is a tyre without lateral grip.
+    """
+
+    mu: float = param(_MU_DOC, "", default=0.9, gt=0)
+    front_stiffness: float = param("cornering stiffness C of the car's front axle", "N/rad",
+                                   default=90_000.0, ge=0)
+    rear_stiffness: float = param("cornering stiffness C of the car's rear axle", "N/rad",
+                                  default=120_000.0, ge=0)
+    caravan_stiffness: float = param("cornering stiffness C of the caravan's axle", "N/rad",
+                                     default=60_000.0, ge=0)
+    car_cog: float = param("car: rear axle to its centre of mass, inside (0, wheelbase)", "m",
+                           default=1.5, gt=0)
+    car_moment: float = param("car: moment of inertia about its centre of mass", "kg·m²",
+                              default=2500.0, gt=0)
+    drive_force: float = param("car: drive force limit at the rear (driven) axle", "N",
+                               default=6000.0, gt=0)
+    substeps: int = param("physics substeps per decision step on the tyre model (0: the rig's own); "
+                          "2 keeps Ψ within 0.015° of (A2.5.1) in the no-slip limit", "",
+                          default=2, ge=0, le=1000)
+
+
+@dataclass(frozen=True)
+class RaceTyres(_Tyres):
+    """The ``[tyre]`` table of a race experiment: the racing car on the ``tyre`` model.
+
+    A 0.1 kg model car of 5 cm wheelbase (1:40-ish) that suits the thesis's 0.5 m track and
+    1 m/s; stiffness per axle is for both tyres of the axle.
+    """
+
+    mu: float = param(_MU_DOC, "", default=0.9, gt=0)
+    wheelbase: float = param("wheelbase L", "m", default=0.05, gt=0)
+    cog: float = param("rear axle to the centre of mass, inside (0, wheelbase)", "m", default=0.025, gt=0)
+    mass: float = param("mass", "kg", default=0.1, gt=0)
+    moment: float = param("moment of inertia about the centre of mass", "kg·m²", default=6.25e-5, gt=0)
+    front_stiffness: float = param("front axle cornering stiffness", "N/rad", default=7.5, ge=0)
+    rear_stiffness: float = param("rear axle cornering stiffness", "N/rad", default=7.5, ge=0)
+    drive_force: float = param("drive force limit at the rear axle", "N", default=1.0, gt=0)
+    lock: float = param("steering lock", "°", default=40.0, gt=0, lt=90)
+    substeps: int = param("tyre and drive updates per decision step (even, so the heading profile's "
+                          "mid-step knot falls on one; they divide the experiment's substeps)", "",
+                          default=2, ge=2, le=1000)
+
+    def cross_problems(self) -> list[tuple[str, str]]:
+        """Cog inside the wheelbase; an even substep count."""
+        found = []
+        if not self.cog < self.wheelbase:
+            found.append(("cog", f"must lie inside (0, wheelbase = {self.wheelbase:g} m), got {self.cog!r}"))
+        if self.substeps % 2:
+            found.append(("substeps", f"must be even, got {self.substeps}"))
+        return found
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Cross-field checks for the scenario loader."""
+        return self.cross_problems()
+
+
+@dataclass(frozen=True)
+class SurfaceSpec:
+    """A road surface preset (``scenarios/surfaces/``): its friction coefficient μ."""
+
+    kind: Literal["surface"] = param("file kind marker", default="surface")
+    name: str = param("surface name", default="surface")
+    mu: float = param("friction coefficient μ of a tyre on this surface", "", default=0.9, gt=0)
+    about: str = param("one line on where the value comes from", default="")
+
+
+def load_surface(name: str | Path) -> SurfaceSpec:
+    """A surface by shipped name (``dry``, ``wet``, ``snow``, ``ice``) or file; InputError if neither."""
+    from sim.scenario.files import resolve  # the scenario package reads this module's classes
+
+    return load(SurfaceSpec, resolve(name, "surfaces"))
+
+
+def surfaces() -> dict[str, float]:
+    """Shipped surface name → μ, in file order."""
+    from sim.scenario.files import shipped
+
+    return {spec.name: spec.mu for spec in (load(SurfaceSpec, p) for p in shipped("surfaces"))}

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Literal
 
 from learners.selection import RuleName
+from sim.dynamics.tyre import RaceTyres
 from sim.scenario.schema import load, param
 
 
@@ -51,6 +52,9 @@ class CarSettings:
         """The speed [m/s] whose travel per substep equals the car's diameter plus the kerb's thickness."""
         return (2 * self.radius + self.kerb_thickness) * self.substeps / self.dt
 
+
+
+RaceModel = Literal["physics", "kinematic", "tyre"]
 
 
 @dataclass(frozen=True)
@@ -88,6 +92,11 @@ class RaceExperimentSpec:
     start_angle: float = param("learning start: heading from the left kerb's normal (α of 5.6)", "°",
                                default=50.0, gt=0, lt=180)
     validate_s: float = param("validation starts: distance along the track", "m", default=0.1, ge=0)
+    model: RaceModel = param("backend: the point car on rigid-body sensors (the thesis's car), the same "
+                             "car without a physics engine (geometry only), or a small car on tyres of "
+                             "finite grip (the [tyre] table)", default="physics")
+    tyre: RaceTyres = param("the tyre model's car: grip, dimensions, mass, stiffness (a [tyre] table; "
+                            "used by model = \"tyre\")", default=RaceTyres())
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks: distinct nudges, no tunnelling between substeps."""
@@ -97,6 +106,8 @@ class RaceExperimentSpec:
         if self.car_settings().tunnelling_margin() >= 0:
             found.append(("substeps", f"the car travels {self.speed * self.dt / self.substeps:.3g} m per "
                           "substep, not under its diameter plus the kerb thickness: raise substeps"))
+        if self.substeps % self.tyre.substeps:
+            found.append(("tyre.substeps", f"{self.tyre.substeps} must divide substeps = {self.substeps}"))
         return found
 
     def car_settings(self) -> CarSettings:

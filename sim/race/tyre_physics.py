@@ -4,7 +4,7 @@ The world is :class:`sim.race.physics.RaceWorld` (static sensor kerbs, start and
 the nearest-point query for d) with its disc replaced by a car: a pymunk dynamic body of
 mass m and moment I, origin at the rear axle A (the car's reference point: its position, d,
 v, the collision disc of the world's radius), centre of mass a_r ahead of A, front axle at
-the wheelbase L. Per tyre substep h_t = Δt/``race_tyre_substeps``
+the wheelbase L. Per tyre substep h_t = Δt/``substeps``
 :class:`~sim.dynamics.bicycle.Bicycle` applies the drive (holding A's ground speed at V) and
 the front and rear tyre impulses (linear-then-saturated law, backward Euler, friction circle
 at the driven rear axle); pymunk integrates in the world's collision substeps (by default
@@ -61,7 +61,7 @@ import math
 
 from sim.dynamics._chipmunk import lib as _lib
 from sim.dynamics.bicycle import Bicycle
-from sim.dynamics.tyre import TyreSettings, axle_shares, health, normal_load, slip_angle, tyre_readings
+from sim.dynamics.tyre import RaceTyres, axle_shares, health, normal_load, slip_angle, tyre_readings
 from sim.race.physics import RaceWorld
 from sim.race.spec import CarSettings
 from sim.track.pieces import Point
@@ -104,27 +104,28 @@ class TyreRaceWorld(RaceWorld):
             the collision substeps, or the tunnelling guard (as ``RaceWorld``).
     """
 
-    def __init__(self, track: Track, car: CarSettings, tyre: TyreSettings, profile: str = "mean") -> None:
+    def __init__(self, track: Track, car: CarSettings, tyre: RaceTyres, profile: str = "mean") -> None:
         if profile not in PROFILES:
             raise ValueError(f"profile must be one of {PROFILES}, got {profile!r}")
-        if car.substeps % tyre.race_tyre_substeps:
-            raise ValueError(f"race_tyre_substeps = {tyre.race_tyre_substeps} must divide the world's "
+        tyre.check()
+        if car.substeps % tyre.substeps:
+            raise ValueError(f"tyre substeps = {tyre.substeps} must divide the world's "
                              f"substeps = {car.substeps}")
         super().__init__(track, car)
         self.tyre, self.profile = tyre, profile
         body = self.body
-        body.mass, body.moment = tyre.race_mass, tyre.race_moment
-        body.center_of_gravity = (tyre.race_cog, 0.0)
-        front, rear = axle_shares(tyre.race_cog, tyre.race_wheelbase)
-        self.loads = (normal_load(tyre.race_mass, front), normal_load(tyre.race_mass, rear))  # [N]
+        body.mass, body.moment = tyre.mass, tyre.moment
+        body.center_of_gravity = (tyre.cog, 0.0)
+        front, rear = axle_shares(tyre.cog, tyre.wheelbase)
+        self.loads = (normal_load(tyre.mass, front), normal_load(tyre.mass, rear))  # [N]
         self._hc = car.dt / car.substeps  # [s] collision substep
-        self._per = car.substeps // tyre.race_tyre_substeps  # collision substeps per tyre substep
-        self.bike = Bicycle(mass=tyre.race_mass, moment=tyre.race_moment, cog_from_rear=tyre.race_cog,
-                            wheelbase=tyre.race_wheelbase, h=car.dt / tyre.race_tyre_substeps,
-                            front_stiffness=tyre.race_front_stiffness,
-                            rear_stiffness=tyre.race_rear_stiffness,
+        self._per = car.substeps // tyre.substeps  # collision substeps per tyre substep
+        self.bike = Bicycle(mass=tyre.mass, moment=tyre.moment, cog_from_rear=tyre.cog,
+                            wheelbase=tyre.wheelbase, h=car.dt / tyre.substeps,
+                            front_stiffness=tyre.front_stiffness,
+                            rear_stiffness=tyre.rear_stiffness,
                             front_load=self.loads[0], rear_load=self.loads[1], mu=tyre.mu,
-                            drive_force=tyre.race_drive_force)
+                            drive_force=tyre.drive_force)
         self.guard_speed = car.tunnelling_speed  # [m/s] faster tunnels through a kerb
         self.fast = _lib is not None
         self.alpha = 0.0  # [rad] the point car's heading α_k
@@ -150,7 +151,7 @@ class TyreRaceWorld(RaceWorld):
 
     def steering(self, turn: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """((δ₁, ω₁), (δ₂, ω₂)): each half step's steering [rad] and the yaw rate [rad/s] it asks for."""
-        v, wheelbase, lock = self.car.speed, self.tyre.race_wheelbase, math.radians(self.tyre.race_lock)
+        v, wheelbase, lock = self.car.speed, self.tyre.wheelbase, math.radians(self.tyre.lock)
         out = []
         for rate in yaw_rates(self.before, turn, self.car.dt, self.profile):
             steer = math.atan(wheelbase * rate / v)
@@ -184,13 +185,13 @@ class TyreRaceWorld(RaceWorld):
         self.skids[0] = self.skids[0] or sat[0]
         self.skids[1] = self.skids[1] or sat[1]
         nx, ny, nr = out
-        if not math.sqrt(nx * nx + ny * ny) + abs(nr) * self.tyre.race_cog <= self.guard_speed:
+        if not math.sqrt(nx * nx + ny * ny) + abs(nr) * self.tyre.cog <= self.guard_speed:
             return None  # also for NaN
         return out
 
     def _loop_public(self, halves: tuple[tuple[float, float], tuple[float, float]]) -> str:
         """The substep loop on pymunk's public API (the reference for :meth:`_loop_fast`)."""
-        body, space, hc, n = self.body, self.space, self._hc, self.tyre.race_tyre_substeps
+        body, space, hc, n = self.body, self.space, self._hc, self.tyre.substeps
         self.steer = halves[0][0]
         for j in range(n):
             self.steer, rate = halves[0] if 2 * j < n else halves[1]
@@ -208,7 +209,7 @@ class TyreRaceWorld(RaceWorld):
     # -- private: the same loop through pymunk's cffi lib ------------------------------------------
     def _loop_fast(self, halves: tuple[tuple[float, float], tuple[float, float]]) -> str:
         """:meth:`_loop_public` calling Chipmunk's C functions directly (bit-identical)."""
-        lib, space, hc, per, n = _lib, self.space, self._hc, self._per, self.tyre.race_tyre_substeps
+        lib, space, hc, per, n = _lib, self.space, self._hc, self._per, self.tyre.substeps
         cp, ptr = self.body._body, space._space
         get_v, set_v = lib.cpBodyGetVelocity, lib.cpBodySetVelocity
         get_w, set_w = lib.cpBodyGetAngularVelocity, lib.cpBodySetAngularVelocity
@@ -233,7 +234,7 @@ class TyreRaceWorld(RaceWorld):
 
     def _why(self, vx: float, vy: float, r: float) -> str:
         """The health verdict of a tyre substep that failed the inline check."""
-        reason = health((vx, vy, r), (math.hypot(vx, vy) + abs(r) * self.tyre.race_cog,), self.guard_speed)
+        reason = health((vx, vy, r), (math.hypot(vx, vy) + abs(r) * self.tyre.cog,), self.guard_speed)
         return f"{reason or 'velocity update not finite or over the bounds'} (tunnelling guard)"
 
     # -- readings ----------------------------------------------------------------------------------

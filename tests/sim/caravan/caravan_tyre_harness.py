@@ -23,7 +23,7 @@ from sim.caravan import experiment as X
 from sim.caravan.env import CaravanEnv
 from sim.caravan.spec import ExperimentSpec, RigSpec, load_experiment, load_rig
 from sim.caravan.tyre_physics import TyreCaravanRig
-from sim.dynamics.tyre import TyreSettings
+from sim.dynamics.tyre import RigTyres
 
 SEED = 2026
 DIVERGED = "physics diverged"
@@ -32,7 +32,7 @@ DIVERGED = "physics diverged"
 class TyreCaravanEnv(CaravanEnv):
     """CaravanEnv on a TyreCaravanRig, ending an episode "physics diverged" as the lead will wire it."""
 
-    def __init__(self, rig: RigSpec, tyre: TyreSettings, **kwargs: Any) -> None:
+    def __init__(self, rig: RigSpec, tyre: RigTyres, **kwargs: Any) -> None:
         super().__init__(rig, **kwargs)
         self.rig = TyreCaravanRig(rig, tyre)
 
@@ -51,14 +51,14 @@ def thesis() -> tuple[RigSpec, ExperimentSpec]:
             load_experiment("scenarios/experiments/caravan_thesis.toml"))
 
 
-def tyre_env(rig: RigSpec, exp: ExperimentSpec, tyre: TyreSettings, max_steps: int) -> TyreCaravanEnv:
+def tyre_env(rig: RigSpec, exp: ExperimentSpec, tyre: RigTyres, max_steps: int) -> TyreCaravanEnv:
     """The experiment's env (nudges, aggregation overlay) on the tyre rig."""
     grid = X.grid_of(exp)
     return TyreCaravanEnv(rig, tyre, nudges=exp.actions, max_steps=max_steps,
                           describe=lambda o: grid.describe(grid.index(o)))
 
 
-def validate_tyre(rig: RigSpec, exp: ExperimentSpec, act: Any, tyre: TyreSettings) -> list:
+def validate_tyre(rig: RigSpec, exp: ExperimentSpec, act: Any, tyre: RigTyres) -> list:
     """Table 4.3.3's protocol on the tyre rig (the same starts and steps as :func:`X.validate`)."""
     from learners.episodes import validate as run_validation
 
@@ -73,10 +73,10 @@ def survivors(runs: list) -> int:
     return sum(r.outcome not in ("jack-knife", DIVERGED) for r in runs)
 
 
-def shares(speed: float, models: dict[str, TyreSettings | None], epochs: int = 15) -> dict[str, list[int]]:
+def shares(speed: float, models: dict[str, RigTyres | None], epochs: int = 15) -> dict[str, list[int]]:
     """Survivors per epoch of kinematic-learnt policies at ``speed`` [m/s] (reversing), per validation model.
 
-    ``models``: name → TyreSettings for the tyre rig, or None for today's ``physics``; the key
+    ``models``: name → RigTyres for the tyre rig, or None for today's ``physics``; the key
     ``"{name} diverged"`` counts the runs that ended "physics diverged".
     """
     rig, exp = thesis()
@@ -102,7 +102,7 @@ def step_times(n: int = 3000, repeats: int = 7, substeps: int | None = None) -> 
     import numpy as np
 
     rig, exp = thesis()
-    tyre = TyreSettings() if substeps is None else TyreSettings(rig_substeps=substeps)
+    tyre = RigTyres() if substeps is None else RigTyres(substeps=substeps)
     envs = [CaravanEnv(rig, nudges=exp.actions), CaravanEnv(rig, nudges=exp.actions)]
     envs[1].rig = TyreCaravanRig(rig, tyre)  # the env as it is, its rig swapped (no divergence check)
     best = [math.inf, math.inf]
@@ -137,14 +137,14 @@ if __name__ == "__main__":
     for name, errors in high_grip_errors().items():
         print(f"{name}: worst |ΔΨ| [°] at φ = −15, −5, 0, 5, 15°: {errors}")
     epochs = int(sys.argv[1]) if len(sys.argv) > 1 else 15
-    sub = int(sys.argv[2]) if len(sys.argv) > 2 else TyreSettings().rig_substeps
-    slow = shares(1.0, {"physics": None, "tyre μ=0.9": TyreSettings(rig_substeps=sub)}, epochs)
+    sub = int(sys.argv[2]) if len(sys.argv) > 2 else RigTyres().substeps
+    slow = shares(1.0, {"physics": None, "tyre μ=0.9": RigTyres(substeps=sub)}, epochs)
     for name, row in slow.items():
         print(f"1 m/s, {name}: {row} (mean {sum(row) / len(row):.2f} of 36)")
     diff = [a - b for a, b in zip(slow["tyre μ=0.9"], slow["physics"], strict=True)]
     print("1 m/s, tyre − physics per epoch:", diff)
-    fast = shares(4.0, {"physics": None, "tyre μ=0.9": TyreSettings(rig_substeps=sub),
-                        "tyre μ=0.1": TyreSettings(mu=0.1, rig_substeps=sub)}, epochs)
+    fast = shares(4.0, {"physics": None, "tyre μ=0.9": RigTyres(substeps=sub),
+                        "tyre μ=0.1": RigTyres(mu=0.1, substeps=sub)}, epochs)
     for name, row in fast.items():
         print(f"4 m/s, {name}: {row} (mean {sum(row) / len(row):.2f} of 36)")
     a, b = step_times(substeps=sub)

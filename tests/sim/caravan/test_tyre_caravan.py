@@ -10,7 +10,7 @@ from sim.caravan.kinematic import exact_psi, integrate_psi
 from sim.caravan.physics import CaravanRig
 from sim.caravan.spec import RigSpec, load_rig
 from sim.caravan.tyre_physics import TyreCaravanRig
-from sim.dynamics.tyre import TyreSettings
+from sim.dynamics.tyre import RigTyres
 
 BIG = 1e9
 
@@ -20,9 +20,9 @@ def spec() -> RigSpec:
     return load_rig("scenarios/rigs/thesis_caravan.toml")
 
 
-def high_grip(**overrides) -> TyreSettings:
-    return TyreSettings(mu=1e6, car_front_stiffness=BIG, car_rear_stiffness=BIG, caravan_stiffness=BIG,
-                        car_drive_force=BIG, **overrides)
+def high_grip(**overrides) -> RigTyres:
+    return RigTyres(mu=1e6, front_stiffness=BIG, rear_stiffness=BIG, caravan_stiffness=BIG,
+                        drive_force=BIG, **overrides)
 
 
 def worst_error(rig, spec: RigSpec, phi_deg: float, steps: int = 150) -> float:
@@ -47,8 +47,8 @@ def test_tyre_caravan__high_grip_follows_a2_5_1(spec, phi_deg):
 
 
 def test_tyre_caravan__error_shrinks_with_substeps(spec):
-    coarse = worst_error(TyreCaravanRig(spec, high_grip(rig_substeps=2)), spec, 0, steps=100)
-    fine = worst_error(TyreCaravanRig(spec, high_grip(rig_substeps=8)), spec, 0, steps=100)
+    coarse = worst_error(TyreCaravanRig(spec, high_grip(substeps=2)), spec, 0, steps=100)
+    fine = worst_error(TyreCaravanRig(spec, high_grip(substeps=8)), spec, 0, steps=100)
     assert fine < coarse / 4  # second order
 
 
@@ -56,7 +56,7 @@ def test_tyre_caravan__realistic_grip_at_thesis_speed_changes_little(spec):
     # a steady 8° turn at 1 m/s asks ≈ 0.05 m/s² of the car: dry asphalt's tyres slip by hundredths
     # of a degree (α = F/C, no saturation), and Ψ (unstable when reversing) departs from (A2.5.1) by
     # under 1 % of itself (0.44° at Ψ = 56° after 6 s)
-    rig = TyreCaravanRig(spec, TyreSettings())
+    rig = TyreCaravanRig(spec, RigTyres())
     phi = math.radians(8)
     rig.reset(phi, 0.0)
     for k in range(1, 61):
@@ -68,7 +68,7 @@ def test_tyre_caravan__realistic_grip_at_thesis_speed_changes_little(spec):
 
 
 def test_tyre_caravan__straight_back_worked_answer(spec):
-    rig = TyreCaravanRig(spec, TyreSettings())
+    rig = TyreCaravanRig(spec, RigTyres())
     rig.reset(0.0, 0.0)
     for _ in range(20):  # straight back at 1 m/s for 2 s is 2 m
         rig.step(0.0)
@@ -82,7 +82,7 @@ def test_tyre_caravan__straight_back_worked_answer(spec):
 
 def test_tyre_caravan__ice_at_4_m_s_slides(spec):
     fast = replace(spec, speed=-4.0)
-    dry, ice = TyreCaravanRig(fast, TyreSettings()), TyreCaravanRig(fast, TyreSettings.on("ice"))
+    dry, ice = TyreCaravanRig(fast, RigTyres()), TyreCaravanRig(fast, RigTyres.on("ice"))
     phi = math.radians(15)  # full lock asks q²·sin φ/L ≈ 1.5 m/s² > μg on ice (0.98)
     slid = False
     for rig in (dry, ice):
@@ -105,7 +105,7 @@ def test_tyre_caravan__same_interface_as_physics_rig(spec):
     assert tyre.time == physics.time and tyre.psi == pytest.approx(physics.psi, abs=2e-4)
     assert tyre.poses()[0].x == pytest.approx(physics.poses()[0].x, abs=1e-5)  # the car (physics' caravan
     # starts at rest and its joint stretches 1.5 cm in the first step; the tyre rig starts it rolling)
-    dry = TyreCaravanRig(spec, TyreSettings())
+    dry = TyreCaravanRig(spec, RigTyres())
     dry.reset(0.05, 0.02)
     dry.step(0.05)
     readings = dry.readings()
@@ -114,7 +114,7 @@ def test_tyre_caravan__same_interface_as_physics_rig(spec):
     assert all(math.isfinite(v) for v in readings.values())
 
 
-def run(spec: RigSpec, fast: bool, tyre: TyreSettings) -> list:
+def run(spec: RigSpec, fast: bool, tyre: RigTyres) -> list:
     rig = TyreCaravanRig(spec, tyre)
     rig.fast = fast and rig.fast
     out = []
@@ -127,17 +127,17 @@ def run(spec: RigSpec, fast: bool, tyre: TyreSettings) -> list:
 
 
 def test_tyre_caravan__replays_bit_for_bit_and_fast_path_equals_public_api(spec):
-    for tyre in (TyreSettings(), TyreSettings(mu=0.1), high_grip()):
+    for tyre in (RigTyres(), RigTyres(mu=0.1), high_grip()):
         fast = run(spec, True, tyre)
         assert fast == run(spec, True, tyre)
         assert fast == run(spec, False, tyre)
 
 
 def test_tyre_caravan__reset_forgets_history(spec):
-    fresh = TyreCaravanRig(spec, TyreSettings(mu=0.2))
+    fresh = TyreCaravanRig(spec, RigTyres(mu=0.2))
     fresh.reset(0.1, 0.05)
     fresh.step(0.1)
-    used = TyreCaravanRig(spec, TyreSettings(mu=0.2))
+    used = TyreCaravanRig(spec, RigTyres(mu=0.2))
     used.reset(-0.2, 0.1)
     for _ in range(20):
         used.step(-0.2)
@@ -149,7 +149,7 @@ def test_tyre_caravan__reset_forgets_history(spec):
 @pytest.mark.parametrize("fast", [True, False])
 @pytest.mark.parametrize("bad", [math.nan, 1e6])
 def test_tyre_caravan__divergence_is_detected_not_raised(spec, fast, bad):
-    rig = TyreCaravanRig(spec, TyreSettings())
+    rig = TyreCaravanRig(spec, RigTyres())
     rig.fast = fast and rig.fast
     rig.reset(0.0, 0.0)
     rig.step(0.0)
@@ -166,7 +166,7 @@ def test_tyre_caravan__divergence_is_detected_not_raised(spec, fast, bad):
 
 
 def test_tyre_caravan__joint_drifting_apart_is_divergence(spec):
-    rig = TyreCaravanRig(spec, TyreSettings())
+    rig = TyreCaravanRig(spec, RigTyres())
     rig.reset(0.0, 0.0)
     rig.caravan.position = (rig.caravan.position.x - 0.2, rig.caravan.position.y)
     rig.step(0.0)
@@ -175,6 +175,6 @@ def test_tyre_caravan__joint_drifting_apart_is_divergence(spec):
 
 def test_tyre_caravan__bad_values_raise(spec):
     with pytest.raises(ValueError, match="car_cog"):
-        TyreCaravanRig(spec, TyreSettings(car_cog=3.0))
+        TyreCaravanRig(spec, RigTyres(car_cog=3.0))
     with pytest.raises(ValueError, match="mu"):
-        TyreCaravanRig(spec, TyreSettings(mu=-1.0))
+        TyreCaravanRig(spec, RigTyres(mu=-1.0))

@@ -5,11 +5,12 @@ import math
 import numpy as np
 import pytest
 
+from learners.errors import InputError
 from sim.dynamics.bicycle import Bicycle, solve_bounded
 from sim.dynamics.tyre import (
-    SURFACES,
     G,
-    TyreSettings,
+    RaceTyres,
+    RigTyres,
     axle_shares,
     compliance,
     effective_mass,
@@ -19,6 +20,7 @@ from sim.dynamics.tyre import (
     lateral_impulse,
     normal_load,
     slip_angle,
+    surfaces,
     towing_loads,
 )
 
@@ -87,27 +89,36 @@ def test_tyre__health_reasons():
     assert health((1.0,), (1.0,), 10.0, joint_gap=0.01, max_gap=0.05) == ""
 
 
-def test_tyre__surfaces_and_settings():
-    assert SURFACES == {"dry": 0.9, "wet": 0.5, "snow": 0.2, "ice": 0.1}
-    assert TyreSettings.on("ice").mu == 0.1
-    assert TyreSettings().mu == 0.9
-    with pytest.raises(KeyError, match="dry"):
-        TyreSettings.on("gravel")
+def test_tyre__surfaces_are_shipped_files_and_set_mu():
+    assert surfaces() == {"dry": 0.9, "ice": 0.1, "snow": 0.2, "wet": 0.5}
+    assert RigTyres.on("ice").mu == 0.1 and RaceTyres.on("snow").mu == 0.2
+    assert RigTyres().mu == RaceTyres().mu == 0.9
+    with pytest.raises(InputError, match="gravel: no such file, nor a shipped surface.*dry"):
+        RigTyres.on("gravel")
 
 
-@pytest.mark.parametrize("field, value, words", [
-    ("mu", 0.0, "mu must be >"), ("mu", -0.5, "mu must be >"), ("mu", math.nan, "mu must be a finite"),
-    ("car_front_stiffness", -1.0, "car_front_stiffness must be ≥"),
-    ("race_rear_stiffness", -1.0, "race_rear_stiffness must be ≥"),
-    ("race_mass", -0.1, "race_mass must be >"), ("race_mass", 0.0, "race_mass must be >"),
-    ("car_moment", -1.0, "car_moment must be >"),
-    ("race_drive_force", math.inf, "race_drive_force must be a finite"),
-    ("race_cog", 0.06, "race_cog must lie inside"), ("race_tyre_substeps", 3, "must be even"),
-    ("race_tyre_substeps", 4.0, "must be an integer"), ("race_lock", 95.0, "race_lock must be <"),
+@pytest.mark.parametrize("cls, field, value, words", [
+    (RigTyres, "mu", 0.0, "mu must be >"), (RigTyres, "mu", -0.5, "mu must be >"),
+    (RaceTyres, "mu", math.nan, "mu must be a finite"),
+    (RigTyres, "front_stiffness", -1.0, "front_stiffness must be ≥"),
+    (RaceTyres, "rear_stiffness", -1.0, "rear_stiffness must be ≥"),
+    (RaceTyres, "mass", -0.1, "mass must be >"), (RaceTyres, "mass", 0.0, "mass must be >"),
+    (RigTyres, "car_moment", -1.0, "car_moment must be >"),
+    (RaceTyres, "drive_force", math.inf, "drive_force must be a finite"),
+    (RaceTyres, "substeps", 4.0, "substeps must be an integer"), (RaceTyres, "lock", 95.0, "lock must be <"),
 ])
-def test_tyre__bad_settings_raise_naming_the_field(field, value, words):
+def test_tyre__bad_settings_raise_naming_the_field(cls, field, value, words):
+    with pytest.raises(ValueError, match=f"{cls.__name__}.{words}"):
+        cls(**{field: value})
+
+
+@pytest.mark.parametrize("field, value, words", [("cog", 0.06, "cog must lie inside"),
+                                                  ("substeps", 3, "substeps must be even")])
+def test_tyre__cross_field_problems_raise_on_check(field, value, words):
+    tyres = RaceTyres(**{field: value})  # bounds hold: the loader reports the rest with its line
+    assert [k for k, _ in tyres.problems()] == [field]
     with pytest.raises(ValueError, match=words):
-        TyreSettings(**{field: value})
+        tyres.check()
 
 
 def test_bicycle__bounded_solve():
@@ -121,7 +132,7 @@ def test_bicycle__bounded_solve():
 
 
 def bike(mu: float = 1e6, stiffness: float = 1e9, h: float = 0.01, drive: float = 1e9) -> Bicycle:
-    """The default racing car of TyreSettings as a bare Bicycle."""
+    """The default racing car of RaceTyres as a bare Bicycle."""
     m, load = 0.1, 0.1 * G / 2
     return Bicycle(mass=m, moment=6.25e-5, cog_from_rear=0.025, wheelbase=0.05, h=h,
                    front_stiffness=stiffness, rear_stiffness=stiffness, front_load=load, rear_load=load,

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from tyre_harness import bend_errors, high_grip, reference_validation, thesis, tyre_env
 
-from sim.dynamics.tyre import TyreSettings
+from sim.dynamics.tyre import RaceTyres
 from sim.race.spec import CarSettings
 from sim.race.tyre_physics import DIVERGED, TyreRaceWorld, reference_heading, yaw_rates
 
@@ -18,7 +18,7 @@ def setup():
     return thesis()
 
 
-def world(setup, tyre: TyreSettings, **kwargs) -> TyreRaceWorld:
+def world(setup, tyre: RaceTyres, **kwargs) -> TyreRaceWorld:
     spec, track = setup
     return TyreRaceWorld(track, spec.car_settings(), tyre, **kwargs)
 
@@ -61,13 +61,13 @@ def test_tyre_race__dry_asphalt_loses_only_the_two_marginal_starts(setup):
     # first nudge asks the car to swing towards the kerb and back within 0.1 s (the point car's
     # move-then-turn), the front tyre saturates and the car passes 3-4 mm closer: off track.
     spec, track = setup
-    validation = reference_validation(spec, tyre_env(spec, track, TyreSettings()))
+    validation = reference_validation(spec, tyre_env(spec, track, RaceTyres()))
     assert validation.failed == [1, 2, 6, 20, 24, 25]
 
 
 def test_tyre_race__ice_fails_and_slides(setup):
     spec, track = setup
-    env = tyre_env(spec, track, TyreSettings.on("ice"))
+    env = tyre_env(spec, track, RaceTyres.on("ice"))
     validation = reference_validation(spec, env, keep=False)
     assert validation.finished < 10  # acceptance: fewer than 10 of 25 at μ = 0.1 (measured 0)
     assert all(r.outcome in ("off track", "truncated") for r in validation.runs)
@@ -87,7 +87,7 @@ def test_tyre_race__ice_fails_and_slides(setup):
 
 
 def test_tyre_race__straight_run_moves_v_dt(setup):
-    w = world(setup, TyreSettings())
+    w = world(setup, RaceTyres())
     place(w, 0.1, 0.25, math.pi / 2)
     x0, y0 = w.position
     assert w.advance(0.0) == ""
@@ -97,7 +97,7 @@ def test_tyre_race__straight_run_moves_v_dt(setup):
 
 
 def test_tyre_race__kerb_and_finish_events(setup):
-    w = world(setup, TyreSettings())
+    w = world(setup, RaceTyres())
     place(w, 1.0, 0.05, math.pi)  # heading straight at the left kerb
     assert w.advance(0.0) == "off track"
     place(w, 5.0 + math.pi / 2 - 0.05, 0.25, 0.0)  # just before the finish line, heading +x
@@ -109,8 +109,8 @@ def test_tyre_race__kerb_and_finish_events(setup):
 def test_tyre_race__no_tunnelling(setup):
     spec, track = setup
     with pytest.raises(ValueError, match="substep"):
-        TyreRaceWorld(track, CarSettings(radius=0.005, substeps=2), TyreSettings(race_tyre_substeps=2))
-    w = world(setup, TyreSettings())
+        TyreRaceWorld(track, CarSettings(radius=0.005, substeps=2), RaceTyres(substeps=2))
+    w = world(setup, RaceTyres())
     for d in np.linspace(0.02, 0.48, 9):
         place(w, 1.0, float(d), math.pi)
         assert "off track" in [w.advance(0.0) for _ in range(8)]
@@ -131,9 +131,9 @@ def actions_run(w: TyreRaceWorld, fast: bool) -> list:
 
 @pytest.mark.parametrize("mu", [0.9, 0.15])
 def test_tyre_race__replays_bit_for_bit_and_fast_path_equals_public_api(setup, mu):
-    w = world(setup, TyreSettings(mu=mu))
+    w = world(setup, RaceTyres(mu=mu))
     fast = actions_run(w, True)
-    assert fast == actions_run(w, True) == actions_run(world(setup, TyreSettings(mu=mu)), True)
+    assert fast == actions_run(w, True) == actions_run(world(setup, RaceTyres(mu=mu)), True)
     assert fast == actions_run(w, False)
 
 
@@ -141,7 +141,7 @@ def test_tyre_race__replays_bit_for_bit_and_fast_path_equals_public_api(setup, m
 @pytest.mark.parametrize("bad", [math.nan, 50.0])
 def test_tyre_race__divergence_is_an_event_not_a_traceback(setup, fast, bad):
     spec, track = setup
-    env = tyre_env(spec, track, TyreSettings())
+    env = tyre_env(spec, track, RaceTyres())
     env.world.fast = fast
     env.reset(options={"start": {"s": 0.1, "d": 0.25, "angle": 90.0}})
     env.step(1)
@@ -155,7 +155,7 @@ def test_tyre_race__divergence_is_an_event_not_a_traceback(setup, fast, bad):
 
 
 def test_tyre_race__readings_are_plain_finite_floats(setup):
-    w = world(setup, TyreSettings())
+    w = world(setup, RaceTyres())
     place(w, 0.5, 0.25, math.pi / 2)
     w.advance(math.radians(20))
     readings = w.readings()
@@ -167,8 +167,8 @@ def test_tyre_race__readings_are_plain_finite_floats(setup):
 
 def test_tyre_race__bad_values_raise(setup):
     with pytest.raises(ValueError, match="divide"):
-        world(setup, TyreSettings(race_tyre_substeps=8))
+        world(setup, RaceTyres(substeps=8))
     with pytest.raises(ValueError, match="profile"):
-        world(setup, TyreSettings(), profile="smooth")
+        world(setup, RaceTyres(), profile="smooth")
     with pytest.raises(ValueError, match="mu"):
-        world(setup, TyreSettings(mu=0.0))
+        world(setup, RaceTyres(mu=0.0))

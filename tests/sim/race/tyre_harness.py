@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import sys
 
-from sim.dynamics.tyre import TyreSettings
+from sim.dynamics.tyre import RaceTyres
 from sim.race.bench import env_rate
 from sim.race.env import RaceEnv
 from sim.race.experiment import Validation, run_validation
@@ -32,13 +32,13 @@ def thesis() -> tuple[RaceExperimentSpec, Track]:
             load_track("scenarios/tracks/thesis.toml").build())
 
 
-def high_grip(**overrides: float) -> TyreSettings:
+def high_grip(**overrides: float) -> RaceTyres:
     """Very large μ, stiffness and drive: the no-slip limit."""
-    return TyreSettings(mu=1e6, race_front_stiffness=BIG, race_rear_stiffness=BIG, race_drive_force=BIG,
+    return RaceTyres(mu=1e6, front_stiffness=BIG, rear_stiffness=BIG, drive_force=BIG,
                         **overrides)
 
 
-def tyre_env(spec: RaceExperimentSpec, track: Track, tyre: TyreSettings | None) -> RaceEnv:
+def tyre_env(spec: RaceExperimentSpec, track: Track, tyre: RaceTyres | None) -> RaceEnv:
     """The thesis race env; its world swapped for a TyreRaceWorld (``tyre`` None: today's world)."""
     env = RaceEnv(track, spec.car_settings(), max_steps=spec.step_limit(track.length))
     if tyre is not None:
@@ -55,7 +55,7 @@ def reference_validation(spec: RaceExperimentSpec, env: RaceEnv, keep: bool = Fa
 def finish_counts(mus: tuple[float, ...] = MUS, **overrides: float) -> dict[float, Validation]:
     """μ → the reference policy's validation on the tyre world."""
     spec, track = thesis()
-    return {mu: reference_validation(spec, tyre_env(spec, track, TyreSettings(mu=mu, **overrides)))
+    return {mu: reference_validation(spec, tyre_env(spec, track, RaceTyres(mu=mu, **overrides)))
             for mu in mus}
 
 
@@ -81,7 +81,7 @@ def point_car_runs(spec: RaceExperimentSpec, track: Track) -> list[tuple[dict, l
     return out
 
 
-def bend_errors(tyre: TyreSettings, from_s: float = 4.8) -> list[float]:
+def bend_errors(tyre: RaceTyres, from_s: float = 4.8) -> list[float]:
     """Largest distance [m] of the tyre car from the point car through the bend, per finishing start.
 
     Both start at the point car's pose at its first step past ``from_s`` (the straight ends at
@@ -109,7 +109,7 @@ def step_times(n: int = 3000, repeats: int = 7) -> tuple[float, float]:
     """(today's, tyre) race env step [µs], reference policy, no snapshots; best of interleaved repeats."""
 
     spec, track = thesis()
-    envs = [tyre_env(spec, track, None), tyre_env(spec, track, TyreSettings())]
+    envs = [tyre_env(spec, track, None), tyre_env(spec, track, RaceTyres())]
     grid = race_grid(track.width, spec.speed)
     best = [math.inf, math.inf]
     for _ in range(repeats):

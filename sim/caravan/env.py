@@ -1,7 +1,9 @@
 """Gymnasium env of the reversing caravan (thesis 4.3) on either backend.
 
-``model="physics"`` steps the pymunk rig (:mod:`sim.caravan.physics`), ``model="kinematic"`` the
-thesis's move-then-turn model (:mod:`sim.caravan.kinematic`); everything else is shared.
+``model="physics"`` steps the no-slip pymunk rig (:mod:`sim.caravan.physics`), ``model="kinematic"``
+the thesis's move-then-turn model (:mod:`sim.caravan.kinematic`), ``model="tyre"`` the rig on tyres
+of finite grip (:mod:`sim.caravan.tyre_physics`, set by the rig's ``[tyre]`` table); everything
+else is shared.
 """
 
 from __future__ import annotations
@@ -16,9 +18,11 @@ import numpy as np
 from sim.caravan.kinematic import KinematicRig
 from sim.caravan.physics import CaravanRig
 from sim.caravan.spec import Model, RigSpec
+from sim.caravan.tyre_physics import TyreCaravanRig
 from sim.snapshot import BodyOutline, Line, Scene, Snapshot
 
-MODELS: tuple[str, ...] = ("physics", "kinematic")
+MODELS: tuple[str, ...] = ("physics", "kinematic", "tyre")
+DIVERGED = "physics diverged"  # the outcome of an episode whose physics blew up (NaN, speed, joint)
 DEFAULT_START = (3.0, 2.0)  # [°] φ, Ψ: the thesis's learning start
 
 
@@ -27,7 +31,8 @@ class CaravanEnv(gym.Env):
 
     Description:
         A car reverses at constant speed q towing a caravan; the agent nudges the steering
-        each Δt (thesis 4.3). Backends: rigid-body physics or move-then-turn kinematics.
+        each Δt (thesis 4.3). Backends: rigid-body physics without slip, move-then-turn
+        kinematics, or rigid bodies on tyres of finite grip.
 
     Action Space:
         ``Discrete(len(nudges))``: action i adds ``nudges[i]`` degrees to the steering φ
@@ -51,10 +56,15 @@ class CaravanEnv(gym.Env):
         episodes they do not animate; about 15 µs a step).
 
     Episode End:
-        Terminated when |Ψ| > the rig's jack-knife limit; truncated after ``max_steps``.
+        Terminated when |Ψ| > the rig's jack-knife limit ("jack-knife", reward −1) or when the
+        ``tyre`` model's physics diverges ("physics diverged": a non-finite state, an exploding
+        velocity or the hitch drifting apart; reward 0); truncated after ``max_steps``.
+        On ``tyre``, ``info["tyre"]`` and the snapshot's ``extra`` hold the slip angles, skids
+        and axle velocities (:meth:`TyreCaravanRig.readings`).
 
     Arguments:
-        rig: the rig spec. model: ``"physics"`` or ``"kinematic"``. nudges: Δφ values [°].
+        rig: the rig spec (its ``tyre`` table for ``model="tyre"``). model: ``"physics"``,
+        ``"kinematic"`` or ``"tyre"``. nudges: Δφ values [°].
         max_steps: step limit (truncation). describe: optional obs → cell text for snapshots.
 
     Attribute ``watch``: a function given every reset's and step's snapshot, recorded or not
@@ -70,7 +80,9 @@ class CaravanEnv(gym.Env):
         self.rig_spec, self.model, self.max_steps = rig, model, int(max_steps)
         self.nudges = tuple(float(n) for n in nudges)
         self.labels = tuple(f"{n:+g}°" for n in self.nudges)
-        self.rig: CaravanRig | KinematicRig = CaravanRig(rig) if model == "physics" else KinematicRig(rig)
+        self.rig: CaravanRig | KinematicRig | TyreCaravanRig = (
+            CaravanRig(rig) if model == "physics" else KinematicRig(rig) if model == "kinematic"
+            else TyreCaravanRig(rig, rig.tyre))
         self.describe = describe
         self.action_space = gym.spaces.Discrete(len(self.nudges))
         self.observation_space = gym.spaces.Box(
@@ -101,10 +113,12 @@ class CaravanEnv(gym.Env):
         rig.step(math.radians(phi))
         self.steps += 1
         psi = rig.psi  # read once: the termination test and the observation share it
-        terminated = abs(psi) > self._limit
-        reward = -1.0 if terminated else 0.0
+        diverged = rig.diverged
+        jackknife = not diverged and abs(psi) > self._limit
+        terminated = diverged or jackknife
+        reward = -1.0 if jackknife else 0.0
         truncated = not terminated and self.steps >= self.max_steps
-        outcome = "jack-knife" if terminated else "truncated" if truncated else ""
+        outcome = DIVERGED if diverged else "jack-knife" if jackknife else "truncated" if truncated else ""
         obs = np.array((phi, math.degrees(psi)))
         return obs, reward, terminated, truncated, self._info(obs, self.labels[a], reward, outcome)
 
@@ -120,14 +134,18 @@ class CaravanEnv(gym.Env):
         if self.record or self.watch is not None:
             poses = self.rig.poses()
             phi, psi = float(obs[0]), float(obs[1])
+            extra = self.rig.readings() if self.model == "tyre" else {}
             snap = Snapshot(step=self.steps, time=self.rig.time, poses=poses, steer=self.rig.phi,
                             state=(("φ", phi, "°"), ("Ψ", psi, "°")), action=action, reward=reward,
-                            outcome=outcome, cell=self.describe(obs) if self.describe else "")
+                            outcome=outcome, cell=self.describe(obs) if self.describe else "",
+                            extra=extra)
             if self.watch is not None:
                 self.watch(snap)
         if self.record:
             info = {"snapshot": snap, "poses": poses, "reward_terms": {"jack-knife": reward},
                     "slip": self.rig.slip()}
+            if extra:
+                info["tyre"] = extra
         else:
             info = {"reward_terms": {"jack-knife": reward}}
         if outcome:

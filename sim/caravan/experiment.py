@@ -23,7 +23,7 @@ from learners.sarsa import SarsaAgent
 from learners.seeding import child_seeds
 from learners.selection import rule_for
 from learners.state_convergence import p21_per_state
-from sim.caravan.env import CaravanEnv
+from sim.caravan.env import DIVERGED, CaravanEnv
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
 from sim.report import share_text as share_text  # re-exported: tests call X.share_text
 
@@ -215,9 +215,12 @@ def validate(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int]
     return run_validation(env, act, starts=options, max_steps=exp.validate_steps, keep=keep)
 
 
+FAILURES = ("jack-knife", DIVERGED)  # a validation run with either outcome did not keep the caravan
+
+
 def survivors(runs: Sequence[ValidationRun]) -> int:
-    """Runs that did not jack-knife."""
-    return sum(r.outcome != "jack-knife" for r in runs)
+    """Runs that neither jack-knifed nor ended with the physics diverged."""
+    return sum(r.outcome not in FAILURES for r in runs)
 
 
 def epoch_survivors(learned: Learned, model: Model | None = None) -> list[int]:

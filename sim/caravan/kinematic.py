@@ -78,6 +78,9 @@ def chord_factor(half_turn: float) -> float:
 class KinematicRig:
     """Move-then-turn car and caravan, thesis (4.3.1)–(4.3.4); one move per decision step."""
 
+    diverged = False  # never: no-slip rigid bodies and kinematics stay finite (the tyre rig can)
+    divergence = ""
+
     def __init__(self, spec: RigSpec) -> None:
         self.spec = spec
         self.reset(0.0, 0.0)

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from learners.episodes import ValidationRun
+from sim.caravan.env import DIVERGED
 from sim.caravan.experiment import Epoch, Learned, Start
 from sim.snapshot import Scene, Snapshot
 
@@ -68,8 +69,8 @@ def learning_films(scene: Scene, epoch: Epoch, out: Path, formats: Sequence[str]
 def run_label(start: Start, run: ValidationRun) -> str:
     """``"s0 35 (4°, 2°): 100 steps"`` or ``": jack-knife at 18"``."""
     head = f"s0 {start.thesis} ({start.phi:g}°, {start.psi:g}°)"
-    if run.outcome == "jack-knife":
-        return f"{head}: jack-knife at {run.length}"
+    if run.outcome in ("jack-knife", DIVERGED):
+        return f"{head}: {run.outcome} at {run.length}"
     return f"{head}: {run.length} steps"
 
 

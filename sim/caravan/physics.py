@@ -71,6 +71,9 @@ class RigReadings:
 class CaravanRig(RigReadings):
     """Car + caravan on pymunk; state φ (steering) and Ψ (caravan angle − car angle)."""
 
+    diverged = False  # never: no-slip rigid bodies and kinematics stay finite (the tyre rig can)
+    divergence = ""
+
     def __init__(self, spec: RigSpec) -> None:
         self.spec = spec
         self.space = pymunk.Space()

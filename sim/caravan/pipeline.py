@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -31,16 +31,26 @@ if TYPE_CHECKING:
     from sim.render.live import LiveLearning
 
 
-def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentSpec]:
+def setup(experiment: str, rig: str | None = None, *, model: str | None = None, mu: float | None = None,
+          speed: float | None = None) -> tuple[RigSpec, ExperimentSpec]:
     """Load the experiment file and its rig (``rig`` overrides the experiment's).
 
     The experiment's own ``rig`` is looked up beside the experiment file first (as ``steer
-    scenario check`` does), then as a path or shipped stem.
+    scenario check`` does), then as a path or shipped stem. ``model``, ``mu`` (the ``[tyre]``
+    table's grip) and ``speed`` [m/s] replace the files' values when given (the command options
+    ``--model``, ``--grip``/``--surface``, ``--speed``); the changed rig is checked again.
     """
     path = resolve(experiment, "experiments")
     exp = load_experiment(path)
     rig_path = resolve(rig, "rigs") if rig else resolve(exp.rig, "rigs", beside=path.parent)
     loaded = load_rig(rig_path)
+    if model is not None:
+        exp = replace(exp, model=model)
+    if mu is not None or speed is not None:
+        loaded = replace(loaded, speed=loaded.speed if speed is None else speed,
+                         tyre=loaded.tyre if mu is None else replace(loaded.tyre, mu=mu))
+        for key, problem in loaded.problems():
+            raise InputError(f"--speed/--grip: {rig_path}: {key}: {problem}")
     for key, problem in mismatches(loaded, exp):
         raise InputError(f"{path}: {key}: {problem} of the rig {rig_path}")
     return loaded, exp
@@ -102,7 +112,7 @@ def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], m
     starts = X.starts_of(exp)
     runs = X.validate(rig, exp, act, model=model, starts=starts, keep=keep)
     reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model))
-               for k, r in enumerate(runs) if r.outcome == "jack-knife"}
+               for k, r in enumerate(runs) if r.outcome in X.FAILURES}
     return Checked(starts, runs, reasons)
 
 
@@ -138,24 +148,25 @@ def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.nd
         out.figures[f"validation_{model}_mean"] = float(np.mean(s))
 
 
-def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]], out: Outcome) -> None:
-    """Starts that jack-knife under some epoch's policy on physics: how often, and why.
+def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]], out: Outcome,
+                    model: Model = "physics") -> None:
+    """Starts that jack-knife under some epoch's policy on ``model``: how often, and why.
 
     Why: whether the strongest correcting steering saves the start (else it is hopeless), and
     how often learning visited the start's cell in the epochs that fail there.
     """
     rig, exp = learned.rig, learned.exp
     starts = X.starts_of(exp)
-    counts = np.sum([[r.outcome == "jack-knife" for r in epoch] for epoch in runs], axis=0)
+    counts = np.sum([[r.outcome in X.FAILURES for r in epoch] for epoch in runs], axis=0)
     failing = sorted((int(k) for k in np.nonzero(counts)[0]), key=lambda k: (-counts[k], starts[k].thesis))
-    hopeless = [k for k in range(len(starts)) if X.hopeless(rig, exp, starts[k])]
+    hopeless = [k for k in range(len(starts)) if X.hopeless(rig, exp, starts[k], model)]
     out.say(f"starts that no steering can save (strongest correcting nudges jack-knife too): "
             f"{', '.join(f's0 {starts[k].thesis}' for k in hopeless) or 'none'}")
     if not failing:
         out.say("no start fails under any epoch's policy")
     for k in failing:
         s = starts[k]
-        bad = [e for e in range(len(runs)) if runs[e][k].outcome == "jack-knife"]
+        bad = [e for e in range(len(runs)) if runs[e][k].outcome in X.FAILURES]
         seen = np.mean([learned.epochs[e].record.visits[s.index] for e in bad])
         kind = "hopeless" if k in hopeless else "recoverable, so the learnt table is at fault"
         out.say(f"  s0 {s.thesis} (φ {s.phi:g}°, Ψ {s.psi:g}°) jack-knifes under {counts[k]} of {len(runs)} "
@@ -195,16 +206,26 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
                 for m in models}
     shares: dict[str, list[int]] = {m: [X.survivors(r) for r in runs[m]] for m in models}
     learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)
-    failures_report(learned, runs["physics"], out)
-    chosen = choose(learned, shares["physics"], epoch)
+    judge = reference_model(models)
+    failures_report(learned, runs[judge], out, judge)
+    chosen = choose(learned, shares[judge], epoch)
     kept = learned.epochs[chosen]
     if films:
         kept = X.replay(learned, chosen, set(_sample(kept)))
     out.learned, out.shares, out.chosen = learned, shares, kept
     out.paths += write_epoch(learned, kept, out_dir, out, films)
-    validation_outputs(rig, exp, kept.policy, "physics", out_dir, out,
+    validation_outputs(rig, exp, kept.policy, judge, out_dir, out,
                        [f for f in films if f in validation_films])
     return out
+
+
+def reference_model(models: Sequence[Model]) -> Model:
+    """The model that judges a learning run's epochs: ``tyre`` if validated on, else ``physics``.
+
+    A policy learnt on the kinematics is judged on rigid-body physics (the thesis's protocol);
+    one learnt on tyres, on tyres (the most physical model it ran on).
+    """
+    return "tyre" if "tyre" in models else "physics"
 
 
 def _sample(epoch: X.Epoch) -> list[int]:

@@ -13,6 +13,7 @@ import numpy as np
 
 from learners.episodes import ValidationRun
 from learners.policy import Policy
+from sim.caravan.env import DIVERGED
 from sim.caravan.experiment import Start
 from sim.caravan.spec import ExperimentSpec
 from sim.report import markdown_grid, table_lines
@@ -102,7 +103,7 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
         s, r = starts[k], runs[k]
         fin = r.final_obs
         fine = f"no jack-knife in {r.length} steps"
-        outcome = reasons.get(k, r.outcome if r.outcome == "jack-knife" else fine)
+        outcome = reasons.get(k, r.outcome if r.outcome in ("jack-knife", DIVERGED) else fine)
         cells = [str(s.thesis), str(s.index), str(r.length), f"{r.reward:.1f}", str(s.i + 1), str(s.j + 1),
                  f"{s.phi:g}", f"{s.psi:g}", str(thesis_number(policy, fin.tolist())),
                  f"{fin[0]:+.1f}, {fin[1]:+.1f}", f"{distance(s, exp):.2f}", outcome]
@@ -111,8 +112,10 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
 
 
 def failure_reason(run: ValidationRun, hopeless: bool) -> str:
-    """Why a start failed: the jack-knife step and state, and whether any steering could save it."""
+    """Why a start failed: the jack-knife (or divergence) step and state; whether any steering saves it."""
     phi, psi = run.final_obs
+    if run.outcome == DIVERGED:
+        return f"physics diverged at step {run.length} (φ {phi:+.1f}°, Ψ {psi:+.1f}°)"
     why = ("hopeless: the strongest correcting steering jack-knifes too" if hopeless
            else "recoverable: the strongest correcting steering turns Ψ back, so the policy is at fault")
     return f"jack-knife at step {run.length} (φ {phi:+.1f}°, Ψ {psi:+.1f}°); {why}"

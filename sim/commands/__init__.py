@@ -12,7 +12,7 @@ import importlib
 import pkgutil
 from types import ModuleType
 
-_NOT_COMMANDS = {"main", "common", "runs"}
+_NOT_COMMANDS = {"main", "common", "runs", "vehicle"}
 
 
 def command_modules() -> list[ModuleType]:

@@ -1,11 +1,13 @@
-"""``steer caravan learn|validate|transfer``: the reversing caravan of thesis 4.3 on rigid-body physics.
+"""``steer caravan learn|validate|transfer``: the reversing caravan of thesis 4.3 on three models.
 
 - ``learn``: TD SARSA(0), 15 epochs × 100 episodes × ≤ 150 steps (thesis defaults from
   ``scenarios/experiments/caravan_thesis.toml``), every epoch's policy validated; the chosen
   epoch's policy JSON, Tables 4.3.1–4.3.3, Figures 4.3.2–4.3.4, P21, films and records.
-- ``validate POLICY``: Table 4.3.3's protocol (36 starts, 100 steps) on physics or kinematics,
-  with the LQR baseline beside it.
-- ``transfer``: learn on each model, validate on both; the shares side by side.
+- ``validate POLICY``: Table 4.3.3's protocol (36 starts, 100 steps) on physics, kinematics or
+  tyres, with the LQR baseline beside it.
+- ``transfer``: learn on each model, validate on each; the 3 × 3 shares.
+
+Every command takes ``--model``/``--grip``/``--surface``/``--speed`` (:mod:`sim.commands.vehicle`).
 
 Reproductions: Tables 4.3.1–4.3.3, Figures 4.3.2–4.3.4. Benchmarks: physics decision steps
 against raw ``space.step``, and the kinematic model. Demo: a short learn + validate with films.
@@ -20,10 +22,10 @@ from learners.selection import RULE_NAMES
 from sim.commands import common
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
+from sim.commands.vehicle import add_vehicle_options, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 EXPERIMENT = "caravan_thesis"
-MODELS = ("physics", "kinematic")
 RULES = RULE_NAMES
 
 
@@ -38,7 +40,8 @@ def cmd_learn(args: argparse.Namespace) -> int:
     if args.watch:
         from sim.render.live import check_watch
         check_watch(args.executor)
-    rig, exp = pipeline.setup(args.experiment, args.rig)
+    choice = vehicle_choice(args)
+    rig, exp = pipeline.setup(args.experiment, args.rig, model=choice.model, mu=choice.mu, speed=choice.speed)
     if args.exploring_starts:
         import dataclasses
         exp = dataclasses.replace(exp, exploring_starts=True)
@@ -51,7 +54,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
     with command_runner(args, "caravan learn") as runner:
         live = _live_window(rig, exp, episodes, args.watch_fps) if args.watch else None
         try:
-            out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, model=args.model, rule=args.rule,
+            out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, rule=args.rule,
                                  epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
                                  runner=runner, live=live)
         finally:
@@ -78,7 +81,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from learners.policy import Policy
     from sim.caravan import pipeline
 
-    rig, exp = pipeline.setup(args.experiment, args.rig)
+    choice = vehicle_choice(args)
+    model = choice.model or "physics"
+    rig, exp = pipeline.setup(args.experiment, args.rig, mu=choice.mu, speed=choice.speed)
     if args.steps is not None:
         import dataclasses
         exp = dataclasses.replace(exp, validate_steps=args.steps)
@@ -90,7 +95,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     if args.phase_phi is not None or args.phase_psi is not None:  # either alone moves the start
         phase = (exp.start_phi if args.phase_phi is None else args.phase_phi,
                  exp.start_psi if args.phase_psi is None else args.phase_psi)
-    pipeline.validation_outputs(rig, exp, policy, args.model, args.out, out, _films(args), args.layout, phase)
+    pipeline.validation_outputs(rig, exp, policy, model, args.out, out, _films(args), args.layout, phase)
     pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
     common.say((args.out / "table_4_3_3_validation.md").read_text())
     for line in out.lines:
@@ -128,8 +133,9 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     from sim.commands.runs import command_runner
 
     with command_runner(args, "caravan transfer") as runner:
+        choice = vehicle_choice(args)
         text = transfer.run(args.experiment, args.rig, seed=args.seed, rule=args.rule, epochs=args.epochs,
-                            out_dir=args.out, runner=runner)
+                            out_dir=args.out, runner=runner, mu=choice.mu, speed=choice.speed)
     common.say(text)
     common.wrote([args.out / "transfer.md", args.out / "run.json"])
     return 0
@@ -147,8 +153,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "learn", "learn a steering policy with TD SARSA(0) (Tables 4.3.1-4.3.3, "
                           "Figs 4.3.2-4.3.4)", cmd_learn)
     _common_options(p)
-    p.add_argument("--model", choices=MODELS, default=None, help="backend to learn on (default: the "
-                   "experiment's, physics)")
+    add_vehicle_options(p, model_default="the experiment's, physics", signed_speed=True,
+                        what="backend to learn on")
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
     p.add_argument("--epochs", type=common.positive_int, default=None, help="independent epochs "
@@ -156,7 +162,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--episodes", type=common.positive_int, default=None, help="episodes per epoch "
                    "(default: the experiment's, 100)")
     p.add_argument("--epoch", type=common.nonnegative_int, default=None, help="epoch whose policy to keep "
-                   "(default: the one with most validation survivors on physics)")
+                   "(default: the one with most validation survivors on physics, or on tyre when "
+                   "learning on tyre)")
     p.add_argument("--exploring-starts", action="store_true",
                    help="start every other episode from the next Table 4.3.3 start in turn (the thesis's "
                    "suggested improvement) instead of always from (3°, 2°)")
@@ -168,7 +175,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                           cmd_validate)
     p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
     _common_options(p)
-    p.add_argument("--model", choices=MODELS, default="physics", help="backend to validate on")
+    add_vehicle_options(p, model_default="physics", signed_speed=True, what="backend to validate on")
     p.add_argument("--steps", type=common.positive_int, default=None,
                    help="steps per start [decision steps of Δt] (default: the experiment's, 100)")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
@@ -180,9 +187,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="Figure 4.3.4's start: Ψ [°] (default: the learning start's Ψ)")
     p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
     common.add_run_options(p, "caravan-validate")
-    p = common.subcommand(g, "transfer", "learn on each model, validate on both (rigid-body physics vs "
-                          "the thesis's kinematics)", cmd_transfer)
+    p = common.subcommand(g, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "
+                          "without slip, tyres of finite grip): a 3 × 3 matrix", cmd_transfer)
     _common_options(p)
+    add_vehicle_options(p, model_default="", signed_speed=True, with_model=False)
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
     p.add_argument("--epochs", type=common.positive_int, default=None, help="epochs per model (default: the "

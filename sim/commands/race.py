@@ -18,15 +18,20 @@ from sim.commands.common import (
 )
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
+from sim.commands.vehicle import add_vehicle_options, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 VIDEO = ("mp4", "gif", "none")
 
 
-def load_inputs(track_name: str | None, experiment_name: str, **overrides):  # noqa: ANN201 - (spec, track)
-    """The experiment spec (with overrides that are not None) and the built track."""
+def load_inputs(track_name: str | None, experiment_name: str, args: argparse.Namespace | None = None,
+                **overrides):  # noqa: ANN003, ANN201 - (spec, track)
+    """The experiment spec (with overrides that are not None, and ``args``' vehicle options) and the track."""
     from sim.race.experiment import setup
 
+    if args is not None:
+        choice = vehicle_choice(args)
+        overrides.update(model=choice.model, mu=choice.mu, speed=choice.speed)
     return setup(experiment_name, track_name, **overrides)
 
 
@@ -42,7 +47,7 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
     from sim.race.pipeline import handcrafted
     from sim.race.reference import write_handcrafted
 
-    lines, result = handcrafted(args.track, args.experiment)
+    lines, result = handcrafted(load_inputs(args.track, args.experiment, args))
     for line in lines:
         say(line)
     wrote(write_handcrafted(Path(args.out), result))
@@ -57,7 +62,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
     if args.watch:
         from sim.render.live import check_watch
         check_watch(args.executor)
-    spec, track = load_inputs(args.track, args.experiment, rule=args.rule, episodes=args.episodes,
+    spec, track = load_inputs(args.track, args.experiment, args, rule=args.rule, episodes=args.episodes,
                               stop_p21=args.stop_p21, first_action=args.first_action)
     with command_runner(args, "race learn") as runner:
         progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
@@ -84,7 +89,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
     """A saved policy from every (D_i, V_j) midpoint of its grid."""
     from sim.race.pipeline import validate_policy
 
-    lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out), video=args.video)
+    choice = vehicle_choice(args)
+    lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out), video=args.video,
+                                   model=choice.model, mu=choice.mu, speed=choice.speed)
     for line in lines:
         say(line)
     wrote(paths)
@@ -100,11 +107,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("track", nargs="?", default=None,
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
+    _vehicle_options(p)
     add_run_options(p, "race-handcrafted")
     p = subcommand(race, "learn", "learn kerb avoidance with SARSA(0) (5.6–5.8), then validate", cmd_learn)
     p.add_argument("track", nargs="?", default=None, help="track file or shipped track name (thesis, s_bend, "
                    "oval, ...; default: the experiment's track, thesis)")
     _experiment_option(p)
+    _vehicle_options(p)
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
     p.add_argument("--episodes", type=positive_int, default=None,
@@ -123,6 +132,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("track", nargs="?", default=None,
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
+    _vehicle_options(p)
     _video_option(p)
     add_run_options(p, "race-validate")
 
@@ -130,6 +140,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _experiment_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--experiment", default="race_thesis",
                    help="experiment file or shipped name: car (V [m/s], Δt [s], substeps), grid, nudges [°]")
+
+
+def _vehicle_options(p: argparse.ArgumentParser) -> None:
+    add_vehicle_options(p, model_default="the experiment file's, physics", signed_speed=False)
 
 
 def _video_option(p: argparse.ArgumentParser) -> None:

@@ -9,9 +9,14 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from sim.dynamics.tyre import RaceTyres
+from sim.race.kinematic import KinematicRaceWorld
 from sim.race.physics import CarSettings, RaceWorld
+from sim.race.tyre_physics import TyreRaceWorld
 from sim.snapshot import BodyOutline, Line, Pose, Scene, Snapshot
 from sim.track.track import Track
+
+MODELS: tuple[str, ...] = ("physics", "kinematic", "tyre")
 
 DEFAULT_START = {"s": 0.1, "d": 0.25, "angle": 50.0}
 
@@ -23,7 +28,11 @@ class RaceEnv(gym.Env):
         A point-vector car (a small disc) drives at constant speed V along its heading α.
         Each decision step it moves V·Δt along α (5.2.1), then turns α by the chosen nudge
         Δα (5.2.2). It sees only d, its distance to the left kerb, and v, its velocity away
-        from that kerb (5.2.4–5.2.6), both read from the pymunk world.
+        from that kerb (5.2.4–5.2.6), both read from the world. Models: ``"physics"`` (the
+        pymunk world of sensors, :mod:`sim.race.physics`), ``"kinematic"`` (the same car on
+        the exact geometry without an engine, :mod:`sim.race.kinematic`), ``"tyre"`` (a small
+        dynamic car on tyres of finite grip whose steering follows the nudges,
+        :mod:`sim.race.tyre_physics`).
 
     Action Space:
         ``Discrete(len(actions))``: index into the nudge set, default {−20°, 0°, +20°};
@@ -52,10 +61,13 @@ class RaceEnv(gym.Env):
 
     Episode End:
         Terminated on touching a kerb or the start line ("off track") or crossing the finish
-        ("finish"); truncated after ``max_steps`` decision steps ("truncated").
+        ("finish"), or on ``tyre`` when the physics diverges ("physics diverged", reward 0);
+        truncated after ``max_steps`` decision steps ("truncated"). On ``tyre`` the snapshot's
+        ``extra`` holds the slip angles, skids and velocity (:meth:`TyreRaceWorld.readings`).
 
     Arguments:
-        track: geometry; car: speed, Δt, substeps, radius; actions: nudges [°];
+        track: geometry; car: speed, Δt, substeps, radius; model: ``"physics"``, ``"kinematic"``
+        or ``"tyre"``; tyres: the tyre car (default :class:`RaceTyres`); actions: nudges [°];
         max_steps: step limit; start: default start; describe: maps an observation to its
         aggregation cell's description for the snapshot overlay.
 
@@ -65,12 +77,16 @@ class RaceEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, track: Track, car: CarSettings | None = None, *,
-                 actions: Sequence[float] = (-20.0, 0.0, 20.0), max_steps: int = 120,
-                 start: Mapping[str, float] | None = None,
+    def __init__(self, track: Track, car: CarSettings | None = None, *, model: str = "physics",
+                 tyres: RaceTyres | None = None, actions: Sequence[float] = (-20.0, 0.0, 20.0),
+                 max_steps: int = 120, start: Mapping[str, float] | None = None,
                  describe: Callable[[np.ndarray], str] | None = None) -> None:
-        self.track, self.car = track, car or CarSettings()
-        self.world = RaceWorld(track, self.car)
+        if model not in MODELS:
+            raise ValueError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+        self.track, self.car, self.model = track, car or CarSettings(), model
+        self.world: RaceWorld | KinematicRaceWorld = (
+            RaceWorld(track, self.car) if model == "physics" else KinematicRaceWorld(track, self.car)
+            if model == "kinematic" else TyreRaceWorld(track, self.car, tyres or RaceTyres()))
         self.actions = tuple(float(a) for a in actions)
         self.max_steps = max_steps
         self.default_start = dict(start or DEFAULT_START)
@@ -139,11 +155,15 @@ class RaceEnv(gym.Env):
             step=self.steps, time=self.steps * self.car.dt, poses=(Pose(x, y, self.world.heading),),
             state=(("d", float(obs[0]), "m"), ("v", float(obs[1]), "m/s")), action=action,
             reward=reward, outcome=self.outcome, cell=self.describe(obs) if self.describe else "",
-            extra={"s": where.s, "lateral": where.lateral, "piece": float(where.piece)})
+            extra={"s": where.s, "lateral": where.lateral, "piece": float(where.piece), **self._tyre()})
         if self.watch is not None:
             self.watch(snap)
         return {"pose": (x, y, self.world.heading), "piece": where.piece, "s": where.s,
                 "reward_terms": terms, "snapshot": snap, "outcome": self.outcome}
+
+    def _tyre(self) -> dict[str, float]:
+        world = self.world
+        return world.readings() if isinstance(world, TyreRaceWorld) else {}
 
     def scene(self) -> Scene:
         """Kerbs (left first), start/finish lines and a point-car outline (:func:`scene`)."""

@@ -35,8 +35,10 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
           **overrides: Any) -> tuple[RaceExperimentSpec, Track]:
     """The experiment spec (with the ``overrides`` that are not None) and its built track.
 
-    ``track`` (a path or shipped stem) overrides the experiment's. Raises ``InputError`` when the
-    learning start or the validation line is not on the track, or the car does not fit it.
+    ``track`` (a path or shipped stem) overrides the experiment's; an override ``mu`` sets the
+    ``[tyre]`` table's grip. Raises ``InputError`` when the overrides break the experiment's
+    checks (say, a speed that tunnels), the learning start or the validation line is not on
+    the track, or the car does not fit it.
     """
     from sim.scenario.files import resolve
     from sim.track.spec import load_track
@@ -46,7 +48,12 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     track_name = track or spec.track
     track_spec = load_track(resolve(track, "tracks") if track
                             else resolve(spec.track, "tracks", beside=path.parent))
+    mu = overrides.pop("mu", None)
     spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
+    if mu is not None:
+        spec = replace(spec, tyre=replace(spec.tyre, mu=mu))
+    for key, problem in spec.problems():
+        raise InputError(f"{path}: {key}: {problem} (with the options given)")
     built = track_spec.build()
     r = spec.car_radius
     if 2 * r >= built.width:
@@ -69,8 +76,9 @@ def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None) -
     def describe(obs: np.ndarray) -> str:
         return names[grid.index(obs)] if grid is not None else ""
     start = {"s": spec.start_s, "d": spec.start_d, "angle": spec.start_angle}
-    return RaceEnv(track, spec.car_settings(), actions=spec.actions, max_steps=spec.step_limit(track.length),
-                   start=start, describe=describe if grid is not None else None)
+    return RaceEnv(track, spec.car_settings(), model=spec.model, tyres=spec.tyre, actions=spec.actions,
+                   max_steps=spec.step_limit(track.length), start=start,
+                   describe=describe if grid is not None else None)
 
 
 @dataclass

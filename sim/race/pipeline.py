@@ -27,14 +27,23 @@ if TYPE_CHECKING:
     from sim.race.reference import Handcrafted
     from sim.render.live import LiveLearning
 
-def handcrafted(track_name: str | None, experiment: str) -> tuple[list[str], Handcrafted]:
-    """Figures 5.5.1–5.5.3 and Tables 5.5.1–5.5.2 on the physics: report lines and the result."""
+def model_text(spec: RaceExperimentSpec) -> str:
+    """`` (tyre, μ = 0.1, V = 1 m/s)`` for a report line; "" on the thesis's physics model."""
+    if spec.model == "physics":
+        return ""
+    grip = f", μ = {spec.tyre.mu:g}" if spec.model == "tyre" else ""
+    return f" ({spec.model}{grip}, V = {spec.speed:g} m/s)"
+
+
+def handcrafted(inputs: tuple[RaceExperimentSpec, Track]) -> tuple[list[str], Handcrafted]:
+    """Figures 5.5.1–5.5.3 and Tables 5.5.1–5.5.2 on the experiment's model: report lines and the result."""
     from sim.race.reference import run_handcrafted
 
-    spec, track = setup(experiment, track_name)
+    spec, track = inputs
     result = run_handcrafted(spec, track)
     v = result.validation
-    lines = [f"reference policy (Table 5.5.2) on {track.name}: finished {v.share} (thesis 21/25 (84 %)), "
+    lines = [f"reference policy (Table 5.5.2) on {track.name}{model_text(spec)}: finished {v.share} "
+             f"(thesis 21/25 (84 %)), "
              f"mean finishing length {v.mean_text}",
              f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {v.infeasible}; "
              f"did not finish: s = {v.failed} (thesis: s = 1, 2, 24, 25)"]
@@ -86,8 +95,8 @@ def learning_report(learnt: Learnt, validation: Validation) -> list[str]:
     stopped = f", stopped at P̄21 ≥ {learnt.spec.stop_p21}" if rec.stopped_at is not None else ""
     plateau = plateau_episode(rec.lengths)
     plateau_text = "no length plateau yet" if plateau is None else f"length plateau at episode {plateau}"
-    return [f"{rule} on {learnt.track.name}: {rec.episodes} episodes{stopped}, {int(rec.lengths.sum())} "
-            f"learning steps{thesis(THESIS_STEPS)}, {plateau_text}",
+    return [f"{rule} on {learnt.track.name}{model_text(learnt.spec)}: {rec.episodes} episodes{stopped}, "
+            f"{int(rec.lengths.sum())} learning steps{thesis(THESIS_STEPS)}, {plateau_text}",
             f"P21 > 0.95 in {s.converged}/{s.n_states} states{thesis(THESIS_CONVERGED, '/25')}, "
             f"P̄21 = {s.p21_bar:.3f}, Σ P21 / S = {s.mean_p21:.3f}",
             f"validation: finished {validation.share}, mean length {validation.mean_text}; "
@@ -96,7 +105,8 @@ def learning_report(learnt: Learnt, validation: Validation) -> list[str]:
 
 
 def validate_policy(policy_path: Path, track_name: str | None, experiment: str, out: Path, *,
-                    video: str) -> tuple[list[str], list[Path]]:
+                    video: str, model: str | None = None, mu: float | None = None,
+                    speed: float | None = None) -> tuple[list[str], list[Path]]:
     """A saved policy from every (D_i, V_j) midpoint of its grid: report lines and files written."""
     from sim.race.outputs import lengths_heatmap, trajectories, validation_markdown, validation_runs
     from sim.race.tasks import run_validation_tasks
@@ -105,10 +115,11 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     names = tuple(a.name for a in policy.grid.axes)
     if names != ("d", "v"):
         raise InputError(f"{policy_path}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
-    spec, track = setup(experiment, track_name, actions=policy.actions.values)
+    spec, track = setup(experiment, track_name, actions=policy.actions.values, model=model, mu=mu,
+                        speed=speed)
     check_span(policy_path, policy.grid, track.width, spec.speed)
     validation = run_validation_tasks(spec, track, policy, Runner(progress=False))
-    lines = [f"{policy_path} on {track.name}: finished {validation.share}, mean length "
+    lines = [f"{policy_path} on {track.name}{model_text(spec)}: finished {validation.share}, mean length "
              f"{validation.mean_text}; infeasible starts: s = {validation.infeasible}; "
              f"did not finish: s = {validation.failed}"]
     out.mkdir(parents=True, exist_ok=True)

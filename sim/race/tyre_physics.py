@@ -50,9 +50,13 @@ per step, never above |Δα|/Δt. It asks no more lateral acceleration than the 
 turn, V·Δα/Δt, but its mean heading is off by (Δα_k − Δα_{k−1})/4, so its path strays from the
 point car's by about V·Δt·|ΔΔα|/4 per change of nudge (33 mm through the thesis bend).
 
-What the car reports differs from the point car in one way: its heading and velocity at a
-step's end are θ*(Δt) = α_{k+1} − Δα_k/2 (the tangent of a smooth path through the point
-car's corner), not α_{k+1}, so the v it observes lags the point car's by half a nudge.
+What the car observes: its heading and velocity at a step's end are θ*(Δt) = α_{k+1} − Δα_k/2
+(the tangent of a smooth path through the point car's corner), not α_{k+1}. Read raw, v would
+lag the point car's by half a nudge, and the (d, v) cells would hide the last action: SARSA on
+the thesis track then learnt nothing (1787 learning steps in 200 episodes, 0/25 validated, at
+μ = 0.9 and in the no-slip limit alike, against 10 643 and 21/25 on ``physics``). So
+:meth:`TyreRaceWorld.state` reads A's velocity on the commanded heading: the slide and the speed
+are the car's, the heading the one it was told to take.
 """
 
 from __future__ import annotations
@@ -132,6 +136,7 @@ class TyreRaceWorld(RaceWorld):
         self.before = 0.0  # [rad] Δα_{k−1}
         self.steer = 0.0  # [rad] δ of the last tyre substep
         self.diverged, self.divergence = False, ""
+        self._moved = False  # no tyre substep since the last reset
         self.skids = [False, False]  # (front, rear) saturated in some tyre substep of the last step
 
     def reset(self, position: Point, heading: float) -> None:
@@ -148,6 +153,7 @@ class TyreRaceWorld(RaceWorld):
         self.event, self.diverged, self.divergence = "", False, ""
         self.skids = [False, False]
         self.bike.reset()
+        self._moved = False
 
     def steering(self, turn: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """((δ₁, ω₁), (δ₂, ω₂)): each half step's steering [rad] and the yaw rate [rad/s] it asks for."""
@@ -168,6 +174,7 @@ class TyreRaceWorld(RaceWorld):
         if self.diverged:
             return DIVERGED
         self.skids = [False, False]
+        self._moved = True
         halves = self.steering(turn)
         reason = self._loop_fast(halves) if self.fast else self._loop_public(halves)
         self.alpha += turn
@@ -244,10 +251,23 @@ class TyreRaceWorld(RaceWorld):
         return v.x, v.y
 
     def state(self) -> tuple[float, float]:
-        """(d, v): distance of A to the left kerb and A's velocity away from it (5.2.4–5.2.6)."""
+        """(d, v): A's distance to the left kerb (5.2.4) and its velocity away from it, on the commanded heading.
+
+        v = ‖u‖·(e(α_{k+1} + β)·n) (5.2.6 with the car's own motion): u = (u_r, w_r) is A's
+        velocity in the rear wheel's frame after the last tyre substep
+        (:meth:`Bicycle.slip_velocities`), β = atan2(w_r, u_r) its slide (the rear slip angle),
+        α_{k+1} the point car's heading after the nudge and n the kerb's inward normal. The
+        car's speed and slide are its own; its steering lag (module docstring) is not, so in
+        the no-slip limit v is the point car's v and (d, v) tells the learner the nudge it gave.
+        """
         reading = self.left_kerb()
-        vx, vy = self.reference_velocity()
-        return reading.d, vx * reading.normal[0] + vy * reading.normal[1]
+        if self._moved:
+            u_r, w_r, _, _ = self.bike.slip_velocities()
+        else:  # just reset: rolling straight at V along the heading
+            u_r, w_r = self.car.speed, 0.0
+        angle = self.alpha + math.atan2(w_r, u_r)
+        speed = math.hypot(u_r, w_r)
+        return reading.d, speed * (math.cos(angle) * reading.normal[0] + math.sin(angle) * reading.normal[1])
 
     def slip_angles(self) -> dict[str, float]:
         """Slip angle α [rad] of each axle in the last tyre substep (:meth:`Bicycle.slip_velocities`)."""

@@ -28,7 +28,8 @@ OTHER_FILL: Colour = (150, 150, 160)
 OTHER_EDGE: Colour = (70, 70, 80)
 
 OUTCOME: dict[str, Colour] = {"finish": (36, 140, 70), "jack-knife": (196, 40, 40),
-                              "off track": (196, 40, 40), "truncated": (110, 112, 118), "": INK}
+                              "off track": (196, 40, 40), "truncated": (110, 112, 118),
+                              "physics diverged": (150, 40, 170), "": INK}
 
 # matplotlib's plasma over [0, 0.82] at nine stops: dark blue → magenta → orange, every colour
 # dark enough to read on the grey road and the pale ground (viridis's yellow end is not).

@@ -55,14 +55,47 @@ def test_tyre_race__high_grip_closed_loop_finishes_as_the_point_car(setup):
     assert validation.failed == [1, 2, 24, 25]  # as today's world: only the infeasible starts
 
 
-def test_tyre_race__dry_asphalt_loses_only_the_two_marginal_starts(setup):
-    # The issue expects 21 ± 1 of 25 at μ = 0.9; the car finishes 19. Starts 6 and 20 clear the
-    # kerb by about 4 mm as a point car (a point car of 5 mm radius already fails them); the
-    # first nudge asks the car to swing towards the kerb and back within 0.1 s (the point car's
-    # move-then-turn), the front tyre saturates and the car passes 3-4 mm closer: off track.
+def test_tyre_race__grip_that_never_limits_loses_only_the_two_marginal_starts(setup):
+    # At μ = 5 friction never binds; the tyres' compliance (C = 7.5 N/rad per axle) alone costs
+    # starts 6 and 20, which clear the kerb by about 4 mm as a point car (a point car of 5 mm
+    # radius already fails them): the first nudge swings the car towards the kerb and back
+    # within 0.1 s and the car passes 3-4 mm closer.
     spec, track = setup
-    validation = reference_validation(spec, tyre_env(spec, track, RaceTyres()))
+    validation = reference_validation(spec, tyre_env(spec, track, RaceTyres(mu=5.0)))
     assert validation.failed == [1, 2, 6, 20, 24, 25]
+
+
+def test_tyre_race__dry_asphalt_costs_starts_where_reversals_ask_more_than_the_grip(setup):
+    # The issue expects 21 ± 1 of 25 at μ = 0.9 from a crude cap of V·Δα/Δt = 0.36 g; following
+    # the point car's corners asks more: a reversal of the nudge (−20° after +20°) asks for
+    # 2·V·|Δα|/Δt = 0.71 g on the mean profile, and the knot between the halves a yaw
+    # acceleration on top. So finishes fall as μ drops towards 0.7 (measured: 19 at μ ≥ 1.2,
+    # 17 at 1.0, 14 at 0.9, 8 at 0.7, 0 at 0.6) and never rise above the no-binding 19.
+    spec, track = setup
+    finished = {mu: reference_validation(spec, tyre_env(spec, track, RaceTyres(mu=mu))).finished
+                for mu in (5.0, 0.9, 0.6)}
+    assert finished[5.0] >= finished[0.9] >= finished[0.6]
+    assert 10 <= finished[0.9] < finished[5.0] and finished[0.6] < 5
+
+
+def test_tyre_race__observation_is_the_point_cars_in_the_no_slip_limit(setup):
+    # The learner's (d, v) must not show the steering profile's lag: at high grip the tyre
+    # car's observations equal the point car's under the same actions.
+    spec, track = setup
+    big = 1e9
+    tyre_env_ = tyre_env(spec, track, RaceTyres(mu=1e6, front_stiffness=big, rear_stiffness=big,
+                                                drive_force=big))
+    point_env = tyre_env(spec, track, None)
+    actions = [2, 2, 1, 1, 0, 1, 1, 2, 1, 0, 0, 1, 2, 1]
+    for env in (tyre_env_, point_env):
+        env.reset(options={"record": False})
+    for a in actions:
+        ours, _, done, _, _ = tyre_env_.step(a)
+        theirs, _, done_too, _, _ = point_env.step(a)
+        assert ours == pytest.approx(theirs, abs=2e-3)
+        assert done == done_too
+        if done:
+            break
 
 
 def test_tyre_race__ice_fails_and_slides(setup):

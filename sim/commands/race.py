@@ -98,8 +98,22 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_transfer(args: argparse.Namespace) -> int:
+    """Learn on each model, validate on each: the 3 × 3 matrix."""
+    from sim.commands.runs import command_runner
+    from sim.race import transfer
+
+    spec, track = load_inputs(args.track, args.experiment, args, rule=args.rule, episodes=args.episodes)
+    with command_runner(args, "race transfer") as runner:
+        text = transfer.run(spec, track, seed=args.seed, seeds=args.seeds, out_dir=Path(args.out),
+                            runner=runner)
+    say(text)
+    wrote([Path(args.out) / "transfer.md", Path(args.out) / "run.json"])
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    """``steer race handcrafted | learn | validate``."""
+    """``steer race handcrafted | learn | validate | transfer``."""
     race = group(sub, "race", "the kerb-avoiding racing car (thesis chapter 5)")
     p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's "
                    "reference policy, validated from every midpoint",
@@ -135,6 +149,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     _vehicle_options(p)
     _video_option(p)
     add_run_options(p, "race-validate")
+    p = subcommand(race, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "
+                   "without slip, tyres of finite grip): a 3 × 3 matrix of finishes", cmd_transfer)
+    p.add_argument("track", nargs="?", default=None,
+                   help="track file or shipped track name (default: the experiment's track, thesis)")
+    _experiment_option(p)
+    add_vehicle_options(p, model_default="", signed_speed=False, with_model=False)
+    p.add_argument("--rule", choices=RULE_NAMES, default=None,
+                   help="selection rule (default: the experiment file's, egreedy)")
+    p.add_argument("--episodes", type=positive_int, default=None,
+                   help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
+    p.add_argument("--seeds", type=positive_int, default=3, help="independent learning runs per model")
+    add_run_options(p, "race-transfer")
+    add_executor_options(p)
 
 
 def _experiment_option(p: argparse.ArgumentParser) -> None:

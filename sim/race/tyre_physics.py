@@ -251,7 +251,7 @@ class TyreRaceWorld(RaceWorld):
         return v.x, v.y
 
     def state(self) -> tuple[float, float]:
-        """(d, v): A's distance to the left kerb (5.2.4) and its velocity away from it, on the commanded heading.
+        """(d, v): A's distance to the left kerb (5.2.4); its velocity away from it, on the commanded heading.
 
         v = ‖u‖·(e(α_{k+1} + β)·n) (5.2.6 with the car's own motion): u = (u_r, w_r) is A's
         velocity in the rear wheel's frame after the last tyre substep

@@ -73,6 +73,7 @@ def render_frame(scene: Scene, snapshot: Snapshot, *, size: tuple[int, int] = (6
     path = _as_snapshots(trail)
     if path:
         ren.trail(surf, cam, path, style.ramp(0.15), max(2, round(2 * ren.factor)), body=0)
+    ren.dynamics(surf, cam, [*path, snapshot] if path else [snapshot], len(path) if path else 0)
     ren.vehicle(surf, cam, snapshot)
     lines = overlay_lines(snapshot, title=title or scene.name, run_label=run_label, episode=episode,
                           show_cell=show_cell)

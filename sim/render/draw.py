@@ -13,6 +13,7 @@ import numpy as np
 from sim.render import style
 from sim.render._pygame import load
 from sim.render.camera import Camera, fit, focus, follow, follow_scale, rotate
+from sim.render.dynamics import draw_dynamics
 from sim.render.track import draw_static
 from sim.snapshot import BodyOutline, Pose, Scene, Snapshot
 
@@ -116,6 +117,10 @@ class Renderer:
             offsets = _THICK[min(width, len(_THICK)) - 1] if b == 0 else _THICK[0]
             for dx, dy in offsets:
                 self.pg.draw.aalines(target, colour, False, (px + (dx, dy)).tolist())
+
+    def dynamics(self, target: Any, cam: Camera, snapshots: Sequence[Snapshot], i: int) -> None:
+        """Skid marks (steps ≤ ``i``) and the velocity arrow (step ``i``) of the tyre model."""
+        draw_dynamics(self.pg, target, cam, self.scene, snapshots, i, self.factor)
 
     def vehicle(self, target: Any, cam: Camera, snapshot: Snapshot, fade: float = 0.0) -> None:
         """Every body of the snapshot, to scale, wheels and hitch included; ``fade`` → paler."""

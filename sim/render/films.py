@@ -146,6 +146,7 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
             done = t >= len(snaps) - 1
             colour = style.OUTCOME.get(_outcome(snaps), style.INK) if done else style.INK
             ren.trail(cell, cam, snaps, style.ramp(k / max(len(runs) - 1, 1)), 1, body=0, upto=i + 1)
+            ren.dynamics(cell, cam, snaps, i)
             ren.vehicle(cell, cam, snaps[i])
             start, _, end = label.partition(": ")
             cell.blit(ren.fitted(start, fs, cw - 8, style.INK), (3, 2))
@@ -174,6 +175,7 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
             cam = ren.camera(snaps[i])
             ren.background(frame, cam)
             ren.trail(frame, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
+            ren.dynamics(frame, cam, snaps, i)
             ren.vehicle(frame, cam, snaps[i])
             run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(steps) - 1 else \
                 f"{label.partition(': ')[0]}   ({k + 1}/{len(runs)})"

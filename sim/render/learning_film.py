@@ -104,6 +104,7 @@ class LearningFilm:
             cam = ren.camera(snaps[i])
             ren.background(area, cam)
             ren.trail(area, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
+            ren.dynamics(area, cam, snaps, i)
             ren.vehicle(area, cam, snaps[i])
             lines = overlay_lines(snaps[i], title=self.heading, episode=ep, show_cell=self.show_cell)
             ren.panel(area, lines, (6, 6))

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 from sim.render import style
+from sim.render.dynamics import AXLES
 from sim.snapshot import Snapshot
 
 
@@ -35,6 +38,21 @@ def overlay_lines(snapshot: Snapshot, *, title: str = "", run_label: str = "",
     lines.append((act, style.INK))
     if snapshot.outcome:
         lines.append((snapshot.outcome, style.OUTCOME.get(snapshot.outcome, style.INK)))
+    lines += dynamics_lines(snapshot)
     if show_cell and snapshot.cell:
         lines.append((f"cell {snapshot.cell}", style.MUTED))
+    return lines
+
+
+def dynamics_lines(snapshot: Snapshot) -> list[tuple[str, style.Colour]]:
+    """``slip angle front +1.2°  rear +0.3°``, the skidding tyres, a legend (none without tyre readings)."""
+    e = snapshot.extra
+    slips = [f"{a} {fmt_value(math.degrees(e[f'alpha_{a}']), '°')}" for a in AXLES if f"alpha_{a}" in e]
+    if not slips:
+        return []
+    lines: list[tuple[str, style.Colour]] = [("slip angle " + "  ".join(slips), style.INK)]
+    skids = [a for a in AXLES if e.get(f"skid_{a}", 0.0) >= 1.0]
+    if skids:
+        lines.append(("skidding (tyre at μ·N): " + ", ".join(skids), style.OUTCOME["jack-knife"]))
+    lines.append(("orange arrow: velocity · dark dots: skid marks", style.MUTED))
     return lines

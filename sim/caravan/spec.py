@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Literal
 
 from learners.selection import RuleName
-from sim.dynamics.tyre import RigTyres
+from sim.dynamics.tyre import RigTyres, towing_loads
 from sim.scenario.schema import load, param
 
 Model = Literal["physics", "kinematic", "tyre"]
@@ -67,6 +67,12 @@ class RigSpec:
         if not self.tyre.car_cog < self.wheelbase:
             found.append(("tyre.car_cog", f"must lie inside (0, wheelbase = {self.wheelbase:g} m), "
                           f"got {self.tyre.car_cog:g}"))
+        elif 0 < self.caravan_cog < self.caravan_length:
+            front, _, _ = towing_loads(self.car_mass, self.tyre.car_cog, self.wheelbase, self.hitch_offset,
+                                       self.caravan_mass, self.caravan_cog, self.caravan_length)
+            if front <= 0:
+                found.append(("tyre.car_cog", f"the caravan's tongue load lifts the car's front axle (load "
+                              f"{front:.4g} N): move car_cog forward or raise car_mass"))
         return found
 
     def clamp_steering(self, phi: float) -> float:

@@ -178,3 +178,21 @@ def test_tyre_caravan__bad_values_raise(spec):
         TyreCaravanRig(spec, RigTyres(car_cog=3.0))
     with pytest.raises(ValueError, match="mu"):
         TyreCaravanRig(spec, RigTyres(mu=-1.0))
+
+
+def test_tyre_env__a_non_finite_state_ends_the_episode_physics_diverged():
+    from sim.caravan.env import DIVERGED, CaravanEnv
+    from sim.caravan.experiment import survivors
+
+    env = CaravanEnv(load_rig("scenarios/rigs/thesis_caravan.toml"), model="tyre")
+    env.reset(options={"start": (3.0, 2.0)})
+    env.step(1)
+    env.rig.caravan.velocity = (math.nan, 0.0)  # what an exploding solver leaves behind
+    obs, reward, terminated, truncated, info = env.step(1)
+    assert terminated and not truncated and reward == 0.0
+    assert info["outcome"] == DIVERGED and "non-finite" in env.rig.divergence
+    assert info["snapshot"].outcome == DIVERGED and info["tyre"]["diverged"] == 1.0
+
+    class Run:
+        outcome = DIVERGED
+    assert survivors([Run()]) == 0  # a diverged validation run counts as a failure

@@ -215,6 +215,7 @@ def bench(quick: bool) -> list[BenchRow]:
     n = 3000 if quick else 30000
     env = CaravanEnv(rig, nudges=exp.actions)
     kin = CaravanEnv(rig, model="kinematic", nudges=exp.actions)
+    tyre = CaravanEnv(rig, model="tyre", nudges=exp.actions)
     space = env.rig.space  # type: ignore[union-attr]
     raw = _rate(lambda: [space.step(rig.substep_dt) for _ in range(rig.substeps)], n)
     rows = [BenchRow("caravan rig.step (physics, cffi loop)", _rate(lambda: env.rig.step(0.05), n), "steps/s",
@@ -225,8 +226,13 @@ def bench(quick: bool) -> list[BenchRow]:
                      f"raw space.step × {rig.substeps}", raw, "", None),
             BenchRow("caravan env.step (kinematic, no snapshot)", _env_rate(kin, n, False), "steps/s",
                      f"raw space.step × {rig.substeps}", raw, "", None)]
+    physics_rate = rows[1].value
+    rows.append(BenchRow("caravan env.step (tyre, no snapshot)", _env_rate(tyre, n, False), "steps/s",
+                         "physics env.step, no snapshot", physics_rate,
+                         "ratio ≥ 0.5 (a tyre step at most 2× a physics step)", None))
     rows = [BenchRow(r.name, r.value, r.unit, r.baseline, r.baseline_value, r.target,
-                     None if not r.target else r.ratio >= float(r.target.split("≥")[1])) for r in rows]
+                     None if not r.target else r.ratio >= float(r.target.split("≥")[1].split()[0]))
+            for r in rows]
     epochs = 2 if quick else exp.epochs
     start = time.perf_counter()
     X.learn(rig, exp, seed=2026, epochs=epochs)
@@ -234,6 +240,11 @@ def bench(quick: bool) -> list[BenchRow]:
     scaled = ", scaled from 2 epochs" if quick else ""
     rows.append(BenchRow(f"caravan learn defaults (15 × 100 × ≤150, physics{scaled})", took, "s",
                          "thesis (Octave, i5)", 480.0, "< 60 s", took < 60))
+    start = time.perf_counter()
+    X.learn(rig, exp, seed=2026, epochs=epochs, model="tyre")
+    took = (time.perf_counter() - start) * exp.epochs / epochs
+    rows.append(BenchRow(f"caravan learn defaults on tyre (15 × 100 × ≤150{scaled})", took, "s",
+                         "thesis (Octave, i5)", 480.0, "< 30 s", took < 30))
     return rows
 
 

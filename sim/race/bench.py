@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 from sim.registry import BenchRow
 
@@ -51,6 +52,13 @@ def bench_rows(quick: bool) -> list[BenchRow]:
         BenchRow("race env step time", 1e6 / rate, "µs/step", "", math.nan,
                  "learn defaults < 20 s (about 10 000 steps)", 1e6 / rate * 10000 * 1e-6 < 5.0),
     ]
+    for model, target in (("tyre", 0.5), ("kinematic", None)):
+        other = make_env(replace(spec, model=model), track, grid)
+        other_rate = env_rate(other, policy, steps)
+        rows.append(BenchRow(f"race env step ({model} model)", other_rate, "steps/s", "physics env step",
+                             rate,
+                             f"ratio ≥ {target} (a {model} step at most {1 / target:g}× a physics step)"
+                             if target else "", None if target is None else other_rate / rate >= target))
     if not quick:
         seconds = _learn_seconds()
         rows.append(BenchRow("steer race learn thesis (defaults: 200 episodes, figures, films)", seconds, "s",

@@ -11,8 +11,8 @@ from sim.commands.main import main
     (["race", "handcrafted", "--grip", "0"], "argument --grip: must be a number > 0"),
     (["race", "handcrafted", "--grip", "-0.5"], "argument --grip: must be a number > 0"),
     (["race", "handcrafted", "--grip", "nan"], "argument --grip: must be a number > 0"),
-    (["race", "handcrafted", "--surface", "gravel"], "--surface: gravel: no such file, nor a shipped surface"),
-    (["race", "handcrafted", "--grip", "0.5", "--model", "physics"], "needs --model tyre, not --model physics"),
+    (["race", "handcrafted", "--surface", "gravel"], "--surface: gravel: no such file, nor a shipped"),
+    (["race", "handcrafted", "--grip", "0.5", "--model", "physics"], "needs --model tyre, not --model"),
     (["race", "handcrafted", "--grip", "0.5", "--surface", "ice"], "not allowed with argument"),
     (["race", "handcrafted", "--speed", "-1"], "argument --speed: must be a number > 0"),
     (["race", "handcrafted", "--speed", "5"], "substeps: the car travels"),
@@ -46,8 +46,8 @@ def test_vehicle_options__a_surface_file_works_like_a_preset(tmp_path, capsys):
 
 def test_vehicle_options__caravan_validate_on_tyre_at_speed(tmp_path, capsys):
     policy = tmp_path / "learn" / "policy.json"
-    assert main(["caravan", "learn", "--model", "kinematic", "--epochs", "1", "--episodes", "20", "--no-films",
-                 "--out", str(policy.parent)]) == 0
+    assert main(["caravan", "learn", "--model", "kinematic", "--epochs", "1", "--episodes", "20",
+                 "--no-films", "--out", str(policy.parent)]) == 0
     assert json.loads(policy.read_text())["meta"]["epoch"] == 0
     capsys.readouterr()
     assert main(["caravan", "validate", str(policy), "--surface", "ice", "--speed", "-4", "--no-films",

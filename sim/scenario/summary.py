@@ -97,8 +97,21 @@ def race_experiment_summary(spec: Any, track_file: Path | None = None) -> list[s
         f"{spec.car_radius:g} m; grid {spec.nd} × {spec.nv} (d × v), nudges "
         f"{', '.join(f'{a:+g}°' for a in spec.actions)}",
         f"rule {spec.rule} (first action: {spec.first_action}), γ = {spec.gamma:g}, episodes {episodes}",
+        f"model {spec.model}; {tyre_text(spec.tyre, race=True)}",
         *feasibility_lines(track, spec),
     ]
+
+
+def tyre_text(t: Any, race: bool) -> str:
+    """The ``[tyre]`` table in one line (what the ``tyre`` model uses)."""
+    if race:
+        return (f"tyre model: μ = {t.mu:g}, a {t.mass:g} kg car of wheelbase {t.wheelbase:g} m, cornering "
+                f"stiffness {t.front_stiffness:g} / {t.rear_stiffness:g} N/rad (front / rear), drive ≤ "
+                f"{t.drive_force:g} N, lock ±{t.lock:g}°")
+    return (f"tyre model: μ = {t.mu:g}, cornering stiffness {t.front_stiffness / 1000:g} / "
+            f"{t.rear_stiffness / 1000:g} / {t.caravan_stiffness / 1000:g} kN/rad (front / rear / caravan), "
+            f"car centre of mass {t.car_cog:g} m ahead of the rear axle, {t.car_moment:g} kg·m², drive ≤ "
+            f"{t.drive_force:g} N")
 
 
 def rig_summary(spec: Any) -> list[str]:
@@ -112,6 +125,7 @@ def rig_summary(spec: Any) -> list[str]:
         f"speed {spec.speed:g} m/s ({'reversing' if spec.speed < 0 else 'forwards'}), lock ±{spec.lock:g}° "
         f"(car turning radius {turning:.3g} m), jack-knife at |Ψ| > {spec.jackknife:g}°",
         f"decision step {spec.dt:g} s in {spec.substeps} physics substeps of {spec.dt / spec.substeps:.3g} s",
+        tyre_text(spec.tyre, race=False),
     ]
 
 

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from learners.aggregation import Grid
+from learners.aggregation import Axis, Grid
 from learners.errors import InputError
 from learners.policy import Policy
 from sim.atomic import write_text
@@ -27,9 +27,12 @@ if TYPE_CHECKING:
     from sim.race.reference import Handcrafted
     from sim.render.live import LiveLearning
 
+THESIS_SPEED = 1.0  # [m/s] V of the thesis's experiments (5.6)
+
+
 def model_text(spec: RaceExperimentSpec) -> str:
-    """`` (tyre, μ = 0.1, V = 1 m/s)`` for a report line; "" on the thesis's physics model."""
-    if spec.model == "physics":
+    """`` (tyre, μ = 0.1, V = 1 m/s)`` for a report line; "" on the thesis's physics model and speed."""
+    if spec.model == "physics" and spec.speed == THESIS_SPEED:
         return ""
     grip = f", μ = {spec.tyre.mu:g}" if spec.model == "tyre" else ""
     return f" ({spec.model}{grip}, V = {spec.speed:g} m/s)"
@@ -117,10 +120,13 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         raise InputError(f"{policy_path}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
     spec, track = setup(experiment, track_name, actions=policy.actions.values, model=model, mu=mu,
                         speed=speed)
-    check_span(policy_path, policy.grid, track.width, spec.speed)
+    policy = normalised(policy_path, policy, track.width, spec.speed)
     validation = run_validation_tasks(spec, track, policy, Runner(progress=False))
-    lines = [f"{policy_path} on {track.name}{model_text(spec)}: finished {validation.share}, mean length "
-             f"{validation.mean_text}; infeasible starts: s = {validation.infeasible}; "
+    was = policy.meta.get("rescaled_from")
+    scaled = (f" (cells scaled from W = {was['width']:g} m, V = {was['speed']:g} m/s: the same d/W and v/V)"
+              if was else "")
+    lines = [f"{policy_path} on {track.name}{model_text(spec)}{scaled}: finished {validation.share}, "
+             f"mean length {validation.mean_text}; infeasible starts: s = {validation.infeasible}; "
              f"did not finish: s = {validation.failed}"]
     out.mkdir(parents=True, exist_ok=True)
     scene, runs = race_scene(track, spec.car_settings()), validation_runs(validation)
@@ -136,16 +142,24 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     return lines, paths
 
 
-def check_span(policy_path: Any, grid: Grid, width: float, speed: float) -> None:
-    """InputError unless the policy's cells span [0, W] × [−V, V] of this track and experiment (5.3).
+def normalised(policy_path: Any, policy: Policy, width: float, speed: float) -> Policy:
+    """The policy with its cells scaled to [0, W] × [−V, V] of this track and car (5.3, normalised).
 
-    Validation starts from the midpoints of the policy's cells: cells of another width or speed
-    would start the car off its track or faster sideways than it drives.
+    The thesis's cells are equispaced in d/W and v/V, so a policy learnt at another width W′ or
+    speed V′ carries over by scaling its edges by W/W′ and V/V′: the car at (d, v) here is
+    in the cell the learnt car was in at (d·W′/W, v·V′/V). At the learnt W and V the factor is
+    exactly 1 and nothing changes. InputError unless the policy's d cells start at 0 and its v
+    cells are symmetric about 0 (the form the race learns).
     """
-    for axis, (lo, hi), what in zip(grid.axes, ((0.0, width), (-speed, speed)),
-                                    ("the track width W", "the experiment's speed V"), strict=True):
-        first, last = axis.edges[0], axis.edges[-1]
-        if not (math.isclose(first, lo, abs_tol=1e-12) and math.isclose(last, hi, abs_tol=1e-12)):
-            raise InputError(f"{policy_path}: its {axis.name} cells span [{first:g}, {last:g}] {axis.unit}, "
-                             f"not [{lo:g}, {hi:g}] ({what} here); validate on the track and --experiment "
-                             f"it was learnt for")
+    d_axis, v_axis = policy.grid.axes
+    d0, d1, v0, v1 = d_axis.edges[0], d_axis.edges[-1], v_axis.edges[0], v_axis.edges[-1]
+    if not (d0 == 0.0 and d1 > 0 and math.isclose(v0, -v1, rel_tol=1e-12) and v1 > 0):
+        raise InputError(f"{policy_path}: its cells span d ∈ [{d0:g}, {d1:g}] {d_axis.unit}, v ∈ [{v0:g}, "
+                         f"{v1:g}] {v_axis.unit}; a race policy's span [0, W] × [−V, V]")
+    if math.isclose(d1, width, abs_tol=1e-12) and math.isclose(v1, speed, abs_tol=1e-12):
+        return policy
+    kd, kv = width / d1, speed / v1
+    grid = Grid([Axis(d_axis.name, d_axis.unit, tuple(e * kd for e in d_axis.edges)),
+                 Axis(v_axis.name, v_axis.unit, tuple(e * kv for e in v_axis.edges))])
+    meta = {**policy.meta, "rescaled_from": {"width": d1, "speed": v1}}
+    return Policy(grid, policy.actions, policy.q, policy.counts, meta)

@@ -52,3 +52,27 @@ def test_kinematic__agrees_with_physics_on_table_5_5_2s_policy(thesis):
     assert sum(finished) == 21  # thesis 21/25
     for a, b in zip(runs["kinematic"], runs["physics"], strict=True):
         assert abs(a.length - b.length) <= 1  # a contact seen at most one step apart
+
+
+def test_normalised__a_policy_carries_over_in_d_over_w_and_v_over_v():
+    import numpy as np
+
+    from learners.aggregation import Axis, Grid
+    from learners.errors import InputError
+    from learners.policy import ActionSet, Policy
+    from sim.race.handcrafted import race_grid
+    from sim.race.pipeline import normalised
+
+    grid = race_grid(0.5, 1.0)
+    policy = Policy(grid, ActionSet("Δα", "°", (-20.0, 0.0, 20.0)), np.arange(75.0).reshape(25, 3),
+                    np.zeros((25, 3)), {})
+    assert normalised("p.json", policy, 0.5, 1.0) is policy  # the learnt setting: nothing changes
+    wider = normalised("p.json", policy, 0.55, 2.0)
+    assert wider.grid.axes[0].edges == pytest.approx(tuple(e * 1.1 for e in grid.axes[0].edges))
+    assert wider.grid.axes[1].edges == pytest.approx(tuple(e * 2 for e in grid.axes[1].edges))
+    for d, v in ((0.1, 0.3), (0.45, -0.9), (0.26, 0.0)):  # the same cell at the same d/W, v/V
+        assert wider.grid.index((d * 1.1, v * 2)) == grid.index((d, v))
+    odd = Policy(Grid([Axis("d", "m", (0.1, 0.3, 0.5)), Axis("v", "m/s", (-1.0, 0.0, 1.0))]),
+                 policy.actions, np.zeros((4, 3)), np.zeros((4, 3)), {})
+    with pytest.raises(InputError, match=r"cells span d ∈ \[0.1, 0.5\]"):
+        normalised("p.json", odd, 0.5, 1.0)

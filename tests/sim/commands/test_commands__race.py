@@ -27,15 +27,19 @@ def test_hunt__race_learn_one_episode_prints_no_nan_or_none(tmp_path, capsys):
     assert "nan" not in capsys.readouterr().out + (tmp_path / "val" / "validation.md").read_text()
 
 
-@pytest.mark.parametrize(("width", "speed", "word"), [(0.5, 2.0, "speed V"), (1.0, 1.0, "track width W")])
-def test_hunt__race_validate_refuses_cells_of_another_width_or_speed(width, speed, word, tmp_path, capsys):
+@pytest.mark.parametrize(("width", "speed"), [(0.5, 2.0), (1.0, 1.0)])
+def test_race_validate__cells_of_another_width_or_speed_scale_to_d_over_w_and_v_over_v(width, speed, tmp_path,
+                                                                                     capsys):
+    # Issue 15 item 0 (this replaces the refusal the earlier hunt asked for): the cells are
+    # equispaced in d/W and v/V, so the policy carries over to this track and speed.
     policy = race_policy(tmp_path / "policy.json", width, speed)
     out = tmp_path / "val"
-    assert main(["race", "validate", str(policy), "thesis", "--video", "none", "--out", str(out)]) == 2
-    one_line_error_with(capsys, str(policy), word, "--experiment")
-    assert not out.exists()
+    assert main(["race", "validate", str(policy), "thesis", "--video", "none", "--out", str(out)]) == 0
+    said = capsys.readouterr().out
+    assert f"(cells scaled from W = {width:g} m, V = {speed:g} m/s: the same d/W and v/V)" in said
     good = race_policy(tmp_path / "good.json", 0.5, 1.0)
     assert main(["race", "validate", str(good), "s_bend", "--video", "none", "--out", str(out)]) == 0
+    assert "cells scaled" not in capsys.readouterr().out
 
 
 def test_hunt__race_commands_use_the_experiment_track_when_none_is_given(tmp_path, capsys):

@@ -22,7 +22,7 @@ from learners.selection import RULE_NAMES
 from sim.commands import common
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
-from sim.commands.vehicle import add_vehicle_options, vehicle_choice
+from sim.commands.vehicle import add_vehicle_options, positive_list, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 EXPERIMENT = "caravan_thesis"
@@ -141,6 +141,24 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_robustness(args: argparse.Namespace) -> int:
+    """The policy from every start at each speed × grip on the tyre model."""
+    from learners.policy import Policy
+    from sim.caravan import pipeline
+    from sim.caravan.robustness import robustness
+    from sim.commands.runs import command_runner
+
+    rig, exp = pipeline.setup(args.experiment, args.rig)
+    policy = Policy.load(args.policy)
+    _check_matches(policy, exp, args)
+    with command_runner(args, "caravan robustness") as runner:
+        env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
+                                out_dir=args.out, films=not args.no_films)
+    common.say((args.out / "envelope.md").read_text())
+    common.wrote([*paths, args.out / "run.json"])
+    return 0
+
+
 def _common_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--experiment", default=EXPERIMENT,
                    help="experiment TOML (path or shipped stem under scenarios/experiments)")
@@ -196,6 +214,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--epochs", type=common.positive_int, default=None, help="epochs per model (default: the "
                    "experiment's, 15)")
     common.add_run_options(p, "caravan-transfer")
+    add_executor_options(p)
+    from sim.caravan.robustness import GRIPS, SPEEDS
+
+    p = common.subcommand(g, "robustness", "validate a policy from every start at each speed × grip on the "
+                          "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
+                          cmd_robustness)
+    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
+    _common_options(p)
+    p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
+                   help="speeds |q| [m/s], the rig's direction kept (default: "
+                        f"{','.join(f'{v:g}' for v in SPEEDS)})")
+    p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
+                   help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
+    p.add_argument("--no-films", action="store_true", help="skip the boundary cells' films")
+    common.add_run_options(p, "caravan-robustness")
     add_executor_options(p)
 
 

@@ -55,6 +55,19 @@ def add_vehicle_options(p: argparse.ArgumentParser, *, model_default: str, signe
                        help="car speed V [m/s] (default: the experiment file's)")
 
 
+def positive_list(text: str) -> tuple[float, ...]:
+    """``--speeds 0.5,1,2``: comma-separated numbers > 0, distinct, in the order given."""
+    parts = [p.strip() for p in text.split(",")]
+    if not text.strip() or any(not p for p in parts):
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers > 0 (like 0.5,1,2), got {text!r}")
+    values = tuple(positive_float(p) for p in parts)
+    if len(set(values)) != len(values):
+        raise argparse.ArgumentTypeError(f"the values must be distinct, got {text!r}")
+    if len(values) > 50:
+        raise argparse.ArgumentTypeError(f"at most 50 values, got {len(values)}")
+    return values
+
+
 def _nonzero(text: str) -> float:
     value = finite_float(text)
     if value == 0:

@@ -1,0 +1,79 @@
+"""``steer caravan robustness POLICY``: the policy from every Table 4.3.3 start at each speed × grip.
+
+Each cell validates the policy on the ``tyre`` model with the rig's speed magnitude |q| and the
+tyres' μ replaced (the rig's direction kept: a reversing rig reverses faster); see
+:mod:`sim.robustness.envelope`. Physics sets the expectations: the caravan needs little grip
+at the thesis's 1 m/s (full lock asks q²·sin φ_max/L ≈ 0.1 m/s²) but more than ice gives above
+about 3.2 m/s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from learners.policy import Policy
+from sim.caravan import experiment as X
+from sim.caravan.env import scene
+from sim.caravan.outputs import FILM_SIZE, run_label
+from sim.caravan.spec import ExperimentSpec, RigSpec
+from sim.robustness.envelope import Envelope, assemble, measure, text_bytes, write
+from sim.tasks.store import Runner
+
+SPEEDS = (0.5, 1.0, 2.0, 3.0, 4.0)  # |q| [m/s]
+GRIPS = (0.1, 0.2, 0.35, 0.5, 0.9)  # μ [-]: ice, snow, …, dry asphalt
+HOME = (1.0, 0.9)  # the thesis's speed on dry asphalt
+FILM_FRAMES = 150  # per boundary cell's film, at most
+
+
+def cell_rig(rig: RigSpec, speed: float, mu: float) -> RigSpec:
+    """The rig at |q| = ``speed`` [m/s] (its direction kept) on tyres of grip ``mu``."""
+    return replace(rig, speed=math.copysign(speed, rig.speed), tyre=replace(rig.tyre, mu=mu))
+
+
+def cell_task(arg: tuple[RigSpec, ExperimentSpec, dict, float, float], _seed: Any) -> dict[str, Any]:
+    """Task: the policy from every start on ``tyre`` at one (speed, grip); kept starts and the worst one."""
+    rig, exp, policy_doc, speed, mu = arg
+    policy = Policy.from_dict(policy_doc)
+    starts = X.starts_of(exp)
+    runs = X.validate(cell_rig(rig, speed, mu), exp, policy.controller(), model="tyre", starts=starts)
+    failed = [k for k, r in enumerate(runs) if r.outcome in X.FAILURES]
+    worst = min(failed, key=lambda k: (runs[k].length, starts[k].thesis)) if failed else None
+    text = run_label(starts[worst], runs[worst]) if worst is not None else ""
+    return {"kept": X.survivors(runs), "worst": text_bytes(text)}
+
+
+def robustness(rig: RigSpec, exp: ExperimentSpec, policy: Policy, *, speeds: tuple[float, ...],
+               grips: tuple[float, ...], runner: Runner, out_dir: Path,
+               films: bool = True) -> tuple[Envelope, list[Path]]:
+    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films; returns it and the files."""
+    doc = policy.to_dict()
+    parts = measure(runner, cell_task, lambda v, mu: (rig, exp, doc, v, mu), speeds, grips)
+    env = assemble(parts, speeds, grips, len(X.starts_of(exp)), "kept from jack-knifing", HOME)
+    meta = policy.meta
+    title = (f"Robustness of the {meta.get('rule', '')} policy (epoch {meta.get('epoch', '?')}): starts kept "
+             f"of {env.total}, {exp.validate_steps} steps, on tyres")
+    way = "reversing" if rig.speed < 0 else "forwards"
+    paths = write(env, out_dir, title, note=f"Speeds are |q|, {way} as the rig {rig.name!r}.")
+    if films:
+        paths += cell_films(rig, exp, policy, env, out_dir)
+    return env, paths
+
+
+def cell_films(rig: RigSpec, exp: ExperimentSpec, policy: Policy, env: Envelope, out_dir: Path) -> list[Path]:
+    """``cells/<speed>_<grip>.mp4``: the validation film of each boundary cell and the thesis's cell."""
+    from sim.render import animate_validation
+
+    starts, paths = X.starts_of(exp), []
+    for i, j in env.boundary():
+        at = cell_rig(rig, env.speeds[i], env.grips[j])
+        runs = X.validate(at, exp, policy.controller(), model="tyre", starts=starts, keep=True)
+        labelled = [(run_label(s, r), r.trajectory) for s, r in zip(starts, runs, strict=True)]
+        title = f"{env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} kept"
+        (out_dir / "cells").mkdir(parents=True, exist_ok=True)
+        paths.append(animate_validation(scene(at, exp.validate_steps), labelled,
+                                        out_dir / "cells" / f"{env.cell_name(i, j)}.mp4", title=title,
+                                        size=FILM_SIZE["gif"], max_frames=FILM_FRAMES))
+    return paths

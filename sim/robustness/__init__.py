@@ -1,0 +1,1 @@
+"""The robustness envelope of a learnt policy: validation over a grid of settings (issue 15)."""

@@ -18,7 +18,7 @@ from sim.commands.common import (
 )
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
-from sim.commands.vehicle import add_vehicle_options, vehicle_choice
+from sim.commands.vehicle import add_vehicle_options, positive_list, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 VIDEO = ("mp4", "gif", "none")
@@ -112,8 +112,28 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_robustness(args: argparse.Namespace) -> int:
+    """The policy from every midpoint at each speed × grip on the tyre model."""
+    from learners.policy import Policy
+    from sim.commands.runs import command_runner
+    from sim.race.robustness import robustness
+
+    policy = Policy.load(args.policy)
+    names = tuple(a.name for a in policy.grid.axes)
+    if names != ("d", "v"):
+        from learners.errors import InputError
+        raise InputError(f"{args.policy}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
+    spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
+    with command_runner(args, "race robustness") as runner:
+        _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
+                              out_dir=Path(args.out), films=not args.no_films)
+    say((Path(args.out) / "envelope.md").read_text())
+    wrote([*paths, Path(args.out) / "run.json"])
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    """``steer race handcrafted | learn | validate | transfer``."""
+    """``steer race handcrafted | learn | validate | transfer | robustness``."""
     race = group(sub, "race", "the kerb-avoiding racing car (thesis chapter 5)")
     p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's "
                    "reference policy, validated from every midpoint",
@@ -161,6 +181,22 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--seeds", type=positive_int, default=3, help="independent learning runs per model")
     add_run_options(p, "race-transfer")
+    add_executor_options(p)
+    from sim.race.robustness import GRIPS, SPEEDS
+
+    p = subcommand(race, "robustness", "validate a policy from every midpoint at each speed × grip on the "
+                   "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
+                   cmd_robustness)
+    p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
+    p.add_argument("track", nargs="?", default=None,
+                   help="track file or shipped track name (default: the experiment's track, thesis)")
+    _experiment_option(p)
+    p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
+                   help=f"car speeds V [m/s] (default: {','.join(f'{v:g}' for v in SPEEDS)})")
+    p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
+                   help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
+    p.add_argument("--no-films", action="store_true", help="skip the boundary cells' films")
+    add_run_options(p, "race-robustness")
     add_executor_options(p)
 
 

@@ -1,0 +1,101 @@
+"""``steer race robustness POLICY [TRACK]``: the policy from every (D_i, V_j) midpoint at each speed × grip.
+
+Each cell validates the policy on the ``tyre`` model at the car speed V and tyre grip μ of the
+cell (:mod:`sim.robustness.envelope`); the policy's cells scale to the cell's V (the same d/W
+and v/V, :func:`sim.race.pipeline.normalised`), and the substeps rise with V so that the car
+never travels more than its diameter plus the kerb's thickness in one (no tunnelling). Physics
+sets the expectations: a ±20° nudge per 0.1 s asks V·Δα/Δt of lateral acceleration (0.36 g at
+1 m/s, growing with V), a reversal of the nudge twice that.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from learners.episodes import validate
+from learners.policy import Policy
+from sim.race.experiment import TIES, make_env
+from sim.race.pipeline import normalised
+from sim.race.spec import RaceExperimentSpec
+from sim.race.starts import start_feasibility, validation_starts
+from sim.robustness.envelope import Envelope, assemble, measure, text_bytes, write
+from sim.tasks.store import Runner
+from sim.track.track import Track
+
+SPEEDS = (0.5, 0.75, 1.0, 1.25, 1.5)  # V [m/s]
+GRIPS = (0.1, 0.2, 0.5, 0.9, 1.5)  # μ [-]: ice, snow, wet, dry asphalt, racing slicks
+HOME = (1.0, 0.9)  # the thesis's speed on dry asphalt
+FILM_FRAMES = 150
+
+
+def cell_spec(spec: RaceExperimentSpec, speed: float, mu: float) -> RaceExperimentSpec:
+    """The experiment on ``tyre`` at V = ``speed`` [m/s], grip ``mu``, with enough substeps not to tunnel.
+
+    Substeps: the least multiple of the tyre substeps, at least the file's, with
+    V·Δt/substeps < 2·radius + kerb thickness.
+    """
+    reach = 2 * spec.car_radius + spec.kerb_thickness  # [m] the most a substep may travel
+    need = max(spec.substeps, math.floor(speed * spec.dt / reach) + 1)
+    per = spec.tyre.substeps
+    substeps = -(-need // per) * per
+    return replace(spec, model="tyre", speed=speed, substeps=substeps, tyre=replace(spec.tyre, mu=mu))
+
+
+def _runs(spec: RaceExperimentSpec, track: Track, policy: Policy, keep: bool):  # noqa: ANN202
+    scaled = normalised("policy", policy, track.width, spec.speed)
+    env = make_env(spec, track, scaled.grid)
+    starts = validation_starts(scaled.grid, spec.validate_s)
+    return starts, validate(env, scaled.controller(TIES), starts=starts, max_steps=env.max_steps, keep=keep)
+
+
+def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float], _seed: Any) -> dict[str, Any]:
+    """Task: the policy from every midpoint at one (speed, grip); finishes and the worst start."""
+    spec, track, policy_doc, speed, mu = arg
+    at = cell_spec(spec, speed, mu)
+    starts, runs = _runs(at, track, Policy.from_dict(policy_doc), keep=False)
+    feasible = [f.feasible for f in start_feasibility(at, starts, track.width, at.actions)]
+    failed = [k for k, r in enumerate(runs) if r.outcome != "finish"]
+    # the worst start: a feasible one (the turning-radius test, 5.7) that failed soonest
+    worst = min(failed, key=lambda k: (not feasible[k], runs[k].length, k)) if failed else None
+    text = "" if worst is None else (f"s = {worst + 1}{'' if feasible[worst] else ' (infeasible)'}: "
+                                     f"{runs[worst].outcome} at step {runs[worst].length}")
+    return {"kept": sum(r.outcome == "finish" for r in runs), "worst": text_bytes(text)}
+
+
+def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds: tuple[float, ...],
+               grips: tuple[float, ...], runner: Runner, out_dir: Path,
+               films: bool = True) -> tuple[Envelope, list[Path]]:
+    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films; returns it and the files."""
+    normalised("policy", policy, track.width, spec.speed)  # refuses a grid that is not a race policy's
+    doc = policy.to_dict()
+    parts = measure(runner, cell_task, lambda v, mu: (spec, track, doc, v, mu), speeds, grips)
+    total = policy.grid.n_states
+    env = assemble(parts, speeds, grips, total, "finished", HOME)
+    title = (f"Robustness of the {policy.meta.get('rule', '')} policy on {track.name}: starts finished of "
+             f"{total}, on tyres")
+    paths = write(env, out_dir, title, note="The policy's cells scale with V (the same d/W and v/V).")
+    if films:
+        paths += cell_films(spec, track, policy, env, out_dir)
+    return env, paths
+
+
+def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Envelope,
+               out_dir: Path) -> list[Path]:
+    """``cells/<speed>_<grip>.mp4``: the validation film of each boundary cell and the thesis's cell."""
+    from sim.race.env import scene
+    from sim.render import animate_validation
+
+    paths = []
+    for i, j in env.boundary():
+        at = cell_spec(spec, env.speeds[i], env.grips[j])
+        _, runs = _runs(at, track, policy, keep=True)
+        labelled = [(f"s {k + 1}: {r.outcome}", list(r.trajectory)) for k, r in enumerate(runs)]
+        title = f"V = {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} finished"
+        (out_dir / "cells").mkdir(parents=True, exist_ok=True)
+        paths.append(animate_validation(scene(track, at.car_settings()), labelled,
+                                        out_dir / "cells" / f"{env.cell_name(i, j)}.mp4", title=title,
+                                        size=(480, 360), max_frames=FILM_FRAMES))
+    return paths

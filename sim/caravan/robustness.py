@@ -77,3 +77,13 @@ def cell_films(rig: RigSpec, exp: ExperimentSpec, policy: Policy, env: Envelope,
                                         out_dir / "cells" / f"{env.cell_name(i, j)}.mp4", title=title,
                                         size=FILM_SIZE["gif"], max_frames=FILM_FRAMES))
     return paths
+
+
+def bench_envelope(policy: Policy, speeds: tuple[float, ...], grips: tuple[float, ...], runner: Runner,
+                   out_dir: Path) -> Envelope:
+    """The thesis rig and experiment's envelope without films (for ``steer bench``)."""
+    from sim.caravan.pipeline import setup
+
+    rig, exp = setup("caravan_thesis")
+    return robustness(rig, exp, policy, speeds=speeds, grips=grips, runner=runner, out_dir=out_dir,
+                      films=False)[0]

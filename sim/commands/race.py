@@ -241,5 +241,11 @@ REPRODUCTIONS = [Reproduction("race hand-crafted policies (Tables 5.5.1–5.5.2,
                               _reproduce_5_5, order=505),
                  Reproduction("race learning (Tables 5.7.1–5.7.2, 5.8.3, Figs 5.7.1–5.7.4)",
                               _reproduce_5_7, order=507)]
-BENCHMARKS = [Benchmark("race", _bench)]
+def _bench_robustness(quick: bool):  # noqa: ANN202
+    from sim.robustness.envelope import bench_rows
+
+    return bench_rows(quick)
+
+
+BENCHMARKS = [Benchmark("race", _bench), Benchmark("robustness envelopes (caravan, race)", _bench_robustness)]
 DEMO = [DemoStep(50, "racing car: learn and validate on the thesis track", _demo)]

@@ -99,3 +99,13 @@ def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Enve
                                         out_dir / "cells" / f"{env.cell_name(i, j)}.mp4", title=title,
                                         size=(480, 360), max_frames=FILM_FRAMES))
     return paths
+
+
+def bench_envelope(policy: Policy, speeds: tuple[float, ...], grips: tuple[float, ...], runner: Runner,
+                   out_dir: Path) -> Envelope:
+    """The thesis experiment's envelope without films (for ``steer bench``)."""
+    from sim.race.experiment import setup
+
+    spec, track = setup("race_thesis", actions=policy.actions.values)
+    return robustness(spec, track, policy, speeds=speeds, grips=grips, runner=runner, out_dir=out_dir,
+                      films=False)[0]

@@ -119,3 +119,49 @@ def write(env: Envelope, out_dir: Path, title: str, note: str = "") -> list[Path
     png = envelope_heatmap(env.kept, env.total, env.speeds, env.grips, out_dir / "envelope.png", title=title,
                            what=env.what, home=env.home, boundary=BOUNDARY)
     return [md, png]
+
+
+def bench_rows(quick: bool) -> list:  # noqa: ANN201 - list[BenchRow]
+    """Wall time of the default 5 × 5 envelope per vehicle on 2 local processes (films off), target < 60 s.
+
+    The policies: the caravan's learnt on ``kinematic`` (2 epochs), the race's learnt with the
+    thesis defaults. ``quick``: a 2 × 2 grid, scaled ×25/4 (an estimate, marked in the name).
+    """
+    import tempfile
+    import time
+
+    from learners.policy import Policy
+    from sim.registry import BenchRow
+    from sim.tasks.executors import Processes
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for vehicle in ("caravan", "race"):
+            policy, run = _bench_setup(vehicle, Path(tmp))
+            grid = run.SPEEDS[:2] if quick else run.SPEEDS, run.GRIPS[:2] if quick else run.GRIPS
+            runner = Runner(Processes(2), progress=False)
+            start = time.perf_counter()
+            try:
+                run.bench_envelope(Policy.load(policy), grid[0], grid[1], runner, Path(tmp) / vehicle)
+            finally:
+                runner.close()
+            took = (time.perf_counter() - start) * (25 / 4 if quick else 1)
+            scaled = ", 2 × 2 scaled" if quick else ""
+            rows.append(BenchRow(f"{vehicle} robustness 5 × 5 on 2 processes (no films{scaled})", took, "s",
+                                 target="< 60 s", ok=took < 60))
+    return rows
+
+
+def _bench_setup(vehicle: str, tmp: Path):  # noqa: ANN202 - (policy path, the vehicle's module)
+    from sim.commands.main import main
+
+    out = tmp / f"{vehicle}-learn"
+    if vehicle == "caravan":
+        from sim.caravan import robustness as module
+
+        main(["caravan", "learn", "--model", "kinematic", "--epochs", "2", "--no-films", "--out", str(out)])
+    else:
+        from sim.race import robustness as module  # type: ignore[no-redef]
+
+        main(["race", "learn", "--video", "none", "--out", str(out)])
+    return out / "policy.json", module

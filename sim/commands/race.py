@@ -242,7 +242,7 @@ REPRODUCTIONS = [Reproduction("race hand-crafted policies (Tables 5.5.1–5.5.2,
                  Reproduction("race learning (Tables 5.7.1–5.7.2, 5.8.3, Figs 5.7.1–5.7.4)",
                               _reproduce_5_7, order=507)]
 def _bench_robustness(quick: bool):  # noqa: ANN202
-    from sim.robustness.envelope import bench_rows
+    from sim.robustness.bench import bench_rows
 
     return bench_rows(quick)
 

@@ -56,15 +56,17 @@ class CaravanEnv(gym.Env):
     Arguments:
         rig: the rig spec. model: ``"physics"`` or ``"kinematic"``. nudges: Δφ values [°].
         max_steps: step limit (truncation). describe: optional obs → cell text for snapshots.
+        render_mode: None, ``"rgb_array"`` (``render()`` returns the film frame of the latest step,
+        follow camera) or ``"human"`` (a pygame window; InputError without a display).
 
     Attribute ``watch``: a function given every reset's and step's snapshot, recorded or not
     (``--watch`` feeds a live window with it); it changes nothing else.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
 
     def __init__(self, rig: RigSpec, *, model: Model = "physics", nudges: Sequence[float] = (-4, -1, 1, 4),
-                 max_steps: int = 150, describe: Any = None) -> None:
+                 max_steps: int = 150, describe: Any = None, render_mode: str | None = None) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}, got {model!r}")
         self.rig_spec, self.model, self.max_steps = rig, model, int(max_steps)
@@ -81,6 +83,12 @@ class CaravanEnv(gym.Env):
         self.record_default = True  # record snapshots when reset's options do not say
         self.record = True
         self.watch: Callable[[Snapshot], None] | None = None  # gets every step's snapshot (a live window)
+        self.render_mode, self.view = render_mode, None
+        self.metadata = {**self.metadata, "render_fps": 1.0 / rig.dt}  # one frame a decision step
+        if render_mode is not None:
+            from sim.render.env_view import EnvView
+
+            self.view = EnvView(self.scene(), render_mode, fps=1.0 / rig.dt, camera="follow")
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         """Put the rig at the start state (φ, Ψ) [°] from ``options["start"]``."""
@@ -117,7 +125,7 @@ class CaravanEnv(gym.Env):
 
     def _info(self, obs: np.ndarray, action: str, reward: float, outcome: str) -> dict[str, Any]:
         info: dict[str, Any]
-        if self.record or self.watch is not None:
+        if self.record or self.watch is not None or self.view is not None:
             poses = self.rig.poses()
             phi, psi = float(obs[0]), float(obs[1])
             snap = Snapshot(step=self.steps, time=self.rig.time, poses=poses, steer=self.rig.phi,
@@ -125,6 +133,8 @@ class CaravanEnv(gym.Env):
                             outcome=outcome, cell=self.describe(obs) if self.describe else "")
             if self.watch is not None:
                 self.watch(snap)
+            if self.view is not None:
+                self.view.add(snap, first=self.steps == 0)
         if self.record:
             info = {"snapshot": snap, "poses": poses, "reward_terms": {"jack-knife": reward},
                     "slip": self.rig.slip()}
@@ -137,6 +147,20 @@ class CaravanEnv(gym.Env):
     def scene(self) -> Scene:
         """The scene of this rig (outlines to scale, a ground grid), for rendering."""
         return scene(self.rig_spec, self.max_steps)
+
+    def render(self) -> np.ndarray | None:
+        """The latest step's frame (``rgb_array``), or draw it in the window (``human``)."""
+        if self.view is None:
+            gym.logger.warn("render() without a render_mode: make the env with render_mode='rgb_array'")
+            return None
+        if self.render_mode == "human":
+            return self.view.show()
+        return self.view.frame()
+
+    def close(self) -> None:
+        """Close the human window, if any."""
+        if self.view is not None:
+            self.view.close()
 
 
 def start_of(options: Mapping[str, Any] | None) -> tuple[float, float]:

@@ -57,19 +57,27 @@ class RaceEnv(gym.Env):
     Arguments:
         track: geometry; car: speed, Δt, substeps, radius; actions: nudges [°];
         max_steps: step limit; start: default start; describe: maps an observation to its
-        aggregation cell's description for the snapshot overlay.
+        aggregation cell's description for the snapshot overlay; render_mode: None,
+        ``"rgb_array"`` (``render()`` returns the film frame of the latest step) or ``"human"``
+        (a pygame window; InputError without a display), see :mod:`sim.render.env_view`.
 
     Attribute ``watch``: a function given every reset's and step's snapshot (``--watch`` feeds a
     live window with it); it changes nothing else.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
 
     def __init__(self, track: Track, car: CarSettings | None = None, *,
                  actions: Sequence[float] = (-20.0, 0.0, 20.0), max_steps: int = 120,
                  start: Mapping[str, float] | None = None,
-                 describe: Callable[[np.ndarray], str] | None = None) -> None:
+                 describe: Callable[[np.ndarray], str] | None = None, render_mode: str | None = None) -> None:
         self.track, self.car = track, car or CarSettings()
+        self.render_mode, self.view = render_mode, None
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.car.dt}  # one frame a decision step
+        if render_mode is not None:
+            from sim.render.env_view import EnvView
+
+            self.view = EnvView(self.scene(), render_mode, fps=1.0 / self.car.dt)
         self.world = RaceWorld(track, self.car)
         self.actions = tuple(float(a) for a in actions)
         self.max_steps = max_steps
@@ -131,7 +139,7 @@ class RaceEnv(gym.Env):
         return obs, reward, terminated, truncated, self._info(obs, f"{turn:+g}°", reward, terms)
 
     def _info(self, obs: np.ndarray, action: str, reward: float, terms: dict) -> dict[str, Any]:
-        if not self.record and self.watch is None:
+        if not self.record and self.watch is None and self.view is None:
             return {"reward_terms": terms, "outcome": self.outcome}
         x, y = self.world.position
         where = self.track.locate((x, y))
@@ -142,12 +150,28 @@ class RaceEnv(gym.Env):
             extra={"s": where.s, "lateral": where.lateral, "piece": float(where.piece)})
         if self.watch is not None:
             self.watch(snap)
+        if self.view is not None:
+            self.view.add(snap, first=self.steps == 0)
         return {"pose": (x, y, self.world.heading), "piece": where.piece, "s": where.s,
                 "reward_terms": terms, "snapshot": snap, "outcome": self.outcome}
 
     def scene(self) -> Scene:
         """Kerbs (left first), start/finish lines and a point-car outline (:func:`scene`)."""
         return scene(self.track, self.car)
+
+    def render(self) -> np.ndarray | None:
+        """The latest step's frame (``rgb_array``), or draw it in the window (``human``)."""
+        if self.view is None:
+            gym.logger.warn("render() without a render_mode: make the env with render_mode='rgb_array'")
+            return None
+        if self.render_mode == "human":
+            return self.view.show()
+        return self.view.frame()
+
+    def close(self) -> None:
+        """Close the human window, if any."""
+        if self.view is not None:
+            self.view.close()
 
 
 def scene(track: Track, car: CarSettings) -> Scene:

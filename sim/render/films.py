@@ -171,14 +171,32 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
         colour = style.ramp(k / max(len(runs) - 1, 1))
         steps = picks(len(snaps), stride)
         for j, i in enumerate(steps + [steps[-1]] * hold if steps else []):
-            cam = ren.camera(snaps[i])
-            ren.background(frame, cam)
-            ren.trail(frame, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
-            ren.vehicle(frame, cam, snaps[i])
-            run = f"{label}   ({k + 1}/{len(runs)})" if j >= len(steps) - 1 else \
-                f"{label.partition(': ')[0]}   ({k + 1}/{len(runs)})"
-            lines = overlay_lines(snaps[i], title=heading, run_label=run, show_cell=show_cell)
-            ren.panel(frame, lines, (6, 6))
+            run = run_text(label, k, len(runs), final=j >= len(steps) - 1)
+            sequence_step(ren, frame, snaps, i, colour,
+                          overlay_lines(snaps[i], title=heading, run_label=run, show_cell=show_cell))
             yield grab(frame)
         ren.fade_history(0.05)
         ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))
+
+
+def run_text(label: str, k: int, n: int, final: bool) -> str:
+    """A run's panel line: ``"start 3"`` while it runs, ``"start 3: finish"`` at its end.
+
+    ``label`` is ``"<run>: <ending>"``; with several runs the counter ``(k+1/n)`` follows.
+    """
+    text = label if final else label.partition(": ")[0]
+    return f"{text}   ({k + 1}/{n})" if n > 1 else text
+
+
+def sequence_step(ren: Renderer, target: object, snaps: Sequence[Snapshot], i: int,
+                  colour: style.Colour, lines: list[tuple[str, style.Colour]]) -> None:
+    """Draw step ``i`` of a run as the sequence layout shows it: scene, run so far, vehicle, panel.
+
+    The Gymnasium envs' ``render()`` draws with this too (:mod:`sim.render.env_view`), so an env
+    frame has the film's pixels.
+    """
+    cam = ren.camera(snaps[i])
+    ren.background(target, cam)
+    ren.trail(target, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
+    ren.vehicle(target, cam, snaps[i])
+    ren.panel(target, lines, (6, 6))

@@ -1,0 +1,101 @@
+"""``steer baselines race|caravan``: SB3's DQN and PPO beside tabular SARSA(0), same env, same budget.
+
+The deep learners need the ``[baselines]`` extra (stable-baselines3 and torch; install
+``torch==2.13.0`` first for the CPU build). See :mod:`sim.baselines`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import time
+from typing import Any
+
+from sim.commands.common import add_run_options, group, positive_int, say, subcommand, wrote
+from sim.commands.runs import add_executor_options
+
+DEFAULT_BUDGET = 30_000  # [env steps] per run
+DEFAULT_EVAL = 1_000  # [env steps] between validations
+
+
+def learners(text: str) -> tuple[str, ...]:
+    """Parse ``--learners sarsa,dqn,ppo`` (each once, at least one)."""
+    from sim.baselines.hyperparams import ALGOS
+
+    names = tuple(dict.fromkeys(t.strip() for t in text.split(",") if t.strip()))
+    bad = [n for n in names if n not in ALGOS]
+    if bad or not names:
+        raise argparse.ArgumentTypeError(f"choose from {', '.join(ALGOS)} (comma-separated), got {text!r}")
+    return names
+
+
+def cmd_baselines(args: argparse.Namespace) -> int:
+    """Learn every learner × seed, then write the report and the figure."""
+    from sim.baselines.problems import Problem, Validator
+    from sim.baselines.report import write
+    from sim.baselines.training import Job, run
+    from sim.commands.runs import command_runner
+
+    started = time.perf_counter()
+    problem = Problem(args.task, args.scenario, args.model)
+    probe = Validator(problem)  # bad scenario or model: one-line error before any learning
+    if args.eval_every > args.budget:
+        from learners.errors import InputError
+
+        raise InputError(f"--eval-every ({args.eval_every}) must not exceed --budget ({args.budget})")
+    jobs = [Job(problem, algo, args.budget, args.eval_every)
+            for algo in args.learners for _ in range(args.seeds)]
+    with command_runner(args, f"baselines {args.task}") as runner:
+        results = runner.map(run, jobs, seed=args.seed, desc="learner × seed")
+    u = probe.env.unwrapped
+    title = (f"Baselines, {args.task}: {args.scenario} ({getattr(u, 'model', None) or 'physics'}), "
+             f"{args.seeds} seed{'s' * (args.seeds > 1)}")
+    model = f" --model {shlex.quote(args.model)}" if args.model else ""
+    command = (f"steer baselines {args.task} {shlex.quote(args.scenario)}{model} --budget {args.budget} "
+               f"--eval-every {args.eval_every} --seeds {args.seeds} --learners {','.join(args.learners)} "
+               f"--seed {args.seed}")
+    files = write(args.out, jobs, results, command=command, title=title, sarsa_settings=_sarsa(probe.spec),
+                  seconds=time.perf_counter() - started)
+    _print_summary(jobs, results)
+    wrote(files)
+    return 0
+
+
+def _sarsa(exp: Any) -> dict[str, Any]:
+    keys = ("rule", "epsilon", "gamma", "first_action")
+    out = {k: getattr(exp, k) for k in keys if hasattr(exp, k)}
+    return {**out, "alpha": "1/n(s, a)", "grid": "the experiment's (Nd x Nv; Table 4.3.1)"}
+
+
+def _print_summary(jobs: list, results: list) -> None:
+    from sim.baselines.report import summary_rows
+
+    for row in summary_rows(jobs, results):
+        say(f"{row[0]}: {row[1]} runs validated every feasible start, after {row[2]} env steps "
+            f"({row[3]} s); share at the end {row[4]}; {row[5]} µs a decision; {row[6]} bytes")
+
+
+def _common(p: argparse.ArgumentParser, task: str) -> None:
+    p.add_argument("--model", default=None, help="vehicle model (default: the env's, physics)")
+    p.add_argument("--budget", type=positive_int, default=DEFAULT_BUDGET,
+                   help="env steps each learner may learn for, the same for all [steps]")
+    p.add_argument("--eval-every", type=positive_int, default=DEFAULT_EVAL,
+                   help="env steps between validations of the greedy policy [steps]")
+    p.add_argument("--seeds", type=positive_int, default=3, help="runs per learner, each its own child seed")
+    p.add_argument("--learners", type=learners, default=("sarsa", "dqn", "ppo"),
+                   help="comma-separated: sarsa, dqn, ppo")
+    add_run_options(p, f"baselines/{task}")
+    add_executor_options(p)
+    p.set_defaults(task=task)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """``steer baselines race | caravan``."""
+    g = group(sub, "baselines", "deep-RL baselines (Stable-Baselines3 DQN, PPO) beside tabular SARSA(0)")
+    for task, where, default in (("race", "track", "thesis"), ("caravan", "rig", "thesis_caravan")):
+        p = subcommand(g, task, f"DQN, PPO and SARSA(0) on the {task} env, validated from the tabular "
+                       "validation's starts; writes baselines.md and baselines.png", cmd_baselines)
+        p.add_argument("scenario", nargs="?", default=default, metavar=where.upper(),
+                       help=f"{where} file or shipped {where} name (default: {default})")
+        _common(p, task)
+

@@ -1,0 +1,40 @@
+"""The baselines figure: validated share of the feasible starts against env steps, every run."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from sim.figures import new_figure, save
+
+COLOURS = {"sarsa": "#4c72b0", "dqn": "#dd8452", "ppo": "#55a868"}
+Run = tuple[str, Sequence[int], Sequence[float]]  # (learner, env steps, validated share in [0, 1])
+
+
+def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, budget: int,
+                        names: dict[str, str]) -> Path:
+    """One step line per run (learner by colour); a dot where a run validated every feasible start.
+
+    Args:
+        runs: (learner key, env steps, validated share) per run, steps increasing.
+        path: PNG to write.
+        title: the figure title.
+        budget: the env-step budget (the x range).
+        names: learner key → legend name.
+    """
+    fig, ax = new_figure()
+    labelled: set[str] = set()
+    for algo, steps, share in runs:
+        x, y = np.asarray(steps, dtype=float), 100 * np.asarray(share, dtype=float)
+        colour = COLOURS.get(algo, "#555555")
+        label = None if algo in labelled else names.get(algo, algo)
+        labelled.add(algo)
+        ax.step(x, y, where="post", color=colour, linewidth=1.3, alpha=0.8, label=label)
+        if y.size and y[-1] >= 100:
+            ax.plot(x[-1], y[-1], "o", color=colour, markersize=5)
+    ax.set(title=title, xlabel="environment steps (learning)",
+           ylabel="validated share of feasible starts [%]", xlim=(0, budget), ylim=(-3, 103))
+    ax.legend(loc="lower right", title="one line per seed; ● every feasible start validated")
+    return save(fig, path)

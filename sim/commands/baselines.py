@@ -14,7 +14,7 @@ from typing import Any
 from sim.commands.common import add_run_options, group, positive_int, say, subcommand, wrote
 from sim.commands.runs import add_executor_options
 
-DEFAULT_BUDGET = 30_000  # [env steps] per run
+DEFAULT_BUDGET = 100_000  # [env steps] per run
 DEFAULT_EVAL = 1_000  # [env steps] between validations
 
 

@@ -21,7 +21,7 @@ def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, bu
         runs: (learner key, env steps, validated share) per run, steps increasing.
         path: PNG to write.
         title: the figure title.
-        budget: the env-step budget (the x range).
+        budget: the env-step budget (the x range, unless every run stopped before it).
         names: learner key → legend name.
     """
     fig, ax = new_figure()
@@ -35,6 +35,7 @@ def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, bu
         if y.size and y[-1] >= 100:
             ax.plot(x[-1], y[-1], "o", color=colour, markersize=5)
     ax.set(title=title, xlabel="environment steps (learning)",
-           ylabel="validated share of feasible starts [%]", xlim=(0, budget), ylim=(-3, 103))
+           ylabel="validated share of feasible starts [%]", ylim=(-3, 103),
+           xlim=(0, min(budget, max((s[-1] for _, s, _ in runs if len(s)), default=budget)) * 1.05))
     ax.legend(loc="lower right", title="one line per seed; ● every feasible start validated")
     return save(fig, path)

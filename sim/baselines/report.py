@@ -87,8 +87,9 @@ def markdown(jobs: Sequence[Job], results: Sequence[dict[str, Any]], *, command:
               "- **env steps**: decision steps taken in learning (PPO counts all of its 8 envs).",
               "- **learning wall time**: from the first step to the validation that passed, validation "
               "itself left out; imports and model set-up left out. Runs may share a machine.",
-              f"- **decision cost**: mean wall time of one greedy decision from a raw observation over "
-              f"{DECISIONS} calls (SARSA: grid lookup and argmax of the Q row; DQN and PPO: SB3's "
+              f"- **decision cost**: mean wall time of one greedy decision from a raw observation "
+              f"({DECISIONS[0]}–{DECISIONS[1]} calls, at most {DECISIONS[2]:g} s, over the start states; "
+              "SARSA: grid lookup and argmax of the Q row; DQN and PPO: SB3's "
               "`model.predict(obs, deterministic=True)` on the CPU, one thread).",
               "- **policy size**: what acting needs: SARSA the Q table (float64, states × actions); "
               "DQN its Q network, PPO its actor (features, policy layers and action head), float32 "

@@ -20,7 +20,7 @@ from learners.errors import InputError
 from sim.baselines import hyperparams as H
 from sim.baselines.problems import Act, Problem, Validator
 
-DECISIONS = 2000  # policy calls timed for the decision cost
+DECISIONS = (200, 2000, 0.5)  # decision-cost timing: at least, at most so many calls; stop after [s]
 
 
 @dataclass(frozen=True)
@@ -80,11 +80,13 @@ def decision_cost(act: Act, observations: list[np.ndarray]) -> float:
     """Mean wall time of one decision (one observation in, one action out) [µs]."""
     for obs in observations:
         act(obs)  # warm up
-    n = len(observations)
+    least, most, seconds = DECISIONS
+    n, calls = len(observations), 0
     t0 = time.perf_counter_ns()
-    for k in range(DECISIONS):
-        act(observations[k % n])
-    return (time.perf_counter_ns() - t0) / DECISIONS / 1e3
+    while calls < most and (calls < least or time.perf_counter_ns() - t0 < seconds * 1e9):
+        act(observations[calls % n])
+        calls += 1
+    return (time.perf_counter_ns() - t0) / calls / 1e3
 
 
 def seed_int(seed: Any) -> int:

@@ -33,10 +33,12 @@ class Problem:
 
         import sim.gym  # noqa: F401 - registers the envs
 
-        where = {"track" if self.kind == "race" else "rig": self.scenario}
-        model = {"model": self.model} if self.model is not None else {}
-        env = gym.make(ENV_IDS[self.kind], **where, **model, **kwargs)
-        env.unwrapped.record_default = False
+        settings: dict[str, Any] = {"track" if self.kind == "race" else "rig": self.scenario, **kwargs}
+        if self.model is not None:
+            settings["model"] = self.model
+        env = gym.make(ENV_IDS[self.kind], **settings)
+        steer: Any = env.unwrapped
+        steer.record_default = False
         return env
 
 

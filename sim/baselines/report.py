@@ -70,7 +70,8 @@ def markdown(jobs: Sequence[Job], results: Sequence[dict[str, Any]], *, command:
     lines += _table(head, summary_rows(jobs, results))
     lines += ["", "Median [min–max] over the runs (steps and time: over the runs that got there).", "",
               "## Every run", ""]
-    rows, seen = [], {}
+    rows: list[list[str]] = []
+    seen: dict[str, int] = {}
     for j, r in zip(jobs, results, strict=True):
         solved = int(r["solved_steps"])
         seen[j.algo] = seen.get(j.algo, 0) + 1

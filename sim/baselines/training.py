@@ -115,8 +115,8 @@ def run(job: Job, seed: Any) -> dict[str, Any]:
 def _sarsa(job: Job, seed: Any, curve: Curve) -> tuple[Act, int, int]:
     """SARSA(0) through the Gymnasium API (the project's episode loop), budgeted in env steps."""
     from learners.aggregation import ActionSet
-    from learners.episodes import run_episode
-    from learners.policy import Policy
+    from learners.episodes import FirstAction, run_episode
+    from learners.policy import Policy, Ties
     from learners.sarsa import SarsaAgent
     from learners.seeding import generators
     from learners.selection import rule_for
@@ -126,8 +126,8 @@ def _sarsa(job: Job, seed: Any, curve: Curve) -> tuple[Act, int, int]:
     (rng,) = generators(seed, 1)
     agent = SarsaAgent(grid.n_states, int(env.action_space.n), rule=rule_for(exp.rule, epsilon=exp.epsilon,
                                                                            eta=exp.eta), gamma=exp.gamma)
-    first = getattr(exp, "first_action", "rule")
-    ties = "smallest-nudge" if job.problem.kind == "race" else "lowest-index"  # as the validate commands
+    first: FirstAction = getattr(exp, "first_action", "rule")
+    ties: Ties = "smallest-nudge" if job.problem.kind == "race" else "lowest-index"  # as `validate` does
     visits = np.zeros(grid.n_states, dtype=np.int64)
     values = tuple(getattr(env, "actions", None) or env.nudges)
 

@@ -141,7 +141,8 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
     for key, problem in mismatches(rig_spec, exp):
         raise InputError(f"{env_id}: {key}: {problem} of the rig {rig_path}")
     grid = grid_of(exp)
-    env = CaravanEnv(rig_spec, model=model or exp.model, nudges=exp.actions, max_steps=exp.max_steps,
+    chosen: Any = model or exp.model  # checked against MODELS above
+    env = CaravanEnv(rig_spec, model=chosen, nudges=exp.actions, max_steps=exp.max_steps,
                      describe=lambda o: grid.describe(grid.index(o)), render_mode=render_mode)
     _attach(env, grid, exp)
     return env

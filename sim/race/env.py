@@ -165,7 +165,8 @@ class RaceEnv(gym.Env):
             gym.logger.warn("render() without a render_mode: make the env with render_mode='rgb_array'")
             return None
         if self.render_mode == "human":
-            return self.view.show()
+            self.view.show()
+            return None
         return self.view.frame()
 
     def close(self) -> None:

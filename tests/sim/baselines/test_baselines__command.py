@@ -1,8 +1,8 @@
 """steer baselines: a tiny end-to-end run of every learner, determinism, one-line errors."""
 
 import numpy as np
-
 from command_helpers import one_line_error_with, run
+
 from sim.baselines.problems import Problem, Validator
 from sim.baselines.training import Job
 from sim.baselines.training import run as run_job

@@ -50,6 +50,14 @@ def summary_rows(jobs: Sequence[Job], results: Sequence[dict[str, Any]]) -> list
     return rows
 
 
+def _json(value: Any) -> Any:
+    """A result value as JSON: lists and numbers, NaN (never reached) as null."""
+    plain = np.asarray(value).tolist()
+    if isinstance(plain, float) and math.isnan(plain):
+        return None
+    return plain
+
+
 def _table(head: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     def line(cells: Sequence[str]) -> str:
         return "| " + " | ".join(cells) + " |"
@@ -107,12 +115,19 @@ def markdown(jobs: Sequence[Job], results: Sequence[dict[str, Any]], *, command:
 
 def write(out: Path, jobs: Sequence[Job], results: Sequence[dict[str, Any]], *, command: str, title: str,
           sarsa_settings: dict[str, Any], seconds: float) -> list[Path]:
-    """Write ``baselines.md`` and ``baselines.png`` into ``out``."""
+    """Write ``baselines.md``, ``baselines.json`` (every run's curve and numbers) and ``baselines.png``."""
+    import json
+
     from sim.figures.baselines import share_against_steps
 
     md = write_text(out / "baselines.md", markdown(jobs, results, command=command, title=title,
                                                    sarsa_settings=sarsa_settings, seconds=seconds))
     runs = [(j.algo, np.asarray(r["steps"]).tolist(), _shares(r))
             for j, r in zip(jobs, results, strict=True)]
-    png = share_against_steps(runs, out / "baselines.png", title=title, budget=jobs[0].budget, names=NAMES)
-    return [md, png]
+    data = {"command": command, "budget": jobs[0].budget, "eval_every": jobs[0].eval_every,
+            "runs": [{"learner": j.algo, **{k: _json(v) for k, v in r.items()}}
+                     for j, r in zip(jobs, results, strict=True)]}
+    js = write_text(out / "baselines.json", json.dumps(data, allow_nan=False) + "\n")
+    png = share_against_steps(runs, out / "baselines.png", title=title, budget=jobs[0].budget, names=NAMES,
+                              linear_to=jobs[0].eval_every)
+    return [md, js, png]

@@ -14,7 +14,7 @@ Run = tuple[str, Sequence[int], Sequence[float]]  # (learner, env steps, validat
 
 
 def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, budget: int,
-                        names: dict[str, str]) -> Path:
+                        names: dict[str, str], linear_to: int = 1000) -> Path:
     """One step line per run (learner by colour); a dot where a run validated every feasible start.
 
     Args:
@@ -23,6 +23,7 @@ def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, bu
         title: the figure title.
         budget: the env-step budget (the x range, unless every run stopped before it).
         names: learner key → legend name.
+        linear_to: the x axis is linear up to this many steps, logarithmic beyond.
     """
     fig, ax = new_figure()
     labelled: set[str] = set()
@@ -34,8 +35,10 @@ def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, bu
         ax.step(x, y, where="post", color=colour, linewidth=1.3, alpha=0.8, label=label)
         if y.size and y[-1] >= 100:
             ax.plot(x[-1], y[-1], "o", color=colour, markersize=5)
-    ax.set(title=title, xlabel="environment steps (learning)",
+    ax.set_xscale("symlog", linthresh=linear_to, linscale=0.5)  # the early steps, where most runs end
+    ax.set(title=title, xlabel=f"environment steps (learning; linear to {linear_to:,}, logarithmic beyond)",
            ylabel="validated share of feasible starts [%]", ylim=(-3, 103),
-           xlim=(0, min(budget, max((s[-1] for _, s, _ in runs if len(s)), default=budget)) * 1.05))
+           xlim=(0, min(budget, max((s[-1] for _, s, _ in runs if len(s)), default=budget)) * 1.1))
     ax.legend(loc="lower right", title="one line per seed; ● every feasible start validated")
+    ax.xaxis.set_major_formatter(lambda x, _pos: f"{x:,.0f}")
     return save(fig, path)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -40,5 +41,8 @@ def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, bu
            ylabel="validated share of feasible starts [%]", ylim=(-3, 103),
            xlim=(0, min(budget, max((s[-1] for _, s, _ in runs if len(s)), default=budget)) * 1.1))
     ax.legend(loc="lower right", title="one line per seed; ● every feasible start validated")
+    right = ax.get_xlim()[1]
+    decades = [10.0 ** k for k in range(math.ceil(math.log10(linear_to)), math.floor(math.log10(right)) + 1)]
+    ax.set_xticks(sorted({0.0, float(linear_to), *decades}))
     ax.xaxis.set_major_formatter(lambda x, _pos: f"{x:,.0f}")
     return save(fig, path)

@@ -19,7 +19,8 @@ from sim.render.env_view import check_mode
 
 # keys of the experiment files that are not env settings (or are named by a keyword of their own)
 _RACE_FIXED = {"kind", "track"}
-_CARAVAN_FIXED = {"kind", "rig", "model"}
+# start_phi, start_psi: CaravanEnv always resets to its own (3°, 2°) unless reset's options say otherwise
+_CARAVAN_FIXED = {"kind", "rig", "model", "start_phi", "start_psi"}
 _RIG_FIXED = {"kind"}
 
 
@@ -120,7 +121,8 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
         render_mode: None, ``"rgb_array"`` or ``"human"``.
         **settings: any key of the rig file (``speed`` [m/s], ``dt`` [s], ``lock`` [°],
             ``jackknife`` [°], …) or of the experiment file (``actions`` [°], ``max_steps``,
-            ``phi_edges``, ``psi_edges`` [°], …), checked as in the files.
+            ``phi_edges``, ``psi_edges`` [°], …), checked as in the files. The start is not one
+            (the env resets to φ = 3°, Ψ = 2°): give it to ``reset(options={"start": (φ, Ψ)})``.
     """
     from sim.caravan.env import MODELS, CaravanEnv
     from sim.caravan.experiment import grid_of

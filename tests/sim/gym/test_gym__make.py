@@ -99,6 +99,7 @@ def test_gym__reset_seed_reproduces():
     ("steer/Caravan-v0", {"rig": "nowhere"}, ["nowhere", "thesis_caravan"]),
     ("steer/Caravan-v0", {"model": "hover"}, ["model", "physics", "kinematic"]),
     ("steer/Caravan-v0", {"lock": -5.0}, ["lock", "in (0, 90)", "-5"]),
+    ("steer/Caravan-v0", {"start_phi": 1.0}, ["start_phi", "lock", "max_steps"]),
     ("steer/Caravan-v0", {"render_mode": "ascii"}, ["render_mode", "rgb_array", "human"]),
 ])
 def test_gym__bad_keyword_names_the_allowed_values(env_id, kwargs, words):
@@ -142,7 +143,8 @@ def test_gym__human_without_a_display_is_one_line(monkeypatch):
 def test_gym__record_video_writes_a_film(tmp_path):
     from gymnasium.wrappers import RecordVideo
 
-    env = RecordVideo(gym.make("steer/Race-v0", track="hairpin", render_mode="rgb_array"), str(tmp_path),
+    films = tmp_path / "films"
+    env = RecordVideo(gym.make("steer/Race-v0", track="hairpin", render_mode="rgb_array"), str(films),
                       episode_trigger=lambda episode: True, disable_logger=True)
     env.reset(seed=0)
     for _ in range(15):
@@ -150,8 +152,8 @@ def test_gym__record_video_writes_a_film(tmp_path):
         if terminated or truncated:
             break
     env.close()
-    films = list(tmp_path.glob("*.mp4"))
-    assert len(films) == 1 and films[0].stat().st_size > 1000
+    written = list(films.glob("*.mp4"))
+    assert len(written) == 1 and written[0].stat().st_size > 1000
 
 
 def test_gym__readme_snippet_runs_as_written():

@@ -1,0 +1,48 @@
+"""The baselines figure: validated share of the feasible starts against env steps, every run."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from sim.figures import new_figure, save
+
+COLOURS = {"sarsa": "#4c72b0", "dqn": "#dd8452", "ppo": "#55a868"}
+Run = tuple[str, Sequence[int], Sequence[float]]  # (learner, env steps, validated share in [0, 1])
+
+
+def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, budget: int,
+                        names: dict[str, str], linear_to: int = 1000) -> Path:
+    """One step line per run (learner by colour); a dot where a run validated every feasible start.
+
+    Args:
+        runs: (learner key, env steps, validated share) per run, steps increasing.
+        path: PNG to write.
+        title: the figure title.
+        budget: the env-step budget (the x range, unless every run stopped before it).
+        names: learner key → legend name.
+        linear_to: the x axis is linear up to this many steps, logarithmic beyond.
+    """
+    fig, ax = new_figure()
+    labelled: set[str] = set()
+    for algo, steps, share in runs:
+        x, y = np.asarray(steps, dtype=float), 100 * np.asarray(share, dtype=float)
+        colour = COLOURS.get(algo, "#555555")
+        label = None if algo in labelled else names.get(algo, algo)
+        labelled.add(algo)
+        ax.step(x, y, where="post", color=colour, linewidth=1.3, alpha=0.8, label=label)
+        if y.size and y[-1] >= 100:
+            ax.plot(x[-1], y[-1], "o", color=colour, markersize=5)
+    ax.set_xscale("symlog", linthresh=linear_to, linscale=0.5)  # the early steps, where most runs end
+    ax.set(title=title, xlabel=f"environment steps (learning; linear to {linear_to:,}, logarithmic beyond)",
+           ylabel="validated share of feasible starts [%]", ylim=(-3, 103),
+           xlim=(0, min(budget, max((s[-1] for _, s, _ in runs if len(s)), default=budget)) * 1.1))
+    ax.legend(loc="lower right", title="one line per seed; ● every feasible start validated")
+    right = ax.get_xlim()[1]
+    decades = [10.0 ** k for k in range(math.ceil(math.log10(linear_to)), math.floor(math.log10(right)) + 1)]
+    ax.set_xticks(sorted({0.0, float(linear_to), *decades}))
+    ax.xaxis.set_major_formatter(lambda x, _pos: f"{x:,.0f}")
+    return save(fig, path)

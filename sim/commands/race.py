@@ -59,6 +59,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
         check_watch(args.executor)
     spec, track = load_inputs(args.track, args.experiment, rule=args.rule, episodes=args.episodes,
                               stop_p21=args.stop_p21, first_action=args.first_action)
+    warn_tight(spec, track)
     with command_runner(args, "race learn") as runner:
         progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
         env, live = watched_env(spec, track, args.watch_fps) if args.watch else (None, None)
@@ -78,6 +79,20 @@ def cmd_learn(args: argparse.Namespace) -> int:
             say(line)
     wrote([*paths, Path(args.out) / "run.json"])
     return 0
+
+
+def warn_tight(spec, track) -> None:  # noqa: ANN001 - a RaceExperimentSpec and its Track
+    """Before learning: a warning line for every piece tighter than the car's turning radius (5.7.1)."""
+    from sim.commands.common import warn
+    from sim.race.feasibility import tight_pieces
+
+    tight = tight_pieces(track, speed=spec.speed, dt=spec.dt, turn_deg=spec.max_nudge,
+                         car_radius=spec.car_radius)
+    for piece in tight:
+        warn(f"warning: track {track.name}: {piece.key}: {piece.message}")
+    if any(piece.impossible for piece in tight):
+        warn(f"warning: no policy can finish on {track.name} with this car (learning goes ahead; "
+             "steer scenario check TRACK --experiment FILE lists the same)")
 
 
 def cmd_validate(args: argparse.Namespace) -> int:

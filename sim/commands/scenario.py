@@ -57,6 +57,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("files", nargs="+", metavar="FILE",
                    help="TOML file, folder of them, or the stem of a shipped scenario")
     _kind_option(p)
+    p.add_argument("--experiment", default=None, metavar="FILE",
+                   help="race experiment (file or shipped name) whose car the tracks are checked for: "
+                        "start feasibility and every piece tighter than its turning radius (5.7.1); "
+                        "an experiment file is always checked with its own car")
     p = subcommand(scen, "preview", "draw a track or rig as a PNG", run_preview)
     p.add_argument("file", metavar="FILE", help="TOML file, or the stem of a shipped scenario")
     p.add_argument("-o", "--output", type=Path, default=None,
@@ -97,13 +101,18 @@ def run_check(args: argparse.Namespace) -> int:
 
     kinds = spec_kinds()
     failed = 0
+    car = race_experiment(args.experiment) if getattr(args, "experiment", None) else None
     paths = [p for name in args.files for p in expand(locate(name))]
     for path in paths:
         checked = check_file(path, kinds, args.kind)
         lines: list[str] = []
+        notes: list = []
         if not checked.problems:
             try:
-                lines = summary(checked.kind, checked.spec, dict(referenced_files(checked)))
+                refs = dict(referenced_files(checked))
+                lines = summary(checked.kind, checked.spec, refs, experiment=car)
+                errors, notes = car_problems(checked, refs, car)
+                checked.problems = errors
             except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback
                 from sim.scenario.schema import Problem
 
@@ -111,15 +120,44 @@ def run_check(args: argparse.Namespace) -> int:
                                             f"cannot summarise: {type(error).__name__}: {error}")]
         if checked.problems:
             failed += 1
-            for problem in checked.problems:
+            for problem in [*checked.problems, *notes]:
                 warn(str(problem))
             continue
-        say(f"{checked.path}: ok ({checked.kind})")
+        say(f"{checked.path}: ok ({checked.kind})" + (f", {len(notes)} warning{'s' * (len(notes) != 1)}"
+                                                       if notes else ""))
+        for note in notes:
+            warn(f"warning: {note}")
         for line in lines:
             say(f"  {line}")
     if len(paths) > 1:
         say(f"{len(paths) - failed} of {len(paths)} files ok")
     return 2 if failed else 0
+
+
+def race_experiment(name: str):  # noqa: ANN201 - a RaceExperimentSpec
+    """``--experiment``: a checked race experiment file (InputError listing its problems, or another kind)."""
+    checked = load_checked(name)
+    if not hasattr(checked.spec, "car_settings") or not hasattr(checked.spec, "track"):
+        raise InputError(f"--experiment: {checked.path} is a {checked.kind} file, not a race experiment "
+                         '(kind = "experiment")')
+    return checked.spec
+
+
+def car_problems(checked, refs: dict, car) -> tuple[list, list]:  # noqa: ANN001
+    """Pieces tighter than the car can turn (5.7.1): (errors, warnings) of a track or race experiment.
+
+    A track is checked for ``car`` (``--experiment``) when given; a race experiment for its own car,
+    on the track it names. Other kinds (and a track without ``--experiment``) have none.
+    """
+    from sim.scenario.schema import load
+    from sim.scenario.summary import tight_problems
+    from sim.track.spec import TrackSpec
+
+    if checked.kind == "track" and car is not None:
+        return tight_problems(checked.path, checked.spec, car)
+    if hasattr(checked.spec, "car_settings") and "track" in refs:
+        return tight_problems(refs["track"], load(TrackSpec, refs["track"]), checked.spec)
+    return [], []
 
 
 def expand(path: Path) -> list[Path]:

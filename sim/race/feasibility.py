@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 
 def turning_radius(dt: float, speed: float, turn_deg: float) -> float:
@@ -62,3 +63,98 @@ def feasibility(d: float, v: float, *, width: float, speed: float, dt: float, tu
     centre = mid + r * math.cos(math.radians(abs(turn_deg)) / 2) * along
     clearance = centre - r - car_radius
     return Feasibility(clearance >= 0.0, kerb, clearance)
+
+
+def widest_line(radius: float, angle_deg: float, width: float, car_radius: float = 0.0) -> float:
+    """Radius [m] of the widest circular line through a bend: outer kerb, apex, outer kerb.
+
+    A bend of centre-line radius r turning θ between straights: the circle that leaves the
+    outer kerb tangent to the straight before, touches the inner kerb at the bend's apex and
+    returns to the outer kerb on the straight after has radius r + h·(1 + cos(θ/2))/(1 − cos(θ/2)),
+    h = W/2 − car radius (the lateral room each side of the centre line); from θ = 180° on, no
+    circle wider than the outer kerb itself (r + h) gets round. The neighbouring pieces are taken
+    to be long enough straights, so this is the most a car could ever use: a car whose turning
+    radius (5.7.1) exceeds it cannot get round that bend by any policy.
+    """
+    room = width / 2 - car_radius
+    if angle_deg >= 180.0:
+        return radius + room
+    c = math.cos(math.radians(angle_deg) / 2)
+    return radius + room * (1 + c) / (1 - c)
+
+
+@dataclass(frozen=True)
+class TightPiece:
+    """A piece whose curve is tighter than the car's turning radius R (5.7.1).
+
+    Attributes:
+        piece: index of the piece in the track's ``pieces``.
+        key: the track-file key to point at (``pieces[1].radius`` or ``pieces[3].points[2]``).
+        radius: the piece's centre-line radius [m] (a centre line's smallest radius of curvature).
+        angle: degrees turned while tighter than R (a bend: its whole angle).
+        widest: the widest line through it [m] (:func:`widest_line`).
+        turning: the car's turning radius R [m].
+        impossible: even the widest line is tighter than R: no policy can get round.
+        message: the author-facing line (what is wrong and what would pass).
+    """
+
+    piece: int
+    key: str
+    radius: float
+    angle: float
+    widest: float
+    turning: float
+    impossible: bool
+    message: str
+
+
+def tight_pieces(track: Any, *, speed: float, dt: float, turn_deg: float,
+                 car_radius: float = 0.0) -> list[TightPiece]:
+    """Every piece of ``track`` whose centre line turns tighter than the car's turning radius (5.7.1).
+
+    Bends use their radius and angle; a centre line through points uses its smallest radius of
+    curvature and the heading it turns while its radius stays under R. Each entry says whether
+    the widest line through the piece (:func:`widest_line`) still fails, and what would pass: a
+    radius, or a speed V ≤ 2·widest·sin(Δα/2)/Δt (5.7.1 solved for V).
+    """
+    from sim.track.centreline import Centreline
+    from sim.track.pieces import Bend
+
+    big = turning_radius(dt, speed, turn_deg)
+    car = f"V = {speed:g} m/s, Δt = {dt:g} s, Δα = {abs(turn_deg):g}°"
+    out = []
+    for i, piece in enumerate(track.pieces):
+        if isinstance(piece, Bend):
+            radius, angle, key = piece.radius, math.degrees(piece.angle), f"pieces[{i}].radius"
+            what = f"a {angle:g}° {piece.turn} bend of radius {radius:g} m"
+        elif isinstance(piece, Centreline):
+            radius, near = piece.min_radius()
+            if radius >= big:
+                continue
+            angle = piece.longest_turn_under(big)
+            key = f"pieces[{i}].points" + ("" if near < 0 else f"[{near}]")
+            where = "at its start" if near < 0 else "near here"
+            what = f"the centre line (radius of curvature {radius:.3g} m {where})"
+        else:
+            continue
+        if radius >= big:
+            continue
+        widest = widest_line(radius, angle, track.width, car_radius)
+        room = track.width / 2 - car_radius
+        c = math.cos(math.radians(min(angle, 180.0)) / 2)
+        need = big - (room if angle >= 180.0 else room * (1 + c) / (1 - c))
+        need = max(need, track.width / 2)
+        vmax = 2 * widest * math.sin(math.radians(abs(turn_deg)) / 2) / dt
+        vcentre = 2 * radius * math.sin(math.radians(abs(turn_deg)) / 2) / dt
+        head = f"{what} is tighter than the car's turning radius R = {big:.3g} m ({car}, thesis 5.7.1)"
+        if widest < big:
+            line = "along the outer kerb" if angle >= 180.0 else "outer kerb, apex, outer kerb"
+            message = (f"{head}: even the widest line through it ({line}: radius "
+                       f"{widest:.3g} m) is tighter, so no policy gets round; a radius of at least "
+                       f"{need:.3g} m, or V ≤ {vmax:.3g} m/s, would pass")
+        else:
+            message = (f"{head}: only a line that uses the width (out to the outer kerb, in to the apex: "
+                       f"radius up to {widest:.3g} m) gets round; radius ≥ {big:.3g} m, or "
+                       f"V ≤ {vcentre:.3g} m/s, lets the car follow the centre line")
+        out.append(TightPiece(i, key, radius, angle, widest, big, widest < big, message))
+    return out

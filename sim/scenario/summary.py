@@ -10,14 +10,16 @@ from typing import Any
 from sim.scenario.schema import fields_of
 
 
-def summary(kind: str, spec: Any, refs: Mapping[str, Path] | None = None) -> list[str]:
+def summary(kind: str, spec: Any, refs: Mapping[str, Path] | None = None, *,
+            experiment: Any = None) -> list[str]:
     """Indented summary lines of a valid spec of ``kind``.
 
     ``refs``: key → file of the scenarios the spec names (``sim.scenario.kinds.referenced_files``),
-    so a track named relative to its experiment file is found.
+    so a track named relative to its experiment file is found. ``experiment``: the race
+    experiment whose car a track's start feasibility is tested for (default: the thesis's car).
     """
     if kind == "track" and hasattr(spec, "build"):
-        return track_summary(spec)
+        return track_summary(spec, experiment)
     if kind == "rig":
         return rig_summary(spec)
     if hasattr(spec, "track") and hasattr(spec, "car_settings"):
@@ -27,8 +29,8 @@ def summary(kind: str, spec: Any, refs: Mapping[str, Path] | None = None) -> lis
     return generic_summary(spec)
 
 
-def track_summary(spec: Any) -> list[str]:
-    """Pieces, length, min radius, width, closure and start feasibility of a track spec."""
+def track_summary(spec: Any, experiment: Any = None) -> list[str]:
+    """Pieces, length, min radius, closure and start feasibility (for ``experiment``'s car) of a track."""
     track = spec.build()
     bends = [p for p in spec.pieces if getattr(p, "kind", "") == "bend"]
     free = [p for p in track.pieces if hasattr(p, "min_radius")]  # centre lines through points
@@ -51,7 +53,7 @@ def track_summary(spec: Any) -> list[str]:
         end = track.end
         lines.append(f"open: start ({spec.start.x:g}, {spec.start.y:g}) heading {spec.start.heading:g}°, "
                      f"finish ({end.x:.4g}, {end.y:.4g}) heading {math.degrees(end.heading):.4g}°")
-    return lines + feasibility_lines(track)
+    return lines + feasibility_lines(track, experiment)
 
 
 def feasibility_lines(track: Any, experiment: Any = None) -> list[str]:
@@ -137,3 +139,28 @@ def generic_summary(spec: Any) -> list[str]:
     parts = [f"{f.name} = {getattr(spec, f.name)!r}" for f, _ in fields_of(type(spec))
              if isinstance(getattr(spec, f.name), int | float | str | bool)]
     return [", ".join(parts)]
+
+
+def tight_problems(track_path: Path, track_spec: Any, experiment: Any) -> tuple[list[Any], list[Any]]:
+    """Pieces of a track tighter than an experiment's car can turn (5.7.1), as problems of the track file.
+
+    Returns (errors, warnings): an error where even the widest line through the piece is tighter
+    than the car's turning radius (no policy gets round), a warning where only a line using the
+    track's width does. Each names the piece's line in the track file and what would pass.
+    """
+    from sim.race.feasibility import tight_pieces
+    from sim.scenario.lines import key_lines, line_of
+    from sim.scenario.schema import Problem
+
+    try:
+        text = track_path.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError):
+        text = ""
+    lines = key_lines(text) if text else {}
+    found = tight_pieces(track_spec.build(), speed=experiment.speed, dt=experiment.dt,
+                         turn_deg=experiment.max_nudge, car_radius=experiment.car_radius)
+    errors, warnings = [], []
+    for tight in found:
+        problem = Problem(str(track_path), line_of(lines, tight.key, 1), tight.key, tight.message)
+        (errors if tight.impossible else warnings).append(problem)
+    return errors, warnings

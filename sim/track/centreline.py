@@ -190,6 +190,20 @@ class Centreline:
         """
         return self._table["min_radius"], self._table["min_radius_near"]
 
+    def longest_turn_under(self, radius: float) -> float:
+        """Degrees turned by the longest one-way stretch whose radius of curvature is under ``radius``."""
+        ss, kappa = self._table["s"], self._table["kappa"]
+        best = run = 0.0
+        sign = 0.0
+        for k in range(len(kappa) - 1):
+            mid = (kappa[k] + kappa[k + 1]) / 2
+            tight = abs(mid) * radius > 1.0
+            same = tight and math.copysign(1.0, mid) == sign
+            run = (run if same else 0.0) + (abs(mid) * (ss[k + 1] - ss[k]) if tight else 0.0)
+            sign = math.copysign(1.0, mid) if tight else 0.0
+            best = max(best, run)
+        return math.degrees(best)
+
     def kerb_stations(self, lateral: float, tolerance: float) -> list[float]:
         """Arc lengths of the kerb polyline's vertices, each chord within ``tolerance`` [m] of the kerb.
 

@@ -141,8 +141,8 @@ class TrackSpec:
         if self.closed:
             gap, turn = track.closure_gap()
             if gap > 1e-6 * max(1.0, track.length) or turn > 1e-6:
-                found.append((f"pieces[{len(self.pieces) - 1}]", f"a closed track must end at its "
-                              f"start: ends {gap:.3g} m and {math.degrees(turn):.3g}° away"))
+                found.append((f"pieces[{len(self.pieces) - 1}]", "a closed track must end at its start: "
+                              + closure_advice(track)))
         clash = track.too_close()
         if clash is not None:
             later, earlier, dist = clash
@@ -169,6 +169,56 @@ class TrackSpec:
         start = StartPose(self.start.x, self.start.y, math.radians(self.start.heading))
         return Track(chain(start, self.width, [piece_kind(p) for p in self.pieces]), closed=self.closed,
                      kerb_tolerance=self.kerb_tolerance, name=self.name)
+
+
+def closure_advice(track: Track) -> str:
+    """Where a circuit's end misses its start, in the start's frame, and the edit that closes it.
+
+    A turn that is not a whole number of turns is named first (no straight can fix it); else the
+    miss along and across the start heading, each with a straight that runs that way to lengthen
+    or shorten (moving one straight by δ moves the end by δ along that straight), or "add a straight".
+    """
+    start, end = track.start, track.end
+    h0 = start.heading
+    turned = math.degrees(end.heading - h0)
+    whole = 360.0 * round(turned / 360.0) or math.copysign(360.0, turned)  # a circuit turns ≥ one whole turn
+    if abs(turned - whole) > 1e-4:
+        away = math.hypot(end.x - start.x, end.y - start.y)
+        return (f"its turns add up to {turned:.4g}°, not {whole:.0f}°: change the bends by "
+                f"{whole - turned:+.4g}° in all (ends {away:.3g} m away)")
+    dx, dy = start.x - end.x, start.y - end.y  # what the end still has to travel
+    along, left = dx * math.cos(h0) + dy * math.sin(h0), -dx * math.sin(h0) + dy * math.cos(h0)
+    parts, fixes = [], []
+    for miss, word, offset in ((along, "along", 0.0), (left, "across", math.pi / 2)):
+        if abs(miss) <= 1e-6 * max(1.0, track.length):
+            continue
+        if word == "along":
+            parts.append(f"ends {abs(miss):.3g} m {'short' if miss > 0 else 'past the start'} along the "
+                         "start heading")
+        else:
+            parts.append(f"ends {abs(miss):.3g} m to the {'right' if miss > 0 else 'left'} of the start")
+        fixes.append(_straight_fix(track, miss, h0 + offset))
+    return "; ".join(f"{p}: {f}" for p, f in zip(parts, fixes, strict=True))
+
+
+def _straight_fix(track: Track, miss: float, direction: float) -> str:
+    """The first straight running along ``direction`` (either way) that can absorb ``miss`` [m]."""
+    from sim.track.pieces import Straight
+
+    for i, piece in enumerate(track.pieces):
+        if not isinstance(piece, Straight):
+            continue
+        rel = math.remainder(piece.start.heading - direction, 2 * math.pi)
+        for sign in (1.0, -1.0):
+            if abs(math.remainder(rel - (0.0 if sign > 0 else math.pi), 2 * math.pi)) < 1e-6:
+                delta = sign * miss
+                if delta > 0:
+                    return f"lengthen pieces[{i}] by {delta:.3g} m or add a straight"
+                if piece.length + delta > 1e-9:
+                    return f"shorten pieces[{i}] by {-delta:.3g} m"
+    if abs(math.remainder(direction - track.start.heading, 2 * math.pi)) < 1e-9:
+        return f"add a straight of {abs(miss):.3g} m along the start heading"
+    return "no straight runs across the start heading: change a bend's radius or add such a straight"
 
 
 def piece_kind(p: PieceSpec) -> dict:

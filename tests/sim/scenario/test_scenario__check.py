@@ -81,7 +81,8 @@ def test_check__closed_track_that_does_not_meet_its_start(capsys, tmp_path):
     text = TRACK + "closed = true\n" + piece("straight", length=3.0) \
         + piece("bend", radius=1.0, angle=180.0, turn="left")
     assert check(capsys, tmp_path, text)[::2] == (2, [
-        "t.toml:9: pieces[1]: a closed track must end at its start: ends 3.61 m and 180° away"])
+        "t.toml:9: pieces[1]: a closed track must end at its start: its turns add up to 180°, not 360°: "
+        "change the bends by +180° in all (ends 3.61 m away)"])
 
 
 def test_check__unknown_piece_kind_and_key(capsys, tmp_path):

@@ -38,8 +38,13 @@ is out of date), so every key, unit, default and range below is what the loader 
   Numbers must be finite (no `nan`, `inf`); integers are accepted where a number is expected.
 - **Check.** `steer scenario check FILE...` loads and validates files and prints a summary, or
   every problem, one per line as `FILE:LINE: key: what is wrong`, and exits with status 2.
+  Misspelt keys and geometry problems are reported together. `--experiment FILE` checks a
+  track for that experiment's car: every piece tighter than its turning radius (5.7.1) is a
+  problem when even the widest line through it is too tight, else a warning (a race experiment
+  file is always checked for its own car).
 - **Preview.** `steer scenario preview FILE -o preview.png` draws a track (kerbs, start and
-  finish, piece numbers, start heading) or a rig at rest with its dimensions.
+  finish, piece numbers, start heading) or a rig at rest with its dimensions. A track that
+  fails its checks is drawn too, each problem marked on its piece and listed below (status 2).
 - **Names.** A command taking a scenario accepts a path or the stem of a shipped file
   (`thesis` means `tracks/thesis.toml` for `steer race learn`).
 
@@ -182,10 +187,19 @@ def load_checked(name: str, kind: str | None = None):  # noqa: ANN201 - (Checked
 
 
 def run_preview(args: argparse.Namespace) -> int:
-    """Draw the file's track or rig (an experiment: the track or rig it names)."""
-    from sim.scenario.kinds import referenced_files
+    """Draw the file's track or rig (an experiment: the track or rig it names).
 
-    checked = load_checked(args.file, args.kind)
+    A track whose geometry is wrong (closure, crossing, a bend under W/2, typos) is drawn anyway,
+    with each problem marked on the piece it names and listed under the picture; the problems
+    are printed as ``scenario check`` prints them and the status is 2.
+    """
+    from sim.scenario.kinds import referenced_files
+    from sim.scenario.schema import ScenarioError
+
+    try:
+        checked = load_checked(args.file, args.kind)
+    except ScenarioError as error:
+        return preview_invalid(args, error)
     if checked.kind not in ("track", "rig"):  # an experiment (race or caravan): the track or rig it names
         refs = referenced_files(checked)
         if not refs:
@@ -205,6 +219,36 @@ def run_preview(args: argparse.Namespace) -> int:
             path = rig_preview(checked.spec, out)
     wrote([path])
     return 0
+
+
+def preview_invalid(args: argparse.Namespace, error: Exception) -> int:
+    """Draw a track file that fails its checks, problems marked; re-raise when it cannot be built."""
+    from sim.figures.preview import track_preview
+    from sim.scenario.kinds import check_file, spec_kinds
+    from sim.scenario.schema import ScenarioError, from_mapping, read_toml
+
+    path = locate(args.file)
+    checked = check_file(path, spec_kinds(), args.kind)
+    if checked.kind != "track":
+        raise error
+    text, data = read_toml(path)
+    try:
+        spec = from_mapping(spec_kinds()["track"], data, source=str(path), text=text, base=path.parent,
+                            cross_check=False, strict=False)
+        track = spec.build()
+    except (ScenarioError, ValueError, ArithmeticError):  # a field itself is wrong: nothing to draw
+        raise error from None
+    out = output_file(args.output or MEDIA / "scenario" / f"{Path(args.file).stem}.png")
+    if out.suffix.lower() != ".png":
+        raise InputError(f"--output: must end in .png, got {out}")
+    problems = list(checked.problems)
+    with writing(out):
+        drawn = track_preview(track, out, problems=[(p.key, p.message) for p in problems])
+    for problem in problems:
+        warn(str(problem))
+    wrote([drawn])
+    say(f"{path}: {len(problems)} problem{'s' * (len(problems) != 1)}, marked in the picture")
+    return 2
 
 
 def output_file(path: Path) -> Path:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import re
+import textwrap
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -26,13 +29,21 @@ def _across(ax: Any, track: Any, s: float, **line: Any) -> None:
     ax.plot([x0, x1], [y0, y1], **line)
 
 
-def track_preview(track: Any, path: str | Path, *, title: str = "") -> Path:
+PROBLEM = "#ff6f00"
+_PIECE = re.compile(r"pieces\[(\d+)\]")
+
+
+def track_preview(track: Any, path: str | Path, *, title: str = "",
+                  problems: Sequence[tuple[str, str]] = ()) -> Path:
     """The track with kerbs, start and finish lines, piece numbers and the start heading arrow.
 
     ``track`` offers ``pieces``, ``offsets``, ``width``, ``length``, ``closed``,
     ``kerb(side)``, ``position(s, lateral)``, ``heading_at(s)`` and ``bounds(margin)``.
+    ``problems``: (key, message) of a track that fails its checks; every piece a problem names
+    (in its key or message) is drawn in orange with its problem number, a circuit that does not
+    close gets its gap drawn, and the problems are listed under the picture.
     """
-    fig, ax = new_figure(figsize=(7.0, 6.0))
+    fig, ax = new_figure(figsize=(7.0, 6.0 + 0.25 * len(problems)))
     left, right = track.kerb("left"), track.kerb("right")
     ring = np.asarray(left + right[::-1])
     ax.fill(ring[:, 0], ring[:, 1], color="#9e9e9e", alpha=0.35, lw=0, zorder=1)  # a ring when closed
@@ -53,6 +64,8 @@ def track_preview(track: Any, path: str | Path, *, title: str = "") -> Path:
     if not track.closed:
         _across(ax, track, track.length, color="#212121", lw=2.5, zorder=5, label="finish")
     _arrow(ax, track)
+    if problems:
+        _mark_problems(ax, track, problems)
     xmin, ymin, xmax, ymax = track.bounds(track.width)
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
@@ -63,6 +76,31 @@ def track_preview(track: Any, path: str | Path, *, title: str = "") -> Path:
     ax.set_title(title or f"track {track.name}: {len(track.pieces)} pieces, {track.length:.3g} m, "
                  f"W = {track.width:g} m")
     return save(fig, path)
+
+
+def _mark_problems(ax: Any, track: Any, problems: Sequence[tuple[str, str]]) -> None:
+    """Orange pieces numbered by problem, the closing gap of a circuit, and the list under the axes."""
+    marked: dict[int, list[int]] = {}
+    for n, (key, message) in enumerate(problems, start=1):
+        for i in sorted({int(m) for m in _PIECE.findall(f"{key} {message}")}):
+            if i < len(track.pieces):
+                marked.setdefault(i, []).append(n)
+    for i, numbers in sorted(marked.items()):
+        start, piece = track.offsets[i], track.pieces[i]
+        s = np.linspace(start, start + piece.length, max(2, int(piece.length / (track.width / 8)) + 1))
+        xy = np.array([track.position(v) for v in s])
+        ax.plot(xy[:, 0], xy[:, 1], color=PROBLEM, lw=6, alpha=0.8, zorder=5, solid_capstyle="butt",
+                label="problem" if i == min(marked) else None)
+        x, y = track.position(start + piece.length / 2, -0.9 * track.width)
+        ax.text(x, y, ",".join(f"!{k}" for k in numbers), color=PROBLEM, fontsize=9, fontweight="bold",
+                ha="center", va="center", zorder=7)
+    if track.closed and any("must end at its start" in m for _, m in problems):
+        a, b = track.end, track.start
+        ax.plot([a.x, b.x], [a.y, b.y], color=PROBLEM, lw=1.5, ls="--", zorder=7, label="closing gap")
+    lines = "\n".join(textwrap.shorten(f"!{n} {key}: {message}" if key else f"!{n} {message}", 160)
+                      for n, (key, message) in enumerate(problems, start=1))
+    ax.text(0.0, -0.16, "\n".join(textwrap.fill(line, 100) for line in lines.split("\n")),
+            transform=ax.transAxes, ha="left", va="top", fontsize=7, color="#bf360c")
 
 
 def _arrow(ax: Any, track: Any) -> None:

@@ -95,8 +95,15 @@ class RaceExperimentSpec:
         if len(set(self.actions)) != len(self.actions):
             found.append(("actions", "must be distinct"))
         if self.car_settings().tunnelling_margin() >= 0:
-            found.append(("substeps", f"the car travels {self.speed * self.dt / self.substeps:.3g} m per "
-                          "substep, not under its diameter plus the kerb thickness: raise substeps"))
+            gap = 2 * self.car_radius + self.kerb_thickness
+            need = math.floor(self.speed * self.dt / gap) + 1
+            fix = f"substeps = {need} would pass" if need <= 1000 else "lower speed or dt"
+            # the key the file sets: substeps itself, else the setting that made the default too few
+            found.append((("substeps", "speed", "dt", "car_radius", "kerb_thickness"),
+                          f"the car travels {self.speed * self.dt / self.substeps:.3g} m per substep "
+                          f"(V·Δt/substeps = {self.speed:g} m/s × {self.dt:g} s / {self.substeps}), not "
+                          f"under its diameter plus the kerb thickness ({gap:.3g} m), so it could pass "
+                          f"through a kerb unseen: {fix}"))
         return found
 
     def car_settings(self) -> CarSettings:

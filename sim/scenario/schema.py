@@ -10,9 +10,12 @@ Supported field types: ``float`` (integers accepted; booleans, NaN and ±inf rej
 ``bool``, ``str``, ``Literal[...]``, ``tuple[T, ...]`` and fixed ``tuple[T1, T2]`` (TOML arrays),
 a nested spec class (a TOML table), ``tuple[Spec, ...]`` (an array of tables), unions of spec
 classes (chosen by a ``Literal`` field they share, e.g. ``kind = "bend"``) and ``T | None``
-(absent → the default). Unknown keys are errors. A spec class may define
+(absent → the default). Unknown keys are errors, but a table with nothing else wrong is still
+built and cross-checked (a misspelt key standing in for its nearest spelling), so an author sees
+typos and geometry problems together. A spec class may define
 ``problems(self) -> list[tuple[str, str]]`` returning cross-field ``(key, message)`` problems
-(keys relative to that table); it runs once every field of the table (and below) is valid.
+(keys relative to that table; a tuple of keys reports under the first one the file sets); it
+runs once every field of the table (and below) is valid.
 
 Spec classes must live at module level (their annotations are resolved with
 ``typing.get_type_hints``).
@@ -158,15 +161,21 @@ def _syntax_problem(source: str, error: tomllib.TOMLDecodeError) -> Problem:
 
 
 def from_mapping(cls: type, data: Any, *, source: str = "<dict>", text: str | None = None,
-                 base: Path | None = None) -> Any:
+                 base: Path | None = None, cross_check: bool = True, strict: bool = True) -> Any:
     """Build a ``cls`` instance from parsed TOML ``data``; ScenarioError listing every problem.
 
     ``text`` (the TOML source) gives line numbers; ``base`` is the folder that relative file
-    references (``param(ref=...)``) are resolved against.
+    references (``param(ref=...)``) are resolved against. ``cross_check=False`` skips the specs'
+    ``problems()`` and ``strict=False`` tolerates unknown keys (a misspelt key stands in for its
+    nearest spelling): together they give the instance an author meant, to draw it with its
+    problems marked; ScenarioError still when a field itself is wrong.
     """
     loader = _Loader(source, text, base)
+    loader.cross_check = cross_check
     loader.default_line = 1 if text is not None else 0
     value = loader.convert(cls, data, "", None)
+    if not strict and value is not _BAD and not loader.hard:
+        return value
     if loader.problems:
         wrong_kind = [p for p in loader.problems if p.key == "kind"]
         # a file of another kind: its other keys are not mistakes, only the kind is
@@ -181,12 +190,16 @@ class _Loader:
         self.source, self.text, self.base = source, text, base
         self._lines: dict[str, int] | None = None  # scanned from the text at the first problem
         self.problems: list[Problem] = []
+        self.hard = 0  # problems that stop a table from being built (an unknown key does not)
         self.default_line = 0
+        self.cross_check = True
 
-    def fail(self, key: str, message: str) -> object:
+    def fail(self, key: str, message: str, *, soft: bool = False) -> object:
+        """Record a problem; a ``soft`` one (an unknown key) still lets the table be built and checked."""
         if self._lines is None:
             self._lines = key_lines(self.text) if self.text else {}
         self.problems.append(Problem(self.source, line_of(self._lines, key, self.default_line), key, message))
+        self.hard += not soft
         return _BAD
 
     def convert(self, tp: Any, value: Any, key: str, meta: Mapping | None) -> Any:
@@ -294,36 +307,45 @@ class _Loader:
     def table(self, cls: type, value: Any, key: str) -> Any:
         if not isinstance(value, dict):
             return self.fail(key, f"expected a table, got {show(value)}")
-        before = len(self.problems)
+        before = self.hard
         specs = fields_of(cls)
         names = [f.name for f, _ in specs]
+        stand_in: dict[str, str] = {}  # field → the misspelt key whose value stands in for it
         for extra in (k for k in value if k not in names):
-            self.fail(join(key, extra), unknown_text(extra, names))
+            self.fail(join(key, extra), unknown_text(extra, names), soft=True)
+            close = difflib.get_close_matches(extra, names, n=1)
+            if close and close[0] not in value and close[0] not in stand_in:
+                stand_in[close[0]] = extra
         kwargs = {}
         for f, tp in specs:
             sub = join(key, f.name)
             if f.name in value:
                 kwargs[f.name] = self.convert(tp, value[f.name], sub, f.metadata)
+            elif f.name in stand_in:  # a typo: check the rest of the file as if it were spelt right
+                kwargs[f.name] = self.convert(tp, value[stand_in[f.name]], join(key, stand_in[f.name]),
+                                              f.metadata)
             elif f.default is MISSING and f.default_factory is MISSING:
                 kwargs[f.name] = self.fail(sub, "required key missing")
-        if len(self.problems) > before:
+        if self.hard > before:
             return _BAD
         try:
             instance = cls(**kwargs)
         except (InputError, ValueError, TypeError, ArithmeticError) as error:
             return self.fail(key, str(error))
-        self.cross_checks(instance, key)
-        return _BAD if len(self.problems) > before else instance
+        self.cross_checks(instance, key, value)
+        return _BAD if self.hard > before else instance
 
-    def cross_checks(self, instance: Any, key: str) -> None:
+    def cross_checks(self, instance: Any, key: str, value: Mapping) -> None:
         check = getattr(instance, "problems", None)
-        if not callable(check):
+        if not callable(check) or not self.cross_check:
             return
         try:
             found = list(check())
         except Exception as error:  # noqa: BLE001 - a crashing check must not become a traceback
             found = [("", f"check failed: {type(error).__name__}: {error}")]
         for sub, message in found:
+            if isinstance(sub, tuple):  # candidate keys: the first the file sets (else the first)
+                sub = next((k for k in sub if k in value), sub[0])
             self.fail(join(key, sub), message)
 
 

@@ -148,7 +148,7 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
           keep: Callable[[int], bool] | None = None,
           on_episode: Callable[[int, EpisodeResult], None] | None = None,
           stop_p21: float | None = None, env_seed: int | None = None,
-          first_action: FirstAction = "rule") -> LearningRecord:
+          first_action: FirstAction = "rule", visits: np.ndarray | None = None) -> LearningRecord:
     """Learn with SARSA(0) for ``episodes`` episodes (the 5.6 listing's loop).
 
     Args:
@@ -164,6 +164,8 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
         stop_p21: stop once P̄21 ≥ this (the thesis's aggregate stopping rule, 5.8).
         env_seed: seed for the env's first reset; None draws one from ``rng``.
         first_action: each episode's first action by the rule or by round robin (see :func:`run_episode`).
+        visits: decisions per state so far (S,), counted on in place: learning that continues in
+            rounds weights P̄21 by every round's visits (None: count from zero).
     """
     if grid.n_states != agent.n_states:
         raise InputError(f"train: grid has {grid.n_states} states, agent {agent.n_states}")
@@ -172,7 +174,11 @@ def train(env: Any, agent: SarsaAgent, grid: Grid, *, episodes: int, max_steps: 
     if first_action not in FIRST_ACTIONS:
         raise InputError(f"train: first_action must be one of {', '.join(FIRST_ACTIONS)}, "
                          f"got {first_action!r}")
-    visits = np.zeros(agent.n_states, dtype=np.int64)
+    if visits is None:
+        visits = np.zeros(agent.n_states, dtype=np.int64)
+    elif visits.shape != (agent.n_states,) or visits.dtype != np.int64:
+        raise InputError(f"train: visits must be int64 of shape ({agent.n_states},), got {visits.dtype} "
+                         f"{visits.shape}")
     lengths, returns, zero, bar = (np.zeros(episodes, dtype=t) for t in (np.int64, float, float, float))
     outcomes: list[str] = []
     trajectories: dict[int, list] = {}

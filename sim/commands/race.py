@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from learners.episodes import FIRST_ACTIONS
+from learners.errors import InputError
 from learners.selection import RULE_NAMES
 from sim.commands.common import (
     add_run_options,
@@ -57,11 +58,18 @@ def cmd_learn(args: argparse.Namespace) -> int:
     if args.watch:
         from sim.render.live import check_watch
         check_watch(args.executor)
+    from sim.race.rounds import BUDGET, resolve_protocol
+
     spec, track = load_inputs(args.track, args.experiment, rule=args.rule, episodes=args.episodes,
                               stop_p21=args.stop_p21, first_action=args.first_action)
+    protocol = resolve_protocol(args.protocol, spec, args.budget)
+    if protocol == "thesis" and args.seeds != 1:
+        raise InputError("--seeds: only with --protocol validated (the thesis protocol learns one policy)")
+    budget = args.budget or BUDGET
     warn_tight(spec, track)
     with command_runner(args, "race learn") as runner:
-        progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
+        total = spec.episode_count if protocol == "thesis" else budget
+        progress, tick = _progress(total, f"learning ({spec.rule})")
         env, live = watched_env(spec, track, args.watch_fps) if args.watch else (None, None)
         on_episode = tick if live is None else (lambda ep, result: (tick(ep, result), live.finished(ep)))
         def learning_done() -> None:
@@ -70,9 +78,17 @@ def cmd_learn(args: argparse.Namespace) -> int:
                 env.watch = None
                 live.close()
         try:
-            lines, paths = learn_and_validate(spec, track, args.seed, runner, Path(args.out),
-                                              video=args.video, on_episode=on_episode, env=env,
-                                              after_learning=learning_done)
+            if protocol == "validated":
+                from sim.race.pipeline import learn_rounds_and_validate
+
+                lines, paths = learn_rounds_and_validate(spec, track, args.seed, runner, Path(args.out),
+                                                         video=args.video, budget=budget, seeds=args.seeds,
+                                                         on_episode=on_episode, env=env,
+                                                         after_learning=learning_done)
+            else:
+                lines, paths = learn_and_validate(spec, track, args.seed, runner, Path(args.out),
+                                                  video=args.video, on_episode=on_episode, env=env,
+                                                  after_learning=learning_done)
         finally:
             learning_done()
         for line in lines:
@@ -123,7 +139,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
     p.add_argument("--episodes", type=positive_int, default=None,
-                   help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
+                   help="a fixed number of learning episodes: the thesis protocol (with --protocol thesis "
+                        "and no --episodes: the file's, else 200 ε-greedy / 300 UCB)")
+    p.add_argument("--protocol", choices=("validated", "thesis"), default=None,
+                   help="validated: learn in rounds of 50 episodes, validate the greedy policy from every "
+                        "start after each, keep the best, stop when every feasible start finishes or "
+                        "--budget runs out; thesis: the thesis's fixed episode count (default: validated, "
+                        "thesis when --episodes, --stop-p21 or the file's episodes fix the count)")
+    p.add_argument("--budget", type=positive_int, default=None,
+                   help="--protocol validated: most learning episodes (default 1000) [episodes]")
+    p.add_argument("--seeds", type=positive_int, default=1,
+                   help="--protocol validated: independent policies from child seeds of --seed, run as "
+                        "executor tasks; the best by validation is kept and the spread printed")
     p.add_argument("--stop-p21", type=half_open_unit, default=None,
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
     p.add_argument("--first-action", choices=FIRST_ACTIONS, default=None,

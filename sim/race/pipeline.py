@@ -62,6 +62,43 @@ def learn_and_validate(spec: RaceExperimentSpec, track: Track, seed: int, runner
     return lines, write_learning(out, learnt, validation, video=video)
 
 
+def learn_rounds_and_validate(spec: RaceExperimentSpec, track: Track, seed: int, runner: Runner, out: Path, *,
+                              video: str, budget: int, seeds: int = 1, on_episode: Callable | None = None,
+                              env: RaceEnv | None = None, after_learning: Callable[[], None] | None = None,
+                              ) -> tuple[list[str], list[Path]]:
+    """Validation-aware learning (:mod:`sim.race.rounds`), then validation of the kept policy: lines, files.
+
+    ``seeds`` > 1: that many runs from child seeds of ``seed`` as executor tasks, the best by
+    validation learnt again here (deterministic) for its record and films, the spread reported.
+    """
+    from learners.seeding import child_seeds
+    from sim.race import rounds
+    from sim.race.feasibility import tight_pieces
+    from sim.race.outputs import write_learning
+    from sim.race.tasks import run_validation_tasks
+
+    tight = tight_pieces(track, speed=spec.speed, dt=spec.dt, turn_deg=spec.max_nudge,
+                         car_radius=spec.car_radius)
+    impossible = any(t.impossible for t in tight)
+    chosen: Any = seed
+    label, spread = None, None
+    if seeds > 1:
+        children = child_seeds(seed, seeds)
+        results = runner.map(rounds.seed_task, [(spec, track, budget, impossible)] * seeds, seeds=children,
+                             key="seeds", desc="seeds (validation-aware learning)")
+        best = rounds.best_of_seeds(results)
+        chosen, label, spread = children[best], f"{seed} child {best}", rounds.kept_scores(results)
+    run = rounds.learn_validated(spec, track, chosen, budget=budget, keep=rounds.keep_episode,
+                                 on_episode=on_episode, env=env, impossible=impossible, label=label)
+    if after_learning is not None:
+        after_learning()
+    validation = run_validation_tasks(spec, track, run.learnt.policy, runner)
+    lines = rounds.rounds_report(run, validation, spread, [t.message for t in tight if t.impossible])
+    if label is not None:
+        lines.insert(1, f"kept seed: {label} of root seed {seed}")
+    return lines, write_learning(out, run.learnt, validation, video=video)
+
+
 def watched_env(spec: RaceExperimentSpec, track: Track, fps: float) -> tuple[RaceEnv, LiveLearning]:
     """``--watch``: the env :func:`sim.race.experiment.learn` would build, feeding a live window."""
     from sim.render.live import LiveLearning

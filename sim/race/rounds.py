@@ -136,6 +136,8 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
         raise InputError(f"--budget: must be ≥ 1 episode, got {budget}")
     grid = experiment_grid(spec, track)
     env = env or make_env(spec, track, grid)
+    if isinstance(seed, np.random.SeedSequence):  # spawning mutates it: a copy gives one stream every call
+        seed = np.random.SeedSequence(seed.entropy, spawn_key=seed.spawn_key, pool_size=seed.pool_size)
     (rng,) = generators(seed, 1)
     agent = SarsaAgent(grid.n_states, len(spec.actions), rule=rule_for(spec.rule, epsilon=spec.epsilon,
                                                                       eta=spec.eta), gamma=spec.gamma)

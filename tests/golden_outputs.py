@@ -67,6 +67,8 @@ CASES: list[tuple[str, list[str]]] = [
                     "--out", "OUT"]),
     ("race-learn-ucb-hairpin", ["race", "learn", "hairpin", "--rule", "ucb", "--episodes", "30",
                                 "--video", "none", "--seed", "8", "--out", "OUT"]),
+    ("race-learn-validated", ["race", "learn", "hairpin_chicane", "--rule", "ucb", "--budget", "40",
+                              "--video", "none", "--seed", "8", "--out", "OUT"]),
     ("race-validate", ["race", "validate", "POLICY_RACE", "s_bend", "--video", "none", "--seed", "7",
                        "--out", "OUT"]),
     ("race-handcrafted", ["race", "handcrafted", "chicane", "--seed", "7", "--out", "OUT"]),

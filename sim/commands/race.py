@@ -122,6 +122,36 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_robustness(args: argparse.Namespace) -> int:
+    """Rules × seeds on each track: feasible starts finished, min / median, the acceptance per row."""
+    from sim.atomic import write_text
+    from sim.commands.runs import command_runner
+    from sim.race.robustness import SHIPPED, check_rules, markdown, robustness_task, rows
+
+    rules = check_rules([r for r in args.rules.split(",") if r])
+    names = args.tracks or list(SHIPPED)
+    loaded = [load_inputs(name, args.experiment) for name in names]
+    seeds = list(range(args.seed, args.seed + args.seeds))
+    protocol = "thesis" if args.protocol == "thesis" else "validated"
+    budget = args.budget or 1000
+    grid = [(spec, track, rule, s) for spec, track in loaded for rule in rules for s in seeds]
+    keys = [(track.name, rule, s) for _, track, rule, s in grid]
+    tasks = [(spec, track, rule, s, protocol, budget) for spec, track, rule, s in grid]
+    with command_runner(args, "race robustness") as runner:
+        results = runner.map(robustness_task, tasks, seeds=[None] * len(tasks), key="robustness",
+                             desc="track × rule × seed")
+    table = rows(results, keys)
+    for r in table:
+        say(f"{r['track']:>16} {r['rule']:>8}: finished {r['min']}–{max(r['finished'])} (median "
+            f"{r['median']:g}) of {r['feasible']} feasible starts; every feasible start on {r['full']}/"
+            f"{r['seeds']} seeds; {'meets' if r['ok'] else 'FAILS'} the acceptance")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = write_text(out / "ROBUSTNESS.md", markdown(table, protocol=protocol, seeds=seeds, budget=budget))
+    wrote([path, out / "run.json"])
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """``steer race handcrafted | learn | validate``."""
     race = group(sub, "race", "the kerb-avoiding racing car (thesis chapter 5)")
@@ -159,6 +189,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     _video_option(p)
     add_watch_options(p)
     add_run_options(p, "race-learn")
+    add_executor_options(p)
+    p = subcommand(race, "robustness", "rules × seeds on each track: feasible starts the kept policy "
+                   "finishes (min / median per track and rule; issue 16's acceptance)", cmd_robustness)
+    p.add_argument("tracks", nargs="*", default=None, metavar="TRACK",
+                   help="track files or shipped names (default: every shipped track)")
+    _experiment_option(p)
+    p.add_argument("--rules", default="egreedy,ucb,eta-ucb", help="comma-separated selection rules")
+    p.add_argument("--seeds", type=positive_int, default=10,
+                   help="consecutive root seeds from --seed, each as race learn --seed S would use it")
+    p.add_argument("--protocol", choices=("validated", "thesis"), default="validated",
+                   help="learning protocol of every run (as race learn --protocol)")
+    p.add_argument("--budget", type=positive_int, default=None,
+                   help="--protocol validated: most learning episodes per run (default 1000) [episodes]")
+    add_run_options(p, "race-robustness")
+    p.set_defaults(seed=1000)  # the issue's seeds 1000–1009
     add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)
     p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")

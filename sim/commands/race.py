@@ -126,14 +126,17 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     """Rules × seeds on each track: feasible starts finished, min / median, the acceptance per row."""
     from sim.atomic import write_text
     from sim.commands.runs import command_runner
-    from sim.race.robustness import SHIPPED, check_rules, markdown, robustness_task, rows
+    from sim.race.robustness import BUDGET, SHIPPED, check_rules, markdown, robustness_task, rows
 
     rules = check_rules([r for r in args.rules.split(",") if r])
+    if args.protocol == "thesis" and args.budget is not None:
+        raise InputError("--budget: only with --protocol validated (the thesis protocol learns 200 / 300 "
+                         "episodes)")
     names = args.tracks or list(SHIPPED)
     loaded = [load_inputs(name, args.experiment) for name in names]
     seeds = list(range(args.seed, args.seed + args.seeds))
     protocol = "thesis" if args.protocol == "thesis" else "validated"
-    budget = args.budget or 1000
+    budget = args.budget or BUDGET
     grid = [(spec, track, rule, s) for spec, track in loaded for rule in rules for s in seeds]
     keys = [(track.name, rule, s) for _, track, rule, s in grid]
     tasks = [(spec, track, rule, s, protocol, budget) for spec, track, rule, s in grid]

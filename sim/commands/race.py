@@ -122,11 +122,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_robustness(args: argparse.Namespace) -> int:
+def cmd_reliability(args: argparse.Namespace) -> int:
     """Rules × seeds on each track: feasible starts finished, min / median, the acceptance per row."""
     from sim.atomic import write_text
     from sim.commands.runs import command_runner
-    from sim.race.robustness import BUDGET, SHIPPED, check_rules, markdown, robustness_task, rows
+    from sim.race.reliability import BUDGET, SHIPPED, check_rules, markdown, reliability_task, rows
 
     rules = check_rules([r for r in args.rules.split(",") if r])
     if args.protocol == "thesis" and args.budget is not None:
@@ -140,8 +140,8 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     grid = [(spec, track, rule, s) for spec, track in loaded for rule in rules for s in seeds]
     keys = [(track.name, rule, s) for _, track, rule, s in grid]
     tasks = [(spec, track, rule, s, protocol, budget) for spec, track, rule, s in grid]
-    with command_runner(args, "race robustness") as runner:
-        results = runner.map(robustness_task, tasks, seeds=[None] * len(tasks), key="robustness",
+    with command_runner(args, "race reliability") as runner:
+        results = runner.map(reliability_task, tasks, seeds=[None] * len(tasks), key="reliability",
                              desc="track × rule × seed")
     table = rows(results, keys)
     for r in table:
@@ -150,7 +150,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
             f"{r['seeds']} seeds; {'meets' if r['ok'] else 'FAILS'} the acceptance")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    path = write_text(out / "ROBUSTNESS.md", markdown(table, protocol=protocol, seeds=seeds, budget=budget))
+    path = write_text(out / "RELIABILITY.md", markdown(table, protocol=protocol, seeds=seeds, budget=budget))
     wrote([path, out / "run.json"])
     return 0
 
@@ -193,8 +193,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_watch_options(p)
     add_run_options(p, "race-learn")
     add_executor_options(p)
-    p = subcommand(race, "robustness", "rules × seeds on each track: feasible starts the kept policy "
-                   "finishes (min / median per track and rule; issue 16's acceptance)", cmd_robustness)
+    p = subcommand(race, "reliability", "rules × seeds on each track: feasible starts the kept policy "
+                   "finishes (min / median per track and rule; issue 16's acceptance)", cmd_reliability)
     p.add_argument("tracks", nargs="*", default=None, metavar="TRACK",
                    help="track files or shipped names (default: every shipped track)")
     _experiment_option(p)
@@ -205,7 +205,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="learning protocol of every run (as race learn --protocol)")
     p.add_argument("--budget", type=positive_int, default=None,
                    help="--protocol validated: most learning episodes per run (default 1000) [episodes]")
-    add_run_options(p, "race-robustness")
+    add_run_options(p, "race-reliability")
     p.set_defaults(seed=1000)  # the issue's seeds 1000–1009
     add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)

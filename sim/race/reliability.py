@@ -1,6 +1,6 @@
 """Can an author trust learning on a track? Rules × seeds → feasible starts finished (issue 16, item 5).
 
-``steer race robustness [TRACK...]`` learns with each selection rule from each of ``seeds``
+``steer race reliability [TRACK...]`` learns with each selection rule from each of ``seeds``
 consecutive root seeds (as ``steer race learn TRACK --rule R --seed S`` would, with the chosen
 protocol) and validates the kept policy from every (D_i, V_j) start. One row per track and
 rule: the feasible starts finished per seed, min / median, the seeds that finished every
@@ -26,7 +26,7 @@ SHIPPED = ("thesis", "hairpin", "chicane", "circuit", "oval", "s_bend", "mixed",
            "long_circuit")
 
 
-def robustness_task(arg: tuple[RaceExperimentSpec, Track, str, int, str, int], _seed: Any) -> dict[str, Any]:
+def reliability_task(arg: tuple[RaceExperimentSpec, Track, str, int, str, int], _seed: Any) -> dict[str, Any]:
     """Task: learn with ``rule`` from root seed ``seed`` under ``protocol``; the kept policy's validation."""
     spec, track, rule, seed, protocol, budget = arg
     spec = replace(spec, rule=rule)
@@ -77,7 +77,7 @@ def markdown(table: list[dict[str, Any]], *, protocol: str, seeds: list[int], bu
              f"{r['median']:g}", f"{r['full']}/{r['seeds']}", f"{r['episodes']:.0f}", f"{r['p21']:.3f}",
              "yes" if r["ok"] else "**no**"] for r in table]
     passed = sum(r["ok"] for r in table)
-    lines = ["# Race learning robustness: rules × seeds on each track", "",
+    lines = ["# Race learning reliability: rules × seeds on each track", "",
              f"Protocol: {how}; root seeds {seeds[0]}–{seeds[-1]}; each seed is "
              "`steer race learn TRACK --rule R --seed S`. A cell counts the feasible starts "
              "(turning-radius test, 5.7.1–5.7.2) the kept greedy policy finished.", "",
@@ -97,4 +97,4 @@ def check_rules(rules: list[str]) -> list[str]:
     return rules
 
 
-__all__ = ["BUDGET", "SHIPPED", "check_rules", "markdown", "passes", "robustness_task", "rows"]
+__all__ = ["BUDGET", "SHIPPED", "check_rules", "markdown", "passes", "reliability_task", "rows"]

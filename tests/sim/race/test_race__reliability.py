@@ -1,8 +1,8 @@
-"""`steer race robustness`: rules × seeds per track, the acceptance per row (issue 16, item 5)."""
+"""`steer race reliability`: rules × seeds per track, the acceptance per row (issue 16, item 5)."""
 
 from command_helpers import one_line_error_with, run
 
-from sim.race.robustness import passes
+from sim.race.reliability import passes
 
 
 def test_acceptance_needs_nine_of_ten_full_seeds_and_no_seed_under_80_percent():
@@ -11,17 +11,17 @@ def test_acceptance_needs_nine_of_ten_full_seeds_and_no_seed_under_80_percent():
     assert not passes([21] * 8 + [20, 20], 21)
 
 
-def test_robustness_rows_and_table(capsys, tmp_path):
+def test_reliability_rows_and_table(capsys, tmp_path):
     out = tmp_path / "rob"
-    assert run(["race", "robustness", "thesis", "--rules", "egreedy", "--seeds", "2", "--budget", "10",
+    assert run(["race", "reliability", "thesis", "--rules", "egreedy", "--seeds", "2", "--budget", "10",
                 "--out", str(out)]) == 0
     lines = [x for x in capsys.readouterr().out.splitlines() if not x.startswith("wrote")]
     assert len(lines) == 1 and lines[0].split(":")[0].split() == ["thesis", "egreedy"]
     assert "of 21 feasible starts" in lines[0]
-    text = (out / "ROBUSTNESS.md").read_text()
+    text = (out / "RELIABILITY.md").read_text()
     assert "root seeds 1000–1001" in text and "| thesis | egreedy | 21 |" in text
 
 
-def test_robustness_bad_rule_is_a_one_line_error(capsys, tmp_path):
-    assert run(["race", "robustness", "thesis", "--rules", "egreedy,greedy", "--out", str(tmp_path)]) == 2
+def test_reliability_bad_rule_is_a_one_line_error(capsys, tmp_path):
+    assert run(["race", "reliability", "thesis", "--rules", "egreedy,greedy", "--out", str(tmp_path)]) == 2
     one_line_error_with(capsys, "--rules", "greedy")

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from learners.episodes import FIRST_ACTIONS
+from learners.errors import InputError
 from learners.selection import RULE_NAMES
 from sim.commands.common import (
     add_run_options,
@@ -62,10 +63,18 @@ def cmd_learn(args: argparse.Namespace) -> int:
     if args.watch:
         from sim.render.live import check_watch
         check_watch(args.executor)
+    from sim.race.rounds import BUDGET, resolve_protocol
+
     spec, track = load_inputs(args.track, args.experiment, args, rule=args.rule, episodes=args.episodes,
                               stop_p21=args.stop_p21, first_action=args.first_action)
+    protocol = resolve_protocol(args.protocol, spec, args.budget)
+    if protocol == "thesis" and args.seeds != 1:
+        raise InputError("--seeds: only with --protocol validated (the thesis protocol learns one policy)")
+    budget = args.budget or BUDGET
+    warn_tight(spec, track)
     with command_runner(args, "race learn") as runner:
-        progress, tick = _progress(spec.episode_count, f"learning ({spec.rule})")
+        total = spec.episode_count if protocol == "thesis" else budget
+        progress, tick = _progress(total, f"learning ({spec.rule})")
         env, live = watched_env(spec, track, args.watch_fps) if args.watch else (None, None)
         on_episode = tick if live is None else (lambda ep, result: (tick(ep, result), live.finished(ep)))
         def learning_done() -> None:
@@ -74,15 +83,37 @@ def cmd_learn(args: argparse.Namespace) -> int:
                 env.watch = None
                 live.close()
         try:
-            lines, paths = learn_and_validate(spec, track, args.seed, runner, Path(args.out),
-                                              video=args.video, on_episode=on_episode, env=env,
-                                              after_learning=learning_done)
+            if protocol == "validated":
+                from sim.race.pipeline import learn_rounds_and_validate
+
+                lines, paths = learn_rounds_and_validate(spec, track, args.seed, runner, Path(args.out),
+                                                         video=args.video, budget=budget, seeds=args.seeds,
+                                                         on_episode=on_episode, env=env,
+                                                         after_learning=learning_done)
+            else:
+                lines, paths = learn_and_validate(spec, track, args.seed, runner, Path(args.out),
+                                                  video=args.video, on_episode=on_episode, env=env,
+                                                  after_learning=learning_done)
         finally:
             learning_done()
         for line in lines:
             say(line)
     wrote([*paths, Path(args.out) / "run.json"])
     return 0
+
+
+def warn_tight(spec, track) -> None:  # noqa: ANN001 - a RaceExperimentSpec and its Track
+    """Before learning: a warning line for every piece tighter than the car's turning radius (5.7.1)."""
+    from sim.commands.common import warn
+    from sim.race.feasibility import tight_pieces
+
+    tight = tight_pieces(track, speed=spec.speed, dt=spec.dt, turn_deg=spec.max_nudge,
+                         car_radius=spec.car_radius)
+    for piece in tight:
+        warn(f"warning: track {track.name}: {piece.key}: {piece.message}")
+    if any(piece.impossible for piece in tight):
+        warn(f"warning: no policy can finish on {track.name} with this car (learning goes ahead; "
+             "steer scenario check TRACK --experiment FILE lists the same)")
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -132,6 +163,39 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reliability(args: argparse.Namespace) -> int:
+    """Rules × seeds on each track: feasible starts finished, min / median, the acceptance per row."""
+    from sim.atomic import write_text
+    from sim.commands.runs import command_runner
+    from sim.race.reliability import BUDGET, SHIPPED, check_rules, markdown, reliability_task, rows
+
+    rules = check_rules([r for r in args.rules.split(",") if r])
+    if args.protocol == "thesis" and args.budget is not None:
+        raise InputError("--budget: only with --protocol validated (the thesis protocol learns 200 / 300 "
+                         "episodes)")
+    names = args.tracks or list(SHIPPED)
+    loaded = [load_inputs(name, args.experiment) for name in names]
+    seeds = list(range(args.seed, args.seed + args.seeds))
+    protocol = "thesis" if args.protocol == "thesis" else "validated"
+    budget = args.budget or BUDGET
+    grid = [(spec, track, rule, s) for spec, track in loaded for rule in rules for s in seeds]
+    keys = [(track.name, rule, s) for _, track, rule, s in grid]
+    tasks = [(spec, track, rule, s, protocol, budget) for spec, track, rule, s in grid]
+    with command_runner(args, "race reliability") as runner:
+        results = runner.map(reliability_task, tasks, seeds=[None] * len(tasks), key="reliability",
+                             desc="track × rule × seed")
+    table = rows(results, keys)
+    for r in table:
+        say(f"{r['track']:>16} {r['rule']:>8}: finished {r['min']}–{max(r['finished'])} (median "
+            f"{r['median']:g}) of {r['feasible']} feasible starts; every feasible start on {r['full']}/"
+            f"{r['seeds']} seeds; {'meets' if r['ok'] else 'FAILS'} the acceptance")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = write_text(out / "RELIABILITY.md", markdown(table, protocol=protocol, seeds=seeds, budget=budget))
+    wrote([path, out / "run.json"])
+    return 0
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """``steer race handcrafted | learn | validate | transfer | robustness``."""
     race = group(sub, "race", "the kerb-avoiding racing car (thesis chapter 5)")
@@ -151,7 +215,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
     p.add_argument("--episodes", type=positive_int, default=None,
-                   help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
+                   help="a fixed number of learning episodes: the thesis protocol (with --protocol thesis "
+                        "and no --episodes: the file's, else 200 ε-greedy / 300 UCB)")
+    p.add_argument("--protocol", choices=("validated", "thesis"), default=None,
+                   help="validated: learn in rounds of 50 episodes, validate the greedy policy from every "
+                        "start after each, keep the best, stop when every feasible start finishes or "
+                        "--budget runs out; thesis: the thesis's fixed episode count (default: validated, "
+                        "thesis when --episodes, --stop-p21 or the file's episodes fix the count)")
+    p.add_argument("--budget", type=positive_int, default=None,
+                   help="--protocol validated: most learning episodes (default 1000) [episodes]")
+    p.add_argument("--seeds", type=positive_int, default=1,
+                   help="--protocol validated: independent policies from child seeds of --seed, run as "
+                        "executor tasks; the best by validation is kept and the spread printed")
     p.add_argument("--stop-p21", type=half_open_unit, default=None,
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
     p.add_argument("--first-action", choices=FIRST_ACTIONS, default=None,
@@ -160,6 +235,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     _video_option(p)
     add_watch_options(p)
     add_run_options(p, "race-learn")
+    add_executor_options(p)
+    p = subcommand(race, "reliability", "rules × seeds on each track: feasible starts the kept policy "
+                   "finishes (min / median per track and rule; issue 16's acceptance)", cmd_reliability)
+    p.add_argument("tracks", nargs="*", default=None, metavar="TRACK",
+                   help="track files or shipped names (default: every shipped track)")
+    _experiment_option(p)
+    p.add_argument("--rules", default="egreedy,ucb,eta-ucb", help="comma-separated selection rules")
+    p.add_argument("--seeds", type=positive_int, default=10,
+                   help="consecutive root seeds from --seed, each as race learn --seed S would use it")
+    p.add_argument("--protocol", choices=("validated", "thesis"), default="validated",
+                   help="learning protocol of every run (as race learn --protocol)")
+    p.add_argument("--budget", type=positive_int, default=None,
+                   help="--protocol validated: most learning episodes per run (default 1000) [episodes]")
+    add_run_options(p, "race-reliability")
+    p.set_defaults(seed=1000)  # the issue's seeds 1000–1009
     add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)
     p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")

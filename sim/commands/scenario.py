@@ -44,8 +44,13 @@ is out of date), so every key, unit, default and range below is what the loader 
   Numbers must be finite (no `nan`, `inf`); integers are accepted where a number is expected.
 - **Check.** `steer scenario check FILE...` loads and validates files and prints a summary, or
   every problem, one per line as `FILE:LINE: key: what is wrong`, and exits with status 2.
+  Misspelt keys and geometry problems are reported together. `--experiment FILE` checks a
+  track for that experiment's car: every piece tighter than its turning radius (5.7.1) is a
+  problem when even the widest line through it is too tight, else a warning (a race experiment
+  file is always checked for its own car).
 - **Preview.** `steer scenario preview FILE -o preview.png` draws a track (kerbs, start and
-  finish, piece numbers, start heading) or a rig at rest with its dimensions.
+  finish, piece numbers, start heading) or a rig at rest with its dimensions. A track that
+  fails its checks is drawn too, each problem marked on its piece and listed below (status 2).
 - **Names.** A command taking a scenario accepts a path or the stem of a shipped file
   (`thesis` means `tracks/thesis.toml` for `steer race learn`).
 
@@ -64,6 +69,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("files", nargs="+", metavar="FILE",
                    help="TOML file, folder of them, or the stem of a shipped scenario")
     _kind_option(p)
+    p.add_argument("--experiment", default=None, metavar="FILE",
+                   help="race experiment (file or shipped name) whose car the tracks are checked for: "
+                        "start feasibility and every piece tighter than its turning radius (5.7.1); "
+                        "an experiment file is always checked with its own car")
     p = subcommand(scen, "preview", "draw a track or rig as a PNG", run_preview)
     p.add_argument("file", metavar="FILE", help="TOML file, or the stem of a shipped scenario")
     p.add_argument("-o", "--output", type=Path, default=None,
@@ -104,13 +113,18 @@ def run_check(args: argparse.Namespace) -> int:
 
     kinds = spec_kinds()
     failed = 0
+    car = race_experiment(args.experiment) if getattr(args, "experiment", None) else None
     paths = [p for name in args.files for p in expand(locate(name))]
     for path in paths:
         checked = check_file(path, kinds, args.kind)
         lines: list[str] = []
+        notes: list = []
         if not checked.problems:
             try:
-                lines = summary(checked.kind, checked.spec, dict(referenced_files(checked)))
+                refs = dict(referenced_files(checked))
+                lines = summary(checked.kind, checked.spec, refs, experiment=car)
+                errors, notes = car_problems(checked, refs, car)
+                checked.problems = errors
             except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback
                 from sim.scenario.schema import Problem
 
@@ -118,15 +132,44 @@ def run_check(args: argparse.Namespace) -> int:
                                             f"cannot summarise: {type(error).__name__}: {error}")]
         if checked.problems:
             failed += 1
-            for problem in checked.problems:
+            for problem in [*checked.problems, *notes]:
                 warn(str(problem))
             continue
-        say(f"{checked.path}: ok ({checked.kind})")
+        say(f"{checked.path}: ok ({checked.kind})" + (f", {len(notes)} warning{'s' * (len(notes) != 1)}"
+                                                       if notes else ""))
+        for note in notes:
+            warn(f"warning: {note}")
         for line in lines:
             say(f"  {line}")
     if len(paths) > 1:
         say(f"{len(paths) - failed} of {len(paths)} files ok")
     return 2 if failed else 0
+
+
+def race_experiment(name: str):  # noqa: ANN201 - a RaceExperimentSpec
+    """``--experiment``: a checked race experiment file (InputError listing its problems, or another kind)."""
+    checked = load_checked(name)
+    if not hasattr(checked.spec, "car_settings") or not hasattr(checked.spec, "track"):
+        raise InputError(f"--experiment: {checked.path} is a {checked.kind} file, not a race experiment "
+                         '(kind = "experiment")')
+    return checked.spec
+
+
+def car_problems(checked, refs: dict, car) -> tuple[list, list]:  # noqa: ANN001
+    """Pieces tighter than the car can turn (5.7.1): (errors, warnings) of a track or race experiment.
+
+    A track is checked for ``car`` (``--experiment``) when given; a race experiment for its own car,
+    on the track it names. Other kinds (and a track without ``--experiment``) have none.
+    """
+    from sim.scenario.schema import load
+    from sim.scenario.summary import tight_problems
+    from sim.track.spec import TrackSpec
+
+    if checked.kind == "track" and car is not None:
+        return tight_problems(checked.path, checked.spec, car)
+    if hasattr(checked.spec, "car_settings") and "track" in refs:
+        return tight_problems(refs["track"], load(TrackSpec, refs["track"]), checked.spec)
+    return [], []
 
 
 def expand(path: Path) -> list[Path]:
@@ -151,10 +194,19 @@ def load_checked(name: str, kind: str | None = None):  # noqa: ANN201 - (Checked
 
 
 def run_preview(args: argparse.Namespace) -> int:
-    """Draw the file's track or rig (an experiment: the track or rig it names)."""
-    from sim.scenario.kinds import referenced_files
+    """Draw the file's track or rig (an experiment: the track or rig it names).
 
-    checked = load_checked(args.file, args.kind)
+    A track whose geometry is wrong (closure, crossing, a bend under W/2, typos) is drawn anyway,
+    with each problem marked on the piece it names and listed under the picture; the problems
+    are printed as ``scenario check`` prints them and the status is 2.
+    """
+    from sim.scenario.kinds import referenced_files
+    from sim.scenario.schema import ScenarioError
+
+    try:
+        checked = load_checked(args.file, args.kind)
+    except ScenarioError as error:
+        return preview_invalid(args, error)
     if checked.kind not in ("track", "rig"):  # an experiment (race or caravan): the track or rig it names
         refs = referenced_files(checked)
         if not refs:
@@ -174,6 +226,36 @@ def run_preview(args: argparse.Namespace) -> int:
             path = rig_preview(checked.spec, out)
     wrote([path])
     return 0
+
+
+def preview_invalid(args: argparse.Namespace, error: Exception) -> int:
+    """Draw a track file that fails its checks, problems marked; re-raise when it cannot be built."""
+    from sim.figures.preview import track_preview
+    from sim.scenario.kinds import check_file, spec_kinds
+    from sim.scenario.schema import ScenarioError, from_mapping, read_toml
+
+    path = locate(args.file)
+    checked = check_file(path, spec_kinds(), args.kind)
+    if checked.kind != "track":
+        raise error
+    text, data = read_toml(path)
+    try:
+        spec = from_mapping(spec_kinds()["track"], data, source=str(path), text=text, base=path.parent,
+                            cross_check=False, strict=False)
+        track = spec.build()
+    except (ScenarioError, ValueError, ArithmeticError):  # a field itself is wrong: nothing to draw
+        raise error from None
+    out = output_file(args.output or MEDIA / "scenario" / f"{Path(args.file).stem}.png")
+    if out.suffix.lower() != ".png":
+        raise InputError(f"--output: must end in .png, got {out}")
+    problems = list(checked.problems)
+    with writing(out):
+        drawn = track_preview(track, out, problems=[(p.key, p.message) for p in problems])
+    for problem in problems:
+        warn(str(problem))
+    wrote([drawn])
+    say(f"{path}: {len(problems)} problem{'s' * (len(problems) != 1)}, marked in the picture")
+    return 2
 
 
 def output_file(path: Path) -> Path:

@@ -93,8 +93,3 @@ def vehicle_choice(args: argparse.Namespace) -> VehicleChoice:
         model = "tyre"
     return VehicleChoice(model=model, mu=mu, speed=args.speed)
 
-
-def first_problem(spec: object, options: str) -> None:
-    """InputError naming the options when a spec they changed fails its cross-field checks."""
-    for key, message in spec.problems():  # type: ignore[attr-defined]
-        raise InputError(f"{options}: {key}: {message}")

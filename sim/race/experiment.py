@@ -53,7 +53,8 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     if mu is not None:
         spec = replace(spec, tyre=replace(spec.tyre, mu=mu))
     for key, problem in spec.problems():
-        raise InputError(f"{path}: {key}: {problem} (with the options given)")
+        name = key[0] if isinstance(key, tuple) else key  # a tuple: the keys that may set it
+        raise InputError(f"{path}: {name}: {problem} (with the options given)")
     built = track_spec.build()
     r = spec.car_radius
     if 2 * r >= built.width:

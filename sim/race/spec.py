@@ -104,10 +104,20 @@ class RaceExperimentSpec:
         if len(set(self.actions)) != len(self.actions):
             found.append(("actions", "must be distinct"))
         if self.car_settings().tunnelling_margin() >= 0:
-            found.append(("substeps", f"the car travels {self.speed * self.dt / self.substeps:.3g} m per "
-                          "substep, not under its diameter plus the kerb thickness: raise substeps"))
-        if self.substeps % self.tyre.substeps:
-            found.append(("tyre.substeps", f"{self.tyre.substeps} must divide substeps = {self.substeps}"))
+            gap = 2 * self.car_radius + self.kerb_thickness
+            need = math.floor(self.speed * self.dt / gap) + 1
+            if self.model == "tyre":  # the tyre updates must divide the substeps
+                need = -(-need // self.tyre.substeps) * self.tyre.substeps
+            fix = f"substeps = {need} would pass" if need <= 1000 else "lower speed or dt"
+            # the key the file sets: substeps itself, else the setting that made the default too few
+            found.append((("substeps", "speed", "dt", "car_radius", "kerb_thickness"),
+                          f"the car travels {self.speed * self.dt / self.substeps:.3g} m per substep "
+                          f"(V·Δt/substeps = {self.speed:g} m/s × {self.dt:g} s / {self.substeps}), not "
+                          f"under its diameter plus the kerb thickness ({gap:.3g} m), so it could pass "
+                          f"through a kerb unseen: {fix}"))
+        if self.model == "tyre" and self.substeps % self.tyre.substeps:
+            found.append(("tyre.substeps", f"{self.tyre.substeps} must divide substeps = {self.substeps} "
+                          "(the tyre model's updates fall on collision substeps)"))
         return found
 
     def car_settings(self) -> CarSettings:

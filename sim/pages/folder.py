@@ -1,0 +1,230 @@
+"""What a run folder holds, sorted for a page: films, figures, tables, the policy, an envelope.
+
+Generic over the commands: nothing here knows which command wrote the folder; each part is
+found by its file name (``*.mp4`` with a same-name ``*.gif``, ``*.png``, ``*.md``, ``policy.json``,
+``envelope.md`` with ``cells/<speed>_<grip>.mp4``). Paths are relative to the folder, with
+forward slashes, so the page's links work from disk.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from learners.errors import InputError
+from learners.policy import Policy
+from sim.pages import markdown
+
+FILM_ORDER = ("learning", "validation")  # these first, then the rest by name
+SUMMARY = "summary.md"
+ENVELOPE = "envelope.md"
+_NUMBER = re.compile(r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?")
+_SHARE = re.compile(r"(\d+)\s*/\s*(\d+)")
+
+
+@dataclass
+class Film:
+    """An MP4 (``src``) with its same-name GIF (``gif``, "" if none); ``caption`` its file stem."""
+
+    src: str
+    gif: str
+    caption: str
+
+
+@dataclass
+class Section:
+    """A Markdown file as blocks, titled by its file name."""
+
+    name: str
+    blocks: list[markdown.Block]
+
+
+@dataclass
+class PolicyCell:
+    """One state of the policy table: the greedy action's label, a colour and whether it was learnt."""
+
+    text: str
+    colour: str
+    visited: bool
+
+
+@dataclass
+class PolicyTable:
+    """The greedy policy over a 2-D grid: rows by the first axis shown, columns by the other."""
+
+    title: str
+    corner: str
+    columns: list[str]
+    rows: list[tuple[str, list[PolicyCell]]]
+    legend: list[tuple[str, str]]
+
+
+@dataclass
+class EnvelopeCell:
+    """One setting of a robustness grid: the share text, its colour, and a film of the cell if written."""
+
+    text: str
+    colour: str
+    film: str
+    passes: bool
+
+
+@dataclass
+class Envelope:
+    """The robustness grid of ``envelope.md`` (rows speed, columns grip) with links to cell films."""
+
+    corner: str
+    columns: list[str]
+    rows: list[tuple[str, list[EnvelopeCell]]]
+    missing_films: int
+
+
+@dataclass
+class RunFolder:
+    """Everything a run page shows."""
+
+    films: list[Film] = field(default_factory=list)
+    gifs: list[str] = field(default_factory=list)
+    figures: list[str] = field(default_factory=list)
+    summary: list[markdown.Block] = field(default_factory=list)
+    sections: list[Section] = field(default_factory=list)
+    policy: PolicyTable | None = None
+    envelope: Envelope | None = None
+    files: list[str] = field(default_factory=list)
+
+
+def _rel(path: Path, root: Path) -> str:
+    return path.relative_to(root).as_posix()
+
+
+def _film_key(path: Path) -> tuple[int, str]:
+    stem = path.name.split(".")[0]
+    return (FILM_ORDER.index(stem) if stem in FILM_ORDER else len(FILM_ORDER), path.name)
+
+
+def scan(root: Path) -> RunFolder:
+    """Read ``root`` (not its subfolders, except ``cells/`` of an envelope)."""
+    files = sorted(p for p in root.iterdir() if p.is_file() and not p.name.startswith("."))
+    run = RunFolder()
+    mp4s = sorted((p for p in files if p.suffix == ".mp4"), key=_film_key)
+    for p in mp4s:
+        gif = p.with_suffix(".gif")
+        run.films.append(Film(p.name, gif.name if gif.is_file() else "", p.stem))
+    run.gifs = [p.name for p in sorted(files, key=_film_key)
+                if p.suffix == ".gif" and not p.with_suffix(".mp4").is_file()]
+    run.figures = [p.name for p in files if p.suffix == ".png"]
+    for p in files:
+        if p.suffix != ".md":
+            continue
+        text = p.read_text(encoding="utf-8")
+        if p.name == SUMMARY:
+            run.summary = markdown.parse(text)
+        elif p.name == ENVELOPE:
+            run.envelope = envelope(text, root)
+        else:
+            run.sections.append(Section(p.name, markdown.parse(text)))
+    if (root / "policy.json").is_file():
+        run.policy = policy_table(root / "policy.json")
+    shown = {"index.html", "glossary.html"}
+    run.files = [p.name for p in files if p.suffix not in (".mp4", ".gif", ".png") and p.name not in shown]
+    return run
+
+
+def diverging(value: float, span: float) -> str:
+    """A light CSS colour for ``value`` in [−span, span]: blue below 0, white at 0, red above."""
+    t = 0.0 if span <= 0 else max(-1.0, min(1.0, value / span))
+    fade = round(255 - 135 * abs(t))
+    return f"rgb(255,{fade},{fade})" if t > 0 else f"rgb({fade},{fade},255)"
+
+
+def share_colour(ok: int, n: int) -> str:
+    """A CSS colour for a share: red at 0, yellow at half, green at all."""
+    t = ok / n if n else 0.0
+    red, green = (255, round(510 * t)) if t < 0.5 else (round(510 * (1 - t)), 200)
+    return f"rgb({red},{green},90)"
+
+
+def policy_table(path: Path) -> PolicyTable | None:
+    """The greedy action of every state, coloured by its value (None for a grid that is not 2-D).
+
+    The racing car's ties go to the smallest nudge (an unlearnt state keeps its heading), the
+    caravan's to the lowest index, as their validations do. Rows are shown with the larger
+    value on top (v = +0.8 m/s above −0.8 m/s), as the figures show them.
+    """
+    try:
+        policy = Policy.load(path)
+    except InputError:
+        return None
+    grid = policy.grid
+    if len(grid.axes) != 2:
+        return None
+    ties = "smallest-nudge" if policy.meta.get("task") == "race" else "lowest-index"
+    values = policy.actions.values
+    span = max(abs(v) for v in values) or 1.0
+    first, second = grid.axes
+    on_rows, on_cols = (second, first) if policy.meta.get("task") == "race" else (first, second)
+    row_axis = grid.axes.index(on_rows)
+    rows = []
+    for r in reversed(range(on_rows.cells)):
+        cells = []
+        for c in range(on_cols.cells):
+            cell = (r, c) if row_axis == 0 else (c, r)
+            state = cell[0] * grid.shape[1] + cell[1]
+            a = policy.greedy(state, ties)
+            visited = bool(policy.counts[state].sum() > 0)
+            cells.append(PolicyCell(f"{values[a]:+g}", diverging(values[a], span), visited))
+        rows.append((on_rows.describe(r), cells))
+    unit = policy.actions.unit
+    name = policy.actions.name
+    legend = [(f"{v:+g} {unit}".strip(), diverging(v, span)) for v in sorted(values)]
+    return PolicyTable(f"learnt steering: the nudge {name} [{unit}] chosen in each state (greedy, 3.7.2)",
+                       f"{on_rows.name} \\ {on_cols.name}",
+                       [on_cols.describe(c) for c in range(on_cols.cells)], rows, legend)
+
+
+def _number(text: str) -> float | None:
+    m = _NUMBER.search(text)
+    return float(m.group(0)) if m else None
+
+
+def cell_films(root: Path) -> dict[tuple[float, float], str]:
+    """``cells/<speed>_<grip>.mp4`` by (speed, grip)."""
+    found = {}
+    folder = root / "cells"
+    if folder.is_dir():
+        for p in sorted(folder.glob("*.mp4")):
+            parts = p.stem.rsplit("_", 1)
+            if len(parts) != 2:
+                continue
+            speed, grip = _number(parts[0]), _number(parts[1])
+            if speed is not None and grip is not None:
+                found[(speed, grip)] = _rel(p, root)
+    return found
+
+
+def envelope(text: str, root: Path, passing: float = 0.8) -> Envelope | None:
+    """The first table of ``envelope.md`` as a heatmap; ``passing`` the share drawn as the boundary."""
+    found = markdown.tables(text)
+    if not found:
+        return None
+    table = found[0]
+    films = cell_films(root)
+    grips = [_number(h) for h in table.head[1:]]
+    rows, missing = [], 0
+    for row in table.rows:
+        speed = _number(row[0])
+        cells = []
+        for grip, cell in zip(grips, row[1:], strict=False):
+            m = _SHARE.search(cell)
+            ok, n = (int(m.group(1)), int(m.group(2))) if m else (0, 0)
+            film = ""
+            if speed is not None and grip is not None:
+                film = next((f for (s, g), f in films.items() if math.isclose(s, speed, abs_tol=1e-9)
+                             and math.isclose(g, grip, abs_tol=1e-9)), "")
+            cells.append(EnvelopeCell(cell, share_colour(ok, n) if m else "", film,
+                                      bool(m) and n > 0 and ok / n >= passing))
+            missing += not film and bool(m)
+        rows.append((row[0], cells))
+    return Envelope(table.head[0], table.head[1:], rows, missing)

@@ -1,0 +1,85 @@
+"""The headline figures of a run, read from what it wrote (its report lines, ``policy.json``, ``run.json``).
+
+Nothing is computed here: each figure is a phrase the run itself printed, found by its wording
+(``validation of the policy on physics: 29/36 (81 %)``, ``finished 21/25 (84 %)``, ``P̄21 0.912``,
+``9035 learning steps``), or a value the run recorded.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Iterable, Mapping
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+_SHARE = r"(\d+/\d+ \(\d+ %\))"
+_STARTS = (re.compile(r"validation of the policy on (\w+): " + _SHARE),
+           re.compile(r"(?:validation|on [\w-]+)[^:]*: finished " + _SHARE),
+           re.compile(r"finished " + _SHARE))
+_P21_BAR = re.compile(r"P̄21(?: =|:)? ?([01](?:\.\d+)?)")
+_STEPS = re.compile(r"(\d+) episodes\b.*?(\d+) learning steps")
+
+
+def starts_finished(lines: Iterable[str]) -> str | None:
+    """``29/36 (81 %) on physics`` from the first validation line, or None."""
+    for line in lines:
+        for pattern in _STARTS:
+            m = pattern.search(line)
+            if m:
+                return f"{m.group(2)} on {m.group(1)}" if m.lastindex == 2 else m.group(1)
+    return None
+
+
+def p21_bar(lines: Iterable[str]) -> str | None:
+    """The first P̄21 (5.8.3) a line prints, or None."""
+    for line in lines:
+        m = _P21_BAR.search(line)
+        if m:
+            return m.group(1)
+    return None
+
+
+def learning(lines: Iterable[str], meta: Mapping[str, Any]) -> str | None:
+    """``20 episodes, 512 steps (51.2 s of driving at Δt 0.1 s)``, or the policy's episode count."""
+    dt = meta.get("dt")
+    for line in lines:
+        m = _STEPS.search(line)
+        if m:
+            episodes, steps = int(m.group(1)), int(m.group(2))
+            seconds = f" ({steps * float(dt):.1f} s of driving at Δt {float(dt):g} s)" if dt else ""
+            return f"{episodes} episodes, {steps} steps{seconds}"
+    if isinstance(meta.get("episodes"), int):
+        epoch = f" per epoch (epoch {meta['epoch']} kept)" if "epoch" in meta else ""
+        return f"{meta['episodes']} episodes{epoch}"
+    return None
+
+
+def run_time(run: Mapping[str, Any]) -> str | None:
+    """Wall-clock time of the run from ``run.json``'s started/finished, or None."""
+    try:
+        started = datetime.fromisoformat(str(run["started"]))
+        finished = datetime.fromisoformat(str(run["finished"]))
+    except (KeyError, ValueError):
+        return None
+    seconds = (finished - started).total_seconds()
+    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
+
+
+def read_json(path: Path) -> dict[str, Any]:
+    """A JSON object file, or {} if absent or not an object (a page shows what it can)."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def figures(lines: list[str], policy_meta: Mapping[str, Any], run: Mapping[str, Any]) -> dict[str, str]:
+    """Label → value of every headline figure found (labels in plain words, thesis names after)."""
+    found = {"starts finished (validation)": starts_finished(lines),
+             "confidence in the learnt actions, P̄21 (5.8.3)": p21_bar(lines),
+             "learning time": learning(lines, policy_meta),
+             "wall-clock time of the run": run_time(run)}
+    return {k: v for k, v in found.items() if v}

@@ -258,10 +258,8 @@ def _demo(ctx: RunContext) -> list[Path]:
     from learners.convergence.lockstep import BanditSetting
 
     out = ctx.out / "bandit"
-    table = table_2_11_1()
-    common.say(table.markdown())
+    table = table_2_11_1()  # the tables go to files and the demo's page, not the console
     trace, paths = trace_report(BanditSetting.of((4, 3.5, 2), (1, 1, 1)), ctx.seed, out, 5, 0.05, 200)
-    common.say(trace.markdown())
     return [table.write(out / "table_2_11_1.md"), *paths]
 
 

@@ -64,6 +64,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
     for line in out.lines:
         common.say(line)
     common.wrote([*out.paths, args.out / "run.json"])
+    common.page(args.out, f"steer caravan learn (seed {args.seed})")
     return 0
 
 
@@ -101,6 +102,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     for line in out.lines:
         common.say(line)
     common.wrote(out.paths)
+    common.page(args.out, f"steer caravan validate {args.policy}")
     return 0
 
 
@@ -138,6 +140,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
                             out_dir=args.out, runner=runner, mu=choice.mu, speed=choice.speed)
     common.say(text)
     common.wrote([args.out / "transfer.md", args.out / "run.json"])
+    common.page(args.out, f"steer caravan transfer (seed {args.seed})")
     return 0
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -116,3 +116,12 @@ def wrote(paths: list[Path]) -> None:
     """Print the files a command wrote."""
     for path in paths:
         say(f"wrote {path}")
+
+
+def page(out: Path, title: str, report: Sequence[str] = ()) -> Path:
+    """Write the run's ``index.html`` (:func:`sim.pages.write_index`) and print where it is."""
+    from sim.pages import write_index
+
+    path = write_index(Path(out), title, report=report)
+    say(f"page: {path} (open it in a browser)")
+    return path

@@ -32,12 +32,44 @@ def run(args: argparse.Namespace) -> int:
         written.append((step.title, files, time.perf_counter() - start))
         progress.update(1)
     progress.close()
-    say("\nsteer demo wrote:")
+    runs = run_folders(ctx.out, [(title, files) for title, files, _ in written])
+    from sim.pages import headline_of, write_demo_index
+
+    index = write_demo_index(ctx.out, runs)
+    say("\nsteer demo: what was learnt")
+    for title, folder in runs:
+        figures = headline_of(folder)
+        say(f"\n{title}")
+        for label, value in figures.items():
+            say(f"  {label}: {value}")
+        if not figures:
+            say("  (tables and figures: see its page)")
+    say(f"\npage: {index} (open it in a browser: every run with its films, tables and figures, and a "
+        f"glossary)")
+    say("\nfiles written:")
     for title, files, seconds in written:
         say(f"\n{title} ({seconds:.1f} s)")
         for f in files:
             say(f"  {f}")
     return 0
+
+
+def run_folders(out: Path, steps: list[tuple[str, list[Path]]]) -> list[tuple[str, Path]]:
+    """(title, folder) per run folder the steps wrote into (the first folder under ``out``), in order.
+
+    A folder two steps wrote into gets both titles.
+    """
+    titles: dict[Path, list[str]] = {}
+    for title, files in steps:
+        for f in files:
+            try:
+                parts = Path(f).resolve().relative_to(out.resolve()).parts
+            except ValueError:
+                continue
+            folder = out / parts[0] if len(parts) > 1 else out
+            if folder != out and title not in titles.setdefault(folder, []):
+                titles[folder].append(title)
+    return [(" + ".join(t), folder) for folder, t in titles.items()]
 
 
 def register(sub: argparse._SubParsersAction) -> None:

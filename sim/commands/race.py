@@ -11,6 +11,7 @@ from sim.commands.common import (
     add_run_options,
     group,
     half_open_unit,
+    page,
     positive_int,
     say,
     subcommand,
@@ -51,6 +52,7 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
     for line in lines:
         say(line)
     wrote(write_handcrafted(Path(args.out), result))
+    page(args.out, f"steer race handcrafted {args.track or ''}".strip(), lines)
     return 0
 
 
@@ -82,6 +84,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
         for line in lines:
             say(line)
     wrote([*paths, Path(args.out) / "run.json"])
+    page(args.out, f"steer race learn {args.track or ''} (seed {args.seed})".replace("  ", " "), lines)
     return 0
 
 
@@ -95,6 +98,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     for line in lines:
         say(line)
     wrote(paths)
+    page(args.out, f"steer race validate {args.policy} {args.track or ''}".strip(), lines)
     return 0
 
 
@@ -109,6 +113,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
                             runner=runner)
     say(text)
     wrote([Path(args.out) / "transfer.md", Path(args.out) / "run.json"])
+    page(args.out, f"steer race transfer (seed {args.seed})")
     return 0
 
 

@@ -111,6 +111,12 @@ def _figures(out_dir: Path, run: folder.RunFolder, report: Sequence[str]) -> dic
                          found.read_json(out_dir / "run.json"))
 
 
+def headline_of(out_dir: Path) -> dict[str, str]:
+    """The headline figures a page of ``out_dir`` shows (label → value)."""
+    out_dir = Path(out_dir)
+    return _figures(out_dir, folder.scan(out_dir), ())
+
+
 def write_index(out_dir: Path, title: str, *, headline: Mapping[str, str] | None = None,
                 report: Sequence[str] = ()) -> Path:
     """Write ``out_dir/index.html`` (and ``glossary.html`` beside it) for what ``out_dir`` holds.

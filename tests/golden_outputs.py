@@ -112,7 +112,7 @@ def run_cases(root: Path, only: set[str] | None = None) -> dict[str, dict[str, s
     tiny.write_text(TINY_CARAVAN, encoding="utf-8")
     policies = {"POLICY_CARAVAN": root / "caravan-learn" / "policy.json",
                 "POLICY_RACE": root / "race-learn" / "policy.json",
-                "RECORD_RACE": root / "race-learn" / "learning_record.json.gz"}
+                "RECORD_RACE": root / "race-learn" / "learning.record.json.gz"}
     digests: dict[str, dict[str, str]] = {}
     for name, argv in CASES:
         if only and name not in only:

@@ -45,8 +45,9 @@ def frame_size(text: str) -> tuple[int, int]:
 
 
 def _stem(path: Path) -> str:
+    """``learning`` for ``learning.record.json.gz`` (the run folders' record names), else the name's stem."""
     name = path.name
-    for suffix in (".json.gz", ".json", ".gz"):
+    for suffix in (".record.json.gz", ".record.json", ".json.gz", ".json", ".gz"):
         if name.endswith(suffix):
             return name[: -len(suffix)]
     return path.stem

@@ -97,9 +97,9 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     meta = {"rule": learnt.spec.rule, "track": learnt.track.name, "share": validation.share,
             "lengths": [int(x) for x in record.lengths]}
     # labels carry the 0-based episode index, as meta["lengths"] and the caravan's records do
-    written.append(save_record(out / "learning_record.json.gz", "learning", scene,
+    written.append(save_record(out / "learning.record.json.gz", "learning", scene,
                                [(f"episode {ep}", snaps) for ep, snaps in watched], meta))
-    written.append(save_record(out / "validation_record.json.gz", "validation", scene, runs, meta))
+    written.append(save_record(out / "validation.record.json.gz", "validation", scene, runs, meta))
     if video != "none":
         written.append(animate_learning(scene, watched, out / f"learning.{video}", lengths=record.lengths,
                                         title=f"{rule} learning (cf. Fig. 5.7.1)"))

@@ -175,7 +175,7 @@ def test_centreline__chicane_checks_learns_and_validates_end_to_end(capsys, tmp_
     learn = tmp_path / "learn"
     assert main(["race", "learn", "scenarios/tracks/chicane.toml", "--episodes", "12", "--video", "none",
                  "--out", str(learn)]) == 0
-    record = load_record(learn / "learning_record.json.gz")
+    record = load_record(learn / "learning.record.json.gz")
     lengths = record.meta["lengths"]
     assert len(lengths) == 12
     for episode, snaps in record.episodes():  # labels index meta["lengths"] (0-based)

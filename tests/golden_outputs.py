@@ -5,7 +5,8 @@ A refactor keeps these digests. A change that is meant to alter output regenerat
     python tests/golden_outputs.py --update
 
 and says in its commit which outputs changed and why. What is digested per case: every ``.md``,
-``.json`` (except ``run.json``, which records host and versions), ``.csv``, ``.txt`` and ``.gz``
+``.json`` (except ``run.json``, which records host and versions), ``.csv``, ``.txt``, ``.html`` (the
+run pages) and ``.gz``
 (learning and validation records: every snapshot) file the run wrote (films and PNGs depend
 on codec and matplotlib builds, so they are listed by name only), and the run's stdout, with
 timings, the output folder's and the checkout's paths masked (in Markdown files too).
@@ -23,7 +24,7 @@ import tempfile
 from pathlib import Path
 
 GOLDEN = Path(__file__).with_name("golden_outputs.json")
-DIGESTED = {".md", ".json", ".csv", ".txt", ".gz"}
+DIGESTED = {".md", ".json", ".csv", ".txt", ".gz", ".html"}
 
 TINY_CARAVAN = """kind = "caravan-experiment"
 name = "tiny"
@@ -96,7 +97,7 @@ def _mask(text: str, root: Path) -> str:
 
 def _file_digest(path: Path, root: Path) -> str:
     data = path.read_bytes()
-    if path.suffix == ".md":  # output paths and timings masked as in stdout
+    if path.suffix in (".md", ".html"):  # output paths and timings masked as in stdout
         text = _mask(data.decode("utf-8"), root)
         if path.name == "REPRODUCTION.md":
             text = _SECONDS_CELL.sub("| <t> |", text)

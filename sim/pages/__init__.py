@@ -4,7 +4,9 @@ Pages are static files with relative links that open from disk: no server, no CD
 a few lines of plain JavaScript drive the film sliders and report any film or picture that does
 not load into the page itself (``#problems``, ``data-error``, ``data-duration``), where a
 browser test reads them. They come from Jinja2 templates (``sim/pages/templates``) with
-autoescaping on for every template, so text read from a run's files never becomes markup.
+autoescaping on for every template, so text read from a run's files never becomes markup. A
+page holds nothing that differs between two runs of the same seed (no times, hosts or executor:
+those stay in ``run.json``), so it is as byte-identical as the rest of the folder.
 
 Call :func:`write_index` once at the end of a command with its ``--out`` folder: what the page
 shows is what the folder holds (:mod:`sim.pages.folder`).
@@ -24,7 +26,6 @@ from sim.pages.glossary import ENTRIES
 INDEX = "index.html"
 DEMO_MARK = ".steer-demo"  # beside a demo's run folders: their pages link up to its index
 GLOSSARY = "glossary.html"
-_ABOUT_KEYS = ("command", "executor", "started", "finished", "host")
 
 
 def _environment():  # noqa: ANN202 - jinja2.Environment, imported lazily (commands that never write pages)
@@ -90,25 +91,9 @@ def _ours_p21_bar(blocks: list[markdown.Block]) -> list[str]:
     return lines
 
 
-def _about(run_json: Mapping[str, object]) -> list[tuple[str, str]]:
-    rows = []
-    for key in _ABOUT_KEYS:
-        value = run_json.get(key)
-        if isinstance(value, dict):
-            value = ", ".join(f"{k} {v}" for k, v in value.items())
-        if value is not None:
-            rows.append((key, f"steer {value}" if key == "command" else str(value)))
-    settings = run_json.get("settings")
-    if isinstance(settings, dict):
-        given = [f"{k} {v}" for k, v in sorted(settings.items()) if v not in (None, False)]
-        rows.append(("settings", ", ".join(given)))
-    return rows
-
-
 def _figures(out_dir: Path, run: folder.RunFolder, report: Sequence[str]) -> dict[str, str]:
     meta = found.read_json(out_dir / "policy.json").get("meta", {})
-    return found.figures(_report_lines(run, report), meta if isinstance(meta, dict) else {},
-                         found.read_json(out_dir / "run.json"))
+    return found.figures(_report_lines(run, report), meta if isinstance(meta, dict) else {})
 
 
 def headline_of(out_dir: Path) -> dict[str, str]:
@@ -125,7 +110,7 @@ def write_index(out_dir: Path, title: str, *, headline: Mapping[str, str] | None
         out_dir: a run's ``--out`` folder.
         title: the page title, e.g. ``"steer caravan learn (seed 2026)"``.
         headline: label → value shown first; by default found in the run's report (``report``,
-            else ``summary.md``), ``policy.json`` and ``run.json`` (:mod:`sim.pages.headline`).
+            else ``summary.md``), and ``policy.json`` (:mod:`sim.pages.headline`).
         report: the run's report lines, for a folder without ``summary.md`` (shown as its report).
     """
     return _write(Path(out_dir), title, headline, report)[0]
@@ -141,8 +126,7 @@ def _write(out_dir: Path, title: str, headline: Mapping[str, str] | None,
     sections = [{"name": s.name, "groups": _groups(s.blocks)} for s in run.sections]
     write_glossary(out_dir)
     nav = [("all runs of the demo", "../index.html")] if _in_demo(out_dir) else []
-    html = render("run.html.j2", title=title, nav=nav, headline=figures, run=run, sections=sections,
-                  about=_about(found.read_json(out_dir / "run.json")))
+    html = render("run.html.j2", title=title, nav=nav, headline=figures, run=run, sections=sections)
     return atomic.write_text(out_dir / INDEX, html), figures
 
 

@@ -1,8 +1,9 @@
-"""The headline figures of a run, read from what it wrote (its report lines, ``policy.json``, ``run.json``).
+"""The headline figures of a run, read from what it wrote (its report lines and ``policy.json``).
 
 Nothing is computed here: each figure is a phrase the run itself printed, found by its wording
 (``validation of the policy on physics: 29/36 (81 %)``, ``finished 21/25 (84 %)``, ``P̄21 0.912``,
-``9035 learning steps``), or a value the run recorded.
+``9035 learning steps``), or a value the run recorded. Wall-clock times stay out (they are in
+``run.json``): the same seed gives the same page.
 """
 
 from __future__ import annotations
@@ -10,7 +11,6 @@ from __future__ import annotations
 import json
 import re
 from collections.abc import Iterable, Mapping
-from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -56,17 +56,6 @@ def learning(lines: Iterable[str], meta: Mapping[str, Any]) -> str | None:
     return None
 
 
-def run_time(run: Mapping[str, Any]) -> str | None:
-    """Wall-clock time of the run from ``run.json``'s started/finished, or None."""
-    try:
-        started = datetime.fromisoformat(str(run["started"]))
-        finished = datetime.fromisoformat(str(run["finished"]))
-    except (KeyError, ValueError):
-        return None
-    seconds = (finished - started).total_seconds()
-    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
-
-
 def read_json(path: Path) -> dict[str, Any]:
     """A JSON object file, or {} if absent or not an object (a page shows what it can)."""
     try:
@@ -76,10 +65,9 @@ def read_json(path: Path) -> dict[str, Any]:
     return data if isinstance(data, dict) else {}
 
 
-def figures(lines: list[str], policy_meta: Mapping[str, Any], run: Mapping[str, Any]) -> dict[str, str]:
+def figures(lines: list[str], policy_meta: Mapping[str, Any]) -> dict[str, str]:
     """Label → value of every headline figure found (labels in plain words, thesis names after)."""
     found = {"starts finished (validation)": starts_finished(lines),
              "confidence in the learnt actions, P̄21 (5.8.3)": p21_bar(lines),
-             "learning time": learning(lines, policy_meta),
-             "wall-clock time of the run": run_time(run)}
+             "learning time": learning(lines, policy_meta)}
     return {k: v for k, v in found.items() if v}

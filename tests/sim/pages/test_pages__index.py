@@ -46,8 +46,6 @@ def test_pages__headline_from_caravan_and_race_report_lines() -> None:
     assert headline.starts_finished(race) == "21/25 (84 %)"
     assert headline.p21_bar(race) == "0.916"
     assert headline.learning(race, {"dt": 0.1}) == "200 episodes, 9035 steps (903.5 s of driving at Δt 0.1 s)"
-    run = {"started": "2026-01-01T10:00:00+00:00", "finished": "2026-01-01T10:00:42+00:00"}
-    assert headline.run_time(run) == "42 s"
 
 
 def _race_policy(path: Path) -> Path:

@@ -21,6 +21,7 @@ from sim.snapshot import Scene, Snapshot
 
 FILM_EPISODES = 24  # episodes shown in the learning film (first, last, turning points, evenly spaced)
 RULE_NAMES = {"egreedy": "ε-greedy", "ucb": "UCB", "eta-ucb": "η-UCB"}
+FALLBACK_GIF = {"size": (480, 360), "max_frames": 240}  # [px], frames at 30/s: the caravan's GIF films
 
 
 def xy(snaps: Sequence[Snapshot]) -> tuple[list[float], list[float]]:
@@ -62,7 +63,10 @@ def lengths_heatmap(grid: Grid, runs: Sequence[ValidationRun], path: Path, title
 
 
 def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: str = "mp4") -> list[Path]:
-    """Everything ``steer race learn`` writes (Figs 5.7.1–5.7.4, Tables 5.7.1, 5.7.2, 5.8.3)."""
+    """Everything ``steer race learn`` writes (Figs 5.7.1–5.7.4, Tables 5.7.1, 5.7.2, 5.8.3).
+
+    ``video``: ``mp4``, ``gif``, ``mp4+gif`` (the demo's: both films in both, as the caravan's) or ``none``.
+    """
     from sim.figures.learning import grid_heatmap, learning_curve, policy_table
     from sim.record import save_record
     from sim.render import animate_learning, animate_validation, overlay_still, sample_episodes
@@ -100,11 +104,13 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     written.append(save_record(out / "learning.record.json.gz", "learning", scene,
                                [(f"episode {ep}", snaps) for ep, snaps in watched], meta))
     written.append(save_record(out / "validation.record.json.gz", "validation", scene, runs, meta))
-    if video != "none":
-        written.append(animate_learning(scene, watched, out / f"learning.{video}", lengths=record.lengths,
-                                        title=f"{rule} learning (cf. Fig. 5.7.1)"))
-        written.append(animate_validation(scene, runs, out / f"validation.{video}",
-                                          title=f"validation: {validation.share}"))
+    formats = () if video == "none" else tuple(video.split("+"))
+    for fmt in formats:  # a GIF beside an MP4 is its small fallback, as the caravan's (FALLBACK_GIF)
+        look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
+        written.append(animate_learning(scene, watched, out / f"learning.{fmt}", lengths=record.lengths,
+                                        title=f"{rule} learning (cf. Fig. 5.7.1)", **look))
+        written.append(animate_validation(scene, runs, out / f"validation.{fmt}",
+                                          title=f"validation: {validation.share}", **look))
     return written
 
 

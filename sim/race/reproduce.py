@@ -198,10 +198,10 @@ def _seed_rows(table: ComparisonTable, rule: str, runs: RuleRuns, n: int) -> Non
 
 
 def demo(ctx: RunContext) -> list[Path]:
-    """Learn (ε-greedy, 200 episodes) and validate on the thesis track; write the films and figures."""
+    """Learn (ε-greedy, 200 episodes), validate on the thesis track; write films (MP4 and GIF) and figures."""
     from sim.race.outputs import write_learning
 
     spec, track = _inputs()
     learnt = learn(spec, track, ctx.seed, keep=lambda ep: True)
     validation = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller(TIES))
-    return write_learning(ctx.out / "race", learnt, validation, video="mp4")
+    return write_learning(ctx.out / "race", learnt, validation, video="mp4+gif")

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from learners.errors import InputError
-from learners.policy import Policy
+from learners.policy import Policy, Ties
 from sim.pages import markdown
 
 FILM_ORDER = ("learning", "validation")  # these first, then the rest by name
@@ -160,7 +160,7 @@ def policy_table(path: Path) -> PolicyTable | None:
     grid = policy.grid
     if len(grid.axes) != 2:
         return None
-    ties = "smallest-nudge" if policy.meta.get("task") == "race" else "lowest-index"
+    ties: Ties = "smallest-nudge" if policy.meta.get("task") == "race" else "lowest-index"
     values = policy.actions.values
     span = max(abs(v) for v in values) or 1.0
     first, second = grid.axes

@@ -158,6 +158,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
         env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                                 out_dir=args.out, films=not args.no_films)
     common.say((args.out / "envelope.md").read_text())
+    common.page(args.out, f"steer caravan robustness {args.policy}")
     common.wrote([*paths, args.out / "run.json"])
     return 0
 

@@ -164,6 +164,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
         _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                               out_dir=Path(args.out), films=not args.no_films)
     say((Path(args.out) / "envelope.md").read_text())
+    page(args.out, f"steer race robustness {args.policy} {args.track or ''}".strip())
     wrote([*paths, Path(args.out) / "run.json"])
     return 0
 

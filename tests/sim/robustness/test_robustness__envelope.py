@@ -3,6 +3,7 @@
 import re
 
 import numpy as np
+import page_browser
 import pytest
 
 from sim.commands.main import main
@@ -53,6 +54,9 @@ def test_race_envelope__ice_finishes_nothing_and_dry_asphalt_some(tmp_path):
     assert ice == 0 and dry >= 10  # acceptance: < 10 of 25 on ice (measured 0); dry asphalt 14-17
     films = sorted(p.name for p in (out / "cells").iterdir())
     assert "1_0.9.mp4" in films  # the thesis's cell is always filmed
+    visit = page_browser.visit(out / "index.html")  # the run's page, in headless Chromium
+    assert visit.problems == []
+    assert "cells/1_0.9.mp4" in (out / "index.html").read_text()  # its heatmap cell links the film
 
 
 @pytest.mark.parametrize("value, words", [("", "expected comma-separated numbers > 0"),

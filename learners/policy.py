@@ -25,6 +25,7 @@ import numpy as np
 from learners.aggregation import ActionSet, Grid
 from learners.atomic import atomic_path
 from learners.errors import InputError
+from learners.reading import parse_json, read_bytes
 
 FORMAT = "steer-policy"
 Ties = Literal["lowest-index", "smallest-nudge"]
@@ -153,21 +154,11 @@ class Policy:
     def load(cls, path: str | os.PathLike) -> Policy:
         """Read a policy JSON file; a missing, malformed or tampered file raises :class:`InputError`."""
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise InputError(f"{path}: cannot read policy ({exc.strerror})") from None
-        except UnicodeDecodeError:
-            raise InputError(f"{path}: not a policy JSON file (not UTF-8 text; gzip or binary?)") from None
-        try:
-            d = json.loads(text, parse_constant=_reject_constant)
-        except ValueError as exc:
-            raise InputError(f"{path}: not valid policy JSON ({str(exc).splitlines()[0]})") from None
+        data = read_bytes(path, "policy")
+        if data[:2] == b"\x1f\x8b":
+            raise InputError(f"{path}: not a policy JSON file (gzip; a policy is plain JSON text)")
+        d = parse_json(data, str(path), what="policy JSON")
         return cls.from_dict(d, str(path))
-
-
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"{name} is not allowed")
 
 
 def _mapping(x: Any, where: str) -> Mapping[str, Any]:
@@ -187,7 +178,15 @@ def _table(rows: Any, shape: tuple[int, int], where: str, kind: type) -> list[li
         for x in row:
             number = isinstance(x, int) if kind is int else isinstance(x, int | float)
             ok = not isinstance(x, bool) and number
-            if not ok or (kind is float and not math.isfinite(x)) or (kind is int and not 0 <= x < 2**63):
+            if not ok or (kind is float and not _finite(x)) or (kind is int and not 0 <= x < 2**63):
                 raise InputError(f"{where}[{i}]: bad value {x!r} (expected a finite "
                                  f"{'count in [0, 2⁶³)' if kind is int else 'number'})")
     return rows
+
+
+def _finite(x: int | float) -> bool:
+    """Whether ``x`` is a finite float (an int too large for a float is not: 10**400)."""
+    try:
+        return math.isfinite(x)
+    except OverflowError:
+        return False

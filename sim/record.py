@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from learners.errors import InputError
+from learners.reading import check_depth, gunzip, parse_json, read_bytes
 from sim.atomic import write_bytes
 from sim.snapshot import Scene, Snapshot, scene_from_dict, scene_to_dict
 
@@ -70,20 +71,12 @@ def save_record(path: str | Path, kind: str, scene: Scene, runs: Sequence[tuple[
 
 
 def _read(target: Path) -> Any:
-    """Parse the file's JSON (gunzipping if needed); InputError, one line, on any failure."""
-    try:
-        data = target.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{target}: no such record file") from None
-    except OSError as error:
-        raise InputError(f"{target}: cannot read record: {error.strerror}") from None
+    """Parse the file's JSON (gunzipping if needed, within the record cap); InputError, one line."""
+    data = read_bytes(target, "record")
     if not data.strip():
         raise InputError(f"{target}: empty file (a truncated record, or not a steer record)")
     if data[:2] == b"\x1f\x8b":
-        try:
-            data = gzip.decompress(data)
-        except (EOFError, OSError):
-            raise InputError(f"{target}: truncated record (the gzip stream ends early)") from None
+        data = gunzip(data, "record", str(target))
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
@@ -95,6 +88,8 @@ def _read(target: Path) -> Any:
             raise InputError(f"{target}: truncated record (JSON ends early at byte {error.pos})") from None
         raise InputError(f"{target}: not a steer record (not JSON: {error.msg} at line "
                          f"{error.lineno})") from None
+    except (RecursionError, ValueError, OverflowError):
+        return parse_json(text, str(target), what="steer record JSON")  # one line saying why
 
 
 def load_record(path: str | Path) -> Record:
@@ -106,6 +101,7 @@ def load_record(path: str | Path) -> Record:
     """
     target = Path(path)
     doc = _read(target)
+    check_depth(doc, str(target))
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise InputError(f"{target}: not a steer record (no \"format\": \"{FORMAT}\")")
     if doc.get("version") != VERSION:

@@ -71,3 +71,24 @@ def race_policy(path: Path, width: float, speed: float) -> Path:
     counts = np.zeros(shape, dtype=np.int64)
     Policy(grid, action_set(Spec), np.zeros(shape), counts, {"task": "race"}).save(path)
     return path
+
+
+def run_bounded(argv, *, timeout=10.0, memory=2**30, env=None):
+    """Run ``steer argv`` in a child limited to ``memory`` bytes of address space; (status, stderr).
+
+    The acceptance bound of the hostile-input cases (issue 19): a one-line answer within 10 s and
+    1 GB. A hang raises ``subprocess.TimeoutExpired`` (the child is killed).
+    """
+    import os
+    import resource
+    import subprocess
+    import sys
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+
+    root = Path(__file__).resolve().parents[1]
+    child_env = {**os.environ, "PYTHONPATH": str(root), **(env or {})}
+    done = subprocess.run([sys.executable, "-m", "sim.commands.main", *map(str, argv)], preexec_fn=limit,
+                          capture_output=True, text=True, timeout=timeout, env=child_env, cwd=root)
+    return done.returncode, done.stderr

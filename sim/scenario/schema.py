@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any, Literal, NamedTuple, TypeGuard, Union
 
 from learners.errors import InputError
+from learners.reading import read_bytes
 from sim.scenario.lines import key_lines, line_of
 
 MISSING = dataclasses.MISSING
@@ -117,13 +118,14 @@ def read_toml(path: str | Path) -> tuple[str, dict[str, Any]]:
     """(text, parsed table) of a TOML file; ScenarioError for a missing, binary or malformed file."""
     path = Path(path)
     source = str(path)
+    if path.is_dir():
+        raise ScenarioError([Problem(source, 0, "", "is a folder, not a file")])
+    if not path.exists() and not path.is_symlink():
+        raise ScenarioError([Problem(source, 0, "", "no such file")])
     try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ScenarioError([Problem(source, 0, "", "no such file")]) from None
-    except (OSError, ValueError) as error:
-        reason = getattr(error, "strerror", None) or str(error)
-        raise ScenarioError([Problem(source, 0, "", f"cannot read: {reason}")]) from None
+        raw = read_bytes(path, "scenario")
+    except InputError as error:  # not a regular file, too big, unreadable: the reason after the name
+        raise ScenarioError([Problem(source, 0, "", str(error).removeprefix(f"{path}: "))]) from None
     try:
         text = raw.decode("utf-8-sig")  # a byte-order mark (Windows editors add one) is not TOML
     except UnicodeDecodeError as error:
@@ -138,6 +140,11 @@ def parse_toml(text: str, source: str = "<text>") -> dict[str, Any]:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError([_syntax_problem(source, error)]) from None
+    except RecursionError:
+        raise ScenarioError([Problem(source, 0, "", "TOML nested too deeply")]) from None
+    except (ValueError, OverflowError) as error:  # e.g. an integer of more than 4300 digits
+        reason = (str(error).splitlines() or [type(error).__name__])[0]
+        raise ScenarioError([Problem(source, 0, "", f"TOML value out of range ({reason})")]) from None
 
 
 def loads(cls: type, text: str, *, source: str = "<text>", base: Path | None = None) -> Any:
@@ -222,7 +229,10 @@ class _Loader:
         if tp is float:
             if isinstance(value, bool) or not isinstance(value, int | float):
                 return self.fail(key, f"expected a number, got {show(value)}")
-            value = float(value)
+            try:
+                value = float(value)
+            except OverflowError:  # an integer of 309 digits or more
+                value = math.inf
             if not math.isfinite(value):
                 return self.fail(key, f"must be a finite number, got {show(value)}")
             return self.bounded(value, key, meta)

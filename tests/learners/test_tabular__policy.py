@@ -69,7 +69,7 @@ def test_tabular__policy_nan_and_garbage(tmp_path):
         with pytest.raises(InputError) as info:
             Policy.load(path)
         assert "\n" not in str(info.value)
-    with pytest.raises(InputError, match="cannot read"):
+    with pytest.raises(InputError, match="no such policy file"):
         Policy.load(tmp_path / "missing.json")
     with pytest.raises(InputError, match="NaN"):
         Policy(_policy().grid, _policy().actions, np.full((20, 3), np.nan), np.zeros((20, 3), dtype=int))

@@ -31,10 +31,54 @@ def run_only(parser: argparse.ArgumentParser, *dests: str) -> None:
 
 
 def settings_of(args: argparse.Namespace) -> dict[str, Any]:
-    """The options that decide a command's results (all but --out and those marked :func:`run_only`)."""
+    """The options that decide a command's results (all but --out and those marked :func:`run_only`).
+
+    With the options come the contents of the scenario files they name (``scenario_files``: the
+    SHA-256 of each experiment, rig and track file, and of the files those name), so a file
+    edited between a run and its ``--resume`` is other settings, not the same name.
+    """
     skip = NOT_SETTINGS | set(getattr(args, RUN_ONLY, ()))
-    return {k: (str(v) if isinstance(v, Path) else v) for k, v in sorted(vars(args).items())
-            if k not in skip and not callable(v)}
+    settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in sorted(vars(args).items())
+                if k not in skip and not callable(v)}
+    files = scenario_hashes(args)
+    return {**settings, "scenario_files": files} if files else settings
+
+
+SCENARIO_KEYS = {"experiment": "experiments", "rig": "rigs", "track": "tracks"}  # option/key → kind
+
+
+def scenario_hashes(args: argparse.Namespace) -> dict[str, list[str]]:
+    """Kind → sorted SHA-256 of the bytes of every scenario file the options name, and those they name.
+
+    A name that does not resolve is left out (the command itself reports it).
+    """
+    import hashlib
+    import tomllib
+
+    from learners.reading import read_bytes
+    from sim.scenario.files import resolve
+
+    todo = [(value, kind, None) for key, kind in SCENARIO_KEYS.items()
+            if isinstance(value := getattr(args, key, None), str | Path) and str(value)]
+    seen: dict[str, set[str]] = {}
+    while todo:
+        name, kind, beside = todo.pop()
+        try:
+            path = resolve(name, kind, beside=beside)
+            raw = read_bytes(path, "scenario")
+        except (InputError, OSError, ValueError):
+            continue
+        digest = hashlib.sha256(raw).hexdigest()
+        if digest in seen.setdefault(kind, set()):
+            continue
+        seen[kind].add(digest)
+        try:
+            data = tomllib.loads(raw.decode("utf-8-sig"))
+        except (ValueError, RecursionError):  # the command reports a malformed file
+            continue
+        todo += [(data[key], sub, path.parent) for key, sub in SCENARIO_KEYS.items()
+                 if isinstance(data.get(key), str) and data[key]]
+    return {kind: sorted(digests) for kind, digests in sorted(seen.items())}
 
 
 def add_executor_options(parser: argparse.ArgumentParser) -> None:

@@ -16,6 +16,7 @@ settings runs only the missing tasks, other settings are refused. A finished com
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import re
 import shutil
@@ -43,61 +44,151 @@ def settings_hash(command: str, settings: dict[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def seed_tag(seed: Any) -> str:
+    """A stable text naming a task's seed (a SeedSequence by its entropy and spawn key; lists item by item)."""
+    if isinstance(seed, np.random.SeedSequence):
+        return f"{seed.entropy}/{'.'.join(map(str, seed.spawn_key))}"
+    if isinstance(seed, list | tuple):
+        return "[" + ",".join(seed_tag(s) for s in seed) + "]"
+    return repr(seed)
+
+
+def _digest(result: Result) -> str:
+    """SHA-256 of a result's names, dtypes, shapes and bytes (a file edited after it was kept differs)."""
+    h = hashlib.sha256()
+    for name in sorted(result):
+        array = np.ascontiguousarray(result[name])
+        h.update(f"{name}|{array.dtype.str}|{array.shape}|".encode())
+        h.update(array.tobytes())
+    return h.hexdigest()
+
+
+TAG = "__steer_task__"  # the entry of a task file naming its index, seed, settings and content
+
+
 class TaskStore:
-    """Finished task results of one command run, under ``folder`` (``OUT/.tasks``)."""
+    """Finished task results of one command run, under ``folder`` (``OUT/.tasks``).
+
+    Each task file records its index, its seed, the settings hash and a digest of its arrays;
+    a file that does not match the task it is loaded for (swapped, from another seed or other
+    settings, damaged, edited, not a regular file) is run again with a one-line notice.
+    """
 
     def __init__(self, folder: Path, command: str, settings: dict[str, Any], resume: bool) -> None:
+        from sim.tasks.progress import warn
+
         self.folder, self.command = Path(folder), command
         self.hash = settings_hash(command, settings)
-        self._settings: dict[str, Any] | None = None  # written with the first kept task
+        self._settings: dict[str, Any] | None = {"command": command, "hash": self.hash,
+                                                 "settings": json.loads(json.dumps(settings, default=str))}
         marker = self.folder / "settings.json"
-        if resume and marker.exists():
-            kept = json.loads(marker.read_text())
+        if resume and (marker.exists() or marker.is_symlink()):
+            kept = self._kept_settings(marker)
+            if kept is None:  # damaged: each task file still says which settings it was run with
+                return
             if kept.get("hash") != self.hash:
-                changed = sorted(k for k in set(kept.get("settings", {})) | set(settings)
-                                 if kept.get("settings", {}).get(k) != settings.get(k))
+                old = kept.get("settings") if isinstance(kept.get("settings"), dict) else {}
+                changed = sorted(k for k in set(old) | set(settings) if old.get(k) != settings.get(k))
                 what = ", ".join(changed) if changed else f"command {kept.get('command')!r}"
                 raise InputError(f"--resume: the tasks kept in {self.folder} were run with other settings "
                                  f"({what}); rerun with the same settings, or without --resume")
+            self._settings = None
             return
         if resume:
-            from sim.tasks.progress import warn
-
             warn(f"--resume: no kept tasks in {self.folder}; running every task")
-        if self.folder.exists():
+        elif self.folder.is_dir():
+            kept_tasks = sum(1 for _ in self.folder.rglob("*.npz"))
+            if kept_tasks:
+                warn(f"removing {kept_tasks} kept tasks of an earlier run in {self.folder} "
+                     "(rerun with --resume to keep them)")
+        if self.folder.is_dir() and not self.folder.is_symlink():
             shutil.rmtree(self.folder)
-        self._settings = {"command": command, "hash": self.hash,
-                          "settings": json.loads(json.dumps(settings, default=str))}
+        elif self.folder.exists() or self.folder.is_symlink():
+            self.folder.unlink()
+
+    @staticmethod
+    def _kept_settings(marker: Path) -> dict[str, Any] | None:
+        """The kept settings.json, or None (with a notice) if it is damaged."""
+        from learners.reading import parse_json, read_bytes
+        from sim.tasks.progress import warn
+
+        try:
+            kept = parse_json(read_bytes(marker, "settings"), str(marker))
+        except InputError as error:
+            kept = error
+        if isinstance(kept, dict) and isinstance(kept.get("hash"), str):
+            return kept
+        why = kept if isinstance(kept, InputError) else f"{marker}: not a settings record"
+        warn(f"--resume: {str(why).splitlines()[0]}; checking each kept task against these settings")
+        return None
 
     def _path(self, key: str, index: int) -> Path:
         return self.folder / re.sub(r"[^A-Za-z0-9._=-]+", "_", key) / f"{index:06d}.npz"
 
-    def load(self, key: str, n: int) -> dict[int, Result]:
-        """The kept results of tasks ``0..n-1`` under ``key``; an unreadable file is run again."""
+    def _tag(self, index: int, seed: Any) -> dict[str, Any]:
+        return {"index": index, "seed": seed_tag(seed), "settings": self.hash}
+
+    def _expected(self, index: int, seeds: Sequence[Any] | None) -> dict[str, Any]:
+        if seeds is None:  # the caller does not know the seeds: check the rest
+            return {"index": index, "settings": self.hash}
+        return self._tag(index, seeds[index])
+
+    def load(self, key: str, n: int, seeds: Sequence[Any] | None = None) -> dict[int, Result]:
+        """The kept results of tasks ``0..n-1`` (with seeds ``seeds``) under ``key``; others run again."""
         from sim.tasks.progress import warn
 
         out = {}
         for i in range(n):
             path = self._path(key, i)
-            if path.exists():
+            if path.exists() or path.is_symlink():
                 try:
-                    with np.load(path, allow_pickle=False) as data:
-                        out[i] = {name: data[name] for name in data.files}
-                except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as error:  # damaged
-                    warn(f"--resume: {path} cannot be read ({type(error).__name__}); running that task again")
+                    out[i] = self._read(path, self._expected(i, seeds))
+                except _Damaged as why:
+                    warn(f"--resume: {path} {why}; running that task again")
         return out
 
-    def save(self, key: str, index: int, result: Result) -> None:
-        """Keep one finished task's result (atomic)."""
+    def _read(self, path: Path, expected: dict[str, Any]) -> Result:
+        """One kept task's arrays; :class:`_Damaged` unless the file is this task's, intact."""
+        from learners.reading import read_bytes
+
+        try:
+            data = read_bytes(path, "task", what="task")
+            with np.load(io.BytesIO(data), allow_pickle=False) as arrays:
+                result = {name: arrays[name] for name in arrays.files}
+        except InputError as error:
+            raise _Damaged(f"cannot be read ({str(error).removeprefix(f'{path}: ')})") from None
+        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as error:
+            raise _Damaged(f"cannot be read ({type(error).__name__})") from None
+        tag = result.pop(TAG, None)
+        try:
+            recorded = json.loads(str(tag[()])) if tag is not None and tag.shape == () else None
+        except (ValueError, TypeError):
+            recorded = None
+        if not isinstance(recorded, dict):
+            raise _Damaged("does not say which task it holds")
+        for name, value in expected.items():
+            if recorded.get(name) != value:
+                raise _Damaged(f"holds another task (its {name} differs)")
+        if recorded.get("digest") != _digest(result):
+            raise _Damaged("was changed after it was kept")
+        return result
+
+    def save(self, key: str, index: int, result: Result, seed: Any = None) -> None:
+        """Keep one finished task's result with its index, seed, settings hash and digest (atomic)."""
         if self._settings is not None:
             atomic.write_json(self.folder / "settings.json", self._settings)
             self._settings = None
+        tag = {**self._tag(index, seed), "digest": _digest(result)}
         with atomic.atomic_path(self._path(key, index)) as tmp, open(tmp, "wb") as handle:
-            np.savez(handle, allow_pickle=False, **result)
+            np.savez(handle, allow_pickle=False, **result, **{TAG: np.array(json.dumps(tag, sort_keys=True))})
 
     def clear(self) -> None:
         """Remove the kept tasks (the command finished)."""
         shutil.rmtree(self.folder, ignore_errors=True)
+
+
+class _Damaged(Exception):
+    """A kept task file that cannot be used (the message says why)."""
 
 
 class Runner:
@@ -129,7 +220,7 @@ class Runner:
             seeds = child_seeds(seed, n) if seed is not None else [None] * n
         if len(seeds) != n:
             raise ValueError(f"{len(seeds)} seeds for {n} tasks")
-        results: dict[int, Result] = self.store.load(key, n) if self.store else {}
+        results: dict[int, Result] = self.store.load(key, n, seeds) if self.store else {}
         todo = [Task(i, func, args[i], seeds[i]) for i in range(n) if i not in results]
         progress = bar(n, desc or key) if self.progress else None
         if progress is not None:
@@ -138,7 +229,7 @@ class Runner:
         try:
             for index, result in stream:
                 if self.store is not None:
-                    self.store.save(key, index, result)
+                    self.store.save(key, index, result, seeds[index])
                 results[index] = result
                 if progress is not None:
                     progress.update(1)

@@ -45,7 +45,7 @@ def settings_hash(command: str, settings: dict[str, Any]) -> str:
 
 
 def seed_tag(seed: Any) -> str:
-    """A stable text naming a task's seed (a SeedSequence by its entropy and spawn key; lists item by item)."""
+    """A stable text naming a task's seed (a SeedSequence: entropy and spawn key; lists: item by item)."""
     if isinstance(seed, np.random.SeedSequence):
         return f"{seed.entropy}/{'.'.join(map(str, seed.spawn_key))}"
     if isinstance(seed, list | tuple):

@@ -5,8 +5,8 @@ import os
 
 import numpy as np
 import pytest
-
 from command_helpers import SCENARIOS, run
+
 from learners.seeding import child_seeds
 from sim.commands.runs import settings_of
 from sim.tasks.executors import normalise
@@ -108,9 +108,10 @@ def test_store__settings_cover_scenario_file_contents(tmp_path):
     rig.write_text(rig_text)
     args = argparse.Namespace(experiment=str(exp), rig=None, seed=1, out=tmp_path)
     before = settings_of(args)
-    exp.write_text(text.replace('rig = "thesis_caravan"', 'rig = "rig.toml"').replace("gamma = 0.9", "gamma = 0.8"))
+    local = text.replace('rig = "thesis_caravan"', 'rig = "rig.toml"')
+    exp.write_text(local.replace("gamma = 0.9", "gamma = 0.8"))
     assert settings_of(args) != before
-    exp.write_text(text.replace('rig = "thesis_caravan"', 'rig = "rig.toml"'))
+    exp.write_text(local)
     assert settings_of(args) == before
     rig.write_text(rig_text + "\n# an edit of the rig\n")
     assert settings_of(args) != before

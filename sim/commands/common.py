@@ -44,8 +44,14 @@ def out_folder(text: str) -> Path:
     """``--out``: a folder to write into (made if missing); an existing file is refused."""
     from sim.atomic import file_in_the_way
 
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must name a folder, got an empty name")
     path = Path(text)
-    blocker = file_in_the_way(path)
+    try:
+        blocker = file_in_the_way(path)
+    except (OSError, ValueError) as error:  # a name too long, a NUL byte
+        raise argparse.ArgumentTypeError(f"{text[:40]}{'…' if len(text) > 40 else ''}: "
+                                         f"{getattr(error, 'strerror', None) or error}") from None
     if blocker is not None:
         raise argparse.ArgumentTypeError(f"{blocker} is a file, not a folder")
     return path

@@ -126,21 +126,32 @@ def executor_from_args(args: argparse.Namespace) -> Executor:
 
 @contextlib.contextmanager
 def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
-    """The runner of one ``steer`` command run (executor options, task store, ``run.json``).
+    """The runner of one ``steer`` command run (run lock, executor options, task store, ``run.json``).
 
-    On success the kept tasks are removed and ``OUT/run.json`` is written; on failure the
-    kept tasks stay for ``--resume``.
+    The run holds ``OUT``'s lock (:mod:`sim.tasks.run_lock`: a second run into the folder is
+    refused) and writes ``OUT/run.json`` as "running" before anything else. On success the kept
+    tasks are removed and run.json says "complete"; on failure the kept tasks stay for
+    ``--resume`` and run.json says "stopped".
     """
+    from sim.tasks.run_lock import one_run
+
     started = run_meta.now()
     executor = executor_from_args(args)
     out = Path(args.out)
     settings = settings_of(args)
-    store = TaskStore(out / ".tasks", command, settings, bool(getattr(args, "resume", False)))
-    runner = Runner(executor, store)
-    try:
-        yield runner
-        meta = executor.describe()
-    finally:
+    with one_run(out, command) as run_id:
+        store = TaskStore(out / ".tasks", command, settings, bool(getattr(args, "resume", False)))
+        run_meta.start(out, command=command, run_id=run_id, started=started, executor=executor.describe(),
+                       settings=settings)
+        runner = Runner(executor, store)
+        try:
+            yield runner
+            meta = executor.describe()
+        except BaseException:
+            runner.close()
+            run_meta.write(out, command=command, started=started, executor=executor.describe(),
+                           settings=settings, run_id=run_id, status="stopped")
+            raise
         runner.close()
-    store.clear()
-    run_meta.write(out, command=command, started=started, executor=meta, settings=settings)
+        store.clear()
+        run_meta.write(out, command=command, started=started, executor=meta, settings=settings, run_id=run_id)

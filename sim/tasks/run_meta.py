@@ -1,5 +1,9 @@
 """``run.json``: when, where and how a run ran (the one output file that may differ between runs).
 
+It is written first, with ``"status": "running"`` and the run's id, and rewritten at the end
+with ``"complete"`` (or ``"stopped"``): a folder whose run.json does not say "complete" holds
+an interrupted run's files.
+
 The command and its settings, start and end time, host, Python and library versions, and the
 executor. Every other output
 file depends only on the settings and the seed.
@@ -36,11 +40,25 @@ def versions() -> dict[str, str]:
     return out
 
 
-def write(out: Path, *, command: str, started: str, executor: dict[str, Any],
+def start(out: Path, *, command: str, run_id: str, started: str, executor: dict[str, Any],
           settings: dict[str, Any] | None = None) -> Path:
-    """Write ``out/run.json`` (atomically) and return its path."""
+    """Write ``out/run.json`` with status "running" before any other output (atomically)."""
+    return _write(out, command=command, run_id=run_id, started=started, finished=None, status="running",
+                  executor=executor, settings=settings)
+
+
+def write(out: Path, *, command: str, started: str, executor: dict[str, Any],
+          settings: dict[str, Any] | None = None, run_id: str | None = None,
+          status: str = "complete") -> Path:
+    """Write ``out/run.json`` (atomically) at the end of a run (status "complete" or "stopped")."""
+    return _write(out, command=command, run_id=run_id, started=started, finished=now(), status=status,
+                  executor=executor, settings=settings)
+
+
+def _write(out: Path, *, command: str, run_id: str | None, started: str, finished: str | None, status: str,
+           executor: dict[str, Any], settings: dict[str, Any] | None) -> Path:
     plain = json.loads(json.dumps(settings or {}, default=str))
-    document = {"command": command, "settings": plain, "started": started,
-                "finished": now(), "host": socket.gethostname(), "platform": platform.platform(),
+    document = {"command": command, "run": run_id, "status": status, "settings": plain, "started": started,
+                "finished": finished, "host": socket.gethostname(), "platform": platform.platform(),
                 "versions": versions(), "executor": executor}
     return atomic.write_json(Path(out) / "run.json", document)

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
+from typing import Any
 
 from learners.errors import InputError
 from sim.commands import command_modules
 from sim.commands.common import Formatter, Parser
+from sim.tasks.executors import Terminated, on_sigterm
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -25,18 +29,32 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run ``steer``; return the exit status (0 ok, 2 bad input, 130 interrupted)."""
+    """Run ``steer``; return the exit status (0 ok, 2 bad input, 130 interrupted, 143 terminated)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     func = getattr(args, "func", None)
     if func is None:
         parser.print_help()
         return 2
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, on_sigterm) if main_thread else None  # SIGTERM is Ctrl-C
+    try:
+        return _run(parser, func, args)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(parser: argparse.ArgumentParser, func: Any, args: argparse.Namespace) -> int:
+    """``func(args)`` with every expected failure turned into one line and an exit status."""
     try:
         status = func(args)
     except InputError as error:
         print(f"{parser.prog}: error: {error}", file=sys.stderr)
         return 2
+    except Terminated:
+        print(f"{parser.prog}: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print(f"{parser.prog}: interrupted", file=sys.stderr)
         return 130

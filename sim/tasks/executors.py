@@ -20,8 +20,11 @@ import os
 import signal
 import socket
 import sys
+import threading
+import time
 from collections.abc import Callable, Generator, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -93,9 +96,44 @@ class InProcess(Executor):
             yield call(task)
 
 
-def _quiet_worker() -> None:
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C (kept tasks, the resume line) but with exit status 143."""
+
+
+def on_sigterm(_signum: int, _frame: Any) -> None:
+    """The ``steer`` command's SIGTERM handler: stop like Ctrl-C; a second SIGTERM kills at once."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    raise Terminated
+
+
+def _quiet_worker(parent: int) -> None:
     # Ctrl-C goes to the whole process group: the parent alone decides what to do with it.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_with, args=(parent,), daemon=True, name="parent-watch").start()
+
+
+def _exit_with(parent: int, every: float = 0.5) -> None:
+    """End this worker once process ``parent`` is gone (killed with -9, say), so no worker outlives it.
+
+    Workers are children of the fork server, not of the command, so the kernel's parent-death
+    signal does not reach them; the fork server itself exits once no worker holds its pipe.
+    """
+    while _running(parent):
+        time.sleep(every)
+    os._exit(1)
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:  # a killed parent not yet reaped is a zombie: gone for our purposes
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True
 
 
 class Processes(Executor):
@@ -119,7 +157,7 @@ class Processes(Executor):
             # the fork server imports the task's module once; every worker forks with it loaded
             context.set_forkserver_preload(["sim.tasks.executors", tasks[0].func.__module__])
         pool = ProcessPoolExecutor(max_workers=min(self.workers, len(tasks)), mp_context=context,
-                                   initializer=_quiet_worker)
+                                   initializer=_quiet_worker, initargs=(os.getpid(),))
         try:
             try:
                 pending = {pool.submit(call, task) for task in tasks}

@@ -31,7 +31,7 @@ import numpy as np
 from learners.errors import InputError
 from learners.seeding import SeedLike, child_seeds
 from sim import atomic
-from sim.tasks.executors import Executor, InProcess, Result, Task, WorkerDied
+from sim.tasks.executors import Executor, InProcess, Result, Task, Terminated, WorkerDied
 
 
 class RunStopped(InputError):
@@ -235,13 +235,15 @@ class Runner:
                     progress.update(1)
         except WorkerDied as error:
             raise RunStopped(self._stopped(str(error), len(results), n)) from None
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as stop:
             from sim.tasks.progress import warn
 
-            warn(self._stopped("interrupted", len(results), n))
+            terminated = isinstance(stop, Terminated)
+            warn(self._stopped("terminated" if terminated else "interrupted", len(results), n))
             if self.store is None:
                 raise
-            raise SystemExit(130) from None  # a command run: that line, and the usual Ctrl-C status
+            # a command run: that line, and the usual status of Ctrl-C (130) or SIGTERM (143)
+            raise SystemExit(143 if terminated else 130) from None
         finally:
             stream.close()  # stops the executor's workers now, whatever interrupted the loop
             if progress is not None:

@@ -37,6 +37,9 @@ def setup(experiment: str, rig: str | None = None) -> tuple[RigSpec, ExperimentS
     The experiment's own ``rig`` is looked up beside the experiment file first (as ``steer
     scenario check`` does), then as a path or shipped stem.
     """
+    for option, name in (("--experiment", experiment), ("--rig", rig)):
+        if name is not None and not str(name).strip():
+            raise InputError(f"{option}: an empty name; give a file or a shipped name")
     path = resolve(experiment, "experiments")
     exp = load_experiment(path)
     rig_path = resolve(rig, "rigs") if rig else resolve(exp.rig, "rigs", beside=path.parent)
@@ -59,6 +62,10 @@ def mismatches(rig: RigSpec, exp: ExperimentSpec) -> list[tuple[str, str]]:
         worst = max(abs(v) for v in values)
         if worst > limit or (key == "start_psi" and worst >= limit):
             found.append((key, f"|{worst:g}°| is beyond the {what} {limit:g}°"))
+    nudge = max(abs(a) for a in exp.actions)
+    if nudge > 2 * rig.lock:  # φ is clipped to ±lock: a larger nudge is the same action as ±2·lock
+        found.append(("actions", f"|{nudge:g}°| is beyond twice the steering lock {rig.lock:g}° (φ never "
+                      "leaves ±lock, so a nudge can change it by at most 2·lock)"))
     return found
 
 

@@ -28,25 +28,28 @@ class RigSpec:
 
     kind: Literal["rig"] = param("file kind marker", default="rig")
     name: str = param("rig name shown in titles", default="caravan")
-    wheelbase: float = param("car wheelbase L, front axle F to rear axle A", "m", default=2.7, gt=0)
-    hitch_offset: float = param("b: rear axle A to tow ball B", "m", default=1.0, gt=0)
-    caravan_length: float = param("M: tow ball B to caravan axle C", "m", default=3.5, gt=0)
+    wheelbase: float = param("car wheelbase L, front axle F to rear axle A", "m", default=2.7, ge=0.1, le=20)
+    hitch_offset: float = param("b: rear axle A to tow ball B", "m", default=1.0, ge=0.01, le=20)
+    caravan_length: float = param("M: tow ball B to caravan axle C", "m", default=3.5, ge=0.1, le=50)
     caravan_cog: float = param("tow ball B to the caravan's centre of mass (inside (0, M))", "m",
-                               default=1.75, gt=0)
-    car_mass: float = param("car mass (the car is driven: informational)", "kg", default=1500.0, gt=0)
-    caravan_mass: float = param("caravan mass", "kg", default=1200.0, gt=0)
-    speed: float = param("q: speed at the front wheels; negative reverses", "m/s", default=-1.0)
+                               default=1.75, gt=0, le=50)
+    car_mass: float = param("car mass (the car is driven: informational)", "kg", default=1500.0, ge=1, le=1e6)
+    caravan_mass: float = param("caravan mass", "kg", default=1200.0, ge=1, le=1e6)
+    speed: float = param("q: speed at the front wheels; negative reverses", "m/s", default=-1.0,
+                         ge=-50, le=50)
     lock: float = param("steering lock: |φ| never exceeds it", "°", default=15.0, gt=0, lt=90)
     jackknife: float = param("jack-knife limit: |Ψ| beyond it ends the episode (thesis: 7°)", "°",
                              default=7.0, gt=0, lt=180)
-    dt: float = param("Δt: time of one decision step", "s", default=0.1, gt=0)
+    dt: float = param("Δt: time of one decision step", "s", default=0.1, ge=0.001, le=10)
     substeps: int = param("physics substeps per decision step", default=4, ge=1, le=1000)
-    car_length: float = param("car body length (drawing)", "m", default=4.4, gt=0)
-    car_width: float = param("car body width (drawing)", "m", default=1.8, gt=0)
-    car_rear_overhang: float = param("rear axle A to the rear bumper (drawing)", "m", default=0.8, ge=0)
-    caravan_body_length: float = param("caravan box length (drawing)", "m", default=5.0, gt=0)
-    caravan_width: float = param("caravan box width (drawing)", "m", default=2.2, gt=0)
-    drawbar: float = param("tow ball B to the front of the caravan box (drawing)", "m", default=0.9, ge=0)
+    car_length: float = param("car body length (drawing)", "m", default=4.4, gt=0, le=50)
+    car_width: float = param("car body width (drawing)", "m", default=1.8, gt=0, le=50)
+    car_rear_overhang: float = param("rear axle A to the rear bumper (drawing)", "m", default=0.8,
+                                     ge=0, le=50)
+    caravan_body_length: float = param("caravan box length (drawing)", "m", default=5.0, gt=0, le=50)
+    caravan_width: float = param("caravan box width (drawing)", "m", default=2.2, gt=0, le=50)
+    drawbar: float = param("tow ball B to the front of the caravan box (drawing)", "m", default=0.9,
+                           ge=0, le=50)
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks."""
@@ -98,22 +101,23 @@ class ExperimentSpec:
                          default="physics")
     phi_edges: tuple[float, ...] = param(
         "φ sub-range boundaries (Table 4.3.1 rows); φ stays within the lock", "°",
-        default=(-15.0, -6.0, -2.0, 0.0, 2.0, 6.0, 15.0), min_items=2)
+        default=(-15.0, -6.0, -2.0, 0.0, 2.0, 6.0, 15.0), min_items=2, max_items=200, ge=-90, le=90)
     psi_edges: tuple[float, ...] = param(
         "inner Ψ sub-range boundaries (Table 4.3.1 columns); the end cells are open (±∞)", "°",
-        default=(-7.0, -3.0, -1.0, 0.0, 1.0, 3.0, 7.0), min_items=1)
+        default=(-7.0, -3.0, -1.0, 0.0, 1.0, 3.0, 7.0), min_items=1, max_items=200, ge=-180, le=180)
     actions: tuple[float, ...] = param("steering nudges Δφ", "°", default=(-4.0, -1.0, 1.0, 4.0),
-                                       min_items=2)
+                                       min_items=2, max_items=100, ge=-180, le=180)
     rule: RuleName = param("action selection rule", default="egreedy")
     epsilon: float = param("ε of ε-greedy", default=0.2, ge=0, le=1)
-    eta: int = param("η of η-UCB (see learners.selection.EtaUCB)", default=4, ge=1)
+    eta: int = param("η of η-UCB (see learners.selection.EtaUCB)", default=4, ge=1, le=1_000_000)
     gamma: float = param("discount γ", default=0.9, ge=0, le=1)
-    epochs: int = param("independent learning epochs", default=15, ge=1)
-    episodes: int = param("episodes per epoch", default=100, ge=1)
-    max_steps: int = param("step limit of a learning episode", default=150, ge=1)
-    start_phi: float = param("learning start steering φ", "°", default=3.0)
-    start_psi: float = param("learning start car–caravan angle Ψ", "°", default=2.0)
-    validate_steps: int = param("step limit of a validation run (Table 4.3.3)", default=100, ge=1)
+    epochs: int = param("independent learning epochs", default=15, ge=1, le=10_000)
+    episodes: int = param("episodes per epoch", default=100, ge=1, le=1_000_000)
+    max_steps: int = param("step limit of a learning episode", default=150, ge=1, le=1_000_000)
+    start_phi: float = param("learning start steering φ", "°", default=3.0, ge=-90, le=90)
+    start_psi: float = param("learning start car–caravan angle Ψ", "°", default=2.0, ge=-180, le=180)
+    validate_steps: int = param("step limit of a validation run (Table 4.3.3)", default=100, ge=1,
+                                le=1_000_000)
     exploring_starts: bool = param(
         "every other learning episode starts from the next Table 4.3.3 start in turn (the thesis's "
         "suggested improvement, end of 4.3); false: all from the learning start", default=False)

@@ -151,9 +151,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "experiment's, physics)")
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
-    p.add_argument("--epochs", type=common.positive_int, default=None, help="independent epochs "
+    p.add_argument("--epochs", type=common.int_in(1, 10_000), default=None, help="independent epochs "
                    "(default: the experiment's, 15)")
-    p.add_argument("--episodes", type=common.positive_int, default=None, help="episodes per epoch "
+    p.add_argument("--episodes", type=common.int_in(1, 1_000_000), default=None, help="episodes per epoch "
                    "(default: the experiment's, 100)")
     p.add_argument("--epoch", type=common.nonnegative_int, default=None, help="epoch whose policy to keep "
                    "(default: the one with most validation survivors on physics)")
@@ -169,7 +169,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
     _common_options(p)
     p.add_argument("--model", choices=MODELS, default="physics", help="backend to validate on")
-    p.add_argument("--steps", type=common.positive_int, default=None,
+    p.add_argument("--steps", type=common.int_in(1, 1_000_000), default=None,
                    help="steps per start [decision steps of Δt] (default: the experiment's, 100)")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
                    help="film layout: all runs at once in small views, or one after another")
@@ -185,8 +185,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common_options(p)
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
-    p.add_argument("--epochs", type=common.positive_int, default=None, help="epochs per model (default: the "
-                   "experiment's, 15)")
+    p.add_argument("--epochs", type=common.int_in(1, 10_000), default=None,
+                   help="epochs per model (default: the experiment's, 15)")
     common.add_run_options(p, "caravan-transfer")
     add_executor_options(p)
 

@@ -104,8 +104,27 @@ def _checked(convert: Callable[[str], float], ok: Callable[[float], bool], what:
     return parse
 
 
-positive_int = _checked(int, lambda v: v >= 1, "an integer ≥ 1")
-nonnegative_int = _checked(int, lambda v: v >= 0, "an integer ≥ 0")
+MAX_COUNT = 10**9  # the largest count any option takes (episodes, epochs, plays, steps, frames ...)
+
+
+def _integer(text: str) -> int:
+    """An integer option: ``"120"``, or a whole number written as ``"1e6"``."""
+    try:
+        return int(text)
+    except ValueError:
+        value = float(text)  # ValueError again: not a number at all
+        if not value.is_integer():
+            raise ValueError(text) from None
+        return int(value)
+
+
+def int_in(lo: int, hi: int) -> Callable[[str], int]:
+    """An option type: an integer in [lo, hi] (a larger count would run for days or exhaust memory)."""
+    return _checked(_integer, lambda v: lo <= v <= hi, f"an integer in [{lo}, {hi:_}]")
+
+
+positive_int = int_in(1, MAX_COUNT)
+nonnegative_int = int_in(0, 2**64 - 1)  # seeds take any 64-bit value
 positive_float = _checked(float, lambda v: 0 < v < math.inf, "a number > 0")
 unit_interval = _checked(float, lambda v: 0 <= v <= 1, "in [0, 1]")
 open_unit_interval = _checked(float, lambda v: 0 < v < 1, "in (0, 1)")
@@ -114,8 +133,19 @@ finite_float = _checked(float, lambda v: math.isfinite(v), "a finite number")
 
 
 def say(text: str = "") -> None:
-    """Print to stdout (the command's report)."""
-    print(text, flush=True)
+    """Print to stdout (the command's report); control characters from files are shown escaped."""
+    print(printable(text), flush=True)
+
+
+def printable(text: str) -> str:
+    r"""``text`` with every control character but the newline escaped, as ``\x1b``.
+
+    A name in a file then cannot move the cursor, clear the screen or retitle the terminal.
+    """
+    if text.isprintable():
+        return text
+    return "\n".join("".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                             for c in line) for line in text.split("\n"))
 
 
 def wrote(paths: list[Path]) -> None:

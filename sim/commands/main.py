@@ -11,7 +11,7 @@ from typing import Any
 
 from learners.errors import InputError
 from sim.commands import command_modules
-from sim.commands.common import Formatter, Parser
+from sim.commands.common import Formatter, Parser, printable
 from sim.tasks.executors import Terminated, on_sigterm
 
 
@@ -30,6 +30,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run ``steer``; return the exit status (0 ok, 2 bad input, 130 interrupted, 143 terminated)."""
+    for stream in (sys.stdout, sys.stderr):  # e.g. PYTHONIOENCODING=ascii: "Δα" prints as "\u0394\u03b1"
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            reconfigure(errors="backslashreplace")
     parser = build_parser()
     args = parser.parse_args(argv)
     func = getattr(args, "func", None)
@@ -50,7 +54,7 @@ def _run(parser: argparse.ArgumentParser, func: Any, args: argparse.Namespace) -
     try:
         status = func(args)
     except InputError as error:
-        print(f"{parser.prog}: error: {error}", file=sys.stderr)
+        print(printable(f"{parser.prog}: error: {error}"), file=sys.stderr)
         return 2
     except Terminated:
         print(f"{parser.prog}: terminated", file=sys.stderr)

@@ -11,7 +11,7 @@ from sim.commands.common import (
     add_run_options,
     group,
     half_open_unit,
-    positive_int,
+    int_in,
     say,
     subcommand,
     wrote,
@@ -107,7 +107,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     _experiment_option(p)
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
-    p.add_argument("--episodes", type=positive_int, default=None,
+    p.add_argument("--episodes", type=int_in(1, 10_000_000), default=None,
                    help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--stop-p21", type=half_open_unit, default=None,
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")

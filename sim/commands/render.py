@@ -12,7 +12,7 @@ import itertools
 import time
 from pathlib import Path
 
-from sim.commands.common import MEDIA, nonnegative_int, positive_float, positive_int, subcommand, wrote
+from sim.commands.common import MEDIA, int_in, nonnegative_int, positive_float, subcommand, wrote
 from sim.registry import Benchmark, BenchRow, DemoStep, RunContext
 
 SIZE_LIMITS = (32, 4096)
@@ -123,7 +123,7 @@ def _look_options(p: argparse.ArgumentParser) -> None:
                         "0 = every episode in the record")
     p.add_argument("--cell", action="store_true",
                    help="show the aggregation cell the state is in, in the overlay panel")
-    p.add_argument("--max-frames", type=positive_int, default=None,
+    p.add_argument("--max-frames", type=int_in(1, 1_000_000), default=None,
                    help="cap on the number of frames [frames] (under 2 per shown run, the later runs are cut "
                         "off); none given: 20 s of film")
 

@@ -42,6 +42,7 @@ is out of date), so every key, unit, default and range below is what the loader 
   finish, piece numbers, start heading) or a rig at rest with its dimensions.
 - **Names.** A command taking a scenario accepts a path or the stem of a shipped file
   (`thesis` means `tracks/thesis.toml` for `steer race learn`).
+{limits}
 
 Units: lengths in metres, angles in degrees, times in seconds, masses in kilograms.
 """
@@ -192,8 +193,22 @@ def reference_page() -> str:
 
     kinds = spec_kinds()
     order = [k for k in TITLES if k in kinds] + sorted(k for k in kinds if k not in TITLES)
-    parts = [INTRO] + [reference_markdown(kinds[k], TITLES.get(k, k)) for k in order]
+    parts = [INTRO.replace("{limits}", limits_text())] + [reference_markdown(kinds[k], TITLES.get(k, k))
+                                                           for k in order]
     return "\n".join(parts)
+
+
+def limits_text() -> str:
+    """The limits every scenario file meets besides each key's range (a bullet of the introduction)."""
+    from learners.reading import LIMITS, size_text
+    from sim.scenario.schema import MAX_TEXT
+    from sim.track.spec import LENGTH_PER_WIDTH, MAX_KERB_SEGMENTS, MAX_PIECES
+
+    return (f"- **Limits.** A scenario file is a regular file of at most {size_text(LIMITS['scenario'])}; "
+            f"a string is at most\n  {MAX_TEXT} characters. A track has at most {MAX_PIECES} pieces, a "
+            f"centre line of at most\n  {LENGTH_PER_WIDTH} × W and at most {MAX_KERB_SEGMENTS:_} kerb "
+            "chords over its bends. These and the\n  ranges below keep every file that checks ok "
+            "quick to load, learn on and draw.")
 
 
 def run_reference(args: argparse.Namespace) -> int:

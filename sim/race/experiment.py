@@ -31,6 +31,9 @@ from sim.track.track import Track
 TIES: Ties = "smallest-nudge"  # the race's greedy tie rule: an unlearnt state keeps its heading
 
 
+MAX_EPISODE_STEPS = 1_000_000  # decision steps of one episode
+
+
 def setup(experiment: str = "race_thesis", track: str | None = None,
           **overrides: Any) -> tuple[RaceExperimentSpec, Track]:
     """The experiment spec (with the ``overrides`` that are not None) and its built track.
@@ -41,6 +44,8 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     from sim.scenario.files import resolve
     from sim.track.spec import load_track
 
+    if track is not None and not track.strip():
+        raise InputError("track: an empty name; give a track file or a shipped track name")
     path = resolve(experiment, "experiments")
     spec = load_experiment(path)
     track_name = track or spec.track
@@ -52,6 +57,10 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     if 2 * r >= built.width:
         raise InputError(f"{experiment}: car_radius = {r:g} m: the car ({2 * r:g} m across) does not fit "
                          f"{track_name} (W = {built.width:g} m)")
+    steps = spec.step_limit(built.length)
+    if steps > MAX_EPISODE_STEPS:
+        raise InputError(f"{experiment}: an episode's step limit {steps} (max_steps, else 2·length/(V·Δt)) "
+                         f"is over {MAX_EPISODE_STEPS}: raise speed or dt, or set max_steps")
     if not r < spec.start_d < built.width - r:
         raise InputError(f"{experiment}: start_d = {spec.start_d} m is not inside the track ({r:g}, W − "
                          f"car_radius = {built.width - r:g} m)")

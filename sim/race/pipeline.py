@@ -105,7 +105,11 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     names = tuple(a.name for a in policy.grid.axes)
     if names != ("d", "v"):
         raise InputError(f"{policy_path}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
-    spec, track = setup(experiment, track_name, actions=policy.actions.values)
+    spec, track = setup(experiment, track_name)
+    if tuple(policy.actions.values) != tuple(spec.actions):  # as caravan validate checks
+        raise InputError(f"{policy_path}: its actions {list(policy.actions.values)} are not the experiment "
+                         f"{experiment}'s {list(spec.actions)}; validate with the experiment it was learnt "
+                         "with (--experiment)")
     check_span(policy_path, policy.grid, track.width, spec.speed)
     validation = run_validation_tasks(spec, track, policy, Runner(progress=False))
     lines = [f"{policy_path} on {track.name}: finished {validation.share}, mean length "

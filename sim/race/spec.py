@@ -60,34 +60,36 @@ class RaceExperimentSpec:
     kind: Literal["experiment"] = param("file kind marker")
     track: str = param("track file (path or shipped stem under scenarios/tracks)", ref="tracks")
     name: str = param("experiment name", default="race")
-    speed: float = param("V: car speed", "m/s", default=1.0, gt=0)
-    dt: float = param("Δt: decision step", "s", default=0.1, gt=0)
+    speed: float = param("V: car speed", "m/s", default=1.0, ge=0.01, le=100)
+    dt: float = param("Δt: decision step", "s", default=0.1, ge=0.001, le=10)
     substeps: int = param("physics substeps per decision step", default=12, ge=1, le=1000)
     car_radius: float = param("car collision radius (the thesis's car is a point)", "m",
-                              default=0.001, ge=0)
-    kerb_thickness: float = param("thickness of the kerb segments", "m", default=0.01, gt=0)
+                              default=0.001, ge=0, le=10)
+    kerb_thickness: float = param("thickness of the kerb segments", "m", default=0.01, gt=0, le=10)
     nd: int = param("Nd: cells of d over [0, W]", default=5, ge=1, le=100)
     nv: int = param("Nv: cells of v over [−V, V]", default=5, ge=1, le=100)
     actions: tuple[float, ...] = param("steering nudges Δα (positive anticlockwise)", "°",
-                                       default=(-20.0, 0.0, 20.0), min_items=2)
+                                       default=(-20.0, 0.0, 20.0), min_items=2, max_items=100,
+                                       ge=-180, le=180)
     rule: RuleName = param("action selection rule", default="egreedy")
     first_action: Literal["rule", "round-robin"] = param(
         "each learning episode's first action: by the selection rule, or round-robin (Σₐ n(s₀, a) mod Na, "
         "a line of the 5.6 listing; it gives ≈ 27 % fewer learning steps than the thesis's 9035 and "
         "6309, which the rule reproduces)", default="rule")
     epsilon: float = param("ε of ε-greedy", default=0.2, ge=0, le=1)
-    eta: int = param("η of η-UCB", default=4, ge=1)
+    eta: int = param("η of η-UCB", default=4, ge=1, le=1_000_000)
     gamma: float = param("discount γ", default=0.9, ge=0, le=1)
-    episodes: int | None = param("learning episodes (absent: 200 ε-greedy, 300 UCB)", default=None, ge=1)
+    episodes: int | None = param("learning episodes (absent: 200 ε-greedy, 300 UCB)", default=None, ge=1,
+                                  le=10_000_000)
     max_steps: int | None = param("step limit of an episode (absent: 2·length/(V·Δt), at least 120)",
-                                  default=None, ge=1)
+                                  default=None, ge=1, le=1_000_000)
     stop_p21: float | None = param("stop learning once P̄21 ≥ this (5.8.3); absent: never",
                                    default=None, gt=0, le=1)
-    start_s: float = param("learning start: distance along the track", "m", default=0.1, ge=0)
-    start_d: float = param("learning start: distance to the left kerb", "m", default=0.25)
+    start_s: float = param("learning start: distance along the track", "m", default=0.1, ge=0, le=1e6)
+    start_d: float = param("learning start: distance to the left kerb", "m", default=0.25, ge=-1e3, le=1e3)
     start_angle: float = param("learning start: heading from the left kerb's normal (α of 5.6)", "°",
                                default=50.0, gt=0, lt=180)
-    validate_s: float = param("validation starts: distance along the track", "m", default=0.1, ge=0)
+    validate_s: float = param("validation starts: distance along the track", "m", default=0.1, ge=0, le=1e6)
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks: distinct nudges, no tunnelling between substeps."""

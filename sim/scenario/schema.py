@@ -38,6 +38,7 @@ from sim.scenario.lines import key_lines, line_of
 
 MISSING = dataclasses.MISSING
 _BAD = object()  # conversion failed (a problem has been recorded)
+MAX_TEXT = 200  # [characters] of any string value (names, file references)
 
 __all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "loads", "read_toml", "parse_toml",
            "from_mapping", "fields_of", "broken_bound",
@@ -220,6 +221,8 @@ class _Loader:
         if tp is str:
             if not isinstance(value, str):
                 return self.fail(key, f"expected a string, got {show(value)}")
+            if len(value) > MAX_TEXT:
+                return self.fail(key, f"must be at most {MAX_TEXT} characters, got {len(value)}")
             ref = meta.get("ref")
             return self.reference(value, key, ref) if ref else value
         if tp is int:

@@ -49,14 +49,19 @@ from sim.track.centreline import MIN_CHORD, Centreline
 from sim.track.pieces import StartPose
 from sim.track.track import Track, chain
 
+MAX_PIECES = 500  # pieces of one track
+LENGTH_PER_WIDTH = 2000  # most centre-line length per metre of width (the self-crossing check samples at W/8)
+MAX_KERB_SEGMENTS = 20_000  # kerb chords of all bends together (each is a physics segment)
+
 
 @dataclass(frozen=True)
 class StartSpec:
     """Start pose of the centre line."""
 
-    x: float = param("x of the centre-line start point", "m", default=0.0)
-    y: float = param("y of the centre-line start point", "m", default=0.0)
-    heading: float = param("direction of travel at the start, anticlockwise from +x", "°", default=0.0)
+    x: float = param("x of the centre-line start point", "m", default=0.0, ge=-1e5, le=1e5)
+    y: float = param("y of the centre-line start point", "m", default=0.0, ge=-1e5, le=1e5)
+    heading: float = param("direction of travel at the start, anticlockwise from +x", "°", default=0.0,
+                           ge=-360, le=360)
 
 
 @dataclass(frozen=True)
@@ -64,7 +69,7 @@ class StraightSpec:
     """A straight piece."""
 
     kind: Literal["straight"] = param("piece kind")
-    length: float = param("centre-line length", "m", gt=0)
+    length: float = param("centre-line length", "m", ge=0.001, le=1000)
 
 
 @dataclass(frozen=True)
@@ -72,7 +77,7 @@ class BendSpec:
     """A circular bend."""
 
     kind: Literal["bend"] = param("piece kind")
-    radius: float = param("centre-line radius (at least W/2)", "m", gt=0)
+    radius: float = param("centre-line radius (at least W/2)", "m", gt=0, le=1000)
     angle: float = param("angle turned", "°", gt=0, lt=360)
     turn: Literal["left", "right"] = param("left = anticlockwise, right = clockwise")
 
@@ -115,12 +120,12 @@ class TrackSpec:
     """A track: pieces of one width chained from a start pose (thesis 5.1, Figure 5.2.1)."""
 
     kind: Literal["track"] = param("file kind marker")
-    pieces: tuple[PieceSpec, ...] = param("pieces in driving order", min_items=1)
+    pieces: tuple[PieceSpec, ...] = param("pieces in driving order", min_items=1, max_items=MAX_PIECES)
     name: str = param("track name shown in titles", default="track")
-    width: float = param("W: track width, kerb to kerb", "m", default=0.5, gt=0)
+    width: float = param("W: track width, kerb to kerb", "m", default=0.5, ge=0.01, le=100)
     closed: bool = param("a circuit: the last piece must end at the start pose", default=False)
     kerb_tolerance: float = param("largest distance between a kerb chord and its true arc", "m",
-                                  default=5e-4, gt=0)
+                                  default=5e-4, ge=1e-6, le=1)
     start: StartSpec = param("centre-line start pose", default=StartSpec())
 
     def problems(self) -> list[tuple[str, str]]:
@@ -132,6 +137,7 @@ class TrackSpec:
                               f"W/2 = {self.width / 2:g} m (the inner kerb would fold over)"))
         if self.kerb_tolerance >= 0.01 * self.width:
             found.append(("kerb_tolerance", f"must be under 1 % of W ({0.01 * self.width:g} m)"))
+        found += self.size_problems()
         if found:
             return found
         track = self.build()
@@ -148,6 +154,29 @@ class TrackSpec:
             later, earlier, dist = clash
             found.append((f"pieces[{later}]", f"the track crosses itself or its kerbs touch "
                           f"(centre line within {dist:.3g} m < W of pieces[{earlier}])"))
+        return found
+
+    def size_problems(self) -> list[tuple[str, str]]:
+        """Tracks too long for their width, or bends needing too many kerb chords (slow to check and run)."""
+        length, chords = 0.0, 0
+        for p in self.pieces:
+            if isinstance(p, StraightSpec):
+                length += p.length
+            elif isinstance(p, BendSpec):
+                length += p.radius * math.radians(p.angle)
+                for r in (p.radius - self.width / 2, p.radius + self.width / 2):
+                    half = math.acos(1.0 - self.kerb_tolerance / r) if r > self.kerb_tolerance else math.pi
+                    chords += max(1, math.ceil(math.radians(p.angle) / (2.0 * half)))
+            else:
+                points = [(0.0, 0.0), *p.points]
+                length += sum(math.dist(a, b) for a, b in zip(points, points[1:], strict=False))
+        found = []
+        if length > LENGTH_PER_WIDTH * self.width:
+            found.append(("pieces", f"centre line of about {length:.4g} m is over {LENGTH_PER_WIDTH} × W "
+                          f"= {LENGTH_PER_WIDTH * self.width:g} m: shorten the pieces or widen the track"))
+        if chords > MAX_KERB_SEGMENTS:
+            found.append(("kerb_tolerance", f"the bends' kerbs need {chords} chords at this tolerance "
+                          f"(at most {MAX_KERB_SEGMENTS}): raise kerb_tolerance or shorten the bends"))
         return found
 
     def curvature_problems(self, track: Track) -> list[tuple[str, str]]:

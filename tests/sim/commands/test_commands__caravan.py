@@ -98,7 +98,7 @@ def test_hunt__caravan_one_inner_psi_edge_exits_2(tmp_path, capsys):
     one_line_error_with(capsys, "psi_edges")
 
 
-@pytest.mark.parametrize(("key", "value"), [("speed", "-1e6"), ("dt", "100.0")])
+@pytest.mark.parametrize(("key", "value"), [("speed", "-1e6"), ("dt", "5.0")])
 def test_hunt__caravan_rig_moving_far_per_step_exits_2(key, value, tmp_path, capsys):
     rig = copy_with(tmp_path, "rigs/thesis_caravan.toml", key, value)
     assert main(["caravan", "learn", "--rig", str(rig), "--epochs", "1", "--episodes", "1",

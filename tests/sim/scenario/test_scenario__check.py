@@ -53,8 +53,8 @@ def test_check__zero_length_piece_and_all_problems_at_once(capsys, tmp_path):
                                                                            turn="up")
     assert check(capsys, tmp_path, text)[::2] == (2, [
         "t.toml:2: width: must be a finite number, got nan",
-        "t.toml:6: pieces[0].length: must be > 0, got 0.0",
-        "t.toml:10: pieces[1].radius: must be > 0, got -1.0",
+        "t.toml:6: pieces[0].length: must be in [0.001, 1000], got 0.0",
+        "t.toml:10: pieces[1].radius: must be in (0, 1000], got -1.0",
         "t.toml:11: pieces[1].angle: must be in (0, 360), got 400.0",
         't.toml:12: pieces[1].turn: must be one of "left", "right", got "up"',
     ])

@@ -33,7 +33,7 @@ def test_preview__bad_file_and_bad_output(capsys, tmp_path):
     status, _, err = _preview(capsys, str(bad), tmp_path / "p.png")
     assert status == 2
     assert err.splitlines() == [f"steer: error: {bad}:1: pieces: required key missing",
-                                f"{bad}:2: width: must be > 0, got -1.0"]
+                                f"{bad}:2: width: must be in [0.01, 100], got -1.0"]
     status, _, err = _preview(capsys, "thesis", tmp_path / "p.jpg")
     assert status == 2
     assert err.strip() == f"steer: error: --output: must end in .png, got {tmp_path / 'p.jpg'}"

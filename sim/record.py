@@ -92,6 +92,35 @@ def _read(target: Path) -> Any:
         return parse_json(text, str(target), what="steer record JSON")  # one line saying why
 
 
+MAX_EXTENT = 1e6  # [m] largest side of a record's bounds (and distance of anything from them)
+
+
+def scene_problem(scene: Scene, runs: Sequence[tuple[str, Sequence[Snapshot]]]) -> str | None:
+    """What makes a scene undrawable (a film's scale comes from the bounds), or None.
+
+    The bounds must enclose an area of sides up to MAX_EXTENT; bodies may not be larger than
+    the bounds, nor poses and kerbs farther from them than their size (a renderer would draw
+    a 1e308 m disc, or divide by a zero-width view).
+    """
+    xmin, ymin, xmax, ymax = scene.bounds
+    side = max(xmax - xmin, ymax - ymin)
+    if not (xmax > xmin and ymax > ymin):
+        return f"bounds {list(scene.bounds)} enclose no area"
+    if side > MAX_EXTENT or max(abs(v) for v in scene.bounds) > MAX_EXTENT:
+        return f"bounds {list(scene.bounds)} are over {MAX_EXTENT:g} m"
+    for body in scene.bodies:
+        sizes = (body.length, body.width, body.radius, body.wheel_length, body.wheel_width)
+        if any(not 0 <= v <= side for v in sizes):
+            return f"body {body.name!r} has a size outside [0, {side:g} m] (the bounds' largest side)"
+    lo_x, hi_x, lo_y, hi_y = xmin - side, xmax + side, ymin - side, ymax + side
+    points = [p for kerb in scene.kerbs for p in kerb]
+    points += [(pose.x, pose.y) for _, snaps in runs for snap in snaps for pose in snap.poses]
+    for x, y in points:
+        if not (lo_x <= x <= hi_x and lo_y <= y <= hi_y):
+            return f"point ({x:g}, {y:g}) is far outside the bounds {list(scene.bounds)}"
+    return None
+
+
 def load_record(path: str | Path) -> Record:
     """Read a record written by :func:`save_record`.
 
@@ -122,6 +151,9 @@ def load_record(path: str | Path) -> Record:
             isinstance(n, int) and not isinstance(n, bool) and n >= 0 for n in lengths)):
         raise InputError(f"{target}: malformed record (meta.lengths must be a list of episode lengths, "
                          f"whole numbers ≥ 0)")
+    problem = scene_problem(scene, runs)
+    if problem:
+        raise InputError(f"{target}: malformed record ({problem})")
     for label, snaps in runs:
         if not snaps or any(len(s.poses) != len(scene.bodies) for s in snaps):
             raise InputError(f"{target}: malformed record (run {label!r} is empty or its poses do not "

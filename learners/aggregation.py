@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import math
+import sys
 from bisect import bisect_right
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -48,8 +49,8 @@ def _edge_to_json(x: float) -> float | str:
 def _edge_from_json(x: Any, where: str) -> float:
     if isinstance(x, str) and x in ("+inf", "-inf", "inf"):
         return float(x)
-    if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-        raise InputError(f"{where}: edge must be a finite number or '+inf'/'-inf', got {x!r}")
+    if isinstance(x, bool) or not isinstance(x, int | float) or not abs(x) <= sys.float_info.max:  # NaN too
+        raise InputError(f"{where}: edge must be a finite number or '+inf'/'-inf', got {x!r:.60}")
     return float(x)
 
 
@@ -62,8 +63,8 @@ def _named_errors(where: str, what: str) -> Iterator[None]:
         if str(exc).startswith(where):
             raise
         raise InputError(f"{where}: {exc}") from None
-    except (KeyError, TypeError) as exc:
-        raise InputError(f"{where}: malformed {what} ({type(exc).__name__}: {exc})") from None
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:
+        raise InputError(f"{where}: malformed {what} ({type(exc).__name__}: {str(exc)[:200]})") from None
 
 
 @dataclass(frozen=True)

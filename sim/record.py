@@ -142,8 +142,8 @@ def load_record(path: str | Path) -> Record:
         scene = scene_from_dict(doc["scene"])
         runs = [(str(r["label"]), [Snapshot.from_dict(s) for s in r["snapshots"]]) for r in doc["runs"]]
         meta = dict(doc.get("meta") or {})
-    except (KeyError, TypeError, ValueError, AttributeError) as error:
-        raise InputError(f"{target}: malformed record ({type(error).__name__}: {error})") from None
+    except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as error:
+        raise InputError(f"{target}: malformed record ({type(error).__name__}: {str(error)[:200]})") from None
     if not runs:
         raise InputError(f"{target}: record has no runs to show")
     lengths = meta.get("lengths")

@@ -8,7 +8,7 @@ counter-clockwise from +x.
 
 from __future__ import annotations
 
-import math
+import sys
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -128,8 +128,8 @@ class Snapshot:
 
 def number(x: Any, what: str) -> float:
     """``x`` as a float if it is a finite JSON number, else ValueError naming ``what``."""
-    if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
-        raise ValueError(f"{what} must be a finite number, got {x!r}")
+    if isinstance(x, bool) or not isinstance(x, int | float) or not abs(x) <= sys.float_info.max:  # NaN too
+        raise ValueError(f"{what} must be a finite number, got {x!r:.60}")
     return float(x)
 
 

@@ -6,6 +6,7 @@ The only module that imports imageio (and its ffmpeg backend).
 from __future__ import annotations
 
 import itertools
+import tempfile
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,16 +55,41 @@ def _options(suffix: str) -> dict[str, object]:
 
     H.264: x264 ``ultrafast`` (about 40 % less CPU than ``veryfast``, PSNR 37 dB on our frames,
     files about 3× larger: 0.5 MB per 10 s at 640×480) and fast bilinear colour conversion.
-    GIF: one palette for the whole film, no dithering (flat drawings).
+    GIF: frames spooled losslessly (FFV1), then one palette for the whole film, no dithering
+    (flat drawings); see :func:`_gif_from_spool`.
     """
     if suffix == ".mp4":
         return {"codec": "libx264", "pix_fmt_out": "yuv420p", "quality": None,
                 "output_params": ["-preset", "ultrafast", "-crf", "23", "-sws_flags", "fast_bilinear",
                                   "-movflags", "+faststart",
                                   "-map_metadata", "-1", "-fflags", "+bitexact"]}
-    graph = "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=none:diff_mode=rectangle"
-    return {"codec": "gif", "pix_fmt_out": "pal8", "quality": None,
-            "output_params": ["-filter_complex", graph, "-loop", "0"]}
+    return {"codec": "ffv1", "pix_fmt_out": "bgr0", "quality": None,  # the lossless spool of a GIF
+            "output_params": ["-map_metadata", "-1", "-fflags", "+bitexact"]}
+
+
+PALETTE = "palettegen=stats_mode=full"
+USE_PALETTE = "paletteuse=dither=none:diff_mode=rectangle"
+
+
+def _gif_from_spool(spool: Path, gif: Path) -> None:
+    """Two streaming ffmpeg passes over the lossless spool: the film's palette, then the GIF.
+
+    One pass (``split`` into palettegen and paletteuse) would hold every frame in ffmpeg until the
+    palette is known: 4.9 GB for 996 frames at 1280×960. Spooled, memory stays one frame's worth.
+    """
+    import subprocess
+
+    import imageio_ffmpeg
+
+    ffmpeg = imageio_ffmpeg.get_ffmpeg_exe()
+    palette = spool.with_suffix(".png")
+    quiet = [ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y"]
+    for command in ([*quiet, "-i", str(spool), "-vf", PALETTE, "-frames:v", "1", str(palette)],
+                    [*quiet, "-i", str(spool), "-i", str(palette), "-lavfi", f"[0:v][1:v]{USE_PALETTE}",
+                     "-loop", "0", "-f", "gif", str(gif)]):
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise OSError(f"ffmpeg could not write the GIF {gif}: {done.stderr.strip()[-300:]}")
 
 
 def write_video(path: str | Path, frames: Iterable[np.ndarray], *, fps: float = 30,
@@ -89,8 +115,9 @@ def write_video(path: str | Path, frames: Iterable[np.ndarray], *, fps: float = 
     h, w = first.shape[:2]
     pix_in = "rgb24" if first.shape[2] == 3 else pixel_format
     count = 0
-    with atomic_path(target) as tmp:
-        writer = imageio_ffmpeg.write_frames(str(tmp), (w, h), fps=fps, macro_block_size=1,
+    with atomic_path(target) as tmp, tempfile.TemporaryDirectory(prefix="steer-gif-") as work:
+        spool = Path(work) / "frames.mkv" if suffix == ".gif" else tmp
+        writer = imageio_ffmpeg.write_frames(str(spool), (w, h), fps=fps, macro_block_size=1,
                                              pix_fmt_in=pix_in,
                                              ffmpeg_log_level="error", **_options(suffix))
         writer.send(None)
@@ -103,6 +130,8 @@ def write_video(path: str | Path, frames: Iterable[np.ndarray], *, fps: float = 
                 count += 1
         finally:
             writer.close()
+        if suffix == ".gif":
+            _gif_from_spool(spool, tmp)
     return Written(target, count, (w, h))
 
 

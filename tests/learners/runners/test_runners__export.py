@@ -57,7 +57,7 @@ def test_runners__export_refuses_in_one_line(tmp_path, capsys):
     for args, words in [((str(path), "--lang", "c", "-o", str(full)), "not empty"),
                         ((str(bad), "--lang", "js", "-o", str(tmp_path / "b")), "missing key 'counts'"),
                         ((str(tmp_path / "no.json"), "--lang", "cs", "-o", str(tmp_path / "c")),
-                         "cannot read"),
+                         "no such policy file"),
                         ((str(path), "--lang", "gd", "-o", str(tmp_path / "file" / "x")), "is a file")]:
         with pytest.raises(SystemExit) if "is a file" in words else contextlib.nullcontext():
             assert main(["policy", "export", *args]) == 2

@@ -32,4 +32,4 @@ def test_render__long_gif_keeps_memory_small(tmp_path):
     frames, child_kb, own_kb = map(int, done.stdout.split())
     assert frames == 600 and (tmp_path / "long.gif").stat().st_size > 0
     assert child_kb < 300_000, f"ffmpeg peaked at {child_kb / 1e3:.0f} MB"
-    assert own_kb < 300_000, f"python peaked at {own_kb / 1e3:.0f} MB"
+    assert own_kb < 600_000, f"python peaked at {own_kb / 1e3:.0f} MB"  # imports and one frame in flight

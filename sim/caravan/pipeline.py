@@ -40,6 +40,9 @@ def setup(experiment: str, rig: str | None = None, *, model: str | None = None, 
     table's grip) and ``speed`` [m/s] replace the files' values when given (the command options
     ``--model``, ``--grip``/``--surface``, ``--speed``); the changed rig is checked again.
     """
+    for option, name in (("--experiment", experiment), ("--rig", rig)):
+        if name is not None and not str(name).strip():
+            raise InputError(f"{option}: an empty name; give a file or a shipped name")
     path = resolve(experiment, "experiments")
     exp = load_experiment(path)
     rig_path = resolve(rig, "rigs") if rig else resolve(exp.rig, "rigs", beside=path.parent)
@@ -69,6 +72,10 @@ def mismatches(rig: RigSpec, exp: ExperimentSpec) -> list[tuple[str, str]]:
         worst = max(abs(v) for v in values)
         if worst > limit or (key == "start_psi" and worst >= limit):
             found.append((key, f"|{worst:g}°| is beyond the {what} {limit:g}°"))
+    nudge = max(abs(a) for a in exp.actions)
+    if nudge > 2 * rig.lock:  # φ is clipped to ±lock: a larger nudge is the same action as ±2·lock
+        found.append(("actions", f"|{nudge:g}°| is beyond twice the steering lock {rig.lock:g}° (φ never "
+                      "leaves ±lock, so a nudge can change it by at most 2·lock)"))
     return found
 
 

@@ -12,6 +12,7 @@ from sim.commands.common import (
     add_run_options,
     group,
     half_open_unit,
+    int_in,
     page,
     positive_int,
     say,
@@ -220,7 +221,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     _vehicle_options(p)
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
-    p.add_argument("--episodes", type=positive_int, default=None,
+    p.add_argument("--episodes", type=int_in(1, 10_000_000), default=None,
                    help="a fixed number of learning episodes: the thesis protocol (with --protocol thesis "
                         "and no --episodes: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--protocol", choices=("validated", "thesis"), default=None,
@@ -228,9 +229,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "start after each, keep the best, stop when every feasible start finishes or "
                         "--budget runs out; thesis: the thesis's fixed episode count (default: validated, "
                         "thesis when --episodes, --stop-p21 or the file's episodes fix the count)")
-    p.add_argument("--budget", type=positive_int, default=None,
+    p.add_argument("--budget", type=int_in(1, 10_000_000), default=None,
                    help="--protocol validated: most learning episodes (default 1000) [episodes]")
-    p.add_argument("--seeds", type=positive_int, default=1,
+    p.add_argument("--seeds", type=int_in(1, 1000), default=1,
                    help="--protocol validated: independent policies from child seeds of --seed, run as "
                         "executor tasks; the best by validation is kept and the spread printed")
     p.add_argument("--stop-p21", type=half_open_unit, default=None,
@@ -275,7 +276,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="selection rule (default: the experiment file's, egreedy)")
     p.add_argument("--episodes", type=positive_int, default=None,
                    help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
-    p.add_argument("--seeds", type=positive_int, default=3, help="independent learning runs per model")
+    p.add_argument("--seeds", type=int_in(1, 1000), default=3, help="independent learning runs per model")
     add_run_options(p, "race-transfer")
     add_executor_options(p)
     from sim.race.robustness import GRIPS, SPEEDS

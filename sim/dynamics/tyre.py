@@ -211,19 +211,19 @@ class RigTyres(_Tyres):
     stiffness per axle is for both tyres of the axle; 0 is a tyre without lateral grip.
     """
 
-    mu: float = param(_MU_DOC, "", default=0.9, gt=0)
+    mu: float = param(_MU_DOC, "", default=0.9, gt=0, le=1e6)
     front_stiffness: float = param("cornering stiffness C of the car's front axle", "N/rad",
-                                   default=90_000.0, ge=0)
+                                   default=90_000.0, ge=0, le=1e10)
     rear_stiffness: float = param("cornering stiffness C of the car's rear axle", "N/rad",
-                                  default=120_000.0, ge=0)
+                                  default=120_000.0, ge=0, le=1e10)
     caravan_stiffness: float = param("cornering stiffness C of the caravan's axle", "N/rad",
-                                     default=60_000.0, ge=0)
+                                     default=60_000.0, ge=0, le=1e10)
     car_cog: float = param("car: rear axle to its centre of mass, inside (0, wheelbase)", "m",
-                           default=1.5, gt=0)
+                           default=1.5, gt=0, le=50)
     car_moment: float = param("car: moment of inertia about its centre of mass", "kg·m²",
-                              default=2500.0, gt=0)
+                              default=2500.0, ge=1e-3, le=1e7)
     drive_force: float = param("car: drive force limit at the rear (driven) axle", "N",
-                               default=6000.0, gt=0)
+                               default=6000.0, gt=0, le=1e10)
     substeps: int = param("physics substeps per decision step on the tyre model (0: the rig's own); "
                           "2 keeps Ψ within 0.015° of (A2.5.1) in the no-slip limit", "",
                           default=2, ge=0, le=1000)
@@ -237,14 +237,16 @@ class RaceTyres(_Tyres):
     1 m/s; stiffness per axle is for both tyres of the axle.
     """
 
-    mu: float = param(_MU_DOC, "", default=0.9, gt=0)
-    wheelbase: float = param("wheelbase L", "m", default=0.05, gt=0)
-    cog: float = param("rear axle to the centre of mass, inside (0, wheelbase)", "m", default=0.025, gt=0)
-    mass: float = param("mass", "kg", default=0.1, gt=0)
-    moment: float = param("moment of inertia about the centre of mass", "kg·m²", default=6.25e-5, gt=0)
-    front_stiffness: float = param("front axle cornering stiffness", "N/rad", default=7.5, ge=0)
-    rear_stiffness: float = param("rear axle cornering stiffness", "N/rad", default=7.5, ge=0)
-    drive_force: float = param("drive force limit at the rear axle", "N", default=1.0, gt=0)
+    mu: float = param(_MU_DOC, "", default=0.9, gt=0, le=1e6)
+    wheelbase: float = param("wheelbase L", "m", default=0.05, ge=1e-3, le=10)
+    cog: float = param("rear axle to the centre of mass, inside (0, wheelbase)", "m", default=0.025, gt=0,
+                       le=10)
+    mass: float = param("mass", "kg", default=0.1, ge=1e-3, le=1e4)
+    moment: float = param("moment of inertia about the centre of mass", "kg·m²", default=6.25e-5, ge=1e-9,
+                          le=1e5)
+    front_stiffness: float = param("front axle cornering stiffness", "N/rad", default=7.5, ge=0, le=1e10)
+    rear_stiffness: float = param("rear axle cornering stiffness", "N/rad", default=7.5, ge=0, le=1e10)
+    drive_force: float = param("drive force limit at the rear axle", "N", default=1.0, gt=0, le=1e10)
     lock: float = param("steering lock", "°", default=40.0, gt=0, lt=90)
     substeps: int = param("tyre and drive updates per decision step (even, so the heading profile's "
                           "mid-step knot falls on one; they divide the experiment's substeps)", "",
@@ -270,7 +272,7 @@ class SurfaceSpec:
 
     kind: Literal["surface"] = param("file kind marker", default="surface")
     name: str = param("surface name", default="surface")
-    mu: float = param("friction coefficient μ of a tyre on this surface", "", default=0.9, gt=0)
+    mu: float = param("friction coefficient μ of a tyre on this surface", "", default=0.9, gt=0, le=1e6)
     about: str = param("one line on where the value comes from", default="")
 
 

@@ -155,8 +155,8 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     names = tuple(a.name for a in policy.grid.axes)
     if names != ("d", "v"):
         raise InputError(f"{policy_path}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
-    spec, track = setup(experiment, track_name, actions=policy.actions.values, model=model, mu=mu,
-                        speed=speed)
+    spec, track = setup(experiment, track_name, model=model, mu=mu, speed=speed)
+    check_actions(policy_path, policy, spec, experiment)
     policy = normalised(policy_path, policy, track.width, spec.speed)
     validation = run_validation_tasks(spec, track, policy, Runner(progress=False))
     was = policy.meta.get("rescaled_from")
@@ -177,6 +177,14 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         paths.append(animate_validation(scene, runs, out / f"validation.{video}",
                                         title=f"validation: {validation.share}"))
     return lines, paths
+
+
+def check_actions(policy_path: Any, policy: Policy, spec: RaceExperimentSpec, experiment: str) -> None:
+    """InputError unless the policy's nudges are the experiment's (as caravan validate checks)."""
+    if tuple(policy.actions.values) != tuple(spec.actions):
+        raise InputError(f"{policy_path}: its actions {list(policy.actions.values)} are not the experiment "
+                         f"{experiment}'s {list(spec.actions)}; validate with the experiment it was learnt "
+                         "with (--experiment)")
 
 
 def normalised(policy_path: Any, policy: Policy, width: float, speed: float) -> Policy:

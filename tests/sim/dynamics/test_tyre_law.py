@@ -102,8 +102,8 @@ def test_tyre__surfaces_are_shipped_files_and_set_mu():
     (RaceTyres, "mu", math.nan, "mu must be a finite"),
     (RigTyres, "front_stiffness", -1.0, "front_stiffness must be ≥"),
     (RaceTyres, "rear_stiffness", -1.0, "rear_stiffness must be ≥"),
-    (RaceTyres, "mass", -0.1, "mass must be >"), (RaceTyres, "mass", 0.0, "mass must be >"),
-    (RigTyres, "car_moment", -1.0, "car_moment must be >"),
+    (RaceTyres, "mass", -0.1, "mass must be ≥"), (RaceTyres, "mass", 0.0, "mass must be ≥"),
+    (RigTyres, "car_moment", -1.0, "car_moment must be ≥"),
     (RaceTyres, "drive_force", math.inf, "drive_force must be a finite"),
     (RaceTyres, "substeps", 4.0, "substeps must be an integer"), (RaceTyres, "lock", 95.0, "lock must be <"),
 ])

@@ -94,7 +94,7 @@ def test_gym__reset_seed_reproduces():
 @pytest.mark.parametrize("env_id, kwargs, words", [
     ("steer/Race-v0", {"track": "nowhere"}, ["nowhere", "hairpin", "thesis"]),
     ("steer/Race-v0", {"model": "hover"}, ["model", "physics", "hover"]),
-    ("steer/Race-v0", {"speed": -1.0}, ["speed", "> 0", "-1"]),
+    ("steer/Race-v0", {"speed": -1.0}, ["speed", "must be in [0.01, 100]", "-1"]),
     ("steer/Race-v0", {"sped": 1.0}, ["sped", "speed", "track"]),
     ("steer/Caravan-v0", {"rig": "nowhere"}, ["nowhere", "thesis_caravan"]),
     ("steer/Caravan-v0", {"model": "hover"}, ["model", "physics", "kinematic"]),

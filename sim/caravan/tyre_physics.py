@@ -347,8 +347,14 @@ class TyreCaravanRig(RigReadings):
 
     def _check_end(self) -> str:
         """Health at the end of a decision step (finite poses, a held joint); keeps the joint's gap."""
-        car, van = self.poses()
-        x, y, angle, bx, by, van_angle = car.x, car.y, car.angle, van.x, van.y, van.angle
+        if self.fast:  # the poses' numbers without building Pose objects (this runs every step)
+            cp_car, cp_van = self.car._body, self.caravan._body
+            a, b = _lib.cpBodyGetPosition(cp_car), _lib.cpBodyGetPosition(cp_van)
+            x, y, angle, bx, by, van_angle = (a.x, a.y, _lib.cpBodyGetAngle(cp_car), b.x, b.y,
+                                              _lib.cpBodyGetAngle(cp_van))
+        else:
+            car, van = self.poses()
+            x, y, angle, bx, by, van_angle = car.x, car.y, car.angle, van.x, van.y, van.angle
         self._gap_x, self._gap_y = gx, gy = _gap(x, y, angle, bx, by, self.spec.hitch_offset)
         gap = math.hypot(gx, gy)
         if gap <= MAX_GAP and math.isfinite(van_angle):  # also False for NaN

@@ -168,13 +168,9 @@ class CaravanEnv(gym.Env):
 
     def render(self) -> np.ndarray | None:
         """The latest step's frame (``rgb_array``), or draw it in the window (``human``)."""
-        if self.view is None:
-            gym.logger.warn("render() without a render_mode: make the env with render_mode='rgb_array'")
-            return None
-        if self.render_mode == "human":
-            self.view.show()
-            return None
-        return self.view.frame()
+        from sim.render.env_view import render_view
+
+        return render_view(self.view, self.render_mode)
 
     def close(self) -> None:
         """Close the human window, if any."""

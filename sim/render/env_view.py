@@ -120,3 +120,19 @@ class EnvView:
             load(headless=False).display.quit()
             self._screen = None
 
+
+
+def render_view(view: EnvView | None, mode: str | None) -> np.ndarray | None:
+    """What an env's ``render()`` returns: the frame (``rgb_array``), or None after drawing it (``human``).
+
+    None with a warning when the env was made without a render mode.
+    """
+    if view is None:
+        import gymnasium as gym
+
+        gym.logger.warn("render() without a render_mode: make the env with render_mode='rgb_array'")
+        return None
+    if mode == "human":
+        view.show()
+        return None
+    return view.frame()

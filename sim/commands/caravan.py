@@ -91,18 +91,20 @@ def cmd_validate(args: argparse.Namespace) -> int:
     policy = Policy.load(args.policy)
     _check_matches(policy, exp, args)
     out = pipeline.Outcome()
-    args.out.mkdir(parents=True, exist_ok=True)
     phase = None
     if args.phase_phi is not None or args.phase_psi is not None:  # either alone moves the start
         phase = (exp.start_phi if args.phase_phi is None else args.phase_phi,
                  exp.start_psi if args.phase_psi is None else args.phase_psi)
-    pipeline.validation_outputs(rig, exp, policy, model, args.out, out, _films(args), args.layout, phase)
-    pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
-    common.say((args.out / "table_4_3_3_validation.md").read_text())
-    for line in out.lines:
-        common.say(line)
-    common.wrote(out.paths)
-    common.page(args.out, f"steer caravan validate {args.policy}")
+    from sim.tasks.run_lock import one_run
+
+    with one_run(args.out, "caravan validate"):  # one run per folder (a second is refused)
+        pipeline.validation_outputs(rig, exp, policy, model, args.out, out, _films(args), args.layout, phase)
+        pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
+        common.say((args.out / "table_4_3_3_validation.md").read_text())
+        for line in out.lines:
+            common.say(line)
+        common.wrote(out.paths)
+        common.page(args.out, f"steer caravan validate {args.policy}")
     return 0
 
 

@@ -49,12 +49,14 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
     """Figures 5.5.1–5.5.3 and Tables 5.5.1–5.5.2 on the physics."""
     from sim.race.pipeline import handcrafted
     from sim.race.reference import write_handcrafted
+    from sim.tasks.run_lock import one_run
 
     lines, result = handcrafted(load_inputs(args.track, args.experiment, args))
-    for line in lines:
-        say(line)
-    wrote(write_handcrafted(Path(args.out), result))
-    page(args.out, f"steer race handcrafted {args.track or ''}".strip(), lines)
+    with one_run(args.out, "race handcrafted"):  # one run per folder (a second is refused)
+        for line in lines:
+            say(line)
+        wrote(write_handcrafted(Path(args.out), result))
+        page(args.out, f"steer race handcrafted {args.track or ''}".strip(), lines)
     return 0
 
 
@@ -123,14 +125,16 @@ def warn_tight(spec, track) -> None:  # noqa: ANN001 - a RaceExperimentSpec and 
 def cmd_validate(args: argparse.Namespace) -> int:
     """A saved policy from every (D_i, V_j) midpoint of its grid."""
     from sim.race.pipeline import validate_policy
+    from sim.tasks.run_lock import one_run
 
     choice = vehicle_choice(args)
-    lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out), video=args.video,
-                                   model=choice.model, mu=choice.mu, speed=choice.speed)
-    for line in lines:
-        say(line)
-    wrote(paths)
-    page(args.out, f"steer race validate {args.policy} {args.track or ''}".strip(), lines)
+    with one_run(args.out, "race validate"):  # one run per folder; a refused run leaves no folder
+        lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out),
+                                       video=args.video, model=choice.model, mu=choice.mu, speed=choice.speed)
+        for line in lines:
+            say(line)
+        wrote(paths)
+        page(args.out, f"steer race validate {args.policy} {args.track or ''}".strip(), lines)
     return 0
 
 

@@ -30,6 +30,7 @@ TEMPORARY = re.compile(r"^\..+\.[a-z0-9_]{8}(\.[^.]+)*$")  # what tempfile.mkste
 def one_run(out: str | os.PathLike[str], command: str) -> Iterator[str]:
     """Hold ``out``'s run lock for the block; yield a new run id (InputError if another run holds it)."""
     folder = Path(out)
+    created = not folder.exists()
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / LOCK
     run_id = uuid.uuid4().hex
@@ -46,6 +47,9 @@ def one_run(out: str | os.PathLike[str], command: str) -> Iterator[str]:
         with contextlib.suppress(OSError):
             path.unlink()
         handle.close()  # releases the lock
+        if created:  # a run refused before it wrote anything leaves no folder behind
+            with contextlib.suppress(OSError):
+                folder.rmdir()  # only if empty
 
 
 def _acquire(path: Path, folder: Path):  # noqa: ANN202 - an open binary file holding the lock

@@ -71,3 +71,17 @@ def test_run_lock__empty_and_overlong_out_are_refused(capsys):
     one_line_error_with(capsys, "--out")
     assert run([*LEARN, "--out", "x" * 300]) == 2
     one_line_error_with(capsys, "--out", "too long")
+
+
+def test_one_run__validate_commands_refuse_a_busy_folder_and_leave_no_folder_on_bad_input(tmp_path, capsys):
+    from sim.commands.main import main
+    from sim.tasks.run_lock import one_run
+
+    busy = tmp_path / "busy"
+    with one_run(busy, "another run"):
+        for argv in (["race", "handcrafted"], ["race", "validate", str(tmp_path / "none.json")]):
+            assert main([*argv, "--out", str(busy)]) == 2
+            assert "another steer run" in capsys.readouterr().err  # refused before reading anything
+    fresh = tmp_path / "fresh"
+    assert main(["race", "validate", str(tmp_path / "none.json"), "--out", str(fresh)]) == 2
+    assert not fresh.exists()  # the refused run left nothing behind

@@ -20,8 +20,10 @@ def frames(n, h=480, w=640):
         yield frame
 
 written = write_video(sys.argv[1], frames(600), fps=30)  # 553 MB of raw frames
-print(written.frames, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss,
-      resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+# Our own peak from VmHWM: ru_maxrss of RUSAGE_SELF keeps the peak of the process we were forked
+# from (a pytest worker that imported torch), as Linux carries it across exec.
+hwm = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmHWM:"))
+print(written.frames, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, hwm)
 """
 
 

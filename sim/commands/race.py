@@ -248,7 +248,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_run_options(p, "race-learn")
     add_executor_options(p)
     p = subcommand(race, "reliability", "rules × seeds on each track: feasible starts the kept policy "
-                   "finishes (min / median per track and rule; issue 16's acceptance)", cmd_reliability)
+                   "finishes (min / median per track and rule; a row passes when every feasible start "
+                   "finishes on 9 of 10 seeds and no seed is under 80 %%)", cmd_reliability)
     p.add_argument("tracks", nargs="*", default=None, metavar="TRACK",
                    help="track files or shipped names (default: every shipped track)")
     _experiment_option(p)

@@ -144,3 +144,10 @@ def table_lines(head: list[str], rows: Iterable[list[str]]) -> list[str]:
 def share_text(ok: int, n: int) -> str:
     """``29/36 (81 %)``: ``ok`` of ``n`` runs and the percentage (``round``, half to even; 0 % if n = 0)."""
     return f"{ok}/{n} ({round(100 * ok / n) if n else 0} %)"
+
+
+def write_summary(out_dir: Path, title: str, lines: Iterable[str]) -> Path:
+    """``summary.md``: the report lines as a Markdown list (indented lines nested) under ``title``."""
+    text = f"# {title}\n\n" + "\n".join(f"- {line}" if not line.startswith("  ") else f"  - {line.strip()}"
+                                        for line in lines) + "\n"
+    return atomic.write_text(Path(out_dir) / "summary.md", text)

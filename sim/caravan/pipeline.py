@@ -23,7 +23,7 @@ from sim.caravan import outputs, tables
 from sim.caravan.baseline import lqr_policy
 from sim.caravan.env import scene
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec, load_experiment, load_rig
-from sim.report import markdown_grid, share_text
+from sim.report import markdown_grid, share_text, write_summary
 from sim.scenario.files import resolve
 from sim.tasks.store import Runner
 
@@ -308,9 +308,7 @@ def _phase_start(starts: Sequence[X.Start], exp: ExperimentSpec, phase: tuple[fl
 
 
 def finish(out: Outcome, out_dir: Path, title: str) -> Path:
-    """Write ``summary.md`` (the report lines) and return it."""
-    text = f"# {title}\n\n" + "\n".join(f"- {line}" if not line.startswith("  ") else f"  - {line.strip()}"
-                                        for line in out.lines) + "\n"
-    path = atomic.write_text(out_dir / "summary.md", text)
+    """Write ``summary.md`` (the report lines, :func:`sim.report.write_summary`) and return it."""
+    path = write_summary(out_dir, title, out.lines)
     out.paths.append(path)
     return path

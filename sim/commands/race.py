@@ -55,7 +55,8 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
     with one_run(args.out, "race handcrafted"):  # one run per folder (a second is refused)
         for line in lines:
             say(line)
-        wrote(write_handcrafted(Path(args.out), result))
+        summary = _summary(args.out, "steer race handcrafted", lines)
+        wrote([*write_handcrafted(Path(args.out), result), summary])
         page(args.out, f"steer race handcrafted {args.track or ''}".strip(), lines)
     return 0
 
@@ -103,6 +104,8 @@ def cmd_learn(args: argparse.Namespace) -> int:
             learning_done()
         for line in lines:
             say(line)
+        title = f"steer race learn {args.track or spec.track} (seed {args.seed})"
+        paths.append(_summary(args.out, title, lines))
     wrote([*paths, Path(args.out) / "run.json"])
     page(args.out, f"steer race learn {args.track or ''} (seed {args.seed})".replace("  ", " "), lines)
     return 0
@@ -133,7 +136,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
                                        video=args.video, model=choice.model, mu=choice.mu, speed=choice.speed)
         for line in lines:
             say(line)
-        wrote(paths)
+        wrote([*paths, _summary(args.out, f"steer race validate {args.policy}", lines)])
         page(args.out, f"steer race validate {args.policy} {args.track or ''}".strip(), lines)
     return 0
 
@@ -300,6 +303,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-films", action="store_true", help="skip the boundary cells' films")
     add_run_options(p, "race-robustness")
     add_executor_options(p)
+
+
+def _summary(out: Path, title: str, lines: list[str]) -> Path:
+    """The report lines as ``summary.md``, as the caravan commands write it."""
+    from sim.report import write_summary
+
+    return write_summary(Path(out), title, lines)
 
 
 def _experiment_option(p: argparse.ArgumentParser) -> None:

@@ -117,7 +117,7 @@ def check_depth(value: Any, where: str, limit: int = DEPTH) -> None:
     """Refuse containers nested deeper than ``limit`` (later recursive code would overflow the stack)."""
     level = [value]
     for _ in range(limit + 1):
-        below = []
+        below: list[Any] = []
         for item in level:
             if isinstance(item, dict):
                 below.extend(v for v in item.values() if isinstance(v, list | dict))

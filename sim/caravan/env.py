@@ -142,7 +142,7 @@ class CaravanEnv(gym.Env):
         if self.record or self.watch is not None or self.view is not None:
             poses = self.rig.poses()
             phi, psi = float(obs[0]), float(obs[1])
-            extra = self.rig.readings() if self.model == "tyre" else {}
+            extra = self.rig.readings() if isinstance(self.rig, TyreCaravanRig) else {}
             snap = Snapshot(step=self.steps, time=self.rig.time, poses=poses, steer=self.rig.phi,
                             state=(("φ", phi, "°"), ("Ψ", psi, "°")), action=action, reward=reward,
                             outcome=outcome, cell=self.describe(obs) if self.describe else "",

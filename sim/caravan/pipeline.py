@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from sim.render.live import LiveLearning
 
 
-def setup(experiment: str, rig: str | None = None, *, model: str | None = None, mu: float | None = None,
+def setup(experiment: str, rig: str | None = None, *, model: Model | None = None, mu: float | None = None,
           speed: float | None = None) -> tuple[RigSpec, ExperimentSpec]:
     """Load the experiment file and its rig (``rig`` overrides the experiment's).
 

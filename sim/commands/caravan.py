@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import cast
 
 from learners.selection import RULE_NAMES
+from sim.caravan.spec import Model
 from sim.commands import common
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
@@ -41,7 +43,8 @@ def cmd_learn(args: argparse.Namespace) -> int:
         from sim.render.live import check_watch
         check_watch(args.executor)
     choice = vehicle_choice(args)
-    rig, exp = pipeline.setup(args.experiment, args.rig, model=choice.model, mu=choice.mu, speed=choice.speed)
+    rig, exp = pipeline.setup(args.experiment, args.rig, model=cast(Model | None, choice.model), mu=choice.mu,
+                              speed=choice.speed)
     if args.exploring_starts:
         import dataclasses
         exp = dataclasses.replace(exp, exploring_starts=True)
@@ -83,7 +86,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from sim.caravan import pipeline
 
     choice = vehicle_choice(args)
-    model = choice.model or "physics"
+    model = cast(Model, choice.model or "physics")  # one of vehicle.MODELS
     rig, exp = pipeline.setup(args.experiment, args.rig, mu=choice.mu, speed=choice.speed)
     if args.steps is not None:
         import dataclasses

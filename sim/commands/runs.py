@@ -58,7 +58,7 @@ def scenario_hashes(args: argparse.Namespace) -> dict[str, list[str]]:
     from learners.reading import read_bytes
     from sim.scenario.files import resolve
 
-    todo = [(value, kind, None) for key, kind in SCENARIO_KEYS.items()
+    todo: list[tuple[Any, str, Path | None]] = [(value, kind, None) for key, kind in SCENARIO_KEYS.items()
             if isinstance(value := getattr(args, key, None), str | Path) and str(value)]
     seen: dict[str, set[str]] = {}
     while todo:

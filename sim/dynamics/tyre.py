@@ -181,7 +181,7 @@ class _Tyres:
     @classmethod
     def on(cls, surface: str, **overrides: Any) -> Any:
         """These settings with μ of a surface preset (a shipped name or a surface file)."""
-        return cls(mu=load_surface(surface).mu, **overrides)
+        return cls(mu=load_surface(surface).mu, **overrides)  # type: ignore[call-arg]  # the subclasses' field
 
 
 def check_bounds(spec: Any) -> None:

@@ -6,6 +6,7 @@ import math
 import time
 from dataclasses import replace
 
+from sim.race.spec import RaceModel
 from sim.registry import BenchRow
 
 
@@ -52,7 +53,8 @@ def bench_rows(quick: bool) -> list[BenchRow]:
         BenchRow("race env step time", 1e6 / rate, "µs/step", "", math.nan,
                  "learn defaults < 20 s (about 10 000 steps)", 1e6 / rate * 10000 * 1e-6 < 5.0),
     ]
-    for model, target in (("tyre", 0.5), ("kinematic", None)):
+    others: tuple[tuple[RaceModel, float | None], ...] = (("tyre", 0.5), ("kinematic", None))
+    for model, target in others:
         other = make_env(replace(spec, model=model), track, grid)
         other_rate = env_rate(other, policy, steps)
         rows.append(BenchRow(f"race env step ({model} model)", other_rate, "steps/s", "physics env step",

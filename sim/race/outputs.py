@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from sim.snapshot import Scene, Snapshot
 
 FILM_EPISODES = 24  # episodes shown in the learning film (first, last, turning points, evenly spaced)
 RULE_NAMES = {"egreedy": "ε-greedy", "ucb": "UCB", "eta-ucb": "η-UCB"}
-FALLBACK_GIF = {"size": (480, 360), "max_frames": 240}  # [px], frames at 30/s: the caravan's GIF films
+FALLBACK_GIF: dict[str, Any] = {"size": (480, 360), "max_frames": 240}  # [px]; at 30/s, as the caravan GIFs
 
 
 def xy(snaps: Sequence[Snapshot]) -> tuple[list[float], list[float]]:
@@ -106,7 +107,7 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     written.append(save_record(out / "validation.record.json.gz", "validation", scene, runs, meta))
     formats = () if video == "none" else tuple(video.split("+"))
     for fmt in formats:  # a GIF beside an MP4 is its small fallback, as the caravan's (FALLBACK_GIF)
-        look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
+        look: dict[str, Any] = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
         written.append(animate_learning(scene, watched, out / f"learning.{fmt}", lengths=record.lengths,
                                         title=f"{rule} learning (cf. Fig. 5.7.1)", **look))
         written.append(animate_validation(scene, runs, out / f"validation.{fmt}",

@@ -11,11 +11,11 @@ seed under 80 % of the feasible starts). Every (track, rule, seed) is an executo
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
-from learners.selection import RULE_NAMES
+from learners.selection import RULE_NAMES, RuleName
 from sim.race.experiment import TIES, learn, run_validation
 from sim.race.rounds import BUDGET, learn_validated
 from sim.race.spec import RaceExperimentSpec
@@ -29,7 +29,7 @@ SHIPPED = ("thesis", "hairpin", "chicane", "circuit", "oval", "s_bend", "mixed",
 def reliability_task(arg: tuple[RaceExperimentSpec, Track, str, int, str, int], _seed: Any) -> dict[str, Any]:
     """Task: learn with ``rule`` from root seed ``seed`` under ``protocol``; the kept policy's validation."""
     spec, track, rule, seed, protocol, budget = arg
-    spec = replace(spec, rule=rule)
+    spec = replace(spec, rule=cast(RuleName, rule))  # check_rules checked it
     if protocol == "validated":
         run = learn_validated(spec, track, seed, budget=budget)
         learnt, episodes = run.learnt, run.learnt.record.episodes

@@ -153,9 +153,14 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
 
         def opts(ep: int, o: int = offset) -> dict[str, Any]:
             return {"record": bool(keep and keep(ep + o))}
+        def kept(ep: int, o: int = offset) -> bool:
+            return bool(keep and keep(ep + o))
+
+        def finished(ep: int, r: Any, o: int = offset) -> None:
+            if on_episode is not None:
+                on_episode(ep + o, r)
         parts.append(train(env, agent, grid, episodes=n, max_steps=env.max_steps, rng=rng, reset_options=opts,
-                           keep=(lambda ep, o=offset: keep(ep + o)) if keep else None,
-                           on_episode=(lambda ep, r, o=offset: on_episode(ep + o, r)) if on_episode else None,
+                           keep=kept if keep else None, on_episode=finished if on_episode else None,
                            env_seed=0, first_action=spec.first_action, visits=visits))
         done += n
         policy = Policy(grid, actions, agent.q, agent.n, {})

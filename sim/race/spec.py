@@ -100,9 +100,12 @@ class RaceExperimentSpec:
     tyre: RaceTyres = param("the tyre model's car: grip, dimensions, mass, stiffness (a [tyre] table; "
                             "used by model = \"tyre\")", default=RaceTyres())
 
-    def problems(self) -> list[tuple[str, str]]:
-        """Cross-field checks: distinct nudges, no tunnelling between substeps."""
-        found = []
+    def problems(self) -> list[tuple[str | tuple[str, ...], str]]:
+        """Cross-field checks: distinct nudges, no tunnelling between substeps.
+
+        A key may be a tuple: the keys that can set the value, the first the file sets is named.
+        """
+        found: list[tuple[str | tuple[str, ...], str]] = []
         if len(set(self.actions)) != len(self.actions):
             found.append(("actions", "must be distinct"))
         if self.car_settings().tunnelling_margin() >= 0:

@@ -20,18 +20,18 @@ from learners.episodes import validate
 from learners.seeding import child_seeds
 from sim import atomic
 from sim.race.experiment import TIES, learn, make_env
-from sim.race.spec import RaceExperimentSpec
+from sim.race.spec import RaceExperimentSpec, RaceModel
 from sim.race.starts import validation_starts
 from sim.report import markdown_grid
 from sim.tasks.store import Runner
 from sim.track.track import Track
 
-MODELS = ("kinematic", "physics", "tyre")
+MODELS: tuple[RaceModel, ...] = ("kinematic", "physics", "tyre")
 
 
-def learn_and_check(arg: tuple[RaceExperimentSpec, Track, str], seed: Any) -> dict[str, Any]:
+def learn_and_check(arg: tuple[RaceExperimentSpec, Track, RaceModel], seed: Any) -> dict[str, Any]:
     """Task: learn on one model, then the greedy policy's finishes on every model (25 starts each)."""
-    spec, track, model = arg
+    spec, track, model = arg  # model: one of MODELS
     learnt = learn(replace(spec, model=model), track, seed)
     act = learnt.policy.controller(TIES)
     starts = validation_starts(learnt.grid, spec.validate_s)

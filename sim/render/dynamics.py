@@ -45,7 +45,7 @@ def axle_points(scene: Scene, snapshot: Snapshot) -> dict[str, tuple[float, floa
             continue
         groups = _wheel_groups(outline, k)
         for axle, wheels in groups.items():
-            pts = rotate(wheels, pose.angle, pose.x, pose.y)
+            pts = rotate(tuple(wheels), pose.angle, pose.x, pose.y)
             out[axle] = (sum(p[0] for p in pts) / len(pts), sum(p[1] for p in pts) / len(pts))
     return out
 

@@ -173,7 +173,8 @@ def tight_problems(track_path: Path, track_spec: Any, experiment: Any) -> tuple[
     lines = key_lines(text) if text else {}
     found = tight_pieces(track_spec.build(), speed=experiment.speed, dt=experiment.dt,
                          turn_deg=experiment.max_nudge, car_radius=experiment.car_radius)
-    errors, warnings = [], []
+    errors: list[Problem] = []
+    warnings: list[Problem] = []
     for tight in found:
         problem = Problem(str(track_path), line_of(lines, tight.key, 1), tight.key, tight.message)
         (errors if tight.impossible else warnings).append(problem)

@@ -87,7 +87,7 @@ class TaskStore:
             if kept is None:  # damaged: each task file still says which settings it was run with
                 return
             if kept.get("hash") != self.hash:
-                old = kept.get("settings") if isinstance(kept.get("settings"), dict) else {}
+                old: dict[str, Any] = kept["settings"] if isinstance(kept.get("settings"), dict) else {}
                 changed = sorted(k for k in set(old) | set(settings) if old.get(k) != settings.get(k))
                 what = ", ".join(changed) if changed else f"command {kept.get('command')!r}"
                 raise InputError(f"--resume: the tasks kept in {self.folder} were run with other settings "

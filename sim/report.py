@@ -8,7 +8,7 @@ figure is qualitative (a shape, an order), give it as text and set ``verdict`` y
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -151,3 +151,13 @@ def write_summary(out_dir: Path, title: str, lines: Iterable[str]) -> Path:
     text = f"# {title}\n\n" + "\n".join(f"- {line}" if not line.startswith("  ") else f"  - {line.strip()}"
                                         for line in lines) + "\n"
     return atomic.write_text(Path(out_dir) / "summary.md", text)
+
+
+def transfer_moves(models: Sequence[str], mean: Mapping[tuple[str, str], float], unit: str) -> str:
+    """One line per pair of models: how a policy's mean ``unit`` changes moving from one to the other.
+
+    ``mean[learnt on, validated on]``; the lines of a transfer matrix's Markdown.
+    """
+    lines = [f"- A policy learnt on {a}: on {b} its mean changes by {mean[a, b] - mean[a, a]:+.2f} {unit}."
+             for a in models for b in models if a != b]
+    return "\n".join(lines) + "\n"

@@ -16,7 +16,7 @@ from sim.caravan import experiment as X
 from sim.caravan.pipeline import setup, spread
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
 from sim.caravan.tasks import learn_epochs
-from sim.report import markdown_grid
+from sim.report import markdown_grid, transfer_moves
 from sim.tasks.store import Runner
 
 MODELS: tuple[Model, ...] = ("kinematic", "physics", "tyre")
@@ -51,9 +51,6 @@ def run(experiment: str, rig_name: str | None, *, seed: int, out_dir: Path, rule
                          f"thesis 29/36 learnt on physics)",
                          [f"learnt on {a}" for a in MODELS], [f"validated on {b}" for b in MODELS], cells,
                          "")
-    mean = {k: float(np.mean(v)) for k, v in table.items()}
-    text += "\n" + "\n".join(
-        f"- A policy learnt on {a}: on {b} its mean changes by {mean[a, b] - mean[a, a]:+.2f} starts."
-        for a in MODELS for b in MODELS if a != b) + "\n"
+    text += "\n" + transfer_moves(MODELS, {k: float(np.mean(v)) for k, v in table.items()}, "starts")
     atomic.write_text(out_dir / "transfer.md", text)
     return text

@@ -158,15 +158,11 @@ def cmd_transfer(args: argparse.Namespace) -> int:
 
 def cmd_robustness(args: argparse.Namespace) -> int:
     """The policy from every midpoint at each speed × grip on the tyre model."""
-    from learners.policy import Policy
     from sim.commands.runs import command_runner
+    from sim.race.pipeline import load_race_policy
     from sim.race.robustness import robustness
 
-    policy = Policy.load(args.policy)
-    names = tuple(a.name for a in policy.grid.axes)
-    if names != ("d", "v"):
-        from learners.errors import InputError
-        raise InputError(f"{args.policy}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
+    policy = load_race_policy(args.policy)
     spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
     with command_runner(args, "race robustness") as runner:
         _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,

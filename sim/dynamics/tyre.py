@@ -169,13 +169,13 @@ class _Tyres:
     def __post_init__(self) -> None:
         check_bounds(self)
 
-    def cross_problems(self) -> list[tuple[str, str]]:  # pragma: no cover - overridden
+    def problems(self) -> list[tuple[str, str]]:
+        """Cross-field checks (the scenario loader reports them with their lines); none by default."""
         return []
 
     def check(self) -> None:
-        """Raise ValueError naming the field of a bad value (bounds, then the cross-field checks)."""
-        check_bounds(self)
-        for key, message in self.cross_problems():
+        """Raise ValueError naming the first cross-field problem (the bounds hold since construction)."""
+        for key, message in self.problems():
             raise ValueError(f"{type(self).__name__}.{key} {message}")
 
     @classmethod
@@ -252,7 +252,7 @@ class RaceTyres(_Tyres):
                           "mid-step knot falls on one; they divide the experiment's substeps)", "",
                           default=2, ge=2, le=1000)
 
-    def cross_problems(self) -> list[tuple[str, str]]:
+    def problems(self) -> list[tuple[str, str]]:
         """Cog inside the wheelbase; an even substep count."""
         found = []
         if not self.cog < self.wheelbase:
@@ -260,10 +260,6 @@ class RaceTyres(_Tyres):
         if self.substeps % 2:
             found.append(("substeps", f"must be even, got {self.substeps}"))
         return found
-
-    def problems(self) -> list[tuple[str, str]]:
-        """Cross-field checks for the scenario loader."""
-        return self.cross_problems()
 
 
 @dataclass(frozen=True)

@@ -151,10 +151,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     from sim.race.outputs import lengths_heatmap, trajectories, validation_markdown, validation_runs
     from sim.race.tasks import run_validation_tasks
 
-    policy = Policy.load(policy_path)
-    names = tuple(a.name for a in policy.grid.axes)
-    if names != ("d", "v"):
-        raise InputError(f"{policy_path}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
+    policy = load_race_policy(policy_path)
     spec, track = setup(experiment, track_name, model=model, mu=mu, speed=speed)
     check_actions(policy_path, policy, spec, experiment)
     policy = normalised(policy_path, policy, track.width, spec.speed)
@@ -177,6 +174,15 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         paths.append(animate_validation(scene, runs, out / f"validation.{video}",
                                         title=f"validation: {validation.share}"))
     return lines, paths
+
+
+def load_race_policy(path: Any) -> Policy:
+    """A policy file whose grid is over (d, v); InputError for any other (a caravan's, say)."""
+    policy = Policy.load(path)
+    names = tuple(a.name for a in policy.grid.axes)
+    if names != ("d", "v"):
+        raise InputError(f"{path}: not a race policy: its grid is over {', '.join(names)}, not (d, v)")
+    return policy
 
 
 def check_actions(policy_path: Any, policy: Policy, spec: RaceExperimentSpec, experiment: str) -> None:

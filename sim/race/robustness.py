@@ -10,7 +10,6 @@ sets the expectations: a ±20° nudge per 0.1 s asks V·Δα/Δt of lateral acce
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -34,14 +33,10 @@ FILM_FRAMES = 150
 def cell_spec(spec: RaceExperimentSpec, speed: float, mu: float) -> RaceExperimentSpec:
     """The experiment on ``tyre`` at V = ``speed`` [m/s], grip ``mu``, with enough substeps not to tunnel.
 
-    Substeps: the least multiple of the tyre substeps, at least the file's, with
-    V·Δt/substeps < 2·radius + kerb thickness.
+    Substeps: at least the file's, as :meth:`RaceExperimentSpec.least_substeps` asks at V.
     """
-    reach = 2 * spec.car_radius + spec.kerb_thickness  # [m] the most a substep may travel
-    need = max(spec.substeps, math.floor(speed * spec.dt / reach) + 1)
-    per = spec.tyre.substeps
-    substeps = -(-need // per) * per
-    return replace(spec, model="tyre", speed=speed, substeps=substeps, tyre=replace(spec.tyre, mu=mu))
+    at = replace(spec, model="tyre", speed=speed, tyre=replace(spec.tyre, mu=mu))
+    return replace(at, substeps=at.least_substeps(at_least=spec.substeps))
 
 
 def _runs(spec: RaceExperimentSpec, track: Track, policy: Policy, keep: bool):  # noqa: ANN202

@@ -110,9 +110,7 @@ class RaceExperimentSpec:
             found.append(("actions", "must be distinct"))
         if self.car_settings().tunnelling_margin() >= 0:
             gap = 2 * self.car_radius + self.kerb_thickness
-            need = math.floor(self.speed * self.dt / gap) + 1
-            if self.model == "tyre":  # the tyre updates must divide the substeps
-                need = -(-need // self.tyre.substeps) * self.tyre.substeps
+            need = self.least_substeps()
             fix = f"substeps = {need} would pass" if need <= 1000 else "lower speed or dt"
             # the key the file sets: substeps itself, else the setting that made the default too few
             found.append((("substeps", "speed", "dt", "car_radius", "kerb_thickness"),
@@ -124,6 +122,17 @@ class RaceExperimentSpec:
             found.append(("tyre.substeps", f"{self.tyre.substeps} must divide substeps = {self.substeps} "
                           "(the tyre model's updates fall on collision substeps)"))
         return found
+
+    def least_substeps(self, at_least: int = 1) -> int:
+        """The fewest substeps (≥ ``at_least``) with V·Δt/substeps under 2·radius + kerb thickness.
+
+        On the ``tyre`` model, rounded up to a multiple of the tyre updates (they must divide it).
+        """
+        reach = 2 * self.car_radius + self.kerb_thickness  # [m] the most one substep may travel
+        need = max(at_least, math.floor(self.speed * self.dt / reach) + 1)
+        if self.model == "tyre":
+            need = -(-need // self.tyre.substeps) * self.tyre.substeps
+        return need
 
     def car_settings(self) -> CarSettings:
         """The world's car settings."""

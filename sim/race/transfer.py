@@ -21,8 +21,8 @@ from learners.seeding import child_seeds
 from sim import atomic
 from sim.race.experiment import TIES, learn, make_env
 from sim.race.spec import RaceExperimentSpec, RaceModel
-from sim.race.starts import validation_starts
-from sim.report import markdown_grid
+from sim.race.starts import experiment_grid, validation_starts
+from sim.report import markdown_grid, transfer_moves
 from sim.tasks.store import Runner
 from sim.track.track import Track
 
@@ -57,7 +57,7 @@ def matrix(spec: RaceExperimentSpec, track: Track, *, seed: int, seeds: int,
 
 def markdown(spec: RaceExperimentSpec, track: Track, finished: np.ndarray, seed: int) -> str:
     """The matrix as Markdown: each cell "mean (min–max) of 25" over the seeds; the moves between models."""
-    n = len(validation_starts(_grid(spec, track), spec.validate_s))
+    n = experiment_grid(spec, track).n_states  # one validation start per cell
     seeds = finished.shape[2]
 
     def cell(values: np.ndarray) -> str:
@@ -68,17 +68,9 @@ def markdown(spec: RaceExperimentSpec, track: Track, finished: np.ndarray, seed:
     text = markdown_grid(title, [f"learnt on {m}" for m in MODELS], [f"validated on {m}" for m in MODELS],
                          cells, "")
     mean = finished.mean(axis=2)
-    text += "\n" + "\n".join(
-        f"- A policy learnt on {MODELS[a]}: on {MODELS[b]} its mean changes by "
-        f"{mean[a, b] - mean[a, a]:+.2f} finishes."
-        for a in range(len(MODELS)) for b in range(len(MODELS)) if a != b) + "\n"
-    return text
-
-
-def _grid(spec: RaceExperimentSpec, track: Track):  # noqa: ANN202
-    from sim.race.starts import experiment_grid
-
-    return experiment_grid(spec, track)
+    means: dict[tuple[str, str], float] = {(a, b): float(mean[i, j]) for i, a in enumerate(MODELS)
+                                           for j, b in enumerate(MODELS)}
+    return text + "\n" + transfer_moves(MODELS, means, "finishes")
 
 
 def run(spec: RaceExperimentSpec, track: Track, *, seed: int, seeds: int, out_dir: Path,

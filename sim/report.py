@@ -148,9 +148,12 @@ def share_text(ok: int, n: int) -> str:
 
 def write_summary(out_dir: Path, title: str, lines: Iterable[str]) -> Path:
     """``summary.md``: the report lines as a Markdown list (indented lines nested) under ``title``."""
-    text = f"# {title}\n\n" + "\n".join(f"- {line}" if not line.startswith("  ") else f"  - {line.strip()}"
-                                        for line in lines) + "\n"
-    return atomic.write_text(Path(out_dir) / "summary.md", text)
+    return atomic.write_text(Path(out_dir) / "summary.md", f"# {title}\n\n" + summary_list(lines) + "\n")
+
+
+def summary_list(lines: Iterable[str]) -> str:
+    """Report lines as a Markdown list: a line indented by two spaces becomes a nested item."""
+    return "\n".join(f"- {line}" if not line.startswith("  ") else f"  - {line.strip()}" for line in lines)
 
 
 def transfer_moves(models: Sequence[str], mean: Mapping[tuple[str, str], float], unit: str) -> str:

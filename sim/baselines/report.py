@@ -12,6 +12,7 @@ import numpy as np
 from sim.atomic import write_text
 from sim.baselines import hyperparams as H
 from sim.baselines.training import DECISIONS, Job
+from sim.report import table_lines
 
 NAMES = {"sarsa": "SARSA(0), tabular", "dqn": "DQN (SB3)", "ppo": "PPO (SB3)"}
 
@@ -59,9 +60,7 @@ def _json(value: Any) -> Any:
 
 
 def _table(head: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
-    def line(cells: Sequence[str]) -> str:
-        return "| " + " | ".join(cells) + " |"
-    return [line(head), "|" + "---|" * len(head)] + [line(r) for r in rows]
+    return table_lines(list(head), (list(r) for r in rows))
 
 
 def markdown(jobs: Sequence[Job], results: Sequence[dict[str, Any]], *, command: str, title: str,

@@ -53,10 +53,10 @@ def scenario_hashes(args: argparse.Namespace) -> dict[str, list[str]]:
     A name that does not resolve is left out (the command itself reports it).
     """
     import hashlib
-    import tomllib
 
     from learners.reading import read_bytes
     from sim.scenario.files import resolve
+    from sim.scenario.schema import parse_toml
 
     todo: list[tuple[Any, str, Path | None]] = [(value, kind, None) for key, kind in SCENARIO_KEYS.items()
             if isinstance(value := getattr(args, key, None), str | Path) and str(value)]
@@ -73,8 +73,8 @@ def scenario_hashes(args: argparse.Namespace) -> dict[str, list[str]]:
             continue
         seen[kind].add(digest)
         try:
-            data = tomllib.loads(raw.decode("utf-8-sig"))
-        except (ValueError, RecursionError):  # the command reports a malformed file
+            data = parse_toml(raw.decode("utf-8-sig"), str(path))
+        except (InputError, UnicodeDecodeError):  # the command reports a malformed file
             continue
         todo += [(data[key], sub, path.parent) for key, sub in SCENARIO_KEYS.items()
                  if isinstance(data.get(key), str) and data[key]]

@@ -10,6 +10,7 @@ allowed ones) and builds the env with the experiment's aggregation grid attached
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -82,8 +83,7 @@ def make_race(track: str | Path | None = None, *, experiment: str | Path = "race
         **settings: any key of the race experiment file (``speed`` [m/s], ``dt`` [s], ``actions``
             [°], ``max_steps``, ``start_d`` [m], ``nd``, ``nv``, …), checked as in the file.
     """
-    from sim.race.env import RaceEnv
-    from sim.race.experiment import setup
+    from sim.race.experiment import make_env, setup
     from sim.race.spec import RaceExperimentSpec
     from sim.race.starts import experiment_grid
     from sim.scenario.files import resolve
@@ -100,11 +100,8 @@ def make_race(track: str | Path | None = None, *, experiment: str | Path = "race
     spec, built = setup(str(path), str(track) if track is not None else None,
                         **{k: getattr(checked, k) for k in settings})
     grid = experiment_grid(spec, built)
-    names = [grid.describe(i) for i in range(grid.n_states)]
-    env = RaceEnv(built, spec.car_settings(), model=model or spec.model, tyres=spec.tyre,
-                  actions=spec.actions, max_steps=spec.step_limit(built.length),
-                  start={"s": spec.start_s, "d": spec.start_d, "angle": spec.start_angle},
-                  describe=lambda obs: names[grid.index(obs)], render_mode=render_mode)
+    chosen: Any = model or spec.model  # checked against the race's MODELS above
+    env = make_env(replace(spec, model=chosen), built, grid, render_mode=render_mode)
     _attach(env, grid, spec)
     return env
 

@@ -14,6 +14,7 @@ shows is what the folder holds (:mod:`sim.pages.folder`).
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -22,12 +23,14 @@ from sim import atomic
 from sim.pages import folder, markdown
 from sim.pages import headline as found
 from sim.pages.glossary import ENTRIES
+from sim.report import summary_list
 
 INDEX = "index.html"
 DEMO_MARK = ".steer-demo"  # beside a demo's run folders: their pages link up to its index
 GLOSSARY = "glossary.html"
 
 
+@functools.cache
 def _environment():  # noqa: ANN202 - jinja2.Environment, imported lazily (commands that never write pages)
     import jinja2
 
@@ -120,8 +123,7 @@ def _write(out_dir: Path, title: str, headline: Mapping[str, str] | None,
            report: Sequence[str]) -> tuple[Path, dict[str, str]]:
     run = folder.scan(out_dir)
     if report and not run.summary:
-        run.summary = markdown.parse("\n".join(f"- {line}" if not line.startswith("  ")
-                                               else f"  - {line.strip()}" for line in report))
+        run.summary = markdown.parse(summary_list(report))
     figures = dict(headline) if headline is not None else _figures(out_dir, run, report)
     sections = [{"name": s.name, "groups": _groups(s.blocks)} for s in run.sections]
     write_glossary(out_dir)

@@ -8,11 +8,13 @@ Nothing is computed here: each figure is a phrase the run itself printed, found 
 
 from __future__ import annotations
 
-import json
 import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
+
+from learners import reading
+from learners.errors import InputError
 
 _SHARE = r"(\d+/\d+ \(\d+ %\))"
 _STARTS = (re.compile(r"validation of the policy on (\w+): " + _SHARE),
@@ -59,8 +61,8 @@ def learning(lines: Iterable[str], meta: Mapping[str, Any]) -> str | None:
 def read_json(path: Path) -> dict[str, Any]:
     """A JSON object file, or {} if absent or not an object (a page shows what it can)."""
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        data = reading.read_json(path, "policy")  # regular files only, size-capped
+    except (InputError, OSError):
         return {}
     return data if isinstance(data, dict) else {}
 

@@ -79,7 +79,8 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     return spec, built
 
 
-def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None) -> RaceEnv:
+def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None,
+             render_mode: str | None = None) -> RaceEnv:
     """The race env of an experiment (world built once; the snapshot names the cell)."""
     names = [grid.describe(i) for i in range(grid.n_states)] if grid is not None else []
 
@@ -88,7 +89,7 @@ def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None) -
     start = {"s": spec.start_s, "d": spec.start_d, "angle": spec.start_angle}
     return RaceEnv(track, spec.car_settings(), model=spec.model, tyres=spec.tyre, actions=spec.actions,
                    max_steps=spec.step_limit(track.length), start=start,
-                   describe=describe if grid is not None else None)
+                   describe=describe if grid is not None else None, render_mode=render_mode)
 
 
 @dataclass

@@ -151,10 +151,11 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
         n = min(round_episodes, budget - done)
         offset = done
 
-        def opts(ep: int, o: int = offset) -> dict[str, Any]:
-            return {"record": bool(keep and keep(ep + o))}
         def kept(ep: int, o: int = offset) -> bool:
             return bool(keep and keep(ep + o))
+
+        def opts(ep: int) -> dict[str, Any]:
+            return {"record": kept(ep)}
 
         def finished(ep: int, r: Any, o: int = offset) -> None:
             if on_episode is not None:
@@ -266,8 +267,7 @@ def seed_task(arg: tuple[RaceExperimentSpec, Track, int, bool], seed: Any) -> di
 
 def best_of_seeds(results: list[dict[str, Any]]) -> int:
     """Index of the seed whose kept policy finished the most feasible starts (ties: the first)."""
-    scores = [int(r["finished"][int(r["best"])]) for r in results]
-    return int(np.argmax(scores))
+    return int(np.argmax(kept_scores(results)))
 
 
 def kept_scores(results: list[dict[str, Any]]) -> list[int]:

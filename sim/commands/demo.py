@@ -33,12 +33,11 @@ def run(args: argparse.Namespace) -> int:
         progress.update(1)
     progress.close()
     runs = run_folders(ctx.out, [(title, files) for title, files, _ in written])
-    from sim.pages import headline_of, write_demo_index
+    from sim.pages import write_demo_index
 
-    index = write_demo_index(ctx.out, runs)
+    index, headlines = write_demo_index(ctx.out, runs)
     say("\nsteer demo: what was learnt")
-    for title, folder in runs:
-        figures = headline_of(folder)
+    for (title, _), figures in zip(runs, headlines, strict=True):
         say(f"\n{title}")
         for label, value in figures.items():
             say(f"  {label}: {value}")

@@ -18,6 +18,7 @@ import functools
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from sim import atomic
 from sim.pages import folder, markdown
@@ -99,12 +100,6 @@ def _figures(out_dir: Path, run: folder.RunFolder, report: Sequence[str]) -> dic
     return found.figures(_report_lines(run, report), meta if isinstance(meta, dict) else {})
 
 
-def headline_of(out_dir: Path) -> dict[str, str]:
-    """The headline figures a page of ``out_dir`` shows (label → value)."""
-    out_dir = Path(out_dir)
-    return _figures(out_dir, folder.scan(out_dir), ())
-
-
 def write_index(out_dir: Path, title: str, *, headline: Mapping[str, str] | None = None,
                 report: Sequence[str] = ()) -> Path:
     """Write ``out_dir/index.html`` (and ``glossary.html`` beside it) for what ``out_dir`` holds.
@@ -136,15 +131,22 @@ def _in_demo(out_dir: Path) -> bool:
     return (out_dir.parent / DEMO_MARK).is_file()
 
 
-def write_demo_index(media: Path, runs: Sequence[tuple[str, Path]], title: str = "steer demo") -> Path:
-    """A page in each run folder of ``runs`` (title, folder), and ``media/index.html`` linking them all."""
+def write_demo_index(media: Path, runs: Sequence[tuple[str, Path]],
+                     title: str = "steer demo") -> tuple[Path, list[dict[str, str]]]:
+    """A page in each run folder of ``runs`` (title, folder), and ``media/index.html`` linking them all.
+
+    Returns the index page and each run's headline figures (label → value), in ``runs``' order.
+    """
     media = Path(media)
     media.mkdir(parents=True, exist_ok=True)
     atomic.write_text(media / DEMO_MARK, "the run folders beside this file link back to index.html\n")
-    rows = []
+    rows: list[dict[str, Any]] = []
+    headlines: list[dict[str, str]] = []
     for name, out_dir in runs:
         page, figures = _write(Path(out_dir), name, None, ())
+        headlines.append(figures)
         rows.append({"title": name, "page": Path(os.path.relpath(page, media)).as_posix(),
                      "headline": figures})
     write_glossary(media)
-    return atomic.write_text(media / INDEX, render("demo.html.j2", title=title, nav=[], runs=rows))
+    index = atomic.write_text(media / INDEX, render("demo.html.j2", title=title, nav=[], runs=rows))
+    return index, headlines

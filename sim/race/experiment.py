@@ -174,6 +174,11 @@ class Validation:
         return [i + 1 for i, r in enumerate(self.runs) if r.outcome != "finish"]
 
     @property
+    def n_feasible(self) -> int:
+        """Starts the turning-radius test (5.7.1–5.7.2) calls feasible."""
+        return sum(f.feasible for f in self.feasible)
+
+    @property
     def feasible_finished(self) -> int:
         """Finishing runs among the feasible starts."""
         pairs = zip(self.runs, self.feasible, strict=True)

@@ -37,7 +37,7 @@ def reliability_task(arg: tuple[RaceExperimentSpec, Track, str, int, str, int], 
         learnt = learn(spec, track, seed)
         episodes = learnt.record.episodes
     val = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller(TIES), keep=False)
-    feasible = sum(f.feasible for f in val.feasible)
+    feasible = val.n_feasible
     return {"finished": np.int64(val.feasible_finished), "feasible": np.int64(feasible),
             "all": np.int64(val.finished), "episodes": np.int64(episodes),
             "p21_bar": np.float64(learnt.summary.p21_bar)}

@@ -168,7 +168,7 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
         val = run_validation(spec, env, grid, policy.controller(TIES), keep=False)
         p21 = p21_per_state(agent)
         summary = ConvergenceSummary.of(p21, visit_distribution(visits))
-        feasible = sum(f.feasible for f in val.feasible)
+        feasible = val.n_feasible
         rounds.append(Round(done, val.feasible_finished, feasible, summary.p21_bar))
         if best is None or val.feasible_finished >= rounds[best[0]].finished:
             best = (len(rounds) - 1, agent.q.copy(), agent.n.copy(), p21, summary)
@@ -198,7 +198,7 @@ def headline(finished: int, feasible: int, total_finished: int, total: int) -> s
 
 def validation_headline(validation: Validation) -> str:
     """:func:`headline` of a validation."""
-    feasible = sum(f.feasible for f in validation.feasible)
+    feasible = validation.n_feasible
     return headline(validation.feasible_finished, feasible, validation.finished, len(validation.runs))
 
 

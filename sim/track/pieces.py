@@ -62,6 +62,17 @@ class Straight:
         return StartPose(x, y, self.start.heading)
 
 
+def arc_chords(angle: float, radius: float, tolerance: float) -> int:
+    """Chords of an arc of ``angle`` [rad] and ``radius`` [m] that keep within ``tolerance`` [m] of it.
+
+    A chord of a circle of radius r spanning δ misses the arc by r(1 - cos(δ/2)) (the sagitta).
+    """
+    if radius <= tolerance:
+        return 1
+    half = math.acos(1.0 - tolerance / radius)
+    return max(1, math.ceil(angle / (2.0 * half)))
+
+
 @dataclass(frozen=True)
 class Bend:
     """A circular bend: centre-line radius, turned angle, left (anticlockwise) or right."""
@@ -117,15 +128,8 @@ class Bend:
         return s, self.sign * (self.radius - r)
 
     def segments_for(self, lateral: float, tolerance: float) -> int:
-        """Chords needed so the kerb at ``lateral`` is within ``tolerance`` [m] of the arc.
-
-        A chord of a circle of radius r spanning δ misses the arc by r(1 - cos(δ/2)) (the sagitta).
-        """
-        r = self.kerb_radius(lateral)
-        if r <= tolerance:
-            return 1
-        half = math.acos(1.0 - tolerance / r)
-        return max(1, math.ceil(self.angle / (2.0 * half)))
+        """Chords keeping the kerb at ``lateral`` within ``tolerance`` [m] of its arc (:func:`arc_chords`)."""
+        return arc_chords(self.angle, self.kerb_radius(lateral), tolerance)
 
     def kerb_stations(self, lateral: float, tolerance: float) -> list[float]:
         """Arc lengths of the kerb polyline's vertices: chords with vertices on the arc."""

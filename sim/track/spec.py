@@ -46,7 +46,7 @@ from typing import Literal
 
 from sim.scenario.schema import load, param
 from sim.track.centreline import MIN_CHORD, Centreline
-from sim.track.pieces import StartPose
+from sim.track.pieces import StartPose, arc_chords
 from sim.track.track import Track, chain
 
 MAX_PIECES = 500  # pieces of one track
@@ -164,9 +164,8 @@ class TrackSpec:
                 length += p.length
             elif isinstance(p, BendSpec):
                 length += p.radius * math.radians(p.angle)
-                for r in (p.radius - self.width / 2, p.radius + self.width / 2):
-                    half = math.acos(1.0 - self.kerb_tolerance / r) if r > self.kerb_tolerance else math.pi
-                    chords += max(1, math.ceil(math.radians(p.angle) / (2.0 * half)))
+                chords += sum(arc_chords(math.radians(p.angle), r, self.kerb_tolerance)
+                              for r in (p.radius - self.width / 2, p.radius + self.width / 2))
             else:
                 points = [(0.0, 0.0), *p.points]
                 length += sum(math.dist(a, b) for a, b in zip(points, points[1:], strict=False))

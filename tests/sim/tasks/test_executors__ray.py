@@ -3,14 +3,12 @@ import signal
 
 import numpy as np
 import pytest
+import ray  # a test dependency (the `test` extra): missing, the tests fail rather than skip
+from executors_helpers import COMMANDS, baseline, run, same_outputs
+from test_executors__library import _args, draw
 
-ray = pytest.importorskip("ray")
-
-from executors_helpers import COMMANDS, baseline, run, same_outputs  # noqa: E402
-from test_executors__library import _args, draw  # noqa: E402
-
-from sim.tasks.executors import InProcess, Ray  # noqa: E402
-from sim.tasks.store import Runner, RunStopped  # noqa: E402
+from sim.tasks.executors import InProcess, Ray
+from sim.tasks.store import Runner, RunStopped
 
 
 @pytest.fixture(scope="module")
@@ -60,3 +58,16 @@ def test_executors__ray_task_input_error_keeps_its_one_line(local_ray):
     with pytest.raises(InputError) as error:
         Runner(local_ray, progress=False).map(bad_input, [0])
     assert str(error.value) == "--thing: bad in a task"
+
+
+def test_executors__ray_robustness_envelope_is_byte_identical(local_ray, tmp_path):
+    """Issue 15: the envelope's cells are executor tasks; on Ray every output keeps its bytes."""
+    assert run(["caravan", "learn", "--model", "kinematic", "--epochs", "1", "--episodes", "20",
+                "--no-films", "--out", str(tmp_path / "learn")]) == 0
+    policy = str(tmp_path / "learn" / "policy.json")
+    common = ["caravan", "robustness", policy, "--speeds", "1,3", "--grips", "0.1,0.9"]
+    assert run([*common, "--out", str(tmp_path / "inprocess")]) == 0
+    assert run([*common, "--out", str(tmp_path / "ray"), "--executor", "ray"]) == 0
+    same_outputs(tmp_path / "inprocess", tmp_path / "ray")
+    assert any(p.suffix == ".mp4" for p in (tmp_path / "ray").rglob("*"))  # the cells' films, compared too
+    assert '"name": "ray"' in (tmp_path / "ray" / "run.json").read_text()

@@ -247,8 +247,9 @@ class _Loader:
                 return self.fail(key, f"expected a number, got {show(value)}")
             try:
                 value = float(value)
-            except OverflowError:  # an integer of 309 digits or more
-                value = math.inf
+            except OverflowError:  # an integer of 309 digits or more: say so, not "inf"
+                return self.fail(key, f"must be a finite number, got an integer of {len(str(abs(value)))} "
+                                 "digits (beyond any float)")
             if not math.isfinite(value):
                 return self.fail(key, f"must be a finite number, got {show(value)}")
             return self.bounded(value, key, meta)

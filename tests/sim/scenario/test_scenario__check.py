@@ -182,3 +182,11 @@ def test_check__shipped_hairpin_and_circuit_geometry_in_closed_form():
     assert math.isclose(circuit.length, straights + bends, rel_tol=1e-12)
     gap, turn = circuit.closure_gap()
     assert gap < 1e-12 and turn < 1e-12
+
+
+def test_check__huge_integer_is_named_by_its_digits_not_inf(capsys, tmp_path):
+    huge = TRACK.replace("0.5", "1" + "0" * 399) + piece("straight", length=1.0)
+    status, _, err = check(capsys, tmp_path, huge)
+    assert status == 2
+    assert err == ["t.toml:2: width: must be a finite number, got an integer of 400 digits "
+                   "(beyond any float)"]

@@ -53,6 +53,12 @@ def _stem(path: Path) -> str:
     return path.stem
 
 
+def default_output(record: Path) -> Path:
+    """``media/render/<run folder>-<record>.mp4``: records of two runs (both ``learning``) do not collide."""
+    folder = record.resolve().parent.name
+    return MEDIA / "render" / (f"{folder}-{_stem(record)}.mp4" if folder else f"{_stem(record)}.mp4")
+
+
 def frames_for(record, args: argparse.Namespace, raw: bool = False):  # noqa: ANN001, ANN201
     """The frames of a record with the command's look options, at most ``args.max_frames``."""
     frames = _frames(record, args, raw)
@@ -84,7 +90,7 @@ def run_render(args: argparse.Namespace) -> int:
     from sim.render.pixels import native_format
     from sim.render.writer import check_path, write_video
 
-    out = check_path(args.output or MEDIA / "render" / f"{_stem(args.record)}.mp4")
+    out = check_path(args.output or default_output(args.record))
     record = load_record(args.record)
     written = write_video(out, frames_for(record, args, raw=True), fps=args.fps,
                           pixel_format=native_format())
@@ -151,7 +157,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "rate, camera, layout) without relearning. Output format by extension.")
     _look_options(p)
     p.add_argument("-o", "--output", type=Path, default=None,
-                   help="output file, .mp4 (H.264) or .gif (default: media/render/<record>.mp4)")
+                   help="output file, .mp4 (H.264) or .gif (default: media/render/<run folder>-<record>.mp4)")
     p.add_argument("--still", action="store_true",
                    help="learning records: also write the Figure 5.7.1-style overlay still (.png)")
     w = subcommand(sub, "watch", "replay a saved record in a live window (needs a display)", run_watch,

@@ -119,3 +119,12 @@ def test_hunt__render_fps_out_of_range_exits_2(fps, tmp_path, learning_record, c
     one_line_error_with(capsys, "--fps", "0.1…120")
     assert main(["render", str(learning_record), "--fps", "120", "--max-frames", "2", "--size", "64x48",
                  "-o", str(tmp_path / "ok.mp4")]) == 0
+
+
+def test_render__default_outputs_of_two_runs_do_not_collide(tmp_path):
+    from sim.commands.render import default_output
+
+    a = default_output(tmp_path / "race-learn" / "learning.record.json.gz")
+    b = default_output(tmp_path / "caravan-learn" / "learning.record.json.gz")
+    assert a != b
+    assert (a.parent.name, a.name) == ("render", "race-learn-learning.mp4")

@@ -12,7 +12,7 @@ from learners.self_transition import (
     table,
 )
 from sim.commands.main import main
-from sim.commands.tabular import TABLE_5_4_1, TABLE_5_5_3
+from sim.commands.policy import TABLE_5_4_1, TABLE_5_5_3
 
 
 def test_tabular__table_5_4_1_to_four_decimals():

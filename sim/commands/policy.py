@@ -1,4 +1,4 @@
-"""Tabular learners in the ``steer`` command: policy files, self-transition tables, reproductions, benchmarks.
+"""``steer policy`` (policy files) and ``steer tabular`` (self-transition tables), reproductions, benchmarks.
 
 - ``steer policy show FILE``: a policy file's greedy action per state, in words.
 - ``steer policy decide FILE VALUE...``: the action the dependency-free runner takes.

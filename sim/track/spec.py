@@ -46,8 +46,8 @@ from typing import Literal
 
 from sim.scenario.schema import load, param
 from sim.track.centreline import MIN_CHORD, Centreline
-from sim.track.pieces import StartPose, arc_chords
-from sim.track.track import Track, chain
+from sim.track.pieces import Bend, StartPose, Straight, arc_chords
+from sim.track.track import Piece, Track
 
 MAX_PIECES = 500  # pieces of one track
 LENGTH_PER_WIDTH = 2000  # most centre-line length per metre of width (the self-crossing check samples at W/8)
@@ -71,6 +71,10 @@ class StraightSpec:
     kind: Literal["straight"] = param("piece kind")
     length: float = param("centre-line length", "m", ge=0.001, le=1000)
 
+    def build(self, pose: StartPose, width: float) -> Straight:
+        """The straight starting at ``pose``."""
+        return Straight(pose, float(self.length), width)
+
 
 @dataclass(frozen=True)
 class BendSpec:
@@ -80,6 +84,10 @@ class BendSpec:
     radius: float = param("centre-line radius (at least W/2)", "m", gt=0, le=1000)
     angle: float = param("angle turned", "°", gt=0, lt=360)
     turn: Literal["left", "right"] = param("left = anticlockwise, right = clockwise")
+
+    def build(self, pose: StartPose, width: float) -> Bend:
+        """The bend starting at ``pose`` (its angle in radians)."""
+        return Bend(pose, float(self.radius), math.radians(self.angle), str(self.turn), width)
 
 
 @dataclass(frozen=True)
@@ -97,6 +105,11 @@ class CentrelineSpec:
         "must stay at least W/2", "m", min_items=2, max_items=1000, ge=-1e4, le=1e4)
     end_heading: float | None = param("heading at the last point relative to the start heading (absent: "
                                       "free, with zero curvature there)", "°", default=None, gt=-360, lt=360)
+
+    def build(self, pose: StartPose, width: float) -> Centreline:
+        """The centre line starting at ``pose`` (its end heading in radians)."""
+        end = None if self.end_heading is None else math.radians(self.end_heading)
+        return Centreline(pose, tuple((float(x), float(y)) for x, y in self.points), width, end)
 
     def problems(self) -> list[tuple[str, str]]:
         """Repeated points: each must be at least MIN_CHORD from the one before it (or the start)."""
@@ -193,10 +206,20 @@ class TrackSpec:
         return found
 
     def build(self) -> Track:
-        """The track geometry."""
-        start = StartPose(self.start.x, self.start.y, math.radians(self.start.heading))
-        return Track(chain(start, self.width, [piece_kind(p) for p in self.pieces]), closed=self.closed,
-                     kerb_tolerance=self.kerb_tolerance, name=self.name)
+        """The track geometry, built once per spec (the checks and every later caller share it).
+
+        Each piece spec builds its piece where the one before it ends.
+        """
+        built = self.__dict__.get("_track")
+        if built is None:
+            pose = StartPose(self.start.x, self.start.y, math.radians(self.start.heading))
+            pieces: list[Piece] = []
+            for spec in self.pieces:
+                pieces.append(spec.build(pose, self.width))
+                pose = pieces[-1].end
+            built = Track(pieces, closed=self.closed, kerb_tolerance=self.kerb_tolerance, name=self.name)
+            object.__setattr__(self, "_track", built)  # a cache, not a field: ==, replace() ignore it
+        return built
 
 
 def closure_advice(track: Track) -> str:
@@ -247,16 +270,6 @@ def _straight_fix(track: Track, miss: float, direction: float) -> str:
     if abs(math.remainder(direction - track.start.heading, 2 * math.pi)) < 1e-9:
         return f"add a straight of {abs(miss):.3g} m along the start heading"
     return "no straight runs across the start heading: change a bend's radius or add such a straight"
-
-
-def piece_kind(p: PieceSpec) -> dict:
-    """The plain description :func:`sim.track.track.chain` takes (angles in radians)."""
-    if isinstance(p, StraightSpec):
-        return {"kind": "straight", "length": p.length}
-    if isinstance(p, BendSpec):
-        return {"kind": "bend", "radius": p.radius, "angle": math.radians(p.angle), "turn": p.turn}
-    end = None if p.end_heading is None else math.radians(p.end_heading)
-    return {"kind": "centreline", "points": p.points, "end_heading": end}
 
 
 def load_track(path: str | Path) -> TrackSpec:

@@ -16,7 +16,7 @@ from sim.angles import wrap
 from sim.track.centreline import Centreline
 from sim.track.pieces import Bend, Point, StartPose, Straight
 
-Piece = Straight | Bend | Centreline
+Piece = Straight | Bend | Centreline  # each piece spec of sim.track.spec builds one (``build(pose, width)``)
 
 
 @dataclass(frozen=True)
@@ -27,32 +27,6 @@ class Location:
     s: float  # [m] arc length from the track start along the centre line
     lateral: float  # [m] offset from the centre line, positive left
     on_track: bool  # within [0, length] and |lateral| ≤ width/2
-
-
-def chain(start: StartPose, width: float, kinds: Sequence[dict]) -> list[Piece]:
-    """Chain pieces end to start from plain descriptions.
-
-    Each is ``{"kind": "straight", "length": L}``,
-    ``{"kind": "bend", "radius": R, "angle": a_rad, "turn": "left"|"right"}`` or
-    ``{"kind": "centreline", "points": [(x, y), ...], "end_heading": rad | None}`` (points in the
-    piece's frame, see :mod:`sim.track.centreline`).
-    """
-    pieces: list[Piece] = []
-    pose = start
-    for k in kinds:
-        if k["kind"] == "straight":
-            piece: Piece = Straight(pose, float(k["length"]), width)
-        elif k["kind"] == "bend":
-            piece = Bend(pose, float(k["radius"]), float(k["angle"]), str(k["turn"]), width)
-        elif k["kind"] == "centreline":
-            end = k.get("end_heading")
-            piece = Centreline(pose, tuple((float(x), float(y)) for x, y in k["points"]), width,
-                               None if end is None else float(end))
-        else:
-            raise ValueError(f"unknown piece kind {k['kind']!r}")
-        pieces.append(piece)
-        pose = piece.end
-    return pieces
 
 
 class Track:

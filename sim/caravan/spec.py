@@ -9,9 +9,10 @@ one-line error naming the file, line and key.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from learners.selection import RuleName
 from sim.dynamics.tyre import RigTyres, towing_loads
@@ -77,6 +78,22 @@ class RigSpec:
                 found.append(("tyre.car_cog", f"the caravan's tongue load lifts the car's front axle (load "
                               f"{front:.4g} N): move car_cog forward or raise car_mass"))
         return found
+
+    def summary(self, refs: Mapping[str, Any] | None = None, experiment: Any = None) -> list[str]:
+        """Dimensions, masses, speed, steering and stepping of the rig (``refs``, ``experiment`` unused)."""
+        turning = self.wheelbase / math.tan(math.radians(self.lock))
+        return [
+            f'rig "{self.name}": car wheelbase {self.wheelbase:g} m, hitch offset {self.hitch_offset:g} m, '
+            f"caravan tow ball to axle {self.caravan_length:g} m",
+            f"car {self.car_length:g} × {self.car_width:g} m, {self.car_mass:g} kg; caravan "
+            f"{self.caravan_body_length:g} × {self.caravan_width:g} m, {self.caravan_mass:g} kg",
+            f"speed {self.speed:g} m/s ({'reversing' if self.speed < 0 else 'forwards'}), "
+            f"lock ±{self.lock:g}° (car turning radius {turning:.3g} m), "
+            f"jack-knife at |Ψ| > {self.jackknife:g}°",
+            f"decision step {self.dt:g} s in {self.substeps} physics substeps of "
+            f"{self.dt / self.substeps:.3g} s",
+            self.tyre.summary_line(),
+        ]
 
     def clamp_steering(self, phi: float) -> float:
         """Steering φ [rad] clamped to the lock (the thesis reports 19° past a 15° lock; we do not)."""
@@ -148,6 +165,15 @@ class ExperimentSpec:
         if len(set(self.actions)) != len(self.actions):
             found.append(("actions", "must be distinct"))
         return found
+
+
+    def summary(self, refs: Mapping[str, Any] | None = None, experiment: Any = None) -> list[str]:
+        """What it learns on, with which grid, actions and budget (``refs``, ``experiment`` unused)."""
+        rows, cols = len(self.phi_edges) - 1, len(self.psi_edges) + 1
+        return [f'experiment "{self.name}", rig {self.rig}, model {self.model}, rule {self.rule}',
+                f"grid {rows} × {cols} = {rows * cols} states (φ × Ψ), "
+                f"actions {', '.join(f'{a:+g}°' for a in self.actions)}",
+                f"budget: {self.epochs} epochs × {self.episodes} episodes × {self.max_steps} max steps"]
 
 
 def load_rig(path: str | Path) -> RigSpec:

@@ -122,9 +122,8 @@ def run_check(args: argparse.Namespace) -> int:
         notes: list = []
         if not checked.problems:
             try:
-                refs = dict(referenced_files(checked))
-                lines = summary(checked.kind, checked.spec, refs, experiment=car)
-                errors, notes = car_problems(checked, refs, car)
+                lines = summary(checked.spec, checked.references, experiment=car)
+                errors, notes = car_problems(checked, dict(referenced_files(checked)), car)
                 checked.problems = errors
             except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback
                 from sim.scenario.schema import Problem
@@ -162,14 +161,12 @@ def car_problems(checked, refs: dict, car) -> tuple[list, list]:  # noqa: ANN001
     A track is checked for ``car`` (``--experiment``) when given; a race experiment for its own car,
     on the track it names. Other kinds (and a track without ``--experiment``) have none.
     """
-    from sim.scenario.schema import load
     from sim.scenario.summary import tight_problems
-    from sim.track.spec import TrackSpec
 
     if checked.kind == "track" and car is not None:
         return tight_problems(checked.path, checked.spec, car)
-    if hasattr(checked.spec, "car_settings") and "track" in refs:
-        return tight_problems(refs["track"], load(TrackSpec, refs["track"]), checked.spec)
+    if hasattr(checked.spec, "car_settings") and "track" in refs:  # the track checked with the experiment
+        return tight_problems(refs["track"], checked.references["track"], checked.spec)
     return [], []
 
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -228,6 +228,13 @@ class RigTyres(_Tyres):
                           "2 keeps Ψ within 0.015° of (A2.5.1) in the no-slip limit", "",
                           default=2, ge=0, le=1000)
 
+    def summary_line(self) -> str:
+        """The table in one line (what the rig's ``tyre`` model uses)."""
+        return (f"tyre model: μ = {self.mu:g}, cornering stiffness {self.front_stiffness / 1000:g} / "
+                f"{self.rear_stiffness / 1000:g} / {self.caravan_stiffness / 1000:g} kN/rad "
+                f"(front / rear / caravan), car centre of mass {self.car_cog:g} m ahead of the rear axle, "
+                f"{self.car_moment:g} kg·m², drive ≤ {self.drive_force:g} N")
+
 
 @dataclass(frozen=True)
 class RaceTyres(_Tyres):
@@ -261,6 +268,12 @@ class RaceTyres(_Tyres):
             found.append(("substeps", f"must be even, got {self.substeps}"))
         return found
 
+    def summary_line(self) -> str:
+        """The table in one line (what the race car's ``tyre`` model uses)."""
+        return (f"tyre model: μ = {self.mu:g}, a {self.mass:g} kg car of wheelbase {self.wheelbase:g} m, "
+                f"cornering stiffness {self.front_stiffness:g} / {self.rear_stiffness:g} N/rad "
+                f"(front / rear), drive ≤ {self.drive_force:g} N, lock ±{self.lock:g}°")
+
 
 @dataclass(frozen=True)
 class SurfaceSpec:
@@ -270,6 +283,10 @@ class SurfaceSpec:
     name: str = param("surface name", default="surface")
     mu: float = param("friction coefficient μ of a tyre on this surface", "", default=0.9, gt=0, le=1e6)
     about: str = param("one line on where the value comes from", default="")
+
+    def summary(self, refs: Mapping[str, Any] | None = None, experiment: Any = None) -> list[str]:
+        """``key = value`` of every field, on one line (``refs`` and ``experiment`` unused)."""
+        return [", ".join(f"{f.name} = {getattr(self, f.name)!r}" for f in dataclasses.fields(self))]
 
 
 def load_surface(name: str | Path) -> SurfaceSpec:

@@ -16,9 +16,10 @@ Aggregation: nd × nv equispaced cells of d ∈ [0, W] and v ∈ [−V, V] (5.3)
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from learners.selection import RuleName
 from sim.dynamics.tyre import RaceTyres
@@ -133,6 +134,26 @@ class RaceExperimentSpec:
         if self.model == "tyre":
             need = -(-need // self.tyre.substeps) * self.tyre.substeps
         return need
+
+    def summary(self, refs: Mapping[str, Any], experiment: Any = None) -> list[str]:
+        """Track, car, grid, learner and start feasibility of the experiment.
+
+        ``refs["track"]``: the checked track spec the file names (``sim.scenario.kinds.Checked.references``);
+        ``experiment`` is unused (the experiment is its own car).
+        """
+        track_spec = refs["track"]
+        track = track_spec.build()
+        episodes = self.episodes if self.episodes is not None else "200 (ε-greedy) / 300 (UCB)"
+        return [
+            f'race experiment "{self.name}" on track "{track.name}" '
+            f"({track.length:.4g} m, W = {track.width:g} m)",
+            f"car V = {self.speed:g} m/s, Δt = {self.dt:g} s in {self.substeps} substeps, radius "
+            f"{self.car_radius:g} m; grid {self.nd} × {self.nv} (d × v), nudges "
+            f"{', '.join(f'{a:+g}°' for a in self.actions)}",
+            f"rule {self.rule} (first action: {self.first_action}), γ = {self.gamma:g}, episodes {episodes}",
+            f"model {self.model}; {self.tyre.summary_line()}",
+            *track_spec.start_feasibility(self),
+        ]
 
     def car_settings(self) -> CarSettings:
         """The world's car settings."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from learners.aggregation import ActionSet, Grid
-from sim.race.feasibility import Feasibility, feasibility
+from sim.race.feasibility import Feasibility, feasibility, turning_radius
 from sim.race.handcrafted import race_grid
 from sim.race.spec import RaceExperimentSpec
 from sim.track.track import Track
@@ -39,3 +39,22 @@ def start_feasibility(spec: RaceExperimentSpec, starts: list[dict], width: float
     lock = max(abs(a) for a in actions)
     return [feasibility(st["d"], st["v"], width=width, speed=spec.speed, dt=spec.dt,
                         turn_deg=lock, car_radius=spec.car_radius) for st in starts]
+
+
+def feasibility_lines(track: Track, experiment: RaceExperimentSpec | None = None) -> list[str]:
+    """Start feasibility by the turning-radius test (5.7.1–5.7.2) at the validation starts, as summary lines.
+
+    Uses the race's own grid, starts and test; without an experiment, the thesis's car (the race
+    experiment spec's defaults: V = 1 m/s, Δt = 0.1 s, nudges ±20°, 5 × 5 starts).
+    """
+    spec = experiment or RaceExperimentSpec(kind="experiment", track=track.name)
+    grid = experiment_grid(spec, track)
+    lock = spec.max_nudge
+    tests = start_feasibility(spec, validation_starts(grid, spec.validate_s), track.width, spec.actions)
+    bad = [i + 1 for i, t in enumerate(tests) if not t.feasible]
+    first = (f"start feasibility: {len(tests) - len(bad)}/{len(tests)} of the {grid.shape[0]} × "
+             f"{grid.shape[1]} validation starts")
+    first += f" (infeasible s = {', '.join(map(str, bad))})" if bad else ""
+    car = "" if experiment else "thesis car, "
+    return [first, f"  by the turning-radius test ({car}V = {spec.speed:g} m/s, Δt = {spec.dt:g} s, "
+                   f"Δα = {lock:g}°: R = {turning_radius(spec.dt, spec.speed, lock):.3g} m)"]

@@ -73,6 +73,7 @@ class Checked:
     kind: str = ""
     spec: Any = None
     problems: list[Problem] = field(default_factory=list)
+    references: dict[str, Any] = field(default_factory=dict)  # key → checked spec of each file it names
 
 
 def detect_kind(path: Path, data: dict, text: str, kinds: dict[str, type],
@@ -136,9 +137,11 @@ def referenced_files(checked: Checked) -> list[tuple[str, Path]]:
 
 
 def _referenced_problems(checked: Checked, kinds: dict[str, type]):
-    """Problems of the files a spec names, and a named file of the wrong kind."""
+    """Problems of the files a spec names, and a named file of the wrong kind; keeps their specs."""
     refs = {f.name: f.metadata.get("ref") for f, _ in fields_of(type(checked.spec))}
     for key, target in referenced_files(checked):
         wanted = FOLDERS.get(refs[key] or "")
         sub = check_file(target, kinds, wanted if wanted in kinds else None, depth=1)
+        if sub.spec is not None and not sub.problems:
+            checked.references[key] = sub.spec
         yield from sub.problems

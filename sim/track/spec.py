@@ -40,9 +40,10 @@ an unknown ``kind`` lists the known ones, a non-positive length or width gives t
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from sim.scenario.schema import load, param
 from sim.track.centreline import MIN_CHORD, Centreline
@@ -204,6 +205,41 @@ class TrackSpec:
                               f"{'at the start' if near < 0 else 'near this point'} is under "
                               f"W/2 = {self.width / 2:g} m (the inner kerb would fold over)"))
         return found
+
+    def summary(self, refs: Mapping[str, Any] | None = None, experiment: Any = None) -> list[str]:
+        """Pieces, length, min radius, closure and start feasibility (for ``experiment``'s car) of the track.
+
+        ``refs`` (the scenarios a file names) is unused: a track names none.
+        """
+        track = self.build()
+        bends = [p for p in self.pieces if isinstance(p, BendSpec)]
+        free = [p for p in track.pieces if isinstance(p, Centreline)]  # centre lines through points
+        left = sum(1 for p in bends if p.turn == "left")
+        radii = [(p.radius, f"{p.radius:g} m") for p in bends]
+        radii += [(r, f"{r:.3g} m") for r in (p.min_radius()[0] for p in free)]
+        radius = min(radii)[1] if radii else "none (no bends)"
+        right = len(bends) - left
+        straight = len(self.pieces) - len(bends) - len(free)
+        lines = [
+            f'track "{self.name}": {len(self.pieces)} pieces ({straight} straight, '
+            f"{left} left bend{'s' * (left != 1)}, {right} right bend{'s' * (right != 1)}"
+            + (f", {len(free)} centre line{'s' * (len(free) != 1)} through points)" if free else ")"),
+            f"length {track.length:.4g} m, width W = {self.width:g} m, min radius {radius}",
+        ]
+        if self.closed:
+            gap, turn = track.closure_gap()
+            lines.append(f"closed: the end meets the start (gap {gap:.2g} m, {math.degrees(turn):.2g}°)")
+        else:
+            end = track.end
+            lines.append(f"open: start ({self.start.x:g}, {self.start.y:g}) heading {self.start.heading:g}°, "
+                         f"finish ({end.x:.4g}, {end.y:.4g}) heading {math.degrees(end.heading):.4g}°")
+        return lines + self.start_feasibility(experiment)
+
+    def start_feasibility(self, experiment: Any = None) -> list[str]:
+        """The race car's start feasibility on this track (:func:`sim.race.starts.feasibility_lines`)."""
+        from sim.race.starts import feasibility_lines
+
+        return feasibility_lines(self.build(), experiment)
 
     def build(self) -> Track:
         """The track geometry, built once per spec (the checks and every later caller share it).

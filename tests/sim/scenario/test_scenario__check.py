@@ -182,3 +182,9 @@ def test_check__shipped_hairpin_and_circuit_geometry_in_closed_form():
     assert math.isclose(circuit.length, straights + bends, rel_tol=1e-12)
     gap, turn = circuit.closure_gap()
     assert gap < 1e-12 and turn < 1e-12
+
+
+def test_check__every_kind_summarises_itself():
+    """Each spec class of a file kind has its own ``summary`` (``sim.scenario.summary`` only calls it)."""
+    for kind, cls in spec_kinds().items():
+        assert "summary" in vars(cls), f"{kind}: {cls.__name__} has no summary()"

@@ -40,3 +40,9 @@ def test_built_once__race_learn(builds, tmp_path, capsys):
     assert main(argv) == 0
     assert "validation: finished" in capsys.readouterr().out
     assert builds == ["thesis"]
+
+
+def test_built_once__race_experiment_check_summarises_the_checked_track(builds, capsys):
+    assert main(["scenario", "check", "race_thesis"]) == 0  # its track: checked, summarised, tight pieces
+    assert "start feasibility: 21/25" in capsys.readouterr().out
+    assert builds == ["thesis"]

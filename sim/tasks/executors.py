@@ -11,6 +11,11 @@ One small interface, three executors; none schedules anything itself:
 A task is a picklable top-level function called as ``func(arg, seed)``; every executor yields
 ``(index, result)`` as tasks finish, and :mod:`sim.tasks.store` puts results back in task order.
 A dead worker raises :class:`WorkerDied`.
+
+A task returns a dict of arrays, or any result object together with a :class:`Packing` that turns
+it into named arrays and back. Such a result is packed only where it must be arrays: to cross a
+process (:class:`Processes`, :class:`Ray`) or to be kept for ``--resume``; :class:`InProcess`
+hands the object over as the task returned it.
 """
 
 from __future__ import annotations
@@ -43,13 +48,31 @@ class WorkerDied(RuntimeError):
 
 
 @dataclass(frozen=True)
+class Packing:
+    """How a task's result object becomes named arrays (:func:`normalise`) and back.
+
+    ``pack(result)`` gives the arrays; ``unpack(arrays, arg)`` the result again, given the task's
+    ``arg`` (what the caller already knows need not travel). Both are picklable top-level functions.
+    """
+
+    pack: Callable[[Any], dict[str, Any]]
+    unpack: Callable[[Result, Any], Any]
+
+
+@dataclass(frozen=True)
 class Task:
-    """One unit of work: ``func(arg, seed)`` is task number ``index``."""
+    """One unit of work: ``func(arg, seed)`` is task number ``index``.
+
+    With ``packing``, ``func`` may return any result object; ``here``: the result stays in this
+    process (the object itself is handed over, not its arrays).
+    """
 
     index: int
-    func: Callable[[Any, Any], dict[str, Any]]
+    func: Callable[[Any, Any], Any]
     arg: Any
     seed: Any
+    packing: Packing | None = None
+    here: bool = False
 
 
 def normalise(result: dict[str, Any]) -> Result:
@@ -63,18 +86,30 @@ def normalise(result: dict[str, Any]) -> Result:
     return out
 
 
-def call(task: Task) -> tuple[int, Result]:
-    """Run one task (in whichever process) and return ``(index, normalised result)``."""
-    return task.index, normalise(task.func(task.arg, task.seed))
+def call(task: Task) -> tuple[int, Any]:
+    """Run one task (in whichever process) and return ``(index, result)``.
+
+    The result is normalised arrays (packed first where the task has a packing), except a packed
+    task's result that stays in this process (``task.here``): that is the object itself.
+    """
+    result = task.func(task.arg, task.seed)
+    if task.packing is None:
+        return task.index, normalise(result)
+    return task.index, result if task.here else normalise(task.packing.pack(result))
 
 
 class Executor:
-    """Runs tasks and yields ``(index, result)`` as each finishes (any order)."""
+    """Runs tasks and yields ``(index, result)`` as each finishes (any order).
+
+    ``in_process``: the tasks run in this process, so a packed task's result object is handed
+    over as it is (:class:`Task` ``here``).
+    """
 
     name = "executor"
     workers = 1
+    in_process = False
 
-    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # pragma: no cover
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Any], None, None]:  # pragma: no cover
         """Run ``tasks``; yield each result as it is ready."""
         raise NotImplementedError
 
@@ -90,8 +125,9 @@ class InProcess(Executor):
     """The tasks in this process, in task order."""
 
     name = "inprocess"
+    in_process = True
 
-    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # noqa: D102
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Any], None, None]:  # noqa: D102
         for task in tasks:
             yield call(task)
 
@@ -146,7 +182,7 @@ class Processes(Executor):
         self.start_method = start_method or ("forkserver" if "forkserver" in methods else "spawn")
         self.workers = workers
 
-    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # noqa: D102
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Any], None, None]:  # noqa: D102
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
         from concurrent.futures.process import BrokenProcessPool
 
@@ -228,7 +264,7 @@ class Ray(Executor):
             self._started = True
         return ray
 
-    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Result], None, None]:  # noqa: D102
+    def run(self, tasks: Sequence[Task]) -> Generator[tuple[int, Any], None, None]:  # noqa: D102
         if not tasks:
             return
         ray = self._init()

@@ -1,10 +1,12 @@
 """Validation runs (:class:`learners.episodes.ValidationRun`) to and from a task's named arrays.
 
-A task returns plain arrays (:func:`sim.tasks.executors.normalise`), so the runs a task validates
-travel as one array per field, ``<prefix>length``, ``<prefix>reward``, ``<prefix>outcome`` and
-``<prefix>final_obs`` (one row per run), plus, with ``frames``, ``<prefix>frames``: each run's
-trajectory as JSON text (snapshots as their dicts). The starts do not travel: the caller
-knows them and gives them back to :func:`unpack_runs`.
+A task result that crosses a process or is kept for ``--resume`` is plain arrays
+(:func:`sim.tasks.executors.normalise`; in process, a task with a
+:class:`~sim.tasks.executors.Packing` hands its result object over as it is), so the runs a task
+validates travel as one array per field, ``<prefix>length``, ``<prefix>reward``,
+``<prefix>outcome`` and ``<prefix>final_obs`` (one row per run), plus, with ``frames``,
+``<prefix>frames``: each run's trajectory as JSON text (snapshots as their dicts). The starts do
+not travel: the caller knows them and gives them back to :func:`unpack_runs`.
 """
 
 from __future__ import annotations

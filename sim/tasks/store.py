@@ -31,7 +31,7 @@ import numpy as np
 from learners.errors import InputError
 from learners.seeding import SeedLike, child_seeds
 from sim import atomic
-from sim.tasks.executors import Executor, InProcess, Result, Task, Terminated, WorkerDied
+from sim.tasks.executors import Executor, InProcess, Packing, Result, Task, Terminated, WorkerDied, normalise
 
 
 class RunStopped(InputError):
@@ -201,15 +201,18 @@ class Runner:
         self.progress = progress
         self._calls = 0
 
-    def map(self, func: Callable[[Any, Any], dict[str, Any]], args: Sequence[Any], *,
+    def map(self, func: Callable[[Any, Any], Any], args: Sequence[Any], *,
             seed: SeedLike | None = None, seeds: Sequence[Any] | None = None, key: str | None = None,
-            desc: str = "") -> list[Result]:
+            desc: str = "", packing: Packing | None = None) -> list[Any]:
         """Run ``func(args[i], seeds[i])`` for every i; results in task order.
 
         ``seeds`` default to ``child_seeds(seed, len(args))`` (seed i for task i, fixed before
         dispatch); give ``seeds`` explicitly when a task carries several (e.g. per-epoch) seeds.
         ``key`` names the folder of the kept results; by default the call's number in this run
         (a command makes its calls in the same order for the same settings).
+        Without ``packing`` a task returns a dict of arrays and the results are those arrays; with
+        it, the result objects (in process as the task returned them; packed only to cross a
+        process or to be kept, and unpacked from there).
         """
         from sim.tasks.progress import bar
 
@@ -220,17 +223,20 @@ class Runner:
             seeds = child_seeds(seed, n) if seed is not None else [None] * n
         if len(seeds) != n:
             raise ValueError(f"{len(seeds)} seeds for {n} tasks")
-        results: dict[int, Result] = self.store.load(key, n, seeds) if self.store else {}
-        todo = [Task(i, func, args[i], seeds[i]) for i in range(n) if i not in results]
+        kept: dict[int, Result] = self.store.load(key, n, seeds) if self.store else {}
+        results: dict[int, Any] = {i: _unpacked(packing, r, args[i]) for i, r in kept.items()}
+        in_memory = packing is not None and self.executor.in_process  # results come as objects
+        todo = [Task(i, func, args[i], seeds[i], packing, in_memory) for i in range(n) if i not in results]
         progress = bar(n, desc or key) if self.progress else None
         if progress is not None:
             progress.update(n - len(todo))
         stream = self.executor.run(todo)
         try:
             for index, result in stream:
-                if self.store is not None:
-                    self.store.save(key, index, result, seeds[index])
-                results[index] = result
+                if self.store is not None:  # a result object is packed only to be kept
+                    arrays = normalise(packing.pack(result)) if packing is not None and in_memory else result
+                    self.store.save(key, index, arrays, seeds[index])
+                results[index] = result if in_memory else _unpacked(packing, result, args[index])
                 if progress is not None:
                     progress.update(1)
         except WorkerDied as error:
@@ -259,6 +265,11 @@ class Runner:
     def close(self) -> None:
         """Release the executor's workers."""
         self.executor.close()
+
+
+def _unpacked(packing: Packing | None, arrays: Result, arg: Any) -> Any:
+    """A task's result from its arrays (the arrays themselves without a packing)."""
+    return arrays if packing is None else packing.unpack(arrays, arg)
 
 
 def spans(n: int, size: int) -> list[tuple[int, int]]:

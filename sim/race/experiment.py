@@ -178,6 +178,11 @@ class Validation:
         """Starts the turning-radius test (5.7.1–5.7.2) calls feasible."""
         return sum(f.feasible for f in self.feasible)
 
+    @classmethod
+    def joined(cls, parts: list[Validation]) -> Validation:
+        """The validations of consecutive parts of the starts as one (runs and tests in start order)."""
+        return cls([r for p in parts for r in p.runs], [f for p in parts for f in p.feasible])
+
     @property
     def feasible_finished(self) -> int:
         """Finishing runs among the feasible starts."""
@@ -186,9 +191,13 @@ class Validation:
 
 
 def run_validation(spec: RaceExperimentSpec, env: RaceEnv, grid: Grid, policy_fn: Callable[[np.ndarray], int],
-                   *, keep: bool = True) -> Validation:
-    """Run ``policy_fn`` from every midpoint start; classify each start by (5.7.1–5.7.2)."""
-    starts = validation_starts(grid, spec.validate_s)
+                   *, keep: bool = True, starts: list[dict] | None = None) -> Validation:
+    """Run ``policy_fn`` from every midpoint start; classify each start by (5.7.1–5.7.2).
+
+    The one validation of the race: ``starts`` (a part of the midpoint starts) is how
+    :mod:`sim.race.tasks` runs it in chunks on an executor.
+    """
+    starts = validation_starts(grid, spec.validate_s) if starts is None else starts
     recording, env.record_default = env.record_default, keep  # unkept runs need no snapshots
     try:
         runs = validate(env, policy_fn, starts=starts, max_steps=env.max_steps, keep=keep)

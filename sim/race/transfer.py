@@ -16,12 +16,11 @@ from typing import Any
 
 import numpy as np
 
-from learners.episodes import validate
 from learners.seeding import child_seeds
 from sim import atomic
-from sim.race.experiment import TIES, learn, make_env
+from sim.race.experiment import TIES, learn, make_env, run_validation
 from sim.race.spec import RaceExperimentSpec, RaceModel
-from sim.race.starts import experiment_grid, validation_starts
+from sim.race.starts import experiment_grid
 from sim.report import markdown_grid, transfer_moves
 from sim.tasks.store import Runner
 from sim.track.track import Track
@@ -34,12 +33,11 @@ def learn_and_check(arg: tuple[RaceExperimentSpec, Track, RaceModel], seed: Any)
     spec, track, model = arg  # model: one of MODELS
     learnt = learn(replace(spec, model=model), track, seed)
     act = learnt.policy.controller(TIES)
-    starts = validation_starts(learnt.grid, spec.validate_s)
     finished = []
     for check_on in MODELS:
-        env = make_env(replace(spec, model=check_on), track, learnt.grid)
-        runs = validate(env, act, starts=starts, max_steps=env.max_steps, keep=False)
-        finished.append(sum(r.outcome == "finish" for r in runs))
+        on = replace(spec, model=check_on)
+        env = make_env(on, track, learnt.grid)
+        finished.append(run_validation(on, env, learnt.grid, act, keep=False).finished)
     return {"finished": np.array(finished, dtype=np.int64),
             "steps": np.array(int(learnt.record.lengths.sum()), dtype=np.int64)}
 

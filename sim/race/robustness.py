@@ -14,12 +14,10 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from learners.episodes import validate
 from learners.policy import Policy
-from sim.race.experiment import TIES, make_env
+from sim.race.experiment import TIES, Validation, make_env, run_validation
 from sim.race.pipeline import normalised
 from sim.race.spec import RaceExperimentSpec
-from sim.race.starts import start_feasibility, validation_starts
 from sim.robustness.envelope import Envelope, assemble, measure, text_bytes, write
 from sim.tasks.store import Runner
 from sim.track.track import Track
@@ -39,19 +37,19 @@ def cell_spec(spec: RaceExperimentSpec, speed: float, mu: float) -> RaceExperime
     return replace(at, substeps=at.least_substeps(at_least=spec.substeps))
 
 
-def _runs(spec: RaceExperimentSpec, track: Track, policy: Policy, keep: bool):  # noqa: ANN202
+def _validation(spec: RaceExperimentSpec, track: Track, policy: Policy, keep: bool) -> Validation:
+    """The race's validation (:func:`sim.race.experiment.run_validation`) of ``policy`` scaled to this car."""
     scaled = normalised("policy", policy, track.width, spec.speed)
     env = make_env(spec, track, scaled.grid)
-    starts = validation_starts(scaled.grid, spec.validate_s)
-    return starts, validate(env, scaled.controller(TIES), starts=starts, max_steps=env.max_steps, keep=keep)
+    return run_validation(spec, env, scaled.grid, scaled.controller(TIES), keep=keep)
 
 
 def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float], _seed: Any) -> dict[str, Any]:
     """Task: the policy from every midpoint at one (speed, grip); finishes and the worst start."""
     spec, track, policy_doc, speed, mu = arg
     at = cell_spec(spec, speed, mu)
-    starts, runs = _runs(at, track, Policy.from_dict(policy_doc), keep=False)
-    feasible = [f.feasible for f in start_feasibility(at, starts, track.width, at.actions)]
+    validation = _validation(at, track, Policy.from_dict(policy_doc), keep=False)
+    runs, feasible = validation.runs, [f.feasible for f in validation.feasible]
     failed = [k for k, r in enumerate(runs) if r.outcome != "finish"]
     # the worst start: a feasible one (the turning-radius test, 5.7) that failed soonest
     worst = min(failed, key=lambda k: (not feasible[k], runs[k].length, k)) if failed else None
@@ -86,7 +84,7 @@ def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Enve
     paths = []
     for i, j in env.boundary():
         at = cell_spec(spec, env.speeds[i], env.grips[j])
-        _, runs = _runs(at, track, policy, keep=True)
+        runs = _validation(at, track, policy, keep=True).runs
         labelled = [(f"s {k + 1}: {r.outcome}", list(r.trajectory)) for k, r in enumerate(runs)]
         title = f"V = {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} finished"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)

@@ -40,14 +40,15 @@ an unknown ``kind`` lists the known ones, a non-positive length or width gives t
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from sim.scenario.schema import load, param
 from sim.track.centreline import MIN_CHORD, Centreline
-from sim.track.pieces import StartPose, arc_chords
-from sim.track.track import Track, chain
+from sim.track.pieces import Bend, StartPose, Straight, arc_chords
+from sim.track.track import Piece, Track
 
 MAX_PIECES = 500  # pieces of one track
 LENGTH_PER_WIDTH = 2000  # most centre-line length per metre of width (the self-crossing check samples at W/8)
@@ -71,6 +72,10 @@ class StraightSpec:
     kind: Literal["straight"] = param("piece kind")
     length: float = param("centre-line length", "m", ge=0.001, le=1000)
 
+    def build(self, pose: StartPose, width: float) -> Straight:
+        """The straight starting at ``pose``."""
+        return Straight(pose, float(self.length), width)
+
 
 @dataclass(frozen=True)
 class BendSpec:
@@ -80,6 +85,10 @@ class BendSpec:
     radius: float = param("centre-line radius (at least W/2)", "m", gt=0, le=1000)
     angle: float = param("angle turned", "°", gt=0, lt=360)
     turn: Literal["left", "right"] = param("left = anticlockwise, right = clockwise")
+
+    def build(self, pose: StartPose, width: float) -> Bend:
+        """The bend starting at ``pose`` (its angle in radians)."""
+        return Bend(pose, float(self.radius), math.radians(self.angle), str(self.turn), width)
 
 
 @dataclass(frozen=True)
@@ -97,6 +106,11 @@ class CentrelineSpec:
         "must stay at least W/2", "m", min_items=2, max_items=1000, ge=-1e4, le=1e4)
     end_heading: float | None = param("heading at the last point relative to the start heading (absent: "
                                       "free, with zero curvature there)", "°", default=None, gt=-360, lt=360)
+
+    def build(self, pose: StartPose, width: float) -> Centreline:
+        """The centre line starting at ``pose`` (its end heading in radians)."""
+        end = None if self.end_heading is None else math.radians(self.end_heading)
+        return Centreline(pose, tuple((float(x), float(y)) for x, y in self.points), width, end)
 
     def problems(self) -> list[tuple[str, str]]:
         """Repeated points: each must be at least MIN_CHORD from the one before it (or the start)."""
@@ -192,11 +206,56 @@ class TrackSpec:
                               f"W/2 = {self.width / 2:g} m (the inner kerb would fold over)"))
         return found
 
+    def summary(self, refs: Mapping[str, Any] | None = None, experiment: Any = None) -> list[str]:
+        """Pieces, length, min radius, closure and start feasibility (for ``experiment``'s car) of the track.
+
+        ``refs`` (the scenarios a file names) is unused: a track names none.
+        """
+        track = self.build()
+        bends = [p for p in self.pieces if isinstance(p, BendSpec)]
+        free = [p for p in track.pieces if isinstance(p, Centreline)]  # centre lines through points
+        left = sum(1 for p in bends if p.turn == "left")
+        radii = [(p.radius, f"{p.radius:g} m") for p in bends]
+        radii += [(r, f"{r:.3g} m") for r in (p.min_radius()[0] for p in free)]
+        radius = min(radii)[1] if radii else "none (no bends)"
+        right = len(bends) - left
+        straight = len(self.pieces) - len(bends) - len(free)
+        lines = [
+            f'track "{self.name}": {len(self.pieces)} pieces ({straight} straight, '
+            f"{left} left bend{'s' * (left != 1)}, {right} right bend{'s' * (right != 1)}"
+            + (f", {len(free)} centre line{'s' * (len(free) != 1)} through points)" if free else ")"),
+            f"length {track.length:.4g} m, width W = {self.width:g} m, min radius {radius}",
+        ]
+        if self.closed:
+            gap, turn = track.closure_gap()
+            lines.append(f"closed: the end meets the start (gap {gap:.2g} m, {math.degrees(turn):.2g}°)")
+        else:
+            end = track.end
+            lines.append(f"open: start ({self.start.x:g}, {self.start.y:g}) heading {self.start.heading:g}°, "
+                         f"finish ({end.x:.4g}, {end.y:.4g}) heading {math.degrees(end.heading):.4g}°")
+        return lines + self.start_feasibility(experiment)
+
+    def start_feasibility(self, experiment: Any = None) -> list[str]:
+        """The race car's start feasibility on this track (:func:`sim.race.starts.feasibility_lines`)."""
+        from sim.race.starts import feasibility_lines
+
+        return feasibility_lines(self.build(), experiment)
+
     def build(self) -> Track:
-        """The track geometry."""
-        start = StartPose(self.start.x, self.start.y, math.radians(self.start.heading))
-        return Track(chain(start, self.width, [piece_kind(p) for p in self.pieces]), closed=self.closed,
-                     kerb_tolerance=self.kerb_tolerance, name=self.name)
+        """The track geometry, built once per spec (the checks and every later caller share it).
+
+        Each piece spec builds its piece where the one before it ends.
+        """
+        built = self.__dict__.get("_track")
+        if built is None:
+            pose = StartPose(self.start.x, self.start.y, math.radians(self.start.heading))
+            pieces: list[Piece] = []
+            for spec in self.pieces:
+                pieces.append(spec.build(pose, self.width))
+                pose = pieces[-1].end
+            built = Track(pieces, closed=self.closed, kerb_tolerance=self.kerb_tolerance, name=self.name)
+            object.__setattr__(self, "_track", built)  # a cache, not a field: ==, replace() ignore it
+        return built
 
 
 def closure_advice(track: Track) -> str:
@@ -247,16 +306,6 @@ def _straight_fix(track: Track, miss: float, direction: float) -> str:
     if abs(math.remainder(direction - track.start.heading, 2 * math.pi)) < 1e-9:
         return f"add a straight of {abs(miss):.3g} m along the start heading"
     return "no straight runs across the start heading: change a bend's radius or add such a straight"
-
-
-def piece_kind(p: PieceSpec) -> dict:
-    """The plain description :func:`sim.track.track.chain` takes (angles in radians)."""
-    if isinstance(p, StraightSpec):
-        return {"kind": "straight", "length": p.length}
-    if isinstance(p, BendSpec):
-        return {"kind": "bend", "radius": p.radius, "angle": math.radians(p.angle), "turn": p.turn}
-    end = None if p.end_heading is None else math.radians(p.end_heading)
-    return {"kind": "centreline", "points": p.points, "end_heading": end}
 
 
 def load_track(path: str | Path) -> TrackSpec:

@@ -190,3 +190,9 @@ def test_check__huge_integer_is_named_by_its_digits_not_inf(capsys, tmp_path):
     assert status == 2
     assert err == ["t.toml:2: width: must be a finite number, got an integer of 400 digits "
                    "(beyond any float)"]
+
+
+def test_check__every_kind_summarises_itself():
+    """Each spec class of a file kind has its own ``summary`` (``sim.scenario.summary`` only calls it)."""
+    for kind, cls in spec_kinds().items():
+        assert "summary" in vars(cls), f"{kind}: {cls.__name__} has no summary()"

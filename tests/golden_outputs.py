@@ -56,6 +56,8 @@ CASES: list[tuple[str, list[str]]] = [
     ("scenario-reference", ["scenario", "reference", "-o", "OUT/reference.md"]),
     ("caravan-learn", ["caravan", "learn", "--experiment", "TINY", "--no-films", "--seed", "5",
                        "--out", "OUT"]),
+    ("caravan-learn-thesis", ["caravan", "learn", "--experiment", "TINY", "--protocol", "thesis", "--no-films",
+                              "--seed", "5", "--out", "OUT"]),
     ("caravan-learn-films", ["caravan", "learn", "--experiment", "TINY", "--epochs", "1", "--seed", "9",
                              "--out", "OUT"]),
     ("caravan-learn-kinematic-ucb", ["caravan", "learn", "--experiment", "TINY", "--model", "kinematic",

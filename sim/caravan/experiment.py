@@ -20,7 +20,7 @@ from learners.episodes import LearningRecord, ValidationRun, train
 from learners.episodes import validate as run_validation
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
-from learners.seeding import child_seeds
+from learners.seeding import SeedLike, child_seeds
 from learners.selection import rule_for
 from learners.state_convergence import p21_per_state
 from sim.caravan.env import DIVERGED, CaravanEnv
@@ -77,16 +77,26 @@ class Learned:
     exp: ExperimentSpec
     model: Model  # "physics" | "kinematic"
     rule: str
-    seed: int
+    seed: SeedLike  # the root of the epochs' child seeds
     epochs: list[Epoch] = field(default_factory=list)
 
     def lengths(self) -> np.ndarray:
-        """(epochs, episodes) episode lengths (Figure 4.3.2)."""
-        return np.array([e.record.lengths for e in self.epochs])
+        """(epochs, episodes) episode lengths (Figure 4.3.2); NaN past an epoch's last episode."""
+        return _rows([e.record.lengths for e in self.epochs])
 
     def q_zero(self) -> np.ndarray:
-        """(epochs, episodes) % of Q still zero (Figure 4.3.3)."""
-        return 100.0 * np.array([e.record.q_zero_share for e in self.epochs])
+        """(epochs, episodes) % of Q still zero (Figure 4.3.3); NaN past an epoch's last episode."""
+        return 100.0 * _rows([e.record.q_zero_share for e in self.epochs])
+
+
+def _rows(series: list[np.ndarray]) -> np.ndarray:
+    """One row per epoch; epochs of validation-aware learning stop at different episodes (NaN after)."""
+    if len({s.size for s in series}) <= 1:
+        return np.array(series)
+    out = np.full((len(series), max(s.size for s in series)), np.nan)
+    for row, s in zip(out, series, strict=True):
+        row[:s.size] = s
+    return out
 
 
 def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None = None,
@@ -116,15 +126,18 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None =
 def replay(learned: Learned, e: int, keep: set[int]) -> Epoch:
     """Epoch ``e`` of ``learned`` run again (same child seed), recording the episodes in ``keep``.
 
-    Learning is deterministic, so the replay takes the same decisions; ``ValueError`` if not.
+    Learning is deterministic, so the replay takes the same decisions; ``ValueError`` if not (lengths
+    or final table differ). An epoch of validation-aware learning (:mod:`sim.caravan.rounds`) holds
+    the record up to its kept round, so the replay ends at the kept round's table.
     """
     exp, n_epochs = learned.exp, len(learned.epochs)
     n_episodes = int(learned.epochs[e].record.lengths.size)
-    child = child_seeds(learned.seed, n_epochs)[e]
+    child = child_seeds(fresh(learned.seed), n_epochs)[e]
     env = make_env(learned.rig, exp, learned.model)
     epoch = learn_epoch(env, exp, learned.rule, np.random.default_rng(child), n_episodes, keep.__contains__,
                         None)
-    if not np.array_equal(epoch.record.lengths, learned.epochs[e].record.lengths):
+    if not (np.array_equal(epoch.record.lengths, learned.epochs[e].record.lengths)
+            and np.array_equal(epoch.policy.q, learned.epochs[e].policy.q)):
         raise ValueError(f"replay of epoch {e} differs from the learning run")
     epoch.index, epoch.policy.meta = e, dict(learned.epochs[e].policy.meta)
     return epoch
@@ -159,7 +172,6 @@ def learn_epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.
     selection = rule_for(rule or exp.rule, epsilon=exp.epsilon, eta=exp.eta)
     agent = SarsaAgent(grid.n_states, len(acts), rule=selection, gamma=exp.gamma)
     arrivals = np.zeros(grid.n_states, dtype=np.int64)
-    start = {"phi": exp.start_phi, "psi": exp.start_psi}
 
     def episode_done(ep: int, result) -> None:
         if result.outcome == "jack-knife":
@@ -170,16 +182,27 @@ def learn_epoch(env: CaravanEnv, exp: ExperimentSpec, rule: str, rng: np.random.
     tour = starts_of(exp) if exp.exploring_starts else []
 
     def options(ep: int) -> dict:
-        first = start
-        if tour and ep % 2 == 1:
-            s = tour[(ep // 2) % len(tour)]
-            first = {"phi": s.phi, "psi": s.psi}
-        return {"start": first, "record": bool(kept and kept(ep))}
+        return {"start": episode_start(exp, tour, ep), "record": bool(kept and kept(ep))}
 
     record = train(env, agent, grid, episodes=episodes, max_steps=exp.max_steps, rng=rng,
                    reset_options=options, keep=kept, on_episode=episode_done)
     policy = Policy(grid, acts, agent.q, agent.n, {})
     return Epoch(0, record, policy, p21_per_state(agent), arrivals)
+
+
+def episode_start(exp: ExperimentSpec, tour: Sequence[Start], ep: int) -> dict[str, float]:
+    """Episode ``ep``'s start: (3°, 2°), or with exploring starts every other one the next of ``tour``."""
+    if tour and ep % 2 == 1:
+        s = tour[(ep // 2) % len(tour)]
+        return {"phi": s.phi, "psi": s.psi}
+    return {"phi": exp.start_phi, "psi": exp.start_psi}
+
+
+def fresh(seed: SeedLike) -> SeedLike:
+    """``seed`` as a fresh copy if a ``SeedSequence`` (spawning mutates it): the same children every call."""
+    if isinstance(seed, np.random.SeedSequence):
+        return np.random.SeedSequence(seed.entropy, spawn_key=seed.spawn_key, pool_size=seed.pool_size)
+    return seed
 
 
 @dataclass(frozen=True)

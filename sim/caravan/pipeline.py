@@ -218,7 +218,7 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
     chosen = choose(learned, shares[judge], epoch)
     kept = learned.epochs[chosen]
     if films:
-        kept = X.replay(learned, chosen, set(_sample(kept)))
+        kept = X.replay(learned, chosen, set(sample_of(kept)))
     out.learned, out.shares, out.chosen = learned, shares, kept
     out.paths += write_epoch(learned, kept, out_dir, out, films)
     validation_outputs(rig, exp, kept.policy, judge, out_dir, out,
@@ -235,7 +235,8 @@ def reference_model(models: Sequence[Model]) -> Model:
     return "tyre" if "tyre" in models else "physics"
 
 
-def _sample(epoch: X.Epoch) -> list[int]:
+def sample_of(epoch: X.Epoch) -> list[int]:
+    """The episodes of ``epoch`` its learning film shows (:func:`sim.render.sample_episodes`, 10)."""
     from sim.render import sample_episodes
 
     return sample_episodes(epoch.record.lengths.tolist(), k=10)

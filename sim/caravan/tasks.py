@@ -60,7 +60,8 @@ def epoch_task(arg: EpochArg, seed: np.random.SeedSequence) -> dict[str, Any]:
     return out
 
 
-def _stored_epoch(exp: ExperimentSpec, e: int, d: dict[str, np.ndarray], meta: dict[str, Any]) -> X.Epoch:
+def stored_epoch(exp: ExperimentSpec, e: int, d: dict[str, np.ndarray], meta: dict[str, Any]) -> X.Epoch:
+    """Epoch ``e`` from a task's arrays; its policy's meta in :func:`sim.caravan.experiment.learn`'s order."""
     stopped = int(d["stopped_at"])
     record = LearningRecord(d["lengths"], d["returns"], [str(o) for o in d["outcomes"]], d["visits"],
                             d["q_zero_share"], d["p21_bar"], {}, None if stopped < 0 else stopped,
@@ -87,6 +88,6 @@ def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, 
     learned = X.Learned(rig, exp, model, rule, seed)
     meta = {"task": "caravan", "rig": rig.name, "model": model, "rule": rule, "seed": seed,
             "episodes": episodes, "max_steps": exp.max_steps}
-    learned.epochs = [_stored_epoch(exp, e, d, meta) for e, d in enumerate(parts)]
+    learned.epochs = [stored_epoch(exp, e, d, meta) for e, d in enumerate(parts)]
     starts = [{"phi": s.phi, "psi": s.psi} for s in X.starts_of(exp)]
     return learned, {m: [unpack_runs(d, starts, f"{m}.") for d in parts] for m in models}

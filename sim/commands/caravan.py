@@ -1,6 +1,7 @@
 """``steer caravan learn|validate|transfer``: the reversing caravan of thesis 4.3 on three models.
 
-- ``learn``: TD SARSA(0), 15 epochs × 100 episodes × ≤ 150 steps (thesis defaults from
+- ``learn``: TD SARSA(0), 15 epochs of ≤ 150-step episodes, by default in validated rounds
+  (:mod:`sim.caravan.rounds`), with ``--protocol thesis`` 100 episodes each (thesis defaults from
   ``scenarios/experiments/caravan_thesis.toml``), every epoch's policy validated; the chosen
   epoch's policy JSON, Tables 4.3.1–4.3.3, Figures 4.3.2–4.3.4, P21, films and records.
 - ``validate POLICY``: Table 4.3.3's protocol (36 starts, 100 steps) on physics, kinematics or
@@ -45,21 +46,37 @@ def cmd_learn(args: argparse.Namespace) -> int:
     choice = vehicle_choice(args)
     rig, exp = pipeline.setup(args.experiment, args.rig, model=cast(Model | None, choice.model), mu=choice.mu,
                               speed=choice.speed)
-    if args.exploring_starts:
+    from learners.errors import InputError
+    from sim.caravan import rounds
+
+    protocol = rounds.resolve_protocol(args.protocol, args.episodes, args.budget)
+    exploring = args.exploring_starts
+    if exploring is None and protocol == "validated":
+        exploring = rounds.EXPLORING_STARTS
+    if exploring is not None and exploring != exp.exploring_starts:
         import dataclasses
-        exp = dataclasses.replace(exp, exploring_starts=True)
+        exp = dataclasses.replace(exp, exploring_starts=exploring)
+    if protocol == "thesis" and args.seeds != 1:
+        raise InputError("--seeds: only with --protocol validated (the thesis protocol learns one run of "
+                         "epochs)")
     epochs, episodes = args.epochs or exp.epochs, args.episodes or exp.episodes
+    budget = args.budget or rounds.BUDGET
     if args.epoch is not None and args.epoch >= epochs:
-        from learners.errors import InputError
         raise InputError(f"--epoch: must be below the number of epochs ({epochs}), got {args.epoch}")
     from sim.commands.runs import command_runner
 
     with command_runner(args, "caravan learn") as runner:
-        live = _live_window(rig, exp, episodes, args.watch_fps) if args.watch else None
+        live = _live_window(rig, exp, episodes if protocol == "thesis" else budget,
+                            args.watch_fps) if args.watch else None
         try:
-            out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, rule=args.rule,
-                                 epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
-                                 runner=runner, live=live)
+            if protocol == "thesis":
+                out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, rule=args.rule,
+                                     epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
+                                     runner=runner, live=live)
+            else:
+                out = rounds.learn(rig, exp, seed=args.seed, out_dir=args.out, rule=args.rule, epochs=epochs,
+                                   budget=budget, seeds=args.seeds, epoch=args.epoch, films=_films(args),
+                                   runner=runner, live=live)
         finally:
             if live is not None:
                 live.close()
@@ -168,6 +185,45 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reliability(args: argparse.Namespace) -> int:
+    """Rules × seeds: every epoch's kept share of the savable starts, min / mean, the acceptance per row."""
+    from learners.errors import InputError
+    from sim.atomic import write_text
+    from sim.caravan import pipeline
+    from sim.caravan.experiment import starts_of
+    from sim.caravan.reliability import BUDGET, markdown, rows, tasks
+    from sim.caravan.rounds import savable_starts
+    from sim.commands.runs import command_runner
+    from sim.race.reliability import check_rules
+
+    rules = check_rules([r for r in args.rules.split(",") if r])
+    seeds = [s for s in args.seeds.split(",") if s]
+    if not seeds or not all(s.lstrip("-").isdigit() for s in seeds):
+        raise InputError(f"--seeds: a comma-separated list of integer root seeds, got {args.seeds!r}")
+    if args.protocol == "thesis" and args.budget is not None:
+        raise InputError("--budget: only with --protocol validated (the thesis protocol learns 100 episodes "
+                         "per epoch)")
+    rig, exp = pipeline.setup(args.experiment, args.rig)
+    budget = args.budget or BUDGET
+    roots = [int(s) for s in seeds]
+    task_args, task_seeds, keys, func = tasks(rig, exp, rules, roots, protocol=args.protocol, budget=budget,
+                                              exploring=args.exploring_starts)
+    exploring = task_args[0][1].exploring_starts
+    with command_runner(args, "caravan reliability") as runner:
+        results = runner.map(func, task_args, seeds=task_seeds, key="reliability", desc="rule × seed × epoch")
+    table = rows(results, keys, exp, savable_starts(rig, exp, "physics"))
+    for r in table:
+        common.say(f"{r['rule']:>8} seed {r['seed']:>5}: each epoch's policy saved {r['min']}–"
+                   f"{max(r['saved'])} (mean {r['mean']:.1f}) of {r['savable']} savable starts; every "
+                   f"savable start in {r['full']}/{len(r['saved'])} epochs; "
+                   f"{'meets' if r['ok'] else 'FAILS'} the acceptance")
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = write_text(args.out / "RELIABILITY.md", markdown(table, protocol=args.protocol, budget=budget,
+                                                            total=len(starts_of(exp)), exploring=exploring))
+    common.wrote([path, args.out / "run.json"])
+    return 0
+
+
 def _common_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--experiment", default=EXPERIMENT,
                    help="experiment TOML (path or shipped stem under scenarios/experiments)")
@@ -186,17 +242,44 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "experiment's, egreedy)")
     p.add_argument("--epochs", type=common.int_in(1, 10_000), default=None, help="independent epochs "
                    "(default: the experiment's, 15)")
-    p.add_argument("--episodes", type=common.int_in(1, 1_000_000), default=None, help="episodes per epoch "
-                   "(default: the experiment's, 100)")
+    p.add_argument("--episodes", type=common.int_in(1, 1_000_000), default=None, help="a fixed number of "
+                   "episodes per epoch: the thesis protocol (with --protocol thesis and no --episodes: the "
+                   "experiment's, 100)")
+    p.add_argument("--protocol", choices=("validated", "thesis"), default=None,
+                   help="validated: each epoch learns in rounds of 25 episodes, validates the greedy policy "
+                        "from the 36 starts after each, keeps the best round and stops when every savable "
+                        "start survives or --budget runs out; thesis: the experiment's fixed episodes per "
+                        "epoch (default: validated, thesis with --episodes)")
+    p.add_argument("--budget", type=common.int_in(1, 1_000_000), default=None,
+                   help="--protocol validated: most learning episodes per epoch (default 200) [episodes]")
+    p.add_argument("--seeds", type=common.int_in(1, 1000), default=1,
+                   help="--protocol validated: independent runs of the epochs from child seeds of --seed, "
+                        "as executor tasks; the best by validation is kept and the spread printed")
     p.add_argument("--epoch", type=common.nonnegative_int, default=None, help="epoch whose policy to keep "
                    "(default: the one with most validation survivors on physics, or on tyre when "
                    "learning on tyre)")
-    p.add_argument("--exploring-starts", action="store_true",
+    p.add_argument("--exploring-starts", action=argparse.BooleanOptionalAction, default=None,
                    help="start every other episode from the next Table 4.3.3 start in turn (the thesis's "
-                   "suggested improvement) instead of always from (3°, 2°)")
+                   "suggested improvement) instead of always from (3°, 2°) (default: on with --protocol "
+                   "validated, which judges every start; the experiment's, off, with --protocol thesis)")
     p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
     add_watch_options(p)
     common.add_run_options(p, "caravan-learn")
+    add_executor_options(p)
+    p = common.subcommand(g, "reliability", "rules × seeds: every epoch's kept policy validated from the 36 "
+                          "starts (a row passes when every epoch saves at least 32 and the mean at least 34 "
+                          "of 36 savable starts)", cmd_reliability)
+    _common_options(p)
+    p.add_argument("--rules", default="egreedy,ucb,eta-ucb", help="comma-separated selection rules")
+    p.add_argument("--seeds", default="2026,11,7", metavar="S,S,...",
+                   help="comma-separated root seeds, each as caravan learn --seed S would use it")
+    p.add_argument("--protocol", choices=("validated", "thesis"), default="validated",
+                   help="learning protocol of every run (as caravan learn --protocol)")
+    p.add_argument("--budget", type=common.int_in(1, 1_000_000), default=None,
+                   help="--protocol validated: most learning episodes per epoch (default 200) [episodes]")
+    p.add_argument("--exploring-starts", action=argparse.BooleanOptionalAction, default=None,
+                   help="as caravan learn --exploring-starts (default: on with --protocol validated)")
+    common.add_run_options(p, "caravan-reliability")
     add_executor_options(p)
     p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",
                           cmd_validate)

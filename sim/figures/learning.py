@@ -6,6 +6,7 @@ put the thesis figure number in ``title`` (e.g. ``"Fig. 4.3.2 — average trajec
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -31,7 +32,9 @@ def _band_plot(values: object, path: str | Path, *, title: str, ylabel: str, xla
     fig, ax = new_figure()
     mean = np.nanmean(data, axis=0)
     if data.shape[0] > 1:
-        sd = np.nanstd(data, axis=0, ddof=1)
+        with warnings.catch_warnings():  # an episode only one epoch reached (validated rounds): no s.d.
+            warnings.simplefilter("ignore", RuntimeWarning)
+            sd = np.nanstd(data, axis=0, ddof=1)
         lo, hi = np.nanmin(data, axis=0), np.nanmax(data, axis=0)
         ax.fill_between(episodes, lo, hi, color=BAND, alpha=0.12, linewidth=0,
                         label="min–max over epochs")

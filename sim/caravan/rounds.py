@@ -26,7 +26,9 @@ from the kept record's lengths only once learning is over. They are got by repla
 chosen epoch to its kept round (:func:`sim.caravan.experiment.replay`), not recorded during
 learning: validation touches neither the table nor the exploration stream, so the replay
 takes the same decisions (``replay`` checks lengths and table), costs one epoch's learning,
-and holds no snapshot of the epochs (and tasks) whose film is never drawn.
+and holds no snapshot of the epochs (and tasks) whose film is never drawn. (Issue 13 lists this
+replay as a data form to remove; recording instead would mean every epoch task keeping and
+shipping back snapshots of episodes it cannot yet choose, for the one epoch that is drawn.)
 """
 
 from __future__ import annotations
@@ -329,8 +331,8 @@ def rounds_report(run: Run, chosen: int, out: pipeline.Outcome, judge: Model,
     saved = run.saved()
     p21 = [r.epoch.record.p21_bar[-1] for r in rounds]
     learnt = [r.learnt for r in rounds]
-    out.say(f"validation-aware learning: rounds of {ROUND} episodes, budget {run.budget} episodes per epoch; "
-            f"each round's greedy policy validated from the {total} starts on {judge}; "
+    out.say(f"validation-aware learning: rounds of up to {ROUND} episodes, budget {run.budget} episodes per "
+            f"epoch; each round's greedy policy validated from the {total} starts on {judge}; "
             f"episodes learnt per epoch {pipeline.spread(learnt, 0)}")
     out.say(f"each epoch's kept policy on {judge}: saved {pipeline.spread(saved)} of {savable} savable "
             f"starts; P̄21 mean {np.mean(p21):.3f} (range {min(p21):.3f}–{max(p21):.3f}); every savable "

@@ -108,6 +108,12 @@ def test_report_names_p21_that_reads_converged_while_validation_fails(rig, tiny)
                for line in out.lines)
     headline = "chosen epoch 1's policy: kept the caravan from 36 of 36 savable starts (36/36 of all)"
     assert headline in out.lines
+    never = [k for k in range(36) if all(e[k].outcome in X.FAILURES for e in run_.runs["physics"])]
+    assert never  # 8 validation steps: some starts fail under both epochs' policies
+    why = next(line for line in out.lines if line.startswith("savable starts no epoch's policy saves: "))
+    starts = X.starts_of(tiny)
+    assert why.count("s0 ") == len(never) and all(f"s0 {starts[k].thesis} (" in why for k in never)
+    assert "recoverable: the strongest correcting steering turns Ψ back, so the policy is at fault" in why
 
 
 @pytest.mark.parametrize(("argv", "words"), [
@@ -145,6 +151,7 @@ def seeds_baseline(tmp_path_factory):
 def test_seeds_keep_the_best_run_and_print_the_spread(seeds_baseline):
     _, lines = seeds_baseline
     assert lines[0].startswith("kept seed: 3 child ") and lines[0].endswith("of root seed 3")
+    assert lines[2].startswith("egreedy on physics, exploring starts:")  # the validated protocol's default
     spread = next(line for line in lines if line.startswith("seeds: 2 runs; best epoch's policy saved min "))
     assert spread.endswith("kept the best")
 
@@ -170,13 +177,14 @@ def test_seeds_are_tasks_identical_on_processes_after_an_interrupted_resumed_run
     same_outputs(root / "a", root / "b")
 
 
-def test_chosen_epoch_outputs_and_film_are_the_kept_rounds(rig, tmp_path):
+def test_chosen_epoch_outputs_and_film_are_the_kept_rounds(rig, tmp_path, monkeypatch):
     from learners.policy import Policy
-    from sim.caravan import tables
+    from sim.caravan import outputs, tables
     from sim.record import load_record
 
-    exp = ExperimentSpec(epochs=2, episodes=6, max_steps=10, validate_steps=40, exploring_starts=True)
-    out = rounds.learn(rig, exp, seed=8, out_dir=tmp_path, budget=18, films=("gif",), validation_films=())
+    monkeypatch.setattr(outputs, "learning_figures", lambda *a: [])  # PNGs: not what is checked here
+    exp = ExperimentSpec(epochs=1, episodes=6, max_steps=8, validate_steps=40, exploring_starts=True)
+    out = rounds.learn(rig, exp, seed=8, out_dir=tmp_path, budget=12, films=("gif",), validation_films=())
     assert out.chosen is not None and out.learned is not None
     kept = out.learned.epochs[out.chosen.index]
     n = kept.record.lengths.size

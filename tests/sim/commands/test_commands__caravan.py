@@ -49,8 +49,8 @@ def test_caravan__same_seed_identical_policy_file(tmp_path, tiny):
     from sim.caravan import experiment as X
     from sim.caravan.pipeline import setup
 
-    assert main(["caravan", "learn", "--experiment", str(tiny), "--no-films", "--seed", "11",
-                 "--out", str(tmp_path / "a")]) == 0
+    assert main(["caravan", "learn", "--experiment", str(tiny), "--protocol", "thesis", "--no-films",
+                 "--seed", "11", "--out", str(tmp_path / "a")]) == 0
     rig, exp = setup(str(tiny))
     again = X.learn(rig, exp, seed=11).epochs[0].policy  # the same run, outside the command
     assert (tmp_path / "a" / "policy.json").read_text() == again.dumps()

@@ -124,9 +124,9 @@ def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], m
 
 
 def spread(values: Sequence[float], digits: int = 1) -> str:
-    """``mean 31.6 (range 20–36)``."""
+    """``mean 31.6 (range 20–36)``; the range to 4 significant digits (``15.25–16.83``)."""
     v = np.asarray(values, dtype=float)
-    return f"mean {v.mean():.{digits}f} (range {v.min():g}–{v.max():g})"
+    return f"mean {v.mean():.{digits}f} (range {v.min():.4g}–{v.max():.4g})"
 
 
 def choose(learned: X.Learned, shares: Sequence[int], epoch: int | None) -> int:
@@ -137,13 +137,16 @@ def choose(learned: X.Learned, shares: Sequence[int], epoch: int | None) -> int:
     return max(range(len(keys)), key=keys.__getitem__)
 
 
-def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.ndarray, out: Outcome) -> None:
-    """The headline figures of a learning run."""
+def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.ndarray, out: Outcome,
+                 rounds: bool = False) -> None:
+    """The headline figures of a learning run (``rounds``: validation-aware, epochs of unequal length)."""
     last = [e.last_mean for e in learned.epochs]
     n = len(X.starts_of(learned.exp))
     out.say(f"random steering: mean episode length {random.mean():.1f} steps over {random.size} episodes "
             f"(thesis: about 25)")
     aim = "target ≥ 140" if learned.rule == "egreedy" else "UCB-type rules keep exploring"
+    if rounds:
+        aim = "the thesis protocol's target ≥ 140 does not apply: an epoch stops once its policy validates"
     how = ", exploring starts" if learned.exp.exploring_starts else ""
     out.say(f"{learned.rule} on {learned.model}{how}: mean length of the last {X.LAST} episodes "
             f"{spread(last)} of {learned.exp.max_steps} ({aim})")

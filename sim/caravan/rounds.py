@@ -403,7 +403,8 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
     if seeds > 1:
         out.say(f"kept seed: {seed} child {index} of root seed {seed}")
     shares: dict[str, list[int]] = {m: [X.survivors(r) for r in run.runs[m]] for m in models}
-    pipeline.learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out)
+    pipeline.learn_report(learned, shares, X.random_lengths(rig, exp, seed=seed, model=learned.model), out,
+                          rounds=True)
     pipeline.failures_report(learned, run.runs[judge], out, judge)
     chosen = pipeline.choose(learned, run.saved(), epoch)
     rounds_report(run, chosen, out, judge, [r.score() for r in runs])

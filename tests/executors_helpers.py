@@ -16,7 +16,7 @@ COMMANDS = {
                 "--rules", "ucb,egreedy,softmax"],
     "sweep": ["bandit", "sweep", "--epochs", "8", "--plays", "60", "--window", "10", "--rules", "ucb,rc"],
     "caravan": ["caravan", "learn", "--epochs", "3", "--episodes", "8", "--no-films"],
-    "race": ["race", "learn", "thesis", "--episodes", "15", "--video", "none"],
+    "race": ["race", "learn", "thesis", "--episodes", "15", "--films", "none"],
     "transfer": ["caravan", "transfer", "--epochs", "2"],
 }
 

@@ -10,6 +10,7 @@ about 3.2 m/s.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -47,8 +48,8 @@ def cell_task(arg: tuple[RigSpec, ExperimentSpec, dict, float, float], _seed: An
 
 def robustness(rig: RigSpec, exp: ExperimentSpec, policy: Policy, *, speeds: tuple[float, ...],
                grips: tuple[float, ...], runner: Runner, out_dir: Path,
-               films: bool = True) -> tuple[Envelope, list[Path]]:
-    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films; returns it and the files."""
+               films: Sequence[str] = ("mp4",)) -> tuple[Envelope, list[Path]]:
+    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films in the formats ``films``."""
     doc = policy.to_dict()
     parts = measure(runner, cell_task, lambda v, mu: (rig, exp, doc, v, mu), speeds, grips)
     env = assemble(parts, speeds, grips, len(X.starts_of(exp)), "kept from jack-knifing", HOME)
@@ -58,12 +59,13 @@ def robustness(rig: RigSpec, exp: ExperimentSpec, policy: Policy, *, speeds: tup
     way = "reversing" if rig.speed < 0 else "forwards"
     paths = write(env, out_dir, title, note=f"Speeds are |q|, {way} as the rig {rig.name!r}.")
     if films:
-        paths += cell_films(rig, exp, policy, env, out_dir)
+        paths += cell_films(rig, exp, policy, env, out_dir, films)
     return env, paths
 
 
-def cell_films(rig: RigSpec, exp: ExperimentSpec, policy: Policy, env: Envelope, out_dir: Path) -> list[Path]:
-    """``cells/<speed>_<grip>.mp4``: the validation film of each boundary cell and the thesis's cell."""
+def cell_films(rig: RigSpec, exp: ExperimentSpec, policy: Policy, env: Envelope, out_dir: Path,
+               formats: Sequence[str] = ("mp4",)) -> list[Path]:
+    """``cells/<speed>_<grip>.<format>``: the film of each boundary cell and the thesis cell."""
     from sim.render import animate_validation
 
     starts, paths = X.starts_of(exp), []
@@ -73,9 +75,9 @@ def cell_films(rig: RigSpec, exp: ExperimentSpec, policy: Policy, env: Envelope,
         labelled = [(run_label(s, r), r.trajectory) for s, r in zip(starts, runs, strict=True)]
         title = f"{env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} kept"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)
-        paths.append(animate_validation(scene(at, exp.validate_steps), labelled,
-                                        out_dir / "cells" / f"{env.cell_name(i, j)}.mp4", title=title,
-                                        size=FILM_SIZE["gif"], max_frames=FILM_FRAMES))
+        paths += [animate_validation(scene(at, exp.validate_steps), labelled,
+                                     out_dir / "cells" / f"{env.cell_name(i, j)}.{fmt}", title=title,
+                                     size=FILM_SIZE["gif"], max_frames=FILM_FRAMES) for fmt in formats]
     return paths
 
 
@@ -86,4 +88,4 @@ def bench_envelope(policy: Policy, speeds: tuple[float, ...], grips: tuple[float
 
     rig, exp = setup("caravan_thesis")
     return robustness(rig, exp, policy, speeds=speeds, grips=grips, runner=runner, out_dir=out_dir,
-                      films=False)[0]
+                      films=())[0]

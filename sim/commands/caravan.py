@@ -32,7 +32,7 @@ RULES = RULE_NAMES
 
 
 def _films(args: argparse.Namespace) -> tuple[str, ...]:
-    return () if args.no_films else ("mp4", "gif")
+    return args.films  # common.add_film_options
 
 
 def cmd_learn(args: argparse.Namespace) -> int:
@@ -161,7 +161,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     _check_matches(policy, exp, args)
     with command_runner(args, "caravan robustness") as runner:
         env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
-                                out_dir=args.out, films=not args.no_films)
+                                out_dir=args.out, films=args.films)
     common.say((args.out / "envelope.md").read_text())
     common.page(args.out, f"steer caravan robustness {args.policy}")
     common.wrote([*paths, args.out / "run.json"])
@@ -194,7 +194,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--exploring-starts", action="store_true",
                    help="start every other episode from the next Table 4.3.3 start in turn (the thesis's "
                    "suggested improvement) instead of always from (3°, 2°)")
-    p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
+    common.add_film_options(p, what="the learning and validation films (none: no records either)")
     add_watch_options(p)
     common.add_run_options(p, "caravan-learn")
     add_executor_options(p)
@@ -212,7 +212,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "learning start's φ)")
     p.add_argument("--phase-psi", type=common.finite_float, default=None,
                    help="Figure 4.3.4's start: Ψ [°] (default: the learning start's Ψ)")
-    p.add_argument("--no-films", action="store_true", help="skip the MP4/GIF animations and records")
+    common.add_film_options(p, what="the validation film (none: no record either)")
     common.add_run_options(p, "caravan-validate")
     p = common.subcommand(g, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "
                           "without slip, tyres of finite grip): a 3 × 3 matrix", cmd_transfer)
@@ -236,7 +236,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         f"{','.join(f'{v:g}' for v in SPEEDS)})")
     p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
-    p.add_argument("--no-films", action="store_true", help="skip the boundary cells' films")
+    common.add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     common.add_run_options(p, "caravan-robustness")
     add_executor_options(p)
 

@@ -65,6 +65,36 @@ def add_run_options(parser: argparse.ArgumentParser, command: str) -> None:
                         help="folder the command writes into")
 
 
+FILM_FORMATS = ("mp4", "gif")  # what ``--films`` takes; an MP4 with a GIF beside it is its small fallback
+
+
+def film_formats(text: str) -> tuple[str, ...]:
+    """``--films``: ``mp4,gif``, ``mp4``, ``gif`` or ``none`` (no films) as a tuple of formats."""
+    if text.strip().lower() == "none":
+        return ()
+    parts = [p.strip().lower() for p in text.split(",")]
+    bad = [p for p in parts if p not in FILM_FORMATS]
+    if not text.strip() or bad:
+        raise argparse.ArgumentTypeError(f"expected mp4, gif, mp4,gif or none, got {text!r}")
+    return tuple(f for f in FILM_FORMATS if f in parts)
+
+
+def add_film_options(parser: argparse.ArgumentParser, default: Sequence[str] = FILM_FORMATS,
+                     what: str = "the animations (films)") -> None:
+    """Add ``--films mp4,gif|none`` and its shorthand ``--no-films`` (both set ``args.films``, a tuple).
+
+    Every command that writes films takes these two. ``--video`` (the racing car's older name,
+    one of mp4, gif, none) is kept as a hidden alias.
+    """
+    films = parser.add_mutually_exclusive_group()
+    films.add_argument("--films", type=film_formats, default=tuple(default), metavar="mp4,gif|none",
+                       help=f"formats of {what}: mp4, gif, mp4,gif (an MP4 with a small GIF beside it, "
+                            f"which every browser plays) or none (default: {','.join(default) or 'none'})")
+    films.add_argument("--no-films", dest="films", action="store_const", const=(),
+                       help="write no films (shorthand for --films none)")
+    films.add_argument("--video", dest="films", type=film_formats, help=argparse.SUPPRESS)
+
+
 def subcommand(subparsers: argparse._SubParsersAction, name: str, help_text: str,
                func: Callable[[argparse.Namespace], int | None],
                description: str | None = None) -> argparse.ArgumentParser:

@@ -9,6 +9,7 @@ from learners.episodes import FIRST_ACTIONS
 from learners.errors import InputError
 from learners.selection import RULE_NAMES
 from sim.commands.common import (
+    add_film_options,
     add_run_options,
     group,
     half_open_unit,
@@ -23,8 +24,6 @@ from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
 from sim.commands.vehicle import add_vehicle_options, positive_list, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
-
-VIDEO = ("mp4", "gif", "none")
 
 
 def load_inputs(track_name: str | None, experiment_name: str, args: argparse.Namespace | None = None,
@@ -93,12 +92,12 @@ def cmd_learn(args: argparse.Namespace) -> int:
                 from sim.race.pipeline import learn_rounds_and_validate
 
                 lines, paths = learn_rounds_and_validate(spec, track, args.seed, runner, Path(args.out),
-                                                         video=args.video, budget=budget, seeds=args.seeds,
+                                                         video=_video(args), budget=budget, seeds=args.seeds,
                                                          on_episode=on_episode, env=env,
                                                          after_learning=learning_done)
             else:
                 lines, paths = learn_and_validate(spec, track, args.seed, runner, Path(args.out),
-                                                  video=args.video, on_episode=on_episode, env=env,
+                                                  video=_video(args), on_episode=on_episode, env=env,
                                                   after_learning=learning_done)
         finally:
             learning_done()
@@ -133,7 +132,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
     choice = vehicle_choice(args)
     with one_run(args.out, "race validate"):  # one run per folder; a refused run leaves no folder
         lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out),
-                                       video=args.video, model=choice.model, mu=choice.mu, speed=choice.speed)
+                                       video=_video(args), model=choice.model, mu=choice.mu,
+                                       speed=choice.speed)
         for line in lines:
             say(line)
         wrote([*paths, _summary(args.out, f"steer race validate {args.policy}", lines)])
@@ -166,7 +166,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
     with command_runner(args, "race robustness") as runner:
         _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
-                              out_dir=Path(args.out), films=not args.no_films)
+                              out_dir=Path(args.out), films=args.films)
     say((Path(args.out) / "envelope.md").read_text())
     page(args.out, f"steer race robustness {args.policy} {args.track or ''}".strip())
     wrote([*paths, Path(args.out) / "run.json"])
@@ -296,7 +296,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"car speeds V [m/s] (default: {','.join(f'{v:g}' for v in SPEEDS)})")
     p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
-    p.add_argument("--no-films", action="store_true", help="skip the boundary cells' films")
+    add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     add_run_options(p, "race-robustness")
     add_executor_options(p)
 
@@ -318,7 +318,12 @@ def _vehicle_options(p: argparse.ArgumentParser) -> None:
 
 
 def _video_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--video", choices=VIDEO, default="mp4", help="animation format (none: no animation)")
+    add_film_options(p, what="the learning and validation films")
+
+
+def _video(args: argparse.Namespace) -> str:
+    """``--films`` as the race outputs' ``video``: ``mp4``, ``gif``, ``mp4+gif`` or ``none``."""
+    return "+".join(args.films) or "none"
 
 
 def _reproduce_5_5(ctx):  # noqa: ANN001, ANN202

@@ -190,11 +190,12 @@ def _number(text: str) -> float | None:
 
 
 def cell_films(root: Path) -> dict[tuple[float, float], str]:
-    """``cells/<speed>_<grip>.mp4`` by (speed, grip)."""
+    """``cells/<speed>_<grip>.mp4`` (or ``.gif`` where no MP4 was written) by (speed, grip)."""
     found = {}
     folder = root / "cells"
     if folder.is_dir():
-        for p in sorted(folder.glob("*.mp4")):
+        gifs = [p for p in sorted(folder.glob("*.gif")) if not p.with_suffix(".mp4").is_file()]
+        for p in sorted(folder.glob("*.mp4")) + gifs:
             parts = p.stem.rsplit("_", 1)
             if len(parts) != 2:
                 continue

@@ -10,6 +10,7 @@ sets the expectations: a ±20° nudge per 0.1 s asks V·Δα/Δt of lateral acce
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -62,8 +63,8 @@ def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float], _seed: 
 
 def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds: tuple[float, ...],
                grips: tuple[float, ...], runner: Runner, out_dir: Path,
-               films: bool = True) -> tuple[Envelope, list[Path]]:
-    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films; returns it and the files."""
+               films: Sequence[str] = ("mp4",)) -> tuple[Envelope, list[Path]]:
+    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films in the formats ``films``."""
     normalised("policy", policy, track.width, spec.speed)  # refuses a grid that is not a race policy's
     doc = policy.to_dict()
     parts = measure(runner, cell_task, lambda v, mu: (spec, track, doc, v, mu), speeds, grips)
@@ -73,13 +74,13 @@ def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds
              f"{total}, on tyres")
     paths = write(env, out_dir, title, note="The policy's cells scale with V (the same d/W and v/V).")
     if films:
-        paths += cell_films(spec, track, policy, env, out_dir)
+        paths += cell_films(spec, track, policy, env, out_dir, films)
     return env, paths
 
 
 def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Envelope,
-               out_dir: Path) -> list[Path]:
-    """``cells/<speed>_<grip>.mp4``: the validation film of each boundary cell and the thesis's cell."""
+               out_dir: Path, formats: Sequence[str] = ("mp4",)) -> list[Path]:
+    """``cells/<speed>_<grip>.<format>``: the film of each boundary cell and the thesis cell."""
     from sim.race.env import scene
     from sim.render import animate_validation
 
@@ -90,9 +91,9 @@ def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Enve
         labelled = [(f"s {k + 1}: {r.outcome}", list(r.trajectory)) for k, r in enumerate(runs)]
         title = f"V = {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} finished"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)
-        paths.append(animate_validation(scene(track, at.car_settings()), labelled,
-                                        out_dir / "cells" / f"{env.cell_name(i, j)}.mp4", title=title,
-                                        size=(480, 360), max_frames=FILM_FRAMES))
+        paths += [animate_validation(scene(track, at.car_settings()), labelled,
+                                     out_dir / "cells" / f"{env.cell_name(i, j)}.{fmt}", title=title,
+                                     size=(480, 360), max_frames=FILM_FRAMES) for fmt in formats]
     return paths
 
 
@@ -103,4 +104,4 @@ def bench_envelope(policy: Policy, speeds: tuple[float, ...], grips: tuple[float
 
     spec, track = setup("race_thesis", actions=policy.actions.values)
     return robustness(spec, track, policy, speeds=speeds, grips=grips, runner=runner, out_dir=out_dir,
-                      films=False)[0]
+                      films=())[0]

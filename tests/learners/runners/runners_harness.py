@@ -1,7 +1,7 @@
 """Shared by the runner tests: test policies, generated inputs, the Python reference, running ``./run``.
 
 ``data/race_policy.json`` and ``data/caravan_policy.json`` come from real learning runs:
-``steer race learn --episodes 200 --video none`` and ``steer caravan learn --epochs 2
+``steer race learn --episodes 200 --films none`` and ``steer caravan learn --epochs 2
 --episodes 50 --no-films`` (seed 2026). The tie and ±inf policies are built here.
 """
 

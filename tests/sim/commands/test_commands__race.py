@@ -7,7 +7,7 @@ from sim.commands.main import main
 
 
 @pytest.mark.parametrize("command", [["race", "handcrafted", "thesis"],
-                                     ["race", "learn", "thesis", "--episodes", "1", "--video", "none"]])
+                                     ["race", "learn", "thesis", "--episodes", "1", "--films", "none"]])
 def test_hunt__race_car_wider_than_the_track_exits_2(command, tmp_path, capsys):
     exp = copy_with(tmp_path, "experiments/race_thesis.toml", "car_radius", "0.3")
     assert main([*command, "--experiment", str(exp), "--out", str(tmp_path / "out")]) == 2
@@ -17,12 +17,12 @@ def test_hunt__race_car_wider_than_the_track_exits_2(command, tmp_path, capsys):
 
 def test_hunt__race_learn_one_episode_prints_no_nan_or_none(tmp_path, capsys):
     out = tmp_path / "learn"
-    assert main(["race", "learn", "thesis", "--episodes", "1", "--video", "none", "--out", str(out)]) == 0
+    assert main(["race", "learn", "thesis", "--episodes", "1", "--films", "none", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "no start finished" in text and "no length plateau yet" in text
     for words in (text, (out / "tables.md").read_text()):
         assert "nan" not in words and "None" not in words
-    assert main(["race", "validate", str(out / "policy.json"), "thesis", "--video", "none",
+    assert main(["race", "validate", str(out / "policy.json"), "thesis", "--films", "none",
                  "--out", str(tmp_path / "val")]) == 0
     assert "nan" not in capsys.readouterr().out + (tmp_path / "val" / "validation.md").read_text()
 
@@ -34,11 +34,11 @@ def test_race_validate__cells_of_another_width_or_speed_scale_to_d_over_w_and_v_
     # equispaced in d/W and v/V, so the policy carries over to this track and speed.
     policy = race_policy(tmp_path / "policy.json", width, speed)
     out = tmp_path / "val"
-    assert main(["race", "validate", str(policy), "thesis", "--video", "none", "--out", str(out)]) == 0
+    assert main(["race", "validate", str(policy), "thesis", "--films", "none", "--out", str(out)]) == 0
     said = capsys.readouterr().out
     assert f"(cells scaled from W = {width:g} m, V = {speed:g} m/s: the same d/W and v/V)" in said
     good = race_policy(tmp_path / "good.json", 0.5, 1.0)
-    assert main(["race", "validate", str(good), "s_bend", "--video", "none", "--out", str(out)]) == 0
+    assert main(["race", "validate", str(good), "s_bend", "--films", "none", "--out", str(out)]) == 0
     assert "cells scaled" not in capsys.readouterr().out
 
 
@@ -46,11 +46,11 @@ def test_hunt__race_commands_use_the_experiment_track_when_none_is_given(tmp_pat
     exp = copy_with(tmp_path, "experiments/race_thesis.toml", "track", '"s_bend"')
     assert main(["race", "handcrafted", "--experiment", str(exp), "--out", str(tmp_path / "hand")]) == 0
     assert "Table 5.5.2) on s_bend" in capsys.readouterr().out
-    assert main(["race", "learn", "--experiment", str(exp), "--episodes", "1", "--video", "none",
+    assert main(["race", "learn", "--experiment", str(exp), "--episodes", "1", "--films", "none",
                  "--out", str(tmp_path / "learn")]) == 0
     assert "egreedy on s_bend" in capsys.readouterr().out
     assert main(["race", "validate", str(tmp_path / "learn" / "policy.json"), "--experiment", str(exp),
-                 "--video", "none", "--out", str(tmp_path / "val")]) == 0
+                 "--films", "none", "--out", str(tmp_path / "val")]) == 0
     assert "on s_bend: finished" in capsys.readouterr().out
 
 

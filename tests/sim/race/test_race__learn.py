@@ -46,7 +46,7 @@ def test_race__ucb_rule_and_stop_rule(thesis):
 
 def test_race__learn_and_validate_commands(tmp_path, capsys):
     out = tmp_path / "learn"
-    assert main(["race", "learn", "thesis", "--episodes", "5", "--video", "none", "--out", str(out)]) == 0
+    assert main(["race", "learn", "thesis", "--episodes", "5", "--films", "none", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "validation: finished" in text and "/25 (" in text
     doc = json.loads((out / "policy.json").read_text())
@@ -56,7 +56,7 @@ def test_race__learn_and_validate_commands(tmp_path, capsys):
     spec = replace(load_experiment("scenarios/experiments/race_thesis.toml"), episodes=5)
     again = learn(spec, load_track("scenarios/tracks/thesis.toml").build(), 2026)  # --seed default
     assert again.policy.to_dict()["q"] == doc["q"]
-    assert main(["race", "validate", str(out / "policy.json"), "thesis", "--video", "none",
+    assert main(["race", "validate", str(out / "policy.json"), "thesis", "--films", "none",
                  "--out", str(tmp_path / "val")]) == 0
     assert "finished" in capsys.readouterr().out
 
@@ -75,7 +75,7 @@ def test_race__bad_track_file_is_one_line_exit_2(tmp_path, capsys, case):
     body, key = BAD[case]
     path = tmp_path / "bad.toml"
     path.write_text('kind = "track"\nwidth = 0.5\n' + body)
-    assert main(["race", "learn", str(path), "--episodes", "1", "--video", "none",
+    assert main(["race", "learn", str(path), "--episodes", "1", "--films", "none",
                  "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and key in err and "Traceback" not in err
@@ -115,7 +115,7 @@ def test_race__validate_rejects_a_non_race_policy(tmp_path, capsys):
     grid = Grid([Axis("φ", "°", (-1.0, 0.0, 1.0)), Axis("Ψ", "°", (-1.0, 1.0))])
     path = Policy(grid, ActionSet("Δφ", "°", (-1.0, 1.0)), np.zeros((2, 2)), np.zeros((2, 2))).save(
         tmp_path / "caravan.json")
-    assert main(["race", "validate", str(path), "thesis", "--video", "none", "--out", str(tmp_path)]) == 2
+    assert main(["race", "validate", str(path), "thesis", "--films", "none", "--out", str(tmp_path)]) == 2
     assert "not a race policy" in capsys.readouterr().err
 
 

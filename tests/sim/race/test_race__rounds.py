@@ -82,12 +82,12 @@ def test_headline_counts_what_a_policy_could_save():
     (["--episodes", "5", "--seeds", "2"], ["--seeds", "--protocol validated"]),
 ])
 def test_bad_budget_seeds_and_protocol_are_one_line_errors(capsys, tmp_path, argv, words):
-    assert run(["race", "learn", "thesis", *argv, "--video", "none", "--out", str(tmp_path)]) == 2
+    assert run(["race", "learn", "thesis", *argv, "--films", "none", "--out", str(tmp_path)]) == 2
     one_line_error_with(capsys, *words)
 
 
 def test_seeds_as_tasks_keep_the_best_and_print_the_spread(capsys, tmp_path):
-    argv = ["race", "learn", "thesis", "--budget", "20", "--seeds", "2", "--video", "none", "--seed", "3"]
+    argv = ["race", "learn", "thesis", "--budget", "20", "--seeds", "2", "--films", "none", "--seed", "3"]
     assert run([*argv, "--out", str(tmp_path / "a")]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines[1].startswith("kept seed: 3 child ") and lines[1].endswith("of root seed 3")

@@ -8,7 +8,7 @@ from executors_helpers import outputs, run
 
 COMMANDS = {
     "caravan": ["caravan", "learn", "--epochs", "2", "--episodes", "4", "--no-films"],
-    "race": ["race", "learn", "thesis", "--episodes", "6", "--video", "gif"],
+    "race": ["race", "learn", "thesis", "--episodes", "6", "--films", "gif"],
 }
 FAST = ["--watch-fps", "100000"]  # the window does not hold learning back in a test
 

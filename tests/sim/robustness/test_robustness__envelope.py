@@ -46,7 +46,7 @@ def test_caravan_envelope__processes_give_the_same_bytes(caravan_policy, tmp_pat
 
 def test_race_envelope__ice_finishes_nothing_and_dry_asphalt_some(tmp_path):
     learn = tmp_path / "learn"
-    assert main(["race", "learn", "--video", "none", "--out", str(learn)]) == 0
+    assert main(["race", "learn", "--films", "none", "--out", str(learn)]) == 0
     out = tmp_path / "rob"
     assert main(["race", "robustness", str(learn / "policy.json"), "--speeds", "1", "--grips", "0.1,0.9",
                  "--out", str(out)]) == 0

@@ -122,7 +122,7 @@ def test_check_experiment_option_must_name_a_race_experiment(capsys, tmp_path):
 def test_race_learn_warns_before_learning_on_a_track_no_policy_finishes(capsys, tmp_path):
     _files(tmp_path, tight=HAIRPIN, fast=FAST)
     status, out, err = _steer(capsys, "race", "learn", tmp_path / "tight.toml", "--experiment",
-                              tmp_path / "fast.toml", "--episodes", "1", "--video", "none",
+                              tmp_path / "fast.toml", "--episodes", "1", "--films", "none",
                               "--out", tmp_path / "out")
     assert status == 0
     lines = err.splitlines()

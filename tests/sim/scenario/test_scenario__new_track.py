@@ -42,12 +42,12 @@ def test_new_track__check_preview_learn_validate_with_no_code_change(capsys, tmp
     assert "4 pieces (2 straight, 1 left bend, 1 right bend)" in capsys.readouterr().out
     assert main(["scenario", "preview", str(track), "-o", str(tmp_path / "p.png")]) == 0
     learn_out = tmp_path / "learn"
-    assert main(["race", "learn", str(track), "--episodes", "15", "--video", "none",
+    assert main(["race", "learn", str(track), "--episodes", "15", "--films", "none",
                  "--out", str(learn_out)]) == 0
     policy = learn_out / "policy.json"
     assert json.loads(policy.read_text())["meta"]["track"] == "authored"
     capsys.readouterr()
-    assert main(["race", "validate", str(policy), str(track), "--video", "none",
+    assert main(["race", "validate", str(policy), str(track), "--films", "none",
                  "--out", str(tmp_path / "val")]) == 0
     out = capsys.readouterr().out
     assert " on authored: finished " in out and "/25 (" in out

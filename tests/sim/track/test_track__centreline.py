@@ -173,7 +173,7 @@ def test_centreline__chicane_checks_learns_and_validates_end_to_end(capsys, tmp_
     assert out[2] == "  length 10.47 m, width W = 0.5 m, min radius 0.881 m"
     assert main(["scenario", "preview", "chicane", "-o", str(tmp_path / "p.png")]) == 0
     learn = tmp_path / "learn"
-    assert main(["race", "learn", "scenarios/tracks/chicane.toml", "--episodes", "12", "--video", "none",
+    assert main(["race", "learn", "scenarios/tracks/chicane.toml", "--episodes", "12", "--films", "none",
                  "--out", str(learn)]) == 0
     record = load_record(learn / "learning.record.json.gz")
     lengths = record.meta["lengths"]
@@ -181,7 +181,7 @@ def test_centreline__chicane_checks_learns_and_validates_end_to_end(capsys, tmp_
     for episode, snaps in record.episodes():  # labels index meta["lengths"] (0-based)
         assert lengths[episode] == len(snaps) - 1
     capsys.readouterr()
-    assert main(["race", "validate", str(learn / "policy.json"), "chicane", "--video", "none",
+    assert main(["race", "validate", str(learn / "policy.json"), "chicane", "--films", "none",
                  "--out", str(tmp_path / "val")]) == 0
     assert " on chicane: finished " in capsys.readouterr().out
 

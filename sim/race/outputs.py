@@ -20,6 +20,21 @@ from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, polic
 from sim.report import table_lines
 from sim.snapshot import Scene, Snapshot
 
+# Output names, one scheme for both vehicles (the caravan's): fig_<thesis number>_<what>.png,
+# table_<thesis number>_<what>.md / .png; a run's other files are named by what they hold.
+FIG_5_5_1 = "fig_5_5_1_linear_policy.png"
+FIG_5_5_2 = "fig_5_5_2_reference_policy.png"
+FIG_5_5_3 = "fig_5_5_3_finish_length.png"
+TABLE_5_5_1 = "table_5_5_1_linear_policy.md"
+TABLE_5_5_2 = "table_5_5_2_reference_policy.md"
+FIG_5_7_1 = "fig_5_7_1_learning_paths.png"
+FIG_5_7_2 = "fig_5_7_2_episode_length.png"
+TABLE_5_7_1 = "table_5_7_1_p21"  # .md and .png
+TABLE_5_7_2 = "table_5_7_2_policy"  # .md and .png
+TABLE_5_8_3 = "table_5_8_3_convergence.md"
+FIG_5_7_3 = "fig_5_7_3_validation.png"
+FIG_5_7_4 = "fig_5_7_4_finish_length.png"
+VALIDATION = "validation.md"
 FILM_EPISODES = 24  # episodes shown in the learning film (first, last, turning points, evenly spaced)
 RULE_NAMES = {"egreedy": "ε-greedy", "ucb": "UCB", "eta-ucb": "η-UCB"}
 FALLBACK_GIF: dict[str, Any] = {"size": (480, 360), "max_frames": 240}  # [px]; at 30/s, as the caravan GIFs
@@ -77,25 +92,25 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     scene, grid, record = learnt.env.scene(), learnt.grid, learnt.record
     episodes = sorted(record.trajectories.items())
     written = [learnt.policy.save(out / "policy.json")]
-    written.append(overlay_still(scene, episodes, out / "fig_5_7_1.png",
+    written.append(overlay_still(scene, episodes, out / FIG_5_7_1,
                                  title=f"Fig. 5.7.1 — {record.episodes} {rule} learning trajectories"))
-    written.append(learning_curve(record.lengths, out / "fig_5_7_2.png",
+    written.append(learning_curve(record.lengths, out / FIG_5_7_2,
                                   title=f"Fig. 5.7.2 — trajectory length per episode ({rule})"))
     d_labels, v_labels = labels(grid.axis_midpoints(0)), labels(grid.axis_midpoints(1))
-    written.append(grid_heatmap(by_v_rows(grid, learnt.p21, descending=True), out / "table_5_7_1.png",
+    written.append(grid_heatmap(by_v_rows(grid, learnt.p21, descending=True), out / f"{TABLE_5_7_1}.png",
                                 row_labels=v_labels[::-1], col_labels=d_labels, fmt="{:.3f}",
                                 title=f"Table 5.7.1 — P21 per state ({rule})", xlabel="D [m]",
                                 ylabel="V [m/s]"))
     cells, _ = learnt_cells(learnt.policy)
-    written.append(policy_table(cells, out / "table_5_7_2.png", row_labels=v_labels, col_labels=d_labels,
+    written.append(policy_table(cells, out / f"{TABLE_5_7_2}.png", row_labels=v_labels, col_labels=d_labels,
                                 title=f"Table 5.7.2 — learnt policy ({rule}; R: not Table 5.5.2)",
                                 xlabel="D [m]", ylabel="V [m/s]"))
     runs = validation_runs(validation)
-    written.append(trajectories(scene, runs, out / "fig_5_7_3.png",
+    written.append(trajectories(scene, runs, out / FIG_5_7_3,
                                 f"Fig. 5.7.3 — validation of the {rule} policy: {validation.share}"))
-    written.append(lengths_heatmap(grid, validation.runs, out / "fig_5_7_4.png",
+    written.append(lengths_heatmap(grid, validation.runs, out / FIG_5_7_4,
                                    f"Fig. 5.7.4 — finishing length per start ({rule})"))
-    written.append(write_text(out / "tables.md", learning_markdown(learnt, validation)))
+    written += [write_text(out / name, text) for name, text in learning_markdown(learnt, validation).items()]
     # the film and its record hold the episodes worth watching; the still above holds them all
     watched = [(ep, record.trajectories[ep]) for ep in sample_episodes(list(record.lengths), k=FILM_EPISODES)
                if ep in record.trajectories]
@@ -115,17 +130,17 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     return written
 
 
-def learning_markdown(learnt: Learnt, validation: Validation) -> str:
-    """Tables 5.7.1, 5.7.2 and 5.8.3 and the validation summary of one run, as Markdown."""
+def learning_markdown(learnt: Learnt, validation: Validation) -> dict[str, str]:
+    """File name → Markdown: Tables 5.7.1, 5.7.2 and 5.8.3 and the validation of one run."""
     rule = RULE_NAMES[learnt.spec.rule]
     policy_text, _ = policy_markdown(learnt.policy, f"Table 5.7.2 — output policy ({rule})")
     summary = summary_markdown([(learnt.spec.rule, learnt.summary, learnt.record.episodes)],
                                "Table 5.8.3 — aggregate convergence")
-    lines = [f"# Racing car: {rule} on {learnt.track.name}", "",
-             p21_markdown(learnt.grid, learnt.p21, f"Table 5.7.1 — P21 per state ({rule})"),
-             f"P21 > 0.95 in {learnt.summary.converged}/{learnt.grid.n_states} states.", "",
-             policy_text, summary, validation_markdown(validation)]
-    return "\n".join(lines)
+    head = f"# Racing car: {rule} on {learnt.track.name}\n\n"
+    p21 = (p21_markdown(learnt.grid, learnt.p21, f"Table 5.7.1 — P21 per state ({rule})")
+           + f"\nP21 > 0.95 in {learnt.summary.converged}/{learnt.grid.n_states} states.\n")
+    return {f"{TABLE_5_7_1}.md": head + p21, f"{TABLE_5_7_2}.md": head + policy_text,
+            TABLE_5_8_3: head + summary, VALIDATION: head + validation_markdown(validation)}
 
 
 def validation_markdown(validation: Validation) -> str:

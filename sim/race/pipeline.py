@@ -148,7 +148,16 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
                     video: str, model: str | None = None, mu: float | None = None,
                     speed: float | None = None) -> tuple[list[str], list[Path]]:
     """A saved policy from every (D_i, V_j) midpoint of its grid: report lines and files written."""
-    from sim.race.outputs import lengths_heatmap, trajectories, validation_markdown, validation_runs
+    from sim.race.outputs import (
+        FALLBACK_GIF,
+        FIG_5_7_3,
+        FIG_5_7_4,
+        VALIDATION,
+        lengths_heatmap,
+        trajectories,
+        validation_markdown,
+        validation_runs,
+    )
     from sim.race.tasks import run_validation_tasks
 
     policy = load_race_policy(policy_path)
@@ -164,15 +173,17 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
              f"did not finish: s = {validation.failed}"]
     out.mkdir(parents=True, exist_ok=True)
     scene, runs = race_scene(track, spec.car_settings()), validation_runs(validation)
-    paths = [trajectories(scene, runs, out / "fig_5_7_3.png", f"Fig. 5.7.3 — validation: {validation.share}"),
-             lengths_heatmap(policy.grid, validation.runs, out / "fig_5_7_4.png",
+    paths = [trajectories(scene, runs, out / FIG_5_7_3, f"Fig. 5.7.3 — validation: {validation.share}"),
+             lengths_heatmap(policy.grid, validation.runs, out / FIG_5_7_4,
                              "Fig. 5.7.4 — finishing length per start"),
-             write_text(out / "validation.md", validation_markdown(validation))]
-    if video != "none":
+             write_text(out / VALIDATION, validation_markdown(validation))]
+    formats = () if video == "none" else tuple(video.split("+"))
+    for fmt in formats:  # a GIF beside an MP4 is its small fallback, as in write_learning
         from sim.render import animate_validation
 
-        paths.append(animate_validation(scene, runs, out / f"validation.{video}",
-                                        title=f"validation: {validation.share}"))
+        look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
+        paths.append(animate_validation(scene, runs, out / f"validation.{fmt}",
+                                        title=f"validation: {validation.share}", **look))
     return lines, paths
 
 

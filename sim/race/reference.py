@@ -67,7 +67,15 @@ def run_handcrafted(spec: RaceExperimentSpec, track: Track) -> Handcrafted:
 def write_handcrafted(out: Path, result: Handcrafted) -> list[Path]:
     """Figures 5.5.1–5.5.3 and Tables 5.5.1–5.5.2 (Markdown)."""
     from sim.atomic import write_text
-    from sim.race.outputs import lengths_heatmap, trajectories, validation_markdown
+    from sim.race.outputs import (
+        FIG_5_5_1,
+        FIG_5_5_2,
+        FIG_5_5_3,
+        VALIDATION,
+        lengths_heatmap,
+        trajectories,
+        validation_markdown,
+    )
 
     out.mkdir(parents=True, exist_ok=True)
     scene = result.env.scene()
@@ -76,20 +84,21 @@ def write_handcrafted(out: Path, result: Handcrafted) -> list[Path]:
             for r in result.reference]
     grid = result.grid
     return [
-        trajectories(scene, fig1, out / "fig_5_5_1.png",
+        trajectories(scene, fig1, out / FIG_5_5_1,
                      "Fig. 5.5.1 — linear policy (5.5.1), V = 0.7, Δt = 0.1, Nd = 9, Nv = 6"),
-        trajectories(scene, fig2, out / "fig_5_5_2.png",
+        trajectories(scene, fig2, out / FIG_5_5_2,
                      "Fig. 5.5.2 — reference policy (Table 5.5.2), four starts"),
-        lengths_heatmap(grid, result.validation.runs, out / "fig_5_5_3.png",
+        lengths_heatmap(grid, result.validation.runs, out / FIG_5_5_3,
                         f"Fig. 5.5.3 — reference policy finishing lengths: {result.validation.share}"),
-        write_text(out / "tables.md",
-                   handcrafted_markdown(result) + "\n" + validation_markdown(result.validation)),
+        *(write_text(out / name, text) for name, text in handcrafted_markdown(result).items()),
+        write_text(out / VALIDATION, validation_markdown(result.validation)),
     ]
 
 
-def handcrafted_markdown(result: Handcrafted) -> str:
-    """Tables 5.5.1 and 5.5.2 with the runs' outcomes."""
+def handcrafted_markdown(result: Handcrafted) -> dict[str, str]:
+    """File name → Markdown: Table 5.5.1 with Fig. 5.5.1's runs, and Table 5.5.2."""
     from sim.race.handcrafted import REFERENCE_SIGNS, linear_table
+    from sim.race.outputs import TABLE_5_5_1, TABLE_5_5_2
     from sim.report import markdown_grid
 
     printed = race_grid(3.0, 6.0, 9, 6)  # the table's printed ranges d ∈ [0, 3], v ∈ [−6, 6]
@@ -105,4 +114,4 @@ def handcrafted_markdown(result: Handcrafted) -> str:
                        [f"{x:+.1f}" for x in grid.axis_midpoints(1)], cells, "D \\ V")
     runs = "\n".join(f"- Fig. 5.5.1, Δα* = {n:g}°: {r.outcome} after {r.length} steps"
                      for n, r in result.linear)
-    return "\n".join([t1, t2, "### Runs", runs])
+    return {TABLE_5_5_1: "\n".join([t1, "### Runs", runs]) + "\n", TABLE_5_5_2: t2}

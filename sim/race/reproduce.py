@@ -156,7 +156,7 @@ def reproduce_learning(ctx: RunContext) -> list[ComparisonTable]:
                        note=f"95 % interval {wide.mean() - half:.3f}–{wide.mean() + half:.3f}; a {n}-seed "
                             f"mean is only good to about ±{ten:.3f}")
     table.notes.append("The thesis's numbers are single runs; ours are seed "
-                       f"{ctx.seed}. Figures: race-5.7/<rule>/fig_5_7_*.png, tables in tables.md.")
+                       f"{ctx.seed}. Figures: race-5.7/<rule>/fig_5_7_*.png, tables in table_5_*.md.")
     return [table, checks]
 
 

@@ -86,10 +86,10 @@ def test_steer__file_system_errors_are_one_line_exit_2(monkeypatch, capsys):
     import sim.commands.race as race
 
     def refuse(args):
-        raise PermissionError(13, "Permission denied", "media/race-handcrafted/tables.md")
+        raise PermissionError(13, "Permission denied", "media/race-handcrafted/validation.md")
     monkeypatch.setattr(race, "cmd_handcrafted", refuse)
     assert main(["race", "handcrafted"]) == 2
-    assert _error_line(capsys) == "steer: error: media/race-handcrafted/tables.md: Permission denied"
+    assert _error_line(capsys) == "steer: error: media/race-handcrafted/validation.md: Permission denied"
 
 
 def test_scenario_files__a_byte_order_mark_is_read_as_utf8(tmp_path):

@@ -20,7 +20,7 @@ def test_hunt__race_learn_one_episode_prints_no_nan_or_none(tmp_path, capsys):
     assert main(["race", "learn", "thesis", "--episodes", "1", "--films", "none", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "no start finished" in text and "no length plateau yet" in text
-    for words in (text, (out / "tables.md").read_text()):
+    for words in (text, *(p.read_text() for p in sorted(out.glob("*.md")))):
         assert "nan" not in words and "None" not in words
     assert main(["race", "validate", str(out / "policy.json"), "thesis", "--films", "none",
                  "--out", str(tmp_path / "val")]) == 0

@@ -51,7 +51,10 @@ def test_race__learn_and_validate_commands(tmp_path, capsys):
     assert "validation: finished" in text and "/25 (" in text
     doc = json.loads((out / "policy.json").read_text())
     assert doc["meta"]["rule"] == "egreedy"
-    for name in ("fig_5_7_1.png", "fig_5_7_2.png", "table_5_7_1.png", "table_5_7_2.png", "tables.md"):
+    for name in ("fig_5_7_1_learning_paths.png", "fig_5_7_2_episode_length.png", "table_5_7_1_p21.png",
+                 "table_5_7_2_policy.png", "table_5_7_1_p21.md", "table_5_7_2_policy.md",
+                 "table_5_8_3_convergence.md", "fig_5_7_3_validation.png", "fig_5_7_4_finish_length.png",
+                 "validation.md"):
         assert (out / name).stat().st_size > 0
     spec = replace(load_experiment("scenarios/experiments/race_thesis.toml"), episodes=5)
     again = learn(spec, load_track("scenarios/tracks/thesis.toml").build(), 2026)  # --seed default
@@ -92,7 +95,9 @@ def test_race__handcrafted_command(tmp_path, capsys):
     assert main(["race", "handcrafted", "--out", str(tmp_path)]) == 0
     text = capsys.readouterr().out
     assert "finished 21/25 (84 %)" in text and "s = [1, 2, 24, 25]" in text
-    for name in ("fig_5_5_1.png", "fig_5_5_2.png", "fig_5_5_3.png", "tables.md"):
+    for name in ("fig_5_5_1_linear_policy.png", "fig_5_5_2_reference_policy.png",
+                 "fig_5_5_3_finish_length.png", "table_5_5_1_linear_policy.md",
+                 "table_5_5_2_reference_policy.md", "validation.md"):
         assert (tmp_path / name).stat().st_size > 0
 
 

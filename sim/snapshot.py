@@ -73,6 +73,8 @@ class Scene:
         lines: start/finish/centre lines.
         bodies: outlines, in the order of :attr:`Snapshot.poses`.
         bounds: (xmin, ymin, xmax, ymax) [m] that a fit-to-scene camera shows.
+        hitch_limit: the largest hitch angle |Ψ| before a jack-knife [rad] (0: no hitch limit),
+            drawn at the hitch.
     """
 
     name: str
@@ -80,6 +82,7 @@ class Scene:
     lines: tuple[Line, ...]
     bodies: tuple[BodyOutline, ...]
     bounds: tuple[float, float, float, float]
+    hitch_limit: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -157,4 +160,5 @@ def scene_from_dict(d: dict[str, Any]) -> Scene:
     return Scene(name=str(d["name"]),
                  kerbs=tuple(tuple(pt(p) for p in k) for k in d["kerbs"]),
                  lines=tuple(Line(pt(x["a"]), pt(x["b"]), str(x["kind"])) for x in d["lines"]),
-                 bodies=bodies, bounds=(xmin, ymin, xmax, ymax))
+                 bodies=bodies, bounds=(xmin, ymin, xmax, ymax),
+                 hitch_limit=number(d.get("hitch_limit", 0.0), "hitch_limit"))  # absent in older records

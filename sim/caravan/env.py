@@ -222,4 +222,5 @@ def scene(rig: RigSpec, max_steps: int = 150) -> Scene:
             lines.append(Line((k * step, y0), (k * step, y1), "grid"))
     for k in range(math.ceil(y0 / step), math.floor(y1 / step) + 1):
         lines.append(Line((x0, k * step), (x1, k * step), "grid"))
-    return Scene(name=rig.name, kerbs=(), lines=tuple(lines), bodies=outlines(rig), bounds=(x0, y0, x1, y1))
+    return Scene(name=rig.name, kerbs=(), lines=tuple(lines), bodies=outlines(rig), bounds=(x0, y0, x1, y1),
+                 hitch_limit=math.radians(rig.jackknife))

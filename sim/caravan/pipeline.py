@@ -118,7 +118,7 @@ def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], m
     """Validate ``act`` from every start on ``model``; explain each failure."""
     starts = X.starts_of(exp)
     runs = X.validate(rig, exp, act, model=model, starts=starts, keep=keep)
-    reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model))
+    reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model), rig.dt)
                for k, r in enumerate(runs) if r.outcome in X.FAILURES}
     return Checked(starts, runs, reasons)
 
@@ -168,7 +168,7 @@ def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]],
     failing = sorted((int(k) for k in np.nonzero(counts)[0]), key=lambda k: (-counts[k], starts[k].thesis))
     hopeless = [k for k in range(len(starts)) if X.hopeless(rig, exp, starts[k], model)]
     out.say(f"starts that no steering can save (strongest correcting nudges jack-knife too): "
-            f"{', '.join(f's0 {starts[k].thesis}' for k in hopeless) or 'none'}")
+            f"{', '.join(f'{tables.start_name(k)} (s0 {starts[k].thesis})' for k in hopeless) or 'none'}")
     if not failing:
         out.say("no start fails under any epoch's policy")
     for k in failing:
@@ -176,7 +176,8 @@ def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]],
         bad = [e for e in range(len(runs)) if runs[e][k].outcome in X.FAILURES]
         seen = np.mean([learned.epochs[e].record.visits[s.index] for e in bad])
         kind = "hopeless" if k in hopeless else "recoverable, so the learnt table is at fault"
-        out.say(f"  s0 {s.thesis} (φ {s.phi:g}°, Ψ {s.psi:g}°) jack-knifes under {counts[k]} of {len(runs)} "
+        out.say(f"  {tables.start_name(k)} (s0 {s.thesis}; φ {s.phi:g}°, Ψ {s.psi:g}°) jack-knifes under "
+                f"{counts[k]} of {len(runs)} "
                 f"epochs' policies: {kind}; its cell was visited {seen:.0f} times when learning those")
 
 
@@ -261,11 +262,12 @@ def write_epoch(learned: X.Learned, epoch: X.Epoch, out_dir: Path, out: Outcome,
         pol, f"Table 4.3.2: deterministic policy Δφ [°] ({tag})") + tables.thesis_beside(
         tables.THESIS_POLICY, pol, f"Table 4.3.2, {mirror}", signed=True)))
     grid = pol.grid
-    p21 = [[f"{v:.2f}" for v in row] for row in epoch.p21.reshape(grid.shape)]
-    rows = [grid.axes[0].describe(i) for i in range(grid.shape[0])]
-    cols = [grid.axes[1].describe(j).replace("Ψ ∈ ", "") for j in range(grid.shape[1])]
+    p21 = [[f"{v:.2f}" for v in row] for row in tables.top_down(epoch.p21.reshape(grid.shape))]
+    rows, cols = tables.grid_labels(pol)
     paths.append(atomic.write_text(out_dir / "p21.md", markdown_grid(
-        f"P21 per state ({tag}); P̄21 = {epoch.record.p21_bar[-1]:.4f}", rows, cols, p21, "φ \\ Ψ")))
+        f"P21 per state ({tag}); P̄21 = {epoch.record.p21_bar[-1]:.4f}", rows, cols, p21, "φ \\ Ψ")
+        + f"\nP21: how sure the learner is of its best action in each state (see the glossary). "
+          f"{tables.ROWS_NOTE}\n"))
     paths += outputs.learning_figures(learned, epoch, out_dir)
     if films:
         paths += outputs.learning_films(scene(learned.rig, learned.exp.max_steps), epoch, out_dir, films,
@@ -283,7 +285,8 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
             f"LQR baseline (linearised A2.5.1, nearest nudge): {base.text()}")
     for k in sorted(checked.reasons, key=lambda k: checked.starts[k].thesis):
         s = checked.starts[k]
-        out.say(f"  fails: s0 {s.thesis} (φ {s.phi:g}°, Ψ {s.psi:g}°): {checked.reasons[k]}")
+        out.say(f"  fails: {tables.start_name(k)} (s0 {s.thesis}; φ {s.phi:g}°, Ψ {s.psi:g}°): "
+                f"{checked.reasons[k]}")
     out.figures.update(validation_ok=checked.ok, baseline_ok=base.ok)
     meta = policy.meta
     title = f"Table 4.3.3: validation on {model} of {meta.get('rule', '')} epoch {meta.get('epoch', '')}"
@@ -292,7 +295,7 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
         f"LQR baseline: {base.text()}\n"))
     k = _phase_start(checked.starts, exp, phase)
     out.paths.append(outputs.phase_figure(checked.starts[k], checked.runs[k], out_dir,
-                                        [("LQR baseline", base.runs[k])]))
+                                        [("LQR baseline", base.runs[k])], number=k + 1))
     if films:
         out.paths += outputs.validation_media(scene(rig, exp.validate_steps), checked.starts, checked.runs,
                                             out_dir, layout=layout, formats=films,

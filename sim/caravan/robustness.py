@@ -18,7 +18,7 @@ from typing import Any
 from learners.policy import Policy
 from sim.caravan import experiment as X
 from sim.caravan.env import scene
-from sim.caravan.outputs import FILM_SIZE, run_label
+from sim.caravan.outputs import GRID_SIZE, VALIDATION_LEGEND, run_label
 from sim.caravan.spec import ExperimentSpec, RigSpec
 from sim.robustness.envelope import Envelope, assemble, measure, text_bytes, write
 from sim.tasks.store import Runner
@@ -42,7 +42,7 @@ def cell_task(arg: tuple[RigSpec, ExperimentSpec, dict, float, float], _seed: An
     runs = X.validate(cell_rig(rig, speed, mu), exp, policy.controller(), model="tyre", starts=starts)
     failed = [k for k, r in enumerate(runs) if r.outcome in X.FAILURES]
     worst = min(failed, key=lambda k: (runs[k].length, starts[k].thesis)) if failed else None
-    text = run_label(starts[worst], runs[worst]) if worst is not None else ""
+    text = run_label(worst, starts[worst], runs[worst], rig.dt) if worst is not None else ""
     return {"kept": X.survivors(runs), "worst": text_bytes(text)}
 
 
@@ -72,12 +72,14 @@ def cell_films(rig: RigSpec, exp: ExperimentSpec, policy: Policy, env: Envelope,
     for i, j in env.boundary():
         at = cell_rig(rig, env.speeds[i], env.grips[j])
         runs = X.validate(at, exp, policy.controller(), model="tyre", starts=starts, keep=True)
-        labelled = [(run_label(s, r), r.trajectory) for s, r in zip(starts, runs, strict=True)]
+        labelled = [(run_label(k, s, r, rig.dt), r.trajectory) for k, (s, r) in enumerate(zip(starts, runs,
+                                                                                            strict=True))]
         title = f"{env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} kept"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)
         paths += [animate_validation(scene(at, exp.validate_steps), labelled,
                                      out_dir / "cells" / f"{env.cell_name(i, j)}.{fmt}", title=title,
-                                     size=FILM_SIZE["gif"], max_frames=FILM_FRAMES) for fmt in formats]
+                                     size=GRID_SIZE, max_frames=FILM_FRAMES, legend=VALIDATION_LEGEND)
+                  for fmt in formats]
     return paths
 
 

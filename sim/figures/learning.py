@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -82,8 +83,11 @@ def _cell_grid(ax: object, shape: tuple[int, int], row_labels: Sequence[str],
 def grid_heatmap(values: object, path: str | Path, *, row_labels: Sequence[str],
                  col_labels: Sequence[str], title: str, fmt: str = "{:.2f}", cmap: str = "viridis",
                  vmin: float | None = 0.0, vmax: float | None = 1.0, xlabel: str = "",
-                 ylabel: str = "") -> Path:
-    """A value per aggregation cell, annotated (e.g. P21 per state, thesis Table 5.7.1); NaN → "—"."""
+                 ylabel: str = "", legend: str = "") -> Path:
+    """A value per aggregation cell, annotated (e.g. P21 per state, thesis Table 5.7.1); NaN → "—".
+
+    ``legend`` names the colour bar (what a cell's number is, with its unit).
+    """
     data = np.asarray(values, dtype=float)
     fig, ax = new_figure(figsize=(max(4.0, 0.75 * data.shape[1] + 2), max(3.0, 0.5 * data.shape[0] + 1.5)))
     masked = np.ma.masked_invalid(data)
@@ -96,13 +100,19 @@ def grid_heatmap(values: object, path: str | Path, *, row_labels: Sequence[str],
                 fontsize=8, color="white" if dark else "black")
     _cell_grid(ax, data.shape, row_labels, col_labels)
     ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
-    fig.colorbar(image, ax=ax, shrink=0.85)
+    bar = fig.colorbar(image, ax=ax, shrink=0.85)
+    if legend:
+        bar.set_label(legend)
     return save(fig, path)
 
 
 def policy_table(labels: Sequence[Sequence[str]], path: str | Path, *, row_labels: Sequence[str],
-                 col_labels: Sequence[str], title: str, xlabel: str = "", ylabel: str = "") -> Path:
-    """The greedy action per aggregation cell as a coloured table (thesis Tables 4.3.2, 5.7.2)."""
+                 col_labels: Sequence[str], title: str, xlabel: str = "", ylabel: str = "",
+                 legend: str = "") -> Path:
+    """The greedy action per aggregation cell as a coloured table (thesis Tables 4.3.2, 5.7.2).
+
+    ``legend``: a line under the table saying what a cell is (default: the colours' order).
+    """
     grid = [[str(x) for x in row] for row in labels]
     shape = (len(grid), max((len(r) for r in grid), default=0))
     kinds = sorted({x for row in grid for x in row}, key=_label_order)
@@ -115,7 +125,19 @@ def policy_table(labels: Sequence[Sequence[str]], path: str | Path, *, row_label
             ax.text(c, r, text, ha="center", va="center", fontsize=9)
     _cell_grid(ax, shape, row_labels, col_labels)
     ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
+    note = legend or (f"colour: blue {kinds[0]} … red {kinds[-1]}" if len(kinds) > 1 else "")
+    if note:
+        under(ax, note)
     return save(fig, path)
+
+
+def under(ax: Any, note: str, width: int = 90) -> None:
+    """A key in small type under the axes (below the x label), wrapped at ``width`` characters."""
+    import textwrap
+
+    ax.annotate("\n".join(textwrap.wrap(note, width)), xy=(0.5, 0.0), xycoords="axes fraction",
+                xytext=(0, -40), textcoords="offset points", ha="center", va="top", fontsize=8,
+                color="#444444")
 
 
 def _label_order(label: str) -> tuple[float, str]:
@@ -137,8 +159,9 @@ def phase_plot(series: Series, path: str | Path, *, xlabel: str, ylabel: str, ti
             ax.plot(xs[0], ys[0], "o", color=colour, markerfacecolor="none", markersize=7)
             ax.plot(xs[-1], ys[-1], "x", color=colour, markersize=7)
     ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
-    if any(label for label, _, _ in series):
-        ax.legend(loc="best")
+    ax.plot([], [], "o", color="#555555", markerfacecolor="none", label="○ where it starts")
+    ax.plot([], [], "x", color="#555555", label="× where it ends")
+    ax.legend(loc="best")
     return save(fig, path)
 
 
@@ -149,9 +172,14 @@ def trajectories_plot(scene: Scene, paths: Series, path: str | Path, *, title: s
         pts = np.asarray(kerb, dtype=float).reshape(-1, 2)
         ax.plot(pts[:, 0], pts[:, 1], color="#333333", linewidth=1.6)
     styles = {"start": ("#2e8c57", "-"), "finish": ("black", "-"), "centre": ("#999999", "--")}
+    named = {"start": "start line", "finish": "finish line", "centre": "centre line"}
     for line in scene.lines:
         colour, dash = styles.get(line.kind, ("#cccccc", ":"))
-        ax.plot([line.a[0], line.b[0]], [line.a[1], line.b[1]], dash, color=colour, linewidth=1.2)
+        ax.plot([line.a[0], line.b[0]], [line.a[1], line.b[1]], dash, color=colour, linewidth=1.2,
+                label=named.pop(line.kind, None))
+    marks = ax.get_legend_handles_labels()
+    if scene.kerbs:
+        ax.plot([], [], color="#333333", linewidth=1.6, label="kerbs")
     cmap = plt.get_cmap("plasma")  # over [0, 0.82], as the animations (sim.render.style.ramp)
     last = max(len(paths) - 1, 1)
     for k, (label, xs, ys) in enumerate(paths):
@@ -160,9 +188,9 @@ def trajectories_plot(scene: Scene, paths: Series, path: str | Path, *, title: s
     xmin, ymin, xmax, ymax = scene.bounds
     ax.set(title=title, xlabel="x [m]", ylabel="y [m]", xlim=(xmin, xmax), ylim=(ymin, ymax))
     ax.set_aspect("equal")
-    if 0 < len(paths) <= 8:
-        ax.legend(loc="best")
-    elif paths:
+    if 0 < len(paths) <= 8 or marks[0] or scene.kerbs:  # the paths when few, the track's lines always
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8, frameon=False)
+    if len(paths) > 8:
         part = plt.matplotlib.colors.ListedColormap(cmap(np.linspace(0, 0.82, 256)))
         scalar = plt.cm.ScalarMappable(cmap=part, norm=plt.Normalize(1, len(paths)))
         fig.colorbar(scalar, ax=ax, shrink=0.5, label="path (in order)")

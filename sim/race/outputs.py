@@ -53,17 +53,50 @@ def trajectories(scene: Scene, runs: Sequence[tuple[str, Sequence[Snapshot]]], p
     return trajectories_plot(scene, [(label, *xy(s)) for label, s in runs], path, title=title)
 
 
+INFEASIBLE_LEGEND = ("start N*: infeasible, no car this fast turns in time from there (turning-radius test, "
+                     "5.7.1); at a run's end, green frame: finish, red frame: off track")
+D_WORDS = "distance to left kerb d [m]"
+V_WORDS = "speed away from left kerb v [m/s]"
+GRID_NOTE = ("Rows: v, the speed away from the left kerb [m/s] (cell midpoints V, the largest on top, as "
+             "every table and figure); columns: d, the distance to the left kerb [m] (cell midpoints D).")
+
+
+def run_dt(run: ValidationRun) -> float | None:
+    """The run's Δt [s] from its recorded snapshots (None when it kept none)."""
+    last = run.trajectory[-1] if run.trajectory else None
+    return last.time / last.step if last is not None and last.step > 0 else None
+
+
+def steps_text(steps: int, dt: float | None) -> str:
+    """``"56 steps (5.6 s)"``: decision steps and, with Δt [s], the seconds."""
+    return f"{steps} steps" + (f" ({steps * dt:.1f} s)" if dt else "")
+
+
+def start_label(k: int, run: ValidationRun, feasible: bool = True, dt: float | None = None) -> str:
+    """``"start 3: finish (56 steps, 5.6 s)"``; ``"start 1*: off track (step 12, 1.2 s)"`` if infeasible.
+
+    ``k``: the start's place (from 0) in the thesis's order of the (D_i, V_j) midpoints; ``dt``
+    [s] per step (default: read from the run's snapshots).
+    """
+    dt = dt or run_dt(run)
+    name = f"start {k + 1}{'' if feasible else '*'}"
+    seconds = f", {run.length * dt:.1f} s" if dt else ""
+    if run.outcome == "finish":
+        return f"{name}: finish ({run.length} steps{seconds})"
+    return f"{name}: {run.outcome} (step {run.length}{seconds})"
+
+
 def validation_runs(validation: Validation) -> list[tuple[str, list[Snapshot]]]:
-    """(label, snapshots) per start: ``s 3: finish``; ``s 1*: off track`` for an infeasible start."""
-    out = []
-    for state, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True)):
-        flag = "" if feas.feasible else "*"
-        out.append((f"s {state + 1}{flag}: {run.outcome}", list(run.trajectory)))
-    return out
+    """(label, snapshots) per start (:func:`start_label`)."""
+    return [(start_label(state, run, feas.feasible), list(run.trajectory))
+            for state, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True))]
 
 
 def lengths_heatmap(grid: Grid, runs: Sequence[ValidationRun], path: Path, title: str) -> Path:
-    """Finishing trajectory length from every state midpoint, rows V descending (Fig. 5.5.3, 5.7.4)."""
+    """Finishing trajectory length from every state midpoint, rows V descending (Fig. 5.5.3, 5.7.4).
+
+    A start that does not finish shows "—".
+    """
     from sim.figures.learning import grid_heatmap
 
     # validation starts are in the thesis order (d fastest); the grid is row-major (d, v)
@@ -75,7 +108,8 @@ def lengths_heatmap(grid: Grid, runs: Sequence[ValidationRun], path: Path, title
     table = by_v_rows(grid, lengths, descending=True)
     return grid_heatmap(table, path, row_labels=labels(grid.axis_midpoints(1))[::-1],
                         col_labels=labels(grid.axis_midpoints(0)), title=title, fmt="{:.0f}",
-                        vmin=None, vmax=None, xlabel="start d [m]", ylabel="start v [m/s]")
+                        vmin=None, vmax=None, xlabel=f"start: {D_WORDS}", ylabel=f"start: {V_WORDS}",
+                        legend="steps to the finish line (— : did not finish)")
 
 
 def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: str = "mp4") -> list[Path]:
@@ -99,12 +133,16 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     d_labels, v_labels = labels(grid.axis_midpoints(0)), labels(grid.axis_midpoints(1))
     written.append(grid_heatmap(by_v_rows(grid, learnt.p21, descending=True), out / f"{TABLE_5_7_1}.png",
                                 row_labels=v_labels[::-1], col_labels=d_labels, fmt="{:.3f}",
-                                title=f"Table 5.7.1 — P21 per state ({rule})", xlabel="D [m]",
-                                ylabel="V [m/s]"))
+                                title=f"Table 5.7.1 — how sure of its best action, P21 per state ({rule})",
+                                xlabel=D_WORDS, ylabel=V_WORDS,
+                                legend="P21: 0.5 a coin toss, 1 certain (see the glossary)"))
     cells, _ = learnt_cells(learnt.policy)
-    written.append(policy_table(cells, out / f"{TABLE_5_7_2}.png", row_labels=v_labels, col_labels=d_labels,
+    written.append(policy_table(cells[::-1], out / f"{TABLE_5_7_2}.png", row_labels=v_labels[::-1],
+                                col_labels=d_labels,
                                 title=f"Table 5.7.2 — learnt policy ({rule}; R: not Table 5.5.2)",
-                                xlabel="D [m]", ylabel="V [m/s]"))
+                                xlabel=D_WORDS, ylabel=V_WORDS,
+                                legend="each cell: the expected heading nudge [°] the policy takes there; "
+                                       "R: differs from the reference policy of Table 5.5.2"))
     runs = validation_runs(validation)
     written.append(trajectories(scene, runs, out / FIG_5_7_3,
                                 f"Fig. 5.7.3 — validation of the {rule} policy: {validation.share}"))
@@ -125,8 +163,10 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
         look: dict[str, Any] = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
         written.append(animate_learning(scene, watched, out / f"learning.{fmt}", lengths=record.lengths,
                                         title=f"{rule} learning (cf. Fig. 5.7.1)", **look))
+        grid = {"size": (640, 480)} if look else {}  # 25 side-by-side views: the MP4's size, legible
         written.append(animate_validation(scene, runs, out / f"validation.{fmt}",
-                                          title=f"validation: {validation.share}", **look))
+                                          title=f"validation: {validation.share}", legend=INFEASIBLE_LEGEND,
+                                          **{**look, **grid}))
     return written
 
 
@@ -140,17 +180,26 @@ def learning_markdown(learnt: Learnt, validation: Validation) -> dict[str, str]:
     p21 = (p21_markdown(learnt.grid, learnt.p21, f"Table 5.7.1 — P21 per state ({rule})")
            + f"\nP21 > 0.95 in {learnt.summary.converged}/{learnt.grid.n_states} states.\n")
     return {f"{TABLE_5_7_1}.md": head + p21, f"{TABLE_5_7_2}.md": head + policy_text,
-            TABLE_5_8_3: head + summary, VALIDATION: head + validation_markdown(validation)}
+            TABLE_5_8_3: head + summary, VALIDATION: head + validation_markdown(validation, learnt.spec.dt)}
 
 
-def validation_markdown(validation: Validation) -> str:
-    """One line per start and the share finishing."""
+def validation_markdown(validation: Validation, dt: float | None = None) -> str:
+    """One line per start, the share finishing and a key to the columns; ``dt`` [s] per step."""
+    dt = dt or next((d for d in map(run_dt, validation.runs) if d), None)
+    mean = validation.mean_length
+    mean_text = validation.mean_text + (f" ({mean * dt:.1f} s)" if dt and mean == mean else "")
     lines = ["### Validation from every (D_i, V_j) midpoint", "",
-             f"finished {validation.share}, mean finishing length {validation.mean_text}; "
-             f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {validation.infeasible or 'none'}; "
-             f"did not finish: s = {validation.failed or 'none'}", ""]
+             f"finished {validation.share}, mean finishing length {mean_text}; "
+             f"infeasible by the turning-radius test (5.7.1–5.7.2): start {validation.infeasible or 'none'}; "
+             f"did not finish: start {validation.failed or 'none'}", ""]
     rows = [[f"{i + 1}", f"{run.start['d']:.2f}", f"{run.start['v']:+.1f}", run.outcome, f"{run.length}",
-             "yes" if feas.feasible else "no"]
+             f"{run.length * dt:.1f}" if dt else "—", "yes" if feas.feasible else "no"]
             for i, (run, feas) in enumerate(zip(validation.runs, validation.feasible, strict=True))]
-    head = ["s", "d [m]", "v [m/s]", "outcome", "length", "feasible"]
-    return "\n".join([*lines, *table_lines(head, rows)]) + "\n"
+    head = ["start", "start d [m]", "start v [m/s]", "outcome", "steps", "time [s]", "feasible"]
+    key = ("Columns — start: the start's number (as in the films and the page), in the thesis's order; "
+           "start d, v: the cell midpoint it starts from (d the distance to the left kerb, v the speed away "
+           "from it); "
+           "outcome: finish, off track (hit a kerb) or truncated (out of steps); steps: decision steps "
+           f"driven{f' (Δt = {dt:g} s each)' if dt else ''}; time: those steps in seconds; feasible: whether "
+           "the turning-radius test (5.7.1) says a car this fast can avoid the kerb from there.")
+    return "\n".join([*lines, *table_lines(head, rows), "", key]) + "\n"

@@ -152,6 +152,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         FALLBACK_GIF,
         FIG_5_7_3,
         FIG_5_7_4,
+        INFEASIBLE_LEGEND,
         VALIDATION,
         lengths_heatmap,
         trajectories,
@@ -176,13 +177,13 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     paths = [trajectories(scene, runs, out / FIG_5_7_3, f"Fig. 5.7.3 — validation: {validation.share}"),
              lengths_heatmap(policy.grid, validation.runs, out / FIG_5_7_4,
                              "Fig. 5.7.4 — finishing length per start"),
-             write_text(out / VALIDATION, validation_markdown(validation))]
+             write_text(out / VALIDATION, validation_markdown(validation, spec.dt))]
     formats = () if video == "none" else tuple(video.split("+"))
     for fmt in formats:  # a GIF beside an MP4 is its small fallback, as in write_learning
         from sim.render import animate_validation
 
         look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
-        paths.append(animate_validation(scene, runs, out / f"validation.{fmt}",
+        paths.append(animate_validation(scene, runs, out / f"validation.{fmt}", legend=INFEASIBLE_LEGEND,
                                         title=f"validation: {validation.share}", **look))
     return lines, paths
 

@@ -56,8 +56,9 @@ def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float], _seed: 
     failed = [k for k, r in enumerate(runs) if r.outcome != "finish"]
     # the worst start: a feasible one (the turning-radius test, 5.7) that failed soonest
     worst = min(failed, key=lambda k: (not feasible[k], runs[k].length, k)) if failed else None
-    text = "" if worst is None else (f"s = {worst + 1}{'' if feasible[worst] else ' (infeasible)'}: "
-                                     f"{runs[worst].outcome} at step {runs[worst].length}")
+    from sim.race.outputs import start_label
+
+    text = "" if worst is None else start_label(worst, runs[worst], feasible[worst], at.dt)
     return {"kept": sum(r.outcome == "finish" for r in runs), "worst": text_bytes(text)}
 
 
@@ -72,28 +73,35 @@ def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds
     env = assemble(parts, speeds, grips, total, "finished", HOME)
     title = (f"Robustness of the {policy.meta.get('rule', '')} policy on {track.name}: starts finished of "
              f"{total}, on tyres")
-    paths = write(env, out_dir, title, note="The policy's cells scale with V (the same d/W and v/V).")
+    note = ("The policy's cells scale with V (the same d/W and v/V). Start N*: infeasible at that speed "
+            "by the turning-radius test (5.7.1).")
+    paths = write(env, out_dir, title, note=note)
     if films:
         paths += cell_films(spec, track, policy, env, out_dir, films)
     return env, paths
+
+
+CELL_LEGEND = "at a run's end, green frame: finish, red frame: off track"
 
 
 def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Envelope,
                out_dir: Path, formats: Sequence[str] = ("mp4",)) -> list[Path]:
     """``cells/<speed>_<grip>.<format>``: the film of each boundary cell and the thesis cell."""
     from sim.race.env import scene
+    from sim.race.outputs import start_label
     from sim.render import animate_validation
 
     paths = []
     for i, j in env.boundary():
         at = cell_spec(spec, env.speeds[i], env.grips[j])
         _, runs = _runs(at, track, policy, keep=True)
-        labelled = [(f"s {k + 1}: {r.outcome}", list(r.trajectory)) for k, r in enumerate(runs)]
+        labelled = [(start_label(k, r, dt=at.dt), list(r.trajectory)) for k, r in enumerate(runs)]
         title = f"V = {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} finished"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)
         paths += [animate_validation(scene(track, at.car_settings()), labelled,
                                      out_dir / "cells" / f"{env.cell_name(i, j)}.{fmt}", title=title,
-                                     size=(480, 360), max_frames=FILM_FRAMES) for fmt in formats]
+                                     size=(480, 360), max_frames=FILM_FRAMES, legend=CELL_LEGEND)
+                  for fmt in formats]
     return paths
 
 

@@ -47,12 +47,19 @@ def by_v_rows(grid: Grid, per_state: np.ndarray, descending: bool) -> np.ndarray
     return table[::-1] if descending else table
 
 
+GRID_KEY = ("Rows: V, the speed away from the left kerb v [m/s] at the cell's midpoint, the largest on top "
+            "(as every table and figure); columns: D, the distance to the left kerb d [m] at the cell's "
+            "midpoint.")
+
+
 def p21_markdown(grid: Grid, p21: np.ndarray, title: str) -> str:
-    """Table 5.7.1 layout: P21 per state, rows V (top 0.8), columns D."""
+    """Table 5.7.1 layout: P21 per state, rows V (top 0.8), columns D, and a key."""
     rows = by_v_rows(grid, p21, descending=True)
     v = labels(grid.axis_midpoints(1))[::-1]
     return markdown_grid(title, [f"V = {x}" for x in v], [f"D = {x}" for x in labels(grid.axis_midpoints(0))],
-                         [[f"{x:.3f}" for x in row] for row in rows])
+                         [[f"{x:.3f}" for x in row] for row in rows]) + (
+        "\nEach cell: P21, how sure the learner is that its best action in that state is the best (0.5 a "
+        f"coin toss, 1 certain; see the glossary). {GRID_KEY}\n")
 
 
 def learnt_cells(policy: Policy) -> tuple[list[list[str]], int]:
@@ -74,17 +81,20 @@ def learnt_cells(policy: Policy) -> tuple[list[list[str]], int]:
 
 
 def policy_markdown(policy: Policy, title: str) -> tuple[str, int]:
-    """Table 5.7.2 as Markdown and the number of R cells."""
+    """Table 5.7.2 as Markdown (rows V descending, as Table 5.7.1) and the number of R cells."""
     cells, differ = learnt_cells(policy)
     grid = policy.grid
-    text = markdown_grid(title, [f"V = {x}" for x in labels(grid.axis_midpoints(1))],
-                         [f"D = {x}" for x in labels(grid.axis_midpoints(0))], cells)
-    return text + f"\n{differ} cells differ from the reference policy of Table 5.5.2 (marked R).\n", differ
+    text = markdown_grid(title, [f"V = {x}" for x in labels(grid.axis_midpoints(1))][::-1],
+                         [f"D = {x}" for x in labels(grid.axis_midpoints(0))], cells[::-1])
+    return text + (f"\nEach cell: the heading nudge [°] the policy takes in that state (expected over tied "
+                   f"actions). {differ} cells differ from the reference policy of Table 5.5.2 (marked R). "
+                   f"{GRID_KEY}\n"), differ
 
 
 def summary_markdown(rows: list[tuple[str, ConvergenceSummary, int]], title: str) -> str:
     """Table 5.8.3: proportion over 0.95, P̄21, episodes, Σ P21 / S per run, thesis rows beside."""
-    head = ["selection rule", "source", "proportion > 0.95", "P̄21 (5.8.3)", "episodes", "Σ P21 / S"]
+    head = ["selection rule", "source", "share of states with P21 > 0.95", "P̄21 (5.8.3)", "episodes",
+            "mean P21 (Σ P21 / S)"]
     cells = []
     for rule, summary, episodes in rows:
         th = THESIS_5_8_3.get(rule)
@@ -93,7 +103,11 @@ def summary_markdown(rows: list[tuple[str, ConvergenceSummary, int]], title: str
                           f"{th['episodes']}", f"{th['mean_p21']:.5f}"])
         cells.append([rule, "ours", f"{summary.share_above:.2f}", f"{summary.p21_bar:.5f}", f"{episodes}",
                       f"{summary.mean_p21:.5f}"])
-    return "\n".join([f"### {title}", "", *table_lines(head, cells)]) + "\n"
+    key = ("Columns — source: the thesis's run or ours; share of states with P21 > 0.95: the states "
+           "counted as converged; P̄21: the chance the next action taken is the right one (P21 weighted "
+           "by how often each state is visited, 5.8.3); episodes: learning episodes; mean P21: the "
+           "unweighted mean over the S states. See the glossary.")
+    return "\n".join([f"### {title}", "", *table_lines(head, cells), "", key]) + "\n"
 
 
 def plateau_episode(lengths: np.ndarray, window: int = 10, level: float = 0.9) -> int | None:

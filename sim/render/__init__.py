@@ -76,8 +76,9 @@ def render_frame(scene: Scene, snapshot: Snapshot, *, size: tuple[int, int] = (6
     ren.dynamics(surf, cam, [*path, snapshot] if path else [snapshot], len(path) if path else 0)
     ren.vehicle(surf, cam, snapshot)
     lines = overlay_lines(snapshot, title=title or scene.name, run_label=run_label, episode=episode,
-                          show_cell=show_cell)
+                          show_cell=show_cell, scene=scene)
     ren.panel(surf, lines, (6, 6))
+    ren.legend(surf)
     return to_array(ren.pg, surf).copy()
 
 
@@ -98,22 +99,25 @@ def animate_learning(scene: Scene, episodes: Episodes, path: str | Path, *,
 def validation_frames(scene: Scene, runs: Runs, *, layout: str = "grid", fps: float = 30,
                       size: tuple[int, int] = (640, 480), camera: str = "fit",
                       max_frames: int | None = None, title: str = "",
-                      raw: bool = False, show_cell: bool = False):  # noqa: ANN201 - iterator
-    """Frames of a validation scene: ``"grid"`` (small multiples) or ``"sequence"``."""
+                      raw: bool = False, show_cell: bool = False, legend: str = ""):  # noqa: ANN201 - iterator
+    """Frames of a validation scene: ``"grid"`` (small multiples) or ``"sequence"`` (``legend``: a key)."""
     if layout not in LAYOUTS:
         raise ValueError(f"layout must be one of {LAYOUTS}, got {layout!r}")
     make = validation_grid if layout == "grid" else validation_sequence
     return make(scene, runs, fps=fps, size=size, camera=camera, max_frames=max_frames, title=title,
-                raw=raw, show_cell=show_cell)
+                raw=raw, show_cell=show_cell, legend=legend)
 
 
 def animate_validation(scene: Scene, runs: Runs, path: str | Path, *, layout: str = "grid",
                        fps: float = 30, size: tuple[int, int] = (640, 480), camera: str = "fit",
-                       max_frames: int | None = None, title: str = "") -> Path:
-    """Validation film: runs [(label like "start 3: finish", snapshots)] as a grid or in sequence."""
+                       max_frames: int | None = None, title: str = "", legend: str = "") -> Path:
+    """Validation film: runs [(label like "start 3: finish", snapshots)] as a grid or in sequence.
+
+    ``legend``: a line saying what the labels and frames mean, shown with the scene's legend.
+    """
     check_path(path)
     frames = validation_frames(scene, runs, layout=layout, fps=fps, size=size, camera=camera,
-                               max_frames=max_frames, title=title, raw=True)
+                               max_frames=max_frames, title=title, raw=True, legend=legend)
     return write_video(path, frames, fps=fps, pixel_format=native_format()).path
 
 
@@ -131,6 +135,7 @@ def overlay_still(scene: Scene, episodes: Episodes, path: str | Path, *,
         ren.vehicle(surf, cam, episodes[-1][1][-1])
     heading = title or f"{scene.name}: {len(episodes)} episodes (cf. thesis Fig. 5.7.1)"
     ren.panel(surf, [(heading, style.INK), ("colour: first episode → last", style.MUTED)], (8, 8))
+    ren.legend(surf)
     _legend(ren, surf, first=min(ep for ep, _ in episodes) if episodes else 0, last=last)
     return write_png(path, to_array(ren.pg, surf))
 

@@ -132,9 +132,34 @@ class Renderer:
             self._body(target, cam, outline, pose, snapshot.steer, fade)
             if outline.hitch is not None:
                 hitches.append(rotate((outline.hitch,), pose.angle, pose.x, pose.y)[0])
+        if self.scene.hitch_limit > 0 and fade == 0.0 and len(snapshot.poses) >= 2:
+            self._hitch_limit(target, cam, snapshot)
         r = max(1.5, 3 * self.factor)
         for h in hitches:
             self.pg.draw.circle(target, style.mix(style.HITCH, style.BACKGROUND, fade), cam.px(*h), r)
+
+    def _hitch_limit(self, target: Any, cam: Camera, snapshot: Snapshot) -> None:
+        """The hitch angle's limit (:attr:`Scene.hitch_limit`): two red rays at ±limit from the car's axis.
+
+        They start at the tow ball and reach past the caravan's box; the caravan's axis is drawn
+        between them, red once outside (a jack-knife).
+        """
+        car, van = snapshot.poses[0], snapshot.poses[1]
+        body = self.scene.bodies[1]
+        reach = 1.15 * (abs(body.centre[0]) + body.length / 2)  # [m] past the caravan's far end
+        back = car.angle + math.pi
+        psi = math.remainder(van.angle - car.angle, math.tau)
+        outside = abs(psi) > self.scene.hitch_limit
+        limit = style.OUTCOME["jack-knife"]
+        width = max(1, round(2 * self.factor))
+        origin = cam.px(van.x, van.y)
+        for sign in (-1.0, 1.0):
+            a = back + sign * self.scene.hitch_limit
+            end = cam.px(van.x + reach * math.cos(a), van.y + reach * math.sin(a))
+            self.pg.draw.line(target, style.mix(limit, style.BACKGROUND, 0.25), origin, end, width)
+        a = van.angle + math.pi
+        end = cam.px(van.x + reach * math.cos(a), van.y + reach * math.sin(a))
+        self.pg.draw.line(target, limit if outside else style.INK, origin, end, width)
 
     def _body(self, target: Any, cam: Camera, o: BodyOutline, pose: Pose, steer: float,
               fade: float) -> None:
@@ -246,6 +271,31 @@ class Renderer:
             target.blit(s, (pos[0] + pad, y))
             y += s.get_height()
         return (w, h)
+
+
+    def legend(self, target: Any, extra: Sequence[str] = ()) -> None:
+        """The scene's legend (:func:`sim.render.overlay.scene_legend`) and ``extra`` lines, bottom left.
+
+        Smaller than the overlay panel; left out of views under 200 px high, where it would hide the
+        scene (a grid film's footer carries it instead).
+        """
+        from sim.render.overlay import scene_legend
+
+        lines = [(t, style.MUTED) for t in (*scene_legend(self.scene), *extra) if t]
+        width, height = target.get_size()
+        if not lines or height < 200:
+            return
+        size = max(10, round(13 * self.factor))
+        surfs = [self.fitted(t, size, width - 24, c) for t, c in lines]
+        pad = max(3, size // 4)
+        h = sum(s.get_height() for s in surfs) + 2 * pad
+        w = max(s.get_width() for s in surfs) + 2 * pad
+        y = height - h - 4
+        target.blit(self._box(w, h), (4, y))
+        y += pad
+        for s in surfs:
+            target.blit(s, (4 + pad, y))
+            y += s.get_height()
 
 
 def font_file() -> str | None:

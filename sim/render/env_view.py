@@ -82,7 +82,8 @@ class EnvView:
             self._frame = self._ren.pg.Surface(SIZE)
         ren, snaps = self._ren, tuple(self.snaps)  # a new object: the renderer caches paths by identity
         i = len(snaps) - 1
-        lines = overlay_lines(snaps[i], title=self.title, run_label=run_text(self.label(), 0, 1, final=True))
+        lines = overlay_lines(snaps[i], title=self.title, run_label=run_text(self.label(), 0, 1, final=True),
+                              scene=self.scene)
         sequence_step(ren, self._frame, snaps, i, style.ramp(0.0), lines)
         return self._frame
 

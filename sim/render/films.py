@@ -104,21 +104,54 @@ def outcome_summary(runs: Runs) -> str:
     return f"{len(runs)} starts: {parts}" if parts else f"{len(runs)} starts"
 
 
+def tile_lines(ren: Renderer, text: str, size: int, width: float) -> list[str]:
+    """A grid view's label as lines no wider than ``width`` px where possible.
+
+    ``"start 3 (φ 4°, Ψ 2°)"`` → ``["start 3", "φ 4°, Ψ 2°"]``: the words before the bracket, then
+    the bracket's comma-separated parts, packed greedily into lines.
+    """
+    head, bracket, rest = text.partition(" (")
+    if not bracket:
+        return [text]
+    lines = [head]
+    for part in (rest[:-1] if rest.endswith(")") else rest).split(", "):
+        joined = f"{lines[-1]}, {part}" if len(lines) > 1 else ""
+        if joined and ren.text(joined, size).get_width() <= width:
+            lines[-1] = joined
+        else:
+            lines.append(part)
+    return lines
+
+
+def legend_lines(scene: Scene, legend: str = "") -> list[str]:
+    """The scene's legend (:func:`sim.render.overlay.scene_legend`) and the film's own ``legend``."""
+    from sim.render.overlay import scene_legend
+
+    return [*scene_legend(scene), *([legend] if legend else [])]
+
+
 def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
                     camera: str = "fit", max_frames: int | None = None,
-                    title: str = "", raw: bool = False, show_cell: bool = False) -> Iterator[np.ndarray]:
+                    title: str = "", raw: bool = False, show_cell: bool = False,
+                    legend: str = "") -> Iterator[np.ndarray]:
     """Every validation run at once, as a grid of small views playing in step.
 
+    Each view names its run (:func:`tile_lines`: ``"start 3"``, then what the label's brackets
+    hold) and, at the run's end, its outcome; a footer holds the scene's legend and ``legend``.
     The views are too small for the overlay panel, so ``show_cell`` has no effect here.
     """
     w, h = size
     if not runs:
         raise ValueError("validation_grid: no runs")
     head_h = max(18, round(0.05 * h))
+    notes = legend_lines(scene, legend)
+    note_fs = max(11, round(0.028 * h))
+    foot_h = round(len(notes) * note_fs * 1.05) + 4 if notes and h >= 120 else 0
     bounds = content_bounds(scene, [s for _, s in runs])
     xmin, ymin, xmax, ymax = bounds
-    cols, rows = grid_shape(len(runs), (w, h - head_h), max(xmax - xmin, 1e-9) / max(ymax - ymin, 1e-9))
-    cw, ch = w // cols, (h - head_h) // rows
+    cols, rows = grid_shape(len(runs), (w, h - head_h - foot_h),
+                            max(xmax - xmin, 1e-9) / max(ymax - ymin, 1e-9))
+    cw, ch = w // cols, (h - head_h - foot_h) // rows
     if min(cw, ch) < MIN_CELL:
         raise InputError(f"frame size {w}x{h} px is too small for {len(runs)} runs side by side (views of "
                          f"{cw}x{ch} px, under {MIN_CELL}); use a larger size or the sequence layout")
@@ -130,12 +163,17 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
     stride, hold = frame_plan([longest], fps, max_frames)
     hold = hold if max_frames is not None else max(hold, round(1.5 * fps))  # time to read outcomes
     head = title or f"{scene.name}: validation, {outcome_summary(runs)}"
-    fs = max(9, round(12 * ren.factor * max(cols, rows) ** 0.5))
+    fs = max(12, round(12 * ren.factor * max(cols, rows) ** 0.5))  # DejaVu at 0.8 × this: ≥ 9.6 px
     steps = picks(longest, stride)
-    # The gutter and the heading never change, and every frame redraws each cell whole.
+    # The gutter, the heading and the footer never change, and every frame redraws each cell whole.
     frame.fill(style.GUTTER)
     frame.fill(style.PANEL, (0, 0, w, head_h))
     frame.blit(ren.fitted(head, max(12, round(head_h * 0.7)), w - 12, style.INK), (6, 2))
+    if foot_h:
+        frame.fill(style.PANEL, (0, h - foot_h, w, foot_h))
+        for n, note in enumerate(notes):
+            y = h - foot_h + 2 + round(n * note_fs * 1.05)
+            frame.blit(ren.fitted(note, note_fs, w - 12, style.MUTED), (6, y))
     cells = [frame.subsurface(((k % cols) * cw + 1, head_h + (k // cols) * ch + 1, cw - 2, ch - 2))
              for k in range(len(runs))]
     for t in steps + [steps[-1]] * hold:
@@ -149,18 +187,40 @@ def validation_grid(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[in
             ren.dynamics(cell, cam, snaps, i)
             ren.vehicle(cell, cam, snaps[i])
             start, _, end = label.partition(": ")
-            cell.blit(ren.fitted(start, fs, cw - 8, style.INK), (3, 2))
+            naming = tile_lines(ren, start, fs, cw - 8)
+            inked = [(line, style.MUTED if n else style.INK) for n, line in enumerate(naming)]
+            _tile_text(ren, cell, inked, fs, top=True)
             if done:
                 pg.draw.rect(cell, colour, cell.get_rect(), 2)
-                note = ren.fitted(end or _outcome(snaps), fs, cw - 8, colour)
-                cell.blit(note, (3, ch - 4 - note.get_height()))
+                ending = tile_lines(ren, end or _outcome(snaps), fs, cw - 8)
+                _tile_text(ren, cell, [(line, colour) for line in ending], fs, top=False)
         yield grab(frame)
+
+
+def _tile_text(ren: Renderer, cell: object, lines: list[tuple[str, style.Colour]], size: int,
+               top: bool) -> None:
+    """Text lines on a pale band at the top (or bottom) of a grid view, each fitted to its width."""
+    width, height = cell.get_size()  # type: ignore[attr-defined]
+    surfs = [ren.fitted(text, size, width - 6, colour) for text, colour in lines]
+    band = sum(s.get_height() for s in surfs) + 2
+    y = 1 if top else height - band - 1
+    box = ren.pg.Surface((width - 4, band))
+    box.fill(style.PANEL)
+    box.set_alpha(170)
+    cell.blit(box, (2, y))  # type: ignore[attr-defined]
+    for s in surfs:
+        cell.blit(s, (3, y + 1))  # type: ignore[attr-defined]
+        y += s.get_height()
 
 
 def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tuple[int, int] = (640, 480),
                         camera: str = "fit", max_frames: int | None = None,
-                        title: str = "", raw: bool = False, show_cell: bool = False) -> Iterator[np.ndarray]:
-    """The validation runs one after another; earlier paths stay, faded (thesis Figure 5.7.3)."""
+                        title: str = "", raw: bool = False, show_cell: bool = False,
+                        legend: str = "") -> Iterator[np.ndarray]:
+    """The validation runs one after another; earlier paths stay, faded (thesis Figure 5.7.3).
+
+    The scene's legend and ``legend`` are at the bottom left.
+    """
     ren = Renderer(scene, size, camera, content_bounds(scene, [s for _, s in runs]))
     pg = ren.pg
     frame = pg.Surface(size)
@@ -173,8 +233,9 @@ def validation_sequence(scene: Scene, runs: Runs, *, fps: float = 30, size: tupl
         steps = picks(len(snaps), stride)
         for j, i in enumerate(steps + [steps[-1]] * hold if steps else []):
             run = run_text(label, k, len(runs), final=j >= len(steps) - 1)
-            sequence_step(ren, frame, snaps, i, colour,
-                          overlay_lines(snaps[i], title=heading, run_label=run, show_cell=show_cell))
+            lines = overlay_lines(snaps[i], title=heading, run_label=run, show_cell=show_cell,
+                                  scene=ren.scene)
+            sequence_step(ren, frame, snaps, i, colour, lines, legend)
             yield grab(frame)
         ren.fade_history(0.05)
         ren.keep_trail(snaps, colour, max(1, round(1.5 * ren.factor)))
@@ -190,8 +251,8 @@ def run_text(label: str, k: int, n: int, final: bool) -> str:
 
 
 def sequence_step(ren: Renderer, target: object, snaps: Sequence[Snapshot], i: int,
-                  colour: style.Colour, lines: list[tuple[str, style.Colour]]) -> None:
-    """Draw step ``i`` of a run as the sequence layout shows it: scene, run so far, vehicle, panel.
+                  colour: style.Colour, lines: list[tuple[str, style.Colour]], legend: str = "") -> None:
+    """Draw step ``i`` of a run as the sequence layout shows it: scene, run so far, vehicle, panel, legend.
 
     The Gymnasium envs' ``render()`` draws with this too (:mod:`sim.render.env_view`), so an env
     frame has the film's pixels.
@@ -202,3 +263,4 @@ def sequence_step(ren: Renderer, target: object, snaps: Sequence[Snapshot], i: i
     ren.dynamics(target, cam, snaps, i)
     ren.vehicle(target, cam, snaps[i])
     ren.panel(target, lines, (6, 6))
+    ren.legend(target, [legend])

@@ -32,11 +32,15 @@ class Strip:
         w, h = size
         self.fs = fs = max(10, round(13 * ren.factor))
         widest = f"episode {self.last + 1} of {self.last + 1}"
-        self.label_w = max(ren.text(t, fs, style.INK).get_width() for t in ("episode length", widest)) + 12
+        key = "coloured: in the film"
+        texts = ("episode length", widest, key)
+        self.label_w = max(ren.text(t, fs, style.INK).get_width() for t in texts) + 12
         self.x0, self.x1, self.y0, self.y1 = self.label_w, w - 8, 6, h - 6
         pg.draw.line(self.surface, style.GRID_MAJOR, (0, 0), (w, 0))
         self.surface.blit(ren.text("episode length", fs, style.MUTED), (6, 6))
-        self.surface.blit(ren.text(f"max {self.top:g}", fs, style.MUTED), (6, 6 + fs))
+        self.surface.blit(ren.text(f"max {self.top:g} steps", fs, style.MUTED), (6, 6 + fs))
+        if h >= 6 + 4 * fs:  # room for the key above the episode label
+            self.surface.blit(ren.text(key, fs, style.MUTED), (6, 6 + 2 * fs))
 
     def _x(self, ep: float) -> float:
         return self.x0 + (self.x1 - self.x0) * ep / self.last
@@ -106,8 +110,10 @@ class LearningFilm:
             ren.trail(area, cam, snaps, colour, max(2, round(2 * ren.factor)), upto=i + 1)
             ren.dynamics(area, cam, snaps, i)
             ren.vehicle(area, cam, snaps[i])
-            lines = overlay_lines(snaps[i], title=self.heading, episode=ep, show_cell=self.show_cell)
+            lines = overlay_lines(snaps[i], title=self.heading, episode=ep, show_cell=self.show_cell,
+                                  scene=ren.scene)
             ren.panel(area, lines, (6, 6))
+            ren.legend(area)
             self.strip.draw(self.frame, (0, self.view[1]), ep)
             yield self.grab(self.frame)
         ren.fade_history(0.12)

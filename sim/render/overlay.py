@@ -6,7 +6,11 @@ import math
 
 from sim.render import style
 from sim.render.dynamics import AXLES
-from sim.snapshot import Snapshot
+from sim.snapshot import Scene, Snapshot
+
+# Plain words for the state variables the envs record, shown before the thesis's symbol.
+PLAIN = {"d": "distance to left kerb", "v": "speed away from left kerb", "φ": "steering angle",
+         "Ψ": "hitch angle"}
 
 
 def fmt_value(value: float, unit: str) -> str:
@@ -20,21 +24,31 @@ def fmt_value(value: float, unit: str) -> str:
 
 
 def overlay_lines(snapshot: Snapshot, *, title: str = "", run_label: str = "",
-                  episode: int | None = None, show_cell: bool = False) -> list[tuple[str, style.Colour]]:
-    """The overlay panel's text: run, episode/step/time, state, action, reward, outcome, cell."""
+                  episode: int | None = None, show_cell: bool = False,
+                  scene: Scene | None = None) -> list[tuple[str, style.Colour]]:
+    """The overlay panel's text: run, episode/step/time, state, action, reward, outcome, cell.
+
+    Each state variable is named in plain words, then by the thesis's symbol; with ``scene`` a
+    hitch angle shows its limit. The scene's legend (:func:`scene_legend`) is drawn apart, at the
+    bottom (:meth:`sim.render.draw.Renderer.legend`).
+    """
     lines: list[tuple[str, style.Colour]] = []
     if title:
         lines.append((title, style.INK))
     if run_label:
         lines.append((run_label, style.MUTED))
     head = [f"episode {episode}"] if episode is not None else []
-    head += [f"step {snapshot.step}", f"t {snapshot.time:.1f} s"]
+    head += [f"step {snapshot.step} ({snapshot.time:.1f} s)"]
     lines.append(("   ".join(head), style.INK))
-    state = [f"{n} {fmt_value(v, u)}" for n, v, u in snapshot.state]
-    for i in range(0, len(state), 2):
-        lines.append(("   ".join(state[i:i + 2]), style.INK))
+    limit = scene.hitch_limit if scene is not None else 0.0
+    for n, v, u in snapshot.state:
+        text = f"{PLAIN[n]} {n}" if n in PLAIN else n
+        text += f" {fmt_value(v, u)}"
+        if n == "Ψ" and limit > 0:
+            text += f" (jack-knife beyond ±{math.degrees(limit):g}°)"
+        lines.append((text, style.INK))
     reward = "0" if snapshot.reward == 0 else f"{snapshot.reward:+.4g}".replace("-", "−")
-    act = f"action {(snapshot.action or '—').replace('-', '−')}   reward {reward}"
+    act = f"action: nudge {(snapshot.action or '—').replace('-', '−')}   reward {reward}"
     lines.append((act, style.INK))
     if snapshot.outcome:
         lines.append((snapshot.outcome, style.OUTCOME.get(snapshot.outcome, style.INK)))
@@ -42,6 +56,27 @@ def overlay_lines(snapshot: Snapshot, *, title: str = "", run_label: str = "",
     if show_cell and snapshot.cell:
         lines.append((f"cell {snapshot.cell}", style.MUTED))
     return lines
+
+
+def scene_legend(scene: Scene) -> list[str]:
+    """What the scene's marks mean, in a line or two: start and finish lines, kerbs, grid, hitch limit."""
+    kinds = {line.kind for line in scene.lines}
+    marks = []
+    if "start" in kinds:
+        marks.append("green line: start" if scene.kerbs else "green line: where the car started")
+    if "finish" in kinds:
+        marks.append("chequered line: finish")
+    if scene.kerbs:
+        marks.append("red-white: kerbs")
+    grid = sorted({round(line.a[0], 6) for line in scene.lines
+                   if line.kind == "grid" and line.a[0] == line.b[0]})
+    if len(grid) > 1:
+        marks.append(f"grid: {grid[1] - grid[0]:g} m squares")
+    out = ["   ".join(marks)] if marks else []
+    if scene.hitch_limit > 0:
+        out.append(f"red lines at the hitch: the hitch angle's limit ±{math.degrees(scene.hitch_limit):g}° "
+                   "(beyond it: jack-knife)")
+    return out
 
 
 def dynamics_lines(snapshot: Snapshot) -> list[tuple[str, style.Colour]]:

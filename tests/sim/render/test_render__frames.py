@@ -1,4 +1,5 @@
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -121,9 +122,30 @@ def test_render__overlay_text_has_units_and_signs():
     snap = Snapshot(step=7, time=0.7, poses=(Pose(0, 0, 0),), state=(("φ", -2.0, "°"), ("Ψ", 1.5, "°")),
                     action="-4°", reward=-1.0, outcome="jack-knife", cell="φ ∈ [-2°, 0°)")
     text = [t for t, _ in overlay_lines(snap, title="T", run_label="R", episode=3, show_cell=True)]
-    assert text == ["T", "R", "episode 3   step 7   t 0.7 s", "φ −2.0°   Ψ +1.5°",
-                    "action −4°   reward −1", "jack-knife", "cell φ ∈ [-2°, 0°)"]
+    assert text == ["T", "R", "episode 3   step 7 (0.7 s)", "steering angle φ −2.0°", "hitch angle Ψ +1.5°",
+                    "action: nudge −4°   reward −1", "jack-knife", "cell φ ∈ [-2°, 0°)"]
     assert "cell" not in " ".join(t for t, _ in overlay_lines(snap))
+    limited = replace(caravan_scene(), hitch_limit=math.radians(7.0))  # issue 15: the limit beside the angle
+    assert "hitch angle Ψ +1.5° (jack-knife beyond ±7°)" in [t for t, _ in overlay_lines(snap, scene=limited)]
+
+
+def test_render__scene_legend_says_what_the_marks_are():
+    from sim.render.overlay import scene_legend
+
+    track = " ".join(scene_legend(track_scene()))
+    assert "green line: start" in track and "chequered line: finish" in track and "kerbs" in track
+    caravan = scene_legend(replace(caravan_scene(), hitch_limit=math.radians(7.0)))
+    assert any("limit ±7°" in line for line in caravan)
+    assert not any("limit" in line for line in scene_legend(caravan_scene()))
+
+
+def test_render__hitch_limit_rays_are_drawn_at_the_hitch():
+    scene = caravan_scene()
+    snap = caravan_run(10)[-1]
+    plain = render_frame(scene, snap, size=(640, 480))
+    limited = render_frame(replace(scene, hitch_limit=math.radians(7.0)), snap, size=(640, 480))
+    red = style.OUTCOME["jack-knife"]
+    assert _has(limited, red, tol=60) > _has(plain, red, tol=60)
 
 
 def test_hunt__frame_plan_fits_the_cap_when_it_allows_two_frames_per_run():

@@ -36,15 +36,15 @@ def run(args: argparse.Namespace) -> int:
     from sim.pages import write_demo_index
 
     index, headlines = write_demo_index(ctx.out, runs)
-    say("\nsteer demo: what was learnt")
-    for (title, _), figures in zip(runs, headlines, strict=True):
+    say(f"\nsteer demo: what was learnt. Open {index} in a browser: every run with its films, tables, "
+        f"figures and a glossary.")
+    learnt = [(t, f, h) for (t, f), h in zip(runs, headlines, strict=True)]
+    for title, folder, figures in sorted(learnt, key=lambda r: not r[2]):  # runs that learnt first
         say(f"\n{title}")
         for label, value in figures.items():
             say(f"  {label}: {value}")
-        if not figures:
-            say("  (tables and figures: see its page)")
-    say(f"\npage: {index} (open it in a browser: every run with its films, tables and figures, and a "
-        f"glossary)")
+        if (folder / "index.html").is_file():
+            say(f"  page: {folder / 'index.html'}")
     say("\nfiles written:")
     for title, files, seconds in written:
         say(f"\n{title} ({seconds:.1f} s)")

@@ -132,11 +132,11 @@ def policy_table(labels: Sequence[Sequence[str]], path: str | Path, *, row_label
 
 
 def under(ax: Any, note: str, width: int = 90) -> None:
-    """A key in small type under the axes (below the x label), wrapped at ``width`` characters."""
+    """A key in small type under the x axis's label (placed when drawn), wrapped at ``width`` characters."""
     import textwrap
 
-    ax.annotate("\n".join(textwrap.wrap(note, width)), xy=(0.5, 0.0), xycoords="axes fraction",
-                xytext=(0, -40), textcoords="offset points", ha="center", va="top", fontsize=8,
+    ax.annotate("\n".join(textwrap.wrap(note, width)), xy=(0.5, 0.0), xycoords=ax.xaxis.label,
+                xytext=(0, -6), textcoords="offset points", ha="center", va="top", fontsize=8,
                 color="#444444")
 
 
@@ -159,8 +159,8 @@ def phase_plot(series: Series, path: str | Path, *, xlabel: str, ylabel: str, ti
             ax.plot(xs[0], ys[0], "o", color=colour, markerfacecolor="none", markersize=7)
             ax.plot(xs[-1], ys[-1], "x", color=colour, markersize=7)
     ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
-    ax.plot([], [], "o", color="#555555", markerfacecolor="none", label="○ where it starts")
-    ax.plot([], [], "x", color="#555555", label="× where it ends")
+    ax.plot([], [], "o", color="#555555", markerfacecolor="none", label="where it starts")
+    ax.plot([], [], "x", color="#555555", label="where it ends")
     ax.legend(loc="best")
     return save(fig, path)
 

@@ -72,6 +72,12 @@ def steps_text(steps: int, dt: float | None) -> str:
     return f"{steps} steps" + (f" ({steps * dt:.1f} s)" if dt else "")
 
 
+def mean_text(validation: Validation, dt: float | None) -> str:
+    """``"69.0 steps (6.9 s)"``: the mean finishing length, with seconds at ``dt`` [s] per step."""
+    mean = validation.mean_length
+    return validation.mean_text + (f" ({mean * dt:.1f} s)" if dt and mean == mean else "")
+
+
 def start_label(k: int, run: ValidationRun, feasible: bool = True, dt: float | None = None) -> str:
     """``"start 3: finish (56 steps, 5.6 s)"``; ``"start 1*: off track (step 12, 1.2 s)"`` if infeasible.
 
@@ -186,10 +192,8 @@ def learning_markdown(learnt: Learnt, validation: Validation) -> dict[str, str]:
 def validation_markdown(validation: Validation, dt: float | None = None) -> str:
     """One line per start, the share finishing and a key to the columns; ``dt`` [s] per step."""
     dt = dt or next((d for d in map(run_dt, validation.runs) if d), None)
-    mean = validation.mean_length
-    mean_text = validation.mean_text + (f" ({mean * dt:.1f} s)" if dt and mean == mean else "")
     lines = ["### Validation from every (D_i, V_j) midpoint", "",
-             f"finished {validation.share}, mean finishing length {mean_text}; "
+             f"finished {validation.share}, mean finishing length {mean_text(validation, dt)}; "
              f"infeasible by the turning-radius test (5.7.1–5.7.2): start {validation.infeasible or 'none'}; "
              f"did not finish: start {validation.failed or 'none'}", ""]
     rows = [[f"{i + 1}", f"{run.start['d']:.2f}", f"{run.start['v']:+.1f}", run.outcome, f"{run.length}",

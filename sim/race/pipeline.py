@@ -45,13 +45,15 @@ def handcrafted(inputs: tuple[RaceExperimentSpec, Track]) -> tuple[list[str], Ha
     spec, track = inputs
     result = run_handcrafted(spec, track)
     v = result.validation
+    from sim.race.outputs import mean_text
+
     lines = [f"reference policy (Table 5.5.2) on {track.name}{model_text(spec)}: finished {v.share} "
              f"(thesis 21/25 (84 %)), "
-             f"mean finishing length {v.mean_text}",
+             f"mean finishing length {mean_text(v, spec.dt)}",
              f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {v.infeasible}; "
              f"did not finish: s = {v.failed} (thesis: s = 1, 2, 24, 25)"]
-    lines += [f"linear policy (5.5.1) Δα* = {nudge:g}°: {run.outcome} after {run.length} steps"
-              for nudge, run in result.linear]
+    lines += [f"linear policy (5.5.1) Δα* = {nudge:g}°: {run.outcome} after {run.length} steps "
+              f"({run.length * spec.dt:.1f} s)" for nudge, run in result.linear]
     return lines, result
 
 
@@ -124,6 +126,7 @@ def watched_env(spec: RaceExperimentSpec, track: Track, fps: float) -> tuple[Rac
 
 def learning_report(learnt: Learnt, validation: Validation) -> list[str]:
     """The one-screen summary of a learning run (thesis numbers beside ours on the thesis track)."""
+    from sim.race.outputs import mean_text
     from sim.race.tables import THESIS_CONVERGED, THESIS_STEPS, plateau_episode
 
     rec, s = learnt.record, learnt.summary
@@ -135,11 +138,14 @@ def learning_report(learnt: Learnt, validation: Validation) -> list[str]:
     stopped = f", stopped at P̄21 ≥ {learnt.spec.stop_p21}" if rec.stopped_at is not None else ""
     plateau = plateau_episode(rec.lengths)
     plateau_text = "no length plateau yet" if plateau is None else f"length plateau at episode {plateau}"
+    dt = learnt.spec.dt
+    steps = int(rec.lengths.sum())
     return [f"{rule} on {learnt.track.name}{model_text(learnt.spec)}: {rec.episodes} episodes{stopped}, "
-            f"{int(rec.lengths.sum())} learning steps{thesis(THESIS_STEPS)}, {plateau_text}",
+            f"{steps} learning steps{thesis(THESIS_STEPS)} ({steps * dt:.1f} s of driving at Δt {dt:g} s), "
+            f"{plateau_text}",
             f"P21 > 0.95 in {s.converged}/{s.n_states} states{thesis(THESIS_CONVERGED, '/25')}, "
             f"P̄21 = {s.p21_bar:.3f}, Σ P21 / S = {s.mean_p21:.3f}",
-            f"validation: finished {validation.share}, mean length {validation.mean_text}; "
+            f"validation: finished {validation.share}, mean length {mean_text(validation, dt)}; "
             f"infeasible starts (turning radius): s = {validation.infeasible}; "
             f"did not finish: s = {validation.failed}"]
 
@@ -155,6 +161,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         INFEASIBLE_LEGEND,
         VALIDATION,
         lengths_heatmap,
+        mean_text,
         trajectories,
         validation_markdown,
         validation_runs,
@@ -170,7 +177,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     scaled = (f" (cells scaled from W = {was['width']:g} m, V = {was['speed']:g} m/s: the same d/W and v/V)"
               if was else "")
     lines = [f"{policy_path} on {track.name}{model_text(spec)}{scaled}: finished {validation.share}, "
-             f"mean length {validation.mean_text}; infeasible starts: s = {validation.infeasible}; "
+             f"mean length {mean_text(validation, spec.dt)}; infeasible starts: s = {validation.infeasible}; "
              f"did not finish: s = {validation.failed}"]
     out.mkdir(parents=True, exist_ok=True)
     scene, runs = race_scene(track, spec.car_settings()), validation_runs(validation)

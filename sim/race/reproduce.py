@@ -198,10 +198,15 @@ def _seed_rows(table: ComparisonTable, rule: str, runs: RuleRuns, n: int) -> Non
 
 
 def demo(ctx: RunContext) -> list[Path]:
-    """Learn (ε-greedy, 200 episodes), validate on the thesis track; write films (MP4 and GIF) and figures."""
+    """Learn (ε-greedy, 200 episodes), validate on the thesis track; films (MP4, GIF), figures, summary.md."""
     from sim.race.outputs import write_learning
+    from sim.race.pipeline import learning_report
+    from sim.report import write_summary
 
     spec, track = _inputs()
     learnt = learn(spec, track, ctx.seed, keep=lambda ep: True)
     validation = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller(TIES))
-    return write_learning(ctx.out / "race", learnt, validation, video="mp4+gif")
+    out = ctx.out / "race"
+    written = write_learning(out, learnt, validation, video="mp4+gif")
+    report = learning_report(learnt, validation)
+    return [*written, write_summary(out, f"racing car demo (seed {ctx.seed})", report)]

@@ -220,12 +220,16 @@ def unfinished_reasons(validation: Validation, track: Track) -> list[str]:
 def rounds_report(run: Validated, validation: Validation, spread: list[int] | None = None,
                   tight: list[str] | None = None) -> list[str]:
     """The report lines of a validation-aware run: headline, kept round, P̄21 beside the share, reasons."""
+    from sim.race.outputs import mean_text
+
     learnt, kept = run.learnt, run.kept
     feasible = kept.feasible
+    dt, steps = learnt.spec.dt, int(learnt.record.lengths.sum())
     lines = [f"{learnt.spec.rule} on {learnt.track.name}: validation-aware learning, {len(run.rounds)} round"
              f"{'s' * (len(run.rounds) != 1)} of up to {ROUND} episodes, {learnt.record.episodes} episodes, "
-             f"{int(learnt.record.lengths.sum())} learning steps; {run.stop}",
-             f"validation: {validation_headline(validation)}, mean length {validation.mean_text}; kept the "
+             f"{steps} learning steps ({steps * dt:.1f} s of driving at Δt {dt:g} s); {run.stop}",
+             f"validation: {validation_headline(validation)}, mean length {mean_text(validation, dt)}; "
+             f"kept the "
              f"policy of round {run.best + 1} ({kept.episodes} episodes)",
              f"P̄21 = {learnt.summary.p21_bar:.3f} beside the validated share {validation.feasible_finished}/"
              f"{feasible}; P21 > 0.95 in {learnt.summary.converged}/{learnt.summary.n_states} states",

@@ -182,11 +182,11 @@ def learning_markdown(learnt: Learnt, validation: Validation) -> dict[str, str]:
     policy_text, _ = policy_markdown(learnt.policy, f"Table 5.7.2 — output policy ({rule})")
     summary = summary_markdown([(learnt.spec.rule, learnt.summary, learnt.record.episodes)],
                                "Table 5.8.3 — aggregate convergence")
-    head = f"# Racing car: {rule} on {learnt.track.name}\n\n"
-    p21 = (p21_markdown(learnt.grid, learnt.p21, f"Table 5.7.1 — P21 per state ({rule})")
+    on = f"{rule} on {learnt.track.name}"
+    p21 = (p21_markdown(learnt.grid, learnt.p21, f"Table 5.7.1 — P21 per state ({on})")
            + f"\nP21 > 0.95 in {learnt.summary.converged}/{learnt.grid.n_states} states.\n")
-    return {f"{TABLE_5_7_1}.md": head + p21, f"{TABLE_5_7_2}.md": head + policy_text,
-            TABLE_5_8_3: head + summary, VALIDATION: head + validation_markdown(validation, learnt.spec.dt)}
+    return {f"{TABLE_5_7_1}.md": p21, f"{TABLE_5_7_2}.md": policy_text, TABLE_5_8_3: summary,
+            VALIDATION: validation_markdown(validation, learnt.spec.dt)}
 
 
 def validation_markdown(validation: Validation, dt: float | None = None) -> str:

@@ -102,7 +102,7 @@ def validation_media(scene: Scene, starts: Sequence[Start], runs: Sequence[Valid
                                 size=size[fmt], max_frames=FILM_FRAMES[fmt], legend=VALIDATION_LEGEND)
              for fmt in formats]
     paths.append(save_record(out / "validation.record.json.gz", "validation", scene, labelled,
-                             {"task": "caravan"}))
+                             {"task": "caravan", "legend": VALIDATION_LEGEND}))
     return paths
 
 

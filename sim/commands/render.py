@@ -74,7 +74,8 @@ def _frames(record, args: argparse.Namespace, raw: bool):  # noqa: ANN001, ANN20
                                title=str(record.meta.get("title", "")), show_cell=args.cell)
     return validation_frames(record.scene, record.runs, layout=args.layout, fps=fps, size=size,
                              camera=args.camera, max_frames=args.max_frames, raw=raw,
-                             title=str(record.meta.get("title", "")), show_cell=args.cell)
+                             title=str(record.meta.get("title", "")), show_cell=args.cell,
+                             legend=str(record.meta.get("legend", "")))  # what the run labels mean
 
 
 def run_render(args: argparse.Namespace) -> int:

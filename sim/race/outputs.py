@@ -163,7 +163,8 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     # labels carry the 0-based episode index, as meta["lengths"] and the caravan's records do
     written.append(save_record(out / "learning.record.json.gz", "learning", scene,
                                [(f"episode {ep}", snaps) for ep, snaps in watched], meta))
-    written.append(save_record(out / "validation.record.json.gz", "validation", scene, runs, meta))
+    written.append(save_record(out / "validation.record.json.gz", "validation", scene, runs,
+                               {**meta, "legend": INFEASIBLE_LEGEND}))
     formats = () if video == "none" else tuple(video.split("+"))
     for fmt in formats:  # a GIF beside an MP4 is its small fallback, as the caravan's (FALLBACK_GIF)
         look: dict[str, Any] = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}

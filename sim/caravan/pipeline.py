@@ -141,15 +141,16 @@ def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.nd
     """The headline figures of a learning run."""
     last = [e.last_mean for e in learned.epochs]
     n = len(X.starts_of(learned.exp))
-    out.say(f"random steering: mean episode length {random.mean():.1f} steps over {random.size} episodes "
-            f"(thesis: about 25)")
+    dt = learned.rig.dt  # [s] per decision step: seconds beside steps
+    out.say(f"random steering: mean episode length {random.mean():.1f} steps ({random.mean() * dt:.1f} s) "
+            f"over {random.size} episodes (thesis: about 25)")
     aim = "target ≥ 140" if learned.rule == "egreedy" else "UCB-type rules keep exploring"
     how = ", exploring starts" if learned.exp.exploring_starts else ""
     out.say(f"{learned.rule} on {learned.model}{how}: mean length of the last {X.LAST} episodes "
-            f"{spread(last)} of {learned.exp.max_steps} ({aim})")
+            f"{spread(last)} of {learned.exp.max_steps} steps ({learned.exp.max_steps * dt:g} s) ({aim})")
     for model, s in shares.items():
         out.say(f"validation on {model}, each epoch's policy: {spread(s)} of {n} starts reaching "
-                f"{learned.exp.validate_steps} steps (thesis 29/36)")
+                f"{learned.exp.validate_steps} steps ({learned.exp.validate_steps * dt:g} s) (thesis 29/36)")
     out.figures.update(random_mean=float(random.mean()), last20_mean=float(np.mean(last)))
     for model, s in shares.items():
         out.figures[f"validation_{model}_mean"] = float(np.mean(s))
@@ -281,7 +282,8 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
     """Table 4.3.3, share, failures, Figure 4.3.4 and the validation film of ``policy`` on ``model``."""
     checked = check(rig, exp, policy.controller(), model, keep=True)
     base = check(rig, exp, lqr_policy(rig, exp.actions)[0], model, keep=True)
-    out.say(f"validation of the policy on {model}: {checked.text()} starts reach {exp.validate_steps} steps; "
+    out.say(f"validation of the policy on {model}: {checked.text()} starts reach {exp.validate_steps} steps "
+            f"({exp.validate_steps * rig.dt:g} s); "
             f"LQR baseline (linearised A2.5.1, nearest nudge): {base.text()}")
     for k in sorted(checked.reasons, key=lambda k: checked.starts[k].thesis):
         s = checked.starts[k]

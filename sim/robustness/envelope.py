@@ -93,10 +93,11 @@ def text_bytes(text: str) -> np.ndarray:
 def markdown(env: Envelope, title: str, note: str = "") -> str:
     """``envelope.md``: the counts, the 80 % boundary, the thesis's cell, each failing cell's worst start."""
     home = env.home_cell()
+    down = list(reversed(range(len(env.speeds))))  # the last speed on top, as the heatmap (origin lower)
     cells = [[f"{'**' if (i, j) == home else ''}{env.kept[i, j]}/{env.total}{'**' if (i, j) == home else ''}"
-              for j in range(len(env.grips))] for i in range(len(env.speeds))]
-    text = markdown_grid(title, [f"{v:g} m/s" for v in env.speeds], [f"μ = {g:g}" for g in env.grips], cells,
-                         "speed \\ grip")
+              for j in range(len(env.grips))] for i in down]
+    text = markdown_grid(title, [f"{env.speeds[i]:g} m/s" for i in down], [f"μ = {g:g}" for g in env.grips],
+                         cells, "speed \\ grip")
     inside = int(np.sum(env.kept >= BOUNDARY * env.total))
     text += (f"\nEach cell: starts {env.what} of {env.total}, validated on the `tyre` model at that speed "
              f"and grip. **Bold**: the thesis's setting ({env.home[0]:g} m/s, μ = {env.home[1]:g}). "

@@ -19,8 +19,11 @@ def caravan_policy(tmp_path_factory):
 
 
 def counts(text: str) -> list[list[int]]:
+    """The envelope's counts by speed ascending (the table prints the fastest on top, as the heatmap)."""
     rows = [line for line in text.splitlines() if re.match(r"^\| [\d.]+ m/s \|", line)]
-    return [[int(c) for c in re.findall(r"(\d+)/\d+", row)] for row in rows]
+    speeds = [float(re.match(r"^\| ([\d.]+) m/s", row).group(1)) for row in rows]
+    assert speeds == sorted(speeds, reverse=True)  # one orientation: the largest speed on top
+    return [[int(c) for c in re.findall(r"(\d+)/\d+", row)] for row in rows][::-1]
 
 
 def test_caravan_envelope__fast_on_ice_fails_where_slow_on_asphalt_holds(caravan_policy, tmp_path, capsys):

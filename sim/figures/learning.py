@@ -141,12 +141,11 @@ def under(ax: Any, note: str, width: int = 90) -> None:
 
 
 def _label_order(label: str) -> tuple[float, str]:
-    """Sort action labels numerically where they are numbers ("-4°" < "+1°"), else by text."""
-    text = label.replace("°", "").replace("−", "-").strip()
-    try:
-        return (float(text), label)
-    except ValueError:
-        return (float("inf"), label)
+    """Sort action labels by their leading number ("-4°" < "+1°" < "+20R"), else by text last."""
+    import re
+
+    m = re.match(r"\s*([-+]?\d+(?:\.\d*)?)", label.replace("−", "-"))
+    return (float(m.group(1)), label) if m else (float("inf"), label)
 
 
 def phase_plot(series: Series, path: str | Path, *, xlabel: str, ylabel: str, title: str) -> Path:

@@ -59,6 +59,7 @@ def cmd_learn(args: argparse.Namespace) -> int:
         try:
             out = pipeline.learn(rig, exp, seed=args.seed, out_dir=args.out, rule=args.rule,
                                  epochs=epochs, episodes=episodes, epoch=args.epoch, films=_films(args),
+                                 validation_films=("mp4",) if "mp4" in _films(args) else _films(args),
                                  runner=runner, live=live)
         finally:
             if live is not None:

@@ -19,8 +19,11 @@ def caravan_policy(tmp_path_factory):
 
 
 def counts(text: str) -> list[list[int]]:
+    """The envelope's counts by speed ascending (the table prints the fastest on top, as the heatmap)."""
     rows = [line for line in text.splitlines() if re.match(r"^\| [\d.]+ m/s \|", line)]
-    return [[int(c) for c in re.findall(r"(\d+)/\d+", row)] for row in rows]
+    speeds = [float(re.match(r"^\| ([\d.]+) m/s", row).group(1)) for row in rows]
+    assert speeds == sorted(speeds, reverse=True)  # one orientation: the largest speed on top
+    return [[int(c) for c in re.findall(r"(\d+)/\d+", row)] for row in rows][::-1]
 
 
 def test_caravan_envelope__fast_on_ice_fails_where_slow_on_asphalt_holds(caravan_policy, tmp_path, capsys):
@@ -46,7 +49,7 @@ def test_caravan_envelope__processes_give_the_same_bytes(caravan_policy, tmp_pat
 
 def test_race_envelope__ice_finishes_nothing_and_dry_asphalt_some(tmp_path):
     learn = tmp_path / "learn"
-    assert main(["race", "learn", "--video", "none", "--out", str(learn)]) == 0
+    assert main(["race", "learn", "--films", "none", "--out", str(learn)]) == 0
     out = tmp_path / "rob"
     assert main(["race", "robustness", str(learn / "policy.json"), "--speeds", "1", "--grips", "0.1,0.9",
                  "--out", str(out)]) == 0

@@ -258,7 +258,7 @@ class Run:
 
     learned: X.Learned
     rounds: list[EpochRounds]
-    runs: dict[str, list[list[ValidationRun]]]
+    runs: dict[Model, list[list[ValidationRun]]]
     budget: int
 
     def saved(self) -> list[int]:

@@ -170,10 +170,10 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
         look: dict[str, Any] = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
         written.append(animate_learning(scene, watched, out / f"learning.{fmt}", lengths=record.lengths,
                                         title=f"{rule} learning (cf. Fig. 5.7.1)", **look))
-        grid = {"size": (640, 480)} if look else {}  # 25 side-by-side views: the MP4's size, legible
+        sized = {"size": (640, 480)} if look else {}  # 25 side-by-side views: the MP4's size, legible
         written.append(animate_validation(scene, runs, out / f"validation.{fmt}",
                                           title=f"validation: {validation.share}", legend=INFEASIBLE_LEGEND,
-                                          **{**look, **grid}))
+                                          **{**look, **sized}))
     return written
 
 

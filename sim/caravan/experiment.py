@@ -70,7 +70,7 @@ class Epoch:
 
 
 @dataclass
-class Learned:
+class LearningRun:
     """All epochs of one learning run."""
 
     rig: RigSpec
@@ -102,7 +102,7 @@ def _rows(series: list[np.ndarray]) -> np.ndarray:
 def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None = None,
           rule: str | None = None, epochs: int | None = None, episodes: int | None = None,
           keep: Callable[[int, int], bool] | None = None,
-          on_episode: Callable[[int, int], None] | None = None) -> Learned:
+          on_episode: Callable[[int, int], None] | None = None) -> LearningRun:
     """Learn ``epochs`` independent epochs; epoch e uses child seed e of ``seed``.
 
     ``keep(epoch, episode)`` says which episodes record snapshots (for the animation).
@@ -110,7 +110,7 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None =
     model = model or exp.model
     n_epochs, n_episodes = epochs or exp.epochs, episodes or exp.episodes
     env = make_env(rig, exp, model)
-    out = Learned(rig, exp, model, rule or exp.rule, seed)
+    out = LearningRun(rig, exp, model, rule or exp.rule, seed)
     for e, child in enumerate(child_seeds(seed, n_epochs)):
         kept = (lambda ep, e=e: keep(e, ep)) if keep else None
         done = (lambda ep, e=e: on_episode(e, ep)) if on_episode else None
@@ -123,7 +123,7 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model | None =
     return out
 
 
-def replay(learned: Learned, e: int, keep: set[int]) -> Epoch:
+def replay(learned: LearningRun, e: int, keep: set[int]) -> Epoch:
     """Epoch ``e`` of ``learned`` run again (same child seed), recording the episodes in ``keep``.
 
     Learning is deterministic, so the replay takes the same decisions; ``ValueError`` if not (lengths
@@ -246,7 +246,7 @@ def survivors(runs: Sequence[ValidationRun]) -> int:
     return sum(r.outcome not in FAILURES for r in runs)
 
 
-def epoch_survivors(learned: Learned, model: Model | None = None) -> list[int]:
+def epoch_survivors(learned: LearningRun, model: Model | None = None) -> list[int]:
     """Survivors of every epoch's greedy policy validated on ``model`` (default: the experiment's)."""
     rig, exp = learned.rig, learned.exp
     return [survivors(validate(rig, exp, e.policy.controller(), model=model)) for e in learned.epochs]

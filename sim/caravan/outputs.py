@@ -13,7 +13,7 @@ import numpy as np
 
 from learners.episodes import ValidationRun
 from sim.caravan.env import DIVERGED
-from sim.caravan.experiment import Epoch, Learned, Start
+from sim.caravan.experiment import Epoch, LearningRun, Start
 from sim.snapshot import Scene, Snapshot
 
 FILM_SIZE = {"mp4": (640, 480), "gif": (480, 360)}  # [px]
@@ -21,7 +21,7 @@ GRID_SIZE = (720, 540)  # [px] the 36 validation runs side by side, either forma
 FILM_FRAMES = {"mp4": 600, "gif": 240}  # at most, at 30 frames/s
 
 
-def learning_figures(learned: Learned, epoch: Epoch, out: Path) -> list[Path]:
+def learning_figures(learned: LearningRun, epoch: Epoch, out: Path) -> list[Path]:
     """Figure 4.3.2 (episode length), 4.3.3 (% Q still zero), P21 per state, Table 4.3.2 as PNG."""
     from sim.figures.learning import grid_heatmap, learning_curve, policy_table, share_curve
 

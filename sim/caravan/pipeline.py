@@ -80,13 +80,13 @@ def mismatches(rig: RigSpec, exp: ExperimentSpec) -> list[tuple[str, str]]:
 
 
 @dataclass
-class Outcome:
+class CommandReport:
     """Report lines and files of one command."""
 
     lines: list[str] = field(default_factory=list)
     paths: list[Path] = field(default_factory=list)
     figures: dict[str, float] = field(default_factory=dict)
-    learned: X.Learned | None = None
+    learned: X.LearningRun | None = None
     shares: dict[str, list[int]] = field(default_factory=dict)
     chosen: X.Epoch | None = None
 
@@ -96,7 +96,7 @@ class Outcome:
 
 
 @dataclass
-class Checked:
+class Validation:
     """A policy validated from every start: runs, survivors and failure reasons."""
 
     starts: list[X.Start]
@@ -114,13 +114,13 @@ class Checked:
 
 
 def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], model: Model,
-          keep: bool = False) -> Checked:
+          keep: bool = False) -> Validation:
     """Validate ``act`` from every start on ``model``; explain each failure."""
     starts = X.starts_of(exp)
     runs = X.validate(rig, exp, act, model=model, starts=starts, keep=keep)
     reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model), rig.dt)
                for k, r in enumerate(runs) if r.outcome in X.FAILURES}
-    return Checked(starts, runs, reasons)
+    return Validation(starts, runs, reasons)
 
 
 def spread(values: Sequence[float], digits: int = 1) -> str:
@@ -129,7 +129,7 @@ def spread(values: Sequence[float], digits: int = 1) -> str:
     return f"mean {v.mean():.{digits}f} (range {v.min():.4g}–{v.max():.4g})"
 
 
-def choose(learned: X.Learned, shares: Sequence[int], epoch: int | None) -> int:
+def choose(learned: X.LearningRun, shares: Sequence[int], epoch: int | None) -> int:
     """The chosen epoch: ``epoch`` if given, else the most validation survivors, then longest last 20."""
     if epoch is not None:
         return epoch
@@ -137,7 +137,7 @@ def choose(learned: X.Learned, shares: Sequence[int], epoch: int | None) -> int:
     return max(range(len(keys)), key=keys.__getitem__)
 
 
-def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.ndarray, out: Outcome,
+def learn_report(learned: X.LearningRun, shares: dict[str, list[int]], random: np.ndarray, out: CommandReport,
                  rounds: bool = False) -> None:
     """The headline figures of a learning run (``rounds``: validation-aware, epochs of unequal length)."""
     last = [e.last_mean for e in learned.epochs]
@@ -159,7 +159,7 @@ def learn_report(learned: X.Learned, shares: dict[str, list[int]], random: np.nd
         out.figures[f"validation_{model}_mean"] = float(np.mean(s))
 
 
-def failures_report(learned: X.Learned, runs: Sequence[Sequence[ValidationRun]], out: Outcome,
+def failures_report(learned: X.LearningRun, runs: Sequence[Sequence[ValidationRun]], out: CommandReport,
                     model: Model = "physics") -> None:
     """Starts that jack-knife under some epoch's policy on ``model``: how often, and why.
 
@@ -190,7 +190,7 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
           epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
           validation_films: Sequence[str] = ("mp4",),
           progress: Callable[[int, int], None] | None = None, runner: Runner | None = None,
-          live: LiveLearning | None = None) -> Outcome:
+          live: LiveLearning | None = None) -> CommandReport:
     """``steer caravan learn``: learn, validate every epoch, keep the chosen epoch's policy and media.
 
     The learning film is written in every format of ``films``; the validation film of the chosen
@@ -201,7 +201,7 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
     results (:mod:`sim.caravan.tasks`); ``progress`` then goes unused (the runner counts epochs).
     ``live`` (in-process only) shows every episode as it is learnt; the outputs do not change.
     """
-    out = Outcome()
+    out = CommandReport()
     if runner is not None or live is not None:
         from sim.caravan.tasks import learn_epochs
 
@@ -247,7 +247,7 @@ def sample_of(epoch: X.Epoch) -> list[int]:
     return sample_episodes(epoch.record.lengths.tolist(), k=10)
 
 
-def write_epoch(learned: X.Learned, epoch: X.Epoch, out_dir: Path, out: Outcome,
+def write_epoch(learned: X.LearningRun, epoch: X.Epoch, out_dir: Path, out: CommandReport,
                 films: Sequence[str]) -> list[Path]:
     """Policy JSON, Tables 4.3.1–4.3.2, P21, Figures 4.3.2–4.3.3 and the learning film of one epoch."""
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -281,8 +281,8 @@ def write_epoch(learned: X.Learned, epoch: X.Epoch, out_dir: Path, out: Outcome,
 
 
 def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model: Model, out_dir: Path,
-                       out: Outcome, films: Sequence[str], layout: str = "grid",
-                       phase: tuple[float, float] | None = None) -> Checked:
+                       out: CommandReport, films: Sequence[str], layout: str = "grid",
+                       phase: tuple[float, float] | None = None) -> Validation:
     """Table 4.3.3, share, failures, Figure 4.3.4 and the validation film of ``policy`` on ``model``."""
     checked = check(rig, exp, policy.controller(), model, keep=True)
     base = check(rig, exp, lqr_policy(rig, exp.actions)[0], model, keep=True)
@@ -316,7 +316,7 @@ def _phase_start(starts: Sequence[X.Start], exp: ExperimentSpec, phase: tuple[fl
                                                   starts[k].thesis))  # hypot: no overflow at ±1e300°
 
 
-def finish(out: Outcome, out_dir: Path, title: str) -> Path:
+def finish(out: CommandReport, out_dir: Path, title: str) -> Path:
     """Write ``summary.md`` (the report lines, :func:`sim.report.write_summary`) and return it."""
     path = write_summary(out_dir, title, out.lines)
     out.paths.append(path)

@@ -16,7 +16,8 @@ from sim.report import ComparisonTable
 EXPERIMENT, DEMO_EXPERIMENT = "caravan_thesis", "caravan_demo"
 
 
-def _learned(ctx: RunContext, rule: str, exploring: bool = False) -> tuple[X.Learned, dict[str, list[int]]]:
+def _learned(ctx: RunContext, rule: str,
+             exploring: bool = False) -> tuple[X.LearningRun, dict[str, list[int]]]:
     import dataclasses
 
     rig, exp = pipeline.setup(EXPERIMENT)
@@ -88,7 +89,7 @@ def table_4_3_2(epoch: X.Epoch) -> ComparisonTable:
 
 
 def table_4_3_3(rig, exp, eg: list[int], ucb: list[int], explored: list[int],
-                outcome: pipeline.Outcome) -> ComparisonTable:
+                outcome: pipeline.CommandReport) -> ComparisonTable:
     """Validation share over the epochs' policies, the LQR baseline beside it."""
     base = pipeline.check(rig, exp, lqr_policy(rig, exp.actions)[0], "physics")
     keys = ("jack-knifes under", "fails", "no steering can save")
@@ -113,7 +114,7 @@ def _first_reach(lengths: np.ndarray, level: float) -> int:
     return int(hit[0]) + 1 if hit.size else -1
 
 
-def figure_4_3_2(eg: X.Learned, ucb: X.Learned, random: np.ndarray) -> ComparisonTable:
+def figure_4_3_2(eg: X.LearningRun, ucb: X.LearningRun, random: np.ndarray) -> ComparisonTable:
     """Episode length against episode: random start, learning by ~episode 40, plateau at 150."""
     lengths = eg.lengths()
     last = [e.last_mean for e in eg.epochs]
@@ -130,7 +131,7 @@ def figure_4_3_2(eg: X.Learned, ucb: X.Learned, random: np.ndarray) -> Compariso
     return t
 
 
-def figure_4_3_3(eg: X.Learned) -> ComparisonTable:
+def figure_4_3_3(eg: X.LearningRun) -> ComparisonTable:
     """% of Q still zero: a steady decline that does not reach 0."""
     zero = eg.q_zero().mean(axis=0)
     grid = eg.epochs[0].policy.grid

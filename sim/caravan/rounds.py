@@ -256,7 +256,7 @@ class Run:
         budget: episodes per epoch at most.
     """
 
-    learned: X.Learned
+    learned: X.LearningRun
     rounds: list[EpochRounds]
     runs: dict[Model, list[list[ValidationRun]]]
     budget: int
@@ -294,7 +294,7 @@ def learn_runs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, ru
     out = []
     for r, root in enumerate(roots):
         label = seed if seeds == 1 else f"{seed} child {r}"
-        learned = X.Learned(rig, exp, model, rule, root)
+        learned = X.LearningRun(rig, exp, model, rule, root)
         chunk = parts[r * epochs:(r + 1) * epochs]
         runs_meta = []
         for e, d in enumerate(chunk):
@@ -321,7 +321,7 @@ def headline(saved: int, savable: int, survivors: int, total: int) -> str:
     return f"kept the caravan from {saved} of {savable} savable starts ({survivors}/{total} of all)"
 
 
-def rounds_report(run: Run, chosen: int, out: pipeline.Outcome, judge: Model,
+def rounds_report(run: Run, chosen: int, out: pipeline.CommandReport, judge: Model,
                   spread: Sequence[tuple[int, float]] | None = None) -> None:
     """P̄21 beside the validated share per epoch and over epochs; P̄21 that misleads; the seeds' spread."""
     exp = run.learned.exp
@@ -385,13 +385,13 @@ def learn(rig: RigSpec, exp: ExperimentSpec, *, seed: int, out_dir: Path, model:
           rule: str | None = None, epochs: int | None = None, budget: int = BUDGET, seeds: int = 1,
           epoch: int | None = None, films: Sequence[str] = ("mp4", "gif"),
           validation_films: Sequence[str] = ("mp4",), runner: Runner | None = None,
-          live: LiveLearning | None = None) -> pipeline.Outcome:
+          live: LiveLearning | None = None) -> pipeline.CommandReport:
     """``steer caravan learn`` (validated protocol): every epoch in rounds, the kept policies' outputs.
 
     As :func:`sim.caravan.pipeline.learn`, with each epoch its kept round; the chosen epoch's
     tables, policy and learning film are its kept round's (the film by replay to that round).
     """
-    out = pipeline.Outcome()
+    out = pipeline.CommandReport()
     model_name, rule_name = model or exp.model, rule or exp.rule
     models: list[Model] = ["physics"] if model_name == "physics" else ["physics", model_name]
     judge = pipeline.reference_model(models)

@@ -4,7 +4,7 @@ Epoch e of the thesis 4.3 experiment learns from child seed e of the root seed o
 freshly built world (pymunk replays bit for bit, so the world an epoch runs in does not matter:
 :func:`sim.caravan.experiment.replay` relies on the same), then validates its greedy policy on
 each model. A task returns plain arrays; :func:`learn_epochs` rebuilds the
-:class:`~sim.caravan.experiment.Learned` run and the validation runs in epoch order.
+:class:`~sim.caravan.experiment.LearningRun` run and the validation runs in epoch order.
 """
 
 from __future__ import annotations
@@ -74,7 +74,8 @@ def stored_epoch(exp: ExperimentSpec, e: int, d: dict[str, np.ndarray], meta: di
 
 def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, rule: str, epochs: int,
                  episodes: int, models: Sequence[Model], runner: Runner | None = None,
-                 live: LiveLearning | None = None) -> tuple[X.Learned, dict[str, list[list[ValidationRun]]]]:
+                 live: LiveLearning | None = None,
+                 ) -> tuple[X.LearningRun, dict[str, list[list[ValidationRun]]]]:
     """:func:`sim.caravan.experiment.learn` plus every epoch's validation, epochs as tasks.
 
     Task e gets child seed e of ``seed``, as :func:`~sim.caravan.experiment.learn` gives epoch e.
@@ -85,7 +86,7 @@ def learn_epochs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, 
         return None if live is None else EpochWatch(live, title)
     args = [(rig, exp, model, rule, episodes, tuple(models), watch(e)) for e in range(epochs)]
     parts = (runner or Runner()).map(epoch_task, args, seed=seed, desc=f"caravan epochs ({rule}, {model})")
-    learned = X.Learned(rig, exp, model, rule, seed)
+    learned = X.LearningRun(rig, exp, model, rule, seed)
     meta = {"task": "caravan", "rig": rig.name, "model": model, "rule": rule, "seed": seed,
             "episodes": episodes, "max_steps": exp.max_steps}
     learned.epochs = [stored_epoch(exp, e, d, meta) for e, d in enumerate(parts)]

@@ -111,7 +111,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         exp = dataclasses.replace(exp, validate_steps=args.steps)
     policy = Policy.load(args.policy)
     _check_matches(policy, exp, args)
-    out = pipeline.Outcome()
+    out = pipeline.CommandReport()
     phase = None
     if args.phase_phi is not None or args.phase_psi is not None:  # either alone moves the start
         phase = (exp.start_phi if args.phase_phi is None else args.phase_phi,

@@ -93,7 +93,7 @@ def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None,
 
 
 @dataclass
-class Learnt:
+class LearningRun:
     """What one learning run produced."""
 
     spec: RaceExperimentSpec
@@ -108,7 +108,7 @@ class Learnt:
 
 
 def learn(spec: RaceExperimentSpec, track: Track, seed: int, *, keep: Callable[[int], bool] | None = None,
-          on_episode: Callable | None = None, env: RaceEnv | None = None) -> Learnt:
+          on_episode: Callable | None = None, env: RaceEnv | None = None) -> LearningRun:
     """SARSA(0) for the spec's episodes (or until P̄21 ≥ stop_p21), thesis 5.6 listing."""
     grid = experiment_grid(spec, track)
     env = env or make_env(spec, track, grid)
@@ -125,7 +125,7 @@ def learn(spec: RaceExperimentSpec, track: Track, seed: int, *, keep: Callable[[
     policy = Policy(grid, action_set(spec), agent.q, agent.n, meta)
     p21 = p21_per_state(agent)
     summary = ConvergenceSummary.of(p21, visit_distribution(record.visits))
-    return Learnt(spec, track, env, grid, agent, record, policy, summary, p21)
+    return LearningRun(spec, track, env, grid, agent, record, policy, summary, p21)
 
 
 def thesis_index(grid: Grid, state: int) -> int:

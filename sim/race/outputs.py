@@ -15,7 +15,7 @@ import numpy as np
 from learners.aggregation import Grid
 from learners.episodes import ValidationRun
 from sim.atomic import write_text
-from sim.race.experiment import Learnt, Validation, thesis_index
+from sim.race.experiment import LearningRun, Validation, thesis_index
 from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, policy_markdown, summary_markdown
 from sim.report import table_lines
 from sim.snapshot import Scene, Snapshot
@@ -118,7 +118,8 @@ def lengths_heatmap(grid: Grid, runs: Sequence[ValidationRun], path: Path, title
                         legend="steps to the finish line (— : did not finish)")
 
 
-def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: str = "mp4") -> list[Path]:
+def write_learning(out: Path, learnt: LearningRun, validation: Validation, *,
+                   video: str = "mp4") -> list[Path]:
     """Everything ``steer race learn`` writes (Figs 5.7.1–5.7.4, Tables 5.7.1, 5.7.2, 5.8.3).
 
     ``video``: ``mp4``, ``gif``, ``mp4+gif`` (the demo's: both films in both, as the caravan's) or ``none``.
@@ -177,7 +178,7 @@ def write_learning(out: Path, learnt: Learnt, validation: Validation, *, video: 
     return written
 
 
-def learning_markdown(learnt: Learnt, validation: Validation) -> dict[str, str]:
+def learning_markdown(learnt: LearningRun, validation: Validation) -> dict[str, str]:
     """File name → Markdown: Tables 5.7.1, 5.7.2 and 5.8.3 and the validation of one run."""
     rule = RULE_NAMES[learnt.spec.rule]
     policy_text, _ = policy_markdown(learnt.policy, f"Table 5.7.2 — output policy ({rule})")

@@ -17,7 +17,7 @@ from learners.policy import Policy
 from sim.atomic import write_text
 from sim.race.env import RaceEnv
 from sim.race.env import scene as race_scene
-from sim.race.experiment import Learnt, Validation, learn, make_env, setup
+from sim.race.experiment import LearningRun, Validation, learn, make_env, setup
 from sim.race.spec import RaceExperimentSpec
 from sim.race.starts import experiment_grid
 from sim.tasks.store import Runner
@@ -124,7 +124,7 @@ def watched_env(spec: RaceExperimentSpec, track: Track, fps: float) -> tuple[Rac
     return env, live
 
 
-def learning_report(learnt: Learnt, validation: Validation) -> list[str]:
+def learning_report(learnt: LearningRun, validation: Validation) -> list[str]:
     """The one-screen summary of a learning run (thesis numbers beside ours on the thesis track)."""
     from sim.race.outputs import mean_text
     from sim.race.tables import THESIS_CONVERGED, THESIS_STEPS, plateau_episode

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.race.experiment import TIES, Learnt, Validation, learn, make_env, run_validation, setup
+from sim.race.experiment import TIES, LearningRun, Validation, learn, make_env, run_validation, setup
 from sim.race.handcrafted import linear_table, race_grid
 from sim.race.reference import reference_runs, run_handcrafted, write_handcrafted
 from sim.race.spec import RaceExperimentSpec, RuleName
@@ -83,7 +83,7 @@ def _numbers(values: list) -> str:
 class RuleRuns:
     """One rule's runs over several seeds on one track."""
 
-    first: Learnt
+    first: LearningRun
     first_validation: Validation
     finished: list[int]
     feasible_total: int
@@ -95,7 +95,7 @@ class RuleRuns:
 def seed_runs(spec: RaceExperimentSpec, track: Track, seeds: list[int]) -> RuleRuns:
     """Learn and validate once per seed (one env, built once)."""
     env = make_env(spec, track)
-    first: Learnt | None = None
+    first: LearningRun | None = None
     first_val: Validation | None = None
     finished, converged, steps, complete = [], [], [], 0
     feasible_total = 0

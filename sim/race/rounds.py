@@ -30,7 +30,7 @@ from learners.seeding import SeedLike, generators
 from learners.selection import rule_for
 from learners.state_convergence import THRESHOLD, ConvergenceSummary, p21_per_state, visit_distribution
 from sim.race.env import RaceEnv
-from sim.race.experiment import TIES, Learnt, Validation, make_env, run_validation
+from sim.race.experiment import TIES, LearningRun, Validation, make_env, run_validation
 from sim.race.spec import RaceExperimentSpec
 from sim.race.starts import action_set, experiment_grid
 from sim.track.track import Track
@@ -69,7 +69,7 @@ class Validated:
         stop: why learning stopped.
     """
 
-    learnt: Learnt
+    learnt: LearningRun
     rounds: list[Round]
     best: int
     budget: int
@@ -186,7 +186,7 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
             "first_action": spec.first_action, "seed": seed if label is None else label,
             "episodes": rounds[index].episodes, "protocol": "validated", "learnt_episodes": done,
             "speed": spec.speed, "dt": spec.dt}
-    learnt = Learnt(replace(spec, episodes=None), track, env, grid, agent, record,
+    learnt = LearningRun(replace(spec, episodes=None), track, env, grid, agent, record,
                     Policy(grid, actions, q, counts, meta), summary, p21)
     return Validated(learnt, rounds, index, budget, stop)
 

@@ -101,7 +101,7 @@ def test_report_names_p21_that_reads_converged_while_validation_fails(rig, tiny)
                              models=["physics"], round_episodes=6)[0]
     run_.rounds[1].rounds = [rounds.Round(6, 30, 36, 30, 0.96), rounds.Round(12, 36, 36, 36, 0.97)]
     run_.rounds[1].best = 1
-    out = pipeline.Outcome()
+    out = pipeline.CommandReport()
     rounds.rounds_report(run_, 1, out, "physics")
     assert any(line.startswith("note: P̄21 read converged (≥ 0.95) while validation failed in 1 rounds of 1 "
                                "epochs (first: epoch 1 after 6 episodes, P̄21 0.960, saved 30 of 36")

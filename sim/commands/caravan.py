@@ -199,8 +199,8 @@ def cmd_reliability(args: argparse.Namespace) -> int:
 
     rules = check_rules([r for r in args.rules.split(",") if r])
     seeds = [s for s in args.seeds.split(",") if s]
-    if not seeds or not all(s.lstrip("-").isdigit() for s in seeds):
-        raise InputError(f"--seeds: a comma-separated list of integer root seeds, got {args.seeds!r}")
+    if not seeds or not all(s.strip().isdigit() for s in seeds):
+        raise InputError(f"--seeds: a comma-separated list of integer root seeds ≥ 0, got {args.seeds!r}")
     if args.protocol == "thesis" and args.budget is not None:
         raise InputError("--budget: only with --protocol validated (the thesis protocol learns 100 episodes "
                          "per epoch)")
@@ -280,7 +280,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="--protocol validated: most learning episodes per epoch (default 200) [episodes]")
     p.add_argument("--exploring-starts", action=argparse.BooleanOptionalAction, default=None,
                    help="as caravan learn --exploring-starts (default: on with --protocol validated)")
-    common.add_run_options(p, "caravan-reliability")
+    common.add_run_options(p, "caravan-reliability", seed=False)  # --seeds lists the root seeds
     add_executor_options(p)
     p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",
                           cmd_validate)

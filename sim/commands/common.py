@@ -57,10 +57,11 @@ def out_folder(text: str) -> Path:
     return path
 
 
-def add_run_options(parser: argparse.ArgumentParser, command: str) -> None:
-    """Add ``--seed`` and ``--out`` (default ``media/<command>``)."""
-    parser.add_argument("--seed", type=nonnegative_int, default=DEFAULT_SEED,
-                        help="root seed (an integer ≥ 0); the same seed gives the same bytes")
+def add_run_options(parser: argparse.ArgumentParser, command: str, seed: bool = True) -> None:
+    """Add ``--seed`` (unless the command takes its seeds otherwise) and ``--out`` (default ``media/<command>``)."""
+    if seed:
+        parser.add_argument("--seed", type=nonnegative_int, default=DEFAULT_SEED,
+                            help="root seed (an integer ≥ 0); the same seed gives the same bytes")
     parser.add_argument("--out", type=out_folder, default=MEDIA / command,
                         help="folder the command writes into")
 

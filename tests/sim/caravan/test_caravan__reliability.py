@@ -38,6 +38,8 @@ def test_reliability_bad_values_are_one_line_errors(capsys, tmp_path):
     one_line_error_with(capsys, "--rules", "greedy")
     assert run(["caravan", "reliability", "--seeds", "7,x", "--out", str(tmp_path)]) == 2
     one_line_error_with(capsys, "--seeds", "7,x")
+    assert run(["caravan", "reliability", "--seeds", "7,-1", "--out", str(tmp_path)]) == 2
+    one_line_error_with(capsys, "--seeds", "≥ 0")
     argv = ["caravan", "reliability", "--protocol", "thesis", "--budget", "5", "--out", str(tmp_path)]
     assert run(argv) == 2
     one_line_error_with(capsys, "--budget", "--protocol validated")

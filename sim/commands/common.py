@@ -58,7 +58,7 @@ def out_folder(text: str) -> Path:
 
 
 def add_run_options(parser: argparse.ArgumentParser, command: str, seed: bool = True) -> None:
-    """Add ``--seed`` (unless the command takes its seeds otherwise) and ``--out`` (default ``media/<command>``)."""
+    """Add ``--seed`` (unless ``seed`` is False) and ``--out`` (default ``media/<command>``)."""
     if seed:
         parser.add_argument("--seed", type=nonnegative_int, default=DEFAULT_SEED,
                             help="root seed (an integer ≥ 0); the same seed gives the same bytes")

@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from learners import protocols
 from learners.episodes import LearningRecord, ValidationRun, train
 from learners.errors import InputError
 from learners.policy import Policy
@@ -59,7 +60,7 @@ if TYPE_CHECKING:
 
 ROUND = 25  # [episodes] per learning round
 BUDGET = 200  # [episodes] default budget per epoch of validation-aware learning
-PROTOCOLS = ("validated", "thesis")
+PROTOCOLS = protocols.PROTOCOLS
 EXPLORING_STARTS = True  # the validated protocol's default: every other episode from a Table 4.3.3 start
 
 
@@ -107,23 +108,13 @@ class EpochRounds:
 
 
 def resolve_protocol(protocol: str | None, episodes: int | None, budget: int | None) -> str:
-    """The learning protocol: ``validated``, unless ``--episodes`` fixes the count (the thesis's protocol).
+    """The learning protocol (:func:`learners.protocols.resolve_protocol`).
 
-    Raises:
-        InputError: an unknown protocol, ``validated`` with ``--episodes``, or ``--budget`` with ``thesis``.
+    ``validated``, unless ``--episodes`` fixes the count (the thesis's protocol).
     """
-    fixed = episodes is not None
-    if protocol is None:
-        protocol = "thesis" if fixed else "validated"
-    if protocol not in PROTOCOLS:
-        raise InputError(f"--protocol: must be one of {', '.join(PROTOCOLS)}, got {protocol!r}")
-    if protocol == "validated" and fixed:
-        raise InputError("--protocol validated learns in rounds until every savable start survives or "
-                         "--budget episodes have run: drop --episodes, or use --protocol thesis")
-    if protocol == "thesis" and budget is not None:
-        raise InputError("--budget: only with --protocol validated (the thesis protocol learns a fixed "
-                         "number of episodes per epoch; set them with --episodes)")
-    return protocol
+    return protocols.resolve_protocol(protocol, episodes is not None, budget,
+                                      goal="every savable start survives", fixed_by="--episodes",
+                                      thesis_count="a fixed number of episodes per epoch")
 
 
 def savable_starts(rig: RigSpec, exp: ExperimentSpec, model: Model) -> np.ndarray:

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from learners import protocols
 from learners.episodes import LearningRecord, train
 from learners.errors import InputError
 from learners.policy import Policy
@@ -37,7 +38,7 @@ from sim.track.track import Track
 
 ROUND = 50  # [episodes] per learning round
 BUDGET = 1000  # [episodes] default budget of validation-aware learning
-PROTOCOLS = ("validated", "thesis")
+PROTOCOLS = protocols.PROTOCOLS
 
 
 @dataclass(frozen=True)
@@ -82,26 +83,16 @@ class Validated:
 
 
 def resolve_protocol(protocol: str | None, spec: RaceExperimentSpec, budget: int | None) -> str:
-    """The learning protocol: ``validated``, unless the episode count is fixed (the thesis's protocol).
+    """The learning protocol (:func:`learners.protocols.resolve_protocol`).
 
-    Fixed by ``--episodes``, the experiment file's ``episodes`` or ``--stop-p21``.
-
-    Raises:
-        InputError: ``validated`` asked for with a fixed count, or ``--budget`` with the thesis protocol.
+    ``validated``, unless the episode count is fixed (the thesis's protocol) by ``--episodes``, the
+    experiment file's ``episodes`` or ``--stop-p21``.
     """
     fixed = spec.episodes is not None or spec.stop_p21 is not None
-    if protocol is None:
-        protocol = "thesis" if fixed else "validated"
-    if protocol not in PROTOCOLS:
-        raise InputError(f"--protocol: must be one of {', '.join(PROTOCOLS)}, got {protocol!r}")
-    if protocol == "validated" and fixed:
-        raise InputError("--protocol validated learns in rounds until every feasible start finishes or "
-                         "--budget episodes have run: drop --episodes/--stop-p21 (or the experiment's "
-                         "episodes key), or use --protocol thesis")
-    if protocol == "thesis" and budget is not None:
-        raise InputError("--budget: only with --protocol validated (the thesis protocol learns "
-                         f"{spec.episode_count} episodes; set them with --episodes)")
-    return protocol
+    return protocols.resolve_protocol(protocol, fixed, budget,
+                                      goal="every feasible start finishes",
+                                      fixed_by="--episodes/--stop-p21 (or the experiment's episodes key)",
+                                      thesis_count=f"{spec.episode_count} episodes")
 
 
 def _merge(parts: list[LearningRecord], visits: np.ndarray) -> LearningRecord:

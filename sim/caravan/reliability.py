@@ -19,9 +19,8 @@ from learners.seeding import child_seeds
 from sim.caravan import experiment as X
 from sim.caravan.rounds import BUDGET, EXPLORING_STARTS, ROUND, rounds_task
 from sim.caravan.spec import ExperimentSpec, RigSpec
-from sim.caravan.tasks import epoch_task
+from sim.caravan.tasks import EpochResult, epoch_task
 from sim.report import table_lines
-from sim.tasks.packing import unpack_runs
 
 SEEDS = (2026, 11, 7)
 EACH, MEAN, OF = 32, 34, 36  # the acceptance: every epoch ≥ 32 of 36, mean ≥ 34 of 36
@@ -56,20 +55,20 @@ def passes(saved: list[int], savable: int) -> bool:
     return min(saved) >= EACH / OF * savable and float(np.mean(saved)) >= MEAN / OF * savable
 
 
-def rows(results: list[dict[str, Any]], keys: list[tuple[str, int]], exp: ExperimentSpec,
+def rows(results: list[EpochResult], keys: list[tuple[str, int]], exp: ExperimentSpec,
          savable: np.ndarray) -> list[dict[str, Any]]:
     """Group task results by (rule, seed) in task order: each epoch's savable starts saved."""
-    starts = [{"phi": s.phi, "psi": s.psi} for s in X.starts_of(exp)]
-    grouped: dict[tuple[str, int], list[dict[str, Any]]] = {}
+    grouped: dict[tuple[str, int], list[EpochResult]] = {}
     for key, res in zip(keys, results, strict=True):
         grouped.setdefault(key, []).append(res)
     out = []
     n = int(savable.sum())
     for (rule, seed), group in grouped.items():
         saved = [int(sum(r.outcome not in X.FAILURES and ok
-                         for r, ok in zip(unpack_runs(d, starts, "physics."), savable, strict=True)))
-                 for d in group]
-        episodes = [int(d["learnt"]) if "learnt" in d else int(np.asarray(d["lengths"]).size) for d in group]
+                         for r, ok in zip(res.runs["physics"], savable, strict=True)))
+                 for res in group]
+        episodes = [int(res.rounds["learnt"]) if res.rounds else int(res.epoch.record.lengths.size)
+                    for res in group]
         out.append({"rule": rule, "seed": seed, "saved": saved, "savable": n, "min": min(saved),
                     "mean": float(np.mean(saved)), "full": sum(s == n for s in saved),
                     "episodes": float(np.mean(episodes)), "ok": passes(saved, n)})

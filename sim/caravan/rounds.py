@@ -51,8 +51,7 @@ from learners.state_convergence import THRESHOLD, p21_per_state
 from sim.caravan import experiment as X
 from sim.caravan import pipeline
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec
-from sim.caravan.tasks import EpochWatch, stored_epoch
-from sim.tasks.packing import pack_runs, unpack_runs
+from sim.caravan.tasks import PACKING, EpochResult, EpochWatch, validations, with_meta
 from sim.tasks.store import Runner
 
 if TYPE_CHECKING:
@@ -202,7 +201,7 @@ def learn_epoch_rounds(rig: RigSpec, exp: ExperimentSpec, env: Any, rule: str, r
 RoundsArg = tuple[RigSpec, ExperimentSpec, Model, str, int, int, tuple[Model, ...], EpochWatch | None]
 
 
-def rounds_task(arg: RoundsArg, seed: np.random.SeedSequence) -> dict[str, Any]:
+def rounds_task(arg: RoundsArg, seed: np.random.SeedSequence) -> EpochResult:
     """Task: one epoch of validation-aware learning from ``seed``; the kept policy validated on each model."""
     rig, exp, model, rule, budget, round_episodes, models, watch = arg
     env = X.make_env(rig, exp, model)
@@ -215,19 +214,11 @@ def rounds_task(arg: RoundsArg, seed: np.random.SeedSequence) -> dict[str, Any]:
                              savable=savable_starts(rig, exp, judge), budget=budget,
                              round_episodes=round_episodes, done=done)
     env.watch = None
-    epoch, r = run.epoch, run.epoch.record
-    out: dict[str, Any] = {
-        "lengths": r.lengths, "returns": r.returns, "outcomes": list(r.outcomes), "visits": r.visits,
-        "q_zero_share": r.q_zero_share, "p21_bar": r.p21_bar, "stopped_at": -1, "p21_states": r.p21_states,
-        "converged_at": r.converged_at, "q": epoch.policy.q, "counts": epoch.policy.counts,
-        "p21": epoch.p21, "arrivals": epoch.arrivals,
-        "rounds": np.array([(x.episodes, x.saved, x.savable, x.survivors) for x in run.rounds],
-                           dtype=np.int64),
-        "rounds_p21": np.array([x.p21_bar for x in run.rounds]), "best": np.int64(run.best),
-        "learnt": np.int64(run.learnt), "stop": np.array(run.stop)}
-    for m in models:
-        out.update(pack_runs(X.validate(rig, exp, epoch.policy.controller(), model=m), f"{m}."))
-    return out
+    rounds = {"rounds": np.array([(x.episodes, x.saved, x.savable, x.survivors) for x in run.rounds],
+                                 dtype=np.int64),
+              "rounds_p21": np.array([x.p21_bar for x in run.rounds]), "best": np.int64(run.best),
+              "learnt": np.int64(run.learnt), "stop": np.array(run.stop)}
+    return EpochResult(run.epoch, validations(rig, exp, run.epoch, models), rounds)
 
 
 def _rounds_of(d: dict[str, Any]) -> tuple[list[Round], int, int, str]:
@@ -280,24 +271,22 @@ def learn_runs(rig: RigSpec, exp: ExperimentSpec, *, seed: int, model: Model, ru
     args = [(rig, exp, model, rule, budget, round_episodes, tuple(models), watch(r, e))
             for r in range(seeds) for e in range(epochs)]
     parts = (runner or Runner()).map(rounds_task, args, seeds=task_seeds, key="rounds",
-                                     desc=f"caravan epochs in rounds ({rule}, {model})")
-    starts = [{"phi": s.phi, "psi": s.psi} for s in X.starts_of(exp)]
+                                     desc=f"caravan epochs in rounds ({rule}, {model})", packing=PACKING)
     out = []
     for r, root in enumerate(roots):
         label = seed if seeds == 1 else f"{seed} child {r}"
         learned = X.LearningRun(rig, exp, model, rule, root)
         chunk = parts[r * epochs:(r + 1) * epochs]
         runs_meta = []
-        for e, d in enumerate(chunk):
-            rounds, best, learnt, stop = _rounds_of(d)
+        for e, res in enumerate(chunk):
+            rounds, best, learnt, stop = _rounds_of(res.rounds)
             meta = {"task": "caravan", "rig": rig.name, "model": model, "rule": rule, "seed": label,
                     "episodes": rounds[best].episodes, "max_steps": exp.max_steps}
-            epoch = stored_epoch(exp, e, d, meta)
+            epoch = with_meta(res.epoch, e, meta)
             epoch.policy.meta.update(protocol="validated", learnt_episodes=learnt, budget=budget)
             learned.epochs.append(epoch)
             runs_meta.append(EpochRounds(epoch, rounds, best, learnt, stop))
-        validations = {m: [unpack_runs(d, starts, f"{m}.") for d in chunk] for m in models}
-        out.append(Run(learned, runs_meta, validations, budget))
+        out.append(Run(learned, runs_meta, {m: [res.runs[m] for res in chunk] for m in models}, budget))
     return out
 
 

@@ -194,6 +194,7 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     from sim.caravan.experiment import starts_of
     from sim.caravan.reliability import BUDGET, markdown, rows, tasks
     from sim.caravan.rounds import savable_starts
+    from sim.caravan.tasks import PACKING
     from sim.commands.runs import command_runner
     from sim.race.reliability import check_rules
 
@@ -211,7 +212,8 @@ def cmd_reliability(args: argparse.Namespace) -> int:
                                               exploring=args.exploring_starts)
     exploring = task_args[0][1].exploring_starts
     with command_runner(args, "caravan reliability") as runner:
-        results = runner.map(func, task_args, seeds=task_seeds, key="reliability", desc="rule × seed × epoch")
+        results = runner.map(func, task_args, seeds=task_seeds, key="reliability", desc="rule × seed × epoch",
+                             packing=PACKING)
     table = rows(results, keys, exp, savable_starts(rig, exp, "physics"))
     for r in table:
         common.say(f"{r['rule']:>8} seed {r['seed']:>5}: each epoch's policy saved {r['min']}–"

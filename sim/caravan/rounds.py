@@ -163,6 +163,8 @@ def learn_epoch_rounds(rig: RigSpec, exp: ExperimentSpec, env: Any, rule: str, r
     parts: list[LearningRecord] = []
     rounds: list[Round] = []
     kept: tuple[np.ndarray, ...] | None = None
+    last_greedy: tuple[int, ...] = ()
+    last_ok = np.zeros(0, dtype=bool)
     best, learnt, stop = 0, 0, f"budget of {budget} episodes spent"
     while learnt < budget:
         offset, n = learnt, min(round_episodes, budget - learnt)
@@ -180,8 +182,11 @@ def learn_epoch_rounds(rig: RigSpec, exp: ExperimentSpec, env: Any, rule: str, r
                            reset_options=options, on_episode=episode_done,
                            env_seed=None if offset == 0 else 0, visits=visits))
         learnt += n
-        ok = _survived(X.validate(rig, exp, Policy(grid, acts, agent.q, agent.n, {}).controller(),
-                                  model=judge))
+        policy = Policy(grid, acts, agent.q, agent.n, {})
+        greedy = tuple(policy.greedy(s) for s in range(grid.n_states))
+        if greedy != last_greedy:  # validation depends on the greedy table alone: unchanged, so is it
+            last_greedy, last_ok = greedy, _survived(X.validate(rig, exp, policy.controller(), model=judge))
+        ok = last_ok
         saved = int(np.sum(ok & savable))
         rounds.append(Round(learnt, saved, n_savable, int(ok.sum()), float(parts[-1].p21_bar[-1])))
         if kept is None or saved >= rounds[best].saved:

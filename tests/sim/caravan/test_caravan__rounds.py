@@ -199,3 +199,17 @@ def test_chosen_epoch_outputs_and_film_are_the_kept_rounds(rig, tmp_path, monkey
     episodes = dict(record.episodes())
     assert max(episodes) == n - 1  # the film ends at the kept round's last episode
     assert len(episodes[n - 1]) == kept.record.lengths[n - 1] + 1  # its frames: the reset and every step
+
+
+def test_a_round_that_leaves_the_greedy_table_unchanged_is_not_validated_again(rig, tiny, monkeypatch):
+    """Validation depends on the greedy table alone; an unchanged table reuses the last round's result."""
+    exp = replace(tiny, validate_steps=40)
+    calls = []
+    validate = X.validate
+    monkeypatch.setattr(X, "validate", lambda *a, **k: calls.append(1) or validate(*a, **k))
+    run_ = _rounds(rig, exp, 4, budget=30, round_episodes=1)
+    assert 0 < len(calls) < len(run_.rounds)  # one-episode rounds often leave every greedy action as it was
+    for r in run_.rounds:  # each round's figures are those of validating its table afresh
+        rng = np.random.default_rng(child_seeds(4, 1)[0])
+        fixed = X.learn_epoch(X.make_env(rig, exp), exp, "egreedy", rng, r.episodes, None, None)
+        assert X.survivors(validate(rig, exp, fixed.policy.controller())) == r.survivors

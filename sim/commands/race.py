@@ -159,11 +159,12 @@ def cmd_transfer(args: argparse.Namespace) -> int:
 def cmd_robustness(args: argparse.Namespace) -> int:
     """The policy from every midpoint at each speed × grip on the tyre model."""
     from sim.commands.runs import command_runner
-    from sim.race.pipeline import load_race_policy
+    from sim.race.pipeline import check_actions, load_race_policy
     from sim.race.robustness import robustness
 
     policy = load_race_policy(args.policy)
-    spec, track = load_inputs(args.track, args.experiment, actions=policy.actions.values)
+    spec, track = load_inputs(args.track, args.experiment)
+    check_actions(args.policy, policy, spec, args.experiment)  # as race validate does
     with command_runner(args, "race robustness") as runner:
         _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                               out_dir=Path(args.out), films=args.films)

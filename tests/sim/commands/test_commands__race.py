@@ -58,3 +58,16 @@ def test_hunt__race_handcrafted_help_is_a_whole_sentence(capsys):
     with pytest.raises(SystemExit):
         main(["race", "handcrafted", "--help"])
     assert "Table 5.5.2's reference policy" in " ".join(capsys.readouterr().out.split())
+
+
+@pytest.mark.parametrize("command", ["validate", "robustness"])
+def test_race__policy_with_other_nudges_is_refused_by_validate_and_robustness(command, tmp_path, capsys):
+    import json
+
+    path = race_policy(tmp_path / "policy.json", 0.5, 1.0)
+    doc = json.loads(path.read_text())
+    doc["actions"]["values"] = [-10.0, 0.0, 10.0]  # not the thesis experiment's ±20°
+    path.write_text(json.dumps(doc))
+    assert main(["race", command, str(path), "thesis", "--no-films", "--out", str(tmp_path / "out")]) == 2
+    one_line_error_with(capsys, "its actions [-10.0, 0.0, 10.0]", "race_thesis")
+    assert not (tmp_path / "out").exists()

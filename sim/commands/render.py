@@ -157,7 +157,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    run_render, description="Re-render a saved record with another look (size, frame "
                    "rate, camera, layout) without relearning. Output format by extension.")
     _look_options(p)
-    p.add_argument("-o", "--output", type=Path, default=None,
+    p.add_argument("-o", "--output", "--out", type=Path, default=None,
                    help="output file, .mp4 (H.264) or .gif (default: media/render/<run folder>-<record>.mp4)")
     p.add_argument("--still", action="store_true",
                    help="learning records: also write the Figure 5.7.1-style overlay still (.png)")

@@ -76,11 +76,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "an experiment file is always checked with its own car")
     p = subcommand(scen, "preview", "draw a track or rig as a PNG", run_preview)
     p.add_argument("file", metavar="FILE", help="TOML file, or the stem of a shipped scenario")
-    p.add_argument("-o", "--output", type=Path, default=None,
+    p.add_argument("-o", "--output", "--out", type=Path, default=None,
                    help="PNG to write (default: media/scenario/<file stem>.png)")
     _kind_option(p)
     p = subcommand(scen, "reference", "regenerate scenarios/README.md from the spec classes", run_reference)
-    p.add_argument("-o", "--output", type=Path, default=None,
+    p.add_argument("-o", "--output", "--out", type=Path, default=None,
                    help="file to write (default: the shipped scenarios/README.md)")
     p.add_argument("--check", action="store_true",
                    help="write nothing; exit 2 if the file differs from the generated page")

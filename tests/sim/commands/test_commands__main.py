@@ -1,4 +1,5 @@
 import numpy as np
+from command_helpers import run
 
 from learners.seeding import generators
 from sim.commands.main import main
@@ -107,3 +108,12 @@ def test_scenario_files__a_file_of_another_kind_is_one_line_naming_kind(capsys):
     assert main(["caravan", "learn", "--experiment", "race_thesis", "--no-films"]) == 2
     err = _error_line(capsys)
     assert 'kind: must be one of "caravan-experiment", got "experiment"' in err
+
+
+def test_steer__abbreviated_long_options_are_refused_not_guessed(tmp_path, capsys):
+    # `--seed 3` once ran `caravan reliability --seeds 3`; `--episode` would have been `--episodes`
+    for argv in (["caravan", "reliability", "--seed", "3"], ["race", "learn", "thesis", "--episode", "3"]):
+        assert run([*argv, "--out", str(tmp_path / "out")]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "unrecognized arguments" in err[0] and argv[-2] in err[0]
+    assert not (tmp_path / "out").exists()

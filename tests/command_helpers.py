@@ -15,6 +15,15 @@ from sim.commands.main import main
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
+TINY_CARAVAN = """kind = "caravan-experiment"
+name = "tiny"
+rig = "thesis_caravan"
+epochs = 2
+episodes = 6
+max_steps = 20
+validate_steps = 8
+"""  # a caravan experiment small enough for a test (and the golden outputs) to learn in a second
+
 
 def run(argv):
     try:

@@ -4,6 +4,7 @@ import atexit
 import functools
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from sim.commands.main import main
@@ -47,3 +48,18 @@ def baseline(name: str) -> Path:
     atexit.register(shutil.rmtree, out, True)
     assert run([*COMMANDS[name], "--out", str(out)]) == 0
     return out
+
+
+def interrupt_second_task(monkeypatch) -> Callable[[], None]:  # noqa: ANN001
+    """Make the second task a run starts raise KeyboardInterrupt (Ctrl-C); returns the undo."""
+    import sim.tasks.executors
+
+    real, calls = sim.tasks.executors.call, []
+
+    def interrupt_second(task):  # noqa: ANN001, ANN202
+        calls.append(task.index)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(task)
+    monkeypatch.setattr(sim.tasks.executors, "call", interrupt_second)
+    return lambda: monkeypatch.setattr(sim.tasks.executors, "call", real)

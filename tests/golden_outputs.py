@@ -26,14 +26,6 @@ from pathlib import Path
 GOLDEN = Path(__file__).with_name("golden_outputs.json")
 DIGESTED = {".md", ".json", ".csv", ".txt", ".gz", ".html"}
 
-TINY_CARAVAN = """kind = "caravan-experiment"
-name = "tiny"
-rig = "thesis_caravan"
-epochs = 2
-episodes = 6
-max_steps = 20
-validate_steps = 8
-"""
 
 # name → argv (OUT is the case's output folder, TINY the tiny caravan experiment, POLICY_* and
 # RECORD_* files an earlier case wrote). Cases run in order in one process.
@@ -111,6 +103,8 @@ def _file_digest(path: Path, root: Path) -> str:
 
 def run_cases(root: Path, only: set[str] | None = None) -> dict[str, dict[str, str]]:
     """Run every case under ``root``; return name → {file or "stdout": digest}."""
+    from command_helpers import TINY_CARAVAN
+
     from sim.commands.main import main
 
     tiny = root / "tiny.toml"

@@ -1,17 +1,10 @@
 """`steer caravan reliability`: rules × seeds, every epoch's kept share, the acceptance per row (issue 16)."""
 
-from command_helpers import one_line_error_with, run
+from command_helpers import TINY_CARAVAN, one_line_error_with, run
 
 from sim.caravan.reliability import passes
 
-TINY = """kind = "caravan-experiment"
-name = "tiny"
-rig = "thesis_caravan"
-epochs = 2
-episodes = 6
-max_steps = 20
-validate_steps = 8
-"""
+TINY = TINY_CARAVAN
 
 
 def test_acceptance_needs_every_epoch_at_32_and_the_mean_at_34_of_36():

@@ -4,8 +4,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from command_helpers import one_line_error_with, run
-from executors_helpers import same_outputs
+from command_helpers import TINY_CARAVAN, one_line_error_with, run
+from executors_helpers import interrupt_second_task, same_outputs
 
 from learners.errors import InputError
 from learners.seeding import child_seeds
@@ -14,14 +14,7 @@ from sim.caravan import pipeline, rounds
 from sim.caravan.spec import ExperimentSpec, load_rig
 from sim.scenario.files import resolve
 
-TINY = """kind = "caravan-experiment"
-name = "tiny"
-rig = "thesis_caravan"
-epochs = 2
-episodes = 6
-max_steps = 20
-validate_steps = 8
-"""
+TINY = TINY_CARAVAN
 
 
 @pytest.fixture(scope="module")
@@ -158,21 +151,12 @@ def test_seeds_keep_the_best_run_and_print_the_spread(seeds_baseline):
 
 def test_seeds_are_tasks_identical_on_processes_after_an_interrupted_resumed_run(seeds_baseline, monkeypatch,
                                                                                  capsys):
-    import sim.tasks.executors
-
     root, _ = seeds_baseline
     argv = [*SEEDS, "--experiment", str(root / "tiny.toml"), "--out", str(root / "b")]
-    real, calls = sim.tasks.executors.call, []
-
-    def interrupt_second(task):
-        calls.append(task.index)
-        if len(calls) == 2:
-            raise KeyboardInterrupt
-        return real(task)
-    monkeypatch.setattr(sim.tasks.executors, "call", interrupt_second)
+    undo = interrupt_second_task(monkeypatch)
     assert run(argv) == 130
     assert len(list((root / "b").glob(".tasks/*/*.npz"))) == 1
-    monkeypatch.setattr(sim.tasks.executors, "call", real)
+    undo()
     assert run([*argv, "--executor", "process", "--workers", "2", "--resume"]) == 0
     same_outputs(root / "a", root / "b")
 

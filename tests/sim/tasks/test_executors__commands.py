@@ -9,29 +9,20 @@ import time
 from pathlib import Path
 
 import pytest
-from executors_helpers import COMMANDS, baseline, run, same_outputs
+from executors_helpers import COMMANDS, baseline, interrupt_second_task, run, same_outputs
 
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 def test_executors__interrupted_then_resumed_on_processes_is_byte_identical(name, tmp_path, monkeypatch,
                                                                           capsys):
     """Ctrl-C after the first task (in-process), then --resume on 2 processes: the in-process bytes."""
-    import sim.tasks.executors
-
-    real, calls = sim.tasks.executors.call, []
-
-    def interrupt_second(task):
-        calls.append(task.index)
-        if len(calls) == 2:
-            raise KeyboardInterrupt
-        return real(task)
-    monkeypatch.setattr(sim.tasks.executors, "call", interrupt_second)
+    undo = interrupt_second_task(monkeypatch)
     out = tmp_path / "b"
     assert run([*COMMANDS[name], "--out", str(out)]) == 130
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "1 of" in err and "--resume" in err
     assert len(list(out.glob(".tasks/*/*.npz"))) == 1
-    monkeypatch.setattr(sim.tasks.executors, "call", real)
+    undo()
     options = ["--executor", "process", "--workers", "2", "--resume"]
     assert run([*COMMANDS[name], "--out", str(out), *options]) == 0
     same_outputs(baseline(name), out)

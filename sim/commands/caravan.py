@@ -196,9 +196,8 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     from sim.caravan.rounds import savable_starts
     from sim.caravan.tasks import PACKING
     from sim.commands.runs import command_runner
-    from sim.race.reliability import check_rules
 
-    rules = check_rules([r for r in args.rules.split(",") if r])
+    rules = common.rule_names(args.rules)
     seeds = [s for s in args.seeds.split(",") if s]
     if not seeds or not all(s.strip().isdigit() for s in seeds):
         raise InputError(f"--seeds: a comma-separated list of integer root seeds ≥ 0, got {args.seeds!r}")

@@ -197,3 +197,15 @@ def page(out: Path, title: str, report: Sequence[str] = ()) -> Path:
     path = write_index(Path(out), title, report=report)
     say(f"page: {path} (open it in a browser)")
     return path
+
+
+def rule_names(text: str) -> list[str]:
+    """``--rules egreedy,ucb``: rule names, each one of :data:`learners.selection.RULE_NAMES`."""
+    from learners.errors import InputError
+    from learners.selection import RULE_NAMES
+
+    rules = [r for r in text.split(",") if r]
+    bad = [r for r in rules if r not in RULE_NAMES]
+    if bad or not rules:
+        raise InputError(f"--rules: each must be one of {', '.join(RULE_NAMES)}, got {','.join(rules)!r}")
+    return rules

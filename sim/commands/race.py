@@ -16,6 +16,7 @@ from sim.commands.common import (
     int_in,
     page,
     positive_int,
+    rule_names,
     say,
     subcommand,
     wrote,
@@ -178,9 +179,9 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     """Rules × seeds on each track: feasible starts finished, min / median, the acceptance per row."""
     from sim.atomic import write_text
     from sim.commands.runs import command_runner
-    from sim.race.reliability import BUDGET, SHIPPED, check_rules, markdown, reliability_task, rows
+    from sim.race.reliability import BUDGET, SHIPPED, markdown, reliability_task, rows
 
-    rules = check_rules([r for r in args.rules.split(",") if r])
+    rules = rule_names(args.rules)
     if args.protocol == "thesis" and args.budget is not None:
         raise InputError("--budget: only with --protocol validated (the thesis protocol learns 200 / 300 "
                          "episodes)")

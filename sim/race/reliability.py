@@ -15,7 +15,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from learners.selection import RULE_NAMES, RuleName
+from learners.selection import RuleName
 from sim.race.experiment import TIES, learn, run_validation
 from sim.race.rounds import BUDGET, learn_validated
 from sim.race.spec import RaceExperimentSpec
@@ -29,7 +29,7 @@ SHIPPED = ("thesis", "hairpin", "chicane", "circuit", "oval", "s_bend", "mixed",
 def reliability_task(arg: tuple[RaceExperimentSpec, Track, str, int, str, int], _seed: Any) -> dict[str, Any]:
     """Task: learn with ``rule`` from root seed ``seed`` under ``protocol``; the kept policy's validation."""
     spec, track, rule, seed, protocol, budget = arg
-    spec = replace(spec, rule=cast(RuleName, rule))  # check_rules checked it
+    spec = replace(spec, rule=cast(RuleName, rule))  # sim.commands.common.rule_names checked it
     if protocol == "validated":
         run = learn_validated(spec, track, seed, budget=budget)
         learnt, episodes = run.learnt, run.learnt.record.episodes
@@ -87,14 +87,4 @@ def markdown(table: list[dict[str, Any]], *, protocol: str, seeds: list[int], bu
     return "\n".join(lines)
 
 
-def check_rules(rules: list[str]) -> list[str]:
-    """The rule names, each one of :data:`learners.selection.RULE_NAMES`."""
-    from learners.errors import InputError
-
-    bad = [r for r in rules if r not in RULE_NAMES]
-    if bad or not rules:
-        raise InputError(f"--rules: each must be one of {', '.join(RULE_NAMES)}, got {','.join(rules)!r}")
-    return rules
-
-
-__all__ = ["BUDGET", "SHIPPED", "check_rules", "markdown", "passes", "reliability_task", "rows"]
+__all__ = ["BUDGET", "SHIPPED", "markdown", "passes", "reliability_task", "rows"]

@@ -138,6 +138,8 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
     rounds: list[Round] = []
     best: tuple[int, np.ndarray, np.ndarray, np.ndarray, ConvergenceSummary] | None = None
     done, stop = 0, f"budget of {budget} episodes spent"
+    val: Validation | None = None
+    last_greedy: tuple[int, ...] = ()
     while done < budget:
         n = min(round_episodes, budget - done)
         offset = done
@@ -156,7 +158,9 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
                            env_seed=0, first_action=spec.first_action, visits=visits))
         done += n
         policy = Policy(grid, actions, agent.q, agent.n, {})
-        val = run_validation(spec, env, grid, policy.controller(TIES), keep=False)
+        greedy = tuple(policy.greedy(s, TIES) for s in range(grid.n_states))
+        if val is None or greedy != last_greedy:  # validation depends on the greedy table alone
+            last_greedy, val = greedy, run_validation(spec, env, grid, policy.controller(TIES), keep=False)
         p21 = p21_per_state(agent)
         summary = ConvergenceSummary.of(p21, visit_distribution(visits))
         feasible = val.n_feasible

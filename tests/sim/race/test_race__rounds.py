@@ -110,3 +110,21 @@ def test_seed_tasks_give_the_same_runs_in_any_executor_and_when_learnt_again(the
         assert all(np.array_equal(a[k], b[k]) for k in a)
     again = learn_validated(spec, track, seeds[0], budget=20)  # the seed a task has already used
     assert [r.finished for r in again.rounds] == here[0]["finished"].tolist()
+
+
+def test_a_round_that_leaves_the_greedy_table_unchanged_is_not_validated_again(thesis, monkeypatch):
+    """Validation depends on the greedy table alone; an unchanged table reuses the last round's result."""
+    import sim.race.rounds as rounds
+    from learners.policy import Policy
+    from sim.race.experiment import TIES, make_env, run_validation
+
+    spec, track = thesis
+    calls = []
+    monkeypatch.setattr(rounds, "run_validation", lambda *a, **k: calls.append(1) or run_validation(*a, **k))
+    run_ = learn_validated(spec, track, 5, budget=12, round_episodes=1)
+    assert 0 < len(calls) < len(run_.rounds)  # one-episode rounds often leave every greedy action as it was
+    for r in run_.rounds:  # each round's figure is that of validating its table afresh
+        fixed = learn(replace(spec, episodes=r.episodes), track, 5)
+        policy = Policy(fixed.grid, fixed.policy.actions, fixed.agent.q, fixed.agent.n, {})
+        val = run_validation(spec, make_env(spec, track, fixed.grid), fixed.grid, policy.controller(TIES))
+        assert val.feasible_finished == r.finished

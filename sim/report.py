@@ -12,6 +12,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from learners.episodes import ValidationRun
 from sim import atomic
 
 
@@ -164,3 +165,14 @@ def transfer_moves(models: Sequence[str], mean: Mapping[tuple[str, str], float],
     lines = [f"- A policy learnt on {a}: on {b} its mean changes by {mean[a, b] - mean[a, a]:+.2f} {unit}."
              for a in models for b in models if a != b]
     return "\n".join(lines) + "\n"
+
+
+def run_dt(run: ValidationRun) -> float | None:
+    """The run's Δt [s] from its recorded snapshots (None when the run kept none)."""
+    last = run.trajectory[-1] if run.trajectory else None
+    return last.time / last.step if last is not None and last.step > 0 else None
+
+
+def steps_text(steps: int, dt: float | None) -> str:
+    """``"100 steps (10.0 s)"``: decision steps and, with the step's Δt [s], the seconds."""
+    return f"{steps} steps" + (f" ({steps * dt:.1f} s)" if dt else "")

@@ -77,7 +77,8 @@ def run_label(k: int, start: Start, run: ValidationRun, dt: float | None = None)
     ``k``: the start's place in :func:`sim.caravan.experiment.starts_of` (from 0); ``dt`` [s] per
     step (default: read from the run's snapshots).
     """
-    from sim.caravan.tables import run_dt, start_name
+    from sim.caravan.tables import start_name
+    from sim.report import run_dt
 
     head = f"{start_name(k)} (φ {start.phi:g}°, Ψ {start.psi:g}°)".replace("-", "−")
     dt = dt or run_dt(run)

@@ -21,7 +21,7 @@ from learners.policy import Policy
 from sim.caravan.env import DIVERGED
 from sim.caravan.experiment import Start
 from sim.caravan.spec import ExperimentSpec
-from sim.report import markdown_grid, table_lines
+from sim.report import markdown_grid, run_dt, steps_text, table_lines
 
 # Table 4.3.1: visit counts, φ rows (6) × Ψ columns (8); rows 3 and 4 are near copies in the thesis.
 THESIS_VISITS = np.array([
@@ -112,17 +112,6 @@ def thesis_number(policy: Policy, obs: Sequence[float]) -> int:
     """The thesis's state number of an observation (column-major, 1-based)."""
     i, j = policy.grid.cell(policy.grid.index(obs))
     return j * policy.grid.shape[0] + i + 1
-
-
-def steps_text(steps: int, dt: float | None) -> str:
-    """``"100 steps (10.0 s)"``: decision steps and, with the step's Δt [s], the seconds."""
-    return f"{steps} steps" + (f" ({steps * dt:.1f} s)" if dt else "")
-
-
-def run_dt(run: ValidationRun) -> float | None:
-    """The run's Δt [s] from its recorded snapshots (None when the run kept none)."""
-    last = run.trajectory[-1] if run.trajectory else None
-    return last.time / last.step if last is not None and last.step > 0 else None
 
 
 COLUMNS_4_3_3 = (

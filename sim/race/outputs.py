@@ -17,7 +17,7 @@ from learners.episodes import ValidationRun
 from sim.atomic import write_text
 from sim.race.experiment import LearningRun, Validation, thesis_index
 from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, policy_markdown, summary_markdown
-from sim.report import table_lines
+from sim.report import run_dt, table_lines
 from sim.snapshot import Scene, Snapshot
 
 # Output names, one scheme for both vehicles (the caravan's): fig_<thesis number>_<what>.png,
@@ -57,19 +57,6 @@ INFEASIBLE_LEGEND = ("start N*: infeasible, no car this fast turns in time from 
                      "5.7.1); at a run's end, green frame: finish, red frame: off track")
 D_WORDS = "distance to left kerb d [m]"
 V_WORDS = "speed away from left kerb v [m/s]"
-GRID_NOTE = ("Rows: v, the speed away from the left kerb [m/s] (cell midpoints V, the largest on top, as "
-             "every table and figure); columns: d, the distance to the left kerb [m] (cell midpoints D).")
-
-
-def run_dt(run: ValidationRun) -> float | None:
-    """The run's Δt [s] from its recorded snapshots (None when it kept none)."""
-    last = run.trajectory[-1] if run.trajectory else None
-    return last.time / last.step if last is not None and last.step > 0 else None
-
-
-def steps_text(steps: int, dt: float | None) -> str:
-    """``"56 steps (5.6 s)"``: decision steps and, with Δt [s], the seconds."""
-    return f"{steps} steps" + (f" ({steps * dt:.1f} s)" if dt else "")
 
 
 def mean_text(validation: Validation, dt: float | None) -> str:

@@ -10,10 +10,14 @@ import argparse
 import contextlib
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from learners.errors import InputError
 from sim.commands.common import MEDIA, group, say, subcommand, warn, wrote
 from sim.registry import Benchmark, BenchRow
+
+if TYPE_CHECKING:
+    from sim.scenario.kinds import Checked
 
 TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
           "rig": 'Rigs (`scenarios/rigs/*.toml`, `kind = "rig"`)',
@@ -107,6 +111,22 @@ def locate(name: str) -> Path:
     return matches[0] if matches else path
 
 
+def start_feasibility(checked: Checked, car: Any) -> list[str]:
+    """The race's start feasibility (:func:`sim.race.starts.feasibility_lines`) as summary lines.
+
+    For a track, with ``car`` (``--experiment``'s, else the thesis's); for a race experiment, on
+    its own track with its own car; nothing for other kinds. The command composes it: the track
+    format and the race spec stay free of the race's analysis.
+    """
+    from sim.race.starts import feasibility_lines
+
+    if checked.kind == "track":
+        return feasibility_lines(checked.spec.build(), car)
+    if checked.kind == "experiment" and "track" in checked.references:
+        return feasibility_lines(checked.references["track"].build(), checked.spec)
+    return []
+
+
 def run_check(args: argparse.Namespace) -> int:
     """Check every file; print summaries to stdout and problems to stderr."""
     from sim.scenario.kinds import check_file, referenced_files, spec_kinds
@@ -123,6 +143,7 @@ def run_check(args: argparse.Namespace) -> int:
         if not checked.problems:
             try:
                 lines = summary(checked.spec, checked.references, experiment=car)
+                lines += start_feasibility(checked, car)
                 errors, notes = car_problems(checked, dict(referenced_files(checked)), car)
                 checked.problems = errors
             except Exception as error:  # noqa: BLE001 - a summary bug must not print a traceback

@@ -136,13 +136,12 @@ class RaceExperimentSpec:
         return need
 
     def summary(self, refs: Mapping[str, Any], experiment: Any = None) -> list[str]:
-        """Track, car, grid, learner and start feasibility of the experiment.
+        """Track, car, grid and learner of the experiment (its start feasibility: ``steer scenario check``).
 
         ``refs["track"]``: the checked track spec the file names (``sim.scenario.kinds.Checked.references``);
         ``experiment`` is unused (the experiment is its own car).
         """
-        track_spec = refs["track"]
-        track = track_spec.build()
+        track = refs["track"].build()
         episodes = self.episodes if self.episodes is not None else "200 (ε-greedy) / 300 (UCB)"
         return [
             f'race experiment "{self.name}" on track "{track.name}" '
@@ -152,7 +151,6 @@ class RaceExperimentSpec:
             f"{', '.join(f'{a:+g}°' for a in self.actions)}",
             f"rule {self.rule} (first action: {self.first_action}), γ = {self.gamma:g}, episodes {episodes}",
             f"model {self.model}; {self.tyre.summary_line()}",
-            *track_spec.start_feasibility(self),
         ]
 
     def car_settings(self) -> CarSettings:

@@ -207,9 +207,11 @@ class TrackSpec:
         return found
 
     def summary(self, refs: Mapping[str, Any] | None = None, experiment: Any = None) -> list[str]:
-        """Pieces, length, min radius, closure and start feasibility (for ``experiment``'s car) of the track.
+        """Pieces, length, min radius and closure of the track: its geometry only.
 
-        ``refs`` (the scenarios a file names) is unused: a track names none.
+        The race car's start feasibility on it is the race's (:func:`sim.race.starts.feasibility_lines`).
+
+        ``refs`` (the scenarios a file names) and ``experiment`` are unused: a track names none.
         """
         track = self.build()
         bends = [p for p in self.pieces if isinstance(p, BendSpec)]
@@ -233,13 +235,7 @@ class TrackSpec:
             end = track.end
             lines.append(f"open: start ({self.start.x:g}, {self.start.y:g}) heading {self.start.heading:g}°, "
                          f"finish ({end.x:.4g}, {end.y:.4g}) heading {math.degrees(end.heading):.4g}°")
-        return lines + self.start_feasibility(experiment)
-
-    def start_feasibility(self, experiment: Any = None) -> list[str]:
-        """The race car's start feasibility on this track (:func:`sim.race.starts.feasibility_lines`)."""
-        from sim.race.starts import feasibility_lines
-
-        return feasibility_lines(self.build(), experiment)
+        return lines
 
     def build(self) -> Track:
         """The track geometry, built once per spec (the checks and every later caller share it).
@@ -290,8 +286,6 @@ def closure_advice(track: Track) -> str:
 
 def _straight_fix(track: Track, miss: float, direction: float) -> str:
     """The first straight running along ``direction`` (either way) that can absorb ``miss`` [m]."""
-    from sim.track.pieces import Straight
-
     for i, piece in enumerate(track.pieces):
         if not isinstance(piece, Straight):
             continue

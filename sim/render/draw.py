@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -13,7 +13,7 @@ import numpy as np
 from sim.render import style
 from sim.render._pygame import load
 from sim.render.camera import Camera, fit, focus, follow, follow_scale, rotate
-from sim.render.dynamics import draw_dynamics
+from sim.render.dynamics import draw_dynamics, skid_marks
 from sim.render.track import draw_static
 from sim.snapshot import BodyOutline, Pose, Scene, Snapshot
 
@@ -53,7 +53,7 @@ class Renderer:
         self.layer = self.pg.Surface(self.layer_cam.size)
         draw_static(self.pg, self.layer, self.layer_cam, scene, self.factor)
         self.history: Any = None
-        self._paths: dict[int, tuple[Sequence[Snapshot], np.ndarray]] = {}
+        self._runs: dict[tuple[str, int], tuple[Sequence[Snapshot], Any]] = {}  # what, run → (run, value)
 
     # -- background -------------------------------------------------------------------------
     def start_history(self) -> None:
@@ -90,17 +90,25 @@ class Renderer:
         target.blit(source, (round(dx), round(dy)))
 
     # -- moving things ----------------------------------------------------------------------
-    def _world(self, snapshots: Sequence[Snapshot]) -> np.ndarray:
-        """(T, bodies, 2) reference points of a run [m], cached for the run's sequence object."""
-        hit = self._paths.get(id(snapshots))
+    def _per_run(self, what: str, snapshots: Sequence[Snapshot],
+                 build: Callable[[Sequence[Snapshot]], Any]) -> Any:
+        """``build(snapshots)``, computed once per run (cached for the run's sequence object)."""
+        key = (what, id(snapshots))
+        hit = self._runs.get(key)
         if hit is None or hit[0] is not snapshots:
-            if len(self._paths) > 64:
-                self._paths.clear()
-            n_bodies = min(len(s.poses) for s in snapshots)
-            arr = np.array([[(p.x, p.y) for p in s.poses[:n_bodies]] for s in snapshots], dtype=float)
-            hit = (snapshots, arr.reshape(len(snapshots), n_bodies, 2))
-            self._paths[id(snapshots)] = hit
+            if len(self._runs) > 128:
+                self._runs.clear()
+            hit = (snapshots, build(snapshots))
+            self._runs[key] = hit
         return hit[1]
+
+    def _world(self, snapshots: Sequence[Snapshot]) -> np.ndarray:
+        """(T, bodies, 2) reference points of a run [m], once per run."""
+        def points(run: Sequence[Snapshot]) -> np.ndarray:
+            n_bodies = min(len(s.poses) for s in run)
+            arr = np.array([[(p.x, p.y) for p in s.poses[:n_bodies]] for s in run], dtype=float)
+            return arr.reshape(len(run), n_bodies, 2)
+        return self._per_run("world", snapshots, points)
 
     def trail(self, target: Any, cam: Camera, snapshots: Sequence[Snapshot], colour: style.Colour,
               width: int = 1, body: int | None = None, upto: int | None = None) -> None:
@@ -120,7 +128,8 @@ class Renderer:
 
     def dynamics(self, target: Any, cam: Camera, snapshots: Sequence[Snapshot], i: int) -> None:
         """Skid marks (steps ≤ ``i``) and the velocity arrow (step ``i``) of the tyre model."""
-        draw_dynamics(self.pg, target, cam, self.scene, snapshots, i, self.factor)
+        marks = self._per_run("skids", snapshots, lambda run: skid_marks(self.scene, run))
+        draw_dynamics(self.pg, target, cam, self.scene, snapshots, i, self.factor, marks)
 
     def vehicle(self, target: Any, cam: Camera, snapshot: Snapshot, fade: float = 0.0) -> None:
         """Every body of the snapshot, to scale, wheels and hitch included; ``fade`` → paler."""

@@ -58,17 +58,25 @@ def _wheel_groups(outline: BodyOutline, body: int) -> dict[str, list[tuple[float
     return {k: v for k, v in (("front", steered), ("rear", rest)) if v}
 
 
-def draw_skids(pg: Any, target: Any, cam: Camera, scene: Scene, snapshots: Sequence[Snapshot], upto: int,
-               factor: float) -> None:
-    """Marks at every axle that skidded in the steps so far."""
-    r = max(1.5, 2.5 * factor)
-    for snap in snapshots[:upto]:
+def skid_marks(scene: Scene, snapshots: Sequence[Snapshot]) -> list[tuple[int, tuple[float, float]]]:
+    """(step, world point [m]) of every axle that skidded, in step order: a run's marks, found once."""
+    marks: list[tuple[int, tuple[float, float]]] = []
+    for t, snap in enumerate(snapshots):
         skids = [a for a in AXLES if snap.extra.get(f"skid_{a}", 0.0) >= 1.0]
         if skids:
             points = axle_points(scene, snap)
-            for axle in skids:
-                if axle in points:
-                    pg.draw.circle(target, SKID, cam.px(*points[axle]), r)
+            marks += [(t, points[axle]) for axle in skids if axle in points]
+    return marks
+
+
+def draw_skids(pg: Any, target: Any, cam: Camera, marks: Sequence[tuple[int, tuple[float, float]]], upto: int,
+               factor: float) -> None:
+    """Marks at every axle that skidded in the steps before ``upto`` (``marks``: :func:`skid_marks`)."""
+    r = max(1.5, 2.5 * factor)
+    for t, point in marks:
+        if t >= upto:
+            break
+        pg.draw.circle(target, SKID, cam.px(*point), r)
 
 
 def draw_velocity(pg: Any, target: Any, cam: Camera, scene: Scene, snapshot: Snapshot, factor: float) -> None:
@@ -101,8 +109,11 @@ def draw_velocity(pg: Any, target: Any, cam: Camera, scene: Scene, snapshot: Sna
 
 
 def draw_dynamics(pg: Any, target: Any, cam: Camera, scene: Scene, snapshots: Sequence[Snapshot], i: int,
-                  factor: float) -> None:
-    """Skid marks of the run up to step ``i``, the velocity arrow at step ``i`` (none without readings)."""
+                  factor: float, marks: Sequence[tuple[int, tuple[float, float]]] | None = None) -> None:
+    """Skid marks of the run up to step ``i``, the velocity arrow at step ``i`` (none without readings).
+
+    ``marks``: the run's :func:`skid_marks`, when the caller keeps them across frames.
+    """
     if snapshots and has_dynamics(snapshots[i]):
-        draw_skids(pg, target, cam, scene, snapshots, i + 1, factor)
+        draw_skids(pg, target, cam, skid_marks(scene, snapshots) if marks is None else marks, i + 1, factor)
         draw_velocity(pg, target, cam, scene, snapshots[i], factor)

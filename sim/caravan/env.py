@@ -19,10 +19,10 @@ from sim.caravan.kinematic import KinematicRig
 from sim.caravan.physics import CaravanRig
 from sim.caravan.spec import Model, RigSpec
 from sim.caravan.tyre_physics import TyreCaravanRig
+from sim.dynamics.tyre import DIVERGED  # the outcome of an episode whose physics blew up (re-exported)
 from sim.snapshot import BodyOutline, Line, Scene, Snapshot
 
 MODELS: tuple[str, ...] = ("physics", "kinematic", "tyre")
-DIVERGED = "physics diverged"  # the outcome of an episode whose physics blew up (NaN, speed, joint)
 DEFAULT_START = (3.0, 2.0)  # [°] φ, Ψ: the thesis's learning start
 
 

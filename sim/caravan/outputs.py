@@ -12,8 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from learners.episodes import ValidationRun
-from sim.caravan.env import DIVERGED
-from sim.caravan.experiment import Epoch, LearningRun, Start
+from sim.caravan.experiment import FAILURES, Epoch, LearningRun, Start
 from sim.snapshot import Scene, Snapshot
 
 FILM_SIZE = {"mp4": (640, 480), "gif": (480, 360)}  # [px]
@@ -83,7 +82,7 @@ def run_label(k: int, start: Start, run: ValidationRun, dt: float | None = None)
     head = f"{start_name(k)} (φ {start.phi:g}°, Ψ {start.psi:g}°)".replace("-", "−")
     dt = dt or run_dt(run)
     seconds = f"{run.length * dt:.1f} s" if dt else ""
-    if run.outcome in ("jack-knife", DIVERGED):
+    if run.outcome in FAILURES:
         psi = f"Ψ {run.final_obs[1]:+.1f}°".replace("-", "−")
         return f"{head}: {run.outcome} ({', '.join(t for t in (f'step {run.length}', seconds, psi) if t)})"
     return f"{head}: {run.length} steps" + (f" ({seconds})" if seconds else "")

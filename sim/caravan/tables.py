@@ -19,7 +19,7 @@ import numpy as np
 from learners.episodes import ValidationRun
 from learners.policy import Policy
 from sim.caravan.env import DIVERGED
-from sim.caravan.experiment import Start
+from sim.caravan.experiment import FAILURES, Start
 from sim.caravan.spec import ExperimentSpec
 from sim.report import markdown_grid, run_dt, steps_text, table_lines
 
@@ -134,7 +134,7 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
         s, r = starts[k], runs[k]
         fin, dt = r.final_obs, run_dt(r)
         fine = f"no jack-knife in {steps_text(r.length, dt)}"
-        outcome = reasons.get(k, r.outcome if r.outcome in ("jack-knife", DIVERGED) else fine)
+        outcome = reasons.get(k, r.outcome if r.outcome in FAILURES else fine)
         cells = [str(k + 1), str(s.thesis), f"{s.phi:g}", f"{s.psi:g}", steps_text(r.length, dt),
                  f"{r.reward:.1f}", str(s.i + 1), str(s.j + 1), str(thesis_number(policy, fin.tolist())),
                  f"{fin[0]:+.1f}, {fin[1]:+.1f}", f"{distance(s, exp):.2f}", outcome]

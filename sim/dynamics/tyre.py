@@ -139,6 +139,9 @@ def tyre_readings(slip_angles: dict[str, float], saturated: dict[str, bool]) -> 
     return out
 
 
+DIVERGED = "physics diverged"  # the outcome of an episode whose physics blew up (:func:`health` said why)
+
+
 def health(values: Iterable[float], speeds: Iterable[float], max_speed: float,
            joint_gap: float = 0.0, max_gap: float = math.inf) -> str:
     """Why the physics diverged, or "" if it did not.

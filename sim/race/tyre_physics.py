@@ -65,13 +65,12 @@ import math
 
 from sim.dynamics._chipmunk import lib as _lib
 from sim.dynamics.bicycle import Bicycle
-from sim.dynamics.tyre import RaceTyres, axle_shares, health, normal_load, slip_angle, tyre_readings
+from sim.dynamics.tyre import DIVERGED, RaceTyres, axle_shares, health, normal_load, slip_angle, tyre_readings
 from sim.race.physics import RaceWorld
 from sim.race.spec import CarSettings
 from sim.track.pieces import Point
 from sim.track.track import Track
 
-DIVERGED = "physics diverged"
 PROFILES = ("mean", "bisector")
 
 

@@ -55,7 +55,7 @@ def passes(saved: list[int], savable: int) -> bool:
     return min(saved) >= EACH / OF * savable and float(np.mean(saved)) >= MEAN / OF * savable
 
 
-def rows(results: list[EpochResult], keys: list[tuple[str, int]], exp: ExperimentSpec,
+def rows(results: list[EpochResult], keys: list[tuple[str, int]],
          savable: np.ndarray) -> list[dict[str, Any]]:
     """Group task results by (rule, seed) in task order: each epoch's savable starts saved."""
     grouped: dict[tuple[str, int], list[EpochResult]] = {}

@@ -59,7 +59,6 @@ if TYPE_CHECKING:
 
 ROUND = 25  # [episodes] per learning round
 BUDGET = 200  # [episodes] default budget per epoch of validation-aware learning
-PROTOCOLS = protocols.PROTOCOLS
 EXPLORING_STARTS = True  # the validated protocol's default: every other episode from a Table 4.3.3 start
 
 

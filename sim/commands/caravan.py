@@ -20,6 +20,7 @@ import argparse
 from pathlib import Path
 from typing import cast
 
+from learners.protocols import PROTOCOLS
 from learners.selection import RULE_NAMES
 from sim.caravan.spec import Model
 from sim.commands import common
@@ -213,7 +214,7 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     with command_runner(args, "caravan reliability") as runner:
         results = runner.map(func, task_args, seeds=task_seeds, key="reliability", desc="rule × seed × epoch",
                              packing=PACKING)
-    table = rows(results, keys, exp, savable_starts(rig, exp, "physics"))
+    table = rows(results, keys, savable_starts(rig, exp, "physics"))
     for r in table:
         common.say(f"{r['rule']:>8} seed {r['seed']:>5}: each epoch's policy saved {r['min']}–"
                    f"{max(r['saved'])} (mean {r['mean']:.1f}) of {r['savable']} savable starts; every "
@@ -247,7 +248,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--episodes", type=common.int_in(1, 1_000_000), default=None, help="a fixed number of "
                    "episodes per epoch: the thesis protocol (with --protocol thesis and no --episodes: the "
                    "experiment's, 100)")
-    p.add_argument("--protocol", choices=("validated", "thesis"), default=None,
+    p.add_argument("--protocol", choices=PROTOCOLS, default=None,
                    help="validated: each epoch learns in rounds of 25 episodes, validates the greedy policy "
                         "from the 36 starts after each, keeps the best round and stops when every savable "
                         "start survives or --budget runs out; thesis: the experiment's fixed episodes per "
@@ -275,7 +276,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rules", default="egreedy,ucb,eta-ucb", help="comma-separated selection rules")
     p.add_argument("--seeds", default="2026,11,7", metavar="S,S,...",
                    help="comma-separated root seeds, each as caravan learn --seed S would use it")
-    p.add_argument("--protocol", choices=("validated", "thesis"), default="validated",
+    p.add_argument("--protocol", choices=PROTOCOLS, default="validated",
                    help="learning protocol of every run (as caravan learn --protocol)")
     p.add_argument("--budget", type=common.int_in(1, 1_000_000), default=None,
                    help="--protocol validated: most learning episodes per epoch (default 200) [episodes]")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from learners.episodes import FIRST_ACTIONS
 from learners.errors import InputError
+from learners.protocols import PROTOCOLS
 from learners.selection import RULE_NAMES
 from sim.commands.common import (
     add_film_options,
@@ -229,7 +230,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--episodes", type=int_in(1, 10_000_000), default=None,
                    help="a fixed number of learning episodes: the thesis protocol (with --protocol thesis "
                         "and no --episodes: the file's, else 200 ε-greedy / 300 UCB)")
-    p.add_argument("--protocol", choices=("validated", "thesis"), default=None,
+    p.add_argument("--protocol", choices=PROTOCOLS, default=None,
                    help="validated: learn in rounds of 50 episodes, validate the greedy policy from every "
                         "start after each, keep the best, stop when every feasible start finishes or "
                         "--budget runs out; thesis: the thesis's fixed episode count (default: validated, "
@@ -257,7 +258,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rules", default="egreedy,ucb,eta-ucb", help="comma-separated selection rules")
     p.add_argument("--seeds", type=positive_int, default=10,
                    help="consecutive root seeds from --seed, each as race learn --seed S would use it")
-    p.add_argument("--protocol", choices=("validated", "thesis"), default="validated",
+    p.add_argument("--protocol", choices=PROTOCOLS, default="validated",
                    help="learning protocol of every run (as race learn --protocol)")
     p.add_argument("--budget", type=positive_int, default=None,
                    help="--protocol validated: most learning episodes per run (default 1000) [episodes]")

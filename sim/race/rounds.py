@@ -38,7 +38,6 @@ from sim.track.track import Track
 
 ROUND = 50  # [episodes] per learning round
 BUDGET = 1000  # [episodes] default budget of validation-aware learning
-PROTOCOLS = protocols.PROTOCOLS
 
 
 @dataclass(frozen=True)

@@ -245,3 +245,25 @@ def validate(env: Any, policy_fn: Callable[[np.ndarray], int], *, starts: list[d
                 break
         runs.append(ValidationRun(dict(start), t, total, outcome, np.array(obs, dtype=np.float64), frames))
     return runs
+
+
+def merge_records(parts: list[LearningRecord], visits: np.ndarray) -> LearningRecord:
+    """One record from consecutive records of one agent (validation-aware rounds), episode numbers run on.
+
+    ``visits``: the cumulative visit counts after the last part; a state's convergence episode is
+    the first part's that reached it.
+    """
+    trajectories: dict[int, list] = {}
+    offset = 0
+    converged = np.full(visits.size, -1, dtype=np.int64)
+    for part in parts:
+        trajectories.update({ep + offset: frames for ep, frames in part.trajectories.items()})
+        fresh = (converged < 0) & (part.converged_at >= 0)
+        converged[fresh] = part.converged_at[fresh] + offset
+        offset += part.episodes
+    return LearningRecord(np.concatenate([p.lengths for p in parts]),
+                          np.concatenate([p.returns for p in parts]),
+                          [o for p in parts for o in p.outcomes], visits.copy(),
+                          np.concatenate([p.q_zero_share for p in parts]),
+                          np.concatenate([p.p21_bar for p in parts]), trajectories, None,
+                          parts[-1].p21_states, converged)

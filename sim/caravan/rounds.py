@@ -41,7 +41,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from learners import protocols
-from learners.episodes import LearningRecord, ValidationRun, train
+from learners.episodes import LearningRecord, ValidationRun, merge_records, train
 from learners.errors import InputError
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
@@ -124,22 +124,6 @@ def _survived(runs: Sequence[ValidationRun]) -> np.ndarray:
     return np.array([r.outcome not in X.FAILURES for r in runs])
 
 
-def _merge(parts: list[LearningRecord], visits: np.ndarray) -> LearningRecord:
-    """One record from the rounds' records (episode numbers run on); ``visits`` those after the last."""
-    converged = np.full(visits.size, -1, dtype=np.int64)
-    offset = 0
-    for part in parts:
-        fresh = (converged < 0) & (part.converged_at >= 0)
-        converged[fresh] = part.converged_at[fresh] + offset
-        offset += part.episodes
-    return LearningRecord(np.concatenate([p.lengths for p in parts]),
-                          np.concatenate([p.returns for p in parts]),
-                          [o for p in parts for o in p.outcomes], visits.copy(),
-                          np.concatenate([p.q_zero_share for p in parts]),
-                          np.concatenate([p.p21_bar for p in parts]), {}, None,
-                          parts[-1].p21_states, converged)
-
-
 def learn_epoch_rounds(rig: RigSpec, exp: ExperimentSpec, env: Any, rule: str, rng: np.random.Generator, *,
                        judge: Model, savable: np.ndarray, budget: int = BUDGET, round_episodes: int = ROUND,
                        done: Callable[[int], object] | None = None) -> EpochRounds:
@@ -196,7 +180,7 @@ def learn_epoch_rounds(rig: RigSpec, exp: ExperimentSpec, env: Any, rule: str, r
             break
     assert kept is not None
     q, counts, p21, kept_visits, kept_arrivals = kept
-    record = _merge(parts[:best + 1], kept_visits)
+    record = merge_records(parts[:best + 1], kept_visits)
     epoch = X.Epoch(0, record, Policy(grid, acts, q, counts, {}), p21, kept_arrivals)
     return EpochRounds(epoch, rounds, best, learnt, stop)
 

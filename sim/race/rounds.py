@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from learners import protocols
-from learners.episodes import LearningRecord, train
+from learners.episodes import LearningRecord, merge_records, train
 from learners.errors import InputError
 from learners.policy import Policy
 from learners.sarsa import SarsaAgent
@@ -94,24 +94,6 @@ def resolve_protocol(protocol: str | None, spec: RaceExperimentSpec, budget: int
                                       thesis_count=f"{spec.episode_count} episodes")
 
 
-def _merge(parts: list[LearningRecord], visits: np.ndarray) -> LearningRecord:
-    """One record from the rounds' records (episode numbers run on; visits are cumulative)."""
-    trajectories: dict[int, list] = {}
-    offset = 0
-    converged = np.full(visits.size, -1, dtype=np.int64)
-    for part in parts:
-        trajectories.update({ep + offset: frames for ep, frames in part.trajectories.items()})
-        fresh = (converged < 0) & (part.converged_at >= 0)
-        converged[fresh] = part.converged_at[fresh] + offset
-        offset += part.episodes
-    return LearningRecord(np.concatenate([p.lengths for p in parts]),
-                          np.concatenate([p.returns for p in parts]),
-                          [o for p in parts for o in p.outcomes], visits.copy(),
-                          np.concatenate([p.q_zero_share for p in parts]),
-                          np.concatenate([p.p21_bar for p in parts]), trajectories, None,
-                          parts[-1].p21_states, converged)
-
-
 def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, budget: int = BUDGET,
                     round_episodes: int = ROUND, keep: Callable[[int], bool] | None = None,
                     on_episode: Callable | None = None, env: RaceEnv | None = None,
@@ -175,7 +157,7 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
             break
     assert best is not None
     index, q, counts, p21, summary = best
-    record = _merge(parts, visits)
+    record = merge_records(parts, visits)
     meta = {"task": "race", "experiment": spec.name, "track": track.name, "rule": spec.rule,
             "first_action": spec.first_action, "seed": seed if label is None else label,
             "episodes": rounds[index].episodes, "protocol": "validated", "learnt_episodes": done,

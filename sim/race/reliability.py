@@ -30,13 +30,13 @@ def reliability_task(arg: tuple[RaceExperimentSpec, Track, str, int, str, int], 
     """Task: learn with ``rule`` from root seed ``seed`` under ``protocol``; the kept policy's validation."""
     spec, track, rule, seed, protocol, budget = arg
     spec = replace(spec, rule=cast(RuleName, rule))  # sim.commands.common.rule_names checked it
-    if protocol == "validated":
+    if protocol == "validated":  # the rounds validated the kept policy already
         run = learn_validated(spec, track, seed, budget=budget)
-        learnt, episodes = run.learnt, run.learnt.record.episodes
+        learnt, val = run.learnt, run.validation
     else:
         learnt = learn(spec, track, seed)
-        episodes = learnt.record.episodes
-    val = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller(TIES), keep=False)
+        val = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller(TIES), keep=False)
+    episodes = learnt.record.episodes
     feasible = val.n_feasible
     return {"finished": np.int64(val.feasible_finished), "feasible": np.int64(feasible),
             "all": np.int64(val.finished), "episodes": np.int64(episodes),

@@ -67,6 +67,7 @@ class Validated:
         best: index into ``rounds`` of the kept policy.
         budget: the episode budget.
         stop: why learning stopped.
+        validation: the kept policy's validation from every start (no trajectories).
     """
 
     learnt: LearningRun
@@ -74,6 +75,7 @@ class Validated:
     best: int
     budget: int
     stop: str
+    validation: Validation
 
     @property
     def kept(self) -> Round:
@@ -117,7 +119,7 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
     visits = np.zeros(grid.n_states, dtype=np.int64)
     parts: list[LearningRecord] = []
     rounds: list[Round] = []
-    best: tuple[int, np.ndarray, np.ndarray, np.ndarray, ConvergenceSummary] | None = None
+    best: tuple[int, np.ndarray, np.ndarray, np.ndarray, ConvergenceSummary, Validation] | None = None
     done, stop = 0, f"budget of {budget} episodes spent"
     val: Validation | None = None
     last_greedy: tuple[int, ...] = ()
@@ -147,7 +149,7 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
         feasible = val.n_feasible
         rounds.append(Round(done, val.feasible_finished, feasible, summary.p21_bar))
         if best is None or val.feasible_finished >= rounds[best[0]].finished:
-            best = (len(rounds) - 1, agent.q.copy(), agent.n.copy(), p21, summary)
+            best = (len(rounds) - 1, agent.q.copy(), agent.n.copy(), p21, summary, val)
         if impossible:
             stop = "no policy can finish: a piece is tighter than the car can turn"
             break
@@ -156,7 +158,7 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
                 f" after {done} episodes"
             break
     assert best is not None
-    index, q, counts, p21, summary = best
+    index, q, counts, p21, summary, kept_validation = best
     record = merge_records(parts, visits)
     meta = {"task": "race", "experiment": spec.name, "track": track.name, "rule": spec.rule,
             "first_action": spec.first_action, "seed": seed if label is None else label,
@@ -164,7 +166,7 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
             "speed": spec.speed, "dt": spec.dt}
     learnt = LearningRun(replace(spec, episodes=None), track, env, grid, agent, record,
                     Policy(grid, actions, q, counts, meta), summary, p21)
-    return Validated(learnt, rounds, index, budget, stop)
+    return Validated(learnt, rounds, index, budget, stop, kept_validation)
 
 
 def headline(finished: int, feasible: int, total_finished: int, total: int) -> str:

@@ -14,11 +14,13 @@ behind G, front axle F at a_f = L − a_r ahead, steered by δ. Per substep h th
 The three are coupled through the body: with each impulse's direction d_i and its angular
 lever g_i = (x_i − x_G) × d_i (g_d = 0, g_r = −a_r, g_f = a_f·cos δ), the velocity errors c
 change by K·J with K_ij = d_i·d_j/m + g_i·g_j/I (d_d·d_r = 0, d_d·d_f = −sin δ,
-d_r·d_f = cos δ). The solve is (K + diag(0, ε_r, ε_f))·J = −c, then clamp and resolve: an
-impulse beyond its bound is fixed at the bound and the others solved again (at most three
-passes; the box-constrained problem's usual approximation), and the rear tyre is held inside
-the circle the drive leaves. With C → ∞ and μ → ∞ the result is the kinematic bicycle: A
-moves along the heading at the commanded speed and θ' = v_A·tan δ / L.
+d_r·d_f = cos δ). The solve is (K + diag(0, ε_r, ε_f))·J = −c; when an impulse passes its
+bound, projected Gauss–Seidel (:func:`solve_bounded`) on the three, the rear held inside the
+circle the drive leaves, until it converges: every impulse at its bound then opposes the slip
+it leaves, so the tyres never inject energy (a coasting car's kinetic energy never rises:
+``test_bicycle__coasting_never_gains_kinetic_energy``, 2000 random runs). With C → ∞ and
+μ → ∞ the result is the kinematic bicycle: A moves along the heading at the commanded speed
+and θ' = v_A·tan δ / L.
 
 Directions and levers are taken at the middle of the substep, heading θ + ω·h/2 (ω the yaw
 rate read before the substep): the axle velocities are then the substep's mean velocities,
@@ -37,43 +39,66 @@ _sqrt, _copysign = math.sqrt, math.copysign
 _NEAR = 1.0 - 1e-9  # an impulse this close to its bound counts as saturated
 
 
-def solve_bounded(a: list[list[float]], b: list[float], limit: list[float],
-                  x: list[float]) -> list[float]:
-    """Clamp and resolve: A·x = b with |x_i| ≤ limit_i (A symmetric positive definite, n ≤ 3).
+SWEEPS = 200  # the most projected Gauss–Seidel sweeps of one substep
+_TOL = 1e-14  # a sweep that moves no impulse by more than this share of the largest one has converged
 
-    ``x`` is the unbounded solution. Each pass fixes every free x_i beyond its limit at
-    ±limit_i (the sign it had) and solves the free ones again with the fixed ones moved to the
-    right-hand side; it stops when no free x_i is beyond its limit.
+
+def solve_bounded(a: list[list[float]], b: list[float], limit: list[float], x: list[float],
+                  circle: tuple[int, int, float] | None = None) -> list[float]:
+    """Projected Gauss–Seidel: A·x = b with |x_i| ≤ limit_i (A symmetric positive definite).
+
+    ``x`` is the start (the unbounded solution, say). Each sweep sets x_i, in order, to the
+    solution of row i with the others held, clamped to ±limit_i; ``circle`` = (i, j, R) bounds
+    x_j by √(R² − x_i²) instead (the friction circle that x_i, the drive, leaves). Sweeps repeat
+    until no x_i moves by more than 1e-14 of the largest |x_i| (at most ``SWEEPS``).
+
+    At the fixed point every x_i inside its bound solves its row, and every x_i at its bound
+    has the row's residual r_i = b_i − (A·x)_i of the same sign (or zero): the velocity error
+    left after the impulses, −r_i, opposes the impulse x_i. Hence Σ x_i·(A·x − b)_i ≤ 0, so with
+    A = K + E (K the coupling, E ≥ 0 the tyre compliances) and b = −c the impulses change the
+    kinetic energy by xᵀc + ½xᵀK·x ≤ −½xᵀK·x − xᵀE·x ≤ 0 when c is the constraint velocity (no
+    drive target): friction never injects energy. The clamp-and-resolve it replaces fixed a
+    saturated x_i at the sign of the unbounded solve, and the re-solve could reverse its slip.
     """
     n = len(b)
-    free = list(range(n))
-    for _ in range(n):
-        over = [i for i in free if abs(x[i]) > limit[i]]
-        if not over:
-            return x
-        for i in over:
-            x[i] = math.copysign(limit[i], x[i])
-            free.remove(i)
-        fixed = [j for j in range(n) if j not in free]
-        rhs = [b[i] - sum(a[i][j] * x[j] for j in fixed) for i in free]
-        for i, value in zip(free, _gauss([[a[i][j] for j in free] for i in free], rhs), strict=True):
+    for _ in range(SWEEPS):
+        moved = 0.0
+        for i in range(n):
+            row = a[i]
+            value = x[i] + (b[i] - sum(row[j] * x[j] for j in range(n))) / row[i]
+            bound = limit[i]
+            if circle is not None and i == circle[1]:
+                bound = friction_circle(circle[2], x[circle[0]])
+            value = bound if value > bound else -bound if value < -bound else value
+            moved = max(moved, abs(value - x[i]))
             x[i] = value
+        if moved <= _TOL * max(abs(v) for v in x):
+            break
     return x
 
 
-def _gauss(a: list[list[float]], b: list[float]) -> list[float]:
-    """The solution x of A·x = b by Gaussian elimination without pivoting (A symmetric positive definite)."""
-    n = len(b)
-    for k in range(n):
-        for i in range(k + 1, n):
-            f = a[i][k] / a[k][k]
-            for j in range(k, n):
-                a[i][j] -= f * a[k][j]
-            b[i] -= f * b[k]
-    x = [0.0] * n
-    for i in reversed(range(n)):
-        x[i] = (b[i] - sum(a[i][j] * x[j] for j in range(i + 1, n))) / a[i][i]
-    return x
+def _sweeps(k11: float, k22: float, k33: float, k13: float, k23: float, b1: float, b2: float, b3: float,
+            ld: float, circle: float, lf: float, jd: float, jf: float) -> tuple[float, float, float]:
+    """:func:`solve_bounded` for the bicycle's (drive, rear, front): k12 = 0, the rear in the drive's circle.
+
+    ``jd``, ``jf``: the start (the unbounded solve); the rear's start is never read (row 2
+    holds only the rear and the front).
+    """
+    jr = 0.0
+    for _ in range(SWEEPS):
+        nd = (b1 - k13 * jf) / k11
+        nd = ld if nd > ld else -ld if nd < -ld else nd
+        left = circle * circle - nd * nd
+        lr = _sqrt(left) if left > 0.0 else 0.0
+        nr = (b2 - k23 * jf) / k22
+        nr = lr if nr > lr else -lr if nr < -lr else nr
+        nf = (b3 - k13 * nd - k23 * nr) / k33
+        nf = lf if nf > lf else -lf if nf < -lf else nf
+        moved = max(abs(nd - jd), abs(nr - jr), abs(nf - jf))
+        jd, jr, jf = nd, nr, nf
+        if moved <= _TOL * max(abs(jd), abs(jr), abs(jf)):
+            break
+    return jd, jr, jf
 
 
 class Bicycle:
@@ -206,12 +231,9 @@ class Bicycle:
         jf = i13 * b1 + i23 * b2 + i33 * b3
         left = mu_nr_h * mu_nr_h - min(jd * jd, ld * ld)  # the friction circle, drive first
         lr = _sqrt(left) if left > 0.0 else 0.0
-        if abs(jd) > ld or abs(jr) > lr or abs(jf) > lf:
-            jd, jr, jf = solve_bounded([[k11, 0.0, k13], [0.0, k22, k23], [k13, k23, k33]], [b1, b2, b3],
-                                       [ld, lr, lf], [jd, jr, jf])
+        if abs(jd) > ld or abs(jr) > lr or abs(jf) > lf:  # projected Gauss–Seidel (solve_bounded)
+            jd, jr, jf = _sweeps(k11, k22, k33, k13, k23, b1, b2, b3, ld, mu_nr_h, lf, jd, jf)
             lr = friction_circle(mu_nr_h, jd) if mu_nr_h > 0.0 else 0.0  # the drive the solve settled on
-            if abs(jr) > lr:
-                jr = _copysign(lr, jr)
         vx, vy, r = (vx + (jd * c - jr * s - jf * sf) * im, vy + (jd * s + jr * c + jf * cf) * im,
                      r + (gf * jf - a_r * jr) * ii)
         if commit:

@@ -92,7 +92,10 @@ def test_tyre_caravan__ice_at_4_m_s_slides(spec):
             slid = slid or (rig is ice and rig.saturated()["front"])
     assert slid
     assert not any(dry.saturated().values())
-    assert abs(ice.car.angle) < abs(dry.car.angle)  # the car ploughs: it turns less than asked
+    # reversing, the steered front axle trails: sliding, it swings out, so the car yaws a little more than
+    # on dry (0.14° after 10 steps; the clamp-and-resolve solve, whose capped force could push along the
+    # slide, had it turn 0.7° less)
+    assert abs(ice.car.angle) - abs(dry.car.angle) > math.radians(0.05)
     assert abs(ice.slip_angles()["front"]) > math.radians(1)
 
 

@@ -127,8 +127,66 @@ def test_bicycle__bounded_solve():
     x = solve_bounded([row[:] for row in a], b, [10.0] * 3, list(np.linalg.solve(a, b)))
     assert [sum(a[i][j] * x[j] for j in range(3)) for i in range(3)] == pytest.approx(b)  # inside: unchanged
     bounded = solve_bounded(a, b, [10.0, 10.0, 1.0], list(x))
-    assert bounded[2] == pytest.approx(1.0)  # x3 was 1.36: fixed at its bound, the others re-solved
+    assert bounded[2] == pytest.approx(1.0)  # x3 was 1.36: at its bound, the others solve their rows
     assert [sum(a[i][j] * bounded[j] for j in range(3)) for i in range(2)] == pytest.approx(b[:2])
+
+
+def test_bicycle__bounded_solve_keeps_a_saturated_impulse_against_its_residual():
+    # unbounded x = (−2.39, −1.39, −0.27); clamp-and-resolve fixed x1 = x2 = −1 (their signs) and
+    # re-solved x3: row 2's residual is then +1, so the capped x2 = −1 pushed along the slip it left
+    a = [[1.6, -1.0, -0.5], [-1.0, 1.0, 0.0], [-0.5, 0.0, 1.1]]
+    b = [-2.3, 1.0, 0.9]
+    x = solve_bounded([row[:] for row in a], b, [1.0, 1.0, 100.0], list(np.linalg.solve(a, b)))
+    residual = [b[i] - sum(a[i][j] * x[j] for j in range(3)) for i in range(3)]
+    for i in range(3):  # each x_i solves its row, or sits at its bound with the residual of its sign
+        assert residual[i] == pytest.approx(0.0, abs=1e-12) or (abs(x[i]) == 1.0 and x[i] * residual[i] > 0)
+    # the box QP's minimiser: x2 = b2 + x1, x3 = (b3 + x1/2)/1.1
+    assert x == pytest.approx([-1.0, 0.0, 0.4 / 1.1])
+
+
+def test_bicycle__bounded_solve_circle_bounds_the_second_by_what_the_first_leaves():
+    a = [[2.0, 0.0], [0.0, 2.0]]
+    x = solve_bounded(a, [6.0, 8.0], [3.0, 9.0], [3.0, 4.0], circle=(0, 1, 5.0))
+    assert x == pytest.approx([3.0, 4.0])  # x1 at 3, x2 inside √(5² − 3²) = 4: the row asks 4, at the rim
+
+
+def coasting_energy_gains(runs: int, substeps: int, seed: int = 2026) -> tuple[int, float]:
+    """(runs whose kinetic energy rose by > 1e-9 relative in some substep, the worst rise) of the race car.
+
+    Random in-range cars and states: μ ∈ [0.1, 2], C_f, C_r ∈ [0.3, 1000] N/rad, the centre
+    of mass anywhere between the axles, I within ±0.5 decades of the default, h = Δt/{2, 4, 12},
+    any heading, velocity direction (slides and reversing included) and yaw rate, δ within
+    the lock; the drive limit 1e-12 N (coasting).
+    """
+    rng = np.random.default_rng(seed)
+    gains, worst, m, wheelbase = 0, 0.0, 0.1, 0.05
+    for _ in range(runs):
+        mu = 10 ** rng.uniform(-1, 0.3)
+        cf, cr = 10 ** rng.uniform(-0.5, 3, size=2)
+        cog = rng.uniform(0.1, 0.9) * wheelbase
+        moment = 6.25e-5 * 10 ** rng.uniform(-0.5, 0.5)
+        h = 0.1 / rng.choice([2, 4, 12])
+        b = Bicycle(mass=m, moment=moment, cog_from_rear=cog, wheelbase=wheelbase, h=h, front_stiffness=cf,
+                    rear_stiffness=cr, front_load=m * G * cog / wheelbase,
+                    rear_load=m * G * (1 - cog / wheelbase), mu=mu, drive_force=1e-12)
+        speed, angle = rng.uniform(0.2, 2.0), rng.uniform(-math.pi, math.pi)
+        vx, vy, r = speed * math.cos(angle), speed * math.sin(angle), rng.uniform(-20.0, 20.0)
+        theta, steer = rng.uniform(-math.pi, math.pi), rng.uniform(-1.0, 1.0) * math.radians(40.0)
+        grew = False
+        for _ in range(substeps):
+            before = m * (vx * vx + vy * vy) + moment * r * r
+            vx, vy, r = b.solve(vx, vy, r, theta, steer, 1.0)
+            theta += r * h
+            rise = (m * (vx * vx + vy * vy) + moment * r * r) / before - 1.0
+            if rise > 1e-9:
+                grew, worst = True, max(worst, rise)
+        gains += grew
+    return gains, worst
+
+
+def test_bicycle__coasting_never_gains_kinetic_energy():
+    gains, worst = coasting_energy_gains(2000, 10)
+    assert gains == 0, f"{gains} of 2000 coasting runs gained kinetic energy (worst +{worst:.3g})"
 
 
 def bike(mu: float = 1e6, stiffness: float = 1e9, h: float = 0.01, drive: float = 1e9) -> Bicycle:

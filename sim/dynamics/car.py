@@ -71,6 +71,8 @@ SWEEPS = 100  # the most projected Gauss–Seidel sweeps of one substep
 _TOL = 1e-13  # converged: no impulse moved by more than this share of the largest
 _NEAR = 1.0 - 1e-9  # an axle this close to μ·N counts as saturated (skid marks)
 HOLD = "hold"  # the longitudinal command that holds the speed V
+GRIP = (False, False)  # saturated: neither axle (one object, so a loop may test identity)
+_sqrt, _cos, _sin = math.sqrt, math.cos, math.sin
 
 
 @dataclass(frozen=True)
@@ -132,9 +134,9 @@ class GameCar:
         model: the parameters. h: the substep [s]. hold_speed: V of the *hold* command [m/s].
         hold_time: τ of the *hold* command [s].
 
-    After :meth:`substep`: ``steer`` δ [rad], ``saturated`` (front, rear), ``impulses``
-    (rear x, rear y, front x, front y) [N·s] and ``slips`` (u_r, w_r, u_f, w_f) [m/s], each
-    axle's velocity in its wheel frame after the substep.
+    After :meth:`substep`: ``steer`` δ [rad], ``saturated`` (front, rear), ``force_x`` [N] the
+    longitudinal tyre force, and ``slips`` (u_r, w_r, u_f, w_f) [m/s], each axle's velocity in
+    its wheel frame after the substep.
     """
 
     def __init__(self, model: CarModel, h: float, hold_speed: float, hold_time: float) -> None:
@@ -146,16 +148,38 @@ class GameCar:
         self.rear_ch, self.front_ch = m.rear_stiffness * h, m.front_stiffness * h
         self.weight_r, self.weight_f = m.mass * G * self.a_f / m.wheelbase, m.mass * G * m.cog / m.wheelbase
         self.transfer = m.cog_height / m.wheelbase
+        self._hold_gain = m.mass / hold_time  # [N·s/m]
+        self._step = m.steer_rate * h  # [rad] the most δ moves in a substep
+        self._k11 = self.im + self.a_r * self.a_r * self.ii  # the rear lateral's own K entry
+        self._inv_rear_ch = 1.0 / self.rear_ch if self.rear_ch > 0.0 else 0.0
+        self._inv_front_ch = 1.0 / self.front_ch if self.front_ch > 0.0 else 0.0
+        self._constants = (h, self.im, self.ii, self.a_r, self.a_f, m.mu, m.drive_force, m.power,
+                           m.brake_force, m.lock, self._step, self._hold_gain, hold_speed, self._k11,
+                           self._inv_rear_ch, self._inv_front_ch, self.weight_f, self.weight_r,
+                           self.transfer, self.rear_ch > 0.0, self.front_ch > 0.0)
         self.reset()
 
     def reset(self, steer: float = 0.0) -> None:
         """Wheels at δ [rad], no longitudinal force remembered."""
         self.steer = steer
-        self._cd, self._sd = math.cos(steer), math.sin(steer)
+        self._set_steer(steer)
         self.force_x = 0.0  # [N] last substep's longitudinal tyre force (load transfer)
         self.saturated = (False, False)
-        self.impulses = (0.0, 0.0, 0.0, 0.0)
-        self.slips = (0.0, 0.0, 0.0, 0.0)
+        self._last = (0.0, 0.0, 0.0)  # body-frame (u, w, r) after the last substep
+
+    def _set_steer(self, steer: float) -> None:
+        cd, sd = math.cos(steer), math.sin(steer)
+        self._cd, self._sd = cd, sd
+        ii, a_f = self.ii, self.a_f
+        self._k22 = self.im + a_f * a_f * cd * cd * ii  # the front lateral's own K entry
+        self._k12 = cd * (self.im - self.a_r * a_f * ii)
+
+    @property
+    def slips(self) -> tuple[float, float, float, float]:
+        """(u_r, w_r, u_f, w_f) [m/s]: each axle's velocity in its wheel frame after the last substep."""
+        u, w, r = self._last
+        cd, sd, a_r, a_f = self._cd, self._sd, self.a_r, self.a_f
+        return u, w - a_r * r, u * cd + w * sd + a_f * sd * r, -u * sd + w * cd + a_f * cd * r
 
     def loads(self) -> tuple[float, float]:
         """(N_f, N_r) [N] of this substep: static plus the transfer F_x·h_cg/L (module docstring)."""
@@ -167,72 +191,75 @@ class GameCar:
             front, rear = front + rear, 0.0
         return front, rear
 
-    def _turn_wheels(self, target: float) -> None:
-        m, h = self.model, self.h
-        lock, step = m.lock, m.steer_rate * h
-        target = lock if target > lock else -lock if target < -lock else target
-        if target != self.steer:
-            move = target - self.steer
-            self.steer += step if move > step else -step if move < -step else move
-            self._cd, self._sd = math.cos(self.steer), math.sin(self.steer)
-
     def substep(self, vx: float, vy: float, r: float, theta: float, target: float,
                 command: float | str) -> tuple[float, float, float]:
         """(v_x, v_y, r) after one substep under steering target δ* [rad] and ``command`` (c or ``HOLD``)."""
-        self._turn_wheels(target)
-        mid = theta + 0.5 * r * self.h
-        c, s = math.cos(mid), math.sin(mid)
+        (h, im, ii, a_r, a_f, mu, drive_max, power, brake_max, lock, step, gain, hold, k11_0, inv_rch,
+         inv_fch, weight_f, weight_r, transfer, rear_grips, front_grips) = self._constants
+        steer = self.steer
+        if target != steer:  # slew towards the target, within the lock
+            target = lock if target > lock else -lock if target < -lock else target
+            move = target - steer
+            steer += step if move > step else -step if move < -step else move
+            if steer != self.steer:
+                self.steer = steer
+                self._set_steer(steer)
+        mid = theta + 0.5 * r * h
+        c, s = _cos(mid), _sin(mid)
         u, w = vx * c + vy * s, -vx * s + vy * c
         if command == HOLD:
-            want = self.model.mass * (self.hold_speed - u) / self.hold_time  # [N]
+            want = gain * (hold - u)  # [N]
             if want >= 0.0:
-                drive, brake = min(want, self.model.drive_force), 0.0
+                drive, brake = (want if want < drive_max else drive_max), 0.0
             else:
-                drive, brake = 0.0, min(-want, self.model.brake_force)
+                drive, brake = 0.0, (-want if -want < brake_max else brake_max)
         else:
             command = float(command)
-            drive = command * self.model.drive_force if command > 0.0 else 0.0
-            brake = -command * self.model.brake_force if command < 0.0 else 0.0
+            drive = command * drive_max if command > 0.0 else 0.0
+            brake = -command * brake_max if command < 0.0 else 0.0
         if brake > 0.0:
             u, w, r = self._braked(u, w, r, brake)
-        else:
-            u, w, r = self._rolling(u, w, r, drive)
-        return u * c - w * s, u * s + w * c, r
-
-    # -- rolling: prescribed drive at the rear, two lateral impulses --------------------------------
-    def _rolling(self, u: float, w: float, r: float, drive: float) -> tuple[float, float, float]:
-        m, h, im, ii, a_r, a_f = self.model, self.h, self.im, self.ii, self.a_r, self.a_f
+            self._last = (u, w, r)
+            return u * c - w * s, u * s + w * c, r
+        # rolling: the prescribed drive at the rear, then the two lateral impulses
         cd, sd = self._cd, self._sd
-        n_f, n_r = self.loads()
-        lim_f, lim_r = m.mu * n_f * h, m.mu * n_r * h
-        if drive > 0.0 and u > 0.0 and drive * u > m.power:
-            drive = m.power / u
+        shift = self.force_x * transfer
+        n_f, n_r = weight_f - shift, weight_r + shift
+        if n_f < 0.0 or n_r < 0.0:
+            n_f, n_r = self.loads()
+        lim_f, lim_r = mu * n_f * h, mu * n_r * h
+        if drive > 0.0 and u > 0.0 and drive * u > power:
+            drive = power / u
         jx = drive * h
         if jx > lim_r:
             jx = lim_r  # wheelspin: the whole circle goes to the drive
         u += jx * im
         left = lim_r * lim_r - jx * jx
-        lr = math.sqrt(left) if left > 0.0 and m.rear_stiffness > 0.0 else 0.0
-        lf = lim_f if m.front_stiffness > 0.0 else 0.0
+        lr = _sqrt(left) if left > 0.0 and rear_grips else 0.0
+        lf = lim_f if front_grips else 0.0
         u_f = u * cd + w * sd + a_f * sd * r
         c_r = w - a_r * r
         c_f = -u * sd + w * cd + a_f * cd * r
-        k11 = im + a_r * a_r * ii + (abs(u) / self.rear_ch if self.rear_ch > 0.0 else 0.0)
-        k22 = im + a_f * a_f * cd * cd * ii + (abs(u_f) / self.front_ch if self.front_ch > 0.0 else 0.0)
-        k12 = cd * (im - a_r * a_f * ii)
+        k11 = k11_0 + (u if u > 0.0 else -u) * inv_rch
+        k22 = self._k22 + (u_f if u_f > 0.0 else -u_f) * inv_fch
+        k12 = self._k12
         det = k11 * k22 - k12 * k12
-        jr = (-c_r * k22 + c_f * k12) / det
-        jf = (-c_f * k11 + c_r * k12) / det
-        if abs(jr) > lr or abs(jf) > lf:
+        jr = (c_f * k12 - c_r * k22) / det
+        jf = (c_r * k12 - c_f * k11) / det
+        if jr > lr or jr < -lr or jf > lf or jf < -lf:
             jr, jf = self._sweep2(k11, k22, k12, -c_r, -c_f, lr, lf, jr, jf)
             jr, jf = self._dissipative2(jr, jf, c_r, c_f, k12)
-        u, w, r = (u - sd * jf * im, w + (jr + cd * jf) * im, r + (a_f * cd * jf - a_r * jr) * ii)
+            self.saturated = (lim_f > 0.0 and abs(jf) >= lim_f * _NEAR,
+                              lim_r > 0.0 and jx * jx + jr * jr >= lim_r * lim_r * _NEAR)
+        elif jx >= lim_r * _NEAR and lim_r > 0.0:
+            self.saturated = (False, True)
+        else:
+            self.saturated = GRIP
+        jf_im = jf * im
         self.force_x = (jx - sd * jf) / h
-        self.impulses = (jx, jr, 0.0, jf)
-        self.saturated = (lim_f > 0.0 and abs(jf) >= lim_f * _NEAR,
-                          lim_r > 0.0 and math.hypot(jx, jr) >= lim_r * _NEAR)
-        self._slips(u, w, r)
-        return u, w, r
+        u, w, r = u - sd * jf_im, w + jr * im + cd * jf_im, r + (a_f * cd * jf - a_r * jr) * ii
+        self._last = (u, w, r)
+        return u * c - w * s, u * s + w * c, r
 
     @staticmethod
     def _sweep2(k11: float, k22: float, k12: float, b1: float, b2: float, l1: float, l2: float,
@@ -313,16 +340,9 @@ class GameCar:
         u, w = u + px * im, w + py * im
         r += sum(ji * g for ji, g in zip(j, levers, strict=True)) * ii
         self.force_x = px / h
-        self.impulses = (j[0], j[1], j[2], j[3])
         self.saturated = (circle[2] > 0.0 and math.hypot(j[2], j[3]) >= circle[2] * _NEAR,
                           circle[0] > 0.0 and math.hypot(j[0], j[1]) >= circle[0] * _NEAR)
-        self._slips(u, w, r)
         return u, w, r
-
-    def _slips(self, u: float, w: float, r: float) -> None:
-        """Each axle's (u, w) in its wheel frame after the substep."""
-        cd, sd, a_r, a_f = self._cd, self._sd, self.a_r, self.a_f
-        self.slips = (u, w - a_r * r, u * cd + w * sd + a_f * sd * r, -u * sd + w * cd + a_f * cd * r)
 
 
 def _slide(a: list[list[float]], vel: list[float], j: list[float], x: int, radius: float) -> float:

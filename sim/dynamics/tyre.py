@@ -261,6 +261,20 @@ class RaceTyres(_Tyres):
     substeps: int = param("tyre and drive updates per decision step (even, so the heading profile's "
                           "mid-step knot falls on one; they divide the experiment's substeps)", "",
                           default=2, ge=2, le=1000)
+    cog_height: float = param("game car: height of the centre of mass (longitudinal load transfer)", "m",
+                              default=0.01, ge=0, le=10)
+    power: float = param("game car: power limit of the drive (drive force ≤ P/u)", "W", default=2.0, gt=0,
+                         le=1e10)
+    brake_force: float = param("game car: brake force limit, both axles together", "N", default=1.5, ge=0,
+                               le=1e10)
+    brake_balance: float = param("game car: the front axle's share of the brake force", "", default=0.6,
+                                 ge=0, le=1)
+    steer_rate: float = param("game car: steering slew rate", "°/s", default=600.0, gt=0, le=1e6)
+    length: float = param("game car: length of its collision box, centred between the axles", "m",
+                          default=0.07, gt=0, le=100)
+    width: float = param("game car: width of its collision box", "m", default=0.03, gt=0, le=100)
+    car_substeps: int = param("game car: force and collision updates per decision step (0: the fewest "
+                              "with h ≤ m·V/C, the tyre's time constant)", "", default=0, ge=0, le=1000)
 
     def problems(self) -> list[tuple[str, str]]:
         """Cog inside the wheelbase; an even substep count."""

@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from sim.dynamics.tyre import RaceTyres
+from sim.race.game_physics import Control, GameRaceWorld
 from sim.race.kinematic import KinematicRaceWorld
 from sim.race.physics import CarSettings, RaceWorld
 from sim.race.tyre_physics import TyreRaceWorld
@@ -32,7 +33,9 @@ class RaceEnv(gym.Env):
         pymunk world of sensors, :mod:`sim.race.physics`), ``"kinematic"`` (the same car on
         the exact geometry without an engine, :mod:`sim.race.kinematic`), ``"tyre"`` (a small
         dynamic car on tyres of finite grip whose steering follows the nudges,
-        :mod:`sim.race.tyre_physics`).
+        :mod:`sim.race.tyre_physics`). On ``tyre`` with ``controls`` (the experiment's default)
+        the car is the game car of :mod:`sim.race.game_physics`: action i is a steering target
+        and a longitudinal command, and (d, v) are read from the car's own motion.
 
     Action Space:
         ``Discrete(len(actions))``: index into the nudge set, default {−20°, 0°, +20°};
@@ -68,6 +71,8 @@ class RaceEnv(gym.Env):
     Arguments:
         track: geometry; car: speed, Δt, substeps, radius; model: ``"physics"``, ``"kinematic"``
         or ``"tyre"``; tyres: the tyre car (default :class:`RaceTyres`); actions: nudges [°];
+        controls: on ``tyre``, the game car's actions (δ* [rad], command), one per nudge
+        (:mod:`sim.race.game_physics`; None: the nudges drive the thesis's heading profile);
         max_steps: step limit; start: default start; describe: maps an observation to its
         aggregation cell's description for the snapshot overlay; render_mode: None,
         ``"rgb_array"`` (``render()`` returns the film frame of the latest step) or ``"human"``
@@ -82,7 +87,8 @@ class RaceEnv(gym.Env):
     def __init__(self, track: Track, car: CarSettings | None = None, *, model: str = "physics",
                  tyres: RaceTyres | None = None, actions: Sequence[float] = (-20.0, 0.0, 20.0),
                  max_steps: int = 120, start: Mapping[str, float] | None = None,
-                 describe: Callable[[np.ndarray], str] | None = None, render_mode: str | None = None) -> None:
+                 describe: Callable[[np.ndarray], str] | None = None, render_mode: str | None = None,
+                 controls: Sequence[Control] | None = None) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
         self.track, self.car, self.model = track, car or CarSettings(), model
@@ -94,8 +100,14 @@ class RaceEnv(gym.Env):
             self.view = EnvView(self.scene(), render_mode, fps=1.0 / self.car.dt)
         self.world: RaceWorld | KinematicRaceWorld = (
             RaceWorld(track, self.car) if model == "physics" else KinematicRaceWorld(track, self.car)
-            if model == "kinematic" else TyreRaceWorld(track, self.car, tyres or RaceTyres()))
+            if model == "kinematic" else TyreRaceWorld(track, self.car, tyres or RaceTyres())
+            if controls is None else GameRaceWorld(track, self.car, tyres or RaceTyres(), tuple(controls)))
         self.actions = tuple(float(a) for a in actions)
+        self.game = isinstance(self.world, GameRaceWorld)
+        self.controls = tuple(controls or ())
+        if self.game and len(tuple(controls or ())) != len(self.actions):
+            raise ValueError(f"controls: one per nudge ({len(self.actions)}), got "
+                             f"{len(tuple(controls or ()))}")
         self.max_steps = max_steps
         self.default_start = dict(start or DEFAULT_START)
         self.describe = describe
@@ -143,7 +155,11 @@ class RaceEnv(gym.Env):
     def step(self, action: int):
         """One decision step: move Δt, turn by the nudge, read (d, v)."""
         turn = self.actions[int(action)]
-        event = self.world.advance(math.radians(turn))
+        world = self.world
+        if isinstance(world, GameRaceWorld):
+            event = world.act(int(action))
+        else:
+            event = world.advance(math.radians(turn))
         self.steps += 1
         terms = {"off_track": -1.0 if event == "off track" else 0.0,
                  "finish": 1.0 if event == "finish" else 0.0}
@@ -152,7 +168,14 @@ class RaceEnv(gym.Env):
         truncated = not terminated and self.steps >= self.max_steps
         self.outcome = event if terminated else ("truncated" if truncated else "")
         obs = self._obs()
-        return obs, reward, terminated, truncated, self._info(obs, f"{turn:+g}°", reward, terms)
+        label = self._game_label(int(action)) if self.game else f"{turn:+g}°"
+        return obs, reward, terminated, truncated, self._info(obs, label, reward, terms)
+
+    def _game_label(self, action: int) -> str:
+        """``δ* +9.9°, hold``: the game car's action as a film shows it."""
+        steer, command = self.controls[action]
+        how = command if isinstance(command, str) else f"{command:+g}"
+        return f"δ* {math.degrees(steer):+.3g}°, {how}"
 
     def _info(self, obs: np.ndarray, action: str, reward: float, terms: dict) -> dict[str, Any]:
         if not self.record and self.watch is None and self.view is None:
@@ -173,7 +196,7 @@ class RaceEnv(gym.Env):
 
     def _tyre(self) -> dict[str, float]:
         world = self.world
-        return world.readings() if isinstance(world, TyreRaceWorld) else {}
+        return world.readings() if isinstance(world, TyreRaceWorld | GameRaceWorld) else {}
 
     def scene(self) -> Scene:
         """Kerbs (left first), start/finish lines and a point-car outline (:func:`scene`)."""

@@ -65,6 +65,9 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     if 2 * r >= built.width:
         raise InputError(f"{experiment}: car_radius = {r:g} m: the car ({2 * r:g} m across) does not fit "
                          f"{track_name} (W = {built.width:g} m)")
+    if spec.game and spec.tyre.width >= built.width:
+        raise InputError(f"{experiment}: tyre.width = {spec.tyre.width:g} m: the game car's box does not fit "
+                         f"{track_name} (W = {built.width:g} m)")
     steps = spec.step_limit(built.length)
     if steps > MAX_EPISODE_STEPS:
         raise InputError(f"{experiment}: an episode's step limit {steps} (max_steps, else 2·length/(V·Δt)) "
@@ -89,7 +92,8 @@ def make_env(spec: RaceExperimentSpec, track: Track, grid: Grid | None = None,
     start = {"s": spec.start_s, "d": spec.start_d, "angle": spec.start_angle}
     return RaceEnv(track, spec.car_settings(), model=spec.model, tyres=spec.tyre, actions=spec.actions,
                    max_steps=spec.step_limit(track.length), start=start,
-                   describe=describe if grid is not None else None, render_mode=render_mode)
+                   describe=describe if grid is not None else None, render_mode=render_mode,
+                   controls=spec.controls() if spec.game else None)
 
 
 @dataclass

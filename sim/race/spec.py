@@ -59,6 +59,28 @@ RaceModel = Literal["physics", "kinematic", "tyre"]
 
 
 @dataclass(frozen=True)
+class CarActions:
+    """The ``[car_actions]`` table: what an action is on the ``tyre`` model.
+
+    ``interface = "game"`` (the default): action i is the pair (steering target δ*_i,
+    longitudinal command c_i) of the game car (:mod:`sim.race.game_physics`); its index is nudge
+    i's, so a policy table (Table 5.5.2 among them) carries over. ``interface = "thesis"``: the
+    thesis's nudges through the reference heading (:mod:`sim.race.tyre_physics`).
+    """
+
+    interface: Literal["game", "thesis"] = param(
+        "on the tyre model: the game car (a steering target and a longitudinal command per action) or the "
+        "thesis's heading nudges", default="game")
+    steering: tuple[float, ...] = param(
+        "steering target δ* of each action, one per nudge (absent: each nudge's steady steering "
+        "atan(L·Δα/(V·Δt)))", "°", default=(), max_items=100, ge=-89, le=89)
+    longitudinal: tuple[float, ...] = param(
+        "longitudinal command of each action, one per nudge, as a fraction of the limits: > 0 throttle "
+        "(of the drive force), 0 coast, < 0 brake (of the brake force); absent: hold V (throttle, coast or "
+        "brake, chosen each substep)", default=(), max_items=100, ge=-1, le=1)
+
+
+@dataclass(frozen=True)
 class RaceExperimentSpec:
     """SARSA(0) kerb avoidance on a track, thesis 5.6–5.8 (defaults as the thesis's listing)."""
 
@@ -100,6 +122,8 @@ class RaceExperimentSpec:
                              "finite grip (the [tyre] table)", default="physics")
     tyre: RaceTyres = param("the tyre model's car: grip, dimensions, mass, stiffness (a [tyre] table; "
                             "used by model = \"tyre\")", default=RaceTyres())
+    car_actions: CarActions = param("what an action is on the tyre model (a [car_actions] table)",
+                                    default=CarActions())
 
     def problems(self) -> list[tuple[str | tuple[str, ...], str]]:
         """Cross-field checks: distinct nudges, no tunnelling between substeps.
@@ -119,10 +143,53 @@ class RaceExperimentSpec:
                           f"(V·Δt/substeps = {self.speed:g} m/s × {self.dt:g} s / {self.substeps}), not "
                           f"under its diameter plus the kerb thickness ({gap:.3g} m), so it could pass "
                           f"through a kerb unseen: {fix}"))
+        found.extend(self._game_problems())
         if self.model == "tyre" and self.substeps % self.tyre.substeps:
             found.append(("tyre.substeps", f"{self.tyre.substeps} must divide substeps = {self.substeps} "
                           "(the tyre model's updates fall on collision substeps)"))
         return found
+
+    def _game_problems(self) -> list[tuple[str | tuple[str, ...], str]]:
+        """One steering target and command per nudge, targets within the lock."""
+        found: list[tuple[str | tuple[str, ...], str]] = []
+        ca, n = self.car_actions, len(self.actions)
+        for key, values in (("steering", ca.steering), ("longitudinal", ca.longitudinal)):
+            if values and len(values) != n:
+                found.append((f"car_actions.{key}", f"needs one value per nudge ({n}), got {len(values)}"))
+        reach = self.tyre.width + self.kerb_thickness  # [m] the most the box may travel in a substep
+        if self.game and self.tyre.car_substeps and self.speed * self.dt / self.tyre.car_substeps >= reach:
+            found.append(("tyre.car_substeps", f"{self.tyre.car_substeps} lets the game car's box travel "
+                          f"{self.speed * self.dt / self.tyre.car_substeps:.3g} m per substep, not under its "
+                          "width "
+                          f"plus the kerb thickness ({reach:.3g} m): raise it, or 0 for the default"))
+        beyond = [a for a in ca.steering if abs(a) > self.tyre.lock]
+        if beyond:
+            found.append(("car_actions.steering", f"targets must lie within the lock ±{self.tyre.lock:g}°, "
+                          "got "
+                          f"{', '.join(f'{a:g}' for a in beyond)}"))
+        if found:
+            return found
+        pairs = list(zip(self.steering_targets(), ca.longitudinal or [math.nan] * n, strict=True))
+        if len({(a, "hold" if b != b else b) for a, b in pairs}) != n:
+            found.append(("car_actions.steering", "the actions (steering, longitudinal) must be distinct"))
+        return found
+
+    @property
+    def game(self) -> bool:
+        """The tyre model's game car drives (``model = "tyre"`` and ``car_actions.interface = "game"``)."""
+        return self.model == "tyre" and self.car_actions.interface == "game"
+
+    def steering_targets(self) -> tuple[float, ...]:
+        """δ*_i [°]: the table's, else each nudge's steady steering atan(L·Δα/(V·Δt)) (kinematic bicycle)."""
+        if self.car_actions.steering:
+            return tuple(self.car_actions.steering)
+        wheelbase, step = self.tyre.wheelbase, self.speed * self.dt
+        return tuple(math.degrees(math.atan(wheelbase * math.radians(a) / step)) for a in self.actions)
+
+    def controls(self) -> tuple[tuple[float, float | str], ...]:
+        """The game car's actions: (δ* [rad], command c or ``"hold"``), one per nudge."""
+        commands: list[float | str] = list(self.car_actions.longitudinal) or ["hold"] * len(self.actions)
+        return tuple((math.radians(d), c) for d, c in zip(self.steering_targets(), commands, strict=True))
 
     def least_substeps(self, at_least: int = 1) -> int:
         """The fewest substeps (≥ ``at_least``) with V·Δt/substeps under 2·radius + kerb thickness.
@@ -131,7 +198,7 @@ class RaceExperimentSpec:
         """
         reach = 2 * self.car_radius + self.kerb_thickness  # [m] the most one substep may travel
         need = max(at_least, math.floor(self.speed * self.dt / reach) + 1)
-        if self.model == "tyre":
+        if self.model == "tyre" and not self.game:
             need = -(-need // self.tyre.substeps) * self.tyre.substeps
         return need
 
@@ -151,7 +218,17 @@ class RaceExperimentSpec:
             f"{', '.join(f'{a:+g}°' for a in self.actions)}",
             f"rule {self.rule} (first action: {self.first_action}), γ = {self.gamma:g}, episodes {episodes}",
             f"model {self.model}; {self.tyre.summary_line()}",
-        ]
+        ] + ([self.game_line()] if self.game else [])
+
+    def game_line(self) -> str:
+        """The game car's actions in one line (``model = "tyre"``, ``interface = "game"``)."""
+        commands = self.car_actions.longitudinal or ("hold V",) * len(self.actions)
+        pairs = ", ".join(f"({d:+.3g}°, {c if isinstance(c, str) else f'{c:+g}'})"
+                          for d, c in zip(self.steering_targets(), commands, strict=True))
+        t = self.tyre
+        return (f"game car actions (δ*, command): {pairs}; steering ≤ {t.steer_rate:g}°/s, power "
+                f"{t.power:g} W, "
+                f"brakes {t.brake_force:g} N ({t.brake_balance:.0%} front), box {t.length:g} × {t.width:g} m")
 
     def car_settings(self) -> CarSettings:
         """The world's car settings."""

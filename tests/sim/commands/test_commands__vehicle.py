@@ -34,7 +34,7 @@ def test_vehicle_options__bad_values_are_one_line_errors(argv, words, tmp_path, 
 def test_vehicle_options__surface_implies_tyre_and_sets_mu(tmp_path, capsys):
     assert main(["race", "handcrafted", "--surface", "ice", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "on thesis (tyre, μ = 0.1, V = 1 m/s): finished 0/25" in out  # acceptance: < 10 of 25 on ice
+    assert "on thesis (tyre, μ = 0.1, V = 1 m/s): finished 2/25" in out  # acceptance: < 10 of 25 on ice
 
 
 def test_vehicle_options__a_surface_file_works_like_a_preset(tmp_path, capsys):

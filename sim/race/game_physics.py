@@ -1,0 +1,244 @@
+"""The race's game car on the ``tyre`` model: a steering target and a longitudinal command per action.
+
+The world is :class:`sim.race.physics.RaceWorld` (static sensor kerbs, start and finish lines,
+the nearest-point query for d) with its disc replaced by a box car: a pymunk dynamic body of
+mass m and moment I whose collision shape is the ``[tyre]`` table's length × width box,
+centred between the axles; the box's centre P is the car's reference point (its position, d
+and v). Action i is the pair (δ*_i, c_i) of :meth:`RaceExperimentSpec.controls`: per
+substep h = Δt/n :class:`~sim.dynamics.car.GameCar` slews the steering towards δ*_i and
+applies throttle, coast, brake or the *hold V* cruise control with the tyre forces inside
+each axle's friction circle (:mod:`sim.dynamics.car` states the laws), then pymunk steps h
+(one collision substep per force update). n is the table's ``car_substeps``, by default
+the fewest with h ≤ m·V/C (:func:`~sim.dynamics.car.substeps_for`: 8 for the default car,
+h = 12.5 ms against m·V/C = 13.3 ms), and at least enough that the box cannot pass a kerb
+unseen; a speed past that guard, (width + kerb thickness)·n/Δt, ends the episode as
+"physics diverged".
+
+By default the steering targets are the thesis nudges' steady steering δ = atan(L·Δα/(V·Δt))
+(±9.9° for ±20°) and every action holds V, so the thesis task stays comparable: the action
+index is the nudge's. Unlike :mod:`sim.race.tyre_physics`, nothing here follows a commanded
+heading: the observation (d, v) is read from the car's own state, v = v_P·n (P's velocity on
+the left kerb's inward normal, the slide included), and the readings add the yaw rate and
+the steering angle.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pymunk
+
+from sim.dynamics._chipmunk import lib as _lib
+from sim.dynamics.car import GRIP, CarModel, GameCar, substeps_for
+from sim.dynamics.tyre import DIVERGED, RaceTyres, health, slip_angle
+from sim.race.physics import CAR, CAR_TYPE, LEFT, LINES, RIGHT, RaceWorld
+from sim.race.spec import CarSettings
+from sim.track.pieces import Point
+from sim.track.track import Track
+
+_sqrt, _atan2 = math.sqrt, math.atan2
+Control = tuple[float, float | str]  # (steering target δ* [rad], command c or "hold")
+
+
+def car_model(tyre: RaceTyres) -> CarModel:
+    """The ``[tyre]`` table as the force model's parameters (angles to radians)."""
+    return CarModel(mass=tyre.mass, moment=tyre.moment, wheelbase=tyre.wheelbase, cog=tyre.cog,
+                    cog_height=tyre.cog_height, front_stiffness=tyre.front_stiffness,
+                    rear_stiffness=tyre.rear_stiffness, mu=tyre.mu, drive_force=tyre.drive_force,
+                    power=tyre.power, brake_force=tyre.brake_force, brake_balance=tyre.brake_balance,
+                    lock=math.radians(tyre.lock), steer_rate=math.radians(tyre.steer_rate))
+
+
+def game_substeps(tyre: RaceTyres, car: CarSettings) -> int:
+    """Force updates per decision step: the table's, else h ≤ m·V/C, and the box's tunnelling guard."""
+    guard = math.floor(car.speed * car.dt / (tyre.width + car.kerb_thickness)) + 1
+    if tyre.car_substeps:
+        return tyre.car_substeps
+    return substeps_for(car_model(tyre), car.speed, car.dt, at_least=guard)
+
+
+class GameRaceWorld(RaceWorld):
+    """The race world with the game car; :meth:`act` drives one decision step of action i.
+
+    Args:
+        track: the geometry.
+        car: speed V (held by the *hold* command), Δt, kerb thickness (as for ``RaceWorld``).
+        tyre: μ, the car's dimensions, mass, stiffness, drive, power, brakes, steering, box.
+        controls: the actions, (δ* [rad], c or ``"hold"``) each.
+
+    Raises:
+        ValueError: bad tyre settings, or a car box that could pass a kerb between substeps.
+    """
+
+    def __init__(self, track: Track, car: CarSettings, tyre: RaceTyres,
+                 controls: tuple[Control, ...]) -> None:
+        tyre.check()
+        super().__init__(track, car)
+        self.tyre, self.controls = tyre, controls
+        self.n = game_substeps(tyre, car)
+        self.h = car.dt / self.n
+        self.guard_speed = (tyre.width + car.kerb_thickness) * self.n / car.dt  # [m/s]
+        if car.speed >= self.guard_speed:
+            raise ValueError(f"car_substeps = {self.n}: the box travels {car.speed * self.h:.3g} m per "
+                             "substep, "
+                             f"not under its width plus the kerb thickness: raise car_substeps")
+        body = self.body
+        self.space.remove(self.shape)
+        half_l, half_w = tyre.length / 2, tyre.width / 2
+        corners = [(-half_l, -half_w), (half_l, -half_w), (half_l, half_w), (-half_l, half_w)]
+        self.shape = pymunk.Poly(body, corners)  # type: ignore[assignment]  # RaceWorld types its disc
+        self.shape.collision_type = CAR_TYPE
+        self.shape.filter = pymunk.ShapeFilter(categories=CAR, mask=LEFT | RIGHT | LINES)
+        self.space.add(self.shape)
+        body.mass, body.moment = tyre.mass, tyre.moment
+        self.cog_offset = tyre.cog - tyre.wheelbase / 2  # [m] the centre of mass ahead of P
+        body.center_of_gravity = (self.cog_offset, 0.0)
+        self.model = car_model(tyre)
+        self.car_model = GameCar(self.model, self.h, car.speed, car.dt)
+        self.fast = _lib is not None
+        self.target = 0.0  # [rad] the last action's steering target
+        self.command: float | str = "hold"
+        self.diverged, self.divergence = False, ""
+        self.skids = [False, False]
+        self._motion = (0.0, 0.0, 0.0, 0.0)  # (vx, vy, ω, θ) of the body after the last substep
+
+    def reset(self, position: Point, heading: float) -> None:
+        """Put the box's centre P at ``position`` [m], heading [rad], wheels straight, rolling at V."""
+        self.space.remove(self.body, self.shape)
+        body, v = self.body, self.car.speed
+        body.angle = heading
+        body.position = position
+        body.velocity, body.angular_velocity = (v * math.cos(heading), v * math.sin(heading)), 0.0
+        self.space.add(self.body, self.shape)
+        self.event, self.diverged, self.divergence = "", False, ""
+        self.space.step(0.0)  # a box placed over a kerb is off track at once (the contact begins here)
+        self.heading = heading
+        self._motion = (v * math.cos(heading), v * math.sin(heading), 0.0, heading)
+        self.target, self.command = 0.0, "hold"
+        self.skids = [False, False]
+        self.car_model.reset()
+
+    def advance(self, turn: float) -> str:
+        """Not the game car's interface (it takes action indices): :meth:`act`."""
+        raise TypeError("the game car takes an action index (GameRaceWorld.act), not a nudge")
+
+    def act(self, action: int) -> str:
+        """Drive one decision step of action ``action``; "", "off track", "finish" or "physics diverged"."""
+        if self.diverged:
+            return DIVERGED
+        self.skids = [False, False]
+        self.target, self.command = self.controls[action]
+        if self.event:  # placed over a kerb
+            return self.event
+        reason = self._loop_fast() if self.fast else self._loop_public()
+        self.heading = self._motion[3]
+        if reason:
+            self.diverged, self.divergence, self.event = True, reason, DIVERGED
+        return self.event
+
+    def _update(self, vx: float, vy: float, r: float, theta: float) -> tuple[float, float, float] | None:
+        """One substep's velocity; None past the tunnelling guard (or not finite)."""
+        car = self.car_model
+        out = car.substep(vx, vy, r, theta, self.target, self.command)
+        sat = car.saturated
+        if sat[0] or sat[1]:
+            self.skids[0] = self.skids[0] or sat[0]
+            self.skids[1] = self.skids[1] or sat[1]
+        nx, ny, nr = out
+        if not math.sqrt(nx * nx + ny * ny) + abs(nr) * self.tyre.length <= self.guard_speed:
+            return None
+        return out
+
+    def _loop_public(self) -> str:
+        """The substep loop on pymunk's public API (the reference for :meth:`_loop_fast`)."""
+        body, space, h = self.body, self.space, self.h
+        for _ in range(self.n):
+            vx, vy = body.velocity
+            out = self._update(vx, vy, body.angular_velocity, body.angle)
+            if out is None:
+                return self._why(vx, vy, body.angular_velocity)
+            body.velocity, body.angular_velocity = (out[0], out[1]), out[2]
+            space.step(h)
+            self._motion = (out[0], out[1], out[2], body.angle)
+            if self.event:
+                return ""
+        return ""
+
+    def _loop_fast(self) -> str:
+        """:meth:`_loop_public` calling Chipmunk's C functions directly (bit-identical).
+
+        Chipmunk leaves a body's velocity as set (no gravity, no damping, sensors only) and turns
+        its angle by ω·h, so the loop keeps (v, ω, θ) itself and only writes them.
+        """
+        lib, space, h, car = _lib, self.space, self.h, self.car_model
+        cp, ptr = self.body._body, space._space
+        set_v, set_w, step = lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity, lib.cpSpaceStep
+        substep = car.substep
+        v = lib.cpBodyGetVelocity(cp)
+        vx, vy, r, theta = v.x, v.y, lib.cpBodyGetAngularVelocity(cp), lib.cpBodyGetAngle(cp)
+        target, command, guard, arm = self.target, self.command, self.guard_speed, self.tyre.length
+        skids = self.skids
+        space._locked = True  # as Space.step does: callbacks must not add or remove shapes
+        try:
+            for _ in range(self.n):
+                nx, ny, nr = substep(vx, vy, r, theta, target, command)
+                sat = car.saturated
+                if sat is not GRIP:
+                    skids[0] = skids[0] or sat[0]
+                    skids[1] = skids[1] or sat[1]
+                if not _sqrt(nx * nx + ny * ny) + abs(nr) * arm <= guard:
+                    return self._why(vx, vy, r)
+                set_v(cp, (nx, ny))
+                set_w(cp, nr)
+                step(ptr, h)
+                vx, vy, r, theta = nx, ny, nr, theta + nr * h
+                if self.event:
+                    break
+        finally:
+            space._locked = False
+            self._motion = (vx, vy, r, theta)
+        return ""
+
+    def _why(self, vx: float, vy: float, r: float) -> str:
+        reason = health((vx, vy, r), (math.hypot(vx, vy) + abs(r) * self.tyre.length,), self.guard_speed)
+        return f"{reason or 'velocity update not finite or over the bounds'} (tunnelling guard)"
+
+    # -- readings ----------------------------------------------------------------------------------
+    def reference_velocity(self) -> tuple[float, float]:
+        """Velocity [m/s] of the box's centre P, the car's reference point: v_G − ω·(G − P)·n(θ)."""
+        vx, vy, r, theta = self._motion
+        arm = self.cog_offset * r
+        return vx + arm * math.sin(theta), vy - arm * math.cos(theta)
+
+    def state(self) -> tuple[float, float]:
+        """(d, v): P's distance to the left kerb (5.2.4) and P's own velocity on the kerb's inward normal."""
+        reading = self.left_kerb()
+        vx, vy = self.reference_velocity()
+        return reading.d, vx * reading.normal[0] + vy * reading.normal[1]
+
+    def slip_angles(self) -> dict[str, float]:
+        """Slip angle α [rad] of each axle after the last substep."""
+        u_r, w_r, u_f, w_f = self.car_model.slips
+        return {"front": slip_angle(w_f, u_f), "rear": slip_angle(w_r, u_r)}
+
+    def saturated(self) -> dict[str, bool]:
+        """Whether each axle reached μ·N in some substep of the last decision step (skid marks)."""
+        return {"front": self.skids[0], "rear": self.skids[1]}
+
+    def readings(self) -> dict[str, float]:
+        """Film readings as plain floats (for ``Snapshot.extra``).
+
+        Keys: ``alpha_front``, ``alpha_rear`` [rad]; ``skid_front``, ``skid_rear`` (1.0 if the axle
+        saturated in the last step); ``vx``, ``vy`` [m/s] P's velocity; ``heading`` [rad];
+        ``yaw_rate`` [rad/s]; ``steer`` [rad] δ; ``target`` [rad] δ*; ``command`` c (0 while
+        holding) and ``hold`` (1.0 if the action holds V); ``diverged`` (1.0 once the physics diverged).
+        """
+        u_r, w_r, u_f, w_f = self.car_model.slips
+        vx, vy = self.reference_velocity()
+        command, (_, _, r, theta) = self.command, self._motion
+        hold = isinstance(command, str)
+        return {"alpha_front": _atan2(w_f, abs(u_f)), "alpha_rear": _atan2(w_r, abs(u_r)),  # slip_angle
+                "skid_front": float(self.skids[0]), "skid_rear": float(self.skids[1]), "vx": vx, "vy": vy,
+                "heading": theta, "yaw_rate": r, "steer": self.car_model.steer, "target": self.target,
+                "command": 0.0 if hold else float(command), "hold": float(hold),
+                "diverged": float(self.diverged)}

@@ -54,7 +54,7 @@ class Validator:
             from sim.race.starts import start_feasibility, validation_starts
 
             self.starts: list[Any] = validation_starts(self.grid, self.spec.validate_s)
-            checks = start_feasibility(self.spec, self.starts, u.track.width, u.actions)
+            checks = start_feasibility(self.spec, self.starts, u.track.width, u.actions, u.track)
             self.feasible = [f.feasible for f in checks]
         else:
             from sim.caravan.experiment import hopeless, starts_of

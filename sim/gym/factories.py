@@ -101,7 +101,8 @@ def make_race(track: str | Path | None = None, *, experiment: str | Path = "race
                         **{k: getattr(checked, k) for k in settings})
     grid = experiment_grid(spec, built)
     chosen: Any = model or spec.model  # checked against the race's MODELS above
-    env = make_env(replace(spec, model=chosen), built, grid, render_mode=render_mode)
+    spec = replace(spec, model=chosen)  # the attached experiment is the one the env runs (its feasibility)
+    env = make_env(spec, built, grid, render_mode=render_mode)
     _attach(env, grid, spec)
     return env
 

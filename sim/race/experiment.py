@@ -22,7 +22,7 @@ from learners.seeding import generators
 from learners.selection import rule_for
 from learners.state_convergence import ConvergenceSummary, p21_per_state, visit_distribution
 from sim.race.env import RaceEnv
-from sim.race.feasibility import Feasibility
+from sim.race.feasibility import RADIUS, TESTS, Feasibility
 from sim.race.spec import RaceExperimentSpec, load_experiment
 from sim.race.starts import action_set, experiment_grid, start_feasibility, validation_starts
 from sim.report import share_text
@@ -168,6 +168,21 @@ class Validation:
         return "— (no start finished)" if math.isnan(mean) else f"{mean:.1f} steps"
 
     @property
+    def test(self) -> str:
+        """The feasibility test's name (``turning-radius test (5.7.1–5.7.2)`` or the tyre model's search)."""
+        return TESTS[self.feasible[0].test if self.feasible else RADIUS][0]
+
+    @property
+    def test_short(self) -> str:
+        """The test's short name: ``turning radius`` or ``tyre action search``."""
+        return TESTS[self.feasible[0].test if self.feasible else RADIUS][1]
+
+    def infeasible_reasons(self) -> list[str]:
+        """``s = 6: no sequence …`` for each infeasible start whose test gave a reason."""
+        return [f"s = {i + 1}: {f.reason}" for i, f in enumerate(self.feasible)
+                if not f.feasible and f.reason]
+
+    @property
     def infeasible(self) -> list[int]:
         """Thesis numbers s of the starts the turning-radius test calls infeasible."""
         return [i + 1 for i, f in enumerate(self.feasible) if not f.feasible]
@@ -207,4 +222,4 @@ def run_validation(spec: RaceExperimentSpec, env: RaceEnv, grid: Grid, policy_fn
         runs = validate(env, policy_fn, starts=starts, max_steps=env.max_steps, keep=keep)
     finally:
         env.record_default = recording
-    return Validation(runs, start_feasibility(spec, starts, env.track.width, env.actions))
+    return Validation(runs, start_feasibility(spec, starts, env.track.width, env.actions, env.track))

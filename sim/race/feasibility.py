@@ -31,12 +31,22 @@ class Feasibility:
     Attributes:
         feasible: some policy can keep the car on the track past the first kerb.
         kerb: the kerb the car heads for ("left", "right" or "" when parallel).
-        clearance: lowest distance [m] of the full-lock circle from that kerb, minus the car radius.
+        clearance: lowest distance [m] of the full-lock circle from that kerb, minus the car radius
+            (nan for the tyre model's action search, :mod:`sim.race.reachable`).
+        reason: why, in words (the action search's; "" for the turning-radius test).
+        test: the test that decided, ``RADIUS`` or ``SEARCH``.
     """
 
     feasible: bool
     kerb: str
     clearance: float
+    reason: str = ""
+    test: str = "radius"
+
+
+RADIUS, SEARCH = "radius", "search"
+TESTS = {RADIUS: ("turning-radius test (5.7.1–5.7.2)", "turning radius"),
+         SEARCH: ("tyre model's action search (sim.race.reachable)", "tyre action search")}
 
 
 def feasibility(d: float, v: float, *, width: float, speed: float, dt: float, turn_deg: float,

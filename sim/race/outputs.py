@@ -183,7 +183,7 @@ def validation_markdown(validation: Validation, dt: float | None = None) -> str:
     dt = dt or next((d for d in map(run_dt, validation.runs) if d), None)
     lines = ["### Validation from every (D_i, V_j) midpoint", "",
              f"finished {validation.share}, mean finishing length {mean_text(validation, dt)}; "
-             f"infeasible by the turning-radius test (5.7.1–5.7.2): start {validation.infeasible or 'none'}; "
+             f"infeasible by the {validation.test}: start {validation.infeasible or 'none'}; "
              f"did not finish: start {validation.failed or 'none'}", ""]
     rows = [[f"{i + 1}", f"{run.start['d']:.2f}", f"{run.start['v']:+.1f}", run.outcome, f"{run.length}",
              f"{run.length * dt:.1f}" if dt else "—", "yes" if feas.feasible else "no"]

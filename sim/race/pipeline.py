@@ -50,8 +50,9 @@ def handcrafted(inputs: tuple[RaceExperimentSpec, Track]) -> tuple[list[str], Ha
     lines = [f"reference policy (Table 5.5.2) on {track.name}{model_text(spec)}: finished {v.share} "
              f"(thesis 21/25 (84 %)), "
              f"mean finishing length {mean_text(v, spec.dt)}",
-             f"infeasible by the turning-radius test (5.7.1–5.7.2): s = {v.infeasible}; "
+             f"infeasible by the {v.test}: s = {v.infeasible}; "
              f"did not finish: s = {v.failed} (thesis: s = 1, 2, 24, 25)"]
+    lines += _game_lines(spec, v)
     lines += [f"linear policy (5.5.1) Δα* = {nudge:g}°: {run.outcome} after {run.length} steps "
               f"({run.length * spec.dt:.1f} s)" for nudge, run in result.linear]
     return lines, result
@@ -146,8 +147,18 @@ def learning_report(learnt: LearningRun, validation: Validation) -> list[str]:
             f"P21 > 0.95 in {s.converged}/{s.n_states} states{thesis(THESIS_CONVERGED, '/25')}, "
             f"P̄21 = {s.p21_bar:.3f}, Σ P21 / S = {s.mean_p21:.3f}",
             f"validation: finished {validation.share}, mean length {mean_text(validation, dt)}; "
-            f"infeasible starts (turning radius): s = {validation.infeasible}; "
-            f"did not finish: s = {validation.failed}"]
+            f"infeasible starts ({validation.test_short}): s = {validation.infeasible}; "
+            f"did not finish: s = {validation.failed}"] + _game_lines(learnt.spec, validation)
+
+
+def _game_lines(spec: RaceExperimentSpec, validation: Validation) -> list[str]:
+    """On the game car: the headline over the starts feasible on tyre, and why the others are not."""
+    if not spec.game:
+        return []
+    from sim.race.rounds import validation_headline
+
+    return [f"on tyre: {validation_headline(validation)}",
+            *(f"  infeasible {r}" for r in validation.infeasible_reasons())]
 
 
 def validate_policy(policy_path: Path, track_name: str | None, experiment: str, out: Path, *,
@@ -178,7 +189,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
               if was else "")
     lines = [f"{policy_path} on {track.name}{model_text(spec)}{scaled}: finished {validation.share}, "
              f"mean length {mean_text(validation, spec.dt)}; infeasible starts: s = {validation.infeasible}; "
-             f"did not finish: s = {validation.failed}"]
+             f"did not finish: s = {validation.failed}"] + _game_lines(spec, validation)
     out.mkdir(parents=True, exist_ok=True)
     scene, runs = race_scene(track, spec.car_settings()), validation_runs(validation)
     paths = [trajectories(scene, runs, out / FIG_5_7_3, f"Fig. 5.7.3 — validation: {validation.share}"),

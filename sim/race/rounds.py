@@ -225,7 +225,8 @@ def rounds_report(run: Validated, validation: Validation, spread: list[int] | No
         lines.append(f"seeds: {len(spread)} policies, feasible starts finished min {ordered[0]} / median "
                      f"{median:g} / max {ordered[-1]} of {feasible}; kept the best")
     infeasible = validation.infeasible
-    lines.append(f"infeasible starts (turning radius, not counted against the learner): s = {infeasible}")
+    lines.append(f"infeasible starts ({validation.test_short}, not counted against the learner): "
+                 f"s = {infeasible}")
     reasons = unfinished_reasons(validation, learnt.track)
     if reasons:
         cause = ("; every start must pass a piece tighter than the car can turn" if tight else "")

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from learners.aggregation import ActionSet, Grid
-from sim.race.feasibility import Feasibility, feasibility, turning_radius
+from sim.race.feasibility import SEARCH, TESTS, Feasibility, feasibility, turning_radius
 from sim.race.handcrafted import race_grid
 from sim.race.spec import RaceExperimentSpec
 from sim.track.track import Track
@@ -34,8 +34,16 @@ def validation_starts(grid: Grid, s: float) -> list[dict]:
 
 
 def start_feasibility(spec: RaceExperimentSpec, starts: list[dict], width: float,
-                      actions: Sequence[float]) -> list[Feasibility]:
-    """The turning-radius test (5.7.1–5.7.2) of every start, at the largest of ``actions`` [°]."""
+                      actions: Sequence[float], track: Track | None = None) -> list[Feasibility]:
+    """The turning-radius test (5.7.1–5.7.2) of every start, at the largest of ``actions`` [°].
+
+    On the game car (``spec.game``) with the ``track`` given, the dynamic test instead: some
+    sequence of the experiment's actions avoids the first kerb (:mod:`sim.race.reachable`).
+    """
+    if spec.game and track is not None:
+        from sim.race.reachable import reachable_feasibility
+
+        return reachable_feasibility(spec, track, starts)
     lock = max(abs(a) for a in actions)
     return [feasibility(st["d"], st["v"], width=width, speed=spec.speed, dt=spec.dt,
                         turn_deg=lock, car_radius=spec.car_radius) for st in starts]
@@ -50,11 +58,15 @@ def feasibility_lines(track: Track, experiment: RaceExperimentSpec | None = None
     spec = experiment or RaceExperimentSpec(kind="experiment", track=track.name)
     grid = experiment_grid(spec, track)
     lock = spec.max_nudge
-    tests = start_feasibility(spec, validation_starts(grid, spec.validate_s), track.width, spec.actions)
+    starts = validation_starts(grid, spec.validate_s)
+    tests = start_feasibility(spec, starts, track.width, spec.actions, track)
     bad = [i + 1 for i, t in enumerate(tests) if not t.feasible]
     first = (f"start feasibility: {len(tests) - len(bad)}/{len(tests)} of the {grid.shape[0]} × "
              f"{grid.shape[1]} validation starts")
     first += f" (infeasible s = {', '.join(map(str, bad))})" if bad else ""
+    if spec.game:
+        return [first, f"  by the {TESTS[SEARCH][0]}: an action sequence avoids the first kerb "
+                       f"(V = {spec.speed:g} m/s, Δt = {spec.dt:g} s, μ = {spec.tyre.mu:g})"]
     car = "" if experiment else "thesis car, "
     return [first, f"  by the turning-radius test ({car}V = {spec.speed:g} m/s, Δt = {spec.dt:g} s, "
                    f"Δα = {lock:g}°: R = {turning_radius(spec.dt, spec.speed, lock):.3g} m)"]

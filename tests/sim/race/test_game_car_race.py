@@ -11,10 +11,12 @@ from sim.commands.main import main
 from sim.dynamics.tyre import DIVERGED, RaceTyres
 from sim.race.env import RaceEnv
 from sim.race.experiment import make_env, run_validation, setup
+from sim.race.feasibility import feasibility
 from sim.race.game_physics import GameRaceWorld, game_substeps
 from sim.race.handcrafted import TablePolicy, reference_actions
+from sim.race.reachable import look_ahead, reachable_feasibility
 from sim.race.spec import CarSettings, RaceExperimentSpec
-from sim.race.starts import experiment_grid
+from sim.race.starts import experiment_grid, start_feasibility, validation_starts
 from sim.race.tyre_physics import TyreRaceWorld
 from sim.scenario.schema import ScenarioError, loads
 
@@ -191,3 +193,33 @@ def test_game_race__box_must_fit_and_controls_match_the_nudges(thesis):
         setup("race_thesis", model="tyre", tyre=RaceTyres(width=0.6))
     with pytest.raises(ValueError, match="one per nudge"):
         RaceEnv(track, CarSettings(), model="tyre", controls=((0.0, "hold"),))
+
+
+def test_game_race__feasibility_is_the_action_search_on_tyre(thesis):
+    # acceptance: starts 6 and 20 of the thesis track are finished on dry asphalt and, where the grip
+    # cannot turn the car in time (μ = 0.2), reported infeasible with the reason
+    spec, track = thesis
+    for mu, infeasible in ((0.9, [1, 25]), (0.2, [1, 2, 6, 20, 24, 25])):
+        on = replace(spec, tyre=replace(spec.tyre, mu=mu))
+        grid = experiment_grid(on, track)
+        env = make_env(on, track, grid)
+        policy = TablePolicy(grid, reference_actions(env.actions))
+        validation = run_validation(on, env, grid, policy, keep=False)
+        assert validation.infeasible == infeasible
+        assert validation.feasible_finished == validation.n_feasible  # every feasible start finished
+        reasons = validation.infeasible_reasons()
+        assert len(reasons) == len(infeasible) and all("no sequence of the 3 actions" in r for r in reasons)
+        assert validation.test_short == "tyre action search"
+    physics = replace(spec, model="physics")
+    assert start_feasibility(physics, validation_starts(grid, 0.1), track.width, physics.actions, track) == [
+        feasibility(st["d"], st["v"], width=track.width, speed=1.0, dt=0.1, turn_deg=20.0, car_radius=0.001)
+        for st in validation_starts(grid, 0.1)]  # kinematic/physics keep the turning-radius test
+
+
+def test_game_race__feasibility_search_is_cached_and_says_moving_along(thesis):
+    spec, track = thesis
+    starts = [{"s": 0.1, "d": 0.25, "v": 0.0}, {"s": 0.1, "d": 0.05, "v": -0.8}]
+    first = reachable_feasibility(spec, track, starts)
+    assert first[0].feasible and "along the kerbs" in first[0].reason and not first[1].feasible
+    assert all(a is b for a, b in zip(first, reachable_feasibility(spec, track, starts), strict=True))
+    assert look_ahead(spec, -0.8) == 4 and look_ahead(spec, 0.4) == 3  # 1 + ⌈53.1°/20°⌉, 1 + ⌈23.6°/20°⌉

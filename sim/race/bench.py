@@ -1,10 +1,15 @@
-"""``steer bench`` rows of the race: env steps per second against the raw pymunk step."""
+"""``steer bench`` rows of the race: env steps per second against the raw pymunk step.
+
+The tyre model's game car (:mod:`sim.race.game_physics`, 8 force updates per step) must stay
+within 2× the physics model's step: ``steer bench`` (its row "race env step (tyre model, game car)").
+"""
 
 from __future__ import annotations
 
 import math
 import time
 from dataclasses import replace
+from typing import Literal
 
 from sim.race.spec import RaceModel
 from sim.registry import BenchRow
@@ -53,11 +58,14 @@ def bench_rows(quick: bool) -> list[BenchRow]:
         BenchRow("race env step time", 1e6 / rate, "µs/step", "", math.nan,
                  "learn defaults < 20 s (about 10 000 steps)", 1e6 / rate * 10000 * 1e-6 < 5.0),
     ]
-    others: tuple[tuple[RaceModel, float | None], ...] = (("tyre", 0.5), ("kinematic", None))
-    for model, target in others:
-        other = make_env(replace(spec, model=model), track, grid)
+    others: tuple[tuple[str, RaceModel, float | None, Literal["game", "thesis"]], ...] = (
+        ("tyre model, game car", "tyre", 0.5, "game"), ("tyre model, thesis nudges", "tyre", None, "thesis"),
+        ("kinematic model", "kinematic", None, "game"))
+    for name, model, target, interface in others:
+        chosen = replace(spec, model=model, car_actions=replace(spec.car_actions, interface=interface))
+        other = make_env(chosen, track, grid)
         other_rate = env_rate(other, policy, steps)
-        rows.append(BenchRow(f"race env step ({model} model)", other_rate, "steps/s", "physics env step",
+        rows.append(BenchRow(f"race env step ({name})", other_rate, "steps/s", "physics env step",
                              rate,
                              f"ratio ≥ {target} (a {model} step at most {1 / target:g}× a physics step)"
                              if target else "", None if target is None else other_rate / rate >= target))

@@ -157,7 +157,7 @@ def _game_lines(spec: RaceExperimentSpec, validation: Validation) -> list[str]:
         return []
     from sim.race.rounds import validation_headline
 
-    return [f"on tyre: {validation_headline(validation)}",
+    return [f"game car (μ = {spec.tyre.mu:g}): {validation_headline(validation)}",
             *(f"  infeasible {r}" for r in validation.infeasible_reasons())]
 
 

@@ -32,6 +32,7 @@ from learners.selection import rule_for
 from learners.state_convergence import THRESHOLD, ConvergenceSummary, p21_per_state, visit_distribution
 from sim.race.env import RaceEnv
 from sim.race.experiment import TIES, LearningRun, Validation, make_env, run_validation
+from sim.race.feasibility import SEARCH, TESTS
 from sim.race.spec import RaceExperimentSpec
 from sim.race.starts import action_set, experiment_grid
 from sim.track.track import Track
@@ -169,15 +170,19 @@ def learn_validated(spec: RaceExperimentSpec, track: Track, seed: SeedLike, *, b
     return Validated(learnt, rounds, index, budget, stop, kept_validation)
 
 
-def headline(finished: int, feasible: int, total_finished: int, total: int) -> str:
-    """``finished 21 of 21 feasible starts (21/25 of all starts)``: what a policy could save first."""
-    return f"finished {finished} of {feasible} feasible starts ({total_finished}/{total} of all starts)"
+def headline(finished: int, feasible: int, total_finished: int, total: int, on: str = "") -> str:
+    """``finished 21 of 21 feasible starts (21/25 of all starts)``: what a policy could save first.
+
+    ``on``: where the starts are feasible, e.g. ``" on tyre"`` (``feasible starts on tyre``).
+    """
+    return f"finished {finished} of {feasible} feasible starts{on} ({total_finished}/{total} of all starts)"
 
 
 def validation_headline(validation: Validation) -> str:
     """:func:`headline` of a validation."""
     feasible = validation.n_feasible
-    return headline(validation.feasible_finished, feasible, validation.finished, len(validation.runs))
+    on = " on tyre" if validation.test_short == TESTS[SEARCH][1] else ""
+    return headline(validation.feasible_finished, feasible, validation.finished, len(validation.runs), on)
 
 
 def unfinished_reasons(validation: Validation, track: Track) -> list[str]:

@@ -41,9 +41,14 @@ sees it in (d, v). There is no heading feedback: with one (ω += (θ* − θ)/τ
 the car oscillated at the friction limit, and at μ = 0.9 the reference policy's finishes fell
 from 19 to 5 of 25 as the tyre substeps went from 4 to 48 (19 at every resolution without).
 
-Resolution: at μ = 0.9 and at μ ≤ 0.2 the reference policy's finishes do not depend on the
-tyre substeps (2 … 48); at the friction threshold μ ≈ 0.36, where a steady ±20° nudge asks
-exactly μ·g, they do (19 of 25 at 2–12 substeps, 3 at 24–48).
+Resolution: the reference policy's finishes at μ = 0.9 do depend on the tyre substeps: 14,
+11, 11, 12, 13, 13 of 25 at 2, 4, 6, 12, 24, 48 substeps (the heading profile's reversals ask
+up to 2·V·|Δα|/Δt = 0.71 g, which the tyres meet or miss by the substep); at μ = 0.36 it
+finishes 0–1 of 25 and at μ = 0.2 none, at any of them (measured after the energy-safe
+friction solve; ``tests/sim/race/tyre_harness.py``'s ``reference_validation`` with
+``RaceTyres(mu=μ, substeps=n)`` and the world's substeps max(12, n)). This interface stays for
+``car_actions.interface = "thesis"``; the default on ``tyre`` is the game car
+(:mod:`sim.race.game_physics`), whose finishes change by at most 1 at 4× its substeps.
 
 Profile ``"bisector"``: θ* linear from θ*(0) to θ*(Δt), one yaw rate (Δα_{k−1} + Δα_k)/(2Δt)
 per step, never above |Δα|/Δt. It asks no more lateral acceleration than the point car's

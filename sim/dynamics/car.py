@@ -118,13 +118,19 @@ class CarModel:
         return self.mass * (self.cog / self.front_stiffness - a_f / self.rear_stiffness) / self.wheelbase
 
 
+MAX_SUBSTEPS = 1000  # the most substeps substeps_for gives (then h > m·V/C: stable, the transient unresolved)
+
+
 def substeps_for(model: CarModel, speed: float, dt: float, at_least: int = 1) -> int:
-    """The fewest substeps n ≥ ``at_least`` of a decision step Δt [s] with h = Δt/n ≤ m·V/C_max."""
+    """The fewest substeps n ≥ ``at_least`` of a decision step Δt [s] with h = Δt/n ≤ m·V/C_max.
+
+    At most ``MAX_SUBSTEPS`` (a very stiff or very light car: the backward-Euler tyre stays
+    stable at any h, only its transient is then not resolved).
+    """
     stiff = max(model.front_stiffness, model.rear_stiffness)
-    if stiff <= 0.0:
-        return at_least
-    tau = model.mass * abs(speed) / stiff  # [s] the tyre's time constant
-    return max(at_least, math.ceil(dt / tau - 1e-12)) if tau > 0.0 else at_least
+    tau = model.mass * abs(speed) / stiff if stiff > 0.0 else math.inf  # [s] the tyre's time constant
+    need = math.ceil(min(dt / tau, MAX_SUBSTEPS) - 1e-12) if tau > 0.0 else MAX_SUBSTEPS
+    return max(at_least, min(need, MAX_SUBSTEPS))
 
 
 class GameCar:

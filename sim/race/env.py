@@ -199,8 +199,10 @@ class RaceEnv(gym.Env):
         return world.readings() if isinstance(world, TyreRaceWorld | GameRaceWorld) else {}
 
     def scene(self) -> Scene:
-        """Kerbs (left first), start/finish lines and a point-car outline (:func:`scene`)."""
-        return scene(self.track, self.car)
+        """Kerbs (left first), start/finish lines and the car's outline (:func:`scene`; a game car's box)."""
+        world = self.world
+        box = (world.tyre.length, world.tyre.width) if isinstance(world, GameRaceWorld) else None
+        return scene(self.track, self.car, box)
 
     def render(self) -> np.ndarray | None:
         """The latest step's frame (``rgb_array``), or draw it in the window (``human``)."""
@@ -214,8 +216,11 @@ class RaceEnv(gym.Env):
             self.view.close()
 
 
-def scene(track: Track, car: CarSettings) -> Scene:
-    """Kerbs (left first), start/finish lines and a point-car outline of ``track`` (no physics built)."""
+def scene(track: Track, car: CarSettings, box: tuple[float, float] | None = None) -> Scene:
+    """Kerbs (left first), start/finish lines and a point-car outline of ``track`` (no physics built).
+
+    ``box``: (length, width) [m] of the game car's collision box, drawn instead of the point car.
+    """
     t = track
     lines = []
     for s, kind in ((0.0, "start"), (t.length, "finish")):
@@ -223,6 +228,7 @@ def scene(track: Track, car: CarSettings) -> Scene:
             continue
         lines.append(Line(t.position(s, t.width / 2), t.position(s, -t.width / 2), kind))
     drawn = max(car.radius, t.width / 25)
-    outline = BodyOutline(name="car", length=0.0, width=0.0, radius=drawn)
+    outline = (BodyOutline(name="car", length=0.0, width=0.0, radius=drawn) if box is None
+               else BodyOutline(name="car", length=box[0], width=box[1]))
     return Scene(name=t.name, kerbs=(tuple(t.kerb("left")), tuple(t.kerb("right"))),
                  lines=tuple(lines), bodies=(outline,), bounds=t.bounds(margin=t.width / 2))

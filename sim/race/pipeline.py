@@ -191,7 +191,8 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
              f"mean length {mean_text(validation, spec.dt)}; infeasible starts: s = {validation.infeasible}; "
              f"did not finish: s = {validation.failed}"] + _game_lines(spec, validation)
     out.mkdir(parents=True, exist_ok=True)
-    scene, runs = race_scene(track, spec.car_settings()), validation_runs(validation)
+    box = (spec.tyre.length, spec.tyre.width) if spec.game else None
+    scene, runs = race_scene(track, spec.car_settings(), box), validation_runs(validation)
     paths = [trajectories(scene, runs, out / FIG_5_7_3, f"Fig. 5.7.3 — validation: {validation.share}"),
              lengths_heatmap(policy.grid, validation.runs, out / FIG_5_7_4,
                              "Fig. 5.7.4 — finishing length per start"),

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from sim.race.env import RaceEnv
 from sim.race.feasibility import SEARCH, Feasibility
 from sim.race.spec import RaceExperimentSpec
 from sim.track.track import Track
@@ -38,21 +39,21 @@ def reachable_feasibility(spec: RaceExperimentSpec, track: Track,
                           starts: Sequence[dict]) -> list[Feasibility]:
     """The dynamic test of every start (module docstring), cached."""
     _TRACKS[id(track)] = track
-    out, env = [], None
+    out: list[Feasibility] = []
+    env: RaceEnv | None = None
     for start in starts:
         key = (id(track), spec, float(start.get("s", spec.validate_s)), float(start["d"]), float(start["v"]))
         if key not in _CACHE:
             if env is None:
-                from sim.race.experiment import make_env
-
-                env = make_env(spec, track)
+                env = RaceEnv(track, spec.car_settings(), model="tyre", tyres=spec.tyre, actions=spec.actions,
+                              max_steps=spec.step_limit(track.length), controls=spec.controls())
                 env.record_default = False
             _CACHE[key] = _search(env, spec, start)
         out.append(_CACHE[key])
     return out
 
 
-def _search(env, spec: RaceExperimentSpec, start: dict) -> Feasibility:  # noqa: ANN001 - a RaceEnv
+def _search(env: RaceEnv, spec: RaceExperimentSpec, start: dict) -> Feasibility:
     """Depth-first search for an action sequence that avoids the kerb the start heads for."""
     v = float(start["v"])
     if v == 0.0:

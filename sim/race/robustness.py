@@ -96,7 +96,8 @@ def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Enve
         labelled = [(start_label(k, r, dt=at.dt), list(r.trajectory)) for k, r in enumerate(runs)]
         title = f"V = {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} finished"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)
-        paths += [animate_validation(scene(track, at.car_settings()), labelled,
+        box = (at.tyre.length, at.tyre.width) if at.game else None
+        paths += [animate_validation(scene(track, at.car_settings(), box), labelled,
                                      out_dir / "cells" / f"{env.cell_name(i, j)}.{fmt}", title=title,
                                      size=(480, 360), max_frames=FILM_FRAMES, legend=CELL_LEGEND)
                   for fmt in formats]

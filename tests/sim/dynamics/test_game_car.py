@@ -114,6 +114,8 @@ def test_car__steering_slews_to_the_lock():
 def test_car__substeps_resolve_the_tyre_time_constant():
     assert substeps_for(CAR, 1.0, 0.1) == 8  # m·V/C = 13.3 ms: 8 substeps of 12.5 ms
     assert 0.1 / substeps_for(CAR, 2.0, 0.1) <= 0.1 * 2.0 / 7.5
+    assert substeps_for(replace(CAR, front_stiffness=1e10), 1.0, 0.1) == 1000  # capped
+    assert substeps_for(replace(CAR, front_stiffness=0.0, rear_stiffness=0.0), 1.0, 0.1, at_least=3) == 3
 
 
 @pytest.mark.parametrize("command", [0.0, -0.5, -1.0])

@@ -16,6 +16,7 @@ from learners.aggregation import Grid
 from learners.episodes import ValidationRun
 from sim.atomic import write_text
 from sim.race.experiment import LearningRun, Validation, thesis_index
+from sim.race.feasibility import SEARCH, TESTS
 from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, policy_markdown, summary_markdown
 from sim.report import run_dt, table_lines
 from sim.snapshot import Scene, Snapshot
@@ -55,6 +56,13 @@ def trajectories(scene: Scene, runs: Sequence[tuple[str, Sequence[Snapshot]]], p
 
 INFEASIBLE_LEGEND = ("start N*: infeasible, no car this fast turns in time from there (turning-radius test, "
                      "5.7.1); at a run's end, green frame: finish, red frame: off track")
+SEARCH_LEGEND = ("start N*: infeasible, no sequence of the actions avoids the first kerb on tyre (action "
+                 "search); at a run's end, green frame: finish, red frame: off track")
+
+
+def infeasible_legend(validation: Validation) -> str:
+    """The films' legend for the feasibility test this validation used."""
+    return SEARCH_LEGEND if validation.test_short == TESTS[SEARCH][1] else INFEASIBLE_LEGEND
 D_WORDS = "distance to left kerb d [m]"
 V_WORDS = "speed away from left kerb v [m/s]"
 
@@ -152,7 +160,7 @@ def write_learning(out: Path, learnt: LearningRun, validation: Validation, *,
     written.append(save_record(out / "learning.record.json.gz", "learning", scene,
                                [(f"episode {ep}", snaps) for ep, snaps in watched], meta))
     written.append(save_record(out / "validation.record.json.gz", "validation", scene, runs,
-                               {**meta, "legend": INFEASIBLE_LEGEND}))
+                               {**meta, "legend": infeasible_legend(validation)}))
     formats = () if video == "none" else tuple(video.split("+"))
     for fmt in formats:  # a GIF beside an MP4 is its small fallback, as the caravan's (FALLBACK_GIF)
         look: dict[str, Any] = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
@@ -160,7 +168,8 @@ def write_learning(out: Path, learnt: LearningRun, validation: Validation, *,
                                         title=f"{rule} learning (cf. Fig. 5.7.1)", **look))
         sized = {"size": (640, 480)} if look else {}  # 25 side-by-side views: the MP4's size, legible
         written.append(animate_validation(scene, runs, out / f"validation.{fmt}",
-                                          title=f"validation: {validation.share}", legend=INFEASIBLE_LEGEND,
+                                          title=f"validation: {validation.share}",
+                                          legend=infeasible_legend(validation),
                                           **{**look, **sized}))
     return written
 
@@ -194,5 +203,7 @@ def validation_markdown(validation: Validation, dt: float | None = None) -> str:
            "from it); "
            "outcome: finish, off track (hit a kerb) or truncated (out of steps); steps: decision steps "
            f"driven{f' (Δt = {dt:g} s each)' if dt else ''}; time: those steps in seconds; feasible: whether "
-           "the turning-radius test (5.7.1) says a car this fast can avoid the kerb from there.")
+           + ("the turning-radius test (5.7.1) says a car this fast can avoid the kerb from there."
+              if validation.test_short != TESTS[SEARCH][1] else
+              "some sequence of the actions avoids the first kerb on tyre (the tyre model's action search)."))
     return "\n".join([*lines, *table_lines(head, rows), "", key]) + "\n"

@@ -169,8 +169,8 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         FALLBACK_GIF,
         FIG_5_7_3,
         FIG_5_7_4,
-        INFEASIBLE_LEGEND,
         VALIDATION,
+        infeasible_legend,
         lengths_heatmap,
         mean_text,
         trajectories,
@@ -202,7 +202,8 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         from sim.render import animate_validation
 
         look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
-        paths.append(animate_validation(scene, runs, out / f"validation.{fmt}", legend=INFEASIBLE_LEGEND,
+        paths.append(animate_validation(scene, runs, out / f"validation.{fmt}",
+                                        legend=infeasible_legend(validation),
                                         title=f"validation: {validation.share}", **look))
     return lines, paths
 

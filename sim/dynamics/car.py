@@ -173,6 +173,15 @@ class GameCar:
         self.saturated = (False, False)
         self._last = (0.0, 0.0, 0.0)  # body-frame (u, w, r) after the last substep
 
+    def memory(self) -> tuple[float, float, tuple[bool, bool], tuple[float, float, float]]:
+        """What the next substep depends on besides the velocity: (δ, F_x, saturated, last (u, w, r))."""
+        return self.steer, self.force_x, self.saturated, self._last
+
+    def recall(self, memory: tuple[float, float, tuple[bool, bool], tuple[float, float, float]]) -> None:
+        """Back to a :meth:`memory` (the same substeps then follow bit for bit)."""
+        self.steer, self.force_x, self.saturated, self._last = memory
+        self._set_steer(self.steer)
+
     def _set_steer(self, steer: float) -> None:
         cd, sd = math.cos(steer), math.sin(steer)
         self._cd, self._sd = cd, sd

@@ -118,6 +118,32 @@ class GameRaceWorld(RaceWorld):
         self.skids = [False, False]
         self.car_model.reset()
 
+    def save(self) -> tuple:
+        """The world's state between decision steps (for a search: :meth:`restore` returns to it)."""
+        body = self.body
+        return (tuple(body.position), body.angle, tuple(body.velocity), body.angular_velocity, self._motion,
+                self.target, self.command, self.event, self.diverged, self.divergence,
+                self.car_model.memory())
+
+    def restore(self, state: tuple) -> None:
+        """Back to a :meth:`save` of a step without contact: the body re-added (no contact carries over).
+
+        Equal to continuing from the save to rounding (pymunk keeps the centre of mass's position,
+        so the origin read back and set again may move by an ulp).
+        """
+        position, angle, velocity, spin, motion, target, command, event, diverged, divergence, memory = state
+        self.space.remove(self.body, self.shape)
+        body = self.body
+        body.angle = angle
+        body.position = position
+        body.velocity, body.angular_velocity = velocity, spin
+        self.space.add(self.body, self.shape)
+        self.space.step(0.0)
+        self._motion, self.heading, self.target, self.command = motion, motion[3], target, command
+        self.event, self.diverged, self.divergence = event, diverged, divergence
+        self.skids = [False, False]
+        self.car_model.recall(memory)
+
     def advance(self, turn: float) -> str:
         """Not the game car's interface (it takes action indices): :meth:`act`."""
         raise TypeError("the game car takes an action index (GameRaceWorld.act), not a nudge")

@@ -6,13 +6,17 @@ for before touching it. On ``tyre`` the car is not that polygon (it slews its st
 tyres lag and slide), so the question is asked of the dynamics themselves: a start is
 feasible if some sequence of the experiment's actions drives the game car, without touching
 a kerb, to a step's end where it no longer approaches the kerb it started heading for (v no
-longer of the start's sign), within K + 2 decision steps; K = 1 + ⌈β/Δα⌉ is the turning-radius
-test's look-ahead, the steps its polygon takes to turn parallel to the kerb (β = asin(|v|/V)
-the start heading's angle into the kerb, Δα the largest nudge). A start moving along the
-kerbs (v = 0) is feasible. The search is depth-first over at most Σ_k Na^k sequences (1092
-for 3 actions and 6 steps), each replayed from the start (a reset, so no pymunk contact
-survives a pruned branch), trying the actions that turn away from the kerb first; results are
-cached per track, experiment (its tyre table included) and start.
+longer of the start's sign), or over the finish. A start moving along the kerbs (v = 0) is
+feasible.
+
+The search is depth-first, the actions that turn away from the kerb first, each branch
+continued from the world's saved state (:meth:`GameRaceWorld.save`; a restore re-adds the
+body, so no contact carries over). Its depth is max(K, ⌈β·V/(μ·g·Δt)⌉) + 3 steps: K = 1 +
+⌈β/Δα⌉ is the turning-radius test's look-ahead (its polygon's steps to turn parallel, β =
+asin(|v|/V) the start heading's angle into the kerb, Δα the largest nudge), and β·V/(μ·g) the
+least time any car turns by β with its lateral acceleration within μ·g. A search that drives
+``BUDGET`` steps without settling calls the start feasible ("not refuted"). Results are cached
+per track, experiment (its tyre table included) and start.
 """
 
 from __future__ import annotations
@@ -20,11 +24,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from sim.dynamics.tyre import G
 from sim.race.env import RaceEnv
 from sim.race.feasibility import SEARCH, Feasibility
+from sim.race.game_physics import GameRaceWorld
 from sim.race.spec import RaceExperimentSpec
 from sim.track.track import Track
 
+BUDGET = 20_000  # the most decision steps one start's search drives
 _CACHE: dict[tuple[int, RaceExperimentSpec, float, float, float], Feasibility] = {}
 _TRACKS: dict[int, Track] = {}  # keeps each cached track alive, so its id is not reused
 
@@ -53,43 +60,50 @@ def reachable_feasibility(spec: RaceExperimentSpec, track: Track,
     return out
 
 
+def depth_of(spec: RaceExperimentSpec, v: float) -> int:
+    """The search's depth [steps]: max(K, ⌈β·V/(μ·g·Δt)⌉) + 3 (module docstring)."""
+    beta = math.asin(min(1.0, abs(v) / spec.speed))
+    grip_limited = math.ceil(beta * spec.speed / (spec.tyre.mu * G * spec.dt) - 1e-12)
+    return max(look_ahead(spec, v), grip_limited) + 3
+
+
 def _search(env: RaceEnv, spec: RaceExperimentSpec, start: dict) -> Feasibility:
-    """Depth-first search for an action sequence that avoids the kerb the start heads for."""
+    """Depth-first search for an action sequence that stops the approach to the kerb the start heads for."""
     v = float(start["v"])
     if v == 0.0:
         return Feasibility(True, "", math.nan, "moving along the kerbs", SEARCH)
     kerb = "left" if v < 0 else "right"
-    depth = look_ahead(spec, v) + 2
+    depth = depth_of(spec, v)
     targets = [a for a, _ in spec.controls()]
     # away from the left kerb is clockwise (a negative steering target) first; from the right, the reverse
     order = sorted(range(len(targets)), key=lambda i: targets[i] * (1.0 if v < 0 else -1.0))
+    world = env.world
+    assert isinstance(world, GameRaceWorld)
+    world.reset(*env.start_pose(start))
     tried = 0
 
-    def safe(prefix: list[int]) -> int:
-        """-1: the sequence touches a kerb; 1: it leaves the approach; 0: still approaching."""
+    def grow(level: int) -> bool:
         nonlocal tried
-        tried += 1
-        env.reset(options={"start": start, "record": False})
-        for action in prefix:
-            _, _, terminated, truncated, info = env.step(action)
-            if terminated:
-                return 1 if info["outcome"] == "finish" else -1
-            if truncated:
-                return 1
-        _, speed = env.world.state()
-        return 1 if speed * v <= 0.0 else 0
-
-    def grow(prefix: list[int]) -> bool:
+        here = world.save()
         for action in order:
-            seq = [*prefix, action]
-            verdict = safe(seq)
-            if verdict == 1 or (verdict == 0 and len(seq) < depth and grow(seq)):
+            if tried >= BUDGET:
+                return False
+            tried += 1
+            world.restore(here)
+            event = world.act(action)
+            if event == "finish" or (not event and (world.state()[1] * v <= 0.0
+                                                     or (level + 1 < depth and grow(level + 1)))):
                 return True
         return False
 
-    found = grow([])
-    how = (f"some sequence of the {len(targets)} actions turns the car off its approach to the {kerb} kerb"
-           if found else
-           f"no sequence of the {len(targets)} actions keeps the car off the {kerb} kerb until it stops "
-           f"approaching it ({tried} sequences of up to {depth} steps tried on the tyre model)")
-    return Feasibility(found, kerb, math.nan, how, SEARCH)
+    found = grow(0)
+    n = len(targets)
+    if found:
+        return Feasibility(True, kerb, math.nan, f"some sequence of the {n} actions turns the car off its "
+                           f"approach to the {kerb} kerb", SEARCH)
+    if tried >= BUDGET:  # undecided: not counted against the car
+        return Feasibility(True, kerb, math.nan, f"not refuted: {BUDGET} steps of the {n} actions searched "
+                           "without settling it", SEARCH)
+    return Feasibility(False, kerb, math.nan, f"no sequence of the {n} actions keeps the car off the {kerb} "
+                       f"kerb until it stops approaching it ({tried} steps searched, sequences of up to "
+                       f"{depth} steps, on the tyre model)", SEARCH)

@@ -10,11 +10,11 @@ from learners.errors import InputError
 from sim.commands.main import main
 from sim.dynamics.tyre import DIVERGED, RaceTyres
 from sim.race.env import RaceEnv
-from sim.race.experiment import make_env, run_validation, setup
+from sim.race.experiment import Validation, make_env, run_validation, setup
 from sim.race.feasibility import feasibility
 from sim.race.game_physics import GameRaceWorld, game_substeps
 from sim.race.handcrafted import TablePolicy, reference_actions
-from sim.race.reachable import look_ahead, reachable_feasibility
+from sim.race.reachable import depth_of, look_ahead, reachable_feasibility
 from sim.race.spec import CarSettings, RaceExperimentSpec
 from sim.race.starts import experiment_grid, start_feasibility, validation_starts
 from sim.race.tyre_physics import TyreRaceWorld
@@ -26,14 +26,19 @@ def thesis():
     return setup("race_thesis", model="tyre")
 
 
-def finished(thesis, **tyre) -> int:
+def reference(thesis, **tyre) -> Validation:
     """Table 5.5.2's policy on the game car from the 25 validation starts."""
     spec, track = thesis
     spec = replace(spec, tyre=replace(spec.tyre, **tyre))
     grid = experiment_grid(spec, track)
     env = make_env(spec, track, grid)
     policy = TablePolicy(grid, reference_actions(env.actions))
-    return run_validation(spec, env, grid, policy, keep=False).finished
+    return run_validation(spec, env, grid, policy, keep=False)
+
+
+def finished(thesis, **tyre) -> int:
+    """How many of the 25 starts :func:`reference` finishes."""
+    return reference(thesis, **tyre).finished
 
 
 def world(thesis, **tyre) -> GameRaceWorld:
@@ -61,8 +66,11 @@ def test_game_race__default_tyre_is_the_game_car_with_the_nudges_steady_steering
 def test_game_race__reference_policy_finishes_and_falls_monotonically_with_grip(thesis):
     # acceptance: ≥ 21/25 at μ = 0.9, ≥ 19/25 at μ = 0.5, non-increasing as μ falls 1.5 → 0.1
     # (measured: 23 from 1.5 to 0.36, 19 at 0.3 … 0.2, 15 at 0.15, 2 at 0.1)
-    counts = [finished(thesis, mu=mu) for mu in (1.5, 1.2, 0.9, 0.7, 0.5, 0.36, 0.3, 0.2, 0.15, 0.1)]
+    validations = [reference(thesis, mu=mu) for mu in (1.5, 1.2, 0.9, 0.7, 0.5, 0.36, 0.3, 0.2, 0.15, 0.1)]
+    counts = [v.finished for v in validations]
     assert counts[2] >= 21 and counts[4] >= 19
+    for v in validations:  # the action search never calls a start the policy finished infeasible
+        assert v.feasible_finished == v.finished
     assert all(a >= b for a, b in zip(counts, counts[1:], strict=False)), counts
     assert counts[-1] < 10  # ice
 
@@ -223,3 +231,24 @@ def test_game_race__feasibility_search_is_cached_and_says_moving_along(thesis):
     assert first[0].feasible and "along the kerbs" in first[0].reason and not first[1].feasible
     assert all(a is b for a, b in zip(first, reachable_feasibility(spec, track, starts), strict=True))
     assert look_ahead(spec, -0.8) == 4 and look_ahead(spec, 0.4) == 3  # 1 + ⌈53.1°/20°⌉, 1 + ⌈23.6°/20°⌉
+    assert depth_of(spec, -0.8) == 4 + 3  # β·V/(μ·g·Δt) = 0.927/0.883 → 2 steps < K
+    ice = replace(spec, tyre=replace(spec.tyre, mu=0.1))
+    assert depth_of(ice, -0.8) == 10 + 3  # 0.927 rad at ≤ 0.981 rad/s: 10 steps
+
+
+def test_game_race__restore_continues_as_if_never_left(thesis):
+    w = world(thesis)
+    place(w, 0.5, 0.25, math.radians(80))
+    w.act(2)
+    saved = w.save()
+    w.act(0)
+    w.act(2)
+    after = (w.position, w.heading, w.state(), w.reference_velocity())
+    w.restore(saved)
+    w.act(1)  # elsewhere, then back
+    w.restore(saved)
+    w.act(0)
+    w.act(2)
+    again = (w.position, w.heading, w.state(), w.reference_velocity())
+    flat = [np.concatenate([np.ravel(x) for x in values]) for values in (after, again)]
+    assert np.allclose(flat[0], flat[1], rtol=0, atol=1e-12)

@@ -94,10 +94,6 @@ class RaceEnv(gym.Env):
         self.track, self.car, self.model = track, car or CarSettings(), model
         self.render_mode, self.view = render_mode, None
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.car.dt}  # one frame a decision step
-        if render_mode is not None:
-            from sim.render.env_view import EnvView
-
-            self.view = EnvView(self.scene(), render_mode, fps=1.0 / self.car.dt)
         self.world: RaceWorld | KinematicRaceWorld = (
             RaceWorld(track, self.car) if model == "physics" else KinematicRaceWorld(track, self.car)
             if model == "kinematic" else TyreRaceWorld(track, self.car, tyres or RaceTyres())
@@ -108,6 +104,10 @@ class RaceEnv(gym.Env):
         if self.game and len(tuple(controls or ())) != len(self.actions):
             raise ValueError(f"controls: one per nudge ({len(self.actions)}), got "
                              f"{len(tuple(controls or ()))}")
+        if render_mode is not None:
+            from sim.render.env_view import EnvView
+
+            self.view = EnvView(self.scene(), render_mode, fps=1.0 / self.car.dt)
         self.max_steps = max_steps
         self.default_start = dict(start or DEFAULT_START)
         self.describe = describe

@@ -52,7 +52,7 @@ def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float], _seed: 
     validation = _validation(at, track, Policy.from_dict(policy_doc), keep=False)
     runs, feasible = validation.runs, [f.feasible for f in validation.feasible]
     failed = [k for k, r in enumerate(runs) if r.outcome != "finish"]
-    # the worst start: a feasible one (the turning-radius test, 5.7) that failed soonest
+    # the worst start: a feasible one (turning-radius test, 5.7; the game car: its search) that failed soonest
     worst = min(failed, key=lambda k: (not feasible[k], runs[k].length, k)) if failed else None
     from sim.race.outputs import start_label
 
@@ -71,8 +71,9 @@ def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds
     env = assemble(parts, speeds, grips, total, "finished", HOME)
     title = (f"Robustness of the {policy.meta.get('rule', '')} policy on {track.name}: starts finished of "
              f"{total}, on tyres")
-    note = ("The policy's cells scale with V (the same d/W and v/V). Start N*: infeasible at that speed "
-            "by the turning-radius test (5.7.1).")
+    how = ("in that cell by the tyre model's action search (no sequence of the actions avoids the first kerb)"
+           if replace(spec, model="tyre").game else "at that speed by the turning-radius test (5.7.1)")
+    note = f"The policy's cells scale with V (the same d/W and v/V). Start N*: infeasible {how}."
     paths = write(env, out_dir, title, note=note)
     if films:
         paths += cell_films(spec, track, policy, env, out_dir, films)

@@ -54,7 +54,7 @@ def test_race_envelope__ice_finishes_nothing_and_dry_asphalt_some(tmp_path):
     assert main(["race", "robustness", str(learn / "policy.json"), "--speeds", "1", "--grips", "0.1,0.9",
                  "--out", str(out)]) == 0
     (ice, dry), = counts((out / "envelope.md").read_text())
-    assert ice == 0 and dry >= 10  # acceptance: < 10 of 25 on ice (measured 0); dry asphalt 14-17
+    assert ice < 10 and dry >= 10  # acceptance: < 10 of 25 on ice (the game car: 1; the nudge interface: 0)
     films = sorted(p.name for p in (out / "cells").iterdir())
     assert "1_0.9.mp4" in films  # the thesis's cell is always filmed
     visit = page_browser.visit(out / "index.html")  # the run's page, in headless Chromium

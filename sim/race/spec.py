@@ -160,13 +160,11 @@ class RaceExperimentSpec:
         if self.game and self.tyre.car_substeps and self.speed * self.dt / self.tyre.car_substeps >= reach:
             found.append(("tyre.car_substeps", f"{self.tyre.car_substeps} lets the game car's box travel "
                           f"{self.speed * self.dt / self.tyre.car_substeps:.3g} m per substep, not under its "
-                          "width "
-                          f"plus the kerb thickness ({reach:.3g} m): raise it, or 0 for the default"))
+                          f"width plus the kerb thickness ({reach:.3g} m): raise it, or 0 for the default"))
         beyond = [a for a in ca.steering if abs(a) > self.tyre.lock]
         if beyond:
             found.append(("car_actions.steering", f"targets must lie within the lock ±{self.tyre.lock:g}°, "
-                          "got "
-                          f"{', '.join(f'{a:g}' for a in beyond)}"))
+                          f"got {', '.join(f'{a:g}' for a in beyond)}"))
         if found:
             return found
         pairs = list(zip(self.steering_targets(), ca.longitudinal or [math.nan] * n, strict=True))
@@ -198,7 +196,7 @@ class RaceExperimentSpec:
         """
         reach = 2 * self.car_radius + self.kerb_thickness  # [m] the most one substep may travel
         need = max(at_least, math.floor(self.speed * self.dt / reach) + 1)
-        if self.model == "tyre" and not self.game:
+        if self.model == "tyre":
             need = -(-need // self.tyre.substeps) * self.tyre.substeps
         return need
 
@@ -227,8 +225,8 @@ class RaceExperimentSpec:
                           for d, c in zip(self.steering_targets(), commands, strict=True))
         t = self.tyre
         return (f"game car actions (δ*, command): {pairs}; steering ≤ {t.steer_rate:g}°/s, power "
-                f"{t.power:g} W, "
-                f"brakes {t.brake_force:g} N ({t.brake_balance:.0%} front), box {t.length:g} × {t.width:g} m")
+                f"{t.power:g} W, brakes {t.brake_force:g} N ({t.brake_balance:.0%} front), box {t.length:g} × "
+                f"{t.width:g} m")
 
     def car_settings(self) -> CarSettings:
         """The world's car settings."""

@@ -225,8 +225,8 @@ class RaceExperimentSpec:
                           for d, c in zip(self.steering_targets(), commands, strict=True))
         t = self.tyre
         return (f"game car actions (δ*, command): {pairs}; steering ≤ {t.steer_rate:g}°/s, power "
-                f"{t.power:g} W, brakes {t.brake_force:g} N ({t.brake_balance:.0%} front), box {t.length:g} × "
-                f"{t.width:g} m")
+                f"{t.power:g} W, brakes {t.brake_force:g} N ({t.brake_balance:.0%} front), box "
+                f"{t.length:g} × {t.width:g} m")
 
     def car_settings(self) -> CarSettings:
         """The world's car settings."""

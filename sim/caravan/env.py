@@ -20,6 +20,7 @@ from sim.caravan.physics import CaravanRig
 from sim.caravan.spec import Model, RigSpec
 from sim.caravan.tyre_physics import TyreCaravanRig
 from sim.dynamics.tyre import DIVERGED  # the outcome of an episode whose physics blew up (re-exported)
+from sim.gym.checks import EpisodeOrder, action_index, shown, start_value
 from sim.snapshot import BodyOutline, Line, Scene, Snapshot
 
 MODELS: tuple[str, ...] = ("physics", "kinematic", "tyre")
@@ -36,7 +37,8 @@ class CaravanEnv(gym.Env):
 
     Action Space:
         ``Discrete(len(nudges))``: action i adds ``nudges[i]`` degrees to the steering φ
-        (default [-4, -1, 1, 4]°), which is then clamped to the lock.
+        (default [-4, -1, 1, 4]°), which is then clamped to the lock. Anything but an integer
+        in range (a bool, a float, a string, −1) is a one-line ``ValueError``.
 
     Observation Space:
         ``Box`` float64, shape (2,):
@@ -53,12 +55,14 @@ class CaravanEnv(gym.Env):
         ``options={"start": {"phi": φ, "psi": Ψ}}`` in degrees (or a pair); default (3°, 2°).
         The rig starts at the origin heading +x. ``options={"record": False}`` leaves the
         snapshot and poses out of ``info`` for that episode (learning runs skip them for the
-        episodes they do not animate; about 15 µs a step).
+        episodes they do not animate; about 15 µs a step). φ and Ψ must be finite numbers in
+        [−180°, 180°] (φ then clamps to the lock); otherwise a one-line ``ValueError`` naming the key.
 
     Episode End:
         Terminated when |Ψ| > the rig's jack-knife limit ("jack-knife", reward −1) or when the
         ``tyre`` model's physics diverges ("physics diverged": a non-finite state, an exploding
         velocity or the hitch drifting apart; reward 0); truncated after ``max_steps``.
+        A step after the end (or before the first reset) raises Gymnasium's ``ResetNeeded``.
         On ``tyre``, ``info["tyre"]`` and the snapshot's ``extra`` hold the slip angles, skids
         and axle velocities (:meth:`TyreCaravanRig.readings`).
 
@@ -95,6 +99,7 @@ class CaravanEnv(gym.Env):
         self.record_default = True  # record snapshots when reset's options do not say
         self.record = True
         self.watch: Callable[[Snapshot], None] | None = None  # gets every step's snapshot (a live window)
+        self.order = EpisodeOrder()
         self.render_mode, self.view = render_mode, None
         self.metadata = {**self.metadata, "render_fps": 1.0 / rig.dt}  # one frame a decision step
         if render_mode is not None:
@@ -110,12 +115,14 @@ class CaravanEnv(gym.Env):
         self.rig.reset(math.radians(self.phi), math.radians(psi))
         self.steps = 0
         self.record = bool((options or {}).get("record", self.record_default))
+        self.order.started()
         obs = self._obs()
         return obs, self._info(obs, "", 0.0, "")
 
     def step(self, action: int):
         """Nudge the steering, drive Δt, read (φ, Ψ)."""
-        a = int(action)
+        self.order.check()
+        a = action_index(action, len(self.nudges))
         rig, lock = self.rig, self.rig_spec.lock
         self.phi = phi = min(lock, max(-lock, self.phi + self.nudges[a]))  # kept in degrees: cell edges exact
         rig.step(math.radians(phi))
@@ -127,6 +134,7 @@ class CaravanEnv(gym.Env):
         reward = -1.0 if jackknife else 0.0
         truncated = not terminated and self.steps >= self.max_steps
         outcome = DIVERGED if diverged else "jack-knife" if jackknife else "truncated" if truncated else ""
+        self.order.stepped(terminated, truncated)
         obs = np.array((phi, math.degrees(psi)))
         return obs, reward, terminated, truncated, self._info(obs, self.labels[a], reward, outcome)
 
@@ -184,9 +192,16 @@ def start_of(options: Mapping[str, Any] | None) -> tuple[float, float]:
     if start is None:
         return DEFAULT_START
     if isinstance(start, Mapping):
-        return float(start.get("phi", DEFAULT_START[0])), float(start.get("psi", DEFAULT_START[1]))
-    phi, psi = start
-    return float(phi), float(psi)
+        unknown = sorted(map(str, set(start) - {"phi", "psi"}))
+        if unknown:
+            raise ValueError(f"reset options: start takes phi and psi, got {shown(unknown)}")
+        phi, psi = start.get("phi", DEFAULT_START[0]), start.get("psi", DEFAULT_START[1])
+    elif isinstance(start, Sequence | np.ndarray) and not isinstance(start, str | bytes) and len(start) == 2:
+        phi, psi = start
+    else:
+        raise ValueError(f"reset options: start must be {{'phi': φ, 'psi': Ψ}} or a pair (φ, Ψ) [°], "
+                         f"got {shown(start)}")
+    return start_value(phi, "start.phi", -180.0, 180.0), start_value(psi, "start.psi", -180.0, 180.0)
 
 
 def outlines(rig: RigSpec) -> tuple[BodyOutline, BodyOutline]:

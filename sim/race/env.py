@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from sim.dynamics.tyre import RaceTyres
+from sim.gym.checks import EpisodeOrder, action_index, shown, start_value
 from sim.race.kinematic import KinematicRaceWorld
 from sim.race.physics import CarSettings, RaceWorld
 from sim.race.tyre_physics import TyreRaceWorld
@@ -17,6 +18,7 @@ from sim.snapshot import BodyOutline, Line, Pose, Scene, Snapshot
 from sim.track.track import Track
 
 MODELS: tuple[str, ...] = ("physics", "kinematic", "tyre")
+MAX_START_SPEED = 100.0  # [m/s] most |v| of a start (the experiment file's speed bound; v clamps to ±V)
 
 DEFAULT_START = {"s": 0.1, "d": 0.25, "angle": 50.0}
 
@@ -36,7 +38,8 @@ class RaceEnv(gym.Env):
 
     Action Space:
         ``Discrete(len(actions))``: index into the nudge set, default {−20°, 0°, +20°};
-        positive turns anticlockwise.
+        positive turns anticlockwise. Anything but an integer in range (a bool, a float, a
+        string, −1) is a one-line ``ValueError`` (:func:`sim.gym.checks.action_index`).
 
     Observation Space:
         ``Box(2,)`` float64:
@@ -57,12 +60,15 @@ class RaceEnv(gym.Env):
         (the thesis listing: d = 0.25, α = 50°, 0.1 m past the start line).
         ``options={"record": False}`` leaves the snapshot, pose, piece and s out of ``info`` for
         that episode (learning skips them for the episodes it does not keep); the default is
-        the attribute ``record_default`` (True).
+        the attribute ``record_default`` (True). A start value that is not a finite number in
+        range (s in [0, length], d in the observation's range, |v| ≤ 100 m/s, |angle| ≤ 360°)
+        is a one-line ``ValueError`` naming the key.
 
     Episode End:
         Terminated on touching a kerb or the start line ("off track") or crossing the finish
         ("finish"), or on ``tyre`` when the physics diverges ("physics diverged", reward 0);
-        truncated after ``max_steps`` decision steps ("truncated"). On ``tyre`` the snapshot's
+        truncated after ``max_steps`` decision steps ("truncated"). A step after the end (or
+        before the first reset) raises Gymnasium's ``ResetNeeded``. On ``tyre`` the snapshot's
         ``extra`` holds the slip angles, skids and velocity (:meth:`TyreRaceWorld.readings`).
 
     Arguments:
@@ -109,19 +115,22 @@ class RaceEnv(gym.Env):
         self.record_default = True  # record snapshots when reset's options do not say
         self.record = True
         self.watch: Callable[[Snapshot], None] | None = None  # gets every snapshot (a live window)
+        self.order = EpisodeOrder()
 
     def start_pose(self, start: Mapping[str, float]) -> tuple[tuple[float, float], float]:
         """Position [m] and heading [rad] of a start given as s, d and v or angle."""
         unknown = set(start) - {"s", "d", "v", "angle"}
         if unknown or "d" not in start or ("v" in start) == ("angle" in start):
-            raise ValueError(f"start needs d and one of v, angle (and optionally s), got {dict(start)}")
-        s = float(start.get("s", self.default_start.get("s", 0.1)))
+            raise ValueError(f"start needs d and one of v, angle (and optionally s), got {sorted(start)}")
+        s = start_value(start.get("s", self.default_start.get("s", 0.1)), "start.s", 0.0, self.track.length)
+        d = start_value(start["d"], "start.d", *self.d_range)
         if "v" in start:
-            ratio = min(1.0, max(-1.0, float(start["v"]) / self.car.speed))
+            v = start_value(start["v"], "start.v", -MAX_START_SPEED, MAX_START_SPEED)
+            ratio = min(1.0, max(-1.0, v / self.car.speed))
             angle = math.acos(ratio)
         else:
-            angle = math.radians(float(start["angle"]))
-        point = self.track.position(s, self.track.width / 2 - float(start["d"]))
+            angle = math.radians(start_value(start["angle"], "start.angle", -360.0, 360.0))
+        point = self.track.position(s, self.track.width / 2 - d)
         return point, self.track.normal_at(s) + angle
 
     def _obs(self) -> np.ndarray:
@@ -133,16 +142,21 @@ class RaceEnv(gym.Env):
         """Put the car at the start (options["start"]); the world is not rebuilt."""
         super().reset(seed=seed)
         start = (options or {}).get("start") or self.default_start
+        if not isinstance(start, Mapping):
+            raise ValueError(f"reset options: start must be a mapping of s, d and v or angle, "
+                             f"got {shown(start)}")
         point, heading = self.start_pose(start)
         self.world.reset(point, heading)
         self.steps, self.outcome = 0, ""
         self.record = bool((options or {}).get("record", self.record_default))
+        self.order.started()
         obs = self._obs()
         return obs, self._info(obs, "", 0.0, {"off_track": 0.0, "finish": 0.0})
 
     def step(self, action: int):
         """One decision step: move Δt, turn by the nudge, read (d, v)."""
-        turn = self.actions[int(action)]
+        self.order.check()
+        turn = self.actions[action_index(action, len(self.actions))]
         event = self.world.advance(math.radians(turn))
         self.steps += 1
         terms = {"off_track": -1.0 if event == "off track" else 0.0,
@@ -151,6 +165,7 @@ class RaceEnv(gym.Env):
         terminated = bool(event)
         truncated = not terminated and self.steps >= self.max_steps
         self.outcome = event if terminated else ("truncated" if truncated else "")
+        self.order.stepped(terminated, truncated)
         obs = self._obs()
         return obs, reward, terminated, truncated, self._info(obs, f"{turn:+g}°", reward, terms)
 

@@ -66,7 +66,10 @@ def start_value(value: Any, key: str, low: float, high: float) -> float:
     """``reset(options=...)``'s ``key`` as a float in ``[low, high]``; ValueError (one line) otherwise."""
     if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.integer | np.floating):
         raise ValueError(f"reset options: {key} must be a number, got {shown(value)}")
-    number = float(value) if abs(value) < 1e308 else math.inf  # an int too big for a float is out of range
+    try:
+        number = float(value)
+    except OverflowError:  # an int too big for a float is out of range
+        number = math.inf
     if not math.isfinite(number) or not low <= number <= high:
         raise ValueError(f"reset options: {key} must be a finite number in [{low:g}, {high:g}], "
                          f"got {shown(value)}")

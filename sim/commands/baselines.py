@@ -11,7 +11,7 @@ import shlex
 import time
 from typing import Any
 
-from sim.commands.common import add_run_options, group, positive_int, say, subcommand, wrote
+from sim.commands.common import add_run_options, group, input_file, positive_int, say, subcommand, wrote
 from sim.commands.runs import add_executor_options
 
 DEFAULT_BUDGET = 100_000  # [env steps] per run
@@ -95,7 +95,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     for task, where, default in (("race", "track", "thesis"), ("caravan", "rig", "thesis_caravan")):
         p = subcommand(g, task, f"DQN, PPO and SARSA(0) on the {task} env, validated from the tabular "
                        "validation's starts; writes baselines.md and baselines.png", cmd_baselines)
-        p.add_argument("scenario", nargs="?", default=default, metavar=where.upper(),
+        p.add_argument("scenario", type=input_file(f"{where}s"),
+                       nargs="?", default=default, metavar=where.upper(),
                        help=f"{where} file or shipped {where} name (default: {default})")
         _common(p, task)
 

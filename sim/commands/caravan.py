@@ -17,7 +17,6 @@ against raw ``space.step``, and the kinematic model. Demo: a short learn + valid
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import cast
 
 from learners.protocols import PROTOCOLS
@@ -228,9 +227,10 @@ def cmd_reliability(args: argparse.Namespace) -> int:
 
 
 def _common_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--experiment", default=EXPERIMENT,
+    p.add_argument("--experiment", default=EXPERIMENT, type=common.input_file("experiments"),
                    help="experiment TOML (path or shipped stem under scenarios/experiments)")
-    p.add_argument("--rig", default=None, help="rig TOML overriding the experiment's (path or shipped stem)")
+    p.add_argument("--rig", default=None, type=common.input_file("rigs"),
+                   help="rig TOML overriding the experiment's (path or shipped stem)")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -286,7 +286,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_executor_options(p)
     p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",
                           cmd_validate)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
+    p.add_argument("policy", type=common.input_file("policy"),
+                   help="policy JSON written by `steer caravan learn`")
     _common_options(p)
     add_vehicle_options(p, model_default="physics", signed_speed=True, what="backend to validate on")
     p.add_argument("--steps", type=common.int_in(1, 1_000_000), default=None,
@@ -315,7 +316,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "robustness", "validate a policy from every start at each speed × grip on the "
                           "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
                           cmd_robustness)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
+    p.add_argument("policy", type=common.input_file("policy"),
+                   help="policy JSON written by `steer caravan learn`")
     _common_options(p)
     p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
                    help="speeds |q| [m/s], the rig's direction kept (default: "

@@ -62,6 +62,43 @@ def out_folder(text: str) -> Path:
     return path
 
 
+class InputFile:
+    """A command-line value naming a file the command reads: what ``--resume`` hashes by content.
+
+    Made only by :func:`input_file`; ``kind`` says how the name resolves (see there).
+    """
+
+    kind: str = ""
+
+
+class ScenarioName(str, InputFile):
+    """A scenario named on the command line: a TOML path or a shipped stem (the text as given)."""
+
+
+class InputPath(type(Path()), InputFile):  # type: ignore[misc] # Path's concrete class (PosixPath) on 3.11
+    """A path of a file the command reads (a policy, a record)."""
+
+
+def input_file(kind: str) -> Callable[[str], Any]:
+    """The option type of every option or argument that names a file the command reads.
+
+    ``kind``: a scenario kind of :data:`sim.scenario.files.KINDS` (``"tracks"``, ``"surfaces"``
+    ...: a path or a shipped stem; the value is the text given, a ``str``) or another file
+    kind (``"policy"``, ``"record"``: a path, a ``Path``). The value keeps its kind, so the
+    resume identity (:func:`sim.commands.runs.settings_of`) hashes the bytes of every file a
+    command takes, whatever the option: a new file option is covered by being declared so.
+    """
+    from sim.scenario.files import KINDS
+
+    def parse(text: str) -> ScenarioName | InputPath:
+        value = ScenarioName(text) if kind in KINDS else InputPath(text)
+        value.kind = kind
+        return value
+    parse.__name__ = f"{kind} file"
+    parse.input_kind = kind  # type: ignore[attr-defined] # what tests read to find the file options
+    return parse
+
+
 def add_run_options(parser: argparse.ArgumentParser, command: str, seed: bool = True) -> None:
     """Add ``--seed`` (unless ``seed`` is False) and ``--out`` (default ``media/<command>``)."""
     if seed:

@@ -93,17 +93,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add ``steer policy show|decide|export`` and ``steer tabular self-transition``."""
     g = common.group(sub, "policy", "learnt policy files (versioned JSON)")
     p = common.subcommand(g, "show", "print a policy file's action per state", cmd_show)
-    p.add_argument("file", type=Path, help="policy JSON written by a learning run")
+    p.add_argument("file", type=common.input_file("policy"), help="policy JSON written by a learning run")
     p = common.subcommand(g, "decide", "the action the dependency-free runner takes for raw state "
                           "variables", cmd_decide)
-    p.add_argument("file", type=Path, help="policy JSON written by a learning run")
+    p.add_argument("file", type=common.input_file("policy"), help="policy JSON written by a learning run")
     p.add_argument("values", type=common.finite_float, nargs="+",
                    help="raw state variables in the policy's display units, in grid order")
     p.add_argument("--expected", action="store_true",
                    help="return Σ π*(s, a)·value(a) instead of the greedy action value")
     p = common.subcommand(g, "export", "write the policy runner in a game's language, with the policy and an "
                           "executable run script, into a folder", cmd_export)
-    p.add_argument("file", type=Path, help="policy JSON written by a learning run")
+    p.add_argument("file", type=common.input_file("policy"), help="policy JSON written by a learning run")
     p.add_argument("--lang", required=True, choices=sorted(LANGUAGES),
                    help="C (C99), C# (Unity, Godot 4 .NET), GDScript (Godot 3) or JavaScript (ES module)")
     p.add_argument("-o", "--out", type=common.out_folder, default=None,

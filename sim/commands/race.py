@@ -14,6 +14,7 @@ from sim.commands.common import (
     add_run_options,
     group,
     half_open_unit,
+    input_file,
     int_in,
     page,
     positive_int,
@@ -215,13 +216,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's "
                    "reference policy, validated from every midpoint",
                    cmd_handcrafted)
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
     add_run_options(p, "race-handcrafted")
     p = subcommand(race, "learn", "learn kerb avoidance with SARSA(0) (5.6–5.8), then validate", cmd_learn)
-    p.add_argument("track", nargs="?", default=None, help="track file or shipped track name (thesis, s_bend, "
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
+                   help="track file or shipped track name (thesis, s_bend, "
                    "oval, ...; default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
@@ -252,7 +254,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = subcommand(race, "reliability", "rules × seeds on each track: feasible starts the kept policy "
                    "finishes (min / median per track and rule; a row passes when every feasible start "
                    "finishes on 9 of 10 seeds and no seed is under 80 %%)", cmd_reliability)
-    p.add_argument("tracks", nargs="*", default=None, metavar="TRACK",
+    p.add_argument("tracks", nargs="*", default=None, metavar="TRACK", type=input_file("tracks"),
                    help="track files or shipped names (default: every shipped track)")
     _experiment_option(p)
     p.add_argument("--rules", default="egreedy,ucb,eta-ucb", help="comma-separated selection rules")
@@ -266,8 +268,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(seed=1000)  # the issue's seeds 1000–1009
     add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("policy", type=input_file("policy"), help="policy JSON written by `steer race learn`")
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
@@ -275,7 +277,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_run_options(p, "race-validate")
     p = subcommand(race, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "
                    "without slip, tyres of finite grip): a 3 × 3 matrix of finishes", cmd_transfer)
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     add_vehicle_options(p, model_default="", signed_speed=False, with_model=False)
@@ -291,8 +293,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = subcommand(race, "robustness", "validate a policy from every midpoint at each speed × grip on the "
                    "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
                    cmd_robustness)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("policy", type=input_file("policy"), help="policy JSON written by `steer race learn`")
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
@@ -312,7 +314,7 @@ def _summary(out: Path, title: str, lines: list[str]) -> Path:
 
 
 def _experiment_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--experiment", default="race_thesis",
+    p.add_argument("--experiment", default="race_thesis", type=input_file("experiments"),
                    help="experiment file or shipped name: car (V [m/s], Δt [s], substeps), grid, nudges [°]")
 
 

@@ -12,7 +12,7 @@ import itertools
 import time
 from pathlib import Path
 
-from sim.commands.common import MEDIA, int_in, nonnegative_int, positive_float, subcommand, wrote
+from sim.commands.common import MEDIA, input_file, int_in, nonnegative_int, positive_float, subcommand, wrote
 from sim.registry import Benchmark, BenchRow, DemoStep, RunContext
 
 SIZE_LIMITS = (32, 4096)
@@ -118,8 +118,8 @@ def run_watch(args: argparse.Namespace) -> int:
 
 
 def _look_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("record", type=Path, help="record file (.json or .json.gz) written by a learning "
-                                             "or validation command")
+    p.add_argument("record", type=input_file("record"),
+                   help="record file (.json or .json.gz) written by a learning or validation command")
     p.add_argument("--fps", type=frame_rate, default=30.0, help="frame rate [frames/s], 0.1…120")
     p.add_argument("--size", type=frame_size, default="640x480", help="frame size WIDTHxHEIGHT [px]")
     p.add_argument("--camera", choices=("fit", "follow"), default="fit",

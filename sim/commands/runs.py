@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -33,52 +34,68 @@ def run_only(parser: argparse.ArgumentParser, *dests: str) -> None:
 def settings_of(args: argparse.Namespace) -> dict[str, Any]:
     """The options that decide a command's results (all but --out and those marked :func:`run_only`).
 
-    With the options come the contents of the scenario files they name (``scenario_files``: the
-    SHA-256 of each experiment, rig and track file, and of the files those name), so a file
-    edited between a run and its ``--resume`` is other settings, not the same name.
+    With the options come the contents of the files they name (``files``: file → SHA-256 of its
+    bytes, :func:`input_digests`), so a file edited between a run and its ``--resume`` is other
+    settings, not the same name.
     """
     skip = NOT_SETTINGS | set(getattr(args, RUN_ONLY, ()))
     settings = {k: (str(v) if isinstance(v, Path) else v) for k, v in sorted(vars(args).items())
                 if k not in skip and not callable(v)}
-    files = scenario_hashes(args)
-    return {**settings, "scenario_files": files} if files else settings
+    files = input_digests(args)
+    return {**settings, "files": files} if files else settings
 
 
-SCENARIO_KEYS = {"experiment": "experiments", "rig": "rigs", "track": "tracks"}  # option/key → kind
+# option → scenario kind of a value given without common.input_file (a Namespace made in code)
+SCENARIO_KEYS = {"experiment": "experiments", "rig": "rigs", "track": "tracks"}
+READ_AS = {"policy": "policy", "record": "record"}  # file kind → learners.reading limit (else "scenario")
+MAX_FILES = 1000  # most files one command's inputs name (references included)
 
 
-def scenario_hashes(args: argparse.Namespace) -> dict[str, list[str]]:
-    """Kind → sorted SHA-256 of the bytes of every scenario file the options name, and those they name.
+def input_digests(args: argparse.Namespace) -> dict[str, str]:
+    """File → SHA-256 of the bytes of every file the options name, and of the scenario files those name.
 
-    A name that does not resolve is left out (the command itself reports it).
+    The files are the values made by :func:`sim.commands.common.input_file` (every option or
+    argument that names a file the command reads, lists of them included); a scenario file's
+    own references (an experiment's ``rig = "..."``, any top-level key naming a scenario kind)
+    follow. A name that does not resolve or read is left out (the command itself reports it).
     """
     import hashlib
 
     from learners.reading import read_bytes
-    from sim.scenario.files import resolve
+    from sim.commands.common import InputFile
+    from sim.scenario.files import KINDS, resolve
     from sim.scenario.schema import parse_toml
 
-    todo: list[tuple[Any, str, Path | None]] = [(value, kind, None) for key, kind in SCENARIO_KEYS.items()
-            if isinstance(value := getattr(args, key, None), str | Path) and str(value)]
-    seen: dict[str, set[str]] = {}
-    while todo:
+    todo: list[tuple[Any, str, Path | None]] = []
+    for key, value in sorted(vars(args).items()):
+        for item in value if isinstance(value, list | tuple) else (value,):
+            if isinstance(item, InputFile) and str(item):
+                todo.append((item, item.kind, None))
+            elif key in SCENARIO_KEYS and isinstance(item, str | Path) and str(item):
+                todo.append((item, SCENARIO_KEYS[key], None))
+    digests: dict[str, str] = {}
+    seen: set[str] = set()  # real paths: a cycle of references, however spelt, is read once
+    while todo and len(seen) < MAX_FILES:
         name, kind, beside = todo.pop()
         try:
-            path = resolve(name, kind, beside=beside)
-            raw = read_bytes(path, "scenario")
+            path = resolve(name, kind, beside=beside) if kind in KINDS else Path(name)
+            real = os.path.realpath(path)
+            if real in seen:
+                continue
+            raw = read_bytes(path, READ_AS.get(kind, "scenario"))
         except (InputError, OSError, ValueError):
             continue
-        digest = hashlib.sha256(raw).hexdigest()
-        if digest in seen.setdefault(kind, set()):
+        seen.add(real)
+        digests[str(path)] = hashlib.sha256(raw).hexdigest()
+        if kind not in KINDS:
             continue
-        seen[kind].add(digest)
         try:
             data = parse_toml(raw.decode("utf-8-sig"), str(path))
         except (InputError, UnicodeDecodeError):  # the command reports a malformed file
             continue
-        todo += [(data[key], sub, path.parent) for key, sub in SCENARIO_KEYS.items()
-                 if isinstance(data.get(key), str) and data[key]]
-    return {kind: sorted(digests) for kind, digests in sorted(seen.items())}
+        todo += [(value, f"{key}s", path.parent) for key, value in data.items()
+                 if f"{key}s" in KINDS and isinstance(value, str) and value]
+    return dict(sorted(digests.items()))
 
 
 def add_executor_options(parser: argparse.ArgumentParser) -> None:

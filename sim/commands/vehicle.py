@@ -15,7 +15,7 @@ import argparse
 from dataclasses import dataclass
 
 from learners.errors import InputError
-from sim.commands.common import finite_float, positive_float
+from sim.commands.common import finite_float, input_file, positive_float
 
 MODELS = ("kinematic", "physics", "tyre")
 
@@ -44,7 +44,7 @@ def add_vehicle_options(p: argparse.ArgumentParser, *, model_default: str, signe
     grip.add_argument("--grip", type=positive_float, default=None, metavar="MU",
                       help="tyre friction coefficient μ (implies --model tyre; default: the file's "
                            "[tyre] mu)")
-    grip.add_argument("--surface", default=None, metavar="NAME",
+    grip.add_argument("--surface", default=None, metavar="NAME", type=input_file("surfaces"),
                       help="road surface (preset or file) setting μ: dry, wet, snow, ice (implies "
                            "--model tyre)")
     if signed_speed:

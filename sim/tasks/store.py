@@ -6,7 +6,8 @@ executor, counts finished tasks on a progress bar and returns the results in tas
 output never depends on which worker finished first.
 
 Every finished task is written at once (atomically, one ``.npz`` per task) under
-``OUT/.tasks/<key>/``; ``OUT/.tasks/settings.json`` holds the hash of the command's settings.
+``OUT/.tasks/<key>/``; ``OUT/.tasks/settings.json`` holds the hash of the command's settings (the
+options and the SHA-256 of every input file's bytes; a file edited since is named in the refusal).
 A run stopped by Ctrl-C (exit status 130) or a dead worker (status 2) says so in one line;
 ``--resume`` with the same
 settings runs only the missing tasks, other settings are refused. A finished command removes
@@ -88,10 +89,8 @@ class TaskStore:
                 return
             if kept.get("hash") != self.hash:
                 old: dict[str, Any] = kept["settings"] if isinstance(kept.get("settings"), dict) else {}
-                changed = sorted(k for k in set(old) | set(settings) if old.get(k) != settings.get(k))
-                what = ", ".join(changed) if changed else f"command {kept.get('command')!r}"
-                raise InputError(f"--resume: the tasks kept in {self.folder} were run with other settings "
-                                 f"({what}); rerun with the same settings, or without --resume")
+                plain = json.loads(json.dumps(settings, default=str))  # as kept: tuples are lists
+                raise InputError(self._refusal(old, plain, kept.get("command")))
             self._settings = None
             return
         if resume:
@@ -105,6 +104,21 @@ class TaskStore:
             shutil.rmtree(self.folder)
         elif self.folder.exists() or self.folder.is_symlink():
             self.folder.unlink()
+
+    def _refusal(self, old: dict[str, Any], settings: dict[str, Any], command: Any) -> str:
+        """Why ``--resume`` is refused: the input files edited since, else the settings that differ."""
+        changed = sorted(k for k in set(old) | set(settings) if old.get(k) != settings.get(k))
+        before: dict[str, Any] = old["files"] if isinstance(old.get("files"), dict) else {}
+        now: dict[str, Any] = settings.get("files") or {}
+        edited = sorted(f for f in set(before) & set(now) if before[f] != now[f])
+        if edited and changed == ["files"]:
+            names = ", ".join(_shown(f) for f in edited[:3])
+            names += f" and {len(edited) - 3} more" if len(edited) > 3 else ""
+            return (f"--resume: {names} changed since the tasks kept in {self.folder} were run (its "
+                    "content differs); restore it, or rerun without --resume")
+        what = ", ".join(_shown(k) for k in changed) if changed else f"command {_shown(str(command))}"
+        return (f"--resume: the tasks kept in {self.folder} were run with other settings ({what}); "
+                "rerun with the same settings, or without --resume")
 
     @staticmethod
     def _kept_settings(marker: Path) -> dict[str, Any] | None:
@@ -185,6 +199,12 @@ class TaskStore:
     def clear(self) -> None:
         """Remove the kept tasks (the command finished)."""
         shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def _shown(text: str) -> str:
+    """A name for a one-line message: control characters escaped, at most 120 characters."""
+    text = text if text.isprintable() else text.encode("unicode_escape").decode("ascii")
+    return text if len(text) <= 120 else text[:119] + "…"
 
 
 class _Damaged(Exception):

@@ -131,7 +131,7 @@ def test_store__resume_after_editing_the_experiment_is_refused(tmp_path, capsys)
     capsys.readouterr()
     assert run([*base, "--resume"]) == 2
     err = capsys.readouterr().err
-    assert "other settings" in err and err.count("\n") == 1
+    assert f"{exp} changed since" in err and err.count("\n") == 1
 
 
 def _parsed(argv):

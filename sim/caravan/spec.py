@@ -18,6 +18,8 @@ from learners.selection import RuleName
 from sim.dynamics.tyre import RigTyres, towing_loads
 from sim.scenario.schema import load, param
 
+MIN_SPEED = 0.01  # [m/s] least |speed| of a rig (as the racing car's least speed); --speed takes the same
+
 Model = Literal["physics", "kinematic", "tyre"]
 
 
@@ -60,6 +62,9 @@ class RigSpec:
         found: list[tuple[str, str]] = []
         if self.speed == 0:
             found.append(("speed", "must not be 0 (the rig would never move)"))
+        elif abs(self.speed) < MIN_SPEED:
+            found.append(("speed", f"|speed| must be ≥ {MIN_SPEED:g} m/s, got {self.speed!r} (slower, "
+                          "the rig barely moves and its LQR baseline has no solution)"))
         if not 0 < self.caravan_cog < self.caravan_length:
             found.append(("caravan_cog", f"must lie inside (0, caravan_length = {self.caravan_length}),"
                           f" got {self.caravan_cog}"))

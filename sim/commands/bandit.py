@@ -19,9 +19,10 @@ from sim.commands.common import (
     add_run_options,
     half_open_unit,
     nonnegative_int,
-    positive_float,
+    number_in,
     positive_int,
     say,
+    scale,
     subcommand,
     unit_interval,
     wrote,
@@ -63,7 +64,7 @@ def _size_options(p: argparse.ArgumentParser, epochs: int, plays: int) -> None:
     p.add_argument("--arms", type=positive_int, default=10, help="A, arms per bandit [arms] (≥ 2)")
     p.add_argument("--window", type=positive_int, default=100,
                    help="final plays averaged for the table's %% optimal [plays]")
-    p.add_argument("--tolerance", type=positive_float, default=3.0,
+    p.add_argument("--tolerance", type=number_in(ge=0, le=100), default=3.0,
                    help="allowed |ours − thesis| [percentage points]")
     add_executor_options(p)
 
@@ -83,17 +84,17 @@ def register_compare(sub: argparse._SubParsersAction) -> None:
                    help="ε of egreedy and constant-alpha: probability of a uniform random arm [1]")
     p.add_argument("--alpha", type=unit_interval, default=0.1,
                    help="constant-alpha step size α of (2.7.2) [1]")
-    p.add_argument("--tau", type=positive_float, default=0.1,
+    p.add_argument("--tau", type=scale, default=0.1,
                    help="softmax temperature τ of (2.3.3) [reward]")
     p.add_argument("--pursuit-beta", type=unit_interval, default=0.01,
                    help="pursuit step β of (2.4.2): share of π moved to the greedy arm per play [1]")
     p.add_argument("--rc-alpha", type=half_open_unit, default=0.2,
                    help="reinforcement comparison reference-reward step α of (2.5.2) [1]")
-    p.add_argument("--rc-beta", type=positive_float, default=0.01,
+    p.add_argument("--rc-beta", type=scale, default=0.01,
                    help="reinforcement comparison preference step β of (2.5.2) [1/reward]")
-    p.add_argument("--rc-tau", type=positive_float, default=1.0,
+    p.add_argument("--rc-tau", type=scale, default=1.0,
                    help="reinforcement comparison softmax temperature (1: (2.5.1) as printed) [1]")
-    p.add_argument("--ucb-c", type=positive_float, default=2.0,
+    p.add_argument("--ucb-c", type=scale, default=2.0,
                    help="UCB bound √(c ln t / k); c = 2 is UCB1 [reward²]")
     p.add_argument("--round-robin", type=nonnegative_int, default=0,
                    help="round-robin cycles (2.2.1) played before every rule [cycles of A plays]")

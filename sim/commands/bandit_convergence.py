@@ -21,6 +21,9 @@ from sim.commands.runs import add_executor_options, command_runner
 from sim.registry import Benchmark, BenchRow, DemoStep, Reproduction, RunContext
 from sim.report import ComparisonTable
 
+MEAN = common.number_in(ge=-1e6, le=1e6)  # an action's mean reward [reward units]
+DELTA = common.number_in(ge=1e-15, lt=1)  # δ: 1 − δ must differ from 1 (convergence.sampling.check_delta)
+
 if TYPE_CHECKING:
     from learners.convergence.lockstep import BanditSetting
 
@@ -129,9 +132,9 @@ def _check_kpath(args: argparse.Namespace, n_actions: int) -> None:
 
 
 def _means_options(p: argparse.ArgumentParser, means: list[float], sds: list[float], what: str) -> None:
-    p.add_argument("--means", nargs="+", type=common.finite_float, default=means,
+    p.add_argument("--means", nargs="+", type=MEAN, default=means,
                    help=f"{what} means, one per action [reward units]")
-    p.add_argument("--sds", nargs="+", type=common.finite_float, default=sds,
+    p.add_argument("--sds", nargs="+", type=common.scale, default=sds,
                    help="standard deviations, one per action, > 0 [reward units]"
                    + (" (of the sample means)" if what == "sample" else " (of one reward, √V)"))
 
@@ -139,7 +142,7 @@ def _means_options(p: argparse.ArgumentParser, means: list[float], sds: list[flo
 def _play_options(p: argparse.ArgumentParser, rr: int, horizon: int) -> None:
     p.add_argument("--rr", type=common.positive_int, default=rr,
                    help="round robin cycles before UCB [cycles]")
-    p.add_argument("--delta", type=common.open_unit_interval, default=0.05,
+    p.add_argument("--delta", type=DELTA, default=0.05,
                    help="δ: stop when the probability exceeds 1 − δ [probability]")
     p.add_argument("--horizon", type=common.positive_int, default=horizon,
                    help="T, most plays per epoch [plays]")
@@ -171,12 +174,12 @@ def _register_stop(g: argparse._SubParsersAction) -> None:
     p.add_argument("--rr", type=common.positive_int, default=None,
                    help="round robin cycles before UCB, for every row but Table 2.16.1's (default: the "
                    "thesis's RR; 5 for --means) [cycles]")
-    p.add_argument("--means", nargs="+", type=common.finite_float, default=None,
+    p.add_argument("--means", nargs="+", type=MEAN, default=None,
                    help="instead of the thesis tables, one setting of your own: population means "
                    "[reward units]")
-    p.add_argument("--sds", nargs="+", type=common.finite_float, default=None,
+    p.add_argument("--sds", nargs="+", type=common.scale, default=None,
                    help="with --means: reward standard deviations √V, > 0 (default all 1) [reward units]")
-    p.add_argument("--delta", type=common.open_unit_interval, default=0.05,
+    p.add_argument("--delta", type=DELTA, default=0.05,
                    help="δ: stop when PMSMMPM exceeds 1 − δ [probability]")
     p.add_argument("--horizon", type=common.positive_int, default=2000,
                    help="T, most plays per epoch [plays]")
@@ -198,9 +201,9 @@ def _register_kpath(g: argparse._SubParsersAction) -> None:
                    help="variances in the gradient rule of the statistics: 2.20.4 or 2.20.3")
     p.add_argument("--stat-horizon", type=common.positive_int, default=10000,
                    help="T for the --epochs statistics [plays]")
-    p.add_argument("--contour-variances", nargs=2, type=common.positive_float, default=[1.0, 4.0],
+    p.add_argument("--contour-variances", nargs=2, type=common.scale, default=[1.0, 4.0],
                    help="V(1) V(2) of Figure 2.19.1 [reward units²]")
-    p.add_argument("--contour-dq", type=common.positive_float, default=1.0,
+    p.add_argument("--contour-dq", type=common.scale, default=1.0,
                    help="ΔQ of Figure 2.19.1 [reward units]")
     common.add_run_options(p, "bandit-kpath")
     add_executor_options(p)

@@ -25,7 +25,7 @@ from sim.caravan.spec import Model
 from sim.commands import common
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
-from sim.commands.vehicle import add_vehicle_options, positive_list, vehicle_choice
+from sim.commands.vehicle import add_vehicle_options, grip_list, speed_list, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 EXPERIMENT = "caravan_thesis"
@@ -294,10 +294,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="steps per start [decision steps of Δt] (default: the experiment's, 100)")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
                    help="film layout: all runs at once in small views, or one after another")
-    p.add_argument("--phase-phi", type=common.finite_float, default=None,
+    p.add_argument("--phase-phi", type=common.number_in(ge=-180, le=180), default=None,
                    help="Figure 4.3.4's start: φ [°] (the start midpoint nearest (φ, Ψ); default: the "
                    "learning start's φ)")
-    p.add_argument("--phase-psi", type=common.finite_float, default=None,
+    p.add_argument("--phase-psi", type=common.number_in(ge=-180, le=180), default=None,
                    help="Figure 4.3.4's start: Ψ [°] (default: the learning start's Ψ)")
     common.add_film_options(p, what="the validation film (none: no record either)")
     common.add_run_options(p, "caravan-validate")
@@ -319,10 +319,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("policy", type=common.input_file("policy"),
                    help="policy JSON written by `steer caravan learn`")
     _common_options(p)
-    p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
+    p.add_argument("--speeds", type=speed_list("caravan"), default=SPEEDS, metavar="V,V,...",
                    help="speeds |q| [m/s], the rig's direction kept (default: "
                         f"{','.join(f'{v:g}' for v in SPEEDS)})")
-    p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
+    p.add_argument("--grips", type=grip_list("caravan"), default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     common.add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     common.add_run_options(p, "caravan-robustness")

@@ -164,17 +164,31 @@ def group(subparsers: argparse._SubParsersAction, name: str,
     return cache[name]
 
 
-def _checked(convert: Callable[[str], float], ok: Callable[[float], bool], what: str):
-    def parse(text: str):
+def _checked(convert: Callable[[str], Any], ok: Callable[[Any], bool], what: str,
+             bounds: dict[str, float] | None = None) -> Callable[[str], Any]:
+    """An option type: ``convert(text)``, refused (one line) when NaN or not ``ok``.
+
+    ``bounds`` (``gt``/``ge``/``lt``/``le``, as a scenario field's) is kept on the type as
+    ``.bounds``: what the test of every numeric option reads to try it at and past its ends.
+    """
+    def parse(text: str) -> Any:
         try:
             value = convert(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(f"expected a number, got {_short(text)}") from None
         if isinstance(value, float) and math.isnan(value) or not ok(value):
-            raise argparse.ArgumentTypeError(f"must be {what}, got {text}")
+            raise argparse.ArgumentTypeError(f"must be {what}, got {_short(text, quoted=False)}")
         return value
     parse.__name__ = what
+    parse.bounds = dict(bounds or {})  # type: ignore[attr-defined]
     return parse
+
+
+def _short(text: str, quoted: bool = True) -> str:
+    """A user's option text for a message: at most 40 characters, control characters escaped."""
+    shown = repr(text) if quoted else text
+    shown = shown if shown.isprintable() else shown.encode("unicode_escape").decode("ascii")
+    return shown if len(shown) <= 40 else shown[:39] + "…"
 
 
 MAX_COUNT = 10**9  # the largest count any option takes (episodes, epochs, plays, steps, frames ...)
@@ -193,16 +207,59 @@ def _integer(text: str) -> int:
 
 def int_in(lo: int, hi: int) -> Callable[[str], int]:
     """An option type: an integer in [lo, hi] (a larger count would run for days or exhaust memory)."""
-    return _checked(_integer, lambda v: lo <= v <= hi, f"an integer in [{lo}, {hi:_}]")
+    return _checked(_integer, lambda v: lo <= v <= hi, f"an integer in [{lo}, {hi:_}]", {"ge": lo, "le": hi})
+
+
+def number_in(*, gt: float | None = None, ge: float | None = None, lt: float | None = None,
+              le: float | None = None) -> Callable[[str], float]:
+    """An option type: a finite number within the bounds (as a scenario field's ``param`` takes them).
+
+    NaN, ±inf and anything outside is refused in one line: ``must be a number in (0, 1000000],
+    got 2e6``.
+    """
+    from sim.scenario.schema import broken_bound, range_text
+
+    bounds = {k: v for k, v in (("gt", gt), ("ge", ge), ("lt", lt), ("le", le)) if v is not None}
+    return _checked(float, lambda v: math.isfinite(v) and broken_bound(v, bounds) is None,
+                    f"a number {range_text(bounds)}", bounds)
+
+
+def spec_number(cls: type, name: str) -> Callable[[str], float]:
+    """An option type with the bounds of the scenario key ``name`` of spec class ``cls``.
+
+    One place for a bound: ``--grip`` takes what a file's ``[tyre] mu`` takes, ``--speed`` what
+    the experiment's ``speed`` takes.
+    """
+    import dataclasses
+
+    meta = next(f.metadata for f in dataclasses.fields(cls) if f.name == name)
+    return number_in(**{k: meta[k] for k in ("gt", "ge", "lt", "le") if meta.get(k) is not None})
 
 
 positive_int = int_in(1, MAX_COUNT)
 nonnegative_int = int_in(0, 2**64 - 1)  # seeds take any 64-bit value
-positive_float = _checked(float, lambda v: 0 < v < math.inf, "a number > 0")
-unit_interval = _checked(float, lambda v: 0 <= v <= 1, "in [0, 1]")
-open_unit_interval = _checked(float, lambda v: 0 < v < 1, "in (0, 1)")
-half_open_unit = _checked(float, lambda v: 0 < v <= 1, "in (0, 1]")
-finite_float = _checked(float, lambda v: math.isfinite(v), "a finite number")
+scale = number_in(ge=1e-6, le=1e6)  # a positive parameter of a learner or a figure (steps, temperatures)
+unit_interval = number_in(ge=0, le=1)
+open_unit_interval = number_in(gt=0, lt=1)
+half_open_unit = number_in(gt=0, le=1)
+
+
+def number_list(item: Callable[[str], float], most: int = 50) -> Callable[[str], tuple[float, ...]]:
+    """An option type: comma-separated numbers of type ``item`` (``0.5,1,2``), distinct, in order given."""
+    def parse(text: str) -> tuple[float, ...]:
+        parts = [p.strip() for p in text.split(",")]
+        if not text.strip() or any(not p for p in parts):
+            raise argparse.ArgumentTypeError(f"expected comma-separated numbers > 0 (like 0.5,1,2), "
+                                             f"got {_short(text)}")
+        if len(parts) > most:
+            raise argparse.ArgumentTypeError(f"at most {most} values, got {len(parts)}")
+        values = tuple(item(p) for p in parts)
+        if len(set(values)) != len(values):
+            raise argparse.ArgumentTypeError(f"the values must be distinct, got {_short(text)}")
+        return values
+    parse.__name__ = f"comma-separated {item.__name__}"
+    parse.bounds = getattr(item, "bounds", {})  # type: ignore[attr-defined]
+    return parse
 
 
 def say(text: str = "") -> None:

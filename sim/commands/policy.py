@@ -85,8 +85,8 @@ def cmd_self_transition(args: argparse.Namespace) -> int:
 
 
 # (5.4.5)-(5.4.6) overflow or divide by zero for extreme scales (e.g. V = 1e308): keep them physical
-_scale = common._checked(float, lambda v: 1e-6 <= v <= 1e6, "in [1e-6, 1e6]")
-_cells = common._checked(int, lambda v: 1 <= v <= 10_000, "an integer in [1, 10000]")
+_scale = common.scale
+_cells = common.int_in(1, 10_000)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -97,7 +97,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "decide", "the action the dependency-free runner takes for raw state "
                           "variables", cmd_decide)
     p.add_argument("file", type=common.input_file("policy"), help="policy JSON written by a learning run")
-    p.add_argument("values", type=common.finite_float, nargs="+",
+    p.add_argument("values", type=common.number_in(ge=-1e9, le=1e9), nargs="+",
                    help="raw state variables in the policy's display units, in grid order")
     p.add_argument("--expected", action="store_true",
                    help="return Σ π*(s, a)·value(a) instead of the greedy action value")
@@ -116,8 +116,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--width", type=_scale, default=0.5, help="track width W, in [1e-6, 1e6] [m]")
     p.add_argument("--nd", type=_cells, default=3, help="cells of d across the track Nd, 1 to 10000 [cells]")
     p.add_argument("--nv", type=_cells, default=5, help="cells of v over [-V, V] Nv, 1 to 10000 [cells]")
-    p.add_argument("--delta-alpha", type=common.finite_float, nargs="+", default=[-30.0, -10.0, 10.0, 30.0],
-                   help="heading changes Δα per step [°]")
+    p.add_argument("--delta-alpha", type=common.number_in(ge=-180, le=180), nargs="+",
+                   default=[-30.0, -10.0, 10.0, 30.0], help="heading changes Δα per step, in [-180, 180] [°]")
     p.add_argument("--model", choices=("thesis", "exact"), default="thesis",
                    help="(5.4.5) as printed, or the exact mean over the cell (differs where v straddles 0)")
 

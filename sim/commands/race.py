@@ -25,7 +25,7 @@ from sim.commands.common import (
 )
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
-from sim.commands.vehicle import add_vehicle_options, positive_list, vehicle_choice
+from sim.commands.vehicle import add_vehicle_options, grip_list, speed_list, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 
@@ -297,9 +297,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
-    p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
+    p.add_argument("--speeds", type=speed_list("race"), default=SPEEDS, metavar="V,V,...",
                    help=f"car speeds V [m/s] (default: {','.join(f'{v:g}' for v in SPEEDS)})")
-    p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
+    p.add_argument("--grips", type=grip_list("race"), default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     add_run_options(p, "race-robustness")

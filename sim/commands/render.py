@@ -12,7 +12,7 @@ import itertools
 import time
 from pathlib import Path
 
-from sim.commands.common import MEDIA, input_file, int_in, nonnegative_int, positive_float, subcommand, wrote
+from sim.commands.common import MEDIA, input_file, int_in, nonnegative_int, number_in, subcommand, wrote
 from sim.registry import Benchmark, BenchRow, DemoStep, RunContext
 
 SIZE_LIMITS = (32, 4096)
@@ -24,11 +24,14 @@ def frame_rate(text: str) -> float:
     try:
         fps = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a frame rate [frames/s], got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected a frame rate [frames/s], got {text[:40]!r}") from None
     lo, hi = FPS_LIMITS
     if not lo <= fps <= hi:
-        raise argparse.ArgumentTypeError(f"must be in {lo:g}…{hi:g} frames/s, got {text}")
+        raise argparse.ArgumentTypeError(f"must be in {lo:g}…{hi:g} frames/s, got {text[:40]!r}")
     return fps
+
+
+frame_rate.bounds = {"ge": FPS_LIMITS[0], "le": FPS_LIMITS[1]}  # type: ignore[attr-defined]
 
 
 def frame_size(text: str) -> tuple[int, int]:
@@ -37,11 +40,16 @@ def frame_size(text: str) -> tuple[int, int]:
     try:
         w, h = (int(p) for p in parts)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT [px], e.g. 640x480, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT [px], e.g. 640x480, "
+                                         f"got {text[:40]!r}") from None
     lo, hi = SIZE_LIMITS
     if not (lo <= w <= hi and lo <= h <= hi):
-        raise argparse.ArgumentTypeError(f"width and height must be in {lo}…{hi} px, got {text}")
+        raise argparse.ArgumentTypeError(f"width and height must be in {lo}…{hi} px, got {text[:40]!r}")
     return (w, h)
+
+
+frame_size.bounds = {"ge": SIZE_LIMITS[0], "le": SIZE_LIMITS[1]}  # type: ignore[attr-defined]
+frame_size.spell = lambda value: f"{value}x{value}"  # type: ignore[attr-defined] # a number as an option text
 
 
 def _stem(path: Path) -> str:
@@ -147,7 +155,7 @@ def add_watch_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--watch", action="store_true",
                         help="show every episode in a live window as it is learnt (needs a display and "
                         "--executor inprocess; the output files do not change)")
-    parser.add_argument("--watch-fps", type=positive_float, default=120.0,
+    parser.add_argument("--watch-fps", type=number_in(ge=0.1, le=1e6), default=120.0,
                         help="frame rate of the --watch window; learning waits for it [frames/s]")
 
 

@@ -15,10 +15,12 @@ from pathlib import Path
 from typing import Any
 
 from learners.errors import InputError
+from sim.commands.common import int_in
 from sim.tasks import run_meta
 from sim.tasks.executors import DEFAULT_WORKERS, NAMES, Executor, InProcess, Processes, Ray, check_reachable
 from sim.tasks.store import Runner, TaskStore
 
+MAX_WORKERS = 1024  # most --workers (each a process or a Ray CPU)
 RUN_ONLY = "run_only_options"  # the namespace entry naming the options marked by run_only()
 NOT_SETTINGS = {"func", "out", RUN_ONLY}
 
@@ -104,8 +106,9 @@ def add_executor_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--executor", default="inprocess", metavar="NAME",
                         help="where tasks (epochs, seeds, sweep points) run: inprocess, process "
                         "(local processes) or ray; results are identical")
-    parser.add_argument("--workers", type=int, default=None,
-                        help=f"worker processes for process/ray, ≥ 1 (default {DEFAULT_WORKERS}) [processes]")
+    parser.add_argument("--workers", type=int_in(1, MAX_WORKERS), default=None,
+                        help=f"worker processes for process/ray, 1 to {MAX_WORKERS} "
+                        f"(default {DEFAULT_WORKERS}) [processes]")
     parser.add_argument("--ray-address", default=None, metavar="HOST:PORT",
                         help="with --executor ray: join this Ray cluster (default: start a local Ray with "
                         "--workers CPUs); every node needs Steer installed")

@@ -166,4 +166,4 @@ def test_hunt__kpath_checks_options_before_writing(argv, option, capsys, tmp_pat
 def test_hunt__delta_below_double_precision(command, capsys, tmp_path):
     """δ = 1e-300: 1 − δ == 1, and the error blamed ΔQ."""
     assert run([*command, "--delta", "1e-300", "--out", str(tmp_path)]) == 2
-    assert one_line_error(capsys).startswith("steer: error: --delta:")
+    assert "error: argument --delta: must be a number in [1e-15, 1), got 1e-300" in one_line_error(capsys)

@@ -8,17 +8,20 @@ from sim.commands.main import main
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["race", "handcrafted", "--grip", "0"], "argument --grip: must be a number > 0"),
-    (["race", "handcrafted", "--grip", "-0.5"], "argument --grip: must be a number > 0"),
-    (["race", "handcrafted", "--grip", "nan"], "argument --grip: must be a number > 0"),
+    (["race", "handcrafted", "--grip", "0"], "argument --grip: must be a number in (0, 1000000], got 0"),
+    (["race", "handcrafted", "--grip", "-0.5"], "argument --grip: must be a number in (0, 1000000]"),
+    (["race", "handcrafted", "--grip", "nan"], "argument --grip: must be a number in (0, 1000000]"),
+    (["race", "handcrafted", "--grip", "1e7"], "argument --grip: must be a number in (0, 1000000]"),
     (["race", "handcrafted", "--surface", "gravel"], "--surface: gravel: no such file, nor a shipped"),
     (["race", "handcrafted", "--grip", "0.5", "--model", "physics"], "needs --model tyre, not --model"),
     (["race", "handcrafted", "--grip", "0.5", "--surface", "ice"], "not allowed with argument"),
-    (["race", "handcrafted", "--speed", "-1"], "argument --speed: must be a number > 0"),
+    (["race", "handcrafted", "--speed", "-1"], "argument --speed: must be a number in [0.01, 100]"),
     (["race", "handcrafted", "--speed", "5"], "substeps: the car travels"),
     (["caravan", "validate", "POLICY", "--speed", "0"], "argument --speed: must not be 0"),
     (["caravan", "learn", "--surface", "snow", "--model", "kinematic"], "needs --model tyre"),
-    (["caravan", "learn", "--speed", "1e9"], "caravan_length"),
+    (["caravan", "learn", "--speed", "1e9"], "argument --speed: must be a number in [-50, 50]"),
+    (["caravan", "learn", "--speed", "40"], "caravan_length"),
+    (["caravan", "learn", "--speed", "-0.001"], "argument --speed: |speed| must be ≥ 0.01 m/s"),
 ])
 def test_vehicle_options__bad_values_are_one_line_errors(argv, words, tmp_path, capsys):
     argv = [str(tmp_path / "p.json") if a == "POLICY" else a for a in argv]

@@ -64,7 +64,7 @@ def test_race_envelope__ice_finishes_nothing_and_dry_asphalt_some(tmp_path):
 
 @pytest.mark.parametrize("value, words", [("", "expected comma-separated numbers > 0"),
                                           ("1,,2", "expected comma-separated numbers > 0"),
-                                          ("1,-2", "must be a number > 0"),
+                                          ("1,-2", "must be a number in"),
                                           ("1,x", "expected a number, got 'x'"),
                                           ("1,1", "must be distinct")])
 def test_robustness__bad_lists_are_one_line_errors(value, words, tmp_path, capsys):

@@ -46,7 +46,7 @@ def setup(experiment: str, rig: str | None = None, *, model: Model | None = None
     path = resolve(experiment, "experiments")
     exp = load_experiment(path)
     rig_path = resolve(rig, "rigs") if rig else resolve(exp.rig, "rigs", beside=path.parent)
-    loaded = load_rig(rig_path)
+    loaded = load_rig(rig_path, quote=bool(rig))  # the experiment's rig: its values stay out of messages
     if model is not None:
         exp = replace(exp, model=model)
     if mu is not None or speed is not None:

@@ -181,9 +181,9 @@ class ExperimentSpec:
                 f"budget: {self.epochs} epochs × {self.episodes} episodes × {self.max_steps} max steps"]
 
 
-def load_rig(path: str | Path) -> RigSpec:
-    """Load a rig TOML file."""
-    return load(RigSpec, path)
+def load_rig(path: str | Path, *, quote: bool = True) -> RigSpec:
+    """Load a rig TOML file (``quote=False``: one an experiment names; messages leave its values out)."""
+    return load(RigSpec, path, quote=quote)
 
 
 def load_experiment(path: str | Path) -> ExperimentSpec:

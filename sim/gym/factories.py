@@ -53,11 +53,17 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _overridden(cls: type, path: Path, overrides: Mapping[str, Any], env_id: str) -> Any:
-    """The spec of ``path`` with ``overrides``, checked as a file is (ScenarioError naming the key)."""
+def _overridden(cls: type, path: Path, overrides: Mapping[str, Any], env_id: str, quote: bool = True) -> Any:
+    """The spec of ``path`` with ``overrides``, checked as a file is (ScenarioError naming the key).
+
+    ``quote=False``: a file another names (the experiment's rig); it is checked alone first, with
+    messages that leave its values out, so only the keyword arguments' values can be quoted.
+    """
     from sim.scenario.schema import from_mapping, read_toml
 
     _, data = read_toml(path)
+    if not quote:
+        from_mapping(cls, data, source=str(path), base=path.parent, quote=False)
     merged = {**data, **{k: _plain(v) for k, v in overrides.items()}}
     source = f"{env_id} ({path.name} with keyword arguments)"
     return from_mapping(cls, merged, source=source, base=path.parent)
@@ -135,7 +141,8 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
     exp_path = resolve(experiment, "experiments")
     exp = _overridden(ExperimentSpec, exp_path, {k: v for k, v in settings.items() if k in exp_keys}, env_id)
     rig_path = resolve(rig, "rigs") if rig is not None else resolve(exp.rig, "rigs", beside=exp_path.parent)
-    rig_spec = _overridden(RigSpec, rig_path, {k: v for k, v in settings.items() if k in rig_keys}, env_id)
+    rig_spec = _overridden(RigSpec, rig_path, {k: v for k, v in settings.items() if k in rig_keys}, env_id,
+                           quote=rig is not None)
     for key, problem in mismatches(rig_spec, exp):
         raise InputError(f"{env_id}: {key}: {problem} of the rig {rig_path}")
     grid = grid_of(exp)

@@ -51,8 +51,8 @@ def setup(experiment: str = "race_thesis", track: str | None = None,
     path = resolve(experiment, "experiments")
     spec = load_experiment(path)
     track_name = track or spec.track
-    track_spec = load_track(resolve(track, "tracks") if track
-                            else resolve(spec.track, "tracks", beside=path.parent))
+    track_spec = load_track(resolve(track, "tracks") if track  # the experiment's track: values stay out
+                            else resolve(spec.track, "tracks", beside=path.parent), quote=bool(track))
     mu = overrides.pop("mu", None)
     spec = replace(spec, **{k: v for k, v in overrides.items() if v is not None})
     if mu is not None:

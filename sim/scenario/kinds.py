@@ -114,7 +114,7 @@ def check_file(path: str | Path, kinds: dict[str, type], forced: str | None = No
     result.kind = kind
     try:
         result.spec = from_mapping(kinds[kind], data, source=str(result.path), text=text,
-                                   base=result.path.parent)
+                                   base=result.path.parent, quote=depth == 0)  # a named file: no values
     except ScenarioError as error:
         result.problems = error.problems
         return result

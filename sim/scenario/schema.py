@@ -44,7 +44,7 @@ _BAD = object()  # conversion failed (a problem has been recorded)
 MAX_TEXT = 200  # [characters] of any string value (names, file references)
 
 __all__ = ["MISSING", "Problem", "ScenarioError", "param", "load", "loads", "read_toml", "parse_toml",
-           "from_mapping", "fields_of", "broken_bound",
+           "from_mapping", "fields_of", "broken_bound", "described",
            "type_name"]
 
 
@@ -112,10 +112,14 @@ def _fields(cls: Any) -> tuple[tuple[dataclasses.Field, Any], ...]:
     return tuple((f, hints[f.name]) for f in dataclasses.fields(cls) if f.init)
 
 
-def load(cls: type, path: str | Path) -> Any:
-    """Read the TOML file ``path`` into a ``cls`` instance; ScenarioError listing every problem."""
+def load(cls: type, path: str | Path, *, quote: bool = True) -> Any:
+    """Read the TOML file ``path`` into a ``cls`` instance; ScenarioError listing every problem.
+
+    ``quote=False`` for a file named by another scenario file: messages name its keys, never its
+    values (see :func:`from_mapping`).
+    """
     text, data = read_toml(path)
-    return from_mapping(cls, data, source=str(path), text=text, base=Path(path).parent)
+    return from_mapping(cls, data, source=str(path), text=text, base=Path(path).parent, quote=quote)
 
 
 def read_toml(path: str | Path) -> tuple[str, dict[str, Any]]:
@@ -169,16 +173,19 @@ def _syntax_problem(source: str, error: tomllib.TOMLDecodeError) -> Problem:
 
 
 def from_mapping(cls: type, data: Any, *, source: str = "<dict>", text: str | None = None,
-                 base: Path | None = None, cross_check: bool = True, strict: bool = True) -> Any:
+                 base: Path | None = None, cross_check: bool = True, strict: bool = True,
+                 quote: bool = True) -> Any:
     """Build a ``cls`` instance from parsed TOML ``data``; ScenarioError listing every problem.
 
     ``text`` (the TOML source) gives line numbers; ``base`` is the folder that relative file
     references (``param(ref=...)``) are resolved against. ``cross_check=False`` skips the specs'
     ``problems()`` and ``strict=False`` tolerates unknown keys (a misspelt key stands in for its
     nearest spelling): together they give the instance an author meant, to draw it with its
-    problems marked; ScenarioError still when a field itself is wrong.
+    problems marked; ScenarioError still when a field itself is wrong. ``quote=False`` (a file
+    that another scenario names, not the user: a mistyped path may name a file of secrets)
+    says what a wrong value is (:func:`described`) instead of showing it.
     """
-    loader = _Loader(source, text, base)
+    loader = _Loader(source, text, base, quote)
     loader.cross_check = cross_check
     loader.default_line = 1 if text is not None else 0
     value = loader.convert(cls, data, "", None)
@@ -194,8 +201,9 @@ def from_mapping(cls: type, data: Any, *, source: str = "<dict>", text: str | No
 class _Loader:
     """Converts nested TOML data, recording problems instead of stopping at the first."""
 
-    def __init__(self, source: str, text: str | None, base: Path | None) -> None:
+    def __init__(self, source: str, text: str | None, base: Path | None, quote: bool = True) -> None:
         self.source, self.text, self.base = source, text, base
+        self.show = show if quote else described  # a file named by another: its values stay out
         self._lines: dict[str, int] | None = None  # scanned from the text at the first problem
         self.problems: list[Problem] = []
         self.hard = 0  # problems that stop a table from being built (an unknown key does not)
@@ -219,7 +227,8 @@ class _Loader:
             choices = typing.get_args(tp)
             if value in choices and type(value) in {type(c) for c in choices}:
                 return value
-            return self.fail(key, f"must be one of {', '.join(show(c) for c in choices)}, got {show(value)}")
+            names = ", ".join(show(c) for c in choices)  # the spec's own choices, not the file's
+            return self.fail(key, f"must be one of {names}, got {self.show(value)}")
         if origin is tuple:
             return self.array(typing.get_args(tp), value, key, meta or {})
         if is_spec(tp):
@@ -229,35 +238,35 @@ class _Loader:
     def scalar(self, tp: Any, value: Any, key: str, meta: Mapping) -> Any:
         if tp is bool:
             if not isinstance(value, bool):
-                return self.fail(key, f"expected true or false, got {show(value)}")
+                return self.fail(key, f"expected true or false, got {self.show(value)}")
             return value
         if tp is str:
             if not isinstance(value, str):
-                return self.fail(key, f"expected a string, got {show(value)}")
+                return self.fail(key, f"expected a string, got {self.show(value)}")
             if len(value) > MAX_TEXT:
                 return self.fail(key, f"must be at most {MAX_TEXT} characters, got {len(value)}")
             ref = meta.get("ref")
             return self.reference(value, key, ref) if ref else value
         if tp is int:
             if isinstance(value, bool) or not isinstance(value, int):
-                return self.fail(key, f"expected an integer, got {show(value)}")
+                return self.fail(key, f"expected an integer, got {self.show(value)}")
             return self.bounded(value, key, meta)
         if tp is float:
             if isinstance(value, bool) or not isinstance(value, int | float):
-                return self.fail(key, f"expected a number, got {show(value)}")
+                return self.fail(key, f"expected a number, got {self.show(value)}")
             try:
                 value = float(value)
             except OverflowError:  # an integer of 309 digits or more: say so, not "inf"
                 return self.fail(key, f"must be a finite number, got an integer of {len(str(abs(value)))} "
                                  "digits (beyond any float)")
             if not math.isfinite(value):
-                return self.fail(key, f"must be a finite number, got {show(value)}")
+                return self.fail(key, f"must be a finite number, got {self.show(value)}")
             return self.bounded(value, key, meta)
         raise TypeError(f"spec field {key!r}: unsupported type {tp!r}")
 
     def bounded(self, value: float, key: str, meta: Mapping) -> Any:
         if broken_bound(value, meta) is not None:
-            return self.fail(key, f"must be {range_text(meta)}, got {show(value)}")
+            return self.fail(key, f"must be {range_text(meta)}, got {self.show(value)}")
         return value
 
     def reference(self, value: str, key: str, kind: str) -> Any:
@@ -268,12 +277,12 @@ class _Loader:
         except InputError as error:
             return self.fail(key, str(error).removeprefix(f"{value}: "))
         except (OSError, ValueError):
-            return self.fail(key, f"not a usable file name: {show(value)}")
+            return self.fail(key, f"not a usable file name: {self.show(value)}")
         return value
 
     def array(self, args: tuple, value: Any, key: str, meta: Mapping) -> Any:
         if not isinstance(value, list):
-            return self.fail(key, f"expected an array, got {show(value)}")
+            return self.fail(key, f"expected an array, got {self.show(value)}")
         if len(args) == 2 and args[1] is Ellipsis:
             item_types = (args[0],) * len(value)
             lo, hi = meta.get("min_items"), meta.get("max_items")
@@ -295,17 +304,17 @@ class _Loader:
         if all(is_spec(a) for a in arms):
             return self.tagged(arms, value, key)
         for arm in arms:  # scalar unions: the first arm that takes the value without complaint
-            trial = _Loader(self.source, None, self.base)  # its problems are discarded: no lines
+            trial = _Loader(self.source, None, self.base, self.show is show)  # problems discarded: no lines
             trial.default_line = self.default_line
             converted = trial.convert(arm, value, key, meta)
             if not trial.problems:
                 return converted
         names = " or ".join(type_name(a) for a in arms)
-        return self.fail(key, f"expected {names}, got {show(value)}")
+        return self.fail(key, f"expected {names}, got {self.show(value)}")
 
     def tagged(self, arms: list[type], value: Any, key: str) -> Any:
         if not isinstance(value, dict):
-            return self.fail(key, f"expected a table, got {show(value)}")
+            return self.fail(key, f"expected a table, got {self.show(value)}")
         tag = discriminator(tuple(arms))
         if tag is None:
             raise TypeError(f"spec field {key!r}: union of specs without a shared Literal field")
@@ -315,12 +324,12 @@ class _Loader:
             return self.fail(where, f"required key missing (one of {names})")
         chosen = value[tag]
         if isinstance(chosen, bool) or not isinstance(chosen, str | int) or chosen not in choices:
-            return self.fail(where, f"must be one of {names}, got {show(chosen)}")
+            return self.fail(where, f"must be one of {names}, got {self.show(chosen)}")
         return self.table(choices[chosen], value, key)
 
     def table(self, cls: type, value: Any, key: str) -> Any:
         if not isinstance(value, dict):
-            return self.fail(key, f"expected a table, got {show(value)}")
+            return self.fail(key, f"expected a table, got {self.show(value)}")
         before = self.hard
         specs = fields_of(cls)
         names = [f.name for f, _ in specs]
@@ -398,6 +407,27 @@ def show(value: Any) -> str:
         text = str(value)
     text = text.encode("unicode_escape").decode("ascii") if not text.isprintable() else text
     return text if len(text) <= 40 else text[:39] + "…"
+
+
+def described(value: Any) -> str:
+    """What a value is, never the value: ``a string of 14 characters``, ``a number``, ``an array of 3 items``.
+
+    Messages about a file that another scenario names use it (a mistyped path may name a file of
+    secrets: its values never reach the terminal).
+    """
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, str):
+        return f"a string of {len(value)} character{'s' * (len(value) != 1)}"
+    if isinstance(value, int):
+        return "an integer"
+    if isinstance(value, float):
+        return "a number"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list):
+        return f"an array of {_items(len(value))}"
+    return f"a {type(value).__name__}"
 
 
 def broken_bound(value: float, meta: Mapping) -> tuple[str, float] | None:

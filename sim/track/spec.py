@@ -302,6 +302,9 @@ def _straight_fix(track: Track, miss: float, direction: float) -> str:
     return "no straight runs across the start heading: change a bend's radius or add such a straight"
 
 
-def load_track(path: str | Path) -> TrackSpec:
-    """Load and check a track file (ScenarioError, one line per problem)."""
-    return load(TrackSpec, path)
+def load_track(path: str | Path, *, quote: bool = True) -> TrackSpec:
+    """Load and check a track file (ScenarioError, one line per problem).
+
+    ``quote=False``: a track an experiment names; the messages leave its values out.
+    """
+    return load(TrackSpec, path, quote=quote)

@@ -103,7 +103,8 @@ def test_check__experiment_names_a_broken_rig(capsys, tmp_path):
     (tmp_path / "rig.toml").write_text('kind = "rig"\nlock = 0\n')
     status, _, err = check(capsys, tmp_path, 'kind = "caravan-experiment"\nrig = "rig.toml"\n')
     assert status == 2
-    assert err == [f"{tmp_path / 'rig.toml'}:2: lock: must be in (0, 90), got 0.0"]
+    # the rig is named by the experiment, not the user: its values stay out of the message (issue 24.12)
+    assert err == [f"{tmp_path / 'rig.toml'}:2: lock: must be in (0, 90), got a number"]
 
 
 def test_check__race_experiment_summary_has_feasibility(capsys):

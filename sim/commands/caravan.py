@@ -21,7 +21,7 @@ from typing import cast
 
 from learners.protocols import PROTOCOLS
 from learners.selection import RULE_NAMES
-from sim.caravan.spec import Model
+from sim.caravan.spec import ExperimentSpec, Model
 from sim.commands import common
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
@@ -294,10 +294,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="steps per start [decision steps of Δt] (default: the experiment's, 100)")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
                    help="film layout: all runs at once in small views, or one after another")
-    p.add_argument("--phase-phi", type=common.number_in(ge=-180, le=180), default=None,
+    p.add_argument("--phase-phi", type=common.spec_number(ExperimentSpec, "start_phi"), default=None,
                    help="Figure 4.3.4's start: φ [°] (the start midpoint nearest (φ, Ψ); default: the "
                    "learning start's φ)")
-    p.add_argument("--phase-psi", type=common.number_in(ge=-180, le=180), default=None,
+    p.add_argument("--phase-psi", type=common.spec_number(ExperimentSpec, "start_psi"), default=None,
                    help="Figure 4.3.4's start: Ψ [°] (default: the learning start's Ψ)")
     common.add_film_options(p, what="the validation film (none: no record either)")
     common.add_run_options(p, "caravan-validate")

@@ -147,13 +147,24 @@ def test_hunt__caravan_validate_phase_psi_alone_moves_the_phase_start(tmp_path):
     assert figures[1] != figures[0] and figures[1] == figures[2]
 
 
-@pytest.mark.parametrize("phi", ["1e300", "-1e308"])
-def test_hunt__caravan_validate_huge_phase_phi_picks_the_nearest_start(phi, tmp_path, capsys):
+@pytest.mark.parametrize("phi", ["90", "-90"])
+def test_hunt__caravan_validate_far_phase_phi_picks_the_nearest_start(phi, tmp_path, capsys):
     policy = _caravan_policy(tmp_path / "policy.json")
     out = tmp_path / "val"
     assert main(["caravan", "validate", str(policy), "--steps", "2", "--no-films", "--out", str(out),
                  f"--phase-phi={phi}"]) == 0
     assert (out / "fig_4_3_4_phase.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("phi", ["1e300", "-1e308"])
+def test_hunt__caravan_validate_huge_phase_phi_is_the_start_phi_bound(phi, tmp_path, capsys):
+    """--phase-phi takes the experiment file's start_phi bound (issue 24.6), in one line."""
+    policy = _caravan_policy(tmp_path / "policy.json")
+    with pytest.raises(SystemExit) as stop:
+        main(["caravan", "validate", str(policy), "--out", str(tmp_path / "val"), f"--phase-phi={phi}"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--phase-phi: must be a number in [-90, 90]" in err
 
 
 def test_hunt__caravan_transfer_help_says_what_no_rule_or_epochs_means(capsys):

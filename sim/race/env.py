@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -13,12 +14,15 @@ from sim.dynamics.tyre import RaceTyres
 from sim.gym.checks import EpisodeOrder, action_index, shown, start_value
 from sim.race.kinematic import KinematicRaceWorld
 from sim.race.physics import CarSettings, RaceWorld
+from sim.race.spec import RaceExperimentSpec
 from sim.race.tyre_physics import TyreRaceWorld
 from sim.snapshot import BodyOutline, Line, Pose, Scene, Snapshot
 from sim.track.track import Track
 
 MODELS: tuple[str, ...] = ("physics", "kinematic", "tyre")
-MAX_START_SPEED = 100.0  # [m/s] most |v| of a start (the experiment file's speed bound; v clamps to ±V)
+# [m/s] most |v| of a start: the experiment file's speed bound (v clamps to ±V)
+MAX_START_SPEED: float = next(f.metadata["le"] for f in dataclasses.fields(RaceExperimentSpec)
+                              if f.name == "speed")
 
 DEFAULT_START = {"s": 0.1, "d": 0.25, "angle": 50.0}
 

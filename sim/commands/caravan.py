@@ -243,9 +243,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         what="backend to learn on")
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
-    p.add_argument("--epochs", type=common.int_in(1, 10_000), default=None, help="independent epochs "
+    p.add_argument("--epochs", type=common.spec_number(ExperimentSpec, "epochs"), default=None,
+                   help="independent epochs "
                    "(default: the experiment's, 15)")
-    p.add_argument("--episodes", type=common.int_in(1, 1_000_000), default=None, help="a fixed number of "
+    p.add_argument("--episodes", type=common.spec_number(ExperimentSpec, "episodes"), default=None,
+                   help="a fixed number of "
                    "episodes per epoch: the thesis protocol (with --protocol thesis and no --episodes: the "
                    "experiment's, 100)")
     p.add_argument("--protocol", choices=PROTOCOLS, default=None,
@@ -290,7 +292,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="policy JSON written by `steer caravan learn`")
     _common_options(p)
     add_vehicle_options(p, model_default="physics", signed_speed=True, what="backend to validate on")
-    p.add_argument("--steps", type=common.int_in(1, 1_000_000), default=None,
+    p.add_argument("--steps", type=common.spec_number(ExperimentSpec, "validate_steps"), default=None,
                    help="steps per start [decision steps of Δt] (default: the experiment's, 100)")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
                    help="film layout: all runs at once in small views, or one after another")
@@ -307,7 +309,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_vehicle_options(p, model_default="", signed_speed=True, with_model=False)
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
-    p.add_argument("--epochs", type=common.int_in(1, 10_000), default=None,
+    p.add_argument("--epochs", type=common.spec_number(ExperimentSpec, "epochs"), default=None,
                    help="epochs per model (default: the experiment's, 15)")
     common.add_run_options(p, "caravan-transfer")
     add_executor_options(p)

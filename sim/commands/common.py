@@ -224,16 +224,21 @@ def number_in(*, gt: float | None = None, ge: float | None = None, lt: float | N
                     f"a number {range_text(bounds)}", bounds)
 
 
-def spec_number(cls: type, name: str) -> Callable[[str], float]:
-    """An option type with the bounds of the scenario key ``name`` of spec class ``cls``.
+def spec_number(cls: type, name: str) -> Callable[[str], Any]:
+    """An option type with the bounds (and integer or not) of the scenario key ``name`` of spec ``cls``.
 
     One place for a bound: ``--grip`` takes what a file's ``[tyre] mu`` takes, ``--speed`` what
-    the experiment's ``speed`` takes.
+    the experiment's ``speed`` takes, ``--episodes`` what its ``episodes`` takes.
     """
-    import dataclasses
+    import typing
 
-    meta = next(f.metadata for f in dataclasses.fields(cls) if f.name == name)
-    return number_in(**{k: meta[k] for k in ("gt", "ge", "lt", "le") if meta.get(k) is not None})
+    from sim.scenario.schema import fields_of
+
+    field, tp = next((f, tp) for f, tp in fields_of(cls) if f.name == name)
+    bounds = {k: field.metadata[k] for k in ("gt", "ge", "lt", "le") if field.metadata.get(k) is not None}
+    if tp is int or int in typing.get_args(tp):
+        return int_in(bounds["ge"], bounds["le"])
+    return number_in(**bounds)
 
 
 positive_int = int_in(1, MAX_COUNT)

@@ -13,19 +13,20 @@ from sim.commands.common import (
     add_film_options,
     add_run_options,
     group,
-    half_open_unit,
     input_file,
     int_in,
     page,
     positive_int,
     rule_names,
     say,
+    spec_number,
     subcommand,
     wrote,
 )
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
 from sim.commands.vehicle import add_vehicle_options, grip_list, speed_list, vehicle_choice
+from sim.race.spec import RaceExperimentSpec
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 
@@ -229,7 +230,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     _vehicle_options(p)
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
-    p.add_argument("--episodes", type=int_in(1, 10_000_000), default=None,
+    p.add_argument("--episodes", type=spec_number(RaceExperimentSpec, "episodes"), default=None,
                    help="a fixed number of learning episodes: the thesis protocol (with --protocol thesis "
                         "and no --episodes: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--protocol", choices=PROTOCOLS, default=None,
@@ -242,7 +243,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", type=int_in(1, 1000), default=1,
                    help="--protocol validated: independent policies from child seeds of --seed, run as "
                         "executor tasks; the best by validation is kept and the spread printed")
-    p.add_argument("--stop-p21", type=half_open_unit, default=None,
+    p.add_argument("--stop-p21", type=spec_number(RaceExperimentSpec, "stop_p21"), default=None,
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
     p.add_argument("--first-action", choices=FIRST_ACTIONS, default=None,
                    help="each episode's first action: round-robin on the start state's counts (the 5.6 "
@@ -283,7 +284,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_vehicle_options(p, model_default="", signed_speed=False, with_model=False)
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
-    p.add_argument("--episodes", type=positive_int, default=None,
+    p.add_argument("--episodes", type=spec_number(RaceExperimentSpec, "episodes"), default=None,
                    help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--seeds", type=int_in(1, 1000), default=3, help="independent learning runs per model")
     add_run_options(p, "race-transfer")

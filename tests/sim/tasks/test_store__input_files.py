@@ -55,6 +55,10 @@ CASES = [
     (["caravan", "transfer", *TINY, "--epochs", "1"], "thesis_caravan.toml"),  # named by tiny.toml
     (["caravan", "reliability", *TINY, "--rules", "egreedy", "--seeds", "1", "--protocol", "thesis"],
      "tiny.toml"),
+    (["baselines", "race", "{thesis.toml}", "--learners", "sarsa", "--budget", "200", "--eval-every", "100",
+      "--seeds", "2"], "thesis.toml"),
+    (["baselines", "caravan", "{thesis_caravan.toml}", "--learners", "sarsa", "--budget", "200",
+      "--eval-every", "100", "--seeds", "2"], "thesis_caravan.toml"),
 ]
 
 

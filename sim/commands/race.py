@@ -188,7 +188,9 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     if args.protocol == "thesis" and args.budget is not None:
         raise InputError("--budget: only with --protocol validated (the thesis protocol learns 200 / 300 "
                          "episodes)")
-    names = args.tracks or list(SHIPPED)
+    if not args.tracks:  # the shipped tracks, as if named: their files are inputs the resume identity hashes
+        args.tracks = [input_file("tracks")(name) for name in SHIPPED]
+    names = args.tracks
     loaded = [load_inputs(name, args.experiment) for name in names]
     seeds = list(range(args.seed, args.seed + args.seeds))
     protocol = "thesis" if args.protocol == "thesis" else "validated"

@@ -18,6 +18,8 @@ from learners.selection import RuleName
 from sim.dynamics.tyre import RigTyres, towing_loads
 from sim.scenario.schema import load, param
 
+MIN_SPEED = 0.01  # [m/s] least |speed| of a rig (as the racing car's least speed); --speed takes the same
+
 Model = Literal["physics", "kinematic", "tyre"]
 
 
@@ -60,6 +62,9 @@ class RigSpec:
         found: list[tuple[str, str]] = []
         if self.speed == 0:
             found.append(("speed", "must not be 0 (the rig would never move)"))
+        elif abs(self.speed) < MIN_SPEED:
+            found.append(("speed", f"|speed| must be ≥ {MIN_SPEED:g} m/s, got {self.speed!r} (slower, "
+                          "the rig barely moves and its LQR baseline has no solution)"))
         if not 0 < self.caravan_cog < self.caravan_length:
             found.append(("caravan_cog", f"must lie inside (0, caravan_length = {self.caravan_length}),"
                           f" got {self.caravan_cog}"))
@@ -176,9 +181,9 @@ class ExperimentSpec:
                 f"budget: {self.epochs} epochs × {self.episodes} episodes × {self.max_steps} max steps"]
 
 
-def load_rig(path: str | Path) -> RigSpec:
-    """Load a rig TOML file."""
-    return load(RigSpec, path)
+def load_rig(path: str | Path, *, quote: bool = True) -> RigSpec:
+    """Load a rig TOML file (``quote=False``: one an experiment names; messages leave its values out)."""
+    return load(RigSpec, path, quote=quote)
 
 
 def load_experiment(path: str | Path) -> ExperimentSpec:

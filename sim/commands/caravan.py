@@ -17,16 +17,15 @@ against raw ``space.step``, and the kinematic model. Demo: a short learn + valid
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import cast
 
 from learners.protocols import PROTOCOLS
 from learners.selection import RULE_NAMES
-from sim.caravan.spec import Model
+from sim.caravan.spec import ExperimentSpec, Model
 from sim.commands import common
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
-from sim.commands.vehicle import add_vehicle_options, positive_list, vehicle_choice
+from sim.commands.vehicle import add_vehicle_options, grip_list, speed_list, vehicle_choice
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 EXPERIMENT = "caravan_thesis"
@@ -228,9 +227,10 @@ def cmd_reliability(args: argparse.Namespace) -> int:
 
 
 def _common_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--experiment", default=EXPERIMENT,
+    p.add_argument("--experiment", default=EXPERIMENT, type=common.input_file("experiments"),
                    help="experiment TOML (path or shipped stem under scenarios/experiments)")
-    p.add_argument("--rig", default=None, help="rig TOML overriding the experiment's (path or shipped stem)")
+    p.add_argument("--rig", default=None, type=common.input_file("rigs"),
+                   help="rig TOML overriding the experiment's (path or shipped stem)")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -243,9 +243,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         what="backend to learn on")
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
-    p.add_argument("--epochs", type=common.int_in(1, 10_000), default=None, help="independent epochs "
+    p.add_argument("--epochs", type=common.spec_number(ExperimentSpec, "epochs"), default=None,
+                   help="independent epochs "
                    "(default: the experiment's, 15)")
-    p.add_argument("--episodes", type=common.int_in(1, 1_000_000), default=None, help="a fixed number of "
+    p.add_argument("--episodes", type=common.spec_number(ExperimentSpec, "episodes"), default=None,
+                   help="a fixed number of "
                    "episodes per epoch: the thesis protocol (with --protocol thesis and no --episodes: the "
                    "experiment's, 100)")
     p.add_argument("--protocol", choices=PROTOCOLS, default=None,
@@ -286,17 +288,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_executor_options(p)
     p = common.subcommand(g, "validate", "validate a policy from every start state (Table 4.3.3)",
                           cmd_validate)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
+    p.add_argument("policy", type=common.input_file("policy"),
+                   help="policy JSON written by `steer caravan learn`")
     _common_options(p)
     add_vehicle_options(p, model_default="physics", signed_speed=True, what="backend to validate on")
-    p.add_argument("--steps", type=common.int_in(1, 1_000_000), default=None,
+    p.add_argument("--steps", type=common.spec_number(ExperimentSpec, "validate_steps"), default=None,
                    help="steps per start [decision steps of Δt] (default: the experiment's, 100)")
     p.add_argument("--layout", choices=("grid", "sequence"), default="grid",
                    help="film layout: all runs at once in small views, or one after another")
-    p.add_argument("--phase-phi", type=common.finite_float, default=None,
+    p.add_argument("--phase-phi", type=common.spec_number(ExperimentSpec, "start_phi"), default=None,
                    help="Figure 4.3.4's start: φ [°] (the start midpoint nearest (φ, Ψ); default: the "
                    "learning start's φ)")
-    p.add_argument("--phase-psi", type=common.finite_float, default=None,
+    p.add_argument("--phase-psi", type=common.spec_number(ExperimentSpec, "start_psi"), default=None,
                    help="Figure 4.3.4's start: Ψ [°] (default: the learning start's Ψ)")
     common.add_film_options(p, what="the validation film (none: no record either)")
     common.add_run_options(p, "caravan-validate")
@@ -306,7 +309,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_vehicle_options(p, model_default="", signed_speed=True, with_model=False)
     p.add_argument("--rule", choices=RULES, default=None, help="action selection rule (default: the "
                    "experiment's, egreedy)")
-    p.add_argument("--epochs", type=common.int_in(1, 10_000), default=None,
+    p.add_argument("--epochs", type=common.spec_number(ExperimentSpec, "epochs"), default=None,
                    help="epochs per model (default: the experiment's, 15)")
     common.add_run_options(p, "caravan-transfer")
     add_executor_options(p)
@@ -315,12 +318,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "robustness", "validate a policy from every start at each speed × grip on the "
                           "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
                           cmd_robustness)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
+    p.add_argument("policy", type=common.input_file("policy"),
+                   help="policy JSON written by `steer caravan learn`")
     _common_options(p)
-    p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
+    p.add_argument("--speeds", type=speed_list("caravan"), default=SPEEDS, metavar="V,V,...",
                    help="speeds |q| [m/s], the rig's direction kept (default: "
                         f"{','.join(f'{v:g}' for v in SPEEDS)})")
-    p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
+    p.add_argument("--grips", type=grip_list("caravan"), default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     common.add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     common.add_run_options(p, "caravan-robustness")

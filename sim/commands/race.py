@@ -13,18 +13,20 @@ from sim.commands.common import (
     add_film_options,
     add_run_options,
     group,
-    half_open_unit,
+    input_file,
     int_in,
     page,
     positive_int,
     rule_names,
     say,
+    spec_number,
     subcommand,
     wrote,
 )
 from sim.commands.render import add_watch_options
 from sim.commands.runs import add_executor_options
-from sim.commands.vehicle import add_vehicle_options, positive_list, vehicle_choice
+from sim.commands.vehicle import add_vehicle_options, grip_list, speed_list, vehicle_choice
+from sim.race.spec import RaceExperimentSpec
 from sim.registry import Benchmark, DemoStep, Reproduction
 
 
@@ -186,7 +188,9 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     if args.protocol == "thesis" and args.budget is not None:
         raise InputError("--budget: only with --protocol validated (the thesis protocol learns 200 / 300 "
                          "episodes)")
-    names = args.tracks or list(SHIPPED)
+    if not args.tracks:  # the shipped tracks, as if named: their files are inputs the resume identity hashes
+        args.tracks = [input_file("tracks")(name) for name in SHIPPED]
+    names = args.tracks
     loaded = [load_inputs(name, args.experiment) for name in names]
     seeds = list(range(args.seed, args.seed + args.seeds))
     protocol = "thesis" if args.protocol == "thesis" else "validated"
@@ -215,19 +219,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = subcommand(race, "handcrafted", "Figs 5.5.1–5.5.3: the linear policy (5.5.1) and Table 5.5.2's "
                    "reference policy, validated from every midpoint",
                    cmd_handcrafted)
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
     add_run_options(p, "race-handcrafted")
     p = subcommand(race, "learn", "learn kerb avoidance with SARSA(0) (5.6–5.8), then validate", cmd_learn)
-    p.add_argument("track", nargs="?", default=None, help="track file or shipped track name (thesis, s_bend, "
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
+                   help="track file or shipped track name (thesis, s_bend, "
                    "oval, ...; default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
-    p.add_argument("--episodes", type=int_in(1, 10_000_000), default=None,
+    p.add_argument("--episodes", type=spec_number(RaceExperimentSpec, "episodes"), default=None,
                    help="a fixed number of learning episodes: the thesis protocol (with --protocol thesis "
                         "and no --episodes: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--protocol", choices=PROTOCOLS, default=None,
@@ -240,7 +245,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", type=int_in(1, 1000), default=1,
                    help="--protocol validated: independent policies from child seeds of --seed, run as "
                         "executor tasks; the best by validation is kept and the spread printed")
-    p.add_argument("--stop-p21", type=half_open_unit, default=None,
+    p.add_argument("--stop-p21", type=spec_number(RaceExperimentSpec, "stop_p21"), default=None,
                    help="stop once the aggregate P̄21 (5.8.3, a probability) reaches this")
     p.add_argument("--first-action", choices=FIRST_ACTIONS, default=None,
                    help="each episode's first action: round-robin on the start state's counts (the 5.6 "
@@ -252,7 +257,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = subcommand(race, "reliability", "rules × seeds on each track: feasible starts the kept policy "
                    "finishes (min / median per track and rule; a row passes when every feasible start "
                    "finishes on 9 of 10 seeds and no seed is under 80 %%)", cmd_reliability)
-    p.add_argument("tracks", nargs="*", default=None, metavar="TRACK",
+    p.add_argument("tracks", nargs="*", default=None, metavar="TRACK", type=input_file("tracks"),
                    help="track files or shipped names (default: every shipped track)")
     _experiment_option(p)
     p.add_argument("--rules", default="egreedy,ucb,eta-ucb", help="comma-separated selection rules")
@@ -266,8 +271,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(seed=1000)  # the issue's seeds 1000–1009
     add_executor_options(p)
     p = subcommand(race, "validate", "run a saved policy from every (D_i, V_j) midpoint (5.7)", cmd_validate)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("policy", type=input_file("policy"), help="policy JSON written by `steer race learn`")
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
@@ -275,13 +280,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_run_options(p, "race-validate")
     p = subcommand(race, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "
                    "without slip, tyres of finite grip): a 3 × 3 matrix of finishes", cmd_transfer)
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     add_vehicle_options(p, model_default="", signed_speed=False, with_model=False)
     p.add_argument("--rule", choices=RULE_NAMES, default=None,
                    help="selection rule (default: the experiment file's, egreedy)")
-    p.add_argument("--episodes", type=positive_int, default=None,
+    p.add_argument("--episodes", type=spec_number(RaceExperimentSpec, "episodes"), default=None,
                    help="learning episodes (default: the file's, else 200 ε-greedy / 300 UCB)")
     p.add_argument("--seeds", type=int_in(1, 1000), default=3, help="independent learning runs per model")
     add_run_options(p, "race-transfer")
@@ -291,13 +296,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = subcommand(race, "robustness", "validate a policy from every midpoint at each speed × grip on the "
                    "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
                    cmd_robustness)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer race learn`")
-    p.add_argument("track", nargs="?", default=None,
+    p.add_argument("policy", type=input_file("policy"), help="policy JSON written by `steer race learn`")
+    p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
-    p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
+    p.add_argument("--speeds", type=speed_list("race"), default=SPEEDS, metavar="V,V,...",
                    help=f"car speeds V [m/s] (default: {','.join(f'{v:g}' for v in SPEEDS)})")
-    p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
+    p.add_argument("--grips", type=grip_list("race"), default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     add_run_options(p, "race-robustness")
@@ -312,7 +317,7 @@ def _summary(out: Path, title: str, lines: list[str]) -> Path:
 
 
 def _experiment_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--experiment", default="race_thesis",
+    p.add_argument("--experiment", default="race_thesis", type=input_file("experiments"),
                    help="experiment file or shipped name: car (V [m/s], Δt [s], substeps), grid, nudges [°]")
 
 

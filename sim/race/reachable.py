@@ -32,6 +32,7 @@ from sim.race.spec import RaceExperimentSpec
 from sim.track.track import Track
 
 BUDGET = 20_000  # the most decision steps one start's search drives
+MAX_DEPTH = 400  # the deepest sequence searched (recursion); a start that needs more is "not refuted"
 _CACHE: dict[tuple[int, RaceExperimentSpec, float, float, float], Feasibility] = {}
 _TRACKS: dict[int, Track] = {}  # keeps each cached track alive, so its id is not reused
 
@@ -61,10 +62,11 @@ def reachable_feasibility(spec: RaceExperimentSpec, track: Track,
 
 
 def depth_of(spec: RaceExperimentSpec, v: float) -> int:
-    """The search's depth [steps]: max(K, ⌈β·V/(μ·g·Δt)⌉) + 3 (module docstring)."""
+    """The search's depth [steps]: max(K, ⌈β·V/(μ·g·Δt)⌉) + 3 (module docstring), at most ``MAX_DEPTH``."""
     beta = math.asin(min(1.0, abs(v) / spec.speed))
-    grip_limited = math.ceil(beta * spec.speed / (spec.tyre.mu * G * spec.dt) - 1e-12)
-    return max(look_ahead(spec, v), grip_limited) + 3
+    grip_limited = beta * spec.speed / (spec.tyre.mu * G * spec.dt) - 1e-12  # inf for a subnormal μ
+    steps = max(look_ahead(spec, v), math.ceil(min(grip_limited, MAX_DEPTH))) + 3
+    return min(steps, MAX_DEPTH)
 
 
 def _search(env: RaceEnv, spec: RaceExperimentSpec, start: dict) -> Feasibility:
@@ -101,8 +103,9 @@ def _search(env: RaceEnv, spec: RaceExperimentSpec, start: dict) -> Feasibility:
     if found:
         return Feasibility(True, kerb, math.nan, f"some sequence of the {n} actions turns the car off its "
                            f"approach to the {kerb} kerb", SEARCH)
-    if tried >= BUDGET:  # undecided: not counted against the car
-        return Feasibility(True, kerb, math.nan, f"not refuted: {BUDGET} steps of the {n} actions searched "
+    if tried >= BUDGET or depth >= MAX_DEPTH:  # undecided: not counted against the car
+        searched = f"{BUDGET} steps" if tried >= BUDGET else f"sequences of up to {MAX_DEPTH} steps"
+        return Feasibility(True, kerb, math.nan, f"not refuted: {searched} of the {n} actions searched "
                            "without settling it", SEARCH)
     return Feasibility(False, kerb, math.nan, f"no sequence of the {n} actions keeps the car off the {kerb} "
                        f"kerb until it stops approaching it ({tried} steps searched, sequences of up to "

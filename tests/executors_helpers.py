@@ -8,6 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from sim.commands.main import main
+from sim.tasks.run_files import MANIFEST
 
 COMMANDS = {
     "stop": ["bandit", "stop", "--table", "2.17.3", "--epochs", "150", "--horizon", "400"],
@@ -30,9 +31,9 @@ def run(argv):
 
 
 def outputs(folder: Path) -> dict[str, bytes]:
-    """Every output file but run.json (the one file that may differ between executors)."""
+    """Every output file but run.json and the manifest (times of day: the files that may differ)."""
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file() and p.name != "run.json"}
+            if p.is_file() and p.name not in ("run.json", MANIFEST)}
 
 
 def same_outputs(a: Path, b: Path) -> None:

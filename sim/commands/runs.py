@@ -129,9 +129,11 @@ def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
     """The runner of one ``steer`` command run (run lock, executor options, task store, ``run.json``).
 
     The run holds ``OUT``'s lock (:mod:`sim.tasks.run_lock`: a second run into the folder is
-    refused) and writes ``OUT/run.json`` as "running" before anything else. On success the kept
-    tasks are removed and run.json says "complete"; on failure the kept tasks stay for
-    ``--resume`` and run.json says "stopped".
+    refused; the previous outputs of this command in ``OUT`` are removed just before the first
+    write, :mod:`sim.tasks.run_files`) and writes ``OUT/run.json`` as "running" before anything
+    else. On success the kept tasks are removed and run.json says "complete"; on failure or a
+    signal at any point (the removal of the kept tasks included) the kept tasks that are left stay
+    for ``--resume`` and run.json says "stopped".
     """
     from sim.tasks.run_lock import one_run
 
@@ -141,17 +143,23 @@ def command_runner(args: argparse.Namespace, command: str) -> Iterator[Runner]:
     settings = settings_of(args)
     with one_run(out, command) as run_id:
         store = TaskStore(out / ".tasks", command, settings, bool(getattr(args, "resume", False)))
-        run_meta.start(out, command=command, run_id=run_id, started=started, executor=executor.describe(),
-                       settings=settings)
         runner = Runner(executor, store)
+        status, meta = "stopped", executor.describe()
         try:
+            run_meta.start(out, command=command, run_id=run_id, started=started, executor=meta,
+                           settings=settings)
             yield runner
             meta = executor.describe()
-        except BaseException:
             runner.close()
-            run_meta.write(out, command=command, started=started, executor=executor.describe(),
-                           settings=settings, run_id=run_id, status="stopped")
-            raise
-        runner.close()
-        store.clear()
-        run_meta.write(out, command=command, started=started, executor=meta, settings=settings, run_id=run_id)
+            store.clear()
+            status = "complete"
+        finally:
+            with run_meta.signals_held():  # the last word is written whatever signal comes now
+                try:
+                    meta = meta if status == "complete" else executor.describe()
+                    run_meta.write(out, command=command, started=started, executor=meta, settings=settings,
+                                   run_id=run_id, status=status)
+                except OSError:
+                    if status == "complete":  # a stopped run's own error says more than this one
+                        raise
+            runner.close()

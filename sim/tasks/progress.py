@@ -30,3 +30,14 @@ def bar(total: int, desc: str = "") -> tqdm:
 def warn(text: str) -> None:
     """Print a one-line notice to stderr."""
     print(text, file=sys.stderr, flush=True)
+
+
+def path_text(path: object) -> str:
+    r"""A path for one line of output: every control character escaped (``\n``, ``\x1b``), newlines too.
+
+    A folder named with a line break then cannot forge a second output line.
+    """
+    text = str(path)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)

@@ -2,7 +2,8 @@
 
 It is written first, with ``"status": "running"`` and the run's id, and rewritten at the end
 with ``"complete"`` (or ``"stopped"``): a folder whose run.json does not say "complete" holds
-an interrupted run's files.
+an interrupted run's files. The last word is written with SIGINT and SIGTERM held back
+(:func:`signals_held`), so a signal at any phase of a run leaves "stopped" or "complete".
 
 The command and its settings, start and end time, host, Python and library versions, and the
 executor. Every other output
@@ -11,10 +12,14 @@ file depends only on the settings and the seed.
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import json
 import platform
+import signal
 import socket
+import threading
+from collections.abc import Iterator
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -62,3 +67,19 @@ def _write(out: Path, *, command: str, run_id: str | None, started: str, finishe
                 "finished": finished, "host": socket.gethostname(), "platform": platform.platform(),
                 "versions": versions(), "executor": executor}
     return atomic.write_json(Path(out) / "run.json", document)
+
+
+@contextlib.contextmanager
+def signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back for the block (main thread only); they arrive right after it.
+
+    For the few writes that must finish once begun: the final run.json, the manifest, the lock's removal.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)

@@ -41,17 +41,20 @@ def test_run_lock__a_stale_lock_is_taken_over_with_a_notice(tmp_path, capsys):
     assert not (out / LOCK).exists()
 
 
-def test_run_lock__run_json_is_running_then_complete_and_temporaries_go(tmp_path, capsys):
+def test_run_lock__run_json_is_running_then_complete_and_only_journaled_temporaries_go(tmp_path, capsys):
     out = tmp_path / "out"
     out.mkdir()
-    stale = [out / ".summary.ab_cd12x.md", out / ".fig_4_3_2.k2j3h4g5.png"]
-    keep = out / ".notes.md"
-    for path in (*stale, keep):
+    stale = [out / ".summary.ab_cd12x.md", out / ".fig_4_3_2.k2j3h4g5.png"]  # named by a killed run
+    alike = [out / ".env.template", out / ".secrets.baseline", out / ".notes.abcdefgh.md"]  # a user's
+    for path in (*stale, *alike):
         path.write_text("old")
+    journal = [json.dumps({"pid": _dead_pid(), "command": "caravan learn"})]
+    journal += [json.dumps({"tmp": p.name}) for p in stale]
+    (out / LOCK).write_text("\n".join(journal) + "\n")
     assert run([*LEARN, "--out", str(out)]) == 0
     meta = json.loads((out / "run.json").read_text())
     assert meta["status"] == "complete" and len(meta["run"]) >= 16
-    assert not any(p.exists() for p in stale) and keep.exists()
+    assert not any(p.exists() for p in stale) and all(p.read_text() == "old" for p in alike)
     assert not (out / LOCK).exists()
 
 

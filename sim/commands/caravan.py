@@ -83,10 +83,10 @@ def cmd_learn(args: argparse.Namespace) -> int:
             if live is not None:
                 live.close()
         pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})")
-    for line in out.lines:
-        common.say(line)
-    common.wrote([*out.paths, args.out / "run.json"])
-    common.page(args.out, f"steer caravan learn (seed {args.seed})")
+        for line in out.lines:
+            common.say(line)
+        common.wrote([*out.paths, args.out / "run.json"])
+        common.page(args.out, f"steer caravan learn (seed {args.seed})")
     return 0
 
 
@@ -162,9 +162,9 @@ def cmd_transfer(args: argparse.Namespace) -> int:
         choice = vehicle_choice(args)
         text = transfer.run(args.experiment, args.rig, seed=args.seed, rule=args.rule, epochs=args.epochs,
                             out_dir=args.out, runner=runner, mu=choice.mu, speed=choice.speed)
-    common.say(text)
-    common.wrote([args.out / "transfer.md", args.out / "run.json"])
-    common.page(args.out, f"steer caravan transfer (seed {args.seed})")
+        common.say(text)
+        common.wrote([args.out / "transfer.md", args.out / "run.json"])
+        common.page(args.out, f"steer caravan transfer (seed {args.seed})")
     return 0
 
 
@@ -181,9 +181,9 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     with command_runner(args, "caravan robustness") as runner:
         env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                                 out_dir=args.out, films=args.films)
-    common.say((args.out / "envelope.md").read_text())
-    common.page(args.out, f"steer caravan robustness {args.policy}")
-    common.wrote([*paths, args.out / "run.json"])
+        common.say((args.out / "envelope.md").read_text())
+        common.page(args.out, f"steer caravan robustness {args.policy}")
+        common.wrote([*paths, args.out / "run.json"])
     return 0
 
 
@@ -214,16 +214,16 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     with command_runner(args, "caravan reliability") as runner:
         results = runner.map(func, task_args, seeds=task_seeds, key="reliability", desc="rule × seed × epoch",
                              packing=PACKING)
-    table = rows(results, keys, savable_starts(rig, exp, "physics"))
-    for r in table:
-        common.say(f"{r['rule']:>8} seed {r['seed']:>5}: each epoch's policy saved {r['min']}–"
-                   f"{max(r['saved'])} (mean {r['mean']:.1f}) of {r['savable']} savable starts; every "
-                   f"savable start in {r['full']}/{len(r['saved'])} epochs; "
-                   f"{'meets' if r['ok'] else 'FAILS'} the acceptance")
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = write_text(args.out / "RELIABILITY.md", markdown(table, protocol=args.protocol, budget=budget,
-                                                            total=len(starts_of(exp)), exploring=exploring))
-    common.wrote([path, args.out / "run.json"])
+        table = rows(results, keys, savable_starts(rig, exp, "physics"))
+        for r in table:
+            common.say(f"{r['rule']:>8} seed {r['seed']:>5}: each epoch's policy saved {r['min']}–"
+                       f"{max(r['saved'])} (mean {r['mean']:.1f}) of {r['savable']} savable starts; every "
+                       f"savable start in {r['full']}/{len(r['saved'])} epochs; "
+                       f"{'meets' if r['ok'] else 'FAILS'} the acceptance")
+        text = markdown(table, protocol=args.protocol, budget=budget, total=len(starts_of(exp)),
+                        exploring=exploring)
+        path = write_text(args.out / "RELIABILITY.md", text)
+        common.wrote([path, args.out / "run.json"])
     return 0
 
 

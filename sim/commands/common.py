@@ -185,17 +185,25 @@ def printable(text: str) -> str:
 
 
 def wrote(paths: list[Path]) -> None:
-    """Print the files a command wrote."""
+    """Print the files a command wrote (one line each, whatever characters the paths hold)."""
+    from sim.tasks.progress import path_text
+
     for path in paths:
-        say(f"wrote {path}")
+        say(f"wrote {path_text(path)}")
 
 
 def page(out: Path, title: str, report: Sequence[str] = ()) -> Path:
-    """Write the run's ``index.html`` (:func:`sim.pages.write_index`) and print where it is."""
-    from sim.pages import write_index
+    """Write the run's ``index.html`` (:func:`sim.pages.write_index`) and print where it is.
 
-    path = write_index(Path(out), title, report=report)
-    say(f"page: {path} (open it in a browser)")
+    Call it inside the run (its lock held): the page reads only the files steer runs wrote in
+    ``out`` (:func:`sim.tasks.run_files.outputs`), this run's own for its kind.
+    """
+    from sim.pages import write_index
+    from sim.tasks.progress import path_text
+    from sim.tasks.run_files import outputs
+
+    path = write_index(Path(out), title, report=report, files=outputs(Path(out)))
+    say(f"page: {path_text(path)} (open it in a browser)")
     return path
 
 

@@ -21,35 +21,41 @@ def all_steps() -> list[DemoStep]:
 
 def run(args: argparse.Namespace) -> int:
     """Run every demo step with a progress bar, then summarise what was written where."""
+    from learners.atomic import watching
+    from sim.tasks.progress import path_text
+    from sim.tasks.run_files import Recorder
+
     ctx = RunContext(seed=args.seed, out=Path(args.out), quick=not args.full)
     steps = all_steps()
     written: list[tuple[str, list[Path], float]] = []
     progress = bar(len(steps), "steer demo")
-    for step in steps:
-        progress.set_description(step.title)
-        start = time.perf_counter()
-        files = step.run(replace(ctx, written=tuple(f for _, done, _ in written for f in done)))
-        written.append((step.title, files, time.perf_counter() - start))
-        progress.update(1)
+    recorder = Recorder()  # every file the steps write: the only files the pages read
+    with watching(recorder):
+        for step in steps:
+            progress.set_description(step.title)
+            start = time.perf_counter()
+            files = step.run(replace(ctx, written=tuple(f for _, done, _ in written for f in done)))
+            written.append((step.title, files, time.perf_counter() - start))
+            progress.update(1)
     progress.close()
     runs = run_folders(ctx.out, [(title, files) for title, files, _ in written])
     from sim.pages import write_demo_index
 
-    index, headlines = write_demo_index(ctx.out, runs)
-    say(f"\nsteer demo: what was learnt. Open {index} in a browser: every run with its films, tables, "
-        f"figures and a glossary.")
+    index, headlines = write_demo_index(ctx.out, runs, files={f: recorder.under(f) for _, f in runs})
+    say(f"\nsteer demo: what was learnt. Open {path_text(index)} in a browser: every run with its films, "
+        f"tables, figures and a glossary.")
     learnt = [(t, f, h) for (t, f), h in zip(runs, headlines, strict=True)]
     for title, folder, figures in sorted(learnt, key=lambda r: not r[2]):  # runs that learnt first
         say(f"\n{title}")
         for label, value in figures.items():
             say(f"  {label}: {value}")
         if (folder / "index.html").is_file():
-            say(f"  page: {folder / 'index.html'}")
+            say(f"  page: {path_text(folder / 'index.html')}")
     say("\nfiles written:")
     for title, files, seconds in written:
         say(f"\n{title} ({seconds:.1f} s)")
         for f in files:
-            say(f"  {f}")
+            say(f"  {path_text(f)}")
     return 0
 
 

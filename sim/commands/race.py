@@ -107,8 +107,8 @@ def cmd_learn(args: argparse.Namespace) -> int:
             say(line)
         title = f"steer race learn {args.track or spec.track} (seed {args.seed})"
         paths.append(_summary(args.out, title, lines))
-    wrote([*paths, Path(args.out) / "run.json"])
-    page(args.out, f"steer race learn {args.track or ''} (seed {args.seed})".replace("  ", " "), lines)
+        wrote([*paths, Path(args.out) / "run.json"])
+        page(args.out, f"steer race learn {args.track or ''} (seed {args.seed})".replace("  ", " "), lines)
     return 0
 
 
@@ -152,9 +152,9 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     with command_runner(args, "race transfer") as runner:
         text = transfer.run(spec, track, seed=args.seed, seeds=args.seeds, out_dir=Path(args.out),
                             runner=runner)
-    say(text)
-    wrote([Path(args.out) / "transfer.md", Path(args.out) / "run.json"])
-    page(args.out, f"steer race transfer (seed {args.seed})")
+        say(text)
+        wrote([Path(args.out) / "transfer.md", Path(args.out) / "run.json"])
+        page(args.out, f"steer race transfer (seed {args.seed})")
     return 0
 
 
@@ -170,9 +170,9 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     with command_runner(args, "race robustness") as runner:
         _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                               out_dir=Path(args.out), films=args.films)
-    say((Path(args.out) / "envelope.md").read_text())
-    page(args.out, f"steer race robustness {args.policy} {args.track or ''}".strip())
-    wrote([*paths, Path(args.out) / "run.json"])
+        say((Path(args.out) / "envelope.md").read_text())
+        page(args.out, f"steer race robustness {args.policy} {args.track or ''}".strip())
+        wrote([*paths, Path(args.out) / "run.json"])
     return 0
 
 
@@ -197,15 +197,15 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     with command_runner(args, "race reliability") as runner:
         results = runner.map(reliability_task, tasks, seeds=[None] * len(tasks), key="reliability",
                              desc="track × rule × seed")
-    table = rows(results, keys)
-    for r in table:
-        say(f"{r['track']:>16} {r['rule']:>8}: finished {r['min']}–{max(r['finished'])} (median "
-            f"{r['median']:g}) of {r['feasible']} feasible starts; every feasible start on {r['full']}/"
-            f"{r['seeds']} seeds; {'meets' if r['ok'] else 'FAILS'} the acceptance")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    path = write_text(out / "RELIABILITY.md", markdown(table, protocol=protocol, seeds=seeds, budget=budget))
-    wrote([path, out / "run.json"])
+        table = rows(results, keys)
+        for r in table:
+            say(f"{r['track']:>16} {r['rule']:>8}: finished {r['min']}–{max(r['finished'])} (median "
+                f"{r['median']:g}) of {r['feasible']} feasible starts; every feasible start on {r['full']}/"
+                f"{r['seeds']} seeds; {'meets' if r['ok'] else 'FAILS'} the acceptance")
+        out = Path(args.out)
+        text = markdown(table, protocol=protocol, seeds=seeds, budget=budget)
+        path = write_text(out / "RELIABILITY.md", text)
+        wrote([path, out / "run.json"])
     return 0
 
 

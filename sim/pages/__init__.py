@@ -8,20 +8,21 @@ autoescaping on for every template, so text read from a run's files never become
 page holds nothing that differs between two runs of the same seed (no times, hosts or executor:
 those stay in ``run.json``), so it is as byte-identical as the rest of the folder.
 
-Call :func:`write_index` once at the end of a command with its ``--out`` folder: what the page
-shows is what the folder holds (:mod:`sim.pages.folder`).
+Call :func:`write_index` once at the end of a command with its ``--out`` folder and the files
+the run wrote there: the page shows those and reads no other file (:mod:`sim.pages.folder`,
+:mod:`sim.pages.reading`).
 """
 
 from __future__ import annotations
 
 import functools
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from sim import atomic
-from sim.pages import folder, markdown
+from sim.pages import folder, markdown, reading
 from sim.pages import headline as found
 from sim.pages.glossary import ENTRIES
 from sim.report import summary_list
@@ -96,12 +97,12 @@ def _ours_p21_bar(blocks: list[markdown.Block]) -> list[str]:
 
 
 def _figures(out_dir: Path, run: folder.RunFolder, report: Sequence[str]) -> dict[str, str]:
-    meta = found.read_json(out_dir / "policy.json").get("meta", {})
+    meta = found.read_json(out_dir / "policy.json").get("meta", {}) if "policy.json" in run.names else {}
     return found.figures(_report_lines(run, report), meta if isinstance(meta, dict) else {})
 
 
 def write_index(out_dir: Path, title: str, *, headline: Mapping[str, str] | None = None,
-                report: Sequence[str] = ()) -> Path:
+                report: Sequence[str] = (), files: Iterable[str] | None = None) -> Path:
     """Write ``out_dir/index.html`` (and ``glossary.html`` beside it) for what ``out_dir`` holds.
 
     Args:
@@ -110,13 +111,15 @@ def write_index(out_dir: Path, title: str, *, headline: Mapping[str, str] | None
         headline: label → value shown first; by default found in the run's report (``report``,
             else ``summary.md``), and ``policy.json`` (:mod:`sim.pages.headline`).
         report: the run's report lines, for a folder without ``summary.md`` (shown as its report).
+        files: the files the run wrote (relative to ``out_dir``), the only ones the page reads;
+            None: the regular files in ``out_dir`` (and ``cells/``), for a folder no run wrote.
     """
-    return _write(Path(out_dir), title, headline, report)[0]
+    return _write(Path(out_dir), title, headline, report, files)[0]
 
 
 def _write(out_dir: Path, title: str, headline: Mapping[str, str] | None,
-           report: Sequence[str]) -> tuple[Path, dict[str, str]]:
-    run = folder.scan(out_dir)
+           report: Sequence[str], files: Iterable[str] | None = None) -> tuple[Path, dict[str, str]]:
+    run = folder.scan(out_dir, files)
     if report and not run.summary:
         run.summary = markdown.parse(summary_list(report))
     figures = dict(headline) if headline is not None else _figures(out_dir, run, report)
@@ -131,11 +134,13 @@ def _in_demo(out_dir: Path) -> bool:
     return (out_dir.parent / DEMO_MARK).is_file()
 
 
-def write_demo_index(media: Path, runs: Sequence[tuple[str, Path]],
-                     title: str = "steer demo") -> tuple[Path, list[dict[str, str]]]:
+def write_demo_index(media: Path, runs: Sequence[tuple[str, Path]], title: str = "steer demo",
+                     files: Mapping[Path, Iterable[str]] | None = None) -> tuple[Path, list[dict[str, str]]]:
     """A page in each run folder of ``runs`` (title, folder), and ``media/index.html`` linking them all.
 
-    Returns the index page and each run's headline figures (label → value), in ``runs``' order.
+    ``files``: per run folder, the files the demo wrote there (the only ones its page reads; a
+    folder left out: its own regular files). Returns the index page and each run's headline
+    figures (label → value), in ``runs``' order.
     """
     media = Path(media)
     media.mkdir(parents=True, exist_ok=True)
@@ -143,9 +148,9 @@ def write_demo_index(media: Path, runs: Sequence[tuple[str, Path]],
     rows: list[dict[str, Any]] = []
     headlines: list[dict[str, str]] = []
     for name, out_dir in runs:
-        page, figures = _write(Path(out_dir), name, None, ())
+        page, figures = _write(Path(out_dir), name, None, (), (files or {}).get(Path(out_dir)))
         headlines.append(figures)
-        rows.append({"title": name, "page": Path(os.path.relpath(page, media)).as_posix(),
+        rows.append({"title": name, "page": reading.href(Path(os.path.relpath(page, media)).as_posix()),
                      "headline": figures})
     write_glossary(media)
     index = atomic.write_text(media / INDEX, render("demo.html.j2", title=title, nav=[], runs=rows))

@@ -4,18 +4,25 @@ Generic over the commands: nothing here knows which command wrote the folder; ea
 found by its file name (``*.mp4`` with a same-name ``*.gif``, ``*.png``, ``*.md``, ``policy.json``,
 ``envelope.md`` with ``cells/<speed>_<grip>.mp4``). Paths are relative to the folder, with
 forward slashes, so the page's links work from disk.
+
+Only the files named to :func:`scan` are looked at (the run's outputs; without names, the
+folder's own regular files), each read through the capped reader and linked through
+:func:`sim.pages.reading.href` (:mod:`sim.pages.reading`).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from learners.errors import InputError
 from learners.policy import Policy, Ties
 from sim.pages import markdown
+from sim.pages.reading import href, is_file, read_text
 
 FILM_ORDER = ("learning", "validation")  # these first, then the rest by name
 SUMMARY = "summary.md"
@@ -93,42 +100,63 @@ class RunFolder:
     policy: PolicyTable | None = None
     envelope: Envelope | None = None
     files: list[str] = field(default_factory=list)
+    names: set[str] = field(default_factory=set)  # every file of the folder the page may read
 
 
-def _rel(path: Path, root: Path) -> str:
-    return path.relative_to(root).as_posix()
+def _film_key(name: str) -> tuple[int, str]:
+    stem = name.split(".")[0]
+    return (FILM_ORDER.index(stem) if stem in FILM_ORDER else len(FILM_ORDER), name)
 
 
-def _film_key(path: Path) -> tuple[int, str]:
-    stem = path.name.split(".")[0]
-    return (FILM_ORDER.index(stem) if stem in FILM_ORDER else len(FILM_ORDER), path.name)
+def readable(root: Path, files: Iterable[str] | None = None) -> set[str]:
+    """The names (relative, posix) of ``files`` that are regular files under ``root``, links not followed.
+
+    Without ``files``: the regular files in ``root`` and ``root/cells`` whose names start with no dot.
+    """
+    if files is None:
+        files = [*_listing(root, ""), *_listing(root / "cells", "cells/")]
+    return {n for n in files
+            if n and not n.startswith("/") and ".." not in n.split("/") and is_file(root / n)}
 
 
-def scan(root: Path) -> RunFolder:
-    """Read ``root`` (not its subfolders, except ``cells/`` of an envelope)."""
-    files = sorted(p for p in root.iterdir() if p.is_file() and not p.name.startswith("."))
-    run = RunFolder()
-    mp4s = sorted((p for p in files if p.suffix == ".mp4"), key=_film_key)
-    for p in mp4s:
-        gif = p.with_suffix(".gif")
-        run.films.append(Film(p.name, gif.name if gif.is_file() else "", p.stem))
-    run.gifs = [p.name for p in sorted(files, key=_film_key)
-                if p.suffix == ".gif" and not p.with_suffix(".mp4").is_file()]
-    run.figures = [p.name for p in files if p.suffix == ".png"]
-    for p in files:
-        if p.suffix != ".md":
+def _listing(folder: Path, prefix: str) -> list[str]:
+    try:
+        return [prefix + e.name for e in os.scandir(folder) if not e.name.startswith(".")]
+    except OSError:
+        return []
+
+
+def scan(root: Path, files: Iterable[str] | None = None) -> RunFolder:
+    """What the page of ``root`` shows of ``files`` (names relative to ``root``; None: its own files).
+
+    Files directly in ``root`` are shown, and ``cells/`` films of an envelope.
+    """
+    names = readable(root, files)
+    top = sorted(n for n in names if "/" not in n and not n.startswith("."))
+    run = RunFolder(names=names)
+    for name in sorted((n for n in top if n.endswith(".mp4")), key=_film_key):
+        stem = name[:-len(".mp4")]
+        gif = f"{stem}.gif"
+        run.films.append(Film(href(name), href(gif) if gif in names else "", stem))
+    run.gifs = [href(n) for n in sorted(top, key=_film_key)
+                if n.endswith(".gif") and f"{n[:-len('.gif')]}.mp4" not in names]
+    run.figures = [href(n) for n in top if n.endswith(".png")]
+    for name in top:
+        if not name.endswith(".md"):
             continue
-        text = p.read_text(encoding="utf-8")
-        if p.name == SUMMARY:
+        text = read_text(root / name)
+        if text is None:  # not a regular file any more, or too big to show
+            continue
+        if name == SUMMARY:
             run.summary = markdown.parse(text)
-        elif p.name == ENVELOPE:
-            run.envelope = envelope(text, root)
+        elif name == ENVELOPE:
+            run.envelope = envelope(text, root, names)
         else:
-            run.sections.append(Section(p.name, markdown.parse(text)))
-    if (root / "policy.json").is_file():
+            run.sections.append(Section(name, markdown.parse(text)))
+    if "policy.json" in names:
         run.policy = policy_table(root / "policy.json")
     shown = {"index.html", "glossary.html"}
-    run.files = [p.name for p in files if p.suffix not in (".mp4", ".gif", ".png") and p.name not in shown]
+    run.files = [href(n) for n in top if not n.endswith((".mp4", ".gif", ".png")) and n not in shown]
     return run
 
 
@@ -189,29 +217,33 @@ def _number(text: str) -> float | None:
     return float(m.group(0)) if m else None
 
 
-def cell_films(root: Path) -> dict[tuple[float, float], str]:
+def cell_films(root: Path, names: Iterable[str] | None = None) -> dict[tuple[float, float], str]:
     """``cells/<speed>_<grip>.mp4`` (or ``.gif`` where no MP4 was written) by (speed, grip)."""
     found = {}
-    folder = root / "cells"
-    if folder.is_dir():
-        gifs = [p for p in sorted(folder.glob("*.gif")) if not p.with_suffix(".mp4").is_file()]
-        for p in sorted(folder.glob("*.mp4")) + gifs:
-            parts = p.stem.rsplit("_", 1)
-            if len(parts) != 2:
-                continue
-            speed, grip = _number(parts[0]), _number(parts[1])
-            if speed is not None and grip is not None:
-                found[(speed, grip)] = _rel(p, root)
+    cells = sorted(n for n in readable(root, names) if n.startswith("cells/") and n.count("/") == 1)
+    mp4s = [n for n in cells if n.endswith(".mp4")]
+    gifs = [n for n in cells if n.endswith(".gif") and f"{n[:-len('.gif')]}.mp4" not in cells]
+    for name in mp4s + gifs:
+        parts = name[len("cells/"):].rsplit(".", 1)[0].rsplit("_", 1)
+        if len(parts) != 2:
+            continue
+        speed, grip = _number(parts[0]), _number(parts[1])
+        if speed is not None and grip is not None:
+            found[(speed, grip)] = href(name)
     return found
 
 
-def envelope(text: str, root: Path, passing: float = 0.8) -> Envelope | None:
-    """The first table of ``envelope.md`` as a heatmap; ``passing`` the share drawn as the boundary."""
+def envelope(text: str, root: Path, names: Iterable[str] | None = None,
+             passing: float = 0.8) -> Envelope | None:
+    """The first table of ``envelope.md`` as a heatmap; ``passing`` the share drawn as the boundary.
+
+    Cell films are looked for among ``names`` (None: the files in ``root/cells``).
+    """
     found = markdown.tables(text)
     if not found:
         return None
     table = found[0]
-    films = cell_films(root)
+    films = cell_films(root, names)
     grips = [_number(h) for h in table.head[1:]]
     rows, missing = [], 0
     for row in table.rows:

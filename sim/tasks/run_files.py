@@ -296,6 +296,28 @@ def _entries(lines: Iterable[bytes]) -> Iterator[dict[str, Any]]:
             yield entry
 
 
+@dataclass
+class Recorder:
+    """A watcher (:class:`learners.atomic.Watcher`) that only lists the files written (``steer demo``)."""
+
+    paths: list[Path] = field(default_factory=list)
+
+    def creating(self, temporary: Path) -> None:  # noqa: D102
+        pass
+
+    def not_made(self, temporary: Path) -> None:  # noqa: D102
+        pass
+
+    def wrote(self, target: Path) -> None:  # noqa: D102
+        self.paths.append(Path(target))
+
+    def under(self, folder: Path) -> list[str]:
+        """The recorded files under ``folder``, relative to it (posix; links in the spelling resolved)."""
+        root = Path(os.path.realpath(folder))
+        found = (relative(root, Path(os.path.realpath(p))) for p in self.paths)
+        return sorted({rel for rel in found if rel is not None and plain_name(rel)})
+
+
 _ACTIVE: dict[str, Journal] = {}
 
 

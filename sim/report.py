@@ -56,6 +56,22 @@ class Comparison:
         return abs(diff) <= self.tolerance + 1e-12
 
 
+def _breaking(c: str) -> bool:
+    """A control character (C0, DEL, C1) or a line/paragraph separator (a line break to some readers)."""
+    return c < " " or "\x7f" <= c <= "\x9f" or c in "\u2028\u2029"
+
+
+def md_text(text: str) -> str:
+    r"""``text`` for one line of a Markdown file: control characters and line separators escaped.
+
+    ``\n`` and ESC are written as ``\n`` and ``\x1b``, so a name cannot add a row, a heading or a
+    colour; every other character stays as it is (normal names keep their bytes).
+    """
+    if not any(map(_breaking, text)):
+        return text
+    return "".join(c.encode("unicode_escape").decode("ascii") if _breaking(c) else c for c in text)
+
+
 def _fmt(value: float | str | None, digits: int) -> str:
     if value is None:
         return "—"
@@ -118,7 +134,7 @@ class ComparisonTable:
             row = [r.item, r.params or "—", _fmt(r.thesis, self.digits), _fmt(r.ours, self.digits),
                    _fmt(r.difference, self.digits), tol, verdict_text(r.within), r.note]
             cells.append([c.replace("|", "\\|") for c in row])
-        lines = [f"### {self.title}", "", *table_lines(head, cells)]
+        lines = [f"### {md_text(self.title)}", "", *table_lines(head, cells)]
         if self.notes:
             lines.append("")
             lines.extend(self.notes)
@@ -133,13 +149,13 @@ def markdown_grid(title: str, row_labels: list[str], col_labels: list[str],
                   cells: list[list[str]], corner: str = "") -> str:
     """A plain Markdown grid (e.g. a visit-count or policy table over an aggregation)."""
     rows = [[label, *row] for label, row in zip(row_labels, cells, strict=True)]
-    return "\n".join([f"### {title}", "", *table_lines([corner, *col_labels], rows)]) + "\n"
+    return "\n".join([f"### {md_text(title)}", "", *table_lines([corner, *col_labels], rows)]) + "\n"
 
 
 def table_lines(head: list[str], rows: Iterable[list[str]]) -> list[str]:
-    """Lines of a plain Markdown table: the header, its rule, one line per row (cells as given)."""
-    return ["| " + " | ".join(head) + " |", "|" + "---|" * len(head),
-            *("| " + " | ".join(row) + " |" for row in rows)]
+    """Lines of a plain Markdown table: the header, its rule, one line per row (cells :func:`md_text`)."""
+    return ["| " + " | ".join(map(md_text, head)) + " |", "|" + "---|" * len(head),
+            *("| " + " | ".join(map(md_text, row)) + " |" for row in rows)]
 
 
 def share_text(ok: int, n: int) -> str:
@@ -149,12 +165,17 @@ def share_text(ok: int, n: int) -> str:
 
 def write_summary(out_dir: Path, title: str, lines: Iterable[str]) -> Path:
     """``summary.md``: the report lines as a Markdown list (indented lines nested) under ``title``."""
-    return atomic.write_text(Path(out_dir) / "summary.md", f"# {title}\n\n" + summary_list(lines) + "\n")
+    text = f"# {md_text(title)}\n\n" + summary_list(lines) + "\n"
+    return atomic.write_text(Path(out_dir) / "summary.md", text)
 
 
 def summary_list(lines: Iterable[str]) -> str:
-    """Report lines as a Markdown list: a line indented by two spaces becomes a nested item."""
-    return "\n".join(f"- {line}" if not line.startswith("  ") else f"  - {line.strip()}" for line in lines)
+    """Report lines as a Markdown list: a line indented by two spaces becomes a nested item.
+
+    Each report line stays one item (a line break inside it is escaped, :func:`md_text`).
+    """
+    return "\n".join(f"- {md_text(line)}" if not line.startswith("  ") else f"  - {md_text(line.strip())}"
+                     for line in lines)
 
 
 def transfer_moves(models: Sequence[str], mean: Mapping[tuple[str, str], float], unit: str) -> str:

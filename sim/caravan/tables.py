@@ -21,7 +21,7 @@ from learners.policy import Policy
 from sim.caravan.env import DIVERGED
 from sim.caravan.experiment import FAILURES, Start
 from sim.caravan.spec import ExperimentSpec
-from sim.report import markdown_grid, run_dt, steps_text, table_lines
+from sim.report import markdown_grid, md_text, run_dt, steps_text, table_lines
 
 # Table 4.3.1: visit counts, φ rows (6) × Ψ columns (8); rows 3 and 4 are near copies in the thesis.
 THESIS_VISITS = np.array([
@@ -141,7 +141,7 @@ def validation_markdown(starts: Sequence[Start], runs: Sequence[ValidationRun], 
         rows.append(cells)
     origin = f"the learning start ({exp.start_phi:g}°, {exp.start_psi:g}°)"
     key = "Columns — " + COLUMNS_4_3_3.replace("the learning start", origin)
-    return "\n".join([f"### {title}", "", *table_lines(head, rows), "", key]) + "\n"
+    return "\n".join([f"### {md_text(title)}", "", *table_lines(head, rows), "", key]) + "\n"
 
 
 def failure_reason(run: ValidationRun, hopeless: bool, dt: float | None = None) -> str:

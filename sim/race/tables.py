@@ -8,7 +8,7 @@ from learners.aggregation import Grid
 from learners.policy import Policy
 from learners.state_convergence import ConvergenceSummary
 from sim.race.handcrafted import reference_actions
-from sim.report import markdown_grid, table_lines
+from sim.report import markdown_grid, md_text, table_lines
 
 # Table 5.5.1 (rows D = 0.15 … 2.85 of d ∈ [0, 3], columns V = −5 … 5 of v ∈ [−6, 6], Δα* = 9)
 THESIS_5_5_1 = (
@@ -107,7 +107,7 @@ def summary_markdown(rows: list[tuple[str, ConvergenceSummary, int]], title: str
            "counted as converged; P̄21: the chance the next action taken is the right one (P21 weighted "
            "by how often each state is visited, 5.8.3); episodes: learning episodes; mean P21: the "
            "unweighted mean over the S states. See the glossary.")
-    return "\n".join([f"### {title}", "", *table_lines(head, cells), "", key]) + "\n"
+    return "\n".join([f"### {md_text(title)}", "", *table_lines(head, cells), "", key]) + "\n"
 
 
 def plateau_episode(lengths: np.ndarray, window: int = 10, level: float = 0.9) -> int | None:

@@ -1,15 +1,24 @@
 """Frames → MP4 (H.264, yuv420p) or GIF (palette, loop) by extension, written atomically.
 
-The only module that imports imageio (and its ffmpeg backend).
+The only module that imports imageio (and its ffmpeg backend). ffmpeg's own messages never reach
+the terminal: its standard error goes to a file, and a failure (its exit status) is one
+``OSError`` naming the film, e.g. ``validation.gif: No space left on device``.
 """
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import itertools
+import os
+import re
+import subprocess
 import tempfile
 from collections.abc import Iterable
 from dataclasses import dataclass
+from fractions import Fraction
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 
@@ -77,8 +86,6 @@ def _gif_from_spool(spool: Path, gif: Path) -> None:
     One pass (``split`` into palettegen and paletteuse) would hold every frame in ffmpeg until the
     palette is known: 4.9 GB for 996 frames at 1280×960. Spooled, memory stays one frame's worth.
     """
-    import subprocess
-
     import imageio_ffmpeg
 
     ffmpeg = imageio_ffmpeg.get_ffmpeg_exe()
@@ -87,9 +94,78 @@ def _gif_from_spool(spool: Path, gif: Path) -> None:
     for command in ([*quiet, "-i", str(spool), "-vf", PALETTE, "-frames:v", "1", str(palette)],
                     [*quiet, "-i", str(spool), "-i", str(palette), "-lavfi", f"[0:v][1:v]{USE_PALETTE}",
                      "-loop", "0", "-f", "gif", str(gif)]):
-        done = subprocess.run(command, capture_output=True, text=True)
+        done = subprocess.run(command, capture_output=True, stdin=subprocess.DEVNULL)
         if done.returncode != 0:
-            raise OSError(f"ffmpeg could not write the GIF {gif}: {done.stderr.strip()[-300:]}")
+            raise ffmpeg_error(done.stderr, gif)
+
+
+_PREFIX = re.compile(r"^\[[^\]]*\]\s*")  # "[out#0/gif @ 0x55...] " before each ffmpeg message
+
+
+def ffmpeg_error(stderr: bytes, film: Path) -> OSError:
+    """One ``OSError`` for a failed ffmpeg run writing ``film``.
+
+    Its system error if it names one (``No space left on device``), else its last message line
+    (context prefix dropped, control characters escaped, at most 200 characters).
+    """
+    text = stderr.decode("utf-8", errors="replace")
+    for code in (errno.ENOSPC, errno.EDQUOT, errno.EACCES, errno.EROFS, errno.EIO, errno.EFBIG):
+        reason = os.strerror(code)
+        if reason in text:
+            return OSError(code, reason, str(film))
+    lines = [_PREFIX.sub("", line).strip() for line in text.splitlines()]
+    last = next((line for line in reversed(lines) if line), "ffmpeg failed without a message")
+    shown = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in last)
+    return OSError(errno.EIO, f"ffmpeg could not write the film ({shown[:200]})", str(film))
+
+
+def _ffmpeg_command(path: Path, size: tuple[int, int], fps: float, pix_in: str, options: dict) -> list[str]:
+    """The command ``imageio_ffmpeg.write_frames`` runs for these settings (raw frames on stdin)."""
+    import imageio_ffmpeg
+
+    rate = str(Fraction(fps).limit_denominator())
+    return [imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-f", "rawvideo", "-vcodec", "rawvideo",
+            "-s", f"{size[0]:d}x{size[1]:d}", "-pix_fmt", pix_in, "-r", rate, "-i", "-", "-an",
+            "-vcodec", options["codec"], "-pix_fmt", options["pix_fmt_out"], "-v", "error",
+            *options["output_params"], str(path)]
+
+
+class _Encoder:
+    """One ffmpeg process fed raw frames on stdin; its stderr kept in ``log``, its status checked."""
+
+    def __init__(self, command: list[str], film: Path, log: IO[bytes]) -> None:
+        self.film, self.log = film, log
+        self.process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log,
+                                        start_new_session=True)  # Ctrl-C reaches us, and we stop ffmpeg
+
+    def send(self, frame: np.ndarray) -> None:
+        assert self.process.stdin is not None
+        try:
+            self.process.stdin.write(memoryview(frame).cast("B"))
+        except (BrokenPipeError, OSError):
+            self.process.wait()
+            raise self._error() from None
+
+    def finish(self) -> None:
+        assert self.process.stdin is not None
+        try:
+            self.process.stdin.close()
+        except (BrokenPipeError, OSError):
+            pass
+        if self.process.wait() != 0:
+            raise self._error()
+
+    def kill(self) -> None:
+        if self.process.poll() is None:
+            self.process.kill()
+            self.process.wait()
+        if self.process.stdin is not None:
+            with contextlib.suppress(OSError):
+                self.process.stdin.close()
+
+    def _error(self) -> OSError:
+        self.log.seek(0)
+        return ffmpeg_error(self.log.read(), self.film)
 
 
 def write_video(path: str | Path, frames: Iterable[np.ndarray], *, fps: float = 30,
@@ -102,8 +178,6 @@ def write_video(path: str | Path, frames: Iterable[np.ndarray], *, fps: float = 
     Frames are counted here, in memory (a GIF merges identical frames, so its file cannot tell).
     The file appears only once complete (temporary file, then rename).
     """
-    import imageio_ffmpeg
-
     target = check_path(path)
     stream = iter(frames)
     first = next(stream, None)
@@ -115,21 +189,20 @@ def write_video(path: str | Path, frames: Iterable[np.ndarray], *, fps: float = 
     h, w = first.shape[:2]
     pix_in = "rgb24" if first.shape[2] == 3 else pixel_format
     count = 0
-    with atomic_path(target) as tmp, tempfile.TemporaryDirectory(prefix="steer-gif-") as work:
+    with (atomic_path(target) as tmp, tempfile.TemporaryDirectory(prefix="steer-gif-") as work,
+          tempfile.TemporaryFile(dir=work) as log):
         spool = Path(work) / "frames.mkv" if suffix == ".gif" else tmp
-        writer = imageio_ffmpeg.write_frames(str(spool), (w, h), fps=fps, macro_block_size=1,
-                                             pix_fmt_in=pix_in,
-                                             ffmpeg_log_level="error", **_options(suffix))
-        writer.send(None)
+        encoder = _Encoder(_ffmpeg_command(spool, (w, h), fps, pix_in, _options(suffix)), target, log)
         try:
             for frame in itertools.chain((first,), stream):
                 frame = fix(np.asarray(frame, dtype=np.uint8))
                 if frame.shape != first.shape:
                     raise ValueError(f"frame {count} is {frame.shape}, expected {first.shape}")
-                writer.send(np.ascontiguousarray(frame))
+                encoder.send(np.ascontiguousarray(frame))
                 count += 1
+            encoder.finish()
         finally:
-            writer.close()
+            encoder.kill()  # after finish() a no-op; else ffmpeg is stopped at once
         if suffix == ".gif":
             _gif_from_spool(spool, tmp)
     return Written(target, count, (w, h))

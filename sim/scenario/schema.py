@@ -237,6 +237,8 @@ class _Loader:
             if len(value) > MAX_TEXT:
                 return self.fail(key, f"must be at most {MAX_TEXT} characters, got {len(value)}")
             ref = meta.get("ref")
+            if not ref and any(c < " " or "\x7f" <= c <= "\x9f" or c in "\u2028\u2029" for c in value):
+                return self.fail(key, "must not hold control characters (a line break, tab or escape byte)")
             return self.reference(value, key, ref) if ref else value
         if tp is int:
             if isinstance(value, bool) or not isinstance(value, int):

@@ -26,6 +26,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import stat
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
@@ -53,10 +54,26 @@ def plain_name(rel: str) -> bool:
         p and not p.startswith(".") for p in parts)
 
 
+_TEMPORARY = re.compile(r"\.[^/]*\.[0-9a-f]{8}(\.[^/.]*)?")  # learners.atomic's ".stem.xxxxxxxx.suffix"
+
+
+def temporary_name(rel: str) -> bool:
+    """``rel`` is a name :func:`learners.atomic.atomic_path` gives its temporaries, in a plain folder.
+
+    A check of a name the journal recorded (a damaged or forged record names no user file), never
+    a pattern matched over the folder's files.
+    """
+    folder, _, name = rel.rpartition("/")
+    return bool(_TEMPORARY.fullmatch(name)) and (not folder or plain_name(folder))
+
+
 def identity(folder: Path, rel: str) -> Identity | None:
-    """The (size, mtime) of the regular file ``rel`` under ``folder``, reached without following links."""
+    """The (size, mtime) of the regular file ``rel`` under ``folder``, reached without following links.
+
+    ``folder`` itself may be a link (the file is only looked at).
+    """
     try:
-        with _parent(folder, rel) as (dfd, name):
+        with _parent(folder, rel, follow_root=True) as (dfd, name):
             info = os.stat(name, dir_fd=dfd, follow_symlinks=False)
     except (OSError, ValueError):
         return None
@@ -85,13 +102,13 @@ def remove(folder: Path, rel: str, expected: Identity | None = None) -> bool:
 
 
 @contextlib.contextmanager
-def _parent(folder: Path, rel: str) -> Iterator[tuple[int, str]]:
+def _parent(folder: Path, rel: str, follow_root: bool = False) -> Iterator[tuple[int, str]]:
     """A descriptor of ``rel``'s folder (reached without following links) and ``rel``'s last name."""
     parts = rel.split("/")
     if not rel or rel.startswith("/") or any(p in ("", ".", "..") for p in parts):
         raise ValueError(rel)
     flags = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | getattr(os, "O_CLOEXEC", 0)
-    fd = os.open(folder, flags)
+    fd = os.open(folder, flags & ~os.O_NOFOLLOW if follow_root else flags)
     try:
         for part in parts[:-1]:
             below = os.open(part, flags, dir_fd=fd)
@@ -136,7 +153,8 @@ class Manifest:
             if isinstance(kind, str) and isinstance(files, dict):
                 manifest.runs[kind] = {name: (value[0], value[1]) for name, value in files.items()
                                        if plain_name(name) and _is_identity(value)}
-        manifest.temporaries = {t for t in data.get("temporaries", ()) if isinstance(t, str)}
+        pending = data.get("temporaries", ())
+        manifest.temporaries = {t for t in pending if isinstance(t, str) and temporary_name(t)}
         return manifest
 
     def document(self) -> dict[str, Any]:
@@ -248,8 +266,8 @@ def tidy(folder: Path, manifest: Manifest, outputs: dict[str, Identity]) -> dict
         present = [n for n, ident in outputs.items() if identity(folder, n) == ident]
         present += [t for t in manifest.temporaries if identity(folder, t) is not None]
         if present:
-            warn(f"{path_text(folder)}: a symbolic link; the {len(present)} files earlier runs left in it "
-                 "are kept (give the folder itself as --out to have them removed)")
+            warn(f"{path_text(folder)}: a symbolic link, so nothing earlier runs wrote in it is removed "
+                 "(what this run does not rewrite stays; give the folder itself as --out to have it removed)")
         return {n: outputs[n] for n in outputs if identity(folder, n) == outputs[n]}
     for name in list(manifest.temporaries):
         remove(folder, name)
@@ -273,7 +291,7 @@ def recover(folder: Path, previous: bytes, manifest: Manifest) -> None:
     made: set[str] = set()
     outs: dict[str, Identity] = {}
     for entry in _entries(lines[1:]):
-        if isinstance(entry.get("tmp"), str):
+        if isinstance(entry.get("tmp"), str) and temporary_name(entry["tmp"]):
             made.add(entry["tmp"])
         elif isinstance(entry.get("gone"), str):
             made.discard(entry["gone"])

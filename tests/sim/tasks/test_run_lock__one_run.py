@@ -44,7 +44,7 @@ def test_run_lock__a_stale_lock_is_taken_over_with_a_notice(tmp_path, capsys):
 def test_run_lock__run_json_is_running_then_complete_and_only_journaled_temporaries_go(tmp_path, capsys):
     out = tmp_path / "out"
     out.mkdir()
-    stale = [out / ".summary.ab_cd12x.md", out / ".fig_4_3_2.k2j3h4g5.png"]  # named by a killed run
+    stale = [out / ".summary.ab12cd34.md", out / ".fig_4_3_2.0f9e8d7c.png"]  # named by a killed run
     alike = [out / ".env.template", out / ".secrets.baseline", out / ".notes.abcdefgh.md"]  # a user's
     for path in (*stale, *alike):
         path.write_text("old")

@@ -71,15 +71,27 @@ def _write(out: Path, *, command: str, run_id: str | None, started: str, finishe
 
 @contextlib.contextmanager
 def signals_held() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back for the block (main thread only); they arrive right after it.
+    """Hold SIGINT and SIGTERM back for the block (main thread only); they take effect right after it.
 
-    For the few writes that must finish once begun: the final run.json, the manifest, the lock's removal.
+    For the few writes that must finish once begun: the final run.json, the manifest, the lock's
+    removal. The handlers are swapped for one that only notes the signal (a signal mask would not
+    do: the kernel hands a process's signal to any thread that does not block it), and a noted
+    signal is passed to the handler it was meant for once the block is done.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    noted: list[int] = []
+    held = (signal.SIGINT, signal.SIGTERM)
+    previous = {s: signal.signal(s, lambda signum, _frame: noted.append(signum)) for s in held}
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        if noted:
+            handler = previous[noted[0]]
+            if callable(handler):
+                handler(noted[0], None)
+            elif handler == signal.SIG_DFL:
+                signal.raise_signal(noted[0])

@@ -91,3 +91,45 @@ def test_render__bench_rows_quick():
     assert [r.unit for r in rows] == ["s", "s", "s"]
     assert all(r.value > 0 for r in rows) and all(r.ok is None for r in rows)
     assert rows[1].baseline_value > 0 and "MP4" in rows[1].name and "GIF" in rows[2].name
+
+
+@pytest.mark.parametrize("suffix", [".mp4", ".gif"])
+def test_render__writer_full_device_is_one_error_naming_the_film_and_no_ffmpeg_line(tmp_path, monkeypatch,
+                                                                                    capfd, suffix):
+    """ffmpeg writing to /dev/full (a full disk for the GIF; an unusable file for the MP4): its messages
+    stay out of the terminal (issue 24, item 12) and the failure is one OSError naming the film."""
+    import contextlib
+    from pathlib import Path
+
+    import sim.render.writer
+
+    @contextlib.contextmanager
+    def full(path):  # noqa: ANN001, ANN202 - the film's temporary file is the full device
+        yield Path("/dev/full")
+
+    monkeypatch.setattr(sim.render.writer, "atomic_path", full)
+    film = tmp_path / f"clip{suffix}"
+    with pytest.raises(OSError) as caught:
+        write_video(film, _frames(6))
+    error = caught.value
+    assert "\n" not in str(error.strerror)
+    if suffix == ".gif":  # the GIF pass writes to the temporary file itself
+        assert error.strerror == "No space left on device"
+    else:
+        assert error.filename == str(film) and error.strerror.startswith("ffmpeg could not write the film")
+    assert capfd.readouterr().err == ""
+
+
+def test_render__writer_ffmpeg_messages_become_one_line():
+    from pathlib import Path
+
+    from sim.render.writer import ffmpeg_error
+
+    full = (b"[out#0/gif @ 0x5585e59f6e00] Error writing trailer: No space left on device\n"
+            b"[out#0/gif @ 0x5585e59f6e00] Error closing file: No space left on device\n")
+    error = ffmpeg_error(full, Path("v.gif"))
+    assert (error.errno, error.strerror, error.filename) == (28, "No space left on device", "v.gif")
+    odd = ffmpeg_error(b"[h264 @ 0x1] first\n[mp4 @ 0x2] Could not \x1b[31mdo\x07 it\n\n", Path("v.mp4"))
+    assert odd.strerror == "ffmpeg could not write the film (Could not \\x1b[31mdo\\x07 it)"
+    assert ffmpeg_error(b"", Path("v.mp4")).strerror == "ffmpeg could not write the film (ffmpeg failed " \
+                                                        "without a message)"

@@ -151,12 +151,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "pmsmmpm", "PMSMMPM (2.9.5) and P21 (2.10.2); Table 2.11.1", cmd_pmsmmpm)
     _means_options(p, [4.0, 3.0, 3.0], [1.0, 1.0, 1.0], "sample")
     p.add_argument("--table-2-11-1", action="store_true", help="reproduce Table 2.11.1 instead")
-    common.add_run_options(p, "bandit-pmsmmpm")
+    common.add_run_options(p, "bandit-pmsmmpm", locked=False)
     _register_stop(g)
     p = common.subcommand(g, "trace", "PMSMMPM and |ΔQ*| on one epoch: Figures 2.14.1–2.14.2", cmd_trace)
     _means_options(p, [4.0, 3.0, 2.0], [1.0, 1.0, 1.0], "population")
     _play_options(p, 6, 200)
-    common.add_run_options(p, "bandit-trace")
+    common.add_run_options(p, "bandit-trace", locked=False)
     _register_kpath(g)
 
 

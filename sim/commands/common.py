@@ -62,13 +62,20 @@ def out_folder(text: str) -> Path:
     return path
 
 
-def add_run_options(parser: argparse.ArgumentParser, command: str, seed: bool = True) -> None:
-    """Add ``--seed`` (unless ``seed`` is False) and ``--out`` (default ``media/<command>``)."""
+def add_run_options(parser: argparse.ArgumentParser, command: str, seed: bool = True,
+                    locked: bool = True) -> None:
+    """Add ``--seed`` (unless ``seed`` is False) and ``--out`` (default ``media/<command>``).
+
+    ``locked``: the command runs holding the folder's lock (:mod:`sim.tasks.run_lock`), which
+    ``--out``'s help then describes.
+    """
     if seed:
         parser.add_argument("--seed", type=nonnegative_int, default=DEFAULT_SEED,
                             help="root seed (an integer ≥ 0); the same seed gives the same bytes")
+    tidy = ("; a rerun of the same command there first removes the files its previous run recorded "
+            "(OUT/.steer-outputs.json; never other files), so nothing stale is shown") if locked else ""
     parser.add_argument("--out", type=out_folder, default=MEDIA / command,
-                        help="folder the command writes into")
+                        help=f"folder the command writes into{tidy}")
 
 
 FILM_FORMATS = ("mp4", "gif")  # what ``--films`` takes; an MP4 with a GIF beside it is its small fallback

@@ -82,7 +82,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = subcommand(sub, "demo", "the main job: learn, validate, render; write media/", run,
                    description="Run every demo step on the shipped scenarios (short runs by "
                                "default) and write pictures, tables and animations to --out.")
-    add_run_options(p, "demo")
+    add_run_options(p, "demo", locked=False)
     p.set_defaults(out=MEDIA)
     p.add_argument("--full", action="store_true",
                    help="the thesis-sized runs instead of the short demo runs")

@@ -60,7 +60,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add ``steer reproduce``."""
     p = subcommand(sub, "reproduce", "run every thesis reproduction, write media/REPRODUCTION.md",
                    run)
-    add_run_options(p, "reproduce")
+    add_run_options(p, "reproduce", locked=False)
     p.set_defaults(out=MEDIA)
     p.add_argument("--only", default="", help="run only reproductions whose key contains this")
     p.add_argument("--quick", action="store_true", help="fewer epochs (a smoke run)")

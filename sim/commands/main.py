@@ -13,6 +13,7 @@ from learners.errors import InputError
 from sim.commands import command_modules
 from sim.commands.common import Formatter, Parser, printable
 from sim.tasks.executors import Terminated, on_sigterm
+from sim.tasks.progress import path_text
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -66,7 +67,7 @@ def _run(parser: argparse.ArgumentParser, func: Any, args: argparse.Namespace) -
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
     except OSError as error:  # the file system refused (not a folder, no permission, disk full)
-        where = f"{error.filename}: " if error.filename else ""
+        where = f"{path_text(error.filename)}: " if error.filename else ""  # a line break stays escaped
         print(f"{parser.prog}: error: {where}{error.strerror or error}", file=sys.stderr)
         return 2
     return int(status or 0)

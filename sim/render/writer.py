@@ -141,7 +141,7 @@ class _Encoder:
     def send(self, frame: np.ndarray) -> None:
         assert self.process.stdin is not None
         try:
-            self.process.stdin.write(memoryview(frame).cast("B"))
+            self.process.stdin.write(frame)  # type: ignore[call-overload]  # a C-contiguous uint8 array
         except (BrokenPipeError, OSError):
             self.process.wait()
             raise self._error() from None

@@ -81,9 +81,12 @@ def signals_held() -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    noted: list[int] = []
+    noted: list[signal.Signals] = []
     held = (signal.SIGINT, signal.SIGTERM)
-    previous = {s: signal.signal(s, lambda signum, _frame: noted.append(signum)) for s in held}
+    def note(signum: int, _frame: object) -> None:
+        noted.append(signal.Signals(signum))
+
+    previous = {s: signal.signal(s, note) for s in held}
     try:
         yield
     finally:

@@ -51,7 +51,7 @@ def test_run_files__every_user_file_survives_runs_through_a_folder_and_a_symlink
         assert run([*LEARN, "--out", str(out)]) == 0
         _survived(real)
         assert json.loads((real / "run.json").read_text())["status"] == "complete"
-        assert 'href="policy.json"' in (real / "index.html").read_text()  # the run's files, through the link too
+        assert 'href="policy.json"' in (real / "index.html").read_text()  # the run's files, via a link too
     (real / "left.md").write_text("x")
     with one_run(link, "caravan learn"):
         atomic.write_text(link / "left.md", "y")  # recorded by this run, removed by no run through the link

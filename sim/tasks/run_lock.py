@@ -54,9 +54,13 @@ def one_run(out: str | os.PathLike[str], command: str) -> Iterator[str]:
                 yield run_id
             finally:
                 with signals_held():  # the manifest and the lock's removal are not cut short by SIGTERM
-                    journal.finish()
-                    with contextlib.suppress(OSError):
-                        path.unlink()
+                    try:
+                        journal.finish()
+                    except OSError:  # a full or read-only disk: the lock keeps the journal for the next run
+                        pass
+                    else:
+                        with contextlib.suppress(OSError):
+                            path.unlink()
     finally:
         handle.close()  # releases the lock
         if created:  # a run refused before it wrote anything leaves no folder behind
@@ -69,7 +73,7 @@ def _acquire(path: Path, folder: Path):  # noqa: ANN202 - (open binary file hold
 
     while True:
         fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC | os.O_NONBLOCK, 0o666)
-        handle = os.fdopen(fd, "r+b")
+        handle = os.fdopen(fd, "r+b", buffering=0)  # each journal line reaches the file at once
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

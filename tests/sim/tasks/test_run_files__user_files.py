@@ -152,3 +152,37 @@ def test_run_files__a_hostile_manifest_cannot_reach_outside_or_into_dotfolders(t
     assert run([*LEARN, "--out", str(out)]) == 0  # even with the right sizes and times
     assert outside.read_text() == "keep"
     _survived(out)
+
+
+def test_run_files__a_no_films_rerun_shows_and_keeps_no_old_film(tmp_path, capsys):
+    tiny = tmp_path / "tiny.toml"
+    tiny.write_text(TINY_CARAVAN)
+    out = tmp_path / "out"
+    learn = ["caravan", "learn", "--experiment", str(tiny), "--epochs", "1", "--episodes", "2",
+             "--out", str(out)]
+    assert run([*learn, "--films", "mp4"]) == 0
+    assert (out / "learning.mp4").is_file() and "learning.mp4" in (out / "index.html").read_text()
+    (out / "my.mp4").write_bytes(b"a user's film")
+    assert run([*learn, "--no-films"]) == 0
+    html = (out / "index.html").read_text()
+    assert not (out / "learning.mp4").exists() and not (out / "validation.mp4").exists()
+    assert ".mp4" not in html and (out / "my.mp4").read_bytes() == b"a user's film"
+
+
+def test_run_files__an_unwritable_manifest_leaves_the_journal_to_the_next_run(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "out"
+    real_write = run_files.Manifest.write
+
+    def full(self, folder):  # noqa: ANN001, ANN202
+        raise OSError(28, "No space left on device", str(folder / run_files.MANIFEST))
+
+    monkeypatch.setattr(run_files.Manifest, "write", full)
+    with one_run(out, "race learn"):
+        atomic.write_text(out / "learning.mp4", "film")
+    assert (out / LOCK).exists() and not (out / run_files.MANIFEST).exists()
+    monkeypatch.setattr(run_files.Manifest, "write", real_write)
+    with one_run(out, "race learn"):
+        assert (out / "learning.mp4").exists()
+        atomic.write_text(out / "policy.json", "{}")
+        assert not (out / "learning.mp4").exists()  # the journal said the earlier run wrote it
+    assert "stale lock" in capsys.readouterr().err and not (out / LOCK).exists()

@@ -110,9 +110,17 @@ def _parse(argv):
     (["--workers", "-1"], "--workers"),
     (["--ray-address", "127.0.0.1:1"], "--ray-address"),
 ])
-def test_executors__bad_options_one_line(argv, word):
+def test_executors__bad_options_one_line(argv, word, capsys):
+    """Refused in one line naming the option: at parse time (a number out of range) or when built."""
+    try:
+        args = _parse(argv)
+    except SystemExit as stop:
+        assert stop.code == 2
+        error = capsys.readouterr().err.strip().splitlines()[-1]
+        assert word in error and error.startswith("pytest: error:")
+        return
     with pytest.raises(InputError, match=word) as bad:
-        executor_from_args(_parse(argv))
+        executor_from_args(args)
     assert len(str(bad.value).splitlines()) == 1
 
 

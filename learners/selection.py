@@ -136,7 +136,9 @@ class UCB(Greedy):
     Unplayed actions (n = 0) score +inf, so every action of a state is tried before any repeats.
     ``clock="global"`` uses the agent's total update count u, as the thesis's listing does;
     ``clock="state"`` uses the state's own visit count Σ_a n(s, a) (per-state UCB1). The bound
-    is computed afresh at each choice (the listing stores it at update time).
+    is computed afresh at each choice (the listing stores it at update time). ``log`` is the
+    logarithm used (``math.log``; :func:`learners.rng.log_int` for a trace that must replay bit for bit
+    in other languages).
     """
 
     name = "ucb"
@@ -149,12 +151,13 @@ class UCB(Greedy):
         if not c >= 0.0:
             raise InputError(f"ucb: c must be ≥ 0, got {c}")
         self.c, self.clock = float(c), clock
+        self.log: Callable[[int], float] = math.log
 
     def scores(self, agent: SarsaAgent, state: int) -> list[float]:
         """Q + bound per action (+inf for unplayed actions)."""
         counts = agent.visits(state)
         u = agent.updates if self.clock == "global" else sum(counts)
-        log_term = self.c * math.log(u + 1)
+        log_term = self.c * self.log(u + 1)
         return [q + math.sqrt(log_term / k) if k else math.inf
                 for q, k in zip(agent._rows[state], counts, strict=True)]
 
@@ -164,7 +167,7 @@ class UCB(Greedy):
         buf = self.uniforms.buffer(rng)
         if 0 in counts:
             return argmax_random([k == 0 for k in counts], buf)
-        log_term = self.c * math.log((agent.updates if self.clock == "global" else sum(counts)) + 1)
+        log_term = self.c * self.log((agent.updates if self.clock == "global" else sum(counts)) + 1)
         sqrt = math.sqrt
         scores = [q + sqrt(log_term / k) for q, k in zip(agent._rows[state], counts, strict=True)]
         return argmax_random(scores, buf)

@@ -61,8 +61,8 @@ int main(int argc, char **argv) {
     size_t k = steer_learner_variables(l), width = k + 2, cap = 0, count = 0;
     step_line *steps = NULL;
     static char line[1 << 16];
-    double x[64], r;
-    int done, status = 0;
+    double x[64] = {0}, r = 0.0;
+    int done = 0, status = 0;
     long n = 0;
     while (fgets(line, sizeof line, stdin)) {
         n++;

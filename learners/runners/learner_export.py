@@ -95,8 +95,9 @@ trap 'rm -rf "$tmp"' EXIT
 trap 'exit 130' INT TERM
 # Godot 3 scripts read no standard input and --quiet silences print(): pass both through files
 cat > "$tmp/in" || exit 2
+dir=$PWD
 (cd "$tmp" && LANG=en "$godot" --no-window --quiet -s "$here/learner_example.gd" -- "$policy" "$tmp/in" \
-    "$tmp/out" "$PWD" "$@")
+    "$tmp/out" "$dir" "$@")
 status=$?
 if [ -f "$tmp/out" ]; then cat "$tmp/out"; fi
 exit $status

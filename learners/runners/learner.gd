@@ -53,6 +53,13 @@ var _meta_rest = ""
 var _scores = []
 var _counts = []
 
+# the constants of log_int and 2^-32, read exactly at _init (Godot 3 does not parse every float
+# literal correctly rounded, and float(int) rounds through 32 bits: ints become floats as n * 1.0)
+const _CONSTANTS = ["6.93147180369123816490e-01", "1.90821492927058770002e-10", "6.666666666666735130e-01",
+		"3.999999999940941908e-01", "2.857142874366239149e-01", "2.222219843214978396e-01",
+		"1.818357216161805012e-01", "1.531383769920937332e-01", "1.479819860511658591e-01",
+		"1.4142135623730951", "2.3283064365386963e-10", "1e300"]
+var _k = []
 const _MUL = 6364136223846793005
 const _M32 = 4294967295
 const _RULES = ["egreedy", "ucb", "eta-ucb"]
@@ -60,6 +67,8 @@ const _RULES = ["egreedy", "ucb", "eta-ucb"]
 
 func _init():
 	_num = load(get_script().resource_path.get_base_dir() + "/policy_runner.gd").new()
+	for text in _CONSTANTS:
+		_k.append(_num.parse_number(text))
 
 
 # ---- PCG32 and log_int (learners/rng.py) --------------------------------------------------------
@@ -81,7 +90,7 @@ func pcg32_next():
 
 
 func _draw():
-	return float(pcg32_next()) * 2.3283064365386963e-10
+	return pcg32_next() * _k[10]
 
 
 func log_int(n):
@@ -90,20 +99,20 @@ func log_int(n):
 	while p <= n / 2:
 		p *= 2
 		k += 1
-	var m = float(n) / float(p)
-	if m >= 1.4142135623730951:
+	var m = (n * 1.0) / (p * 1.0)
+	if m >= _k[9]:
 		m *= 0.5
 		k += 1
 	var f = m - 1.0
 	var s = f / (2.0 + f)
 	var z = s * s
 	var w = z * z
-	var t1 = w * (3.999999999940941908e-01 + w * (2.222219843214978396e-01 + w * 1.531383769920937332e-01))
-	var t2 = z * (6.666666666666735130e-01 + w * (2.857142874366239149e-01 + w * (1.818357216161805012e-01 + w * 1.479819860511658591e-01)))
+	var t1 = w * (_k[3] + w * (_k[5] + w * _k[7]))
+	var t2 = z * (_k[2] + w * (_k[4] + w * (_k[6] + w * _k[8])))
 	var r = t2 + t1
 	var hfsq = 0.5 * f * f
-	var dk = float(k)
-	return dk * 6.93147180369123816490e-01 - ((hfsq - (s * (hfsq + r) + dk * 1.90821492927058770002e-10)) - f)
+	var dk = k * 1.0
+	return dk * _k[0] - ((hfsq - (s * (hfsq + r) + dk * _k[1])) - f)
 
 
 # ---- loading -------------------------------------------------------------------------------------
@@ -454,7 +463,7 @@ func _read_settings(d, w):
 		return _fail(w + ".epsilon: must be a number in [0, 1]")
 	if not (g.k == "n" and g.v >= 0.0 and g.v <= 1.0):
 		return _fail(w + ".gamma: must be a number in [0, 1]")
-	if not (c.k == "n" and c.v >= 0.0 and c.v <= 1e300):
+	if not (c.k == "n" and c.v >= 0.0 and c.v <= _k[11]):
 		return _fail(w + ".c: must be a number in [0, 1e300]")
 	if not _int53(_member(d, "eta"), 1):
 		return _fail(w + ".eta: must be an integer in [1, 2^53)")
@@ -465,9 +474,9 @@ func _read_settings(d, w):
 	_rule = _RULES.find(_member(d, "rule").v)
 	_clock_global = _member(d, "clock").v == "global"
 	_round_robin = _member(d, "first_action").v == "round-robin"
-	_epsilon = float(e.v)
-	_gamma = float(g.v)
-	_c = float(c.v)
+	_epsilon = e.v
+	_gamma = g.v
+	_c = c.v
 	_eta = _int_of(_member(d, "eta"))
 	_seed = _int_of(_member(d, "seed"))
 	_stream = _int_of(_member(d, "stream"))
@@ -555,7 +564,7 @@ func _ucb(s):
 	var u = _updates if _clock_global else total
 	var log_term = _c * log_int(u + 1)
 	for b in range(_A):
-		_scores[b] = _q[s * _A + b] + sqrt(log_term / float(c[b]))
+		_scores[b] = _q[s * _A + b] + sqrt(log_term / (c[b] * 1.0))
 	return _argmax_random(_scores, 0)
 
 
@@ -580,18 +589,20 @@ func _eta_ucb(s):
 			a2 = b
 	var k1 = _n[base + a1]
 	var k2 = _n[base + a2]
-	var v1 = _ssd[base + a1] / float(k1 - 1) if k1 > 1 else NAN
-	var v2 = _ssd[base + a2] / float(k2 - 1) if k2 > 1 else NAN
+	var v1 = _ssd[base + a1] / ((k1 - 1) * 1.0) if k1 > 1 else NAN
+	var v2 = _ssd[base + a2] / ((k2 - 1) * 1.0) if k2 > 1 else NAN
 	if k1 < 2 or k2 < 2 or is_nan(v1) or is_inf(v1) or is_nan(v2) or is_inf(v2):
 		return a1 if k1 <= k2 else a2
-	return a1 if v1 / float(k1 * k1) > v2 / float(k2 * k2) else a2
+	return a1 if v1 / (k1 * k1 * 1.0) > v2 / (k2 * k2 * 1.0) else a2
 
 
 func _select(s):
 	var b = 0
 	if _rule == 0:
 		if _draw() < _epsilon:
-			b = min(int(_draw() * _A), _A - 1)
+			b = int(_draw() * _A)
+			if b > _A - 1:
+				b = _A - 1
 		else:
 			b = _argmax_random(_q, s * _A)
 	elif _rule == 1:
@@ -609,7 +620,7 @@ func _update(s, a, r, s2, a2, terminated):
 	var delta = target - q_sa
 	var k = _n[i] + 1
 	_n[i] = k
-	var nq = q_sa + delta / float(k)
+	var nq = q_sa + delta / (k * 1.0)
 	_q[i] = nq
 	_ssd[i] += (target - nq) * delta
 	_updates += 1

@@ -6,6 +6,7 @@
  * Each output line is flushed. --save FILE: write the learnt policy at the end (also after a bad
  * line); --bench N: time N steps over the lines read (over and over, learning on), print ns/step
  * (CPU time). Bad input: a message on stderr, exit status 2. */
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,7 +42,27 @@ static int parse(char *line, size_t width, double *x, double *r, int *done, char
     return 1;
 }
 
+/* --vectors: PCG32's first outputs and log_int for the test vectors of learners/rng.py */
+static void vectors(void) {
+    static const uint64_t seeds[3][2] = {{42, 54}, {2026, 0}, {9007199254740991ULL, 9007199254740991ULL}};
+    static const uint64_t logs[] = {1, 2, 3, 10, 1000, 10001, 2147483647ULL, 4294967297ULL, 4503599627382841ULL,
+                                    9007199254740991ULL};
+    for (int i = 0; i < 3; i++) {
+        uint64_t state, inc;
+        steer_pcg32_seed(&state, &inc, seeds[i][0], seeds[i][1]);
+        for (int k = 0; k < 6; k++) printf(k ? " %lu" : "%lu", (unsigned long)steer_pcg32_next(&state, inc));
+        printf("\n");
+    }
+    for (size_t i = 0; i < sizeof logs / sizeof logs[0]; i++) {
+        char t[40];
+        steer_learner_format_number(steer_log_int(logs[i]), t, sizeof t);
+        printf(i ? " %s" : "%s", t);
+    }
+    printf("\n");
+}
+
 int main(int argc, char **argv) {
+    for (int i = 1; i < argc; i++) if (!strcmp(argv[i], "--vectors")) { vectors(); return 0; }
     const char *path = NULL, *save = NULL;
     long bench = 0;
     int usage = 0;

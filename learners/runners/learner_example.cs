@@ -38,8 +38,26 @@ static class LearnerExample
         return null;
     }
 
+    // --vectors: PCG32's first outputs and log_int for the test vectors of learners/rng.py
+    static void Vectors()
+    {
+        ulong[,] seeds = { { 42, 54 }, { 2026, 0 }, { 9007199254740991, 9007199254740991 } };
+        long[] logs = { 1, 2, 3, 10, 1000, 10001, 2147483647, 4294967297, 4503599627382841, 9007199254740991 };
+        for (int i = 0; i < 3; i++)
+        {
+            var rng = new Steer.Pcg32(seeds[i, 0], seeds[i, 1]);
+            var parts = new List<string>();
+            for (int k = 0; k < 6; k++) parts.Add(rng.Next().ToString(System.Globalization.CultureInfo.InvariantCulture));
+            Console.Out.Write(string.Join(" ", parts) + "\n");
+        }
+        var logParts = new List<string>();
+        foreach (long n in logs) logParts.Add(Steer.PolicyRunner.FormatNumber(Steer.Learner.LogInt(n)));
+        Console.Out.Write(string.Join(" ", logParts) + "\n");
+    }
+
     static int Main(string[] args)
     {
+        if (Array.IndexOf(args, "--vectors") >= 0) { Vectors(); return 0; }
         string path = null, save = null;
         long bench = 0;
         bool usage = false;

@@ -52,9 +52,11 @@ func _main():
 		elif rest[i] == "--bench" and i + 1 < rest.size():
 			i += 1
 			bench = int(rest[i])
-		else:
+		elif rest[i] != "--vectors":
 			files.append(rest[i])
 		i += 1
+	if rest.has("--vectors") and files.size() >= 3:
+		return _vectors(files[2])
 	if files.size() != 4:
 		printerr("usage: godot3-server --no-window --quiet -s learner_example.gd -- POLICY.json IN OUT DIR [--save FILE] [--bench N]")
 		return 2
@@ -117,4 +119,25 @@ func _lines(learner, lines, out, bench, path):
 				k = 0
 		var ns = (OS.get_ticks_usec() - t0) * 1000.0 / bench
 		out.store_string("bench: " + str(bench) + " steps, " + ("%.1f" % ns) + " ns/step (checksum " + str(total) + ")\n")
+	return 0
+
+
+func _vectors(path):
+	# --vectors: PCG32's first outputs and log_int for the test vectors of learners/rng.py
+	var learner = load(get_script().resource_path.get_base_dir() + "/learner.gd").new()
+	var out = File.new()
+	if out.open(path, File.WRITE) != OK:
+		printerr(path + ": cannot write")
+		return 2
+	for pair in [[42, 54], [2026, 0], [9007199254740991, 9007199254740991]]:
+		learner.pcg32_seed(pair[0], pair[1])
+		var parts = []
+		for _k in range(6):
+			parts.append(str(learner.pcg32_next()))
+		out.store_string(PoolStringArray(parts).join(" ") + "\n")
+	var logs = []
+	for n in [1, 2, 3, 10, 1000, 10001, 2147483647, 4294967297, 4503599627382841, 9007199254740991]:
+		logs.append(learner._num.format_number(learner.log_int(n)))
+	out.store_string(PoolStringArray(logs).join(" ") + "\n")
+	out.close()
 	return 0

@@ -7,7 +7,7 @@
 // print ns/step. Bad input: a message on stderr, exit status 2.
 import { readFileSync, renameSync, writeFileSync } from "node:fs";
 import { createInterface } from "node:readline";
-import { Learner, LearnerError, formatNumber, parseNumber } from "./learner.js";
+import { Learner, LearnerError, Pcg32, formatNumber, logInt, parseNumber } from "./learner.js";
 
 function parse(line, width) {
   const tokens = line.split(/[ \t\r\v\f]+/).filter((t) => t !== "");
@@ -30,7 +30,20 @@ function save(learner, path) {
   renameSync(path + ".tmp", path);
 }
 
+// --vectors: PCG32's first outputs and log_int for the test vectors of learners/rng.py
+const SEEDS = [[42, 54], [2026, 0], [9007199254740991, 9007199254740991]];
+const LOGS = [1, 2, 3, 10, 1000, 10001, 2147483647, 4294967297, 4503599627382841, 9007199254740991];
+
+function vectors() {
+  for (const [seed, stream] of SEEDS) {
+    const rng = new Pcg32(seed, stream);
+    process.stdout.write(Array.from({ length: 6 }, () => rng.next()).join(" ") + "\n");
+  }
+  process.stdout.write(LOGS.map((n) => formatNumber(logInt(n))).join(" ") + "\n");
+}
+
 async function main(argv) {
+  if (argv.includes("--vectors")) { vectors(); return 0; }
   let path, savePath, bench = 0;
   for (let i = 0; i < argv.length; i++) {
     if (argv[i] === "--save" && i + 1 < argv.length) savePath = argv[++i];

@@ -43,7 +43,8 @@ RULES = ("egreedy", "ucb", "eta-ucb")
 CLOCKS = ("global", "state")
 FIRST_ACTIONS = ("rule", "round-robin")
 SEED_LIMIT = 2**53  # seeds and stream numbers are integers below 2^53 (exact in every language's numbers)
-NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity|nan)\Z", re.IGNORECASE)
+NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity|nan)\Z",
+                    re.IGNORECASE)
 HEX16 = re.compile(r"[0-9a-f]{16}\Z")
 
 
@@ -149,10 +150,10 @@ class StreamLearner:
                  rng_state: int | None = None) -> None:
         self.policy, self.settings = policy, settings
         self.grid: Grid = policy.grid
-        params: dict[str, Any] = {"egreedy": {"epsilon": settings.epsilon},
-                                  "ucb": {"c": settings.c, "clock": settings.clock},
-                                  "eta-ucb": {"eta": settings.eta, "c": settings.c, "clock": settings.clock},
-                                  }[settings.rule]
+        ucb: dict[str, Any] = {"c": settings.c, "clock": settings.clock}
+        by_rule: dict[str, dict[str, Any]] = {"egreedy": {"epsilon": settings.epsilon}, "ucb": ucb,
+                                              "eta-ucb": {"eta": settings.eta, **ucb}}
+        params = by_rule[settings.rule]
         self.rule = make_rule(settings.rule, **params)
         if hasattr(self.rule, "log"):
             self.rule.log = log_int
@@ -177,7 +178,8 @@ class StreamLearner:
         """A learner from a policy file with ``meta.learner`` (:class:`InputError` on any problem)."""
         policy = Policy.load(path)
         if "learner" not in policy.meta:
-            raise InputError(f"{path}: meta.learner missing (a learner's policy comes from steer learner export)")
+            raise InputError(f"{path}: meta.learner missing (a learner's policy comes from steer learner "
+                             "export)")
         where = f"{path}.meta.learner"
         d = policy.meta["learner"]
         settings = LearnerSettings.from_dict(d, where)
@@ -243,7 +245,7 @@ def empty_policy(policy: Policy, settings: LearnerSettings, meta: Mapping[str, A
 
 
 def with_settings(policy: Policy, settings: LearnerSettings) -> Policy:
-    """``policy`` (its table kept) with ``meta.learner`` = ``settings`` (no ``ssd``/``rng``: a fresh start)."""
+    """``policy`` (its table kept) with ``meta.learner`` = ``settings`` (no ``ssd``/``rng``: afresh)."""
     return Policy(policy.grid, policy.actions, policy.q, policy.counts,
                   {**policy.meta, "learner": settings.to_dict()})
 

@@ -38,7 +38,8 @@ class Pcg32:
 
     def __init__(self, seed: int, stream: int = 0) -> None:
         if not (0 <= seed <= MASK64 and 0 <= stream < 1 << 63):
-            raise ValueError(f"pcg32: seed must be in [0, 2^64) and stream in [0, 2^63), got {seed}, {stream}")
+            raise ValueError(f"pcg32: seed must be in [0, 2^64) and stream in [0, 2^63), got {seed}, "
+                             f"{stream}")
         self.inc = ((stream << 1) | 1) & MASK64
         self.state = 0
         self.next()
@@ -92,7 +93,7 @@ SQRT2 = 1.4142135623730951
 
 
 def log_int(n: int) -> float:
-    """ln n for an integer 1 ≤ n < 2⁵³, by the specified algorithm above (the same double everywhere)."""
+    """Ln n for an integer 1 ≤ n < 2⁵³, by the specified algorithm above (the same double everywhere)."""
     if not 1 <= n < 1 << 53:
         raise ValueError(f"log_int: n must be in [1, 2^53), got {n}")
     k = n.bit_length() - 1

@@ -61,7 +61,8 @@ def experiment_policy(name: str, args: argparse.Namespace) -> tuple[Policy, Any]
 
         spec, track = setup(str(path))
         grid, actions = experiment_grid(spec, track), action_set(spec)
-        meta = {"task": "race", "experiment": spec.name, "track": track.name, "speed": spec.speed, "dt": spec.dt}
+        meta = {"task": "race", "experiment": spec.name, "track": track.name, "speed": spec.speed,
+                "dt": spec.dt}
         settings = _settings(spec, args, spec.first_action)
 
         def env() -> tuple[Any, dict]:
@@ -77,7 +78,8 @@ def experiment_policy(name: str, args: argparse.Namespace) -> tuple[Policy, Any]
         settings = _settings(exp, args, "rule")
 
         def env() -> tuple[Any, dict]:
-            return caravan_env(rig, exp), {"record": False, "start": {"phi": exp.start_phi, "psi": exp.start_psi}}
+            start = {"phi": exp.start_phi, "psi": exp.start_psi}
+            return caravan_env(rig, exp), {"record": False, "start": start}
     import numpy as np
 
     shape = (grid.n_states, len(actions))
@@ -86,7 +88,7 @@ def experiment_policy(name: str, args: argparse.Namespace) -> tuple[Policy, Any]
 
 
 def starting_policy(source: str, args: argparse.Namespace) -> Policy:
-    """The policy the exported learner starts from: a policy file (its table kept) or an experiment's empty one."""
+    """The exported learner's start: a policy file (its table kept) or an experiment's empty table."""
     if source.endswith(".json"):
         policy = Policy.load(source)
         old = policy.meta.get("learner")

@@ -17,9 +17,9 @@ import json
 import shutil
 import subprocess
 import tempfile
+from argparse import Namespace
 from dataclasses import dataclass
 from pathlib import Path
-from types import SimpleNamespace
 
 from learners.live import LearnerSettings, StreamLearner, run
 from learners.policy import Policy
@@ -42,10 +42,10 @@ def require(lang: str) -> None:
         assert shutil.which(tool), f"{tool} not found: apt-get install {DEBIAN[tool]} (--lang {lang})"
 
 
-def options(rule: str | None = None, **kw: object) -> SimpleNamespace:
+def options(rule: str | None = None, **kw: object) -> Namespace:
     """The ``steer learner`` options namespace (None: the experiment's own)."""
     base = {"rule": rule, "epsilon": None, "eta": None, "gamma": None, "seed": None, "stream": None}
-    return SimpleNamespace(**{**base, **kw})
+    return Namespace(**{**base, **kw})
 
 
 @dataclass(frozen=True)
@@ -74,7 +74,8 @@ def trace(name: str) -> Trace:
     policy, make_env = experiment_policy(experiment, options(rule))
     learner = StreamLearner(policy, LearnerSettings.from_dict(policy.meta["learner"], "meta.learner"))
     pairs = list(trace_lines(learner, make_env, STEPS))
-    return Trace(policy.dumps(), tuple(p[0] for p in pairs), tuple(p[1] for p in pairs), learner.learnt().dumps())
+    return Trace(policy.dumps(), tuple(p[0] for p in pairs), tuple(p[1] for p in pairs),
+                 learner.learnt().dumps())
 
 
 def python_run(policy_text: str, lines: list[str] | tuple[str, ...]) -> tuple[list[str], Policy]:

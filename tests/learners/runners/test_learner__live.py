@@ -1,9 +1,10 @@
-"""The Python run-time learner (learners/live.py) and ``steer learner``: the same learning as the episode loop."""
+"""The Python run-time learner (learners/live.py) and ``steer learner``: the episode loop's learning."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -19,7 +20,8 @@ from sim.commands.learner import experiment_policy, trace_lines
 from sim.commands.main import main
 
 
-@pytest.mark.parametrize(("rule", "first"), [("egreedy", "rule"), ("ucb", "round-robin"), ("eta-ucb", "rule")])
+@pytest.mark.parametrize(("rule", "first"),
+                         [("egreedy", "rule"), ("ucb", "round-robin"), ("eta-ucb", "rule")])
 def test_live__equals_the_episode_loop(rule: str, first: str) -> None:
     """Fed the env's steps one line at a time, the learner ends with train()'s table, bit for bit.
 
@@ -27,8 +29,9 @@ def test_live__equals_the_episode_loop(rule: str, first: str) -> None:
     the run-time learner on the same env for the same number of steps.
     """
     policy, make_env = experiment_policy("race_thesis", options(rule))
-    settings = LearnerSettings.from_dict({**policy.meta["learner"], "first_action": first}, "meta.learner")
-    params = {"egreedy": {"epsilon": settings.epsilon}, "ucb": {}, "eta-ucb": {"eta": settings.eta}}[rule]
+    learner_meta: dict = policy.meta["learner"]
+    settings = LearnerSettings.from_dict({**learner_meta, "first_action": first}, "meta.learner")
+    params: dict[str, Any] = {"egreedy": {"epsilon": settings.epsilon}, "ucb": {}, "eta-ucb": {"eta": settings.eta}}[rule]
     selection = make_rule(rule, **params)
     if hasattr(selection, "log"):
         selection.log = log_int
@@ -46,7 +49,7 @@ def test_live__equals_the_episode_loop(rule: str, first: str) -> None:
 
 
 def test_live__from_a_learnt_table() -> None:
-    """A learnt table goes on learning: Q, n and the UCB clock Σ n come from the file, ssd from meta.learner."""
+    """A learnt table goes on learning: Q, n and the UCB clock Σ n from the file, ssd from meta.learner."""
     policy, _ = experiment_policy("caravan_thesis", options("ucb"))
     q = np.random.default_rng(3).normal(size=policy.q.shape)
     counts = np.random.default_rng(4).integers(1, 9, size=policy.q.shape)
@@ -60,7 +63,7 @@ def test_live__from_a_learnt_table() -> None:
 
 
 def test_learner_command__export_run_show(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """export from an experiment and from a policy, run the Python learner, and policy show reads the result."""
+    """export from an experiment and from a policy, run the Python learner; policy show reads the result."""
     assert main(["learner", "export", "caravan_thesis", "--lang", "js", "-o", str(tmp_path / "js"),
                  "--rule", "eta-ucb", "--seed", "7"]) == 0
     start = json.loads((tmp_path / "js" / "policy.json").read_text(encoding="utf-8"))
@@ -92,8 +95,10 @@ def test_learner_command__bad_input(tmp_path: Path, capsys: pytest.CaptureFixtur
     bad = tmp_path / "bad.toml"
     bad.write_text('kind = "rig"\n', encoding="utf-8")
     assert main(["learner", "export", str(bad), "--lang", "js", "-o", str(tmp_path / "a")]) == 2
-    assert main(["learner", "export", str(tmp_path / "none.json"), "--lang", "js", "-o", str(tmp_path / "b")]) == 2
-    assert main(["learner", "export", "race_thesis", "--lang", "js", "-o", str(tmp_path / "c"), "--epsilon", "2"]) == 2
+    missing = str(tmp_path / "none.json")
+    assert main(["learner", "export", missing, "--lang", "js", "-o", str(tmp_path / "b")]) == 2
+    assert main(["learner", "export", "race_thesis", "--lang", "js", "-o", str(tmp_path / "c"),
+                 "--epsilon", "2"]) == 2
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 3 and all(line.startswith("steer: error: ") for line in err), err
     assert "kind is 'rig'" in err[0] and "no such policy file" in err[1] and "epsilon: must be" in err[2]

@@ -1,8 +1,9 @@
-"""Bad policy files and bad lines given to the exported learners: the Python learner's one-line message, exit 2."""
+"""Bad policy files and lines given to the exported learners: the Python learner's message, exit 2."""
 
 from __future__ import annotations
 
 import copy
+import io
 import json
 from collections.abc import Callable
 from pathlib import Path
@@ -84,12 +85,13 @@ def _files(folder: Path) -> dict[str, tuple[Path, str]]:
 
 @pytest.mark.parametrize("lang", LANGS)
 def test_learner_refusals__bad_files(lang: str, tmp_path: Path) -> None:
-    """Every bad file: exit 2 and, on standard error, the Python learner's message (syntax errors: its start)."""
+    """Every bad file: exit 2 and, on standard error, the Python learner's message (syntax: its start)."""
     for name, (path, message) in _files(tmp_path).items():
         done = run_lang(lang, ["0.25 0.5 0.0 0"], policy=path)
         got = done.stderr.strip()
         assert done.returncode == 2 and done.stdout == "", f"{name}: {done.returncode} {got}"
-        assert (got.startswith(message) if name == "syntax" else got == message), f"{name}: {got!r} != {message!r}"
+        same = got.startswith(message) if name == "syntax" else got == message
+        assert same, f"{name}: {got!r} != {message!r}"
 
 
 BAD_LINES = {
@@ -108,17 +110,10 @@ def test_learner_refusals__bad_lines(lang: str, tmp_path: Path) -> None:
     path = tmp_path / "policy.json"
     path.write_text(json.dumps(_start()), encoding="utf-8")
     for name, lines in BAD_LINES.items():
-        out: list[str] = []
-
-        class Sink:
-            def write(self, text: str) -> None:
-                out.append(text)
-
-            def flush(self) -> None:
-                pass
+        out = io.StringIO()
         with pytest.raises(InputError) as caught:
-            run(StreamLearner.load(path), lines, Sink())  # type: ignore[arg-type]
+            run(StreamLearner.load(path), lines, out)
         done = run_lang(lang, lines, policy=path)
         assert done.returncode == 2, name
         assert done.stderr.strip() == str(caught.value), name
-        assert done.stdout == "".join(out), name
+        assert done.stdout == out.getvalue(), name

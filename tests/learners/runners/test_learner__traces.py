@@ -42,7 +42,7 @@ def test_learner_traces__languages(lang: str, tmp_path: Path) -> None:
         assert done.returncode == 0, f"{name}: {done.stderr}"
         answers = done.stdout.splitlines()
         bad = [i for i, (a, b) in enumerate(zip(answers, t.answers, strict=False)) if a != b]
-        assert len(answers) == len(t.answers) and not bad, f"{name}: {len(bad)} answers differ, first at {bad[:3]}"
+        assert len(answers) == len(t.answers) and not bad, f"{name}: {len(bad)} differ, first at {bad[:3]}"
         assert table(saved.read_text(encoding="utf-8")) == table(t.learnt), name
 
 
@@ -58,9 +58,9 @@ def test_learner_traces__save_and_go_on(lang: str, tmp_path: Path) -> None:
     start = tmp_path / "start.json"
     start.write_text(t.start, encoding="utf-8")
     if lang == "python":
-        first, half = python_run(t.start, t.lines[:cut])
-        second, whole = python_run(half.dumps(), t.lines[cut:])
-        answers, text = first + second, whole.dumps()
+        first, halfway = python_run(t.start, t.lines[:cut])
+        second, learnt = python_run(halfway.dumps(), t.lines[cut:])
+        answers, text = first + second, learnt.dumps()
     else:
         half, whole = tmp_path / "half.json", tmp_path / "whole.json"
         a = run_lang(lang, t.lines[:cut], "--save", str(half), policy=start)

@@ -31,7 +31,9 @@ def test_live__equals_the_episode_loop(rule: str, first: str) -> None:
     policy, make_env = experiment_policy("race_thesis", options(rule))
     learner_meta: dict = policy.meta["learner"]
     settings = LearnerSettings.from_dict({**learner_meta, "first_action": first}, "meta.learner")
-    params: dict[str, Any] = {"egreedy": {"epsilon": settings.epsilon}, "ucb": {}, "eta-ucb": {"eta": settings.eta}}[rule]
+    by_rule: dict[str, dict[str, Any]] = {"egreedy": {"epsilon": settings.epsilon}, "ucb": {},
+                                          "eta-ucb": {"eta": settings.eta}}
+    params = by_rule[rule]
     selection = make_rule(rule, **params)
     if hasattr(selection, "log"):
         selection.log = log_int

@@ -11,80 +11,27 @@ from __future__ import annotations
 
 import argparse
 import sys
-import tomllib
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from learners.errors import InputError
-from learners.live import LearnerSettings, StreamLearner, empty_policy, with_settings
+from learners.live import LearnerSettings, StreamLearner, with_settings
 from learners.policy import Policy
 from learners.runners.learner_export import LANGUAGES
 from sim.commands import common
+from sim.runtime import with_changes
 
 
-def _kind(path: Path) -> str:
-    from learners.reading import read_bytes
-
-    try:
-        doc = tomllib.loads(read_bytes(path, "scenario").decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: not valid TOML ({exc})") from None
-    kind = doc.get("kind")
-    if kind not in ("experiment", "caravan-experiment"):
-        raise InputError(f"{path}: kind is {kind!r}, expected 'experiment' (race) or 'caravan-experiment'")
-    return "race" if kind == "experiment" else "caravan"
-
-
-def _settings(spec: Any, args: argparse.Namespace, first_action: str) -> LearnerSettings:
-    base = LearnerSettings(rule=spec.rule, epsilon=float(spec.epsilon), eta=int(spec.eta),
-                           gamma=float(spec.gamma), first_action=first_action)
-    return _override(base, args)
-
-
-def _override(base: LearnerSettings, args: argparse.Namespace) -> LearnerSettings:
-    changes = {k: getattr(args, k, None) for k in ("rule", "epsilon", "eta", "gamma", "seed", "stream")}
-    d = {**base.to_dict(), **{k: v for k, v in changes.items() if v is not None}}
-    return LearnerSettings.from_dict(d, "options")
+def _changes(args: argparse.Namespace) -> dict[str, Any]:
+    return {k: getattr(args, k, None) for k in ("rule", "epsilon", "eta", "gamma", "seed", "stream")}
 
 
 def experiment_policy(name: str, args: argparse.Namespace) -> tuple[Policy, Any]:
-    """An experiment's empty table with ``meta.learner``, and a function making its env (composition root)."""
-    from learners.aggregation import Grid
-    from sim.scenario.files import resolve
+    """An experiment's empty table with ``meta.learner``, and a function making its env."""
+    from sim.runtime import experiment
 
-    path = resolve(name, "experiments")
-    grid: Grid
-    if _kind(path) == "race":
-        from sim.race.experiment import make_env, setup
-        from sim.race.starts import action_set, experiment_grid
-
-        spec, track = setup(str(path))
-        grid, actions = experiment_grid(spec, track), action_set(spec)
-        meta = {"task": "race", "experiment": spec.name, "track": track.name, "speed": spec.speed,
-                "dt": spec.dt}
-        settings = _settings(spec, args, spec.first_action)
-
-        def env() -> tuple[Any, dict]:
-            return make_env(spec, track, grid), {"record": False}
-    else:
-        from sim.caravan.experiment import actions_of, grid_of
-        from sim.caravan.experiment import make_env as caravan_env
-        from sim.caravan.pipeline import setup as caravan_setup
-
-        rig, exp = caravan_setup(str(path))
-        grid, actions = grid_of(exp), actions_of(exp)
-        meta = {"task": "caravan", "experiment": exp.name, "rig": exp.rig, "model": exp.model}
-        settings = _settings(exp, args, "rule")
-
-        def env() -> tuple[Any, dict]:
-            start = {"phi": exp.start_phi, "psi": exp.start_psi}
-            return caravan_env(rig, exp), {"record": False, "start": start}
-    import numpy as np
-
-    shape = (grid.n_states, len(actions))
-    base = Policy(grid, actions, np.zeros(shape), np.zeros(shape, dtype=np.int64), meta)
-    return empty_policy(base, settings), env
+    found = experiment(name, _changes(args))
+    return found.policy, found.make_env
 
 
 def starting_policy(source: str, args: argparse.Namespace) -> Policy:
@@ -97,7 +44,7 @@ def starting_policy(source: str, args: argparse.Namespace) -> Policy:
         else:
             base = LearnerSettings(rule=str(policy.meta.get("rule", "egreedy")),
                                    first_action=str(policy.meta.get("first_action", "rule")))
-        return with_settings(policy, _override(base, args))
+        return with_settings(policy, with_changes(base, _changes(args)))
     return experiment_policy(source, args)[0]
 
 

@@ -19,7 +19,7 @@ from learners.live import LearnerSettings, StreamLearner, with_settings
 from learners.policy import Policy
 from learners.runners.learner_export import LANGUAGES
 from sim.commands import common
-from sim.runtime import with_changes
+from sim.runtime.experiment import with_changes
 
 
 def _changes(args: argparse.Namespace) -> dict[str, Any]:
@@ -28,7 +28,7 @@ def _changes(args: argparse.Namespace) -> dict[str, Any]:
 
 def experiment_policy(name: str, args: argparse.Namespace) -> tuple[Policy, Any]:
     """An experiment's empty table with ``meta.learner``, and a function making its env."""
-    from sim.runtime import experiment
+    from sim.runtime.experiment import experiment
 
     found = experiment(name, _changes(args))
     return found.policy, found.make_env

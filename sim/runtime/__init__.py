@@ -1,1 +1,1 @@
-"""The run-time learner on the simulator: an experiment's empty table and env (experiment), the page's playground data."""
+"""The run-time learner on the simulator: an experiment's empty table and env, the playground's data."""

@@ -78,7 +78,8 @@ def data(policy: Policy) -> dict[str, Any] | None:
     try:
         if task == "race":
             track = str(meta["track"]) if "track" in meta else None
-            exp = experiment(str(meta.get("experiment", "race_thesis")), {"rule": meta.get("rule")}, track=track)
+            name = str(meta.get("experiment", "race_thesis"))
+            exp = experiment(name, {"rule": meta.get("rule")}, track=track)
         else:
             exp = experiment("caravan_thesis", {"rule": meta.get("rule")})
     except (InputError, KeyError, ValueError, OSError):

@@ -566,6 +566,11 @@ export class Learner {
     return a2;
   }
 
+  /** Drop the episode in progress without learning from its last pair (Python's end_episode). */
+  endEpisode() {
+    this.s = -1; this.pendingState = -1;
+  }
+
   /** One decision: the action value to play, or null when done ends the episode. */
   step(x, reward, done) {
     const a = this.stepIndex(x, reward, done);

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from sim import atomic
-from sim.pages import folder, markdown
+from sim.pages import folder, markdown, playground
 from sim.pages import headline as found
 from sim.pages.glossary import ENTRIES
 from sim.report import summary_list
@@ -124,6 +124,7 @@ def _write(out_dir: Path, title: str, headline: Mapping[str, str] | None,
     write_glossary(out_dir)
     nav = [("all runs of the demo", "../index.html")] if _in_demo(out_dir) else []
     html = render("run.html.j2", title=title, nav=nav, headline=figures, run=run, sections=sections)
+    html = playground.insert(html, out_dir)  # the live panel of a race or caravan run (its own module)
     return atomic.write_text(out_dir / INDEX, html), figures
 
 

@@ -16,7 +16,9 @@ from learners.errors import InputError
 from learners.policy import Policy
 from sim.runtime.experiment import Experiment, experiment
 
-LEARNING_EPISODES = {"egreedy": 200, "ucb": 300, "eta-ucb": 300}  # the page's learning budget
+# the page's learning budget [episodes]: the thesis's 200 (ε-greedy) and 300 (UCB), ε-greedy doubled (on the
+# kinematic model with PCG32 seed 2026 its greedy policy reaches 21/25 finishes after 300 episodes, 19/25 at 200)
+LEARNING_EPISODES = {"egreedy": 400, "ucb": 300, "eta-ucb": 300}
 
 
 def race_model(exp: Experiment) -> dict[str, Any] | None:
@@ -73,15 +75,17 @@ def data(policy: Policy) -> dict[str, Any] | None:
     """
     meta = policy.meta
     task = meta.get("task")
+    learner = meta.get("learner")
+    rule = meta.get("rule") or (learner.get("rule") if isinstance(learner, dict) else None)
     if task not in ("race", "caravan"):
         return None
     try:
         if task == "race":
             track = str(meta["track"]) if "track" in meta else None
             name = str(meta.get("experiment", "race_thesis"))
-            exp = experiment(name, {"rule": meta.get("rule")}, track=track)
+            exp = experiment(name, {"rule": rule}, track=track)
         else:
-            exp = experiment("caravan_thesis", {"rule": meta.get("rule")})
+            exp = experiment("caravan_thesis", {"rule": rule})
     except (InputError, KeyError, ValueError, OSError):
         return None
     if exp.policy.grid != policy.grid or exp.policy.actions != policy.actions:

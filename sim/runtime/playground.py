@@ -16,8 +16,8 @@ from learners.errors import InputError
 from learners.policy import Policy
 from sim.runtime.experiment import Experiment, experiment
 
-# the page's learning budget [episodes]: the thesis's 200 (ε-greedy) and 300 (UCB), ε-greedy doubled (on the
-# kinematic model with PCG32 seed 2026 its greedy policy reaches 21/25 finishes after 300 episodes, 19/25 at 200)
+# the page's learning budget [episodes]: the thesis's 200 (ε-greedy) and 300 (UCB), ε-greedy doubled (on
+# the kinematic model with PCG32 seed 2026 its greedy policy finishes 21/25 after 300 episodes, 19/25 at 200)
 LEARNING_EPISODES = {"egreedy": 400, "ucb": 300, "eta-ucb": 300}
 
 

@@ -13,6 +13,8 @@ from pathlib import Path
 import pytest
 from learner_harness import GOLDEN, LANGS, TRACES, python_run, run_lang, table, trace
 
+from learners.live import StreamLearner
+
 
 def test_learner_traces__python_golden() -> None:
     """The Python learner's traces, answers and saved policies have the pinned digests."""
@@ -44,6 +46,7 @@ def test_learner_traces__languages(lang: str, tmp_path: Path) -> None:
         bad = [i for i, (a, b) in enumerate(zip(answers, t.answers, strict=False)) if a != b]
         assert len(answers) == len(t.answers) and not bad, f"{name}: {len(bad)} differ, first at {bad[:3]}"
         assert table(saved.read_text(encoding="utf-8")) == table(t.learnt), name
+        assert StreamLearner.load(saved).learnt().dumps() == t.learnt, name  # what steer policy show reads
 
 
 @pytest.mark.parametrize("lang", ("python", *LANGS))

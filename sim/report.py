@@ -148,8 +148,15 @@ def share_text(ok: int, n: int) -> str:
 
 
 def write_summary(out_dir: Path, title: str, lines: Iterable[str]) -> Path:
-    """``summary.md``: the report lines as a Markdown list (indented lines nested) under ``title``."""
-    return atomic.write_text(Path(out_dir) / "summary.md", f"# {title}\n\n" + summary_list(lines) + "\n")
+    """``summary.md``: the report lines as a Markdown list (indented lines nested) under ``title``.
+
+    With a ``verdict.json`` in ``out_dir`` (:class:`Verdict`), its commands follow as "What next".
+    """
+    text = f"# {title}\n\n" + summary_list(lines) + "\n"
+    verdict = read_verdict(out_dir)
+    if verdict is not None and verdict.next:
+        text += "\n## What next\n\n" + "".join(f"- `{command}`: {why}\n" for command, why in verdict.next)
+    return atomic.write_text(Path(out_dir) / "summary.md", text)
 
 
 def summary_list(lines: Iterable[str]) -> str:
@@ -176,3 +183,127 @@ def run_dt(run: ValidationRun) -> float | None:
 def steps_text(steps: int, dt: float | None) -> str:
     """``"100 steps (10.0 s)"``: decision steps and, with the step's Δt [s], the seconds."""
     return f"{steps} steps" + (f" ({steps * dt:.1f} s)" if dt else "")
+
+
+VERDICT = "verdict.json"  # beside summary.md: the run's headline, read by its page and the media index
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """What a run found, in the words its console report, ``summary.md`` and page lead with.
+
+    One record (``verdict.json``) per run folder: the console's first line, ``summary.md``'s first
+    item and the page's first heading are all :meth:`headline` of it, so they cannot disagree.
+    Feasible starts (those some policy could save: the race's turning-radius test 5.7.1, the
+    caravan's strongest correcting steering) are the denominator; infeasible ones are named apart.
+
+    Attributes:
+        kind: the command, e.g. ``"race learn"``.
+        finished: feasible starts the policy finished (race) or kept from jack-knifing (caravan).
+        feasible: starts some policy could save.
+        total: every start validated.
+        done: the verb for a start that succeeded: ``"finished"`` / ``"survived"``.
+        why_infeasible: why a start is infeasible (``"tighter than the car can turn, 5.7.1"``).
+        facts: label → value shown after the headline (learning time, P̄21, the model validated on).
+        next: commands that follow from this result, each with a short reason (``(command, why)``).
+        unit: what is counted: ``"start"``, or ``"setting"`` for a robustness envelope's cells.
+        rule: when one counts, in words, appended to the headline (``"≥ 80 % of its feasible starts"``).
+    """
+
+    kind: str
+    finished: int
+    feasible: int
+    total: int
+    done: str = "finished"
+    why_infeasible: str = ""
+    facts: tuple[tuple[str, str], ...] = ()
+    next: tuple[tuple[str, str], ...] = ()
+    unit: str = "start"
+    rule: str = ""
+
+    @property
+    def status(self) -> str:
+        """``all`` (every feasible start), ``some``, ``none`` (nothing succeeded) or ``impossible``."""
+        if self.feasible == 0:
+            return "impossible"
+        if self.finished >= self.feasible:
+            return "all"
+        return "none" if self.finished == 0 else "some"
+
+    @property
+    def infeasible(self) -> int:
+        """Starts no policy can save."""
+        return self.total - self.feasible
+
+    def headline(self) -> str:
+        """``every feasible start finished (23 of 23; 2 starts are infeasible: …)``, ``nothing finished``."""
+        unit, units = self.unit, f"{self.unit}s"
+        aside = ""
+        if self.infeasible:
+            why = f": {self.why_infeasible}" if self.why_infeasible else ""
+            are = f"{units} are" if self.infeasible != 1 else f"{unit} is"
+            aside = f"; {self.infeasible} {are} infeasible{why}"
+        rule = f" — {self.rule}" if self.rule else ""
+        feasible = "feasible " if self.infeasible else ""
+        if self.status == "impossible":
+            return f"no {unit} is feasible (0 of {self.total}{aside.replace('; ', ': ', 1)}){rule}"
+        if self.status == "all":
+            return f"every {feasible}{unit} {self.done} ({self.finished} of {self.feasible}{aside}){rule}"
+        if self.status == "none":
+            nothing = "nothing" if unit == "start" else f"no {unit}"
+            return f"{nothing} {self.done} (0 of {self.feasible} {feasible}{units}{aside}){rule}"
+        aside = aside.replace(";", " —", 1)
+        return f"{self.finished} of {self.feasible} {feasible}{units} {self.done}{aside}{rule}"
+
+    def to_dict(self) -> dict[str, object]:
+        """The JSON object of ``verdict.json`` (the headline included, for readers without Python)."""
+        return {"kind": self.kind, "headline": self.headline(), "status": self.status,
+                "finished": self.finished, "feasible": self.feasible, "total": self.total, "done": self.done,
+                "why_infeasible": self.why_infeasible, "facts": [list(f) for f in self.facts],
+                "next": [list(n) for n in self.next],
+                "unit": self.unit, "rule": self.rule}
+
+    @classmethod
+    def from_dict(cls, doc: Mapping[str, object]) -> Verdict:
+        """The verdict of a ``verdict.json`` object; ValueError when a field is missing or mistyped."""
+        def pairs(key: str) -> tuple[tuple[str, str], ...]:
+            value = doc.get(key, [])
+            ok = isinstance(value, list) and all(
+                isinstance(p, list) and len(p) == 2 and all(isinstance(x, str) for x in p) for p in value)
+            if not ok or not isinstance(value, list):
+                raise ValueError(f"{key}: a list of [text, text] pairs")
+            return tuple((p[0], p[1]) for p in value)
+
+        counts: list[int] = []
+        for key in ("finished", "feasible", "total"):
+            c = doc.get(key)
+            if not isinstance(c, int) or isinstance(c, bool) or c < 0:
+                raise ValueError(f"{key}: a count ≥ 0")
+            counts.append(c)
+        texts = [doc.get(k, "") for k in ("kind", "done", "why_infeasible", "unit", "rule")]
+        if not all(isinstance(t, str) for t in texts):
+            raise ValueError("kind, done, why_infeasible, unit, rule: text")
+        kind, done, why, unit, rule = (str(t) for t in texts)
+        return cls(kind, counts[0], counts[1], counts[2],
+                   done or "finished", why, pairs("facts"), pairs("next"), unit or "start", rule)
+
+    def write(self, out_dir: Path) -> Path:
+        """``out_dir/verdict.json``."""
+        import json
+
+        return atomic.write_text(Path(out_dir) / VERDICT, json.dumps(self.to_dict(), indent=1,
+                                                                     ensure_ascii=False) + "\n")
+
+
+def read_verdict(out_dir: Path) -> Verdict | None:
+    """The run's ``verdict.json``, or None when it has none or it is not a verdict."""
+    import json
+
+    path = Path(out_dir) / VERDICT
+    try:
+        if not path.is_file() or path.stat().st_size > 1_000_000:
+            return None
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        return Verdict.from_dict(doc) if isinstance(doc, dict) else None
+    except (OSError, ValueError):
+        return None

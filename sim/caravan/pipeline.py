@@ -23,7 +23,7 @@ from sim.caravan import outputs, tables
 from sim.caravan.baseline import lqr_policy
 from sim.caravan.env import scene
 from sim.caravan.spec import ExperimentSpec, Model, RigSpec, load_experiment, load_rig
-from sim.report import markdown_grid, share_text, write_summary
+from sim.report import Verdict, markdown_grid, share_text, write_summary
 from sim.scenario.files import resolve
 from sim.tasks.store import Runner
 
@@ -89,6 +89,7 @@ class CommandReport:
     learned: X.LearningRun | None = None
     shares: dict[str, list[int]] = field(default_factory=dict)
     chosen: X.Epoch | None = None
+    verdict: Verdict | None = None  # of the last validation; finish() writes it and leads with it
 
     def say(self, text: str) -> None:
         """Add a report line."""
@@ -102,6 +103,7 @@ class Validation:
     starts: list[X.Start]
     runs: list[ValidationRun]
     reasons: dict[int, str]
+    hopeless: frozenset[int] = frozenset()  # failed starts the strongest correcting steering cannot save
 
     @property
     def ok(self) -> int:
@@ -118,9 +120,23 @@ def check(rig: RigSpec, exp: ExperimentSpec, act: Callable[[np.ndarray], int], m
     """Validate ``act`` from every start on ``model``; explain each failure."""
     starts = X.starts_of(exp)
     runs = X.validate(rig, exp, act, model=model, starts=starts, keep=keep)
-    reasons = {k: tables.failure_reason(r, X.hopeless(rig, exp, starts[k], model), rig.dt)
-               for k, r in enumerate(runs) if r.outcome in X.FAILURES}
-    return Validation(starts, runs, reasons)
+    failed = [k for k, r in enumerate(runs) if r.outcome in X.FAILURES]
+    hopeless = frozenset(k for k in failed if X.hopeless(rig, exp, starts[k], model))
+    reasons = {k: tables.failure_reason(runs[k], k in hopeless, rig.dt) for k in failed}
+    return Validation(starts, runs, reasons, hopeless)
+
+
+INFEASIBLE_WHY = "even the strongest correcting steering jack-knifes"
+
+
+def validation_verdict(checked: Validation, model: str, exp: ExperimentSpec, rig: RigSpec) -> Verdict:
+    """The verdict of a caravan validation: starts kept from jack-knifing, of those steering could save."""
+    feasible = len(checked.runs) - len(checked.hopeless)
+    return Verdict("caravan validation", checked.ok, feasible, len(checked.runs), "kept from jack-knifing",
+                   INFEASIBLE_WHY,
+                   (("validated on", f"{model}, {exp.validate_steps} steps "
+                                     f"({exp.validate_steps * rig.dt:g} s) "
+                     "from each start"),))
 
 
 def spread(values: Sequence[float], digits: int = 1) -> str:
@@ -294,6 +310,7 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
         out.say(f"  fails: {tables.start_name(k)} (s0 {s.thesis}; φ {s.phi:g}°, Ψ {s.psi:g}°): "
                 f"{checked.reasons[k]}")
     out.figures.update(validation_ok=checked.ok, baseline_ok=base.ok)
+    out.verdict = validation_verdict(checked, model, exp, rig)
     meta = policy.meta
     title = f"Table 4.3.3: validation on {model} of {meta.get('rule', '')} epoch {meta.get('epoch', '')}"
     out.paths.append(atomic.write_text(out_dir / "table_4_3_3_validation.md", tables.validation_markdown(
@@ -316,8 +333,46 @@ def _phase_start(starts: Sequence[X.Start], exp: ExperimentSpec, phase: tuple[fl
                                                   starts[k].thesis))  # hypot: no overflow at ±1e300°
 
 
-def finish(out: CommandReport, out_dir: Path, title: str) -> Path:
-    """Write ``summary.md`` (the report lines, :func:`sim.report.write_summary`) and return it."""
+def finish(out: CommandReport, out_dir: Path, title: str, *, kind: str = "caravan learn",
+           policy: Path | None = None, options: str = "") -> Path:
+    """Write ``verdict.json`` and ``summary.md`` (the report lines, :func:`sim.report.write_summary`).
+
+    The verdict (of the last validation) leads the lines; its next commands name ``policy``
+    (default: ``out_dir/policy.json``) and the command ``options`` (``--experiment FILE``).
+    """
+    if out.verdict is not None:
+        shown = (policy or Path(out_dir) / "policy.json").as_posix()
+        facts = out.verdict.facts
+        if out.learned is not None and out.chosen is not None:
+            learned = out.learned
+            episodes = sum(e.record.episodes for e in learned.epochs)
+            facts = (("learning", f"{len(learned.epochs)} epochs, {episodes} episodes in all; epoch "
+                                  f"{out.chosen.index} kept"),
+                     *facts, ("confidence in the learnt actions, P̄21 (5.8.3)",
+                              f"{out.chosen.record.p21_bar[-1]:.3f}"))
+        out.verdict = replace(out.verdict, kind=kind, facts=facts,
+                              next=tuple(caravan_next(out.verdict.status, shown, options, out.learned)))
+        out.paths.append(out.verdict.write(out_dir))
+        out.lines.insert(0, out.verdict.headline())
     path = write_summary(out_dir, title, out.lines)
     out.paths.append(path)
     return path
+
+
+def caravan_next(status: str, policy: str, options: str,
+                 learned: X.LearningRun | None) -> list[tuple[str, str]]:
+    """Commands that follow from a caravan result (``status`` of its :class:`Verdict`)."""
+    if status == "all":
+        out = [(f"steer caravan robustness {policy}{options}", "where it still works: every start at other "
+                "speeds and grips, on tyres"),
+               (f"steer caravan validate {policy}{options} --surface ice --speed -2",
+                "faster on ice, where the tyres slide"),
+               (f"steer policy export {policy} --lang js -o {Path(policy).parent.as_posix()}/export",
+                "a folder a game drops in (C, C#, GDScript or JavaScript)")]
+        if learned is not None and learned.model != "tyre":
+            out.insert(1, (f"steer caravan learn --model tyre{options}", "learn on tyres: a policy that "
+                           "knows the slide holds on low grip"))
+        return out
+    return [(f"steer caravan learn --budget 4000{options}", "more learning episodes per epoch"),
+            (f"steer caravan learn --seeds 3{options}", "keep the best of three independent runs"),
+            (f"steer caravan learn --model tyre{options}", "learn on the tyres a validation slides on")]

@@ -39,11 +39,14 @@ def cell_task(arg: tuple[RigSpec, ExperimentSpec, dict, float, float], _seed: An
     rig, exp, policy_doc, speed, mu = arg
     policy = Policy.from_dict(policy_doc)
     starts = X.starts_of(exp)
-    runs = X.validate(cell_rig(rig, speed, mu), exp, policy.controller(), model="tyre", starts=starts)
+    at = cell_rig(rig, speed, mu)
+    runs = X.validate(at, exp, policy.controller(), model="tyre", starts=starts)
     failed = [k for k, r in enumerate(runs) if r.outcome in X.FAILURES]
-    worst = min(failed, key=lambda k: (runs[k].length, starts[k].thesis)) if failed else None
+    hopeless = {k for k in failed if X.hopeless(at, exp, starts[k], "tyre")}  # no steering saves these
+    saveable = [k for k in failed if k not in hopeless]
+    worst = min(saveable or failed, key=lambda k: (runs[k].length, starts[k].thesis)) if failed else None
     text = run_label(worst, starts[worst], runs[worst], rig.dt) if worst is not None else ""
-    return {"kept": X.survivors(runs), "worst": text_bytes(text)}
+    return {"kept": X.survivors(runs), "feasible": len(starts) - len(hopeless), "worst": text_bytes(text)}
 
 
 def robustness(rig: RigSpec, exp: ExperimentSpec, policy: Policy, *, speeds: tuple[float, ...],
@@ -52,10 +55,14 @@ def robustness(rig: RigSpec, exp: ExperimentSpec, policy: Policy, *, speeds: tup
     """The envelope, ``envelope.md``/``.png`` and the boundary cells' films in the formats ``films``."""
     doc = policy.to_dict()
     parts = measure(runner, cell_task, lambda v, mu: (rig, exp, doc, v, mu), speeds, grips)
-    env = assemble(parts, speeds, grips, len(X.starts_of(exp)), "kept from jack-knifing", HOME)
+    from sim.caravan.pipeline import INFEASIBLE_WHY
+
+    env = assemble(parts, speeds, grips, len(X.starts_of(exp)), "kept from jack-knifing", HOME,
+                   why_infeasible=INFEASIBLE_WHY + " at that speed and grip")
     meta = policy.meta
-    title = (f"Robustness of the {meta.get('rule', '')} policy (epoch {meta.get('epoch', '?')}): starts kept "
-             f"of {env.total}, {exp.validate_steps} steps, on tyres")
+    title = (f"Robustness of the {meta.get('rule', '')} policy (epoch {meta.get('epoch', '?')}): "
+             "feasible starts "
+             f"kept, {exp.validate_steps} steps, on tyres")
     way = "reversing" if rig.speed < 0 else "forwards"
     paths = write(env, out_dir, title, note=f"Speeds are |q|, {way} as the rig {rig.name!r}.")
     if films:
@@ -74,7 +81,7 @@ def cell_films(rig: RigSpec, exp: ExperimentSpec, policy: Policy, env: Envelope,
         runs = X.validate(at, exp, policy.controller(), model="tyre", starts=starts, keep=True)
         labelled = [(run_label(k, s, r, rig.dt), r.trajectory) for k, (s, r) in enumerate(zip(starts, runs,
                                                                                             strict=True))]
-        title = f"{env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} kept"
+        title = f"{env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.cell_text(i, j)} kept"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)
         paths += [animate_validation(scene(at, exp.validate_steps), labelled,
                                      out_dir / "cells" / f"{env.cell_name(i, j)}.{fmt}", title=title,

@@ -82,12 +82,18 @@ def cmd_learn(args: argparse.Namespace) -> int:
         finally:
             if live is not None:
                 live.close()
-        pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})")
+        pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})", options=_options(args))
     for line in out.lines:
         common.say(line)
     common.wrote([*out.paths, args.out / "run.json"])
     common.page(args.out, f"steer caravan learn (seed {args.seed})")
     return 0
+
+
+def _options(args: argparse.Namespace) -> str:
+    """`` --experiment FILE --rig FILE`` where the run used other files than the shipped defaults."""
+    experiment = "" if args.experiment == EXPERIMENT else f" --experiment {args.experiment}"
+    return experiment + (f" --rig {args.rig}" if getattr(args, "rig", None) else "")
 
 
 def _live_window(rig, exp, episodes: int, fps: float):  # noqa: ANN001, ANN202
@@ -121,10 +127,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     with one_run(args.out, "caravan validate"):  # one run per folder (a second is refused)
         pipeline.validation_outputs(rig, exp, policy, model, args.out, out, _films(args), args.layout, phase)
-        pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
-        common.say((args.out / "table_4_3_3_validation.md").read_text())
+        pipeline.finish(out, args.out, f"steer caravan validate {args.policy}", kind="caravan validate",
+                        policy=args.policy, options=_options(args))
         for line in out.lines:
             common.say(line)
+        common.say((args.out / "table_4_3_3_validation.md").read_text())
         common.wrote(out.paths)
         common.page(args.out, f"steer caravan validate {args.policy}")
     return 0
@@ -181,9 +188,23 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     with command_runner(args, "caravan robustness") as runner:
         env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                                 out_dir=args.out, films=args.films)
+    from sim.robustness.envelope import failing_grip, write_verdict
+
+    pol, options = Path(args.policy).as_posix(), _options(args)
+    grip = failing_grip(env)
+    steps = [(f"steer caravan learn --model tyre{options}", "learn on tyres: a policy that knows the slide")]
+    if grip is not None:
+        steps += [(f"steer caravan learn --model tyre --grip {grip:g}{options}", f"learn at μ = {grip:g}, "
+                   "where this policy fails"),
+                  (f"steer caravan validate {pol}{options} --grip {grip:g}", "watch it fail there")]
+    steps.append((f"steer policy export {pol} --lang js -o {Path(args.out).as_posix()}/export",
+                  "a folder a game drops in"))
+    title = f"steer caravan robustness {args.policy}"
+    verdict, more = write_verdict(env, args.out, "caravan robustness", title, steps)
+    common.say(verdict.headline())
     common.say((args.out / "envelope.md").read_text())
-    common.page(args.out, f"steer caravan robustness {args.policy}")
-    common.wrote([*paths, args.out / "run.json"])
+    common.page(args.out, title)
+    common.wrote([*paths, *more, args.out / "run.json"])
     return 0
 
 

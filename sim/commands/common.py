@@ -105,7 +105,8 @@ def subcommand(subparsers: argparse._SubParsersAction, name: str, help_text: str
                func: Callable[[argparse.Namespace], int | None],
                description: str | None = None) -> argparse.ArgumentParser:
     """Add a subcommand parser that runs ``func(args)``."""
-    p = subparsers.add_parser(name, help=help_text, description=description or help_text,
+    # help is %-formatted in the group's list ("80 %%" prints "80 %"), a description is not
+    p = subparsers.add_parser(name, help=help_text, description=description or help_text.replace("%%", "%"),
                               formatter_class=Formatter)
     p.set_defaults(func=func)
     return p

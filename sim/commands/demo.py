@@ -33,14 +33,16 @@ def run(args: argparse.Namespace) -> int:
         progress.update(1)
     progress.close()
     runs = run_folders(ctx.out, [(title, files) for title, files, _ in written])
-    from sim.pages import write_demo_index
+    from sim.pages import verdict_line, write_demo_index
 
     index, headlines = write_demo_index(ctx.out, runs)
     say(f"\nsteer demo: what was learnt. Open {index} in a browser: every run with its films, tables, "
         f"figures and a glossary.")
-    learnt = [(t, f, h) for (t, f), h in zip(runs, headlines, strict=True)]
-    for title, folder, figures in sorted(learnt, key=lambda r: not r[2]):  # runs that learnt first
+    learnt = [(t, f, h, verdict_line(f)) for (t, f), h in zip(runs, headlines, strict=True)]
+    for title, folder, figures, verdict in sorted(learnt, key=lambda r: (not r[3], not r[2])):  # judged first
         say(f"\n{title}")
+        if verdict:
+            say(f"  {verdict}")
         for label, value in figures.items():
             say(f"  {label}: {value}")
         if (folder / "index.html").is_file():

@@ -35,7 +35,8 @@ def load_inputs(track_name: str | None, experiment_name: str, args: argparse.Nam
 
     if args is not None:
         choice = vehicle_choice(args)
-        overrides.update(model=choice.model, mu=choice.mu, speed=choice.speed)
+        overrides.update(model=choice.model, mu=choice.mu, speed=choice.speed,
+                         substeps=getattr(args, "substeps", None))
     return setup(experiment_name, track_name, **overrides)
 
 
@@ -96,11 +97,13 @@ def cmd_learn(args: argparse.Namespace) -> int:
                 lines, paths = learn_rounds_and_validate(spec, track, args.seed, runner, Path(args.out),
                                                          video=_video(args), budget=budget, seeds=args.seeds,
                                                          on_episode=on_episode, env=env,
-                                                         after_learning=learning_done)
+                                                         after_learning=learning_done,
+                                                         track_arg=_track_arg(args, spec))
             else:
                 lines, paths = learn_and_validate(spec, track, args.seed, runner, Path(args.out),
                                                   video=_video(args), on_episode=on_episode, env=env,
-                                                  after_learning=learning_done)
+                                                  after_learning=learning_done,
+                                                  track_arg=_track_arg(args, spec))
         finally:
             learning_done()
         for line in lines:
@@ -108,8 +111,14 @@ def cmd_learn(args: argparse.Namespace) -> int:
         title = f"steer race learn {args.track or spec.track} (seed {args.seed})"
         paths.append(_summary(args.out, title, lines))
     wrote([*paths, Path(args.out) / "run.json"])
-    page(args.out, f"steer race learn {args.track or ''} (seed {args.seed})".replace("  ", " "), lines)
+    page(args.out, f"steer race learn {args.track or track.name} (seed {args.seed})", lines)
     return 0
+
+
+def _track_arg(args: argparse.Namespace, spec) -> str:  # noqa: ANN001 - a RaceExperimentSpec
+    """The track (and a non-default experiment) as a later command names them (``t.toml --experiment e``)."""
+    experiment = "" if args.experiment == "race_thesis" else f" --experiment {args.experiment}"
+    return f"{args.track or spec.track}{experiment}"
 
 
 def warn_tight(spec, track) -> None:  # noqa: ANN001 - a RaceExperimentSpec and its Track
@@ -135,7 +144,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     with one_run(args.out, "race validate"):  # one run per folder; a refused run leaves no folder
         lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out),
                                        video=_video(args), model=choice.model, mu=choice.mu,
-                                       speed=choice.speed)
+                                       speed=choice.speed, substeps=args.substeps)
         for line in lines:
             say(line)
         wrote([*paths, _summary(args.out, f"steer race validate {args.policy}", lines)])
@@ -168,11 +177,25 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     spec, track = load_inputs(args.track, args.experiment)
     check_actions(args.policy, policy, spec, args.experiment)  # as race validate does
     with command_runner(args, "race robustness") as runner:
-        _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
-                              out_dir=Path(args.out), films=args.films)
+        env, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
+                                out_dir=Path(args.out), films=args.films)
+    from sim.robustness.envelope import failing_grip, write_verdict
+
+    track_arg, pol = _track_arg(args, spec), Path(args.policy).as_posix()
+    grip = failing_grip(env)
+    steps = [(f"steer race learn {track_arg} --model tyre", "learn on tyres: a policy that knows the slide")]
+    if grip is not None:
+        steps += [(f"steer race learn {track_arg} --model tyre --grip {grip:g}", f"learn at μ = {grip:g}, "
+                   "where this policy fails"),
+                  (f"steer race validate {pol} {track_arg} --grip {grip:g}", "watch it fail there")]
+    steps.append((f"steer policy export {pol} --lang js -o {Path(args.out).as_posix()}/export",
+                  "a folder a game drops in"))
+    title = f"steer race robustness {args.policy} {track.name}"
+    verdict, more = write_verdict(env, Path(args.out), "race robustness", title, steps)
+    say(verdict.headline())
     say((Path(args.out) / "envelope.md").read_text())
-    page(args.out, f"steer race robustness {args.policy} {args.track or ''}".strip())
-    wrote([*paths, Path(args.out) / "run.json"])
+    page(args.out, title)
+    wrote([*paths, *more, Path(args.out) / "run.json"])
     return 0
 
 
@@ -318,6 +341,9 @@ def _experiment_option(p: argparse.ArgumentParser) -> None:
 
 def _vehicle_options(p: argparse.ArgumentParser) -> None:
     add_vehicle_options(p, model_default="the experiment file's, physics", signed_speed=False)
+    p.add_argument("--substeps", type=int_in(1, 1000), default=None, metavar="N",
+                   help="physics substeps per decision step (default: the experiment file's); a faster car "
+                        "needs more, or it could pass through a kerb between two (the error names how many)")
 
 
 def _video_option(p: argparse.ArgumentParser) -> None:

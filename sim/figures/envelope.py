@@ -1,4 +1,8 @@
-"""The robustness envelope as a heatmap: rows speed, columns grip, each cell the share of starts kept."""
+"""The robustness envelope as a heatmap: rows speed, columns grip, each cell the share of its feasible starts.
+
+Cells where some start is infeasible (no steering can save it at that speed and grip) are
+hatched; a cell without any feasible start is grey and hatched.
+"""
 
 from __future__ import annotations
 
@@ -12,8 +16,8 @@ from sim.figures import new_figure, plt, save
 
 def envelope_heatmap(counts: np.ndarray, total: int, speeds: Sequence[float], grips: Sequence[float],
                      path: str | Path, *, title: str, what: str, home: tuple[float, float] | None = None,
-                     boundary: float = 0.8) -> Path:
-    """Heatmap of ``counts`` [speed, grip] out of ``total`` starts, the ``boundary`` share outlined.
+                     boundary: float = 0.8, feasible: np.ndarray | None = None) -> Path:
+    """Heatmap of ``counts`` [speed, grip] of each cell's ``feasible`` starts, the ``boundary`` outlined.
 
     Args:
         counts: starts kept per cell (rows: ``speeds``, columns: ``grips``).
@@ -25,16 +29,31 @@ def envelope_heatmap(counts: np.ndarray, total: int, speeds: Sequence[float], gr
         what: what a kept start did ("finished", "kept from jack-knifing").
         home: (speed, grip) of the setting the policy was learnt at, marked with a ring.
         boundary: the share whose border is drawn (cells at or above it are inside).
+        feasible: [speed, grip] starts some steering could save there (the denominator; default all).
     """
-    share = np.asarray(counts, dtype=float) / total
+    from matplotlib.patches import Patch, Rectangle
+
+    counts = np.asarray(counts)
+    feasible = np.full(counts.shape, total) if feasible is None else np.asarray(feasible)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        share = np.where(feasible > 0, counts / np.maximum(feasible, 1), np.nan)
     fig, ax = new_figure(figsize=(6.4, 4.8))
     ax.grid(False)
-    image = ax.imshow(share, cmap="viridis", vmin=0.0, vmax=1.0, origin="lower", aspect="auto")
+    cmap = plt.get_cmap("viridis").copy()
+    cmap.set_bad("#bbbbbb")
+    image = ax.imshow(np.ma.masked_invalid(share), cmap=cmap, vmin=0.0, vmax=1.0, origin="lower",
+                      aspect="auto")
     for i in range(share.shape[0]):
         for j in range(share.shape[1]):
-            ax.text(j, i, f"{int(counts[i, j])}/{total}", ha="center", va="center", fontsize=9,
-                    color="white" if share[i, j] < 0.6 else "black")
-    inside = share >= boundary
+            short = total - int(feasible[i, j])
+            label = f"{int(counts[i, j])}/{int(feasible[i, j])}"
+            label += f"\n({short} infeasible)" if short else ""
+            ax.text(j, i, label, ha="center", va="center", fontsize=8 if short else 9,
+                    color="white" if not share[i, j] >= 0.6 else "black")
+            if short:
+                ax.add_patch(Rectangle((j - .5, i - .5), 1, 1, fill=False, hatch="///", edgecolor="#ffffff99",
+                                       linewidth=0))
+    inside = np.nan_to_num(share, nan=0.0) >= boundary
     for i in range(share.shape[0]):  # the border between inside and outside cells
         for j in range(share.shape[1]):
             if not inside[i, j]:
@@ -51,7 +70,11 @@ def envelope_heatmap(counts: np.ndarray, total: int, speeds: Sequence[float], gr
         ax.scatter([], [], s=80, facecolors="none", edgecolors="black", linewidths=1.5,
                    label="the thesis's setting")  # the legend's marker: white does not show on white
     ax.plot([], [], color="#e8532a", linewidth=2.2, label=f"{boundary:.0%} boundary")
+
     handles, labels = ax.get_legend_handles_labels()
+    if np.any(feasible < total):
+        handles.append(Patch(facecolor="#888888", hatch="///", edgecolor="white"))
+        labels.append("hatched: has starts no steering can save there")
     ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(0.0, -0.14), frameon=False, fontsize=8,
               ncol=2)
     ax.set_xticks(range(len(grips)), [f"{g:g}" for g in grips])
@@ -60,7 +83,7 @@ def envelope_heatmap(counts: np.ndarray, total: int, speeds: Sequence[float], gr
     ax.set_ylabel("speed [m/s]")
     ax.set_title(title, fontsize=10)
     bar = fig.colorbar(image, ax=ax)
-    bar.set_label(f"share of starts {what}")
+    bar.set_label(f"share of the feasible starts {what}")
     fig.tight_layout()
     plt.setp(ax.spines.values(), visible=False)
     return save(fig, path)

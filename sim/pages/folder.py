@@ -21,7 +21,8 @@ FILM_ORDER = ("learning", "validation")  # these first, then the rest by name
 SUMMARY = "summary.md"
 ENVELOPE = "envelope.md"
 _NUMBER = re.compile(r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?")
-_SHARE = re.compile(r"(\d+)\s*/\s*(\d+)")
+_SHARE = re.compile(r"(\d+)\s*(?:/|of)\s*(\d+)")  # "21 of 23 feasible" (or "21/25")
+_INFEASIBLE = re.compile(r"(\d+) infeasible")
 
 
 @dataclass
@@ -35,10 +36,11 @@ class Film:
 
 @dataclass
 class Section:
-    """A Markdown file as blocks, titled by its file name."""
+    """A Markdown file as blocks (and its text, which the page renders), titled by its file name."""
 
     name: str
     blocks: list[markdown.Block]
+    text: str = ""
 
 
 @dataclass
@@ -63,12 +65,16 @@ class PolicyTable:
 
 @dataclass
 class EnvelopeCell:
-    """One setting of a robustness grid: the share text, its colour, and a film of the cell if written."""
+    """One setting of a robustness grid: the share text, its colour (x/F), a film of the cell if written.
+
+    ``hatched``: why, where some start is infeasible at that setting ("" where every start is feasible).
+    """
 
     text: str
     colour: str
     film: str
     passes: bool
+    hatched: str = ""
 
 
 @dataclass
@@ -89,6 +95,7 @@ class RunFolder:
     gifs: list[str] = field(default_factory=list)
     figures: list[str] = field(default_factory=list)
     summary: list[markdown.Block] = field(default_factory=list)
+    summary_text: str = ""
     sections: list[Section] = field(default_factory=list)
     policy: PolicyTable | None = None
     envelope: Envelope | None = None
@@ -120,11 +127,11 @@ def scan(root: Path) -> RunFolder:
             continue
         text = p.read_text(encoding="utf-8")
         if p.name == SUMMARY:
-            run.summary = markdown.parse(text)
+            run.summary, run.summary_text = markdown.parse(text), text
         elif p.name == ENVELOPE:
             run.envelope = envelope(text, root)
         else:
-            run.sections.append(Section(p.name, markdown.parse(text)))
+            run.sections.append(Section(p.name, markdown.parse(text), text))
     if (root / "policy.json").is_file():
         run.policy = policy_table(root / "policy.json")
     shown = {"index.html", "glossary.html"}
@@ -224,8 +231,11 @@ def envelope(text: str, root: Path, passing: float = 0.8) -> Envelope | None:
             if speed is not None and grip is not None:
                 film = next((f for (s, g), f in films.items() if math.isclose(s, speed, abs_tol=1e-9)
                              and math.isclose(g, grip, abs_tol=1e-9)), "")
+            short = _INFEASIBLE.search(cell)
+            why = (f"{short.group(1)} start(s) here cannot be saved by any steering; the share counts the "
+                   f"{n} feasible ones") if short else ""
             cells.append(EnvelopeCell(cell, share_colour(ok, n) if m else "", film,
-                                      bool(m) and n > 0 and ok / n >= passing))
+                                      bool(m) and n > 0 and ok / n >= passing, why))
             missing += not film and bool(m)
         rows.append((row[0], cells))
     return Envelope(table.head[0], table.head[1:], rows, missing)

@@ -1,4 +1,8 @@
-"""The words a run page uses, in plain language first and the thesis's terms second."""
+"""The words a run page or film uses, in plain language first and the thesis's terms second.
+
+Pages link a word to its entry with the ``term(key, text)`` macro (``templates/terms.html.j2``);
+a test fails on a key without an entry here.
+"""
 
 from __future__ import annotations
 
@@ -16,6 +20,88 @@ class Entry:
 
 
 ENTRIES: tuple[Entry, ...] = (
+    Entry("start", "start",
+          "One place the vehicle is put before it drives on its own: the racing car at a distance from the "
+          "kerb and heading, the caravan at a steering angle and hitch angle. Validation drives the policy "
+          "from every start, one after another (25 for the race, 36 for the caravan).",
+          "The midpoints (D_i, V_j) of the race's 5 × 5 cells (5.7, Figs 5.7.3–5.7.4); the 36 start states "
+          "of Table 4.3.3 for the caravan."),
+    Entry("feasible", "feasible start (infeasible start)",
+          "A start some steering could still save. From an infeasible one, even full lock the right way "
+          "hits the kerb (race) or the caravan jack-knifes (caravan), so it says nothing about the learner: "
+          "pages count successes out of the feasible starts only, and name the infeasible ones apart.",
+          "Race: the turning-radius test (5.7.1–5.7.2): the full-lock circle from the start must clear the "
+          "kerb it heads for. Caravan: the strongest correcting nudge every step must turn Ψ back before "
+          "the jack-knife limit."),
+    Entry("episode", "episode",
+          "One attempt while learning: from a start until the car leaves the track or finishes, or the "
+          "caravan jack-knifes or reaches the step limit.",
+          "An episode of TD SARSA(0) (4.1; the listing of 5.6); the caravan's have at most 150 steps (4.3)."),
+    Entry("step", "step",
+          "One decision: the learner picks a nudge, the physics runs for one decision time (0.1 s), and "
+          "the learner sees where the vehicle is now.",
+          "One transition (s, a, r, s′) at Δt = 0.1 s, several physics substeps each."),
+    Entry("epoch", "epoch",
+          "One independent learning run from scratch with its own random seed. The caravan learns 15 and "
+          "keeps the one whose policy validates best.",
+          "The thesis's 15 runs of 100 episodes each (4.3, Tables 4.3.1–4.3.3)."),
+    Entry("round", "round",
+          "A block of learning episodes (50 for the race, 25 for the caravan) after which the current "
+          "policy is tested from every start; learning stops once every feasible start succeeds, and the "
+          "best round's policy is kept.",
+          "Steer's validation-aware protocol (not in the thesis, which learns a fixed number of episodes; "
+          "--protocol thesis does that)."),
+    Entry("state", "state (cell)",
+          "The situation as the learner sees it: the measured values cut into a few ranges, so that all "
+          "situations in one cell of the grid share one action. A coarse grid learns fast but blurs "
+          "situations that need different steering.",
+          "The aggregated state: the race's (d, v) in 5 × 5 cells (5.2–5.3), the caravan's (φ, Ψ) in 6 × 8 "
+          "(4.3); the probability that a step leaves the cell unchanged is (5.4.7)."),
+    Entry("policy", "policy",
+          "The learnt table: for every state, the nudge the learner rates best. It is what a game ships: a "
+          "small JSON file, or the exported runner.",
+          "The greedy policy π(s) = argmax_a Q(s, a) (3.7.2)."),
+    Entry("nudge", "nudge (action)",
+          "What the learner can do each step: turn the steering by a fixed small angle, left or right "
+          "(the race's ±20° to the heading, the caravan's −4°, −1°, +1°, +4° to the steering angle).",
+          "The action set: Δα ∈ {−20°, 0°, +20°} (5.2), Δφ ∈ {−4°, −1°, 1°, 4°} (4.3)."),
+    Entry("jackknife", "jack-knife",
+          "When reversing, the caravan folds against the car: the hitch angle grows past a limit and no "
+          "steering can bring it back. It ends a caravan episode as a failure.",
+          "|Ψ| beyond the rig's jack-knife limit (4.3, reward −1; App. 2)."),
+    Entry("hitch", "hitch angle Ψ",
+          "The angle between the car and the caravan at the tow ball: 0 when they are in line.",
+          "Ψ, the caravan's state variable beside the steering angle φ (4.3, A2.5.1)."),
+    Entry("steering", "steering angle φ",
+          "How far the car's front wheels are turned, up to the steering lock.",
+          "φ (4.3, A2.5.1); clamped to the lock (the thesis reports 19° with a 15° lock)."),
+    Entry("kerb", "kerb",
+          "The edge of the race track. Touching it ends the episode: the car is off track.",
+          "The track's boundaries (5.1); reward −1 off track."),
+    Entry("d", "d",
+          "How far the racing car is from the left kerb [m].",
+          "d, the distance to the left kerb (5.2)."),
+    Entry("v", "v",
+          "How fast the racing car moves away from the left kerb [m/s]; negative when it heads for it.",
+          "v = V·sin(heading relative to the track) (5.2)."),
+    Entry("grip", "grip μ",
+          "How much sideways force the tyres can give before they slide, as a share of the weight: about "
+          "0.9 on dry asphalt, 0.5 wet, 0.2 snow, 0.1 ice. Only the tyre model has it.",
+          "The friction coefficient μ capping each axle's lateral force at μ·N (Steer's tyre model; not in "
+          "the thesis)."),
+    Entry("tyre", "tyre model (physics, kinematic)",
+          "Three ways to move the vehicle. kinematic: the thesis's equations. physics: rigid bodies that "
+          "never slide (the thesis's system, reproduced). tyre: bodies with mass and tyres of finite grip "
+          "that slide, skid and spin, as in a game engine.",
+          "--model kinematic|physics|tyre; tyre: lateral force C·α up to μ·N per axle (slip angle α)."),
+    Entry("envelope", "envelope (setting)",
+          "Where a policy still works: every start validated at each combination (setting) of speed and "
+          "grip. A setting holds when 80 % of its feasible starts succeed; the line between holding and "
+          "failing settings is the envelope's boundary.",
+          "Steer's robustness grid (steer race|caravan robustness); not in the thesis."),
+    Entry("validation", "validation",
+          "Driving the learnt policy from every start without exploring, to see what it really does.",
+          "The validation from every start (5.7, Table 4.3.3)."),
     Entry("p21", "P21",
           "How sure the learner is that, in one situation (state), the action it now rates best really "
           "is the best: 0.5 means a coin toss between the top two actions, 1.0 means certain. It grows "

@@ -1,19 +1,20 @@
-"""The Markdown a run writes, read into blocks a template renders (headings, paragraphs, lists, tables).
+"""The Markdown a run writes, through one Markdown library (markdown-it-py, CommonMark with tables).
 
-Only what Steer's writers produce: ``#`` headings, pipe tables (a header row, a ``|---|`` rule,
-body rows), ``-`` list items (two-space indented items nest one level), and paragraphs. The
-result is plain strings in dataclasses, never HTML: the template escapes every one of them, so
-a file cannot inject markup into a page.
+Two uses: :func:`html` renders a file for a page (emphasis, code, lists and tables show as such:
+a page never shows ``**``), and :func:`parse` reads it into blocks (headings, paragraphs, lists,
+tables) for the parts of a page that read values (the envelope's cells, a P̄21 column). Raw
+HTML in a file is never passed through: markdown-it escapes it (``html`` off), and its link
+check refuses ``javascript:``, ``vbscript:``, ``file:`` and ``data:`` links, so a file cannot
+inject markup or script into a page.
 """
 
 from __future__ import annotations
 
-import re
+import functools
 from dataclasses import dataclass, field
+from typing import Any
 
-_RULE = re.compile(r"^\|?\s*:?-{3,}:?\s*(\|\s*:?-{3,}:?\s*)*\|?\s*$")
-_HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
-_ITEM = re.compile(r"^(\s*)[-*]\s+(.*)$")
+from markupsafe import Markup
 
 
 @dataclass
@@ -43,73 +44,98 @@ class Block:
     table: Table | None = None
 
 
-def split_row(line: str) -> list[str]:
-    r"""Cells of a pipe-table line: outer pipes dropped, ``\|`` kept as a literal ``|``, cells stripped."""
-    body = line.strip()
-    if body.startswith("|"):
-        body = body[1:]
-    if body.endswith("|") and not body.endswith("\\|"):
-        body = body[:-1]
-    cells = re.split(r"(?<!\\)\|", body)
-    return [c.strip().replace("\\|", "|") for c in cells]
+@functools.cache
+def _md() -> Any:  # noqa: ANN401 - markdown_it.MarkdownIt, imported lazily
+    from markdown_it import MarkdownIt
+
+    return MarkdownIt("commonmark", {"html": False, "typographer": False}).enable("table")
 
 
-def _is_row(line: str) -> bool:
-    return line.strip().startswith("|")
+def html(text: str, shift: int = 0) -> Markup:
+    """``text`` as HTML (escaped, safe to insert); headings moved down ``shift`` levels (at most h6)."""
+    tokens = _md().parse(text)
+    for t in tokens:
+        if t.type in ("heading_open", "heading_close"):
+            t.tag = f"h{min(6, int(t.tag[1]) + shift)}"
+    return Markup(_md().renderer.render(tokens, _md().options, {}))
+
+
+def plain(text: str) -> str:
+    """The words of one line of Markdown, without its markup (``**36/36**`` → ``36/36``)."""
+    tokens = _md().parseInline(text)
+    return "".join(c.content for t in tokens for c in (t.children or [])
+                   if c.type in ("text", "code_inline")) if tokens else ""
+
+
+def parts(text: str) -> list[str]:
+    """``text`` cut before each heading: the Markdown of each part, in order.
+
+    Text before the first heading is a part of its own.
+    """
+    lines = text.splitlines(keepends=True)
+    starts = sorted({t.map[0] for t in _md().parse(text) if t.type == "heading_open" and t.map} | {0})
+    cuts = [*starts, len(lines)]
+    return [p for p in ("".join(lines[a:b]) for a, b in zip(cuts, cuts[1:], strict=False)) if p.strip()]
+
+
+def _inline(tokens: list[Any], i: int) -> str:
+    return plain(tokens[i].content) if i < len(tokens) and tokens[i].type == "inline" else ""
 
 
 def parse(text: str) -> list[Block]:
-    """Blocks of ``text`` in order (see the module docstring for what is recognised)."""
-    lines = text.splitlines()
+    """Blocks of ``text`` in order: headings, paragraphs, lists (one level of nesting) and tables."""
+    tokens = _md().parse(text)
     blocks: list[Block] = []
-    i = 0
-    while i < len(lines):
-        line = lines[i]
-        if not line.strip():
-            i += 1
-            continue
-        heading = _HEADING.match(line)
-        if heading:
-            blocks.append(Block("heading", heading.group(2), level=len(heading.group(1))))
-            i += 1
-        elif _is_row(line) and i + 1 < len(lines) and _RULE.match(lines[i + 1]):
-            i = _table(lines, i, blocks)
-        elif _ITEM.match(line):
-            i = _list(lines, i, blocks)
-        else:
-            start = i
-            while i < len(lines) and lines[i].strip() and not _HEADING.match(lines[i]) \
-                    and not _ITEM.match(lines[i]) and not _is_row(lines[i]):
-                i += 1
-            i = max(i, start + 1)
-            blocks.append(Block("paragraph", " ".join(s.strip() for s in lines[start:i])))
+    i, depth = 0, 0
+    items: list[Item] = []
+    while i < len(tokens):
+        t = tokens[i]
+        if t.type == "heading_open":
+            blocks.append(Block("heading", _inline(tokens, i + 1), level=int(t.tag[1])))
+        elif t.type == "paragraph_open" and depth == 0:
+            blocks.append(Block("paragraph", _inline(tokens, i + 1)))
+        elif t.type in ("bullet_list_open", "ordered_list_open"):
+            depth += 1
+            if depth == 1:
+                items = []
+        elif t.type in ("bullet_list_close", "ordered_list_close"):
+            depth -= 1
+            if depth == 0:
+                blocks.append(Block("list", items=items))
+        elif t.type == "list_item_open" and depth >= 1:
+            text_of = _inline(tokens, i + 2)
+            if depth == 1 or not items:
+                items.append(Item(text_of))
+            else:
+                items[-1].children.append(text_of)
+        elif t.type == "table_open":
+            i = _table(tokens, i, blocks)
+        i += 1
     return blocks
 
 
-def _table(lines: list[str], i: int, blocks: list[Block]) -> int:
-    head = split_row(lines[i])
-    i += 2
-    rows = []
-    while i < len(lines) and _is_row(lines[i]):
-        cells = split_row(lines[i])
-        rows.append((cells + [""] * len(head))[: len(head)])
+def _table(tokens: list[Any], i: int, blocks: list[Block]) -> int:
+    head: list[str] = []
+    rows: list[list[str]] = []
+    row: list[str] = []
+    in_head = False
+    while tokens[i].type != "table_close":
+        t = tokens[i]
+        if t.type == "thead_open":
+            in_head = True
+        elif t.type == "thead_close":
+            in_head = False
+        elif t.type == "tr_open":
+            row = []
+        elif t.type in ("th_open", "td_open"):
+            row.append(_inline(tokens, i + 1))
+        elif t.type == "tr_close":
+            if in_head:
+                head = row
+            else:
+                rows.append((row + [""] * len(head))[: len(head)])
         i += 1
     blocks.append(Block("table", table=Table(head, rows)))
-    return i
-
-
-def _list(lines: list[str], i: int, blocks: list[Block]) -> int:
-    items: list[Item] = []
-    while i < len(lines):
-        m = _ITEM.match(lines[i])
-        if not m:
-            break
-        if m.group(1) and items:
-            items[-1].children.append(m.group(2))
-        else:
-            items.append(Item(m.group(2)))
-        i += 1
-    blocks.append(Block("list", items=items))
     return i
 
 

@@ -151,7 +151,7 @@ def tight_pieces(track: Any, *, speed: float, dt: float, turn_deg: float,
             line = "along the outer kerb" if angle >= 180.0 else "outer kerb, apex, outer kerb"
             message = (f"{head}: even the widest line through it ({line}: radius "
                        f"{widest:.3g} m) is tighter, so no policy gets round; a radius of at least "
-                       f"{need:.3g} m, or V ≤ {vmax:.3g} m/s, would pass")
+                       f"{need:.3g} m, or V ≤ {vmax:.3g} m/s (the option --speed), would pass")
         else:
             message = (f"{head}: only a line that uses the width (out to the outer kerb, in to the apex: "
                        f"radius up to {widest:.3g} m) gets round; radius ≥ {big:.3g} m, or "

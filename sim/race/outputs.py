@@ -160,9 +160,15 @@ def write_learning(out: Path, learnt: LearningRun, validation: Validation, *,
                                         title=f"{rule} learning (cf. Fig. 5.7.1)", **look))
         sized = {"size": (640, 480)} if look else {}  # 25 side-by-side views: the MP4's size, legible
         written.append(animate_validation(scene, runs, out / f"validation.{fmt}",
-                                          title=f"validation: {validation.share}", legend=INFEASIBLE_LEGEND,
+                                          title=film_title(validation), legend=INFEASIBLE_LEGEND,
                                           **{**look, **sized}))
     return written
+
+
+def film_title(validation: Validation) -> str:
+    """``validation: 21 of 21 feasible finished (25 starts)``: a validation film's title."""
+    return (f"validation: {validation.feasible_finished} of {validation.n_feasible} feasible finished "
+            f"({len(validation.runs)} starts)")
 
 
 def learning_markdown(learnt: LearningRun, validation: Validation) -> dict[str, str]:

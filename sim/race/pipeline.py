@@ -20,6 +20,7 @@ from sim.race.env import scene as race_scene
 from sim.race.experiment import LearningRun, Validation, learn, make_env, setup
 from sim.race.spec import RaceExperimentSpec
 from sim.race.starts import experiment_grid
+from sim.report import Verdict
 from sim.tasks.store import Runner
 from sim.track.track import Track
 
@@ -36,6 +37,11 @@ def model_text(spec: RaceExperimentSpec) -> str:
         return ""
     grip = f", μ = {spec.tyre.mu:g}" if spec.model == "tyre" else ""
     return f" ({spec.model}{grip}, V = {spec.speed:g} m/s)"
+
+
+def model_words(spec: RaceExperimentSpec) -> str:
+    """``tyre, μ = 0.1, V = 1 m/s`` (the model and, off the thesis's setting, grip and speed)."""
+    return model_text(spec).strip(" ()") or spec.model
 
 
 def handcrafted(inputs: tuple[RaceExperimentSpec, Track]) -> tuple[list[str], Handcrafted]:
@@ -60,10 +66,13 @@ def handcrafted(inputs: tuple[RaceExperimentSpec, Track]) -> tuple[list[str], Ha
 def learn_and_validate(spec: RaceExperimentSpec, track: Track, seed: int, runner: Runner, out: Path, *,
                        video: str, on_episode: Callable | None = None,
                        env: RaceEnv | None = None,
-                       after_learning: Callable[[], None] | None = None) -> tuple[list[str], list[Path]]:
+                       after_learning: Callable[[], None] | None = None,
+                       track_arg: str | None = None) -> tuple[list[str], list[Path]]:
     """SARSA(0) on ``track``, then validation from every midpoint: report lines and files written.
 
     ``after_learning`` runs between the two (a command closes its progress bar and live window).
+    The first line is the run's verdict (``verdict.json``, :func:`learn_verdict`); ``track_arg``
+    is the track as the command named it, for the verdict's next commands.
     """
     from sim.race.outputs import write_learning
     from sim.race.tasks import run_validation_tasks
@@ -73,13 +82,15 @@ def learn_and_validate(spec: RaceExperimentSpec, track: Track, seed: int, runner
         after_learning()
     validation = run_validation_tasks(spec, track, learnt.policy, runner)
     lines = learning_report(learnt, validation)
-    return lines, write_learning(out, learnt, validation, video=video)
+    verdict = learn_verdict(learnt, validation, out, track_arg)
+    return [verdict.headline(), *lines], [*write_learning(out, learnt, validation, video=video),
+                                          verdict.write(out)]
 
 
 def learn_rounds_and_validate(spec: RaceExperimentSpec, track: Track, seed: int, runner: Runner, out: Path, *,
                               video: str, budget: int, seeds: int = 1, on_episode: Callable | None = None,
                               env: RaceEnv | None = None, after_learning: Callable[[], None] | None = None,
-                              ) -> tuple[list[str], list[Path]]:
+                              track_arg: str | None = None) -> tuple[list[str], list[Path]]:
     """Validation-aware learning (:mod:`sim.race.rounds`), then validation of the kept policy: lines, files.
 
     ``seeds`` > 1: that many runs from child seeds of ``seed`` as executor tasks, the best by
@@ -110,7 +121,72 @@ def learn_rounds_and_validate(spec: RaceExperimentSpec, track: Track, seed: int,
     lines = rounds.rounds_report(run, validation, spread, [t.message for t in tight if t.impossible])
     if label is not None:
         lines.insert(1, f"kept seed: {label} of root seed {seed}")
-    return lines, write_learning(out, run.learnt, validation, video=video)
+    rounds_text = (f"{run.learnt.record.episodes} episodes in {len(run.rounds)} round"
+                   f"{'s' * (len(run.rounds) != 1)} (budget {budget}: {run.stop})")
+    verdict = learn_verdict(run.learnt, validation, out, track_arg, learning=rounds_text,
+                            budget_spent=run.stop.startswith("budget"))
+    return [verdict.headline(), *lines], [*write_learning(out, run.learnt, validation, video=video),
+                                          verdict.write(out)]
+
+
+INFEASIBLE_WHY = "too near the kerb to turn away (turning-radius test, 5.7.1)"
+
+
+def validation_verdict(kind: str, validation: Validation, facts: list[tuple[str, str]],
+                       next_steps: list[tuple[str, str]]) -> Verdict:
+    """The verdict of a race validation: feasible starts finished, of those the turning-radius test allows."""
+    return Verdict(kind, validation.feasible_finished, validation.n_feasible, len(validation.runs),
+                   "finished", INFEASIBLE_WHY, tuple(facts), tuple(next_steps))
+
+
+def learn_verdict(learnt: LearningRun, validation: Validation, out: Path, track_arg: str | None, *,
+                  learning: str | None = None, budget_spent: bool = False) -> Verdict:
+    """A learning run's verdict: its validation, the learning time, P̄21 and what to run next."""
+    spec, rec = learnt.spec, learnt.record
+    steps = int(rec.lengths.sum())
+    spent = learning or f"{rec.episodes} episodes"
+    facts = [("learning", f"{spent}; {steps} learning steps ({steps * spec.dt:.1f} s of driving)"),
+             ("validated on", model_words(spec)),
+             ("confidence in the learnt actions, P̄21 (5.8.3)", f"{learnt.summary.p21_bar:.3f}")]
+    track = track_arg or learnt.track.name
+    policy = (out / "policy.json").as_posix()
+    probe = validation_verdict("race learn", validation, facts, [])
+    return validation_verdict("race learn", validation, facts,
+                              race_next(probe.status, policy, track, spec, learn_again=True,
+                                        budget_spent=budget_spent))
+
+
+def race_next(status: str, policy: str, track: str, spec: RaceExperimentSpec, *, learn_again: bool = False,
+              budget_spent: bool = False) -> list[tuple[str, str]]:
+    """Commands that follow from a race result (``status`` of its :class:`Verdict`).
+
+    Learn and validate commands keep the run's car speed (and the substeps it needs) off the thesis's.
+    """
+    car = "" if spec.speed == THESIS_SPEED else f" --speed {spec.speed:g} --substeps {spec.substeps}"
+    if status == "all":
+        out = [(f"steer race robustness {policy} {track}", "where it still works: every start at other "
+                "speeds and grips, on tyres"),
+               (f"steer race validate {policy} {track}{car} --surface ice", "the same policy on ice"),
+               (f"steer policy export {policy} --lang js -o {Path(policy).parent.as_posix()}/export",
+                "a folder a game drops in (C, C#, GDScript or JavaScript)")]
+        if spec.model != "tyre":
+            out.insert(1, (f"steer race learn {track}{car} --model tyre", "learn on tyres: a policy that "
+                           "knows the slide holds on low grip"))
+        return out
+    if status == "impossible":
+        return [(f"steer scenario check {track}", "which pieces are tighter than the car can turn"),
+                (f"steer race learn {track} --speed {spec.speed / 2:g} --substeps {spec.substeps}",
+                 "a slower car turns tighter")]
+    out = []
+    if learn_again:
+        if budget_spent:
+            out.append((f"steer race learn {track}{car} --budget 4000", "more learning episodes"))
+        out.append((f"steer race learn {track}{car} --seeds 4", "keep the best of four independent runs"))
+    if spec.model == "tyre":
+        out.append((f"steer race learn {track}{car} --model tyre --grip {spec.tyre.mu:g}",
+                    "learn on the tyres it is validated on"))
+    out.append((f"steer scenario check {track}", "the track's tight pieces and feasible starts"))
+    return out
 
 
 def watched_env(spec: RaceExperimentSpec, track: Track, fps: float) -> tuple[RaceEnv, LiveLearning]:
@@ -152,7 +228,7 @@ def learning_report(learnt: LearningRun, validation: Validation) -> list[str]:
 
 def validate_policy(policy_path: Path, track_name: str | None, experiment: str, out: Path, *,
                     video: str, model: str | None = None, mu: float | None = None,
-                    speed: float | None = None) -> tuple[list[str], list[Path]]:
+                    speed: float | None = None, substeps: int | None = None) -> tuple[list[str], list[Path]]:
     """A saved policy from every (D_i, V_j) midpoint of its grid: report lines and files written."""
     from sim.race.outputs import (
         FALLBACK_GIF,
@@ -160,6 +236,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         FIG_5_7_4,
         INFEASIBLE_LEGEND,
         VALIDATION,
+        film_title,
         lengths_heatmap,
         mean_text,
         trajectories,
@@ -169,7 +246,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     from sim.race.tasks import run_validation_tasks
 
     policy = load_race_policy(policy_path)
-    spec, track = setup(experiment, track_name, model=model, mu=mu, speed=speed)
+    spec, track = setup(experiment, track_name, model=model, mu=mu, speed=speed, substeps=substeps)
     check_actions(policy_path, policy, spec, experiment)
     policy = normalised(policy_path, policy, track.width, spec.speed)
     validation = run_validation_tasks(spec, track, policy, Runner(progress=False))
@@ -180,18 +257,25 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
              f"mean length {mean_text(validation, spec.dt)}; infeasible starts: s = {validation.infeasible}; "
              f"did not finish: s = {validation.failed}"]
     out.mkdir(parents=True, exist_ok=True)
+    facts = [("policy", f"{Path(policy_path).as_posix()}{scaled}"), ("validated on", model_words(spec))]
+    other = "" if experiment == "race_thesis" else f" --experiment {experiment}"
+    track_arg = (track_name or track.name) + other
+    status = validation_verdict("", validation, [], []).status
+    verdict = validation_verdict("race validate", validation, facts,
+                                 race_next(status, Path(policy_path).as_posix(), track_arg, spec))
+    lines.insert(0, verdict.headline())
     scene, runs = race_scene(track, spec.car_settings()), validation_runs(validation)
     paths = [trajectories(scene, runs, out / FIG_5_7_3, f"Fig. 5.7.3 — validation: {validation.share}"),
              lengths_heatmap(policy.grid, validation.runs, out / FIG_5_7_4,
                              "Fig. 5.7.4 — finishing length per start"),
-             write_text(out / VALIDATION, validation_markdown(validation, spec.dt))]
+             write_text(out / VALIDATION, validation_markdown(validation, spec.dt)), verdict.write(out)]
     formats = () if video == "none" else tuple(video.split("+"))
     for fmt in formats:  # a GIF beside an MP4 is its small fallback, as in write_learning
         from sim.render import animate_validation
 
         look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
         paths.append(animate_validation(scene, runs, out / f"validation.{fmt}", legend=INFEASIBLE_LEGEND,
-                                        title=f"validation: {validation.share}", **look))
+                                        title=film_title(validation), **look))
     return lines, paths
 
 

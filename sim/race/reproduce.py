@@ -200,7 +200,7 @@ def _seed_rows(table: ComparisonTable, rule: str, runs: RuleRuns, n: int) -> Non
 def demo(ctx: RunContext) -> list[Path]:
     """Learn (ε-greedy, 200 episodes), validate on the thesis track; films (MP4, GIF), figures, summary.md."""
     from sim.race.outputs import write_learning
-    from sim.race.pipeline import learning_report
+    from sim.race.pipeline import learn_verdict, learning_report
     from sim.report import write_summary
 
     spec, track = _inputs()
@@ -208,5 +208,6 @@ def demo(ctx: RunContext) -> list[Path]:
     validation = run_validation(spec, learnt.env, learnt.grid, learnt.policy.controller(TIES))
     out = ctx.out / "race"
     written = write_learning(out, learnt, validation, video="mp4+gif")
-    report = learning_report(learnt, validation)
-    return [*written, write_summary(out, f"racing car demo (seed {ctx.seed})", report)]
+    verdict = learn_verdict(learnt, validation, out, None)
+    report = [verdict.headline(), *learning_report(learnt, validation)]
+    return [*written, verdict.write(out), write_summary(out, f"racing car demo (seed {ctx.seed})", report)]

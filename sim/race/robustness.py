@@ -57,7 +57,8 @@ def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float], _seed: 
     from sim.race.outputs import start_label
 
     text = "" if worst is None else start_label(worst, runs[worst], feasible[worst], at.dt)
-    return {"kept": sum(r.outcome == "finish" for r in runs), "worst": text_bytes(text)}
+    kept = sum(r.outcome == "finish" and ok for r, ok in zip(runs, feasible, strict=True))
+    return {"kept": kept, "feasible": sum(feasible), "worst": text_bytes(text)}
 
 
 def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds: tuple[float, ...],
@@ -68,9 +69,12 @@ def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds
     doc = policy.to_dict()
     parts = measure(runner, cell_task, lambda v, mu: (spec, track, doc, v, mu), speeds, grips)
     total = policy.grid.n_states
-    env = assemble(parts, speeds, grips, total, "finished", HOME)
-    title = (f"Robustness of the {policy.meta.get('rule', '')} policy on {track.name}: starts finished of "
-             f"{total}, on tyres")
+    from sim.race.pipeline import INFEASIBLE_WHY
+
+    env = assemble(parts, speeds, grips, total, "finished", HOME,
+                   why_infeasible=INFEASIBLE_WHY + " at that speed")
+    title = (f"Robustness of the {policy.meta.get('rule', '')} policy on {track.name}: feasible starts "
+             "finished, on tyres")
     note = ("The policy's cells scale with V (the same d/W and v/V). Start N*: infeasible at that speed "
             "by the turning-radius test (5.7.1).")
     paths = write(env, out_dir, title, note=note)
@@ -94,7 +98,7 @@ def cell_films(spec: RaceExperimentSpec, track: Track, policy: Policy, env: Enve
         at = cell_spec(spec, env.speeds[i], env.grips[j])
         runs = _validation(at, track, policy, keep=True).runs
         labelled = [(start_label(k, r, dt=at.dt), list(r.trajectory)) for k, r in enumerate(runs)]
-        title = f"V = {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.kept[i, j]}/{env.total} finished"
+        title = f"V = {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {env.cell_text(i, j)} finished"
         (out_dir / "cells").mkdir(parents=True, exist_ok=True)
         paths += [animate_validation(scene(track, at.car_settings()), labelled,
                                      out_dir / "cells" / f"{env.cell_name(i, j)}.{fmt}", title=title,

@@ -112,7 +112,8 @@ class RaceExperimentSpec:
         if self.car_settings().tunnelling_margin() >= 0:
             gap = 2 * self.car_radius + self.kerb_thickness
             need = self.least_substeps()
-            fix = f"substeps = {need} would pass" if need <= 1000 else "lower speed or dt"
+            fix = (f"substeps = {need} (the option --substeps {need}) would pass" if need <= 1000
+                   else "lower speed or dt")
             # the key the file sets: substeps itself, else the setting that made the default too few
             found.append((("substeps", "speed", "dt", "car_radius", "kerb_thickness"),
                           f"the car travels {self.speed * self.dt / self.substeps:.3g} m per substep "

@@ -143,3 +143,24 @@ def write_png(path: str | Path, frame: np.ndarray) -> Path:
     with atomic_path(target) as tmp:
         iio.imwrite(tmp, np.asarray(frame, dtype=np.uint8), extension=".png")
     return target
+
+
+def last_frame(path: str | Path, most: int = 2000) -> np.ndarray:
+    """The last frame (at most the ``most``-th) of an MP4 or GIF as an (H, W, 3) uint8 array (a thumbnail).
+
+    Raises ``OSError``/``RuntimeError``/``StopIteration`` (from the decoder) for a file that is not a film.
+    """
+    import imageio_ffmpeg
+
+    frames = imageio_ffmpeg.read_frames(str(path), pix_fmt="rgb24")
+    meta = next(frames)
+    w, h = meta["size"]
+    last = None
+    for k, raw in enumerate(frames):
+        last = raw
+        if k + 1 >= most:
+            break
+    frames.close()
+    if last is None:
+        raise RuntimeError(f"{path}: no frames")
+    return np.frombuffer(last, dtype=np.uint8).reshape(h, w, 3)

@@ -3,10 +3,13 @@
 A designer's question after learning: will the policy hold where the vehicle is faster or the
 road wetter? Each cell of the grid speeds × grips is one executor task (in-process, processes
 or Ray: the same bytes, resumable) that validates the policy from every start at that setting;
-the result is the count of starts kept per cell. ``envelope.md`` lists the counts (rows speed,
-columns grip) and each failing cell's worst start; ``envelope.png`` draws them as a heatmap with
-the 80 % boundary and the thesis's setting marked; ``cells/<speed>_<grip>.mp4`` films the
-boundary cells and the thesis cell.
+the result is the count of starts kept per cell, out of the starts feasible there (those some
+steering could save at that speed and grip: the race's turning-radius test, the caravan's
+strongest correcting steering): feasible starts are the denominator, so a cell at 100 % is a
+policy that saves everything that can be saved. ``envelope.md`` lists "x of F feasible" (rows
+speed, columns grip) and each failing cell's worst start; ``envelope.png`` draws x/F as a heatmap
+with the cells holding infeasible starts hatched, the 80 % boundary and the thesis's setting
+marked; ``cells/<speed>_<grip>.mp4`` films the boundary cells and the thesis cell.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from sim import atomic
-from sim.report import markdown_grid
+from sim.report import Verdict, markdown_grid, write_summary
 from sim.tasks.store import Runner
 
 BOUNDARY = 0.8  # the share of starts a cell must keep to count as inside the envelope
@@ -27,7 +30,7 @@ BOUNDARY = 0.8  # the share of starts a cell must keep to count as inside the en
 
 @dataclass(frozen=True)
 class Envelope:
-    """Counts of kept starts per (speed, grip) cell, and each cell's worst start."""
+    """Kept starts per (speed, grip) cell, of the feasible ones there, and each cell's worst start."""
 
     speeds: tuple[float, ...]  # [m/s] rows
     grips: tuple[float, ...]  # μ [-] columns
@@ -36,6 +39,24 @@ class Envelope:
     worst: dict[tuple[int, int], str]  # failing cell → "s 7 (…): off track at step 12"
     what: str  # what a kept start did: "finished" / "kept from jack-knifing"
     home: tuple[float, float]  # (speed, grip) of the thesis's setting
+    feasible: np.ndarray | None = None  # [speed, grip] starts some steering could save (None: all)
+    why_infeasible: str = ""  # why a start is infeasible, in words
+
+    @property
+    def feasible_counts(self) -> np.ndarray:
+        """[speed, grip] the denominator of each cell: its feasible starts."""
+        return np.full(self.kept.shape, self.total) if self.feasible is None else self.feasible
+
+    def inside(self) -> np.ndarray:
+        """[speed, grip] bool: the cell keeps at least 80 % of its feasible starts (and has some)."""
+        feasible = self.feasible_counts
+        return (feasible > 0) & (self.kept >= BOUNDARY * feasible)
+
+    def cell_text(self, i: int, j: int) -> str:
+        """``21 of 23 feasible`` (and ``; 2 infeasible`` where some start cannot be saved)."""
+        feasible = int(self.feasible_counts[i, j])
+        infeasible = self.total - feasible
+        return f"{self.kept[i, j]} of {feasible} feasible" + (f"; {infeasible} infeasible" * bool(infeasible))
 
     def cell_name(self, i: int, j: int) -> str:
         """``1.25_0.5``: the file stem of cell (i, j)'s film."""
@@ -43,7 +64,7 @@ class Envelope:
 
     def boundary(self) -> list[tuple[int, int]]:
         """Cells on the envelope's edge (a neighbour on the other side of 80 %), and the home cell."""
-        inside = self.kept >= BOUNDARY * self.total
+        inside = self.inside()
         out = []
         rows, cols = inside.shape
         for i in range(rows):
@@ -74,15 +95,17 @@ def measure(runner: Runner, task: Callable[[Any, Any], dict[str, Any]],
 
 
 def assemble(parts: Sequence[dict[str, Any]], speeds: Sequence[float], grips: Sequence[float], total: int,
-             what: str, home: tuple[float, float]) -> Envelope:
-    """The envelope from the cell tasks' results."""
-    kept = np.array([int(p["kept"]) for p in parts], dtype=np.int64).reshape(len(speeds), len(grips))
+             what: str, home: tuple[float, float], why_infeasible: str = "") -> Envelope:
+    """The envelope from the cell tasks' results (``feasible``: the cell's feasible starts, else all)."""
+    shape = (len(speeds), len(grips))
+    kept = np.array([int(p["kept"]) for p in parts], dtype=np.int64).reshape(shape)
+    feasible = np.array([int(p.get("feasible", total)) for p in parts], dtype=np.int64).reshape(shape)
     worst = {}
     for k, p in enumerate(parts):
         text = bytes(np.asarray(p["worst"], dtype=np.uint8)).decode()
-        if text and kept.flat[k] < BOUNDARY * total:
+        if text and kept.flat[k] < BOUNDARY * feasible.flat[k]:
             worst[divmod(k, len(grips))] = text
-    return Envelope(tuple(speeds), tuple(grips), total, kept, worst, what, home)
+    return Envelope(tuple(speeds), tuple(grips), total, kept, worst, what, home, feasible, why_infeasible)
 
 
 def text_bytes(text: str) -> np.ndarray:
@@ -94,18 +117,24 @@ def markdown(env: Envelope, title: str, note: str = "") -> str:
     """``envelope.md``: the counts, the 80 % boundary, the thesis's cell, each failing cell's worst start."""
     home = env.home_cell()
     down = list(reversed(range(len(env.speeds))))  # the last speed on top, as the heatmap (origin lower)
-    cells = [[f"{'**' if (i, j) == home else ''}{env.kept[i, j]}/{env.total}{'**' if (i, j) == home else ''}"
+    cells = [[f"**{env.cell_text(i, j)}**" if (i, j) == home else env.cell_text(i, j)
               for j in range(len(env.grips))] for i in down]
     text = markdown_grid(title, [f"{env.speeds[i]:g} m/s" for i in down], [f"μ = {g:g}" for g in env.grips],
                          cells, "speed \\ grip")
-    inside = int(np.sum(env.kept >= BOUNDARY * env.total))
-    text += (f"\nEach cell: starts {env.what} of {env.total}, validated on the `tyre` model at that speed "
-             f"and grip. **Bold**: the thesis's setting ({env.home[0]:g} m/s, μ = {env.home[1]:g}). "
-             f"{inside} of {env.kept.size} cells keep at least {BOUNDARY:.0%} of the starts.\n")
+    inside = int(np.sum(env.inside()))
+    text += (f"\nEach cell: starts {env.what} of the starts feasible at that speed and grip (those some "
+             f"steering could save), validated on the `tyre` model; {env.total} starts in all. **Bold**: the "
+             f"thesis's setting ({env.home[0]:g} m/s, μ = {env.home[1]:g}). {inside} of {env.kept.size} "
+             f"cells keep at least {BOUNDARY * 100:g} % of their feasible starts.\n")
+    short = int(np.sum(env.feasible_counts < env.total))
+    if short:
+        why = f": {env.why_infeasible}" if env.why_infeasible else ""
+        text += (f"\n{short} of {env.kept.size} cells have infeasible starts (drawn hatched){why}; they do "
+                 "not count against the policy.\n")
     if note:
         text += f"\n{note}\n"
     if env.worst:
-        text += "\nWorst start of each cell under 80 %:\n\n"
+        text += "\nWorst start of each cell under 80 % of its feasible starts:\n\n"
         for (i, j), line in sorted(env.worst.items()):
             text += f"- {env.speeds[i]:g} m/s, μ = {env.grips[j]:g}: {line}\n"
     return text
@@ -118,6 +147,39 @@ def write(env: Envelope, out_dir: Path, title: str, note: str = "") -> list[Path
     out_dir.mkdir(parents=True, exist_ok=True)
     md = atomic.write_text(out_dir / "envelope.md", markdown(env, title, note))
     png = envelope_heatmap(env.kept, env.total, env.speeds, env.grips, out_dir / "envelope.png", title=title,
-                           what=env.what, home=env.home, boundary=BOUNDARY)
+                           what=env.what, home=env.home, boundary=BOUNDARY, feasible=env.feasible_counts)
     return [md, png]
 
+
+
+def verdict(env: Envelope, kind: str, next_steps: Sequence[tuple[str, str]]) -> Verdict:
+    """The envelope's verdict: settings (cells) that keep 80 % of their feasible starts, of those with any."""
+    feasible = env.feasible_counts
+    home = env.home_cell()
+    facts = [("settings", f"{len(env.speeds)} speeds × {len(env.grips)} grips on the tyre model, {env.total} "
+                          "starts each")]
+    if home is not None:
+        facts.append(("at the thesis's setting", f"{env.cell_text(*home)} {env.what} ({env.home[0]:g} m/s, "
+                                                   f"μ = {env.home[1]:g})"))
+    return Verdict(kind, int(np.sum(env.inside())), int(np.sum(feasible > 0)), env.kept.size, "held",
+                   "no start can be saved there", tuple(facts), tuple(next_steps), unit="setting",
+                   rule=f"a setting holds when {BOUNDARY * 100:g} % of its feasible starts are {env.what}")
+
+
+def write_verdict(env: Envelope, out_dir: Path, kind: str, title: str,
+                  next_steps: Sequence[tuple[str, str]]) -> tuple[Verdict, list[Path]]:
+    """``verdict.json`` and ``summary.md`` (the headline and each cell's count) of an envelope."""
+    v = verdict(env, kind, next_steps)
+    paths = [v.write(out_dir)]
+    lines = [v.headline(), *(f"{label}: {value}" for label, value in v.facts)]
+    paths.append(write_summary(out_dir, title, lines))
+    return v, paths
+
+
+def failing_grip(env: Envelope) -> float | None:
+    """The highest grip μ at which a setting fails, at the thesis's speed if one fails there (else None)."""
+    failing = np.argwhere(~env.inside())
+    home = env.home_cell()
+    at_home = [j for i, j in failing if home is not None and i == home[0]]
+    columns = at_home or [j for _, j in failing]
+    return env.grips[max(columns)] if columns else None

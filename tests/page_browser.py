@@ -42,7 +42,9 @@ class _Dom(HTMLParser):
         self.films: list[dict[str, str]] = []
         self.errors: list[str] = []
         self.problems: list[str] = []
+        self.headings: list[tuple[str, str]] = []  # (h1 … h6, text) in document order
         self._in_problems = 0
+        self._heading = ""
 
     def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
         a = {k: v or "" for k, v in attrs}
@@ -51,16 +53,24 @@ class _Dom(HTMLParser):
             self.films.append(a)
         if "data-error" in a:
             self.errors.append(f"<{tag}> {a.get('src', '')}: {a['data-error']}")
+        if re.fullmatch(r"h[1-6]", tag):
+            self._heading = tag
+            self.headings.append((tag, ""))
         if a.get("id") == "problems":
             self._in_problems = 1
         elif self._in_problems and tag == "li":
             self.problems.append("")
 
     def handle_endtag(self, tag: str) -> None:
+        if tag == self._heading:
+            self._heading = ""
+            self.headings[-1] = (tag, " ".join(self.headings[-1][1].split()))
         if tag == "ul" and self._in_problems:
             self._in_problems = 0
 
     def handle_data(self, data: str) -> None:
+        if self._heading:
+            self.headings[-1] = (self._heading, self.headings[-1][1] + data)
         if self._in_problems and self.problems:
             self.problems[-1] += data
 

@@ -39,8 +39,7 @@ def envelope_heatmap(counts: np.ndarray, total: int, speeds: Sequence[float], gr
         share = np.where(feasible > 0, counts / np.maximum(feasible, 1), np.nan)
     fig, ax = new_figure(figsize=(6.4, 4.8))
     ax.grid(False)
-    cmap = plt.get_cmap("viridis").copy()
-    cmap.set_bad("#bbbbbb")
+    cmap = plt.get_cmap("viridis").with_extremes(bad="#bbbbbb")
     image = ax.imshow(np.ma.masked_invalid(share), cmap=cmap, vmin=0.0, vmax=1.0, origin="lower",
                       aspect="auto")
     for i in range(share.shape[0]):

@@ -1,5 +1,6 @@
 """Validation-aware caravan learning (sim.caravan.rounds, issue 16): rounds, best kept, honest stop, seeds."""
 
+import json
 from dataclasses import replace
 
 import numpy as np
@@ -142,9 +143,10 @@ def seeds_baseline(tmp_path_factory):
 
 
 def test_seeds_keep_the_best_run_and_print_the_spread(seeds_baseline):
-    _, lines = seeds_baseline
-    assert lines[0].startswith("kept seed: 3 child ") and lines[0].endswith("of root seed 3")
-    assert lines[2].startswith("egreedy on physics, exploring starts:")  # the validated protocol's default
+    root, lines = seeds_baseline
+    assert lines[0] == json.loads((root / "a" / "verdict.json").read_text())["headline"]  # the verdict first
+    assert lines[1].startswith("kept seed: 3 child ") and lines[1].endswith("of root seed 3")
+    assert lines[3].startswith("egreedy on physics, exploring starts:")  # the validated protocol's default
     spread = next(line for line in lines if line.startswith("seeds: 2 runs; best epoch's policy saved min "))
     assert spread.endswith("kept the best")
 

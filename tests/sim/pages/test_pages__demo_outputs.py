@@ -159,7 +159,8 @@ def test_pages__media_index_lists_every_run_folder_with_its_verdict(media: Path,
 def test_pages__glossary_covers_every_linked_word(media: Path, readme_run: list) -> None:
     keys = {e.key for e in ENTRIES}
     templates = (ROOT / "sim" / "pages" / "templates").glob("*.j2")
-    used = {k for t in templates for k in re.findall(r"""term\(["']([\w-]+)["']""", t.read_text(encoding="utf-8"))}
+    used = {k for t in templates
+            for k in re.findall(r"""term\(["']([\w-]+)["']""", t.read_text(encoding="utf-8"))}
     assert used and used <= keys, used - keys
     linked = {k for p in media.rglob("index.html") for k in
               re.findall(r'glossary\.html#([\w-]+)', p.read_text(encoding="utf-8"))}

@@ -46,7 +46,7 @@ def _check(out: Path, stdout: str) -> Verdict:
     page = (out / "index.html").read_text(encoding="utf-8")
     for command, _ in verdict.next:
         assert command.startswith("steer ") and command.replace("&", "&amp;") in page
-    assert (out / "summary.md").read_text(encoding="utf-8").count("## What next") == (1 if verdict.next else 0)
+    assert (out / "summary.md").read_text(encoding="utf-8").count("## What next") == int(bool(verdict.next))
     return verdict
 
 
@@ -136,7 +136,8 @@ def test_pages__verdict_headline_words() -> None:
     assert Verdict("x", 36, 36, 36).headline() == "every start finished (36 of 36)"
     assert Verdict("x", 0, 15, 25).headline() == \
         "nothing finished (0 of 15 feasible starts; 10 starts are infeasible)"
-    assert Verdict("x", 21, 23, 25).headline() == "21 of 23 feasible starts finished — 2 starts are infeasible"
+    assert Verdict("x", 21, 23, 25).headline() == \
+        "21 of 23 feasible starts finished — 2 starts are infeasible"
     assert Verdict("x", 0, 0, 25).status == "impossible"
     v = Verdict("k", 3, 4, 5, "held", "w", (("a", "b"),), (("steer x", "y"),), "setting", "rule")
     assert Verdict.from_dict(json.loads(json.dumps(v.to_dict()))) == v

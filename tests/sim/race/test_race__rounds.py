@@ -1,5 +1,6 @@
 """Validation-aware learning (sim.race.rounds, issue 16): rounds on one stream, best kept, honest stop."""
 
+import json
 from dataclasses import replace
 
 import numpy as np
@@ -90,7 +91,8 @@ def test_seeds_as_tasks_keep_the_best_and_print_the_spread(capsys, tmp_path):
     argv = ["race", "learn", "thesis", "--budget", "20", "--seeds", "2", "--films", "none", "--seed", "3"]
     assert run([*argv, "--out", str(tmp_path / "a")]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[1].startswith("kept seed: 3 child ") and lines[1].endswith("of root seed 3")
+    assert lines[0] == json.loads((tmp_path / "a" / "verdict.json").read_text())["headline"]
+    assert lines[2].startswith("kept seed: 3 child ") and lines[2].endswith("of root seed 3")
     spread = next(line for line in lines if line.startswith("seeds: 2 policies"))
     assert "of 21; kept the best" in spread
 

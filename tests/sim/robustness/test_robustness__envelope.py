@@ -19,11 +19,17 @@ def caravan_policy(tmp_path_factory):
 
 
 def counts(text: str) -> list[list[int]]:
-    """The envelope's counts by speed ascending (the table prints the fastest on top, as the heatmap)."""
+    """The envelope's counts by speed ascending (the table prints the fastest on top, as the heatmap).
+
+    Each cell reads "x of F feasible" (and "; k infeasible"): x ≤ F, and F + k is every start.
+    """
     rows = [line for line in text.splitlines() if re.match(r"^\| [\d.]+ m/s \|", line)]
     speeds = [float(re.match(r"^\| ([\d.]+) m/s", row).group(1)) for row in rows]
     assert speeds == sorted(speeds, reverse=True)  # one orientation: the largest speed on top
-    return [[int(c) for c in re.findall(r"(\d+)/\d+", row)] for row in rows][::-1]
+    cells = [re.findall(r"(\d+) of (\d+) feasible(?:; (\d+) infeasible)?", row) for row in rows]
+    totals = {int(f) + int(k or 0) for row in cells for _, f, k in row}
+    assert len(totals) == 1 and all(int(x) <= int(f) for row in cells for x, f, _ in row)
+    return [[int(x) for x, _, _ in row] for row in cells][::-1]
 
 
 def test_caravan_envelope__fast_on_ice_fails_where_slow_on_asphalt_holds(caravan_policy, tmp_path, capsys):

@@ -70,7 +70,7 @@ turn = "left"
 TIGHT_LINE = ("pieces[1].radius: a 180° right bend of radius 0.3 m is tighter than the car's turning radius "
               "R = 0.576 m (V = 2 m/s, Δt = 0.1 s, Δα = 20°, thesis 5.7.1): even the widest line through it "
               "(along the outer kerb: radius 0.549 m) is tighter, so no policy gets round; a radius of at "
-              "least 0.327 m, or V ≤ 1.91 m/s, would pass")
+              "least 0.327 m, or V ≤ 1.91 m/s (the option --speed), would pass")
 
 
 def _files(tmp_path, **texts):
@@ -166,7 +166,7 @@ def test_tunnelling_error_points_at_the_line_and_the_value_that_passes(capsys, t
     _files(tmp_path, quick=quick, slow=quick + "substeps = 4\n")
     expected = ("the car travels {} m per substep (V·Δt/substeps = 3 m/s × 0.1 s / {}), not under its "
                 "diameter plus the kerb thickness (0.012 m), so it could pass through a kerb unseen: "
-                "substeps = 26 would pass")
+                "substeps = 26 (the option --substeps 26) would pass")
     status, _, err = _steer(capsys, "scenario", "check", tmp_path / "quick.toml")
     assert status == 2
     assert err.splitlines() == [f"{tmp_path / 'quick.toml'}:4: speed: " + expected.format(0.025, 12)]

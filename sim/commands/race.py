@@ -49,16 +49,25 @@ def _progress(total: int, desc: str):  # noqa: ANN202
 
 def cmd_handcrafted(args: argparse.Namespace) -> int:
     """Figures 5.5.1–5.5.3 and Tables 5.5.1–5.5.2 on the physics."""
-    from sim.race.pipeline import handcrafted
+    from sim.race.pipeline import handcrafted, model_words, validation_verdict
     from sim.race.reference import write_handcrafted
     from sim.tasks.run_lock import one_run
 
-    lines, result = handcrafted(load_inputs(args.track, args.experiment, args))
+    spec, track = load_inputs(args.track, args.experiment, args)
+    lines, result = handcrafted((spec, track))
+    track_arg = _track_arg(args, spec)
+    verdict = validation_verdict("race handcrafted", result.validation,
+                                 [("policy", "Table 5.5.2's reference policy (hand-crafted, not learnt)"),
+                                  ("validated on", model_words(spec))],
+                                 [(f"steer race learn {track_arg}", "learn a policy for this track and car"),
+                                  (f"steer scenario check {track_arg}", "the track's tight pieces")])
+    lines.insert(0, verdict.headline())
     with one_run(args.out, "race handcrafted"):  # one run per folder (a second is refused)
         for line in lines:
             say(line)
+        paths = [*write_handcrafted(Path(args.out), result), verdict.write(Path(args.out))]
         summary = _summary(args.out, "steer race handcrafted", lines)
-        wrote([*write_handcrafted(Path(args.out), result), summary])
+        wrote([*paths, summary])
         page(args.out, f"steer race handcrafted {args.track or ''}".strip(), lines)
     return 0
 

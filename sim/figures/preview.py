@@ -73,7 +73,7 @@ def track_preview(track: Any, path: str | Path, *, title: str = "",
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.legend(loc="best")
-    ax.set_title(title or f"track {track.name}: {len(track.pieces)} pieces, {track.length:.3g} m, "
+    ax.set_title(title or f"track {track.name}: {len(track.pieces)} pieces, {track.length:.4g} m, "
                  f"W = {track.width:g} m")
     return save(fig, path)
 

@@ -264,6 +264,15 @@ class Renderer:
             self._boxes[(w, h)] = box
         return box
 
+    def panel_size(self, lines: Sequence[tuple[str, style.Colour]],
+                   size: int | None = None) -> tuple[int, int]:
+        """The (width, height) [px] :meth:`panel` would draw for ``lines``."""
+        size = size or max(11, round(17 * self.factor))
+        surfs = [self.text(t, size, c) for t, c in lines if t]
+        pad = max(3, size // 3)
+        return ((max(s.get_width() for s in surfs) + 2 * pad, sum(s.get_height() for s in surfs) + 2 * pad)
+                if surfs else (0, 0))
+
     def panel(self, target: Any, lines: Sequence[tuple[str, style.Colour]], pos: tuple[int, int],
               size: int | None = None) -> tuple[int, int]:
         """A translucent white box with text lines at ``pos``; returns its (width, height)."""

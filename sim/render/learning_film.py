@@ -13,7 +13,7 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 
 from sim.render import style
-from sim.render.camera import content_bounds
+from sim.render.camera import content_bounds, fit
 from sim.render.draw import Renderer
 from sim.render.films import Episodes, frame_plan, picks
 from sim.render.overlay import overlay_lines
@@ -140,12 +140,46 @@ def learning_frames(scene: Scene, episodes: Episodes, *,
     else:
         bars = dict(enumerate(lengths))
         last = max(len(lengths) - 1, max(numbers, default=0))
+    bounds = content_bounds(scene, [s for _, s in episodes])
     film = LearningFilm(scene, last=last, top=max(bars.values(), default=1), size=size, camera=camera,
-                        bounds=content_bounds(scene, [s for _, s in episodes]), title=title,
-                        show_cell=show_cell, raw=raw)
+                        bounds=bounds, title=title, show_cell=show_cell, raw=raw)
+    if camera == "fit" and episodes and episodes[0][1]:
+        lines = overlay_lines(episodes[0][1][0], title=film.heading, episode=episodes[0][0],
+                              show_cell=show_cell, scene=scene)
+        clear = clear_of_panel(bounds, film.view, film.ren.panel_size(lines))
+        if clear != bounds:  # the panel would cover the track: fit the track beside it
+            film = LearningFilm(scene, last=last, top=max(bars.values(), default=1), size=size, camera=camera,
+                                bounds=clear, title=title, show_cell=show_cell, raw=raw)
     shown = set(numbers)
     for ep, value in sorted(bars.items()):
         film.strip.bar(ep, value, ep in shown)
     stride, hold = frame_plan([len(s) for _, s in episodes], fps, max_frames)
     for ep, snaps in episodes:
         yield from film.episode(ep, snaps, stride, hold)
+
+
+def clear_of_panel(bounds: tuple[float, float, float, float], view: tuple[int, int],
+                   panel: tuple[int, int], at: int = 6) -> tuple[float, float, float, float]:
+    """``bounds`` widened left or up so that a fit camera leaves the top-left panel (``panel`` [px]) clear.
+
+    Unchanged when the fitted content already misses the panel; else the widening (left or up)
+    that keeps the larger scale.
+    """
+    xmin, ymin, xmax, ymax = bounds
+    cam = fit(bounds, view)
+    left, top = cam.px(xmin, ymax)
+    if left >= at + panel[0] or top >= at + panel[1]:
+        return bounds
+    best, best_scale = bounds, 0.0
+    for side in ("left", "up"):
+        grown = bounds
+        for _ in range(4):  # the widening in metres depends on the scale it gives: iterate
+            scale = fit(grown, view).scale
+            if side == "left":
+                grown = (xmin - (at + panel[0]) / scale, ymin, xmax, ymax)
+            else:
+                grown = (xmin, ymin, xmax, ymax + (at + panel[1]) / scale)
+        scale = fit(grown, view).scale
+        if scale > best_scale:
+            best, best_scale = grown, scale
+    return best

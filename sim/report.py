@@ -307,3 +307,26 @@ def read_verdict(out_dir: Path) -> Verdict | None:
         return Verdict.from_dict(doc) if isinstance(doc, dict) else None
     except (OSError, ValueError):
         return None
+
+
+def wilson(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """The Wilson score interval of a share ``successes``/``n`` (95 % at the default z).
+
+    (p̂ + z²/2n ± z·√(p̂(1−p̂)/n + z²/4n²)) / (1 + z²/n), p̂ = successes/n; (0, 1) when n = 0.
+    Unlike p̂ ± z·√(p̂(1−p̂)/n) it stays inside [0, 1] and is not empty at 0 or n successes.
+    """
+    if n <= 0:
+        return 0.0, 1.0
+    p = successes / n
+    z2 = z * z
+    centre = p + z2 / (2 * n)
+    half = z * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    lo, hi = (centre - half) / (1 + z2 / n), (centre + half) / (1 + z2 / n)
+    return max(0.0, lo if successes else 0.0), min(1.0, hi if successes < n else 1.0)
+
+
+def interval_text(successes: int, n: int) -> str:
+    """``47 of 50 (94 %; 95 % interval 84–98 %)``: a share with its Wilson interval."""
+    lo, hi = wilson(successes, n)
+    share = round(100 * successes / n) if n else 0
+    return f"{successes} of {n} ({share} %; 95 % interval {100 * lo:.0f}–{100 * hi:.0f} %)"

@@ -153,7 +153,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
     with one_run(args.out, "race validate"):  # one run per folder; a refused run leaves no folder
         lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out),
                                        video=_video(args), model=choice.model, mu=choice.mu,
-                                       speed=choice.speed, substeps=args.substeps)
+                                       speed=choice.speed, substeps=args.substeps, jitter=args.jitter,
+                                       seed=args.seed)
         for line in lines:
             say(line)
         wrote([*paths, _summary(args.out, f"steer race validate {args.policy}", lines)])
@@ -303,6 +304,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
+    p.add_argument("--jitter", type=int_in(0, 1000), default=0, metavar="N",
+                   help="also validate N perturbed copies of each start (d and v each within a quarter of "
+                        "the start's cell, drawn from --seed) and report the share finished with its 95 %% "
+                        "Wilson interval")
     _video_option(p)
     add_run_options(p, "race-validate")
     p = subcommand(race, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "

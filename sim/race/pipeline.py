@@ -228,8 +228,13 @@ def learning_report(learnt: LearningRun, validation: Validation) -> list[str]:
 
 def validate_policy(policy_path: Path, track_name: str | None, experiment: str, out: Path, *,
                     video: str, model: str | None = None, mu: float | None = None,
-                    speed: float | None = None, substeps: int | None = None) -> tuple[list[str], list[Path]]:
-    """A saved policy from every (D_i, V_j) midpoint of its grid: report lines and files written."""
+                    speed: float | None = None, substeps: int | None = None, jitter: int = 0,
+                    seed: int = 0) -> tuple[list[str], list[Path]]:
+    """A saved policy from every (D_i, V_j) midpoint of its grid: report lines and files written.
+
+    ``jitter`` > 1: also ``jitter`` perturbed copies of each start (:mod:`sim.race.jitter`, from
+    ``seed``), their share of the feasible copies finished with its 95 % Wilson interval.
+    """
     from sim.race.outputs import (
         FALLBACK_GIF,
         FIG_5_7_3,
@@ -258,6 +263,19 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
              f"did not finish: s = {validation.failed}"]
     out.mkdir(parents=True, exist_ok=True)
     facts = [("policy", f"{Path(policy_path).as_posix()}{scaled}"), ("validated on", model_words(spec))]
+    if jitter > 1:
+        from sim.race.jitter import jittered_starts, sizes_text
+        from sim.race.starts import validation_starts
+        from sim.report import interval_text
+
+        copies = jittered_starts(policy.grid, validation_starts(policy.grid, spec.validate_s), jitter, seed)
+        jittered = run_validation_tasks(spec, track, policy, Runner(progress=False), starts=copies)
+        share = interval_text(jittered.feasible_finished, jittered.n_feasible)
+        lines.append(f"jittered starts ({jitter} copies of each, {sizes_text(policy.grid)}, seed {seed}): "
+                     f"finished {share} of the feasible copies; {jittered.finished} of {len(copies)} copies "
+                     "in all")
+        facts.append((f"jittered starts (×{jitter}, 95 % Wilson interval)", f"{share} feasible copies "
+                      "finished"))
     other = "" if experiment == "race_thesis" else f" --experiment {experiment}"
     track_arg = (track_name or track.name) + other
     status = validation_verdict("", validation, [], []).status

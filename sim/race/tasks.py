@@ -60,12 +60,13 @@ PACKING = Packing(pack_validation, unpack_validation)
 
 
 def run_validation_tasks(spec: RaceExperimentSpec, track: Track, policy: Policy,
-                         runner: Runner) -> Validation:
+                         runner: Runner, starts: list[dict] | None = None) -> Validation:
     """:func:`~sim.race.experiment.run_validation` of the greedy policy in chunk tasks on ``runner``.
 
     What ``race learn`` and ``race validate`` run; the chunks' validations joined in start order.
+    ``starts``: other starts than the midpoints (``race validate --jitter``).
     """
-    starts = validation_starts(policy.grid, spec.validate_s)
+    starts = validation_starts(policy.grid, spec.validate_s) if starts is None else starts
     chunks = [starts[a:b] for a, b in spans(len(starts), CHUNK)]
     args = [(spec, track, policy.grid.to_dict(), policy.q, policy.counts, chunk) for chunk in chunks]
     return Validation.joined(runner.map(validate_chunk, args, desc="validation starts (chunks)",

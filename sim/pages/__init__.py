@@ -36,7 +36,7 @@ from sim.pages.glossary import ENTRIES
 from sim.report import Verdict, read_verdict, summary_list
 
 INDEX = "index.html"
-DEMO_MARK = ".steer-demo"  # beside a demo's run folders: their pages link up to its index
+DEMO_MARK = ".steer-demo"  # in a folder of runs (the demo's, steer pages DIR): pages link up to its index
 GLOSSARY = "glossary.html"
 THUMBS = ".thumbs"  # the media index's thumbnails (one frame of each run's film)
 THUMB_WIDTH = 240  # [px] at most
@@ -254,8 +254,8 @@ def _kind(out_dir: Path, verdict: Verdict | None) -> str:
 
 
 def _when(out_dir: Path) -> float:
-    """When the run last wrote its page (newest first in the index)."""
-    for name in (INDEX, "summary.md", "run.json"):
+    """When the run wrote its results (newest first): not its page, which ``steer pages`` rewrites."""
+    for name in ("run.json", "verdict.json", "summary.md", INDEX):
         try:
             return (out_dir / name).stat().st_mtime
         except OSError:
@@ -310,6 +310,7 @@ def write_pages(root: Path) -> Path:
     if not inner:
         _write(root, page_title(root), None, ())
         return root / INDEX
-    for out_dir in inner:
+    atomic.write_text(root / DEMO_MARK, "the run folders beside this file link back to index.html\n")
+    for out_dir in inner:  # the mark first: each page links back to the index, later runs refresh it
         _write(out_dir, page_title(out_dir), None, ())
     return write_media_index(root)

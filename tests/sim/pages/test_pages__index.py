@@ -93,3 +93,36 @@ def test_pages__demo_groups_files_by_run_folder(tmp_path: Path) -> None:
     steps = [("a", [tmp_path / "x" / "1.md", tmp_path / "x" / "sub" / "2.png"]),
              ("b", [tmp_path / "y" / "3.md"]), ("c", [tmp_path / "x" / "4.md", tmp_path / "top.md"])]
     assert run_folders(tmp_path, steps) == [("a + c", tmp_path / "x"), ("b", tmp_path / "y")]
+
+
+def test_pages__steer_pages_writes_every_run_page_and_an_index_newest_first(tmp_path: Path, capsys) -> None:
+    import os
+
+    from sim.commands.main import main
+    from sim.report import Verdict, write_summary
+
+    runs = tmp_path / "runs"
+    for k, (name, finished) in enumerate((("old", 0), ("new", 23), ("mid", 20))):
+        out = runs / name
+        out.mkdir(parents=True)
+        verdict = Verdict("race learn", finished, 23, 25, why_infeasible="turning radius")
+        verdict.write(out)
+        write_summary(out, f"steer race learn {name}", [verdict.headline()])
+        for f in ("verdict.json", "summary.md"):
+            os.utime(out / f, (1_000_000 + k * 100, 1_000_000 + k * 100))
+    os.utime(runs / "mid" / "verdict.json", (1_000_050, 1_000_050))
+    os.utime(runs / "mid" / "summary.md", (1_000_050, 1_000_050))
+    (runs / "not-a-run").mkdir()
+    assert main(["pages", str(runs)]) == 0
+    assert "page: " in capsys.readouterr().out
+    index = (runs / "index.html").read_text(encoding="utf-8")
+    assert [m for m in ("new/", "mid/", "old/") if m in index] == ["new/", "mid/", "old/"]
+    assert index.index("new/index.html") < index.index("mid/index.html") < index.index("old/index.html")
+    assert "not-a-run" not in index
+    assert 'class="none">nothing finished (0 of 23 feasible starts' in index
+    assert "every feasible start finished (23 of 23; 2 starts are infeasible: turning radius)" in index
+    for name in ("old", "new", "mid"):
+        page = (runs / name / "index.html").read_text(encoding="utf-8")
+        assert '<h1 id="verdict"' in page and 'href="../index.html"' in page  # back to the index of runs
+    assert main(["pages", str(runs / "new")]) == 0  # one run folder: its own page
+    assert (runs / "new" / "index.html").is_file()

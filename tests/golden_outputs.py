@@ -9,7 +9,8 @@ and says in its commit which outputs changed and why. What is digested per case:
 run pages) and ``.gz``
 (learning and validation records: every snapshot) file the run wrote (films and PNGs depend
 on codec and matplotlib builds, so they are listed by name only), and the run's stdout, with
-timings, the output folder's and the checkout's paths masked (in Markdown files too).
+timings, the output folder's and the checkout's paths masked (in Markdown files, pages and
+``verdict.json``, whose next commands name the output folder, too).
 """
 
 from __future__ import annotations
@@ -93,7 +94,7 @@ def _mask(text: str, root: Path) -> str:
 
 def _file_digest(path: Path, root: Path) -> str:
     data = path.read_bytes()
-    if path.suffix in (".md", ".html"):  # output paths and timings masked as in stdout
+    if path.suffix in (".md", ".html") or path.name == "verdict.json":  # paths and timings masked, as stdout
         text = _mask(data.decode("utf-8"), root)
         if path.name == "REPRODUCTION.md":
             text = _SECONDS_CELL.sub("| <t> |", text)

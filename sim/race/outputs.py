@@ -38,6 +38,7 @@ VALIDATION = "validation.md"
 FILM_EPISODES = 24  # episodes shown in the learning film (first, last, turning points, evenly spaced)
 RULE_NAMES = {"egreedy": "ε-greedy", "ucb": "UCB", "eta-ucb": "η-UCB"}
 FALLBACK_GIF: dict[str, Any] = {"size": (480, 360), "max_frames": 240}  # [px]; at 30/s, as the caravan GIFs
+VALIDATION_SIZE = (1280, 960)  # [px] the MP4 of the 25 starts side by side: tiles wide enough to see the car
 
 
 def xy(snaps: Sequence[Snapshot]) -> tuple[list[float], list[float]]:
@@ -158,7 +159,7 @@ def write_learning(out: Path, learnt: LearningRun, validation: Validation, *,
         look: dict[str, Any] = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
         written.append(animate_learning(scene, watched, out / f"learning.{fmt}", lengths=record.lengths,
                                         title=f"{rule} learning (cf. Fig. 5.7.1)", **look))
-        sized = {"size": (640, 480)} if look else {}  # 25 side-by-side views: the MP4's size, legible
+        sized = {"size": (640, 480) if look else VALIDATION_SIZE}  # 25 side-by-side views, legible
         written.append(animate_validation(scene, runs, out / f"validation.{fmt}",
                                           title=film_title(validation), legend=INFEASIBLE_LEGEND,
                                           **{**look, **sized}))

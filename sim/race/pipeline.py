@@ -241,6 +241,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
         FIG_5_7_4,
         INFEASIBLE_LEGEND,
         VALIDATION,
+        VALIDATION_SIZE,
         film_title,
         lengths_heatmap,
         mean_text,
@@ -291,7 +292,7 @@ def validate_policy(policy_path: Path, track_name: str | None, experiment: str, 
     for fmt in formats:  # a GIF beside an MP4 is its small fallback, as in write_learning
         from sim.render import animate_validation
 
-        look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {}
+        look = FALLBACK_GIF if fmt == "gif" and len(formats) > 1 else {"size": VALIDATION_SIZE}
         paths.append(animate_validation(scene, runs, out / f"validation.{fmt}", legend=INFEASIBLE_LEGEND,
                                         title=film_title(validation), **look))
     return lines, paths

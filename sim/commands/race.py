@@ -188,7 +188,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     check_actions(args.policy, policy, spec, args.experiment)  # as race validate does
     with command_runner(args, "race robustness") as runner:
         env, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
-                                out_dir=Path(args.out), films=args.films)
+                                out_dir=Path(args.out), films=args.films, jitter=args.jitter, seed=args.seed)
     from sim.robustness.envelope import failing_grip, write_verdict
 
     track_arg, pol = _track_arg(args, spec), Path(args.policy).as_posix()
@@ -337,6 +337,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--grips", type=positive_list, default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
+    p.add_argument("--jitter", type=int_in(0, 1000), default=0, metavar="N",
+                   help="validate N perturbed copies of each start in every cell (as race validate --jitter) "
+                        "and give each cell's share its 95 %% Wilson interval")
     add_run_options(p, "race-robustness")
     add_executor_options(p)
 

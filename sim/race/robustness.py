@@ -38,45 +38,69 @@ def cell_spec(spec: RaceExperimentSpec, speed: float, mu: float) -> RaceExperime
     return replace(at, substeps=at.least_substeps(at_least=spec.substeps))
 
 
-def _validation(spec: RaceExperimentSpec, track: Track, policy: Policy, keep: bool) -> Validation:
-    """The race's validation (:func:`sim.race.experiment.run_validation`) of ``policy`` scaled to this car."""
+def _validation(spec: RaceExperimentSpec, track: Track, policy: Policy, keep: bool, jitter: int = 0,
+                seed: int = 0) -> Validation:
+    """The race's validation (:func:`sim.race.experiment.run_validation`) of ``policy`` scaled to this car.
+
+    ``jitter`` > 1: from that many perturbed copies of each start (:mod:`sim.race.jitter`).
+    """
     scaled = normalised("policy", policy, track.width, spec.speed)
     env = make_env(spec, track, scaled.grid)
-    return run_validation(spec, env, scaled.grid, scaled.controller(TIES), keep=keep)
+    starts = None
+    if jitter > 1:
+        from sim.race.jitter import jittered_starts
+        from sim.race.starts import validation_starts
+
+        starts = jittered_starts(scaled.grid, validation_starts(scaled.grid, spec.validate_s), jitter, seed)
+    return run_validation(spec, env, scaled.grid, scaled.controller(TIES), keep=keep, starts=starts)
 
 
-def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float], _seed: Any) -> dict[str, Any]:
-    """Task: the policy from every midpoint at one (speed, grip); finishes and the worst start."""
-    spec, track, policy_doc, speed, mu = arg
+def cell_task(arg: tuple[RaceExperimentSpec, Track, dict, float, float, int, int],
+              _seed: Any) -> dict[str, Any]:
+    """Task: the policy from every midpoint (or jittered copies) at one (speed, grip): finishes, the worst."""
+    spec, track, policy_doc, speed, mu, jitter, seed = arg
     at = cell_spec(spec, speed, mu)
-    validation = _validation(at, track, Policy.from_dict(policy_doc), keep=False)
+    validation = _validation(at, track, Policy.from_dict(policy_doc), keep=False, jitter=jitter, seed=seed)
     runs, feasible = validation.runs, [f.feasible for f in validation.feasible]
     failed = [k for k, r in enumerate(runs) if r.outcome != "finish"]
     # the worst start: a feasible one (the turning-radius test, 5.7) that failed soonest
     worst = min(failed, key=lambda k: (not feasible[k], runs[k].length, k)) if failed else None
     from sim.race.outputs import start_label
 
-    text = "" if worst is None else start_label(worst, runs[worst], feasible[worst], at.dt)
+    per = max(1, jitter)  # copies per start: the worst copy is labelled by its start
+    text = "" if worst is None else start_label(worst // per, runs[worst], feasible[worst], at.dt)
     kept = sum(r.outcome == "finish" and ok for r, ok in zip(runs, feasible, strict=True))
     return {"kept": kept, "feasible": sum(feasible), "worst": text_bytes(text)}
 
 
 def robustness(spec: RaceExperimentSpec, track: Track, policy: Policy, *, speeds: tuple[float, ...],
                grips: tuple[float, ...], runner: Runner, out_dir: Path,
-               films: Sequence[str] = ("mp4",)) -> tuple[Envelope, list[Path]]:
-    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films in the formats ``films``."""
+               films: Sequence[str] = ("mp4",), jitter: int = 0,
+               seed: int = 0) -> tuple[Envelope, list[Path]]:
+    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films in the formats ``films``.
+
+    ``jitter`` > 1: each cell validates that many perturbed copies of each start (from ``seed``),
+    and each cell's share gets its 95 % Wilson interval.
+    """
     normalised("policy", policy, track.width, spec.speed)  # refuses a grid that is not a race policy's
     doc = policy.to_dict()
-    parts = measure(runner, cell_task, lambda v, mu: (spec, track, doc, v, mu), speeds, grips)
-    total = policy.grid.n_states
+    parts = measure(runner, cell_task, lambda v, mu: (spec, track, doc, v, mu, jitter, seed), speeds,
+                    grips)
+    copies = max(1, jitter)
+    total = policy.grid.n_states * copies
     from sim.race.pipeline import INFEASIBLE_WHY
 
     env = assemble(parts, speeds, grips, total, "finished", HOME,
-                   why_infeasible=INFEASIBLE_WHY + " at that speed")
+                   why_infeasible=INFEASIBLE_WHY + " at that speed", copies=copies)
     title = (f"Robustness of the {policy.meta.get('rule', '')} policy on {track.name}: feasible starts "
              "finished, on tyres")
     note = ("The policy's cells scale with V (the same d/W and v/V). Start N*: infeasible at that speed "
             "by the turning-radius test (5.7.1).")
+    if copies > 1:
+        from sim.race.jitter import sizes_text
+
+        note += (f" Each start is validated as {copies} jittered copies ({sizes_text(policy.grid)} at the "
+                 f"learnt V, seed {seed}); each cell's interval is the 95 % Wilson interval of its share.")
     paths = write(env, out_dir, title, note=note)
     if films:
         paths += cell_films(spec, track, policy, env, out_dir, films)

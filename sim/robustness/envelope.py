@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from sim import atomic
-from sim.report import Verdict, markdown_grid, write_summary
+from sim.report import Verdict, markdown_grid, wilson, write_summary
 from sim.tasks.store import Runner
 
 BOUNDARY = 0.8  # the share of starts a cell must keep to count as inside the envelope
@@ -41,6 +41,7 @@ class Envelope:
     home: tuple[float, float]  # (speed, grip) of the thesis's setting
     feasible: np.ndarray | None = None  # [speed, grip] starts some steering could save (None: all)
     why_infeasible: str = ""  # why a start is infeasible, in words
+    copies: int = 1  # validations per start (> 1: jittered copies; each cell's share gets its interval)
 
     @property
     def feasible_counts(self) -> np.ndarray:
@@ -56,7 +57,11 @@ class Envelope:
         """``21 of 23 feasible`` (and ``; 2 infeasible`` where some start cannot be saved)."""
         feasible = int(self.feasible_counts[i, j])
         infeasible = self.total - feasible
-        return f"{self.kept[i, j]} of {feasible} feasible" + (f"; {infeasible} infeasible" * bool(infeasible))
+        text = f"{self.kept[i, j]} of {feasible} feasible" + (f"; {infeasible} infeasible" * bool(infeasible))
+        if self.copies > 1:
+            lo, hi = wilson(int(self.kept[i, j]), feasible)
+            text += f" (95 % {100 * lo:.0f}–{100 * hi:.0f} %)"
+        return text
 
     def cell_name(self, i: int, j: int) -> str:
         """``1.25_0.5``: the file stem of cell (i, j)'s film."""
@@ -95,7 +100,7 @@ def measure(runner: Runner, task: Callable[[Any, Any], dict[str, Any]],
 
 
 def assemble(parts: Sequence[dict[str, Any]], speeds: Sequence[float], grips: Sequence[float], total: int,
-             what: str, home: tuple[float, float], why_infeasible: str = "") -> Envelope:
+             what: str, home: tuple[float, float], why_infeasible: str = "", copies: int = 1) -> Envelope:
     """The envelope from the cell tasks' results (``feasible``: the cell's feasible starts, else all)."""
     shape = (len(speeds), len(grips))
     kept = np.array([int(p["kept"]) for p in parts], dtype=np.int64).reshape(shape)
@@ -105,7 +110,8 @@ def assemble(parts: Sequence[dict[str, Any]], speeds: Sequence[float], grips: Se
         text = bytes(np.asarray(p["worst"], dtype=np.uint8)).decode()
         if text and kept.flat[k] < BOUNDARY * feasible.flat[k]:
             worst[divmod(k, len(grips))] = text
-    return Envelope(tuple(speeds), tuple(grips), total, kept, worst, what, home, feasible, why_infeasible)
+    return Envelope(tuple(speeds), tuple(grips), total, kept, worst, what, home, feasible, why_infeasible,
+                    copies)
 
 
 def text_bytes(text: str) -> np.ndarray:

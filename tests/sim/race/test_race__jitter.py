@@ -53,3 +53,22 @@ def test_jitter__validate_reports_a_share_with_its_interval(tmp_path, capsys) ->
     k, n, _, lo, hi, _ = (int(g) for g in m.groups())
     assert n <= 100 and lo <= round(100 * k / n) <= hi
     assert "95 % Wilson interval" in (tmp_path / "v" / "index.html").read_text(encoding="utf-8")
+
+
+def test_jitter__robustness_cells_carry_their_interval(tmp_path, capsys) -> None:
+    learnt = tmp_path / "learnt"
+    assert run(["race", "learn", "thesis", "--budget", "50", "--films", "none", "--seed", "3",
+                "--out", str(learnt)]) == 0
+    out = tmp_path / "rob"
+    assert run(["race", "robustness", str(learnt / "policy.json"), "--speeds", "1", "--grips", "0.2,0.9",
+                "--jitter", "3", "--films", "none", "--out", str(out)]) == 0
+    text = (out / "envelope.md").read_text(encoding="utf-8")
+    cells = re.findall(r"(\d+) of (\d+) feasible; (\d+) infeasible \(95 % (\d+)–(\d+) %\)", text)
+    assert len(cells) == 2, text
+    for x, f, k, lo, hi in cells:
+        assert int(f) + int(k) == 75  # 25 starts × 3 copies
+        a, b = wilson(int(x), int(f))
+        assert (int(lo), int(hi)) == (round(100 * a), round(100 * b))
+    assert "3 jittered copies" in text
+    html = (out / "index.html").read_text(encoding="utf-8")
+    assert "(95 % " in html and "**" not in html

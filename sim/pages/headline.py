@@ -1,6 +1,8 @@
 """The headline figures of a run, read from what it wrote (its report lines and ``policy.json``).
 
-Nothing is computed here: each figure is a phrase the run itself printed, found by its wording
+For a run folder without ``verdict.json`` (a bandit run, one written before verdicts): a run
+with one shows its verdict's own facts. Nothing is computed here: each figure is a phrase the run
+itself printed, found by its wording
 (``validation of the policy on physics: 29/36 (81 %)``, ``finished 21/25 (84 %)``, ``P̄21 0.912``,
 ``9035 learning steps``), or a value the run recorded. Wall-clock times stay out (they are in
 ``run.json``): the same seed gives the same page.
@@ -44,7 +46,10 @@ def p21_bar(lines: Iterable[str]) -> str | None:
 
 
 def learning(lines: Iterable[str], meta: Mapping[str, Any]) -> str | None:
-    """``20 episodes, 512 steps (51.2 s of driving at Δt 0.1 s)``, or the policy's episode count."""
+    """``20 episodes, 512 steps (51.2 s of driving at Δt 0.1 s)`` from the report's own line, or None.
+
+    Pages of runs with a ``verdict.json`` show its learning fact instead (:class:`sim.report.Verdict`).
+    """
     dt = meta.get("dt")
     for line in lines:
         m = _STEPS.search(line)
@@ -52,10 +57,7 @@ def learning(lines: Iterable[str], meta: Mapping[str, Any]) -> str | None:
             episodes, steps = int(m.group(1)), int(m.group(2))
             seconds = f" ({steps * float(dt):.1f} s of driving at Δt {float(dt):g} s)" if dt else ""
             return f"{episodes} episodes, {steps} steps{seconds}"
-    if isinstance(meta.get("episodes"), int):
-        epoch = f" per epoch (epoch {meta['epoch']} kept)" if "epoch" in meta else ""
-        return f"{meta['episodes']} episodes{epoch}"
-    return None
+    return None  # not the policy's meta "episodes": a validation-aware run's is one round's, not the run's
 
 
 def read_json(path: Path) -> dict[str, Any]:

@@ -65,7 +65,11 @@ def test_pages__verdict_race_learn_validated_and_thesis_protocols(tmp_path: Path
     report = (out / "summary.md").read_text(encoding="utf-8")
     assert f"finished {v.finished} of {v.feasible} feasible starts" in report
     assert v.total == 25 and v.infeasible == 4  # the thesis track's s = 1, 2, 24, 25 (5.7.1)
-    assert dict(v.facts)["learning"].startswith("50 episodes in 1 round (budget 50")
+    learning = dict(v.facts)["learning"]
+    assert learning.startswith("50 episodes in 1 round (budget 50")
+    steps = re.search(r"(\d+) learning steps", learning).group(1)
+    assert f"50 episodes, {steps} learning steps" in report  # the report's own line: the same counts
+    assert learning in (out / "index.html").read_text(encoding="utf-8")
     out = tmp_path / "thesis"
     assert run(["race", "learn", "hairpin", "--episodes", "20", "--films", "none", "--seed", "3",
                 "--out", str(out)]) == 0

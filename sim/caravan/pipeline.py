@@ -320,9 +320,11 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
     out.paths.append(outputs.phase_figure(checked.starts[k], checked.runs[k], out_dir,
                                         [("LQR baseline", base.runs[k])], number=k + 1))
     if films:
+        feasible = len(checked.runs) - len(checked.hopeless)
+        title = (f"caravan validation on {model}: {checked.ok} of {feasible} feasible kept "
+                 f"({len(checked.runs)} starts)")
         out.paths += outputs.validation_media(scene(rig, exp.validate_steps), checked.starts, checked.runs,
-                                            out_dir, layout=layout, formats=films,
-                                            title=f"caravan validation on {model}: {checked.text()}")
+                                            out_dir, layout=layout, formats=films, title=title)
     return checked
 
 

@@ -36,8 +36,14 @@ def outputs(folder: Path) -> dict[str, bytes]:
             if p.is_file() and p.name not in ("run.json", MANIFEST)}
 
 
+def _masked(folder: Path) -> dict[str, bytes]:
+    """:func:`outputs` with the folder's own path as ``OUT`` (the "what next" commands name it)."""
+    own = str(folder).encode()
+    return {k: v.replace(own, b"OUT") for k, v in outputs(folder).items()}
+
+
 def same_outputs(a: Path, b: Path) -> None:
-    fa, fb = outputs(a), outputs(b)
+    fa, fb = _masked(a), _masked(b)
     assert fa and fa.keys() == fb.keys()
     assert [k for k in fa if fa[k] != fb[k]] == []
 

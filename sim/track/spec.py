@@ -45,6 +45,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+from learners.errors import InputError
+from learners.reading import read_bytes
 from sim.scenario.schema import load, param
 from sim.track.centreline import MIN_CHORD, Centreline
 from sim.track.pieces import Bend, StartPose, Straight, arc_chords
@@ -302,9 +304,23 @@ def _straight_fix(track: Track, miss: float, direction: float) -> str:
     return "no straight runs across the start heading: change a bend's radius or add such a straight"
 
 
+_LOADED: dict[tuple[str, bytes, bool], TrackSpec] = {}  # (real path, bytes, quote) → the spec loaded
+_KEEP = 64  # tracks kept loaded at most
+
+
 def load_track(path: str | Path, *, quote: bool = True) -> TrackSpec:
     """Load and check a track file (ScenarioError, one line per problem).
 
-    ``quote=False``: a track an experiment names; the messages leave its values out.
+    ``quote=False``: a track an experiment names; the messages leave its values out. The same
+    file with the same bytes gives the same (frozen) spec within a process, so its track is
+    built once however many parts of a command load it (the run page's playground among them).
     """
-    return load(TrackSpec, path, quote=quote)
+    try:
+        key = (str(Path(path).resolve()), read_bytes(path, "scenario"), quote)
+    except (InputError, OSError, RuntimeError):
+        return load(TrackSpec, path, quote=quote)  # its one-line error
+    if key not in _LOADED:
+        if len(_LOADED) >= _KEEP:
+            _LOADED.pop(next(iter(_LOADED)))
+        _LOADED[key] = load(TrackSpec, path, quote=quote)
+    return _LOADED[key]

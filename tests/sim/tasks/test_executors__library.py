@@ -117,7 +117,7 @@ def test_executors__bad_options_one_line(argv, word, capsys):
     except SystemExit as stop:
         assert stop.code == 2
         error = capsys.readouterr().err.strip().splitlines()[-1]
-        assert word in error and error.startswith("pytest: error:")
+        assert word in error and ": error: argument" in error
         return
     with pytest.raises(InputError, match=word) as bad:
         executor_from_args(args)

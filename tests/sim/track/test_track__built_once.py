@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from sim.commands.main import main
+from sim.track import spec as spec_module
 from sim.track import track as track_module
 from sim.track.spec import load_track
 
@@ -13,6 +14,7 @@ from sim.track.spec import load_track
 def builds(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     """The name of every Track constructed while the test runs."""
     built: list[str] = []
+    monkeypatch.setattr(spec_module, "_LOADED", {})  # from cold: no track loaded earlier in this process
     init = track_module.Track.__init__
 
     def counting(self, pieces, **kwargs) -> None:  # noqa: ANN001
@@ -46,3 +48,13 @@ def test_built_once__race_experiment_check_summarises_the_checked_track(builds, 
     assert main(["scenario", "check", "race_thesis"]) == 0  # its track: checked, summarised, tight pieces
     assert "start feasibility: 21/25" in capsys.readouterr().out
     assert builds == ["thesis"]
+
+
+def test_built_once__same_file_same_spec(tmp_path):
+    """A file loaded twice with the same bytes is the same spec; edited, it is loaded anew."""
+    path = tmp_path / "t.toml"
+    path.write_bytes(open("scenarios/tracks/thesis.toml", "rb").read())
+    first = load_track(path)
+    assert load_track(path) is first
+    path.write_text(path.read_text().replace('name = "thesis"', 'name = "edited"'))
+    assert load_track(path).name == "edited"

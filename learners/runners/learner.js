@@ -30,7 +30,7 @@ function mul64(ahi, alo, bhi, blo) { // (a * b) mod 2^64 as [hi, lo]
 }
 
 export class Pcg32 {
-  /** pcg32_srandom_r(seed, stream); seed and stream are integers in [0, 2^53). */
+  /* pcg32_srandom_r(seed, stream); seed and stream are integers in [0, 2^53). */
   constructor(seed, stream) {
     const slo = stream % 4294967296, shi = Math.floor(stream / 4294967296);
     this.inclo = ((slo * 2) % 4294967296 + 1) >>> 0;
@@ -50,7 +50,7 @@ export class Pcg32 {
     this.hi = (hi + this.inchi + (sum >= 4294967296 ? 1 : 0)) >>> 0;
   }
 
-  /** The next 32-bit output. */
+  /* The next 32-bit output. */
   next() {
     const hi = this.hi, lo = this.lo;
     this._step();
@@ -59,7 +59,7 @@ export class Pcg32 {
     return ((x >>> rot) | (x << ((32 - rot) & 31))) >>> 0;
   }
 
-  /** A uniform draw in [0, 1): next() * 2^-32. */
+  /* A uniform draw in [0, 1): next() * 2^-32. */
   random() {
     return this.next() * 2.3283064365386963e-10;
   }
@@ -96,7 +96,7 @@ export function logInt(n) {
 
 const NUMBER = /^[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)$/i;
 
-/** Decimal text to the number Python's float() gives; undefined if not a number. */
+/* Decimal text to the number Python's float() gives; undefined if not a number. */
 export function parseNumber(text) {
   if (!NUMBER.test(text)) return undefined;
   const word = text.replace(/^[+-]/, "").toLowerCase();
@@ -105,7 +105,7 @@ export function parseNumber(text) {
   return Number(text);
 }
 
-/** Python's repr(float): "-20.0", "1e-05", "inf". */
+/* Python's repr(float): "-20.0", "1e-05", "inf". */
 export function formatNumber(x) {
   if (Number.isNaN(x)) return "nan";
   if (x === Infinity) return "inf";
@@ -321,7 +321,7 @@ function readTable(rows, S, A, where, ints) {
     if (row.k !== "a" || row.items.length !== A) throw new LearnerError(`${where}[${i}]: expected ${A} values`);
     row.items.forEach((x, j) => {
       const ok = ints ? x.k === "n" && x.int && x.raw[0] !== "-" || x.raw === "-0" : finite(x);
-      if (!ok || (ints && BigInt(x.raw) >= 2n ** 63n)) {
+      if (!ok || (ints && BigInt(x.raw) >= (1n << 63n))) {
         throw new LearnerError(`${where}[${i}]: bad value ${pyRepr(x)} (expected a finite ${ints ? "count in [0, 2⁶³)" : "number"})`);
       }
       out[i * A + j] = x.v;
@@ -350,7 +350,7 @@ function readSettings(d, where) {
   }
   if (!(s.c.k === "n" && s.c.v >= 0 && s.c.v <= 1e300)) throw new LearnerError(`${where}.c: must be a number in [0, 1e300]`);
   s.c = s.c.v;
-  const int53 = (v, lo) => v.k === "n" && v.int && BigInt(v.raw) >= BigInt(lo) && BigInt(v.raw) < 2n ** 53n;
+  const int53 = (v, lo) => v.k === "n" && v.int && BigInt(v.raw) >= BigInt(lo) && BigInt(v.raw) < (1n << 53n);
   if (!int53(s.eta, 1)) throw new LearnerError(`${where}.eta: must be an integer in [1, 2^53)`);
   s.eta = s.eta.v;
   for (const key of ["seed", "stream"]) {
@@ -363,7 +363,7 @@ function readSettings(d, where) {
 // ---- the learner -------------------------------------------------------------------------------
 
 export class Learner {
-  /** Parse a policy JSON text from steer learner export (or saved by a learner); name for messages. */
+  /* Parse a policy JSON text from steer learner export (or saved by a learner); name for messages. */
   static fromText(text, name = "policy.json") {
     return new Learner(new Json(text, name).document(), text, name);
   }
@@ -428,12 +428,12 @@ export class Learner {
     this.counts = new Float64Array(A);
   }
 
-  /** The number of state variables a step takes, in the policy's order. */
+  /* The number of state variables a step takes, in the policy's order. */
   get variables() {
     return this.edges.length;
   }
 
-  /** The state index of the raw state variables (-1: outside a "report" grid). */
+  /* The state index of the raw state variables (-1: outside a "report" grid). */
   state(x) {
     let s = 0;
     for (let k = 0; k < this.edges.length; k++) {
@@ -530,7 +530,7 @@ export class Learner {
     this.updates++;
   }
 
-  /** One decision: the action index for x, or -1 when done ends the episode (Error on bad input). */
+  /* One decision: the action index for x, or -1 when done ends the episode (Error on bad input). */
   stepIndex(x, reward, done) {
     if (x.some((v) => Number.isNaN(v))) throw new RangeError("a state variable is NaN");
     const s = this.state(x);
@@ -566,12 +566,12 @@ export class Learner {
     return a2;
   }
 
-  /** Drop the episode in progress without learning from its last pair (Python's end_episode). */
+  /* Drop the episode in progress without learning from its last pair (Python's end_episode). */
   endEpisode() {
     this.s = -1; this.pendingState = -1;
   }
 
-  /** One decision: the action value to play, or null when done ends the episode. */
+  /* One decision: the action value to play, or null when done ends the episode. */
   step(x, reward, done) {
     const a = this.stepIndex(x, reward, done);
     return a < 0 ? null : this.values[a];
@@ -590,7 +590,7 @@ export class Learner {
     return "[\n  " + rows.join(",\n  ") + "\n ]";
   }
 
-  /** The learnt policy as JSON text: the file's other parts as they were, meta.learner with ssd and rng. */
+  /* The learnt policy as JSON text: the file's other parts as they were, meta.learner with ssd and rng. */
   toText() {
     const doc = this.doc, t = this.text, span = (v) => t.slice(v.start, v.end);
     const meta = get(doc, "meta"), st = this.settings;

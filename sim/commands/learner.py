@@ -108,11 +108,14 @@ def cmd_trace(args: argparse.Namespace) -> int:
 def _options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rule", choices=("egreedy", "ucb", "eta-ucb"), default=None,
                    help="selection rule (default: the experiment's or the policy's)")
-    p.add_argument("--epsilon", type=float, default=None, help="ε of ε-greedy, in [0, 1]")
-    p.add_argument("--eta", type=int, default=None, help="η of η-UCB, an integer ≥ 1")
-    p.add_argument("--gamma", type=float, default=None, help="discount γ, in [0, 1]")
-    p.add_argument("--seed", type=int, default=None, help="PCG32 seed, in [0, 2^53) (default 2026)")
-    p.add_argument("--stream", type=int, default=None, help="PCG32 stream number, in [0, 2^53) (default 0)")
+    p.add_argument("--epsilon", type=common.number_in(ge=0, le=1),
+                   default=None, help="ε of ε-greedy, in [0, 1]")
+    p.add_argument("--eta", type=common.int_in(1, 10**6), default=None, help="η of η-UCB, an integer ≥ 1")
+    p.add_argument("--gamma", type=common.number_in(ge=0, le=1), default=None, help="discount γ, in [0, 1]")
+    p.add_argument("--seed", type=common.int_in(0, 2**53 - 1),
+                   default=None, help="PCG32 seed, in [0, 2^53) (default 2026)")
+    p.add_argument("--stream", type=common.int_in(0, 2**53 - 1),
+                   default=None, help="PCG32 stream number, in [0, 2^53) (default 0)")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -120,7 +123,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     g = common.group(sub, "learner", "the SARSA(0) learner at run time, in Python and in a game's language")
     p = common.subcommand(g, "export", "write the learner in a game's language, with its starting policy and "
                           "an executable run script, into a folder", cmd_export)
-    p.add_argument("source", help="an experiment (race or caravan TOML, or a shipped name) for an empty "
+    p.add_argument("source", type=common.input_file("experiments"),
+                   help="an experiment (race or caravan TOML, or a shipped name) for an empty "
                                   "table, or a policy JSON to go on learning from")
     p.add_argument("--lang", required=True, choices=sorted(LANGUAGES),
                    help="C (C99), C# (Unity, Godot 4 .NET), GDScript (Godot 3) or JavaScript (ES module)")
@@ -128,12 +132,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="a new or empty folder to write (default: media/learner-export-LANG)")
     _options(p)
     p = common.subcommand(g, "run", "the Python learner: 'state… reward done' lines in, actions out", cmd_run)
-    p.add_argument("policy", type=Path, help="a learner's policy JSON (from steer learner export)")
+    p.add_argument("policy", type=common.input_file("policy"),
+                   help="a learner's policy JSON (from steer learner export)")
     p.add_argument("--save", type=Path, default=None, help="write the learnt policy here at the end")
     p = common.subcommand(g, "trace", "record an experiment's learning steps as 'state… reward done' lines",
                           cmd_trace)
-    p.add_argument("experiment", help="a race or caravan experiment (TOML, or a shipped name)")
-    p.add_argument("--steps", type=int, default=10_000, help="env steps to record")
+    p.add_argument("experiment", type=common.input_file("experiments"),
+                   help="a race or caravan experiment (TOML, or a shipped name)")
+    p.add_argument("--steps", type=common.int_in(1, 10**7), default=10_000, help="env steps to record")
     p.add_argument("-o", "--out", type=Path, required=True, help="the trace file to write")
     p.add_argument("--save", type=Path, default=None, help="write the learnt policy here too")
     _options(p)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from sim.commands.common import MEDIA, say, subcommand
+from sim.commands.common import MEDIA, input_file, say, subcommand
 
 
 def cmd_pages(args: argparse.Namespace) -> int:
@@ -28,5 +28,5 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "summary.md, verdict.json, run.json or index.html) and DIR/index.html listing them by "
                    "kind, newest first, with a frame of each film and its verdict; a run folder itself "
                    "gets its own page.")
-    p.add_argument("dir", nargs="?", type=Path, default=Path(MEDIA), metavar="DIR",
+    p.add_argument("dir", nargs="?", type=input_file("folder"), default=Path(MEDIA), metavar="DIR",
                    help=f"a folder of run folders, or one run folder (default: {MEDIA})")

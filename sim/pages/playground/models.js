@@ -14,7 +14,7 @@
 const TWO_PI = 2.0 * Math.PI;
 const RAD = Math.PI / 180.0, DEG = 180.0 / Math.PI; // Python's math.radians and math.degrees
 
-/** An angle [rad] folded into (-pi, pi] (sim/angles.py wrap). */
+/* An angle [rad] folded into (-pi, pi] (sim/angles.py wrap). */
 export function wrap(angle) {
   let a = (angle + Math.PI) % TWO_PI; // fmod: the sign of the dividend, as C's
   if (a <= 0.0) a += TWO_PI;
@@ -64,7 +64,7 @@ class Bend {
   }
 }
 
-/** Pieces of one width chained from a start pose (sim/track/track.py), straights and bends only. */
+/* Pieces of one width chained from a start pose (sim/track/track.py), straights and bends only. */
 export class Track {
   constructor(desc) {
     this.width = desc.width;
@@ -92,7 +92,7 @@ export class Track {
     return this.pieces[i].headingAt(s - this.offsets[i]);
   }
 
-  /** [s, lateral] of a point: the hinted piece if it holds it, else the nearest centre line. */
+  /* [s, lateral] of a point: the hinted piece if it holds it, else the nearest centre line. */
   locate(px, py) {
     let piece = this.pieces[this.hint];
     let [s, lat] = piece.local(px, py);
@@ -107,7 +107,7 @@ export class Track {
     return [this.offsets[this.hint] + s, lat];
   }
 
-  /** The kerb at `lateral` as points every `step` metres or less (for drawing). */
+  /* The kerb at `lateral` as points every `step` metres or less (for drawing). */
   kerb(lateral, step = 0.02) {
     const n = Math.max(2, Math.ceil(this.length / step) + 1), out = [];
     for (let k = 0; k < n; k++) out.push(this.position(this.length * k / (n - 1), lateral));
@@ -115,7 +115,7 @@ export class Track {
   }
 }
 
-/** The race env on the kinematic model: reset(start) -> [d, v]; step(a) -> {obs, reward, done, event}. */
+/* The race env on the kinematic model: reset(start) -> [d, v]; step(a) -> {obs, reward, done, event}. */
 export class RaceModel {
   constructor(desc) {
     this.track = new Track(desc.track);
@@ -127,7 +127,7 @@ export class RaceModel {
     this.steps = 0; this.event = "";
   }
 
-  /** start: {s, d, angle [deg]} or {s, d, v} (sim/race/env.py start_pose). */
+  /* start: {s, d, angle [deg]} or {s, d, v} (sim/race/env.py start_pose). */
   reset(start) {
     const t = this.track;
     const angle = "v" in start ? Math.acos(Math.min(1.0, Math.max(-1.0, start.v / this.car.speed)))
@@ -181,11 +181,11 @@ export class RaceModel {
     return { obs: this.obs(), reward, done, event: event || (done === 2 ? "truncated" : "") };
   }
 
-  /** The car's pose for drawing: [x, y, heading]. */
+  /* The car's pose for drawing: [x, y, heading]. */
   pose() { return [this.x, this.y, this.heading]; }
 }
 
-/** The reversing caravan on the thesis's kinematics: reset({phi, psi} [deg]) -> [phi, psi] [deg]. */
+/* The reversing caravan on the thesis's kinematics: reset({phi, psi} [deg]) -> [phi, psi] [deg]. */
 export class CaravanModel {
   constructor(desc) {
     this.rig = desc.rig; // wheelbase, hitch_offset, caravan_length, speed, dt, lock [deg], jackknife [deg]
@@ -236,7 +236,7 @@ export class CaravanModel {
       event: jack ? "jack-knife" : done === 2 ? "truncated" : "" };
   }
 
-  /** Car (rear axle) and caravan (tow ball) poses for drawing. */
+  /* Car (rear axle) and caravan (tow ball) poses for drawing. */
   poses() {
     const b = this.rig.hitch_offset;
     return [[this.ax, this.ay, this.theta], [this.ax - b * Math.cos(this.theta), this.ay - b * Math.sin(this.theta), this.van]];

@@ -157,7 +157,7 @@ function buildTable(table, session, onPick) {
   };
 }
 
-/** Build the panel's behaviour inside root (a section holding the canvas, controls and table). */
+/* Build the panel's behaviour inside root (a section holding the canvas, controls and table). */
 export function mount(root, data) {
   const session = new Session(data);
   const dt = data.task === "race" ? data.model.car.dt : data.model.rig.dt; // [s] one decision

@@ -26,13 +26,13 @@ export class Session {
     this.obs = null;
   }
 
-  /** Start from a policy JSON text (meta.learner holds the learner's settings). */
+  /* Start from a policy JSON text (meta.learner holds the learner's settings). */
   load(text) {
     this.learner = Learner.fromText(text, "policy.json");
     this.obs = null;
   }
 
-  /** An empty table: learning starts from nothing. */
+  /* An empty table: learning starts from nothing. */
   reset() {
     this.load(this.data.empty);
     this.episodes = 0;
@@ -40,7 +40,7 @@ export class Session {
     this.trail = [];
   }
 
-  /** The greedy action index of raw state variables x: the largest Q, ties by the vehicle's rule. */
+  /* The greedy action index of raw state variables x: the largest Q, ties by the vehicle's rule. */
   greedy(x) {
     const L = this.learner, s = L.state(x), order = this.order;
     let best = order[0];
@@ -68,7 +68,7 @@ export class Session {
     return this.data.task === "race" ? this.model.pose() : this.model.poses();
   }
 
-  /** One decision step; true when it ended the episode. */
+  /* One decision step; true when it ended the episode. */
   step() {
     if (this.obs === null) this.begin(this.learning ? this.data.learn_start : this.start);
     const a = this.learning ? this.action : this.greedy(this.obs);
@@ -91,13 +91,13 @@ export class Session {
     return this.data.task === "race" ? r.event === "finish" : r.event !== "jack-knife";
   }
 
-  /** Up to n steps; stops after an episode ends when `pauseAtEnd`. Returns the steps taken. */
+  /* Up to n steps; stops after an episode ends when `pauseAtEnd`. Returns the steps taken. */
   tick(n, pauseAtEnd = false) {
     for (let k = 0; k < n; k++) if (this.step() && pauseAtEnd) return k + 1;
     return n;
   }
 
-  /** The current greedy policy from every validation start: how many finish (race) or hold (caravan). */
+  /* The current greedy policy from every validation start: how many finish (race) or hold (caravan). */
   validate() {
     const model = this.data.task === "race" ? new RaceModel(this.data.model) : new CaravanModel(this.data.model);
     let passed = 0;
@@ -114,7 +114,7 @@ export class Session {
     return { passed, total: this.data.starts.length };
   }
 
-  /** The greedy action label and visits of every state, for the table. */
+  /* The greedy action label and visits of every state, for the table. */
   cells() {
     const L = this.learner, out = [];
     for (let s = 0; s < L.S; s++) {

@@ -99,9 +99,11 @@ def test_learner_command__bad_input(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert main(["learner", "export", str(bad), "--lang", "js", "-o", str(tmp_path / "a")]) == 2
     missing = str(tmp_path / "none.json")
     assert main(["learner", "export", missing, "--lang", "js", "-o", str(tmp_path / "b")]) == 2
-    assert main(["learner", "export", "race_thesis", "--lang", "js", "-o", str(tmp_path / "c"),
-                 "--epsilon", "2"]) == 2
+    with pytest.raises(SystemExit) as stop:  # a setting out of range: refused while parsing, as every option
+        main(["learner", "export", "race_thesis", "--lang", "js", "-o", str(tmp_path / "c"), "--epsilon", "2"])
+    assert stop.value.code == 2
     err = capsys.readouterr().err.splitlines()
-    assert len(err) == 3 and all(line.startswith("steer: error: ") for line in err), err
-    assert "kind is 'rig'" in err[0] and "no such policy file" in err[1] and "epsilon: must be" in err[2]
+    assert len(err) == 3 and all(line.startswith("steer: error: ") for line in err[:2]), err
+    assert "kind is 'rig'" in err[0] and "no such policy file" in err[1]
+    assert err[2] == "steer learner export: error: argument --epsilon: must be a number in [0, 1], got 2"
     assert not (tmp_path / "a").exists() and not (tmp_path / "c").exists()

@@ -40,9 +40,12 @@ def _spell(action, value) -> str:
 
 
 def _argv(path, parser, action, text):
-    """A command line giving ``text`` to ``action`` (required positionals filled with a name)."""
+    """A command line giving ``text`` to ``action`` (required positionals and options filled with a name)."""
     argv = [*path]
     for other in parser._actions:
+        if other.option_strings and other.required and other is not action:
+            argv.append(f"{other.option_strings[-1]}={sorted(other.choices)[0] if other.choices else 'p.json'}")
+            continue
         if other.option_strings or other is action or isinstance(other, argparse._SubParsersAction):
             if other is action and not other.option_strings:
                 argv.append(text)

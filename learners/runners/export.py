@@ -5,7 +5,13 @@ of the policy JSON, ``README.md`` (this policy's state variables, actions and pr
 ``GUIDE.md`` (how a game computes the state and applies the action) with its figures, and
 ``run``: a POSIX shell script that builds the example with the stock toolchain on first use and
 runs it, one state per line on standard input, one action value per line on standard output,
-printed as Python's ``repr(float)``. Standard library and :mod:`learners` only.
+printed as Python's ``repr(float)`` and flushed line by line (a game can keep ``run`` open as a
+co-process), and ``states.txt``: example states, one per line, for ``run < states.txt``.
+
+Names and provenance from the policy file reach ``README.md`` and ``run`` only through
+:mod:`learners.runners.quoting`; the runner sources are copied unchanged, and ``policy.json`` is
+the policy's own bytes unless they hold a non-printable character (then its canonical JSON, all
+ASCII). Standard library and :mod:`learners` only.
 """
 
 from __future__ import annotations
@@ -20,12 +26,15 @@ from learners.atomic import copy_file, file_in_the_way, write_text
 from learners.errors import InputError
 from learners.policy import Policy
 from learners.runners import LANGUAGES, source
+from learners.runners.quoting import c_string, cs_string, gd_string, js_string, markdown, sh
 
 GUIDE_FILES = ("GUIDE.md", "guide_race.svg", "guide_caravan.svg")  # the integration guide and its figures
 
 _PRELUDE = r"""#!/bin/sh
-# Steer policy runner, {language}: one state per line on standard input ({names}, whitespace-
-# separated), one action value per line on standard output. Builds the example on first use.
+# Steer policy runner, {language}: one state per line on standard input ({count} numbers,
+# whitespace-separated), one action value per line on standard output, each flushed as soon as
+# its line is read. Builds the example on first use. The state variables, in order:
+# {names}
 #     ./run [--expected] [--policy FILE] < states.txt
 # --expected: the expected action (sum of the tied values / their number) instead of the greedy
 # one (lowest index on ties); --policy FILE: another policy file than policy.json beside this.
@@ -110,18 +119,42 @@ def _folder(out_dir: Path) -> None:
                          "empty folder)")
 
 
-def _edge(x: float) -> str:
-    return ("-∞" if x < 0 else "+∞") if math.isinf(x) else repr(x)
+def number(x: float) -> str:
+    """``x`` as the shortest text that reads back as it (``repr``), ±∞ as ``-∞``/``+∞``.
+
+    Where that text is long because ``x`` sits next to a short decimal (0.30000000000000004), the
+    short one follows as a reading aid: ``0.30000000000000004 (≈ 0.3)``.
+    """
+    if math.isinf(x):
+        return "-∞" if x < 0 else "+∞"
+    text = repr(x)
+    short = f"{x:.12g}"
+    return text if len(text) <= len(short) + 2 or float(short) == x else f"{text} (≈ {short})"
+
+
+_LITERAL = {  # the state variables' names as a string array in each language
+    "c": ("c", "static const char *const steer_variables[] = {{{}}};  /* in steer_policy_decide's order */",
+          c_string),
+    "cs": ("csharp", "static readonly string[] SteerVariables = {{ {} }};  // in Decide's order", cs_string),
+    "gd": ("gdscript", "const STEER_VARIABLES = [{}]  # in decide()'s order", gd_string),
+    "js": ("js", "const STEER_VARIABLES = [{}]; // in decide()'s order", js_string),
+}
 
 
 def readme(policy: Policy, language: str, meta_text: str) -> str:
-    """The exported folder's README: this policy's state variables, actions, provenance and usage."""
+    """The exported folder's README: this policy's state variables, actions, provenance and usage.
+
+    Every name and provenance value goes through :func:`~learners.runners.quoting.markdown` (or a
+    string literal of the language), so a name is shown as text and never makes Markdown or HTML.
+    """
     name, files, example = LANGUAGES[language]
     axes = policy.grid.axes
-    rows = "\n".join(f"| {k + 1} | {a.name} | {a.unit} | {a.cells} | "
-                     + ", ".join(_edge(e) for e in a.edges) + " |" for k, a in enumerate(axes))
-    values = ", ".join(f"{v:g}" for v in policy.actions.values)
-    line = " ".join(a.name for a in axes)
+    rows = "\n".join(f"| {k + 1} | {markdown(a.name)} | {markdown(a.unit)} | {a.cells} | "
+                     + ", ".join(number(e) for e in a.edges) + " |" for k, a in enumerate(axes))
+    values = ", ".join(number(v) for v in policy.actions.values)
+    line = ", ".join(markdown(a.name) for a in axes)
+    fence, template, literal = _LITERAL[language]
+    names = template.format(", ".join(literal(a.name) for a in axes))
     return f"""# A learnt steering policy, with its runner in {name}
 
 | file | what |
@@ -130,16 +163,22 @@ def readme(policy: Policy, language: str, meta_text: str) -> str:
 | {", ".join(f"`{f}`" for f in files)} | the runner: load the policy, map raw state variables to an action |
 | `{example}` | an example: one state per line in, one action per line out |
 | `run` | builds the example with the stock toolchain if needed and runs it |
+| `states.txt` | example states (the middle of some cells), one per line |
 | `GUIDE.md` | how a game computes the state variables and applies the action |
 
 ```sh
-printf '{" ".join("0" for _ in axes)}\\n' | ./run        # the greedy action (lowest index on ties)
+./run < states.txt                # the greedy action (lowest index on ties), one line per state
 ./run --expected < states.txt     # the expected action (mean of the tied values)
 ```
 
-Each input line holds the state variables in this order, whitespace-separated: `{line}`.
+Each input line holds the {len(axes)} state variables in this order, whitespace-separated: {line}.
 Each output line is the action value, printed as Python's `repr(float)` (e.g. `-20.0`): the
-same text in every language, the value `steer policy decide` prints.
+same text in every language, the value `steer policy decide` prints. Each answer is written as
+soon as its line is read, so a game can keep `run` open and write a line, read a line.
+
+```{fence}
+{names}
+```
 
 ## State variables
 
@@ -149,7 +188,7 @@ same text in every language, the value `steer policy decide` prints.
 
 {_VEHICLE.get(str(policy.meta.get("task")), "")}## Action
 
-{policy.actions.name} [{policy.actions.unit}], one of: {values}.
+{markdown(policy.actions.name)} [{markdown(policy.actions.unit)}], one of: {values}.
 
 ## Provenance
 
@@ -170,7 +209,50 @@ _VEHICLE = {
 def _meta_text(meta: dict[str, Any]) -> str:
     if not meta:
         return "(the policy file records none)"
-    return "\n".join(f"- {k}: {json.dumps(v, ensure_ascii=False)}" for k, v in sorted(meta.items()))
+    return "\n".join(f"- {markdown(k)}: {markdown(json.dumps(v, ensure_ascii=False))}"
+                     for k, v in sorted(meta.items()))
+
+
+def states(policy: Policy, most: int = 24) -> str:
+    """Example input for ``run``: states in the middle of cells, at most ``most`` lines.
+
+    An open end cell gives a value one unit beyond its edge; states are spread over the grid's
+    row-major order.
+    """
+    def middles(edges: tuple[float, ...]) -> list[float]:
+        out = []
+        for lo, hi in zip(edges, edges[1:], strict=False):
+            if math.isinf(lo) and math.isinf(hi):
+                out.append(0.0)
+            elif math.isinf(lo) or math.isinf(hi):
+                out.append(hi - 1.0 if math.isinf(lo) else lo + 1.0)
+            else:
+                out.append(_round_middle(lo, hi))
+        return out
+
+    per_axis = [middles(a.edges) for a in policy.grid.axes]
+    lines = []
+    for s in range(min(most, policy.grid.n_states)):
+        index, row = s * max(1, policy.grid.n_states // most), []
+        for values in reversed(per_axis):
+            index, i = divmod(index, len(values))
+            row.append(repr(values[i]))
+        lines.append(" ".join(reversed(row)))
+    return "".join(line + "\n" for line in lines)
+
+
+def _round_middle(lo: float, hi: float) -> float:
+    """The value with the fewest decimals in the middle half of the cell [lo, hi) (its middle if none)."""
+    middle = lo + (hi - lo) / 2
+    for k in range(18):
+        x = round(middle, k)
+        if lo <= x < hi and abs(x - middle) <= (hi - lo) / 4:
+            return x + 0.0  # no -0.0
+    return middle
+
+
+def _printable(text: str) -> bool:
+    return all(ch in "\t\n\r" or ch == " " or ch.isprintable() for ch in text)
 
 
 def export(policy_path: str | os.PathLike[str], lang: str, out_dir: str | os.PathLike[str]) -> list[Path]:
@@ -188,11 +270,15 @@ def export(policy_path: str | os.PathLike[str], lang: str, out_dir: str | os.Pat
     name, files, example = LANGUAGES[lang]
     out.mkdir(parents=True, exist_ok=True)
     written = [copy_file(source(f), out / f) for f in (*files, example, *GUIDE_FILES)]
-    written.append(copy_file(policy_path, out / "policy.json"))
+    text = policy_path.read_bytes().decode("utf-8")  # Policy.load read it as UTF-8 JSON
+    written.append(copy_file(policy_path, out / "policy.json") if _printable(text)
+                   else write_text(out / "policy.json", policy.dumps()))
     written += [write_text(out / f, text) for f, text in _EXTRA.get(lang, {}).items()]
     written.append(write_text(out / "README.md", readme(policy, lang, _meta_text(policy.meta))))
-    names = ", ".join(a.name for a in policy.grid.axes)
-    run = write_text(out / "run", _PRELUDE.format(language=name, names=names) + _BUILD[lang])
+    written.append(write_text(out / "states.txt", states(policy)))
+    names = " ".join(sh(a.name) for a in policy.grid.axes)
+    run = write_text(out / "run", _PRELUDE.format(language=name, count=len(policy.grid.axes), names=names)
+                     + _BUILD[lang])
     run.chmod(0o755)
     written.append(run)
     return written

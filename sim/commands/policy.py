@@ -12,10 +12,12 @@ learner's share of a step against bare dictionary operations measured in the sam
 from __future__ import annotations
 
 import argparse
+import shlex
 import time
 from pathlib import Path
 
 from learners.runners import LANGUAGES
+from learners.runners.quoting import visible
 from sim.commands import common
 from sim.registry import Benchmark, BenchRow, Reproduction, RunContext, best_time
 from sim.report import ComparisonTable, markdown_grid
@@ -33,13 +35,14 @@ def cmd_show(args: argparse.Namespace) -> int:
     from learners.policy import Policy
 
     pol = Policy.load(args.file)
-    common.say(f"{args.file}: {pol.grid.n_states} states × {len(pol.actions)} actions "
-               f"({pol.actions.name} [{pol.actions.unit}]: {list(pol.actions.values)}); meta {pol.meta}")
+    actions = f"{pol.actions.name} [{pol.actions.unit}]: {list(pol.actions.values)}"
+    common.say(visible(f"{args.file}: {pol.grid.n_states} states × {len(pol.actions)} actions ({actions}); "
+                       f"meta {pol.meta}"))
     for s in range(pol.grid.n_states):
         tied = int((pol.stochastic(s) > 0).sum())
         visits = int(pol.counts[s].sum())
-        common.say(f"{s:4d}  {pol.grid.describe(s)}  →  {pol.actions.label(pol.greedy(s))}"
-                   f"  (expected {pol.expected_action(s):+.3g}, ties {tied}, visits {visits})")
+        common.say(visible(f"{s:4d}  {pol.grid.describe(s)}  →  {pol.actions.label(pol.greedy(s))}"
+                           f"  (expected {pol.expected_action(s):+.3g}, ties {tied}, visits {visits})"))
     return 0
 
 
@@ -51,11 +54,11 @@ def cmd_decide(args: argparse.Namespace) -> int:
 
     pol = Policy.load(args.file)  # full validation with one-line errors
     if len(args.values) != len(pol.grid.axes):
-        raise InputError(f"VALUE: the policy has {len(pol.grid.axes)} state variables "
-                         f"({', '.join(a.name for a in pol.grid.axes)}), got {len(args.values)}")
+        raise InputError(visible(f"VALUE: the policy has {len(pol.grid.axes)} state variables "
+                                 f"({', '.join(a.name for a in pol.grid.axes)}), got {len(args.values)}"))
     runner = PolicyRunner(args.file, expected=args.expected)
     s = runner.state(args.values)
-    common.say(f"{pol.grid.describe(s)} → {runner.decide(args.values):+g} {pol.actions.unit}")
+    common.say(visible(f"{pol.grid.describe(s)} → {runner.decide(args.values):+g} {pol.actions.unit}"))
     return 0
 
 
@@ -65,7 +68,8 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     out = args.out if args.out is not None else common.MEDIA / f"policy-export-{args.lang}"
     common.wrote(export(args.file, args.lang, out))
-    common.say(f"try: {out / 'run'} < states.txt   (one state per line, one action per line out)")
+    run, states = (shlex.quote(visible(str(out / name))) for name in ("run", "states.txt"))
+    common.say(f"try: {run} < {states}   (one state per line, one action per line out)")
     return 0
 
 

@@ -32,7 +32,8 @@ def test_runners__export_command_end_to_end(lang, tmp_path, capsys):
         assert (out / name).is_file() and f"wrote {out / name}" in printed, name
     assert (out / "policy.json").read_bytes() == path.read_bytes()
     assert os.access(out / "run", os.X_OK)
-    assert "`d v`" in (out / "README.md").read_text(encoding="utf-8")
+    assert "in this order, whitespace-separated: d, v." in (out / "README.md").read_text(encoding="utf-8")
+    assert run(out, (out / "states.txt").read_text().splitlines()).stdout.count("\n") == 24
     for options in ((), ("--expected",)):
         got = run(out, STATES, *options)
         assert got.returncode == 0 and got.stderr == "", got.stderr

@@ -4,7 +4,9 @@
  *
  * Options: --expected (the expected action instead of the greedy one), --bench N (time N
  * decisions over the states read, print ns/decision), --echo (print each number as read: a
- * check of number reading and printing). Bad input: a message on stderr, exit status 2.
+ * check of number reading and printing). Bad input: a message on stderr, exit status 2. Each
+ * answer is flushed as soon as its line is read, so a game can keep this running as a co-process
+ * (write a state line, read an action line).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -91,7 +93,7 @@ int main(int argc, char **argv) {
             }
             got++;
         }
-        if (echo) { putchar('\n'); continue; }
+        if (echo) { putchar('\n'); fflush(stdout); continue; }
         if (got != n_vars) {
             char message[96];
             snprintf(message, sizeof message, "expected %lu numbers, got %lu", (unsigned long)n_vars,
@@ -101,6 +103,7 @@ int main(int argc, char **argv) {
         if (bench) { n_states++; continue; }
         steer_format_number(steer_policy_decide(policy, states), out, sizeof out);
         puts(out);
+        fflush(stdout);  /* each answer as soon as its line is read: a game can run this as a co-process */
     }
     if (bench && n_states) {
         double sum = 0.0, seconds;

@@ -5,7 +5,8 @@
 //
 // Options: --expected (the expected action instead of the greedy one), --bench N (time N
 // decisions over the states read, print ns/decision), --echo (print each number as read: a check
-// of number reading and printing). Bad input: a message on stderr, exit status 2.
+// of number reading and printing). Bad input: a message on stderr, exit status 2. Each answer
+// is flushed as soon as its line is read, so a game can keep this running as a co-process.
 using System;
 using System.Collections.Generic;
 using System.Diagnostics;
@@ -60,6 +61,7 @@ static class Example
             if (echo)
             {
                 output.WriteLine(string.Join(" ", Array.ConvertAll(state, Steer.PolicyRunner.FormatNumber)));
+                output.Flush();
             }
             else if (state.Length != runner.Variables)
             {
@@ -68,7 +70,11 @@ static class Example
                 status = 2;
             }
             else if (bench > 0) states.Add(state);
-            else output.WriteLine(Steer.PolicyRunner.FormatNumber(runner.Decide(state)));
+            else
+            {
+                output.WriteLine(Steer.PolicyRunner.FormatNumber(runner.Decide(state)));
+                output.Flush();  // each answer as soon as its line is read: a game can run this as a co-process
+            }
         }
         if (bench > 0 && states.Count > 0 && status == 0)
         {

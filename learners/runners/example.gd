@@ -1,13 +1,19 @@
-# Example: one state per line of an input file -> one action per line of an output file.
+# Example: one state per line -> one action per line.
 #
 #     godot3-server --no-window --quiet -s example.gd -- policy.json states.txt actions.txt
+#     godot3-server --no-window -s example.gd -- policy.json IN --follow END
 #
-# (Godot 3 scripts cannot read standard input, and --quiet silences print(): the run script beside
-# this file passes its standard input and output through the two files.) Options: --expected
-# (the expected action instead of the greedy one), --bench N (time N decisions over the states
-# read, write ns/decision), --echo (write each number as read: a check of number reading and
-# printing). Bad input: a message on stderr, exit status 2.
+# Godot 3 scripts cannot read standard input (nor open a pipe), so the states come from the file
+# IN. With an output file the actions go there; without one they are printed, each as soon as its
+# line is read, after a line "@steer-answers" (Godot prints its banner first). --follow END: IN
+# grows while it is read (the run script beside this file copies its standard input into it) and
+# ends when the file END exists: the co-process mode, one answer per line as the lines arrive.
+# Options: --expected (the expected action instead of the greedy one), --bench N (time N
+# decisions over the states read, write ns/decision), --echo (write each number as read: a check
+# of number reading and printing). Bad input: a message on stderr, exit status 2.
 extends SceneTree
+
+const MARKER = "@steer-answers"
 
 
 func _init():
@@ -23,75 +29,96 @@ func _main():
 		if seen:
 			rest.append(a)
 		seen = seen or a == "--"
-	var expected = false
-	var echo = false
-	var bench = 0
+	var options = {"expected": false, "echo": false, "bench": 0, "follow": ""}
 	var files = []
 	var i = 0
 	while i < rest.size():
-		if rest[i] == "--expected":
-			expected = true
-		elif rest[i] == "--echo":
-			echo = true
-		elif rest[i] == "--bench" and i + 1 < rest.size():
+		if rest[i] == "--expected" or rest[i] == "--echo":
+			options[rest[i].substr(2, 8)] = true
+		elif (rest[i] == "--bench" or rest[i] == "--follow") and i + 1 < rest.size():
 			i += 1
-			bench = int(rest[i])
+			options[rest[i - 1].substr(2, 8)] = int(rest[i]) if rest[i - 1] == "--bench" else rest[i]
 		else:
 			files.append(rest[i])
 		i += 1
-	if files.size() != 3:
-		printerr("usage: godot3-server --no-window --quiet -s example.gd -- POLICY.json IN OUT [--expected] [--bench N] [--echo]")
+	if files.size() < 2 or files.size() > 3:
+		printerr("usage: godot3-server --no-window -s example.gd -- POLICY.json IN [OUT] [--follow END] [--expected] [--bench N] [--echo]")
 		return 2
 	var runner = load(get_script().resource_path.get_base_dir() + "/policy_runner.gd").new()
-	if not runner.load_file(files[0], expected):
+	if not runner.load_file(files[0], options["expected"]):
 		printerr(runner.error)
 		return 2
 	var f = File.new()
 	if f.open(files[1], File.READ) != OK:
 		printerr(files[1] + ": cannot read")
 		return 2
-	var lines = f.get_as_text().split("\n")
+	var out = null
+	if files.size() == 3:
+		out = File.new()
+		if out.open(files[2], File.WRITE) != OK:
+			printerr(files[2] + ": cannot write")
+			return 2
+	else:
+		print(MARKER)
+	var status = _lines(runner, f, out, options)
 	f.close()
-	if lines.size() > 0 and lines[lines.size() - 1] == "":
-		lines.remove(lines.size() - 1)
-	var out = File.new()
-	if out.open(files[2], File.WRITE) != OK:
-		printerr(files[2] + ": cannot write")
-		return 2
-	var status = _lines(runner, lines, out, echo, bench)
-	out.close()
+	if out != null:
+		out.close()
 	return status
 
 
-func _lines(runner, lines, out, echo, bench):
+func _read_lines(f, follow, pending):
+	# The complete lines that have arrived in f (pending[0]: the bytes of a line not yet ended), or
+	# null at the end of the input (then pending[0] holds the last line, if it did not end).
+	while true:
+		var ended = follow == "" or File.new().file_exists(follow)  # checked before the length
+		var n = f.get_len() - f.get_position()
+		if n > 0:
+			var chunk = f.get_buffer(n)
+			var buf = pending[0]  # (a PoolByteArray is a value: change a copy, then store it)
+			buf.append_array(chunk)
+			var at = buf.size() - 1
+			var stop = at - chunk.size()
+			while at > stop:  # (GDScript 3 does not stop an "and" at a false left side)
+				if buf[at] == 10:
+					break
+				at -= 1
+			if at > stop:
+				var text = "" if at == 0 else buf.subarray(0, at - 1).get_string_from_utf8()
+				pending[0] = PoolByteArray() if at + 1 == buf.size() else buf.subarray(at + 1, buf.size() - 1)
+				return text.split("\n")
+			pending[0] = buf
+			continue
+		if ended:
+			return null
+		OS.delay_msec(1)
+
+
+func _emit(out, text):
+	if out == null:
+		print(text)  # Godot flushes standard output at each print
+	else:
+		out.store_string(text + "\n")
+
+
+func _lines(runner, f, out, options):
 	var texts = {}  # the text of each action value, by its bits
 	var states = []
-	for n in range(lines.size()):
-		var tokens = lines[n].replace("\t", " ").replace("\r", " ").replace(char(11), " ").replace(char(12), " ").split(" ", false)
-		var x = []
-		for token in tokens:
-			var v = runner.parse_number(token)
-			if v == null:
-				printerr("line " + str(n + 1) + ": not a number: '" + token + "'")
-				return 2
-			x.append(v)
-		if echo:
-			var shown = []
-			for v in x:
-				shown.append(runner.format_number(v))
-			out.store_string(PoolStringArray(shown).join(" ") + "\n")
-			continue
-		if x.size() != runner.variables:
-			printerr("line " + str(n + 1) + ": expected " + str(runner.variables) + " numbers, got " + str(x.size()))
-			return 2
-		if bench > 0:
-			states.append(x)
-			continue
-		var action = runner.decide(x)
-		var key = runner._bits(action)
-		if not texts.has(key):
-			texts[key] = runner.format_number(action)
-		out.store_string(texts[key] + "\n")
+	var pending = [PoolByteArray()]
+	var n = 0
+	while true:
+		var lines = _read_lines(f, options["follow"], pending)
+		if lines == null:
+			if pending[0].empty():
+				break
+			lines = [pending[0].get_string_from_utf8()]
+			pending[0] = PoolByteArray()
+		for line in lines:
+			n += 1
+			var status = _line(runner, line, n, out, options, texts, states)
+			if status != 0:
+				return status
+	var bench = options["bench"]
 	if bench > 0 and not states.empty():
 		var total = 0.0
 		var s = 0
@@ -102,5 +129,34 @@ func _lines(runner, lines, out, echo, bench):
 			if s == states.size():
 				s = 0
 		var ns = (OS.get_ticks_usec() - t0) * 1000.0 / bench
-		out.store_string("bench: " + str(bench) + " decisions, " + ("%.1f" % ns) + " ns/decision (checksum " + runner.format_number(total) + ")\n")
+		_emit(out, "bench: " + str(bench) + " decisions, " + ("%.1f" % ns) + " ns/decision (checksum " + runner.format_number(total) + ")")
+	return 0
+
+
+func _line(runner, line, n, out, options, texts, states):
+	var tokens = line.replace("\t", " ").replace("\r", " ").replace(char(11), " ").replace(char(12), " ").split(" ", false)
+	var x = []
+	for token in tokens:
+		var v = runner.parse_number(token)
+		if v == null:
+			printerr("line " + str(n) + ": not a number: '" + token + "'")
+			return 2
+		x.append(v)
+	if options["echo"]:
+		var shown = []
+		for v in x:
+			shown.append(runner.format_number(v))
+		_emit(out, PoolStringArray(shown).join(" "))
+		return 0
+	if x.size() != runner.variables:
+		printerr("line " + str(n) + ": expected " + str(runner.variables) + " numbers, got " + str(x.size()))
+		return 2
+	if options["bench"] > 0:
+		states.append(x)
+		return 0
+	var action = runner.decide(x)
+	var key = runner._bits(action)
+	if not texts.has(key):
+		texts[key] = runner.format_number(action)
+	_emit(out, texts[key])
 	return 0

@@ -4,8 +4,10 @@
 //
 // Options: --expected (the expected action instead of the greedy one), --bench N (time N
 // decisions over the states read, print ns/decision), --echo (print each number as read: a check
-// of number reading and printing). Bad input: a message on stderr, exit status 2.
+// of number reading and printing). Bad input: a message on stderr, exit status 2. Each answer
+// is written as soon as its line is read, so a game can keep this running as a co-process.
 import { readFileSync } from "node:fs";
+import { StringDecoder } from "node:string_decoder";
 import { PolicyError, PolicyRunner, formatNumber, parseNumber } from "./policy_runner.js";
 
 function main(argv) {
@@ -29,47 +31,76 @@ function main(argv) {
     else process.stderr.write(`${path}: cannot read the policy file\n`);
     return 2;
   }
-  const lines = readFileSync(0, "utf8").split("\n");
-  if (lines[lines.length - 1] === "") lines.pop();
-  const out = [], states = [];
-  let status = 0;
-  for (let n = 0; n < lines.length; n++) {
-    const tokens = lines[n].split(/[ \t\r\v\f]+/).filter((t) => t !== "");
+  // one answer per line as the lines arrive (a game can keep this running as a co-process)
+  const states = [];
+  let n = 0, pending = "";
+  const decoder = new StringDecoder("utf8");
+  const finish = (status) => {
+    if (bench && states.length && !status) {
+      let sum = 0;
+      const t0 = process.hrtime.bigint();
+      for (let k = 0, s = 0; k < bench; k++) {
+        sum += runner.decide(states[s]);
+        if (++s === states.length) s = 0;
+      }
+      const ns = Number(process.hrtime.bigint() - t0) / bench;
+      process.stdout.write(`bench: ${bench} decisions, ${ns.toFixed(1)} ns/decision (checksum ${sum})\n`);
+    }
+    process.exitCode = status;
+    process.stdin.destroy();
+  };
+  const lines = (text, last) => { // the answers to the complete lines of text; false after a bad line
+    const parts = (pending + text).split("\n");
+    pending = last ? "" : parts.pop();
+    if (last && parts[parts.length - 1] === "") parts.pop();
+    const out = [];
+    for (const line of parts) {
+      const answer = one(line, ++n);
+      if (answer === null) {
+        if (out.length) process.stdout.write(out.join("\n") + "\n");
+        return false;
+      }
+      if (answer !== undefined) out.push(answer);
+    }
+    if (out.length) process.stdout.write(out.join("\n") + "\n"); // synchronous for files and pipes
+    return true;
+  };
+  const one = (line, number) => { // the answer's text, undefined (nothing to print) or null (stop)
     const state = [];
-    for (const token of tokens) {
+    for (const token of line.split(/[ \t\r\v\f]+/).filter((t) => t !== "")) {
       const x = parseNumber(token);
       if (x === undefined) {
-        process.stderr.write(`line ${n + 1}: not a number: '${token}'\n`);
-        status = 2;
-        break;
+        process.stderr.write(`line ${number}: not a number: '${token}'\n`);
+        return null;
       }
       state.push(x);
     }
-    if (status) break;
-    if (echo) {
-      out.push(state.map(formatNumber).join(" "));
-    } else if (state.length !== runner.variables) {
-      process.stderr.write(`line ${n + 1}: expected ${runner.variables} numbers, got ${state.length}\n`);
-      status = 2;
-      break;
-    } else if (bench) {
+    if (echo) return state.map(formatNumber).join(" ");
+    if (state.length !== runner.variables) {
+      process.stderr.write(`line ${number}: expected ${runner.variables} numbers, got ${state.length}\n`);
+      return null;
+    }
+    if (bench) {
       states.push(state);
-    } else {
-      out.push(formatNumber(runner.decide(state)));
+      return undefined;
     }
-  }
-  if (out.length) process.stdout.write(out.join("\n") + "\n");
-  if (bench && states.length && !status) {
-    let sum = 0;
-    const t0 = process.hrtime.bigint();
-    for (let k = 0, s = 0; k < bench; k++) {
-      sum += runner.decide(states[s]);
-      if (++s === states.length) s = 0;
+    return formatNumber(runner.decide(state));
+  };
+  let done = false;
+  process.stdin.on("data", (chunk) => {
+    if (!done && !lines(decoder.write(chunk), false)) {
+      done = true;
+      finish(2);
     }
-    const ns = Number(process.hrtime.bigint() - t0) / bench;
-    process.stdout.write(`bench: ${bench} decisions, ${ns.toFixed(1)} ns/decision (checksum ${sum})\n`);
-  }
-  return status;
+  });
+  process.stdin.on("end", () => {
+    if (done) return;
+    done = true;
+    const rest = decoder.end();
+    finish(rest || pending ? (lines(rest, true) ? 0 : 2) : 0);
+  });
+  return undefined;
 }
 
-process.exitCode = main(process.argv.slice(2));
+const status = main(process.argv.slice(2));
+if (status !== undefined) process.exitCode = status;

@@ -93,15 +93,28 @@ if [ -z "$godot" ]; then
 fi
 case $policy in /*) ;; *) policy=$PWD/$policy ;; esac
 tmp=$(mktemp -d) || exit 2
-trap 'rm -rf "$tmp"' EXIT
+copy=
+trap 'if [ -n "$copy" ] && [ ! -f "$tmp/end" ]; then kill "$copy" 2>/dev/null; fi; rm -rf "$tmp"' EXIT
 trap 'exit 130' INT TERM
-# Godot 3 scripts read no standard input and --quiet silences print(): pass both through files
-cat > "$tmp/in" || exit 2
+# Godot 3 scripts read no standard input and open no pipe: the input is copied into a file as it
+# arrives, the example follows that file (answering each line as it comes) until "$tmp/end"
+# appears, and prints its answers after a marker line (Godot prints its banner first)
+: > "$tmp/in" || exit 2
+exec 3<&0
+cat <&3 >> "$tmp/in" &
+copy=$!
+exec 3<&-
 # (from the temporary folder, where Godot leaves its logs/)
-(cd "$tmp" && LANG=en "$godot" --no-window --quiet -s "$here/example.gd" -- "$policy" "$tmp/in" "$tmp/out" \
-    "$@")
-status=$?
-if [ -f "$tmp/out" ]; then cat "$tmp/out"; fi
+(cd "$tmp" && LANG=en "$godot" --no-window -s "$here/example.gd" -- "$policy" "$tmp/in" --follow "$tmp/end" \
+    "$@" </dev/null; echo $? > "$tmp/status"; [ -f "$tmp/end" ] || kill "$copy" 2>/dev/null) | {
+    while IFS= read -r line; do [ "$line" = @steer-answers ] && break; done
+    cat
+} &
+show=$!
+wait "$copy"
+: > "$tmp/end"
+wait "$show"
+status=$(cat "$tmp/status" 2>/dev/null) || status=3
 exit $status
 """,
 }

@@ -157,7 +157,11 @@ class Policy:
         data = read_bytes(path, "policy")
         if data[:2] == b"\x1f\x8b":
             raise InputError(f"{path}: not a policy JSON file (gzip; a policy is plain JSON text)")
-        d = parse_json(data, str(path), what="policy JSON")
+        try:  # strict UTF-8, as every runner reads it (json.loads of bytes would take a BOM and surrogates)
+            text = data.decode("utf-8")
+        except UnicodeDecodeError:
+            raise InputError(f"{path}: not valid policy JSON (not UTF-8 text)") from None
+        d = parse_json(text, str(path), what="policy JSON")
         return cls.from_dict(d, str(path))
 
 

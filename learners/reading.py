@@ -114,9 +114,12 @@ def read_json(path: str | os.PathLike[str], kind: str, *, what: str | None = Non
 
 
 def check_depth(value: Any, where: str, limit: int = DEPTH) -> None:
-    """Refuse containers nested deeper than ``limit`` (later recursive code would overflow the stack)."""
+    """Refuse containers nested deeper than ``limit`` (later recursive code would overflow the stack).
+
+    A top-level array or object is level 1; the policy runners (learners/runners/GUIDE.md) count so.
+    """
     level = [value]
-    for _ in range(limit + 1):
+    for _ in range(limit):
         below: list[Any] = []
         for item in level:
             if isinstance(item, dict):

@@ -4,7 +4,9 @@
  *
  * Options: --expected (the expected action instead of the greedy one), --bench N (time N
  * decisions over the states read, print ns/decision), --echo (print each number as read: a
- * check of number reading and printing). Bad input: a message on stderr, exit status 2. Each
+ * check of number reading and printing), --each (each input line names a policy file: print
+ * "refused" and the message, or "ok" and the actions for five probe states; a check of the
+ * malformed-policy contract). Bad input: a message on stderr, exit status 2. Each
  * answer is flushed as soon as its line is read, so a game can keep this running as a co-process
  * (write a state line, read an action line).
  */
@@ -34,16 +36,59 @@ static long read_line(char **buf, size_t *cap) {  /* length, or -1 at the end of
     return n;
 }
 
+/* --each: each input line names a policy file; print "refused MESSAGE", or "ok" and the actions
+ * for the probe states (every variable 0, -1e300, 1e300, 0.5, -0.5): a check of the contract. */
+static int each(int expected) {
+    static const double probes[] = {0.0, -1e300, 1e300, 0.5, -0.5};
+    char err[1024], *buf = NULL, out[40];
+    size_t cap = 0;
+    while (read_line(&buf, &cap) >= 0) {
+        steer_policy *p = steer_policy_load(buf, expected, err, sizeof err);
+        size_t k, i, n;
+        double *x;
+        if (!p) { printf("refused %s\n", err); fflush(stdout); continue; }
+        n = steer_policy_variables(p);
+        if (!(x = (double *)malloc(n * sizeof(double)))) return 3;
+        fputs("ok", stdout);
+        for (k = 0; k < sizeof probes / sizeof probes[0]; k++) {
+            for (i = 0; i < n; i++) x[i] = probes[k];
+            steer_format_number(steer_policy_decide(p, x), out, sizeof out);
+            printf(" %s", out);
+        }
+        putchar('\n');
+        fflush(stdout);
+        free(x);
+        steer_policy_free(p);
+    }
+    free(buf);
+    return 0;
+}
+
+/* The token as text for a terminal: control characters (C0, DEL, C1) as \xNN. */
+static void shown(const char *token) {
+    const unsigned char *s = (const unsigned char *)token;
+    for (; *s; s++) {
+        if (*s < 0x20 || *s == 0x7f) fprintf(stderr, "\\x%02x", *s);
+        else if (*s == 0xc2 && s[1] >= 0x80 && s[1] <= 0x9f) fprintf(stderr, "\\x%02x", *++s);
+        else fputc(*s, stderr);
+    }
+}
+
 static int bad(long line, const char *message, const char *token) {
     fflush(stdout);
-    if (token) fprintf(stderr, "line %ld: %s: '%s'\n", line, message, token);
-    else fprintf(stderr, "line %ld: %s\n", line, message);
+    fprintf(stderr, "line %ld: %s", line, message);
+    if (token) {
+        fputs(": '", stderr);
+        shown(token);
+        fputc('\'', stderr);
+    }
+    fputc('\n', stderr);
     return 2;
 }
 
 int main(int argc, char **argv) {
     const char *path = NULL;
-    int expected = 0, echo = 0, i;
+    int expected = 0, echo = 0, check = 0, i;
     long bench = 0, line = 0, n_states = 0, cap_states = 0;
     double *states = NULL;
     char err[1024], *buf = NULL, out[40];
@@ -52,14 +97,16 @@ int main(int argc, char **argv) {
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--expected") == 0) expected = 1;
         else if (strcmp(argv[i], "--echo") == 0) echo = 1;
+        else if (strcmp(argv[i], "--each") == 0) check = 1;
         else if (strcmp(argv[i], "--bench") == 0 && i + 1 < argc) bench = atol(argv[++i]);
         else if (!path) path = argv[i];
         else path = NULL, i = argc;
     }
     if (!path) {
-        fprintf(stderr, "usage: example POLICY.json [--expected] [--bench N] [--echo] < states\n");
+        fprintf(stderr, "usage: example POLICY.json [--expected] [--bench N] [--echo] [--each] < states\n");
         return 2;
     }
+    if (check) return each(expected);
     policy = steer_policy_load(path, expected, err, sizeof err);
     if (!policy) {
         fprintf(stderr, "%s\n", err);

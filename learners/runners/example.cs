@@ -5,7 +5,9 @@
 //
 // Options: --expected (the expected action instead of the greedy one), --bench N (time N
 // decisions over the states read, print ns/decision), --echo (print each number as read: a check
-// of number reading and printing). Bad input: a message on stderr, exit status 2. Each answer
+// of number reading and printing), --each (each input line names a policy file: print "refused"
+// and the message, or "ok" and the actions for five probe states; a check of the malformed-policy
+// contract). Bad input: a message on stderr, exit status 2. Each answer
 // is flushed as soon as its line is read, so a game can keep this running as a co-process.
 using System;
 using System.Collections.Generic;
@@ -17,30 +19,68 @@ static class Example
 {
     static readonly char[] Space = { ' ', '\t', '\r', '\v', '\f' };
 
+    // --each: each input line names a policy file; "refused MESSAGE", or "ok" and the actions for
+    // the probe states (every variable 0, -1e300, 1e300, 0.5, -0.5): a check of the contract
+    static int Each(bool expected, TextReader input, TextWriter output)
+    {
+        double[] probes = { 0.0, -1e300, 1e300, 0.5, -0.5 };
+        string path;
+        while ((path = input.ReadLine()) != null)
+        {
+            Steer.PolicyRunner runner;
+            try { runner = Steer.PolicyRunner.Load(path, expected); }
+            catch (Steer.PolicyException e) { output.WriteLine("refused " + e.Message); continue; }
+            var line = new StringBuilder("ok");
+            foreach (double x in probes)
+            {
+                var state = new double[runner.Variables];
+                for (int k = 0; k < state.Length; k++) state[k] = x;
+                line.Append(" ").Append(Steer.PolicyRunner.FormatNumber(runner.Decide(state)));
+            }
+            output.WriteLine(line.ToString());
+        }
+        output.Flush();
+        return 0;
+    }
+
+    // The token as text for a terminal: control characters (C0, DEL, C1) as \xNN
+    static string Shown(string token)
+    {
+        var b = new StringBuilder();
+        foreach (char c in token)
+        {
+            if (c < 0x20 || (c >= 0x7f && c <= 0x9f)) b.Append("\\x").Append(((int)c).ToString("x2"));
+            else b.Append(c);
+        }
+        return b.ToString();
+    }
+
     static int Main(string[] args)
     {
         string path = null;
-        bool expected = false, echo = false, usage = false;
+        bool expected = false, echo = false, usage = false, each = false;
         long bench = 0;
         for (int i = 0; i < args.Length; i++)
         {
             if (args[i] == "--expected") expected = true;
             else if (args[i] == "--echo") echo = true;
+            else if (args[i] == "--each") each = true;
             else if (args[i] == "--bench" && i + 1 < args.Length) bench = long.Parse(args[++i]);
             else if (path == null) path = args[i];
             else usage = true;
         }
         if (path == null || usage)
         {
-            Console.Error.WriteLine("usage: example.exe POLICY.json [--expected] [--bench N] [--echo] < states");
+            Console.Error.WriteLine("usage: example.exe POLICY.json [--expected] [--bench N] [--echo] [--each] < states");
             return 2;
         }
-        Steer.PolicyRunner runner;
-        try { runner = Steer.PolicyRunner.Load(path, expected); }
-        catch (Steer.PolicyException e) { Console.Error.WriteLine(e.Message); return 2; }
         var input = new StreamReader(Console.OpenStandardInput(), new UTF8Encoding(false));
         var output = new StreamWriter(Console.OpenStandardOutput(), new UTF8Encoding(false), 1 << 16);
         output.NewLine = "\n";
+        if (each) return Each(expected, input, output);
+        Steer.PolicyRunner runner;
+        try { runner = Steer.PolicyRunner.Load(path, expected); }
+        catch (Steer.PolicyException e) { Console.Error.WriteLine(e.Message); return 2; }
         var states = new List<double[]>();
         int status = 0, n = 0;
         string line;
@@ -53,7 +93,7 @@ static class Example
             {
                 if (Steer.PolicyRunner.TryParseNumber(tokens[t], out state[t])) continue;
                 output.Flush();
-                Console.Error.WriteLine("line " + n + ": not a number: '" + tokens[t] + "'");
+                Console.Error.WriteLine("line " + n + ": not a number: '" + Shown(tokens[t]) + "'");
                 status = 2;
                 break;
             }

@@ -10,7 +10,9 @@
 # ends when the file END exists: the co-process mode, one answer per line as the lines arrive.
 # Options: --expected (the expected action instead of the greedy one), --bench N (time N
 # decisions over the states read, write ns/decision), --echo (write each number as read: a check
-# of number reading and printing). Bad input: a message on stderr, exit status 2.
+# of number reading and printing), --each (each input line names a policy file: write "refused"
+# and the message, or "ok" and the actions for five probe states; a check of the malformed-policy
+# contract). Bad input: a message on stderr, exit status 2.
 extends SceneTree
 
 const MARKER = "@steer-answers"
@@ -29,11 +31,11 @@ func _main():
 		if seen:
 			rest.append(a)
 		seen = seen or a == "--"
-	var options = {"expected": false, "echo": false, "bench": 0, "follow": ""}
+	var options = {"expected": false, "echo": false, "each": false, "bench": 0, "follow": ""}
 	var files = []
 	var i = 0
 	while i < rest.size():
-		if rest[i] == "--expected" or rest[i] == "--echo":
+		if rest[i] == "--expected" or rest[i] == "--echo" or rest[i] == "--each":
 			options[rest[i].substr(2, 8)] = true
 		elif (rest[i] == "--bench" or rest[i] == "--follow") and i + 1 < rest.size():
 			i += 1
@@ -45,7 +47,7 @@ func _main():
 		printerr("usage: godot3-server --no-window -s example.gd -- POLICY.json IN [OUT] [--follow END] [--expected] [--bench N] [--echo]")
 		return 2
 	var runner = load(get_script().resource_path.get_base_dir() + "/policy_runner.gd").new()
-	if not runner.load_file(files[0], options["expected"]):
+	if not options["each"] and not runner.load_file(files[0], options["expected"]):
 		printerr(runner.error)
 		return 2
 	var f = File.new()
@@ -133,13 +135,40 @@ func _lines(runner, f, out, options):
 	return 0
 
 
+func _shown(token):
+	# The token as text for a terminal: control characters (C0, DEL, C1) as \xNN.
+	var out = ""
+	for i in range(token.length()):
+		var c = token.ord_at(i)
+		out += ("\\x%02x" % c) if c < 32 or (c >= 127 and c <= 159) else token[i]
+	return out
+
+
+func _each(runner, path, out, expected):
+	# --each: the line names a policy file; "refused MESSAGE", or "ok" and the actions for the probe
+	# states (every variable 0, -1e300, 1e300, 0.5, -0.5): a check of the contract
+	if not runner.load_file(path, expected):
+		_emit(out, "refused " + runner.error)
+		return 0
+	var shown = ["ok"]
+	for v in [0.0, runner.parse_number("-1e300"), runner.parse_number("1e300"), 0.5, -0.5]:
+		var x = []
+		for _k in range(runner.variables):
+			x.append(v)
+		shown.append(runner.format_number(runner.decide(x)))
+	_emit(out, PoolStringArray(shown).join(" "))
+	return 0
+
+
 func _line(runner, line, n, out, options, texts, states):
+	if options["each"]:
+		return _each(runner, line, out, options["expected"])
 	var tokens = line.replace("\t", " ").replace("\r", " ").replace(char(11), " ").replace(char(12), " ").split(" ", false)
 	var x = []
 	for token in tokens:
 		var v = runner.parse_number(token)
 		if v == null:
-			printerr("line " + str(n) + ": not a number: '" + token + "'")
+			printerr("line " + str(n) + ": not a number: '" + _shown(token) + "'")
 			return 2
 		x.append(v)
 	if options["echo"]:

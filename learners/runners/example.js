@@ -4,31 +4,67 @@
 //
 // Options: --expected (the expected action instead of the greedy one), --bench N (time N
 // decisions over the states read, print ns/decision), --echo (print each number as read: a check
-// of number reading and printing). Bad input: a message on stderr, exit status 2. Each answer
+// of number reading and printing), --each (each input line names a policy file: print "refused"
+// and the message, or "ok" and the actions for five probe states; a check of the malformed-policy
+// contract). Bad input: a message on stderr, exit status 2. Each answer
 // is written as soon as its line is read, so a game can keep this running as a co-process.
 import { readFileSync } from "node:fs";
 import { StringDecoder } from "node:string_decoder";
 import { PolicyError, PolicyRunner, formatNumber, parseNumber } from "./policy_runner.js";
 
+function load(path, expected) {
+  let bytes;
+  try {
+    bytes = readFileSync(path);
+  } catch {
+    throw new PolicyError(`${path}: cannot read the policy file`);
+  }
+  return PolicyRunner.fromBytes(bytes, path, { expected });
+}
+
+/** The token as text for a terminal: control characters (C0, DEL, C1) as \\xNN. */
+function shown(token) {
+  return token.replace(/[\x00-\x1f\x7f-\x9f]/g, (c) => "\\x" + c.charCodeAt(0).toString(16).padStart(2, "0"));
+}
+
+const PROBES = [0, -1e300, 1e300, 0.5, -0.5];
+
+function each(expected) { // --each: each input line names a policy file (a check of the contract)
+  const lines = readFileSync(0, "utf8").split("\n");
+  if (lines[lines.length - 1] === "") lines.pop();
+  const out = lines.map((path) => {
+    try {
+      const runner = load(path, expected);
+      return "ok " + PROBES.map((x) => formatNumber(runner.decide(runner.edges.map(() => x)))).join(" ");
+    } catch (exc) {
+      if (!(exc instanceof PolicyError)) throw exc;
+      return "refused " + exc.message;
+    }
+  });
+  process.stdout.write(out.map((line) => line + "\n").join(""));
+  return 0;
+}
+
 function main(argv) {
-  let path, expected = false, echo = false, bench = 0;
+  let path, expected = false, echo = false, bench = 0, check = false;
   for (let i = 0; i < argv.length; i++) {
     if (argv[i] === "--expected") expected = true;
     else if (argv[i] === "--echo") echo = true;
+    else if (argv[i] === "--each") check = true;
     else if (argv[i] === "--bench" && i + 1 < argv.length) bench = Number(argv[++i]);
     else if (path === undefined) path = argv[i];
     else path = null;
   }
   if (!path) {
-    process.stderr.write("usage: example.js POLICY.json [--expected] [--bench N] [--echo] < states\n");
+    process.stderr.write("usage: example.js POLICY.json [--expected] [--bench N] [--echo] [--each] < states\n");
     return 2;
   }
+  if (check) return each(expected);
   let runner;
   try {
-    runner = PolicyRunner.fromText(readFileSync(path, "utf8"), path, { expected });
+    runner = load(path, expected);
   } catch (exc) {
-    if (exc instanceof PolicyError) process.stderr.write(exc.message + "\n");
-    else process.stderr.write(`${path}: cannot read the policy file\n`);
+    process.stderr.write(exc.message + "\n");
     return 2;
   }
   // one answer per line as the lines arrive (a game can keep this running as a co-process)
@@ -70,7 +106,7 @@ function main(argv) {
     for (const token of line.split(/[ \t\r\v\f]+/).filter((t) => t !== "")) {
       const x = parseNumber(token);
       if (x === undefined) {
-        process.stderr.write(`line ${number}: not a number: '${token}'\n`);
+        process.stderr.write(`line ${number}: not a number: '${shown(token)}'\n`);
         return null;
       }
       state.push(x);

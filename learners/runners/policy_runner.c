@@ -31,11 +31,10 @@ typedef struct jv {
 
 typedef struct {
     const char *start, *p, *end;
-    char *err;
-    size_t err_size;
-    const char *name;
-    int failed;
+    int failed, deep;  /* not valid JSON; nested more than STEER_DEPTH levels */
 } reader;
+
+#define STEER_DEPTH 64  /* deepest nesting of JSON arrays and objects accepted */
 
 static void jv_free(jv *v) {
     size_t i;
@@ -50,16 +49,36 @@ static void jv_free(jv *v) {
     free(v);
 }
 
-static void *fail(reader *r, const char *what) {
-    if (!r->failed) {
-        if (strcmp(what, "NaN") == 0 || strcmp(what, "Infinity") == 0 || strcmp(what, "-Infinity") == 0)
-            snprintf(r->err, r->err_size, "%s is not allowed in a policy file", what);
-        else
-            snprintf(r->err, r->err_size, "%s: not valid JSON (%s at byte %ld)", r->name, what,
-                     (long)(r->p - r->start));
-    }
+static void *fail(reader *r) {
     r->failed = 1;
     return NULL;
+}
+
+/* Strict UTF-8, as Python decodes it: no overlong forms, no surrogates, nothing above U+10FFFF. */
+static int utf8_valid(const unsigned char *s, size_t n) {
+    size_t i = 0;
+    while (i < n) {
+        unsigned char c = s[i];
+        size_t k, more;
+        unsigned char lo = 0x80, hi = 0xBF;
+        if (c < 0x80) { i++; continue; }
+        if (c >= 0xC2 && c <= 0xDF) more = 1;
+        else if (c >= 0xE0 && c <= 0xEF) {
+            more = 2;
+            if (c == 0xE0) lo = 0xA0;
+            if (c == 0xED) hi = 0x9F;
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            more = 3;
+            if (c == 0xF0) lo = 0x90;
+            if (c == 0xF4) hi = 0x8F;
+        } else return 0;
+        if (n - i <= more) return 0;
+        if (s[i + 1] < lo || s[i + 1] > hi) return 0;
+        for (k = 2; k <= more; k++)
+            if (s[i + k] < 0x80 || s[i + k] > 0xBF) return 0;
+        i += more + 1;
+    }
+    return 1;
 }
 
 static void skip_ws(reader *r) {
@@ -120,21 +139,29 @@ static size_t utf8(unsigned u, char *out) {
     return 4;
 }
 
+/* A string that held U+0000: it can equal no key or word a policy has (C strings end at NUL). */
+static char *nul_string(char *s) {
+    char *t = (char *)realloc(s, 3);
+    if (t) { t[0] = t[1] = 0x7f; t[2] = 0; }
+    return t;
+}
+
 static char *read_string(reader *r) {  /* at the opening quote */
     size_t cap = 16, n = 0;
+    int nul = 0;
     char *s = (char *)malloc(cap);
     r->p++;
     while (s) {
         char c;
-        if (r->p >= r->end) { free(s); return (char *)fail(r, "unterminated string"); }
+        if (r->p >= r->end) { free(s); return (char *)fail(r); }
         c = *r->p++;
         if (n + 5 > cap) {
             char *t = (char *)realloc(s, cap *= 2);
             if (!t) { free(s); return NULL; }
             s = t;
         }
-        if (c == '"') { s[n] = 0; return s; }
-        if ((unsigned char)c < 0x20) { free(s); return (char *)fail(r, "control character in string"); }
+        if (c == '"') { s[n] = 0; return nul ? nul_string(s) : s; }
+        if ((unsigned char)c < 0x20) { free(s); return (char *)fail(r); }
         if (c != '\\') { s[n++] = c; continue; }
         if (r->p >= r->end) break;
         c = *r->p++;
@@ -147,21 +174,22 @@ static char *read_string(reader *r) {  /* at the opening quote */
         case 't': s[n++] = '\t'; break;
         case 'u': {
             unsigned u, lo;
-            if (!hex4(r, &u)) { free(s); return (char *)fail(r, "bad \\u escape"); }
+            if (!hex4(r, &u)) { free(s); return (char *)fail(r); }
             if (u >= 0xD800 && u < 0xDC00 && r->end - r->p >= 6 && r->p[0] == '\\' && r->p[1] == 'u') {
                 const char *back = r->p;
                 r->p += 2;
                 if (hex4(r, &lo) && lo >= 0xDC00 && lo < 0xE000) u = 0x10000 + ((u - 0xD800) << 10) + (lo - 0xDC00);
                 else r->p = back;
             }
+            if (u == 0) nul = 1;
             n += utf8(u, s + n);
             break;
         }
-        default: free(s); return (char *)fail(r, "bad escape");
+        default: free(s); return (char *)fail(r);
         }
     }
     free(s);
-    return (char *)fail(r, "unterminated string");
+    return (char *)fail(r);
 }
 
 static jv *read_value(reader *r, int depth);
@@ -175,8 +203,7 @@ static jv *read_number(reader *r) {
     if (q < r->end && *q == '0') q++;
     else if (q < r->end && *q >= '1' && *q <= '9') while (q < r->end && *q >= '0' && *q <= '9') q++;
     else {
-        if (r->end - q >= 8 && strncmp(q, "Infinity", 8) == 0) return (jv *)fail(r, "-Infinity");
-        return (jv *)fail(r, "expecting a value");
+        return (jv *)fail(r);
     }
     if (q < r->end && *q == '.' && q + 1 < r->end && q[1] >= '0' && q[1] <= '9') {
         is_int = 0;
@@ -223,11 +250,11 @@ static jv *read_container(reader *r, int depth, int type) {
         jv *item;
         skip_ws(r);
         if (type == J_OBJ) {
-            if (r->p >= r->end || *r->p != '"') { jv_free(v); return (jv *)fail(r, "expecting a key"); }
+            if (r->p >= r->end || *r->p != '"') { jv_free(v); return (jv *)fail(r); }
             key = read_string(r);
             if (!key) { jv_free(v); return NULL; }
             skip_ws(r);
-            if (r->p >= r->end || *r->p != ':') { free(key); jv_free(v); return (jv *)fail(r, "expecting ':'"); }
+            if (r->p >= r->end || *r->p != ':') { free(key); jv_free(v); return (jv *)fail(r); }
             r->p++;
         }
         item = read_value(r, depth + 1);
@@ -236,14 +263,17 @@ static jv *read_container(reader *r, int depth, int type) {
         if (r->p < r->end && *r->p == ',') { r->p++; continue; }
         if (r->p < r->end && *r->p == close) { r->p++; return v; }
         jv_free(v);
-        return (jv *)fail(r, "expecting ',' or a closing bracket");
+        return (jv *)fail(r);
     }
 }
 
-static jv *read_value(reader *r, int depth) {
+static jv *read_value(reader *r, int depth) {  /* depth: the containers around the value */
     skip_ws(r);
-    if (depth > 200) return (jv *)fail(r, "nested too deeply");
-    if (r->p >= r->end) return (jv *)fail(r, "expecting a value");
+    if (r->p >= r->end) return (jv *)fail(r);
+    if ((*r->p == '{' || *r->p == '[') && depth >= STEER_DEPTH) {
+        r->deep = 1;
+        return (jv *)fail(r);
+    }
     switch (*r->p) {
     case '{': return read_container(r, depth, J_OBJ);
     case '[': return read_container(r, depth, J_ARR);
@@ -263,7 +293,7 @@ static jv *read_value(reader *r, int depth) {
         for (i = 0; i < 5; i++) {
             size_t len = strlen(words[i]);
             if ((size_t)(r->end - r->p) >= len && strncmp(r->p, words[i], len) == 0) {
-                if (types[i] < 0) return (jv *)fail(r, words[i]);
+                if (types[i] < 0) return (jv *)fail(r);
                 r->p += len;
                 return jv_new(types[i]);
             }
@@ -280,8 +310,6 @@ static jv *get(const jv *obj, const char *key) {  /* the last of equal keys wins
 }
 
 /* ---- numbers ------------------------------------------------------------------------------ */
-
-static int is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
 
 static int word_is(const char *s, size_t n, const char *word) {
     size_t i;
@@ -399,167 +427,165 @@ typedef struct {
     const char *name;
 } context;
 
-static int refuse(context *c, const char *what) {
-    snprintf(c->err, c->err_size, "%s: %s", c->name, what);
+/* The contract's refusal "NAME: WHERE: WHAT" (GUIDE.md, "What every runner refuses"). */
+static int refuse(context *c, const char *where, const char *what) {
+    if (where) snprintf(c->err, c->err_size, "%s: %s: %s", c->name, where, what);
+    else snprintf(c->err, c->err_size, "%s: %s", c->name, what);
     return 0;
 }
 
-static int missing(context *c, const char *key) {
-    snprintf(c->err, c->err_size, "%s: malformed steer-policy file (KeyError: '%s')", c->name, key);
-    return 0;
+static const jv *member(context *c, const jv *obj, const char *key, int type, const char *where) {
+    const jv *v = get(obj, key);
+    if (!v) { refuse(c, where, "missing"); return NULL; }
+    if (v->type != type) { refuse(c, where, type == J_OBJ ? "not an object" : "not a list"); return NULL; }
+    return v;
 }
 
-static int type_error(context *c, const char *what) {
-    snprintf(c->err, c->err_size, "%s: malformed steer-policy file (TypeError: %s)", c->name, what);
-    return 0;
+static int number(context *c, const jv *x, double *out, const char *where) {
+    if (x->type != J_NUM) return refuse(c, where, "not a number");
+    if (isinf(x->num)) return refuse(c, where, "out of range");
+    *out = x->num;
+    return 1;
 }
 
-/* A member of an object: 1 found, 0 refused (KeyError or TypeError as Python's lookup gives). */
-static int member(context *c, const jv *obj, const char *key, const jv **out) {
-    if (obj->type != J_OBJ) {
-        char what[96];
-        snprintf(what, sizeof what, "cannot look up '%s' in a JSON %s", key,
-                 obj->type == J_ARR ? "array" : obj->type == J_STR ? "string" : "scalar");
-        return type_error(c, what);
-    }
-    *out = get(obj, key);
-    return *out ? 1 : missing(c, key);
-}
-
-/* float(x) of Python: numbers, booleans and numeric strings. */
-static int to_float(context *c, const jv *x, double *out) {
-    if (x->type == J_NUM) { *out = x->num; return 1; }
-    if (x->type == J_TRUE || x->type == J_FALSE) { *out = x->type == J_TRUE ? 1.0 : 0.0; return 1; }
+static int edge(context *c, const jv *x, double *out, const char *where) {
     if (x->type == J_STR) {
-        const char *s = x->str, *t;
-        char buf[400];
-        size_t n;
-        while (is_space(*s)) s++;
-        t = s + strlen(s);
-        while (t > s && is_space(t[-1])) t--;
-        n = (size_t)(t - s);
-        if (n < sizeof buf) {
-            memcpy(buf, s, n);
-            buf[n] = 0;
-            if (steer_parse_number(buf, out)) return 1;
-        }
-        snprintf(c->err, c->err_size, "could not convert string to float: '%s'", x->str);
-        return 0;
+        if (strcmp(x->str, "-inf") == 0) { *out = -INFINITY; return 1; }
+        if (strcmp(x->str, "+inf") == 0 || strcmp(x->str, "inf") == 0) { *out = INFINITY; return 1; }
     }
-    return type_error(c, "float() argument must be a string or a real number");
+    if (x->type != J_NUM) return refuse(c, where, "not a number, \"-inf\" or \"+inf\"");
+    return number(c, x, out, where);
 }
 
-static int build(context *c, steer_policy *p, const jv *doc, int expected) {
-    const jv *grid, *axes, *actions, *jvalues, *q;
-    double *values;
-    size_t k, n_values, r;
-    if (!member(c, doc, "grid", &grid) || !member(c, grid, "axes", &axes)) return 0;
-    if (axes->type != J_ARR) return type_error(c, "'axes' is not a list");
-    p->n_axes = axes->n;
-    p->edges = (double **)calloc(axes->n + 1, sizeof(double *));
-    p->n_edges = (long *)calloc(axes->n + 1, sizeof(long));
-    p->cells = (long *)calloc(axes->n + 1, sizeof(long));
-    p->strides = (long *)calloc(axes->n + 1, sizeof(long));
-    if (!p->edges || !p->n_edges || !p->cells || !p->strides) return refuse(c, "out of memory");
-    for (k = 0; k < axes->n; k++) {
-        const jv *edges;
-        size_t i;
-        if (!member(c, axes->items[k], "edges", &edges)) return 0;
-        if (edges->type != J_ARR) return type_error(c, "'edges' is not a list");
-        p->edges[k] = (double *)malloc((edges->n + 1) * sizeof(double));
-        if (!p->edges[k]) return refuse(c, "out of memory");
-        for (i = 0; i < edges->n; i++)
-            if (!to_float(c, edges->items[i], &p->edges[k][i])) return 0;
+static int axes(context *c, steer_policy *p, const jv *grid) {
+    const jv *list = member(c, grid, "axes", J_ARR, "grid.axes");
+    char where[96];
+    size_t k, i;
+    if (!list) return 0;
+    if (!list->n) return refuse(c, "grid.axes", "empty");
+    p->n_axes = list->n;
+    p->edges = (double **)calloc(list->n, sizeof(double *));
+    p->n_edges = (long *)calloc(list->n, sizeof(long));
+    p->cells = (long *)calloc(list->n, sizeof(long));
+    p->strides = (long *)calloc(list->n, sizeof(long));
+    if (!p->edges || !p->n_edges || !p->cells || !p->strides) return refuse(c, NULL, "out of memory");
+    for (k = 0; k < list->n; k++) {
+        const jv *axis = list->items[k], *edges;
+        snprintf(where, sizeof where, "grid.axes[%lu]", (unsigned long)k);
+        if (axis->type != J_OBJ) return refuse(c, where, "not an object");
+        snprintf(where, sizeof where, "grid.axes[%lu].edges", (unsigned long)k);
+        if (!(edges = member(c, axis, "edges", J_ARR, where))) return 0;
+        if (edges->n < 2) return refuse(c, where, "fewer than 2 edges");
+        if (!(p->edges[k] = (double *)malloc(edges->n * sizeof(double)))) return refuse(c, NULL, "out of memory");
+        for (i = 0; i < edges->n; i++) {
+            snprintf(where, sizeof where, "grid.axes[%lu].edges[%lu]", (unsigned long)k, (unsigned long)i);
+            if (!edge(c, edges->items[i], &p->edges[k][i], where)) return 0;
+            if (i && !(p->edges[k][i] > p->edges[k][i - 1])) return refuse(c, where, "not above the edge before it");
+        }
         p->n_edges[k] = (long)edges->n;
         p->cells[k] = (long)edges->n - 1;
     }
-    for (k = 0; k < p->n_axes; k++) p->strides[k] = 1;
-    for (k = p->n_axes; k-- > 1;) p->strides[k - 1] = p->strides[k] * p->cells[k];
-    if (!member(c, doc, "actions", &actions) || !member(c, actions, "values", &jvalues)) return 0;
-    if (jvalues->type != J_ARR) return type_error(c, "'values' is not a list");
-    n_values = jvalues->n;
-    values = (double *)malloc((n_values + 1) * sizeof(double));
-    if (!values) return refuse(c, "out of memory");
-    for (k = 0; k < n_values; k++)
-        if (!to_float(c, jvalues->items[k], &values[k])) { free(values); return 0; }
-    if (!member(c, doc, "q", &q)) { free(values); return 0; }
-    if (q->type != J_ARR) { free(values); return type_error(c, "'q' is not a list"); }
-    p->table = (double *)malloc((q->n + 1) * sizeof(double));
-    if (!p->table) { free(values); return refuse(c, "out of memory"); }
+    return 1;
+}
+
+/* The greedy (lowest index among the maxima) or expected action value of each row of Q. */
+static int rows(context *c, steer_policy *p, const jv *q, const double *values, size_t n_values, int expected) {
+    char where[96], what[96];
+    size_t r, a;
     for (r = 0; r < q->n; r++) {
         const jv *row = q->items[r];
-        double best, sum = 0.0, qa;
-        size_t a, first = 0, tied = 0;
-        if (row->type != J_ARR) { free(values); return type_error(c, "a row of 'q' is not a list"); }
-        if (!n_values || row->n != n_values) {
-            free(values);
-            return refuse(c, "table shape does not match the grid and actions");
+        double best = 0.0, sum = 0.0, qa;
+        size_t first = 0, tied = 0;
+        snprintf(where, sizeof where, "q[%lu]", (unsigned long)r);
+        if (row->type != J_ARR) return refuse(c, where, "not a list");
+        if (row->n != n_values) {
+            snprintf(what, sizeof what, "%lu values, not one per action", (unsigned long)row->n);
+            return refuse(c, where, what);
         }
         for (a = 0; a < row->n; a++) {
-            const jv *x = row->items[a];
-            if (x->type != J_NUM && x->type != J_TRUE && x->type != J_FALSE) {
-                free(values);
-                return type_error(c, "a Q value is not a number");
-            }
-        }
-        to_float(c, row->items[0], &best);  /* max(row): the first of the largest */
-        for (a = 1; a < row->n; a++) {
-            to_float(c, row->items[a], &qa);
-            if (qa > best) best = qa;
+            snprintf(where, sizeof where, "q[%lu][%lu]", (unsigned long)r, (unsigned long)a);
+            if (!number(c, row->items[a], &qa, where)) return 0;
+            if (a == 0 || qa > best) best = qa;  /* max(row) */
         }
         for (a = 0; a < row->n; a++) {
-            to_float(c, row->items[a], &qa);
-            if (qa == best) {
-                if (!tied) first = a;
-                sum += values[a];
-                tied++;
-            }
+            if (row->items[a]->num != best) continue;
+            if (!tied) first = a;
+            sum += values[a];
+            tied++;
         }
         p->table[r] = expected ? sum / (double)tied : values[first];
     }
-    free(values);
-    p->n_table = (long)q->n;
-    if (!p->n_axes || p->n_table != p->strides[0] * p->cells[0])
-        return refuse(c, "table shape does not match the grid and actions");
     return 1;
+}
+
+static int build(context *c, steer_policy *p, const jv *doc, int expected) {
+    const jv *grid, *actions, *jvalues, *q;
+    double *values;
+    size_t k, states = 1;
+    char where[96], what[96];
+    int ok;
+    if (!(grid = member(c, doc, "grid", J_OBJ, "grid")) || !axes(c, p, grid)) return 0;
+    if (!(actions = member(c, doc, "actions", J_OBJ, "actions"))) return 0;
+    if (!(jvalues = member(c, actions, "values", J_ARR, "actions.values"))) return 0;
+    if (!jvalues->n) return refuse(c, "actions.values", "empty");
+    if (!(values = (double *)malloc(jvalues->n * sizeof(double)))) return refuse(c, NULL, "out of memory");
+    for (k = 0; k < jvalues->n; k++) {
+        snprintf(where, sizeof where, "actions.values[%lu]", (unsigned long)k);
+        if (!number(c, jvalues->items[k], &values[k], where)) { free(values); return 0; }
+    }
+    if (!(q = member(c, doc, "q", J_ARR, "q"))) { free(values); return 0; }
+    /* the number of states, checked against the rows before the product can grow past them (a
+     * signed product that wraps is undefined behaviour in C) */
+    for (k = 0; k < p->n_axes && states; k++)
+        states = states > q->n / (size_t)p->cells[k] ? 0 : states * (size_t)p->cells[k];
+    if (states != q->n || !q->n) {
+        free(values);
+        snprintf(what, sizeof what, "%lu rows, not one per state of the grid", (unsigned long)q->n);
+        return refuse(c, "q", what);
+    }
+    p->strides[p->n_axes - 1] = 1;
+    for (k = p->n_axes - 1; k-- > 0;) p->strides[k] = p->strides[k + 1] * p->cells[k + 1];
+    if (!(p->table = (double *)malloc(q->n * sizeof(double)))) { free(values); return refuse(c, NULL, "out of memory"); }
+    p->n_table = (long)q->n;
+    ok = rows(c, p, q, values, jvalues->n, expected);
+    free(values);
+    return ok;
 }
 
 steer_policy *steer_policy_parse(const char *text, size_t length, const char *name, int expected,
                                  char *err, size_t err_size) {
     reader r;
     context c;
-    jv *doc;
+    jv *doc = NULL;
     const jv *format, *version;
     steer_policy *p;
     r.start = r.p = text;
     r.end = text + length;
-    r.err = err;
-    r.err_size = err_size;
-    r.name = name;
-    r.failed = 0;
+    r.failed = r.deep = 0;
     c.err = err;
     c.err_size = err_size;
     c.name = name;
-    doc = read_value(&r, 0);
+    if (!utf8_valid((const unsigned char *)text, length)) r.failed = 1;
+    else doc = read_value(&r, 0);
     if (doc) {
         skip_ws(&r);
-        if (r.p != r.end) { jv_free(doc); doc = (jv *)fail(&r, "extra data after the document"); }
+        if (r.p != r.end) { jv_free(doc); doc = (jv *)fail(&r); }
     }
     if (!doc) {
-        if (!r.failed) snprintf(err, err_size, "%s: out of memory", name);
+        refuse(&c, NULL, !r.failed ? "out of memory" : r.deep ? "nested more than 64 levels deep" : "not valid JSON");
         return NULL;
     }
     format = doc->type == J_OBJ ? get(doc, "format") : NULL;
     version = doc->type == J_OBJ ? get(doc, "version") : NULL;
     if (!format || format->type != J_STR || strcmp(format->str, "steer-policy") != 0 || !version ||
-        !((version->type == J_NUM && version->num == 1.0) || version->type == J_TRUE)) {
+        version->type != J_NUM || version->num != 1.0) {
         jv_free(doc);
-        refuse(&c, "not a version-1 steer-policy file");
+        refuse(&c, NULL, "not a version-1 steer-policy file");
         return NULL;
     }
     p = (steer_policy *)calloc(1, sizeof(steer_policy));
     if (!p || !build(&c, p, doc, expected)) {
-        if (!p) refuse(&c, "out of memory");
+        if (!p) refuse(&c, NULL, "out of memory");
         steer_policy_free(p);
         jv_free(doc);
         return NULL;
@@ -572,6 +598,7 @@ steer_policy *steer_policy_load(const char *path, int expected, char *err, size_
     FILE *f = fopen(path, "rb");
     char *text = NULL;
     size_t n = 0, cap = 0, got;
+    int failed;
     steer_policy *p;
     if (!f) {
         snprintf(err, err_size, "%s: cannot read the policy file", path);
@@ -586,7 +613,13 @@ steer_policy *steer_policy_load(const char *path, int expected, char *err, size_
         got = fread(text + n, 1, cap - n, f);
         n += got;
     } while (got > 0);
+    failed = ferror(f);  /* e.g. a folder */
     fclose(f);
+    if (failed) {
+        free(text);
+        snprintf(err, err_size, "%s: cannot read the policy file", path);
+        return NULL;
+    }
     p = steer_policy_parse(text, n, path, expected, err, err_size);
     free(text);
     return p;

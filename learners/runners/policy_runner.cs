@@ -9,7 +9,8 @@
 //     var runner = Steer.PolicyRunner.Load("policy.json");   // Unity: FromText(asset.text, "policy.json")
 //     double nudge = runner.Decide(d, v);                     // e.g. -20.0 (degrees)
 //
-// A malformed file throws Steer.PolicyException with the Python runner's one-line message.
+// A file that breaks the malformed-policy contract (GUIDE.md, "What every runner refuses") throws
+// Steer.PolicyException with the contract's one-line message, the same in every Steer runner.
 // Numbers are read and written exactly (correctly rounded, shortest round trip) whatever the
 // culture: some runtimes' double.Parse and ToString("R") are not (Mono's, .NET Framework's).
 using System;
@@ -32,22 +33,39 @@ namespace Steer
         readonly double[] table;
         readonly string name;
 
+        const int Depth = 64;  // deepest nesting of JSON arrays and objects accepted
+
         /// <summary>Load a version-1 steer-policy JSON file.</summary>
         public static PolicyRunner Load(string path, bool expected = false)
         {
-            string text;
-            try { text = File.ReadAllText(path, new UTF8Encoding(false)); }
-            catch (Exception e) when (e is IOException || e is UnauthorizedAccessException)
+            byte[] bytes;
+            try { bytes = File.ReadAllBytes(path); }
+            catch (Exception e) when (e is IOException || e is UnauthorizedAccessException || e is ArgumentException
+                                      || e is NotSupportedException)
             {
                 throw new PolicyException(path + ": cannot read the policy file");
             }
-            return FromText(text, path, expected);
+            return FromBytes(bytes, path, expected);
+        }
+
+        /// <summary>From the bytes of a policy file (strict UTF-8; a byte order mark is not JSON).</summary>
+        public static PolicyRunner FromBytes(byte[] bytes, string name, bool expected = false)
+        {
+            string text;
+            try { text = new UTF8Encoding(false, true).GetString(bytes); }
+            catch (DecoderFallbackException) { throw new PolicyException(name + ": not valid JSON"); }
+            return FromText(text, name, expected);
         }
 
         /// <summary>From JSON text in memory; name is used in messages (e.g. the file's path).</summary>
         public static PolicyRunner FromText(string text, string name, bool expected = false)
         {
-            object doc = new Json(text, name).Document();
+            object doc;
+            try { doc = new Json(text).Document(); }
+            catch (Json.Invalid e)
+            {
+                throw new PolicyException(name + ": " + (e.Deep ? "nested more than " + Depth + " levels deep" : "not valid JSON"));
+            }
             return new PolicyRunner(doc, name, expected);
         }
 
@@ -57,39 +75,50 @@ namespace Steer
             var d = doc as Dictionary<string, object>;
             object format = null, version = null;
             if (d != null) { d.TryGetValue("format", out format); d.TryGetValue("version", out version); }
-            bool v1 = (version is double && (double)version == 1.0) || (version is bool && (bool)version);
-            if (d == null || !"steer-policy".Equals(format as string) || !v1)
+            if (d == null || !"steer-policy".Equals(format as string) || !(version is double) || (double)version != 1.0)
                 throw new PolicyException(name + ": not a version-1 steer-policy file");
-            var axes = List(Get(Get(doc, "grid"), "axes"), "axes");
+            var axes = (List<object>)Member(Member(doc, "grid", false, "grid"), "axes", true, "grid.axes");
+            if (axes.Count == 0) throw Refuse("grid.axes", "empty");
             edges = new double[axes.Count][];
             cells = new int[axes.Count];
             strides = new int[axes.Count];
             for (int k = 0; k < axes.Count; k++)
             {
-                var e = List(Get(axes[k], "edges"), "edges");
+                if (!(axes[k] is Dictionary<string, object>)) throw Refuse("grid.axes[" + k + "]", "not an object");
+                string where = "grid.axes[" + k + "].edges";
+                var e = (List<object>)Member(axes[k], "edges", true, where);
+                if (e.Count < 2) throw Refuse(where, "fewer than 2 edges");
                 edges[k] = new double[e.Count];
-                for (int i = 0; i < e.Count; i++) edges[k][i] = Float(e[i]);
+                for (int i = 0; i < e.Count; i++)
+                {
+                    edges[k][i] = Edge(e[i], where + "[" + i + "]");
+                    if (i > 0 && !(edges[k][i] > edges[k][i - 1])) throw Refuse(where + "[" + i + "]", "not above the edge before it");
+                }
                 cells[k] = e.Count - 1;
-                strides[k] = 1;
             }
-            for (int k = cells.Length - 2; k >= 0; k--) strides[k] = strides[k + 1] * cells[k + 1];
-            var jvalues = List(Get(Get(doc, "actions"), "values"), "values");
+            var jvalues = (List<object>)Member(Member(doc, "actions", false, "actions"), "values", true, "actions.values");
+            if (jvalues.Count == 0) throw Refuse("actions.values", "empty");
             var values = new double[jvalues.Count];
-            for (int a = 0; a < values.Length; a++) values[a] = Float(jvalues[a]);
-            var q = List(Get(doc, "q"), "q");
+            for (int a = 0; a < values.Length; a++) values[a] = Number(jvalues[a], "actions.values[" + a + "]");
+            var q = (List<object>)Member(doc, "q", true, "q");
+            long states = 1;  // checked against the rows before the product can grow past them
+            foreach (int c in cells)
+            {
+                if (states > q.Count / c) { states = -1; break; }
+                states *= c;
+            }
+            if (states != q.Count) throw Refuse("q", q.Count + " rows, not one per state of the grid");
+            strides[cells.Length - 1] = 1;
+            for (int k = cells.Length - 2; k >= 0; k--) strides[k] = strides[k + 1] * cells[k + 1];
             table = new double[q.Count];
             for (int r = 0; r < q.Count; r++)
             {
                 var row = q[r] as List<object>;
-                if (row == null) throw Type("a row of 'q' is not a list");
-                if (values.Length == 0 || row.Count != values.Length) throw Shape();
+                if (row == null) throw Refuse("q[" + r + "]", "not a list");
+                if (row.Count != values.Length) throw Refuse("q[" + r + "]", row.Count + " values, not one per action");
                 var qs = new double[row.Count];
-                for (int a = 0; a < qs.Length; a++)
-                {
-                    if (!(row[a] is double || row[a] is bool)) throw Type("a Q value is not a number");
-                    qs[a] = Float(row[a]);
-                }
-                double best = qs[0], sum = 0.0;  // max(row): the first of the largest
+                for (int a = 0; a < qs.Length; a++) qs[a] = Number(row[a], "q[" + r + "][" + a + "]");
+                double best = qs[0], sum = 0.0;  // max(row)
                 for (int a = 1; a < qs.Length; a++) if (qs[a] > best) best = qs[a];
                 int tied = 0, first = -1;
                 for (int a = 0; a < qs.Length; a++)
@@ -101,7 +130,6 @@ namespace Steer
                 }
                 table[r] = expected ? sum / tied : values[first];
             }
-            if (cells.Length == 0 || table.Length != strides[0] * cells[0]) throw Shape();
         }
 
         /// <summary>How many state variables a decision takes, in the policy's order.</summary>
@@ -147,42 +175,33 @@ namespace Steer
             return i >= 0 && i < table.Length ? table[i] : double.NaN;
         }
 
-        object Get(object obj, string key)
+        PolicyException Refuse(string where, string what) { return new PolicyException(name + ": " + where + ": " + what); }
+
+        object Member(object obj, string key, bool list, string where)
         {
-            var d = obj as Dictionary<string, object>;
-            if (d == null)
-                throw Type("cannot look up '" + key + "' in a JSON " + (obj is List<object> ? "array" : obj is string ? "string" : "scalar"));
             object value;
-            if (!d.TryGetValue(key, out value))
-                throw new PolicyException(name + ": malformed steer-policy file (KeyError: '" + key + "')");
+            if (!((Dictionary<string, object>)obj).TryGetValue(key, out value)) throw Refuse(where, "missing");
+            if (list ? !(value is List<object>) : !(value is Dictionary<string, object>))
+                throw Refuse(where, list ? "not a list" : "not an object");
             return value;
         }
 
-        List<object> List(object x, string what)
+        double Number(object x, string where)
         {
-            var list = x as List<object>;
-            if (list == null) throw Type("'" + what + "' is not a list");
-            return list;
+            if (!(x is double)) throw Refuse(where, "not a number");
+            double v = (double)x;
+            if (double.IsInfinity(v)) throw Refuse(where, "out of range");
+            return v;
         }
 
-        double Float(object x)  // Python's float(): numbers, booleans and numeric strings
+        double Edge(object x, string where)
         {
-            if (x is double) return (double)x;
-            if (x is bool) return (bool)x ? 1.0 : 0.0;
             var s = x as string;
-            if (s == null) throw Type("float() argument must be a string or a real number");
-            double value;
-            if (!TryParseNumber(s.Trim(' ', '\t', '\n', '\r', '\v', '\f'), out value))
-                throw new PolicyException("could not convert string to float: '" + s + "'");
-            return value;
+            if (s == "-inf") return double.NegativeInfinity;
+            if (s == "+inf" || s == "inf") return double.PositiveInfinity;
+            if (!(x is double)) throw Refuse(where, "not a number, \"-inf\" or \"+inf\"");
+            return Number(x, where);
         }
-
-        PolicyException Type(string what)
-        {
-            return new PolicyException(name + ": malformed steer-policy file (TypeError: " + what + ")");
-        }
-
-        PolicyException Shape() { return new PolicyException(name + ": table shape does not match the grid and actions"); }
 
         // ---- numbers ---------------------------------------------------------------------------
 
@@ -370,10 +389,16 @@ namespace Steer
 
         sealed class Json
         {
-            readonly string s, name;
+            public sealed class Invalid : Exception
+            {
+                public readonly bool Deep;  // nested more than Depth levels (else: not valid JSON)
+                public Invalid(bool deep) { Deep = deep; }
+            }
+
+            readonly string s;
             int i;
 
-            public Json(string text, string name) { s = text; this.name = name; }
+            public Json(string text) { s = text; }
 
             public object Document()
             {
@@ -383,10 +408,7 @@ namespace Steer
                 return v;
             }
 
-            PolicyException Bad(string what)
-            {
-                return new PolicyException(name + ": not valid JSON (" + what + " at character " + i + ")");
-            }
+            static Invalid Bad(string what) { return new Invalid(false); }  // (what: for a reader of this code)
 
             void Space() { while (i < s.Length && (s[i] == ' ' || s[i] == '\t' || s[i] == '\n' || s[i] == '\r')) i++; }
 
@@ -397,20 +419,18 @@ namespace Steer
                 return true;
             }
 
-            object Value(int depth)
+            object Value(int depth)  // depth: the containers around the value
             {
                 Space();
-                if (depth > 200) throw Bad("nested too deeply");
                 if (i >= s.Length) throw Bad("expecting a value");
                 char c = s[i];
+                if ((c == '{' || c == '[') && depth >= Depth) throw new Invalid(true);
                 if (c == '{' || c == '[') return Container(depth, c == '{');
                 if (c == '"') return Str();
                 if (Word("null")) return null;
                 if (Word("true")) return true;
                 if (Word("false")) return false;
-                foreach (var w in new[] { "NaN", "Infinity", "-Infinity" })
-                    if (string.CompareOrdinal(s, i, w, 0, w.Length) == 0) throw new PolicyException(w + " is not allowed in a policy file");
-                return Number();
+                return Number();  // (NaN, Infinity and -Infinity are not JSON)
             }
 
             object Container(int depth, bool isObject)

@@ -7,7 +7,7 @@
 #
 #     var runner = load("res://steer/policy_runner.gd").new()
 #     if not runner.load_file("res://steer/policy.json"):
-#         push_error(runner.error)                # the Python runner's one-line message
+#         push_error(runner.error)                # the contract's one-line message (GUIDE.md)
 #     var nudge = runner.decide([d, v])           # e.g. -20.0 (degrees)
 #
 # It reads the JSON itself and converts numbers exactly (correctly rounded, in 64-bit floats):
@@ -27,6 +27,7 @@ var _pow10 = []
 var _ipow10 = []
 var _pow5 = {}
 
+const DEPTH = 64  # deepest nesting of JSON arrays and objects accepted
 const _DIGITS = "0123456789"
 const _MASK = 16777215  # big integers: Arrays of 24-bit limbs, least significant first
 
@@ -48,34 +49,83 @@ func load_file(path, expected = false):
 	if f.open(path, File.READ) != OK:
 		error = path + ": cannot read the policy file"
 		return false
-	var text = f.get_as_text()
+	var data = f.get_buffer(f.get_len())
 	f.close()
-	return load_text(text, path, expected)
+	return load_bytes(data, path, expected)
+
+
+func load_bytes(data, name, expected = false):
+	# The same from the bytes of a policy file (a PoolByteArray): strict UTF-8, no byte order mark.
+	if not _utf8_valid(data):
+		error = name + ": not valid JSON"
+		return false
+	return load_text(data.get_string_from_utf8(), name, expected)
 
 
 func load_text(text, name, expected = false):
 	# The same from JSON text in memory; name is used in messages (e.g. the file's path).
 	error = ""
+	variables = 0
 	_name = name
 	var reader = _Json.new(text, self)
 	var doc = reader.document()
-	if reader.error != "":
-		if reader.error.ends_with("is not allowed in a policy file"):
-			error = reader.error
-		else:
-			error = name + ": not valid JSON (" + reader.error + ")"
+	if reader.failed:
+		error = name + (": nested more than " + str(DEPTH) + " levels deep" if reader.deep else ": not valid JSON")
 		return false
 	var ok = typeof(doc) == TYPE_DICTIONARY
 	if ok:
 		var f = doc.get("format")
 		var v = doc.get("version")
 		ok = typeof(f) == TYPE_STRING and f == "steer-policy"
-		ok = ok and ((typeof(v) == TYPE_REAL and v == 1.0) or (typeof(v) == TYPE_BOOL and v))
+		ok = ok and typeof(v) == TYPE_REAL and v == 1.0
 	if not ok:
 		error = name + ": not a version-1 steer-policy file"
 		return false
 	_build(doc, expected)
 	return error == ""
+
+
+func _utf8_valid(b):
+	# Strict UTF-8 as Python decodes it (no overlong forms, surrogates or values above U+10FFFF),
+	# and neither NUL (never JSON, and Godot's decoder stops there) nor a byte order mark at the
+	# start (Godot's decoder drops it; it is not JSON).
+	var n = b.size()
+	if n >= 3 and b[0] == 0xEF and b[1] == 0xBB and b[2] == 0xBF:
+		return false
+	var i = 0
+	while i < n:
+		var c = b[i]
+		if c < 0x80:
+			if c == 0:
+				return false
+			i += 1
+			continue
+		var more = 0
+		var lo = 0x80
+		var hi = 0xBF
+		if c >= 0xC2 and c <= 0xDF:
+			more = 1
+		elif c >= 0xE0 and c <= 0xEF:
+			more = 2
+			if c == 0xE0:
+				lo = 0xA0
+			if c == 0xED:
+				hi = 0x9F
+		elif c >= 0xF0 and c <= 0xF4:
+			more = 3
+			if c == 0xF0:
+				lo = 0x90
+			if c == 0xF4:
+				hi = 0x8F
+		else:
+			return false
+		if n - i <= more or b[i + 1] < lo or b[i + 1] > hi:
+			return false
+		for k in range(2, more + 1):
+			if b[i + k] < 0x80 or b[i + k] > 0xBF:
+				return false
+		i += more + 1
+	return true
 
 
 func state(x):
@@ -120,100 +170,129 @@ func decide(x):
 
 # ---- the policy -----------------------------------------------------------------------------
 
-func _fail(what):
+func _refuse(where, what):
+	# The contract's refusal "NAME: WHERE: WHAT" (GUIDE.md, "What every runner refuses").
 	if error == "":
-		error = what
+		error = _name + ": " + where + ": " + what
 	return null
 
 
-func _member(obj, key):
-	if typeof(obj) != TYPE_DICTIONARY:
-		var kind = "array" if typeof(obj) == TYPE_ARRAY else ("string" if typeof(obj) == TYPE_STRING else "scalar")
-		return _type("cannot look up '" + key + "' in a JSON " + kind)
+func _member(obj, key, kind, where):
 	if not obj.has(key):
-		return _fail(_name + ": malformed steer-policy file (KeyError: '" + key + "')")
-	return obj[key]
+		return _refuse(where, "missing")
+	var x = obj[key]
+	if typeof(x) != kind:
+		return _refuse(where, "not a list" if kind == TYPE_ARRAY else "not an object")
+	return x
 
 
-func _type(what):
-	return _fail(_name + ": malformed steer-policy file (TypeError: " + what + ")")
+func _number(x, where):
+	if typeof(x) != TYPE_REAL:
+		return _refuse(where, "not a number")
+	if is_inf(x):
+		return _refuse(where, "out of range")
+	return x
 
 
-func _list(x, what):
-	if error == "" and typeof(x) != TYPE_ARRAY:
-		_type("'" + what + "' is not a list")
-	return x if error == "" else []
-
-
-func _float(x):  # Python's float(): numbers, booleans and numeric strings
-	if typeof(x) == TYPE_REAL:
-		return x
-	if typeof(x) == TYPE_BOOL:
-		return 1.0 if x else 0.0
-	if typeof(x) == TYPE_STRING:
-		var v = parse_number(x.strip_edges())
-		if v == null:
-			return _fail("could not convert string to float: '" + x + "'")
-		return v
-	return _type("float() argument must be a string or a real number")
-
-
-func _shape():
-	return _fail(_name + ": table shape does not match the grid and actions")
+func _edge(x, where):
+	if typeof(x) == TYPE_STRING and (x == "-inf" or x == "+inf" or x == "inf"):
+		return -INF if x == "-inf" else INF
+	if typeof(x) != TYPE_REAL:
+		return _refuse(where, "not a number, \"-inf\" or \"+inf\"")
+	return _number(x, where)
 
 
 func _build(doc, expected):
-	var axes = _list(_member(_member(doc, "grid"), "axes"), "axes")
+	var grid = _member(doc, "grid", TYPE_DICTIONARY, "grid")
+	if error != "":
+		return
+	var axes = _member(grid, "axes", TYPE_ARRAY, "grid.axes")
+	if error != "":
+		return
+	if axes.empty():
+		_refuse("grid.axes", "empty")
+		return
 	_edges = []
 	_cells = []
 	_strides = []
-	for axis in axes:
-		var edges = _list(_member(axis, "edges"), "edges")
-		var row = []
-		for e in edges:
-			row.append(_float(e))
+	for k in range(axes.size()):
+		if typeof(axes[k]) != TYPE_DICTIONARY:
+			_refuse("grid.axes[" + str(k) + "]", "not an object")
+			return
+		var where = "grid.axes[" + str(k) + "].edges"
+		var edges = _member(axes[k], "edges", TYPE_ARRAY, where)
 		if error != "":
 			return
+		if edges.size() < 2:
+			_refuse(where, "fewer than 2 edges")
+			return
+		var row = []
+		for i in range(edges.size()):
+			row.append(_edge(edges[i], where + "[" + str(i) + "]"))
+			if error != "":
+				return
+			if i > 0 and not (row[i] > row[i - 1]):
+				_refuse(where + "[" + str(i) + "]", "not above the edge before it")
+				return
 		_edges.append(row)
 		_cells.append(edges.size() - 1)
 		_strides.append(1)
-	for k in range(_cells.size() - 2, -1, -1):
-		_strides[k] = _strides[k + 1] * _cells[k + 1]
-	var values = []
-	for v in _list(_member(_member(doc, "actions"), "values"), "values"):
-		values.append(_float(v))
-	var q = _list(_member(doc, "q"), "q")
+	var actions = _member(doc, "actions", TYPE_DICTIONARY, "actions")
 	if error != "":
 		return
+	var jvalues = _member(actions, "values", TYPE_ARRAY, "actions.values")
+	if error != "":
+		return
+	if jvalues.empty():
+		_refuse("actions.values", "empty")
+		return
+	var values = []
+	for a in range(jvalues.size()):
+		values.append(_number(jvalues[a], "actions.values[" + str(a) + "]"))
+		if error != "":
+			return
+	var q = _member(doc, "q", TYPE_ARRAY, "q")
+	if error != "":
+		return
+	var states = 1  # checked against the rows before the product can grow past them
+	for c in _cells:
+		if states > q.size() / c:
+			states = -1
+			break
+		states *= c
+	if states != q.size():
+		_refuse("q", str(q.size()) + " rows, not one per state of the grid")
+		return
+	for k in range(_cells.size() - 2, -1, -1):
+		_strides[k] = _strides[k + 1] * _cells[k + 1]
 	_table = []
-	for row in q:
+	for r in range(q.size()):
+		var row = q[r]
+		var where = "q[" + str(r) + "]"
 		if typeof(row) != TYPE_ARRAY:
-			_type("a row of 'q' is not a list")
+			_refuse(where, "not a list")
 			return
-		if values.empty() or row.size() != values.size():
-			_shape()
+		if row.size() != values.size():
+			_refuse(where, str(row.size()) + " values, not one per action")
 			return
-		for a in row:
-			if typeof(a) != TYPE_REAL and typeof(a) != TYPE_BOOL:
-				_type("a Q value is not a number")
+		for a in range(row.size()):
+			_number(row[a], where + "[" + str(a) + "]")
+			if error != "":
 				return
-		var best = _float(row[0])  # max(row): the first of the largest
+		var best = row[0]  # max(row)
 		for a in range(1, row.size()):
-			if _float(row[a]) > best:
-				best = _float(row[a])
+			if row[a] > best:
+				best = row[a]
 		var total = 0.0
 		var tied = 0
 		var first = -1
 		for a in range(row.size()):
-			if _float(row[a]) == best:
+			if row[a] == best:
 				if first < 0:
 					first = a
 				total += values[a]
 				tied += 1
 		_table.append(total / tied if expected else values[first])
-	if _cells.empty() or _table.size() != _strides[0] * _cells[0]:
-		_shape()
-		return
 	variables = _edges.size()
 
 
@@ -581,7 +660,8 @@ class _Json:
 	var s = ""
 	var i = 0
 	var n = 0
-	var error = ""
+	var failed = false  # not valid JSON
+	var deep = false  # nested more than DEPTH levels
 	var numbers = null
 
 	func _init(text, runner):
@@ -592,13 +672,12 @@ class _Json:
 	func document():
 		var v = _value(0)
 		_space()
-		if error == "" and i != n:
-			_bad("extra data after the document")
+		if not failed and i != n:
+			_bad()
 		return v
 
-	func _bad(what):
-		if error == "":
-			error = what + " at character " + str(i)
+	func _bad():
+		failed = true
 		return null
 
 	func _space():
@@ -611,14 +690,15 @@ class _Json:
 		i += w.length()
 		return true
 
-	func _value(depth):
+	func _value(depth):  # depth: the containers around the value
 		_space()
-		if depth > 200:
-			return _bad("nested too deeply")
 		if i >= n:
-			return _bad("expecting a value")
+			return _bad()
 		var c = s[i]
 		if c == "{" or c == "[":
+			if depth >= numbers.DEPTH:
+				deep = true
+				return _bad()
 			return _container(depth, c == "{")
 		if c == "\"":
 			return _string()
@@ -628,12 +708,7 @@ class _Json:
 			return true
 		if _word("false"):
 			return false
-		for w in ["NaN", "Infinity", "-Infinity"]:
-			if s.substr(i, w.length()) == w:
-				if error == "":
-					error = w + " is not allowed in a policy file"
-				return null
-		return _number()
+		return _number()  # (NaN, Infinity and -Infinity are not JSON)
 
 	func _container(depth, is_object):
 		var close = "}" if is_object else "]"
@@ -644,19 +719,19 @@ class _Json:
 		if i < n and s[i] == close:
 			i += 1
 			return obj if is_object else list
-		while error == "":
+		while not failed:
 			_space()
 			var key = ""
 			if is_object:
 				if i >= n or s[i] != "\"":
-					return _bad("expecting a key")
+					return _bad()
 				key = _string()
 				_space()
-				if error != "" or i >= n or s[i] != ":":
-					return _bad("expecting ':'")
+				if failed or i >= n or s[i] != ":":
+					return _bad()
 				i += 1
 			var v = _value(depth + 1)
-			if error != "":
+			if failed:
 				return null
 			if is_object:
 				obj[key] = v  # the last of equal keys wins, as in Python
@@ -669,11 +744,12 @@ class _Json:
 			if i < n and s[i] == close:
 				i += 1
 				return obj if is_object else list
-			return _bad("expecting ',' or a closing bracket")
+			return _bad()
 		return null
 
 	func _string():
 		var out = ""
+		var nul = false  # a string that held U+0000 can equal no key or word a policy has
 		i += 1
 		var start = i
 		while i < n:
@@ -681,9 +757,9 @@ class _Json:
 			if c == "\"":
 				out += s.substr(start, i - start)
 				i += 1
-				return out
+				return char(127) + char(127) if nul else out
 			if c < " ":
-				return _bad("control character in string")
+				return _bad()
 			if c != "\\":
 				i += 1
 				continue
@@ -707,14 +783,16 @@ class _Json:
 				out += "\t"
 			elif c == "u":
 				var hexa = s.substr(i, 4)
-				if hexa.length() != 4 or not hexa.is_valid_hex_number(false):
-					return _bad("bad \\u escape")
-				out += char(("0x" + hexa).hex_to_int())
+				if hexa.length() != 4 or not hexa.lstrip("0123456789abcdefABCDEF").empty():
+					return _bad()
+				var u = ("0x" + hexa).hex_to_int()
+				nul = nul or u == 0
+				out += char(u)
 				i += 4
 			else:
-				return _bad("bad escape")
+				return _bad()
 			start = i
-		return _bad("unterminated string")
+		return _bad()
 
 	func _number():
 		var start = i
@@ -727,7 +805,7 @@ class _Json:
 			while i < n and s[i] >= "0" and s[i] <= "9":
 				i += 1
 		else:
-			return _bad("expecting a value")
+			return _bad()
 		if i + 1 < n and s[i] == "." and s[i + 1] >= "0" and s[i + 1] <= "9":
 			integer = false
 			i += 1

@@ -27,7 +27,8 @@ extern "C" {
 typedef struct steer_policy steer_policy;
 
 /* Load a version-1 steer-policy JSON file. expected != 0: the expected action instead of the
- * greedy one. On failure: NULL, and a one-line message (the Python runner's) in err. */
+ * greedy one. On failure: NULL, and the one-line message of the contract (GUIDE.md, "What every
+ * runner refuses"; the same in every Steer runner) in err. */
 steer_policy *steer_policy_load(const char *path, int expected, char *err, size_t err_size);
 
 /* The same from JSON text in memory; name is used in messages (e.g. the file's path). */

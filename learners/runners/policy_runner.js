@@ -6,15 +6,16 @@
 // the tied values (in index order, from 0.0) divided by their number.
 //
 //     import { PolicyRunner } from "./policy_runner.js";
-//     const runner = PolicyRunner.fromText(await (await fetch("policy.json")).text(), "policy.json");
+//     const bytes = new Uint8Array(await (await fetch("policy.json")).arrayBuffer());
+//     const runner = PolicyRunner.fromBytes(bytes, "policy.json");
 //     const nudge = runner.decide([d, v]);            // e.g. -20 (degrees)
 //
-// A malformed file throws PolicyError with the Python runner's one-line message.
+// A file that breaks the malformed-policy contract (GUIDE.md, "What every runner refuses") throws
+// PolicyError with the contract's one-line message, the same in every Steer runner.
 
 export class PolicyError extends Error {}
 
 const NUMBER = /^[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)$/i;
-const CONSTANT = /"(?:[^"\\]|\\.)*"|(-?Infinity|NaN)/g; // outside strings: what Python's json calls constants
 const SPACE = /^[ \t\n\r\v\f]+|[ \t\n\r\v\f]+$/g;
 
 /** Decimal text to the number Python's float() gives ("1e-3", "-inf", "nan"); undefined if not a number. */
@@ -48,78 +49,197 @@ export function formatNumber(x) {
   return (x < 0 ? "-" : "") + body;
 }
 
+const DEPTH = 64; // deepest nesting of JSON arrays and objects accepted
+const INF = { "-inf": -Infinity, "+inf": Infinity, inf: Infinity };
+
+class Invalid extends Error {} // not valid JSON (deep: nested more than DEPTH levels)
+
+/** A JSON reader that reports the first problem from the left, as every Steer runner does. */
+function parseJson(s) {
+  let i = 0;
+  const bad = (deep = false) => {
+    const e = new Invalid();
+    e.deep = deep;
+    throw e;
+  };
+  const space = () => {
+    while (i < s.length && (s[i] === " " || s[i] === "\t" || s[i] === "\n" || s[i] === "\r")) i++;
+  };
+  const string = () => {
+    let out = "";
+    i++;
+    for (;;) {
+      if (i >= s.length) bad();
+      const c = s[i++];
+      if (c === '"') return out;
+      if (c < " ") bad();
+      if (c !== "\\") {
+        out += c;
+        continue;
+      }
+      const e = s[i++];
+      const simple = { '"': '"', "\\": "\\", "/": "/", b: "\b", f: "\f", n: "\n", r: "\r", t: "\t" }[e];
+      if (simple !== undefined) out += simple;
+      else if (e === "u" && /^[0-9a-fA-F]{4}$/.test(s.slice(i, i + 4))) {
+        out += String.fromCharCode(parseInt(s.slice(i, i + 4), 16));
+        i += 4;
+      } else bad();
+    }
+  };
+  const NUMBER = /-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?/y;
+  const value = (depth) => {
+    space();
+    if (i >= s.length) bad();
+    const c = s[i];
+    if (c === "{" || c === "[") {
+      if (depth >= DEPTH) bad(true);
+      return container(depth, c === "{");
+    }
+    if (c === '"') return string();
+    for (const [word, v] of [["null", null], ["true", true], ["false", false]]) {
+      if (s.startsWith(word, i)) {
+        i += word.length;
+        return v;
+      }
+    }
+    NUMBER.lastIndex = i;
+    const m = NUMBER.exec(s);
+    if (!m) bad();
+    i += m[0].length;
+    const x = Number(m[0]);
+    return x === 0 && !/[.eE]/.test(m[0]) ? 0 : x; // JSON -0 is the integer 0: +0.0
+  };
+  const container = (depth, isObject) => {
+    const close = isObject ? "}" : "]";
+    const out = isObject ? Object.create(null) : [];
+    i++;
+    space();
+    if (s[i] === close) {
+      i++;
+      return out;
+    }
+    for (;;) {
+      space();
+      if (isObject) {
+        if (s[i] !== '"') bad();
+        const key = string();
+        space();
+        if (s[i++] !== ":") bad();
+        out[key] = value(depth + 1); // the last of equal keys wins, as in Python
+      } else out.push(value(depth + 1));
+      space();
+      if (s[i] === ",") {
+        i++;
+        continue;
+      }
+      if (s[i++] === close) return out;
+      bad();
+    }
+  };
+  const doc = value(0);
+  space();
+  if (i !== s.length) bad();
+  return doc;
+}
+
 function isObject(x) {
   return x !== null && typeof x === "object" && !Array.isArray(x);
 }
 
 export class PolicyRunner {
-  /** Parse a steer-policy JSON text (version 1); name is used in messages (e.g. the file's path). */
+  /** From the bytes of a steer-policy JSON file (version 1); name is used in messages (e.g. the path). */
+  static fromBytes(bytes, name = "policy.json", { expected = false } = {}) {
+    let text;
+    try {
+      text = new TextDecoder("utf-8", { fatal: true, ignoreBOM: true }).decode(bytes);
+    } catch {
+      throw new PolicyError(`${name}: not valid JSON`);
+    }
+    return PolicyRunner.fromText(text, name, { expected });
+  }
+
+  /** From the text of a steer-policy JSON file (version 1); name is used in messages. */
   static fromText(text, name = "policy.json", { expected = false } = {}) {
     let doc;
     try {
-      // JSON "-0" is Python's int 0, which is +0.0 (JSON.parse would give -0)
-      doc = JSON.parse(text.replace(/([[,:]\s*)-0(?=\s*[,\]}])/g, "$10"));
+      doc = parseJson(text);
     } catch (exc) {
-      const constant = [...text.matchAll(CONSTANT)].find((m) => m[1]);
-      if (constant) throw new PolicyError(`${constant[1]} is not allowed in a policy file`);
-      throw new PolicyError(`${name}: not valid JSON (${exc.message.split("\n")[0]})`);
+      if (!(exc instanceof Invalid)) throw exc;
+      throw new PolicyError(`${name}: ${exc.deep ? `nested more than ${DEPTH} levels deep` : "not valid JSON"}`);
     }
     return new PolicyRunner(doc, name, expected);
   }
 
-  /** From a parsed document (JSON.parse of the file). */
+  /** From a parsed document (parse a file with fromBytes or fromText: JSON.parse differs on -0 and depth). */
   constructor(doc, name = "policy.json", expected = false) {
     this.name = name;
     const v = isObject(doc) ? doc.version : undefined;
-    if (!isObject(doc) || doc.format !== "steer-policy" || !(v === 1 || v === true)) {
+    if (!isObject(doc) || doc.format !== "steer-policy" || v !== 1) {
       throw new PolicyError(`${name}: not a version-1 steer-policy file`);
     }
     this._build(doc, expected);
   }
 
-  _get(obj, key) {
-    if (!isObject(obj)) this._type(`cannot look up '${key}' in a JSON ${Array.isArray(obj) ? "array" : typeof obj}`);
-    if (!Object.prototype.hasOwnProperty.call(obj, key)) {
-      throw new PolicyError(`${this.name}: malformed steer-policy file (KeyError: '${key}')`);
-    }
-    return obj[key];
+  _refuse(where, what) {
+    throw new PolicyError(`${this.name}: ${where}: ${what}`);
   }
 
-  _type(what) {
-    throw new PolicyError(`${this.name}: malformed steer-policy file (TypeError: ${what})`);
-  }
-
-  _list(x, what) {
-    if (!Array.isArray(x)) this._type(`'${what}' is not a list`);
+  _member(obj, key, list, where) {
+    if (!Object.prototype.hasOwnProperty.call(obj, key)) this._refuse(where, "missing");
+    const x = obj[key];
+    if (list ? !Array.isArray(x) : !isObject(x)) this._refuse(where, list ? "not a list" : "not an object");
     return x;
   }
 
-  _float(x) { // Python's float(): numbers, booleans and numeric strings
-    if (typeof x === "number") return x;
-    if (typeof x === "boolean") return x ? 1 : 0;
-    if (typeof x === "string") {
-      const value = parseNumber(x.replace(SPACE, ""));
-      if (value === undefined) throw new PolicyError(`could not convert string to float: '${x}'`);
-      return value;
-    }
-    return this._type("float() argument must be a string or a real number");
+  _number(x, where) {
+    if (typeof x !== "number") this._refuse(where, "not a number");
+    if (!Number.isFinite(x)) this._refuse(where, "out of range");
+    return x;
+  }
+
+  _edge(x, where) {
+    if (typeof x === "string" && Object.prototype.hasOwnProperty.call(INF, x)) return INF[x];
+    if (typeof x !== "number") this._refuse(where, 'not a number, "-inf" or "+inf"');
+    return this._number(x, where);
   }
 
   _build(doc, expected) {
-    const axes = this._list(this._get(this._get(doc, "grid"), "axes"), "axes");
-    this.edges = axes.map((axis) => Float64Array.from(this._list(this._get(axis, "edges"), "edges"), (e) => this._float(e)));
+    const axes = this._member(this._member(doc, "grid", false, "grid"), "axes", true, "grid.axes");
+    if (!axes.length) this._refuse("grid.axes", "empty");
+    this.edges = axes.map((axis, k) => {
+      if (!isObject(axis)) this._refuse(`grid.axes[${k}]`, "not an object");
+      const where = `grid.axes[${k}].edges`;
+      const edges = this._member(axis, "edges", true, where);
+      if (edges.length < 2) this._refuse(where, "fewer than 2 edges");
+      const row = new Float64Array(edges.length);
+      edges.forEach((e, i) => {
+        row[i] = this._edge(e, `${where}[${i}]`);
+        if (i && !(row[i] > row[i - 1])) this._refuse(`${where}[${i}]`, "not above the edge before it");
+      });
+      return row;
+    });
+    const jvalues = this._member(this._member(doc, "actions", false, "actions"), "values", true, "actions.values");
+    if (!jvalues.length) this._refuse("actions.values", "empty");
+    const values = jvalues.map((x, a) => this._number(x, `actions.values[${a}]`));
+    const q = this._member(doc, "q", true, "q");
     this.cells = this.edges.map((e) => e.length - 1);
+    let states = 1;
+    for (const c of this.cells) { // checked against the rows before the product can grow past them
+      if (states > Math.floor(q.length / c)) {
+        states = -1;
+        break;
+      }
+      states *= c;
+    }
+    if (states !== q.length) this._refuse("q", `${q.length} rows, not one per state of the grid`);
     this.strides = this.cells.map(() => 1);
     for (let k = this.cells.length - 2; k >= 0; k--) this.strides[k] = this.strides[k + 1] * this.cells[k + 1];
-    const values = this._list(this._get(this._get(doc, "actions"), "values"), "values").map((x) => this._float(x));
-    const q = this._list(this._get(doc, "q"), "q");
     const table = new Float64Array(q.length);
     q.forEach((row, r) => {
-      if (!Array.isArray(row)) this._type("a row of 'q' is not a list");
-      if (!values.length || row.length !== values.length) this._shape();
-      if (row.some((x) => typeof x !== "number" && typeof x !== "boolean")) this._type("a Q value is not a number");
-      const qs = row.map((x) => this._float(x));
-      let best = qs[0]; // max(row): the first of the largest
+      if (!Array.isArray(row)) this._refuse(`q[${r}]`, "not a list");
+      if (row.length !== values.length) this._refuse(`q[${r}]`, `${row.length} values, not one per action`);
+      const qs = row.map((x, a) => this._number(x, `q[${r}][${a}]`));
+      let best = qs[0]; // max(row)
       for (let a = 1; a < qs.length; a++) if (qs[a] > best) best = qs[a];
       let sum = 0.0, tied = 0, first = -1;
       for (let a = 0; a < qs.length; a++) {
@@ -131,12 +251,7 @@ export class PolicyRunner {
       }
       table[r] = expected ? sum / tied : values[first];
     });
-    if (!this.cells.length || table.length !== this.strides[0] * this.cells[0]) this._shape();
     this.table = table;
-  }
-
-  _shape() {
-    throw new PolicyError(`${this.name}: table shape does not match the grid and actions`);
   }
 
   /** The number of state variables a decision takes, in the policy's order. */

@@ -48,6 +48,9 @@ def test_reading__deep_and_huge_json_is_bad_input():
         with pytest.raises(InputError):
             parse_json(text, "x.json")
     assert parse_json("[1e400]", "x.json") == [float("inf")]  # callers check finiteness
+    assert parse_json("[" * 64 + "]" * 64, "x.json") is not None  # 64 levels, as the policy runners count
+    with pytest.raises(InputError, match="nested more than 64 levels deep"):
+        parse_json("[" * 65 + "]" * 65, "x.json")
     with pytest.raises(InputError, match="NaN is not allowed"):
         parse_json("[NaN]", "x.json")
 

@@ -1,4 +1,4 @@
-"""Bad policy files get the Python runner's one-line refusal in every language; bad input lines too."""
+"""Bad policy files get the contract's one-line refusal in every language, as in Python; bad lines too."""
 
 import json
 import re
@@ -58,26 +58,21 @@ def test_runners__refuse_bad_policy_files_as_python_does(lang, policies, exporte
 
 
 @pytest.mark.parametrize("lang", LANGS)
-def test_runners__refuse_wrong_types_and_bad_json_in_one_line(lang, policies, exported, tmp_path):
+def test_runners__refuse_wrong_types_and_bad_json_in_the_contracts_words(lang, policies, exported, tmp_path):
     folder = exported(lang)
     doc = json.loads(policies["race"].read_text())
     doc["grid"] = [1, 2]
     path = tmp_path / "types.json"
     path.write_text(json.dumps(doc))
-    assert _python_message(path).startswith(f"{path}: malformed steer-policy file (TypeError: ")
+    assert _python_message(path) == f"{path}: grid: not an object"
     got = run(folder, "", policy=path)
-    assert got.returncode == 2 and got.stderr.startswith(f"{path}: malformed steer-policy file (TypeError: ")
-    assert got.stderr.count("\n") == 1
+    assert (got.returncode, got.stderr) == (2, f"{path}: grid: not an object\n")
     text = policies["race"].read_text()
     for bad in ("{not json", "", re.sub(r"(\[\s*)0\.0,", r"\1NaN,", text, count=1), text[:-10]):
         path.write_text(bad)
+        assert _python_message(path) == f"{path}: not valid JSON"
         got = run(folder, "", policy=path)
-        one_line = got.stderr.count("\n") == 1
-        assert got.returncode == 2 and one_line and got.stdout == "", (bad[:20], got.stderr)
-        if "NaN" in bad:
-            with pytest.raises(ValueError, match="^NaN is not allowed in a policy file$"):
-                PolicyRunner(path)
-            assert got.stderr == "NaN is not allowed in a policy file\n"
+        assert (got.returncode, got.stderr, got.stdout) == (2, f"{path}: not valid JSON\n", ""), bad[:20]
     got = run(folder, "", policy=tmp_path / "missing.json")
     assert got.returncode == 2 and got.stderr == f"{tmp_path / 'missing.json'}: cannot read the policy file\n"
 
@@ -90,9 +85,11 @@ def test_runners__bad_input_lines_stop_with_one_message(lang, exported):
     got = run(folder, "0.05 -0.9\n\t0.3  0.2 \r\n0.1\n")
     want = (2, "-20.0\n20.0\n", "line 3: expected 2 numbers, got 1\n")
     assert (got.returncode, got.stdout, got.stderr) == want
-    for token in ("1e", "--1", "0x10", "1_0", ".", "1,5"):
+    for token in ("1e", "--1", "0x10", "1_0", ".", "1,5", "１０"):
         got = run(folder, f"0.1 {token}\n")
         assert (got.returncode, got.stderr) == (2, f"line 1: not a number: '{token}'\n"), token
+    got = run(folder, "0.1 \x1b[31mx\x7f\u009b\n")  # a terminal sees no raw control character
+    assert (got.returncode, got.stderr) == (2, "line 1: not a number: '\\x1b[31mx\\x7f\\x9b'\n")
 
 
 @pytest.mark.parametrize("lang", LANGS)

@@ -8,6 +8,11 @@ The JSON document holds the aggregation boundaries, the action values, Q, n(s, a
 ``meta`` (scenario, seed, scenario hash...). Floats are written with ``repr`` so a load gives
 back exactly the saved table; ±inf grid edges are the strings ``"+inf"``/``"-inf"``. A game
 loads it with :mod:`learners.policy_runner` (standard library only).
+
+Format versions: 1 (ties go to the lowest index); 2 adds ``"ties"``, the greedy tie rule
+(``"lowest-index"`` or ``"smallest-nudge"``), so validation, the Python runner and every language
+runner choose the same action on a tied row. A policy whose rule is the lowest index is written
+as version 1 (the bytes earlier versions wrote); both versions are read.
 """
 
 from __future__ import annotations
@@ -29,7 +34,9 @@ from learners.reading import parse_json, read_bytes
 
 FORMAT = "steer-policy"
 Ties = Literal["lowest-index", "smallest-nudge"]
-VERSION = 1
+TIE_RULES: tuple[Ties, ...] = ("lowest-index", "smallest-nudge")
+VERSION = 2  # the newest version written; VERSIONS are read
+VERSIONS = (1, 2)
 
 
 def provenance(scenario: str, seed: int, scenario_text: str | bytes, **extra: Any) -> dict[str, Any]:
@@ -48,11 +55,14 @@ class Policy:
         q: Q(s, a), (S, A).
         counts: n(s, a), (S, A).
         meta: provenance (scenario, seed, scenario hash, selection rule ...); JSON-serialisable.
+        ties: the greedy tie rule :meth:`greedy` uses unless told another, stored in the file.
     """
 
     def __init__(self, grid: Grid, actions: ActionSet, q: np.ndarray, counts: np.ndarray,
-                 meta: Mapping[str, Any] | None = None) -> None:
-        self.grid, self.actions = grid, actions
+                 meta: Mapping[str, Any] | None = None, ties: Ties = "lowest-index") -> None:
+        if ties not in TIE_RULES:
+            raise InputError(f"policy: ties must be one of {', '.join(TIE_RULES)}, got {ties!r}")
+        self.grid, self.actions, self.ties = grid, actions, ties
         self.q = np.array(q, dtype=np.float64)
         self.counts = np.array(counts, dtype=np.int64)
         self.meta = dict(meta or {})
@@ -67,19 +77,21 @@ class Policy:
         values = self.actions.values
         self._by_magnitude = sorted(range(len(values)), key=lambda a: (abs(values[a]), a))
 
-    def greedy(self, state: int, ties: Ties = "lowest-index") -> int:
+    def greedy(self, state: int, ties: Ties | None = None) -> int:
         """π(s) (3.7.2): argmax of Q(s, ·); ties to the lowest index, or to the smallest |value| first.
 
         ``"smallest-nudge"`` is the racing car's rule: a state never learnt (all Q equal) keeps its
         heading (Δα = 0) instead of steering hard; among equal |value| the lowest index wins.
+        ``ties=None``: the policy's own rule (:attr:`ties`).
         """
+        ties = self.ties if ties is None else ties
         row = self._rows[state]
         best = max(row)
         if ties == "lowest-index":
             return row.index(best)
         return next(a for a in self._by_magnitude if row[a] == best)
 
-    def controller(self, ties: Ties = "lowest-index") -> Callable[[np.ndarray], int]:
+    def controller(self, ties: Ties | None = None) -> Callable[[np.ndarray], int]:
         """Observation → greedy action index (:meth:`greedy` of the observation's state)."""
         index, greedy = self.grid.index, self.greedy
         return lambda obs: greedy(index(obs), ties)
@@ -101,15 +113,20 @@ class Policy:
         return sum(tied) / len(tied)
 
     def act(self, values: Any, *, expected: bool = False) -> float:
-        """Action value for raw state variables ``values`` (greedy, lowest index on ties; or expected)."""
+        """Action value for raw state variables ``values`` (greedy, the policy's tie rule; or expected)."""
         s = self.grid.index(values)
         if s < 0:
             raise ValueError(f"policy.act: state {list(values)} outside the grid")
         return self.expected_action(s) if expected else self.actions.values[self.greedy(s)]
 
+    def with_ties(self, ties: Ties) -> Policy:
+        """The same table with another tie rule."""
+        return Policy(self.grid, self.actions, self.q, self.counts, self.meta, ties)
+
     def to_dict(self) -> dict[str, Any]:
-        """The versioned JSON document as a dict."""
-        return {"format": FORMAT, "version": VERSION, "grid": self.grid.to_dict(),
+        """The versioned JSON document as a dict (version 1 for the lowest-index rule, else 2)."""
+        rule = {} if self.ties == "lowest-index" else {"ties": self.ties}
+        return {"format": FORMAT, "version": 1 if not rule else VERSION, **rule, "grid": self.grid.to_dict(),
                 "actions": self.actions.to_dict(), "q": self.q.tolist(), "counts": self.counts.tolist(),
                 "meta": self.meta}
 
@@ -139,8 +156,16 @@ class Policy:
                 raise InputError(f"{where}: missing key {key!r}")
         if d["format"] != FORMAT:
             raise InputError(f"{where}: format is {d['format']!r}, expected {FORMAT!r}")
-        if d["version"] != VERSION or isinstance(d["version"], bool):
-            raise InputError(f"{where}: version {d['version']!r} not supported (this build reads {VERSION})")
+        if d["version"] not in VERSIONS or isinstance(d["version"], bool):
+            raise InputError(f"{where}: version {d['version']!r} not supported (this build reads "
+                             f"{' and '.join(map(str, VERSIONS))})")
+        ties: Ties = "lowest-index"
+        if d["version"] == 2:
+            rule = d.get("ties")
+            if not isinstance(rule, str) or rule not in TIE_RULES:
+                raise InputError(f"{where}.ties: expected one of {', '.join(TIE_RULES)} (version 2), "
+                                 f"got {rule!r:.60}")
+            ties = "smallest-nudge" if rule == "smallest-nudge" else "lowest-index"
         grid = Grid.from_dict(_mapping(d["grid"], f"{where}.grid"), f"{where}.grid")
         actions = ActionSet.from_dict(_mapping(d["actions"], f"{where}.actions"), f"{where}.actions")
         shape = (grid.n_states, len(actions))
@@ -148,7 +173,8 @@ class Policy:
         counts = _table(d["counts"], shape, f"{where}.counts", int)
         if not isinstance(d["meta"], dict):
             raise InputError(f"{where}.meta: must be an object")
-        return cls(grid, actions, np.array(q, dtype=np.float64), np.array(counts, dtype=np.int64), d["meta"])
+        q_array, n_array = np.array(q, dtype=np.float64), np.array(counts, dtype=np.int64)
+        return cls(grid, actions, q_array, n_array, d["meta"], ties)
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> Policy:

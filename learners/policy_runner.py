@@ -4,7 +4,9 @@
     nudge = runner.decide([d, v])                 # raw state variables → action value
 
 Values outside the grid go to its end cells. ``expected=True`` returns Σ π*(s, a)·value(a)
-(thesis 3.7.1 and the end of 5.6) instead of the greedy value (3.7.2, lowest index on ties).
+(thesis 3.7.1 and the end of 5.6) instead of the greedy value (3.7.2; ties by the file's rule:
+version 1 the lowest index, version 2 its ``"ties"``, ``"lowest-index"`` or ``"smallest-nudge"``,
+the smallest |value| and then the lowest index).
 
 A file that breaks the malformed-policy contract (``learners/runners/GUIDE.md``, "What every
 runner refuses") raises :class:`ValueError` with the contract's one-line message, the same text
@@ -17,6 +19,7 @@ from json.decoder import scanstring  # type: ignore[attr-defined]  # (C or pure 
 
 DEPTH = 64  # deepest nesting of JSON arrays and objects accepted
 _INF = {"-inf": -float("inf"), "+inf": float("inf"), "inf": float("inf")}
+TIES = ("lowest-index", "smallest-nudge")
 
 
 def _int(text):
@@ -99,7 +102,7 @@ def _member(obj, key, kind, where):
 
 
 class PolicyRunner:
-    """Raw state variables → action value, from a steer-policy JSON file (version 1)."""
+    """Raw state variables → action value, from a steer-policy JSON file (version 1 or 2)."""
 
     def __init__(self, path, expected=False):
         """Load ``path``; a file that breaks the contract raises ValueError (a game catches just that)."""
@@ -117,8 +120,15 @@ class PolicyRunner:
     def _build(self, doc, expected, path):
         version = doc.get("version") if isinstance(doc, dict) else None
         if not isinstance(doc, dict) or doc.get("format") != "steer-policy" or type(version) is not float \
-                or version != 1.0:
-            raise ValueError(f"{path}: not a version-1 steer-policy file")
+                or version not in (1.0, 2.0):
+            raise ValueError(f"{path}: not a version-1 or version-2 steer-policy file")
+        self.ties = "lowest-index"
+        if version == 2.0:
+            if "ties" not in doc:
+                raise ValueError(f"{path}: ties: missing")
+            if doc["ties"] not in TIES or type(doc["ties"]) is not str:
+                raise ValueError(f'{path}: ties: not "lowest-index" or "smallest-nudge"')
+            self.ties = doc["ties"]
         grid = _member(doc, "grid", dict, f"{path}: grid")
         axes = _member(grid, "axes", list, f"{path}: grid.axes")
         if not axes:
@@ -155,14 +165,19 @@ class PolicyRunner:
         self.strides = [1] * len(self.cells)
         for k in range(len(self.cells) - 2, -1, -1):
             self.strides[k] = self.strides[k + 1] * self.cells[k + 1]
-        self.table = [self._choose(row, values, expected, f"{path}: q[{r}]") for r, row in enumerate(q)]
+        nudge = self.ties == "smallest-nudge"
+        self.table = [self._choose(row, values, expected, nudge, f"{path}: q[{r}]")
+                      for r, row in enumerate(q)]
         self._plan = list(zip(self.edges, self.cells, self.strides, strict=True))
         if len(self.cells) == 2:
             self.decide = self._decide2
 
     @staticmethod
-    def _choose(row, values, expected, where):
-        """The greedy (lowest index among the maxima) or expected action value of one row of Q."""
+    def _choose(row, values, expected, nudge, where):
+        """The greedy or expected action value of one row of Q.
+
+        Greedy ties go to the lowest index, or (``nudge``) to the smallest |value|, then the lowest index.
+        """
         if not isinstance(row, list):
             raise ValueError(f"{where}: not a list")
         if len(row) != len(values):
@@ -171,7 +186,7 @@ class PolicyRunner:
         best = max(qs)
         tied = [i for i, x in enumerate(qs) if x == best]
         if not expected:
-            return values[tied[0]]
+            return values[min(tied, key=lambda i: abs(values[i])) if nudge else tied[0]]
         total = 0.0
         for i in tied:  # summed in index order (not sum(): Python >= 3.12 compensates)
             total += values[i]

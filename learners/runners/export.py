@@ -37,7 +37,7 @@ _PRELUDE = r"""#!/bin/sh
 # {names}
 #     ./run [--expected] [--policy FILE] < states.txt
 # --expected: the expected action (sum of the tied values / their number) instead of the greedy
-# one (lowest index on ties); --policy FILE: another policy file than policy.json beside this.
+# one (ties by the policy's rule); --policy FILE: another policy file than policy.json beside this.
 here=$(CDPATH= cd -- "$(dirname -- "$0")" && pwd) || exit 2
 policy=$here/policy.json
 n=$#
@@ -145,6 +145,9 @@ def number(x: float) -> str:
     return text if len(text) <= len(short) + 2 or float(short) == x else f"{text} (≈ {short})"
 
 
+_RULE = {"lowest-index": "the one of lowest index",
+         "smallest-nudge": "the one of smallest magnitude, then of lowest index"}
+
 _LITERAL = {  # the state variables' names as a string array in each language
     "c": ("c", "static const char *const steer_variables[] = {{{}}};  /* in steer_policy_decide's order */",
           c_string),
@@ -180,7 +183,7 @@ def readme(policy: Policy, language: str, meta_text: str) -> str:
 | `GUIDE.md` | how a game computes the state variables and applies the action |
 
 ```sh
-./run < states.txt                # the greedy action (lowest index on ties), one line per state
+./run < states.txt                # the greedy action (ties: see GUIDE.md), one line per state
 ./run --expected < states.txt     # the expected action (mean of the tied values)
 ```
 
@@ -201,7 +204,8 @@ soon as its line is read, so a game can keep `run` open and write a line, read a
 
 {_VEHICLE.get(str(policy.meta.get("task")), "")}## Action
 
-{markdown(policy.actions.name)} [{markdown(policy.actions.unit)}], one of: {values}.
+{markdown(policy.actions.name)} [{markdown(policy.actions.unit)}], one of: {values}. Where actions tie at the
+largest Q, the greedy action is {_RULE[policy.ties]} (the policy file's tie rule).
 
 ## Provenance
 

@@ -489,7 +489,8 @@ static int axes(context *c, steer_policy *p, const jv *grid) {
 }
 
 /* The greedy (lowest index among the maxima) or expected action value of each row of Q. */
-static int rows(context *c, steer_policy *p, const jv *q, const double *values, size_t n_values, int expected) {
+static int rows(context *c, steer_policy *p, const jv *q, const double *values, size_t n_values, int expected,
+                int nudge) {
     char where[96], what[96];
     size_t r, a;
     for (r = 0; r < q->n; r++) {
@@ -509,7 +510,7 @@ static int rows(context *c, steer_policy *p, const jv *q, const double *values, 
         }
         for (a = 0; a < row->n; a++) {
             if (row->items[a]->num != best) continue;
-            if (!tied) first = a;
+            if (!tied || (nudge && fabs(values[a]) < fabs(values[first]))) first = a;
             sum += values[a];
             tied++;
         }
@@ -518,7 +519,7 @@ static int rows(context *c, steer_policy *p, const jv *q, const double *values, 
     return 1;
 }
 
-static int build(context *c, steer_policy *p, const jv *doc, int expected) {
+static int build(context *c, steer_policy *p, const jv *doc, int expected, int nudge) {
     const jv *grid, *actions, *jvalues, *q;
     double *values;
     size_t k, states = 1;
@@ -547,7 +548,7 @@ static int build(context *c, steer_policy *p, const jv *doc, int expected) {
     for (k = p->n_axes - 1; k-- > 0;) p->strides[k] = p->strides[k + 1] * p->cells[k + 1];
     if (!(p->table = (double *)malloc(q->n * sizeof(double)))) { free(values); return refuse(c, NULL, "out of memory"); }
     p->n_table = (long)q->n;
-    ok = rows(c, p, q, values, jvalues->n, expected);
+    ok = rows(c, p, q, values, jvalues->n, expected, nudge);
     free(values);
     return ok;
 }
@@ -557,7 +558,8 @@ steer_policy *steer_policy_parse(const char *text, size_t length, const char *na
     reader r;
     context c;
     jv *doc = NULL;
-    const jv *format, *version;
+    const jv *format, *version, *ties = NULL;
+    int nudge = 0;
     steer_policy *p;
     r.start = r.p = text;
     r.end = text + length;
@@ -578,13 +580,23 @@ steer_policy *steer_policy_parse(const char *text, size_t length, const char *na
     format = doc->type == J_OBJ ? get(doc, "format") : NULL;
     version = doc->type == J_OBJ ? get(doc, "version") : NULL;
     if (!format || format->type != J_STR || strcmp(format->str, "steer-policy") != 0 || !version ||
-        version->type != J_NUM || version->num != 1.0) {
+        version->type != J_NUM || (version->num != 1.0 && version->num != 2.0)) {
         jv_free(doc);
-        refuse(&c, NULL, "not a version-1 steer-policy file");
+        refuse(&c, NULL, "not a version-1 or version-2 steer-policy file");
         return NULL;
     }
+    if (version->num == 2.0) {  /* the tie rule */
+        ties = get(doc, "ties");
+        if (!ties || ties->type != J_STR || (strcmp(ties->str, "lowest-index") != 0
+                                             && strcmp(ties->str, "smallest-nudge") != 0)) {
+            refuse(&c, "ties", ties ? "not \"lowest-index\" or \"smallest-nudge\"" : "missing");
+            jv_free(doc);
+            return NULL;
+        }
+        nudge = strcmp(ties->str, "smallest-nudge") == 0;
+    }
     p = (steer_policy *)calloc(1, sizeof(steer_policy));
-    if (!p || !build(&c, p, doc, expected)) {
+    if (!p || !build(&c, p, doc, expected, nudge)) {
         if (!p) refuse(&c, NULL, "out of memory");
         steer_policy_free(p);
         jv_free(doc);

@@ -3,7 +3,9 @@
 //
 // The same semantics as learners/policy_runner.py, bit for bit: the cell of each variable is
 // bisect_right(edges, x) - 1 clipped to the grid's end cells (NaN goes to the last cell), the
-// greedy action is the lowest index among the tied maxima of Q, the expected action is the sum of
+// greedy action is, among the tied maxima of Q, the one the file's tie rule picks (version 1
+// and "lowest-index": the lowest index; "smallest-nudge": the smallest |value|, then the
+// lowest index), the expected action is the sum of
 // the tied values (in index order, from 0.0) divided by their number.
 //
 //     var runner = Steer.PolicyRunner.Load("policy.json");   // Unity: FromText(asset.text, "policy.json")
@@ -75,8 +77,18 @@ namespace Steer
             var d = doc as Dictionary<string, object>;
             object format = null, version = null;
             if (d != null) { d.TryGetValue("format", out format); d.TryGetValue("version", out version); }
-            if (d == null || !"steer-policy".Equals(format as string) || !(version is double) || (double)version != 1.0)
-                throw new PolicyException(name + ": not a version-1 steer-policy file");
+            if (d == null || !"steer-policy".Equals(format as string) || !(version is double)
+                || ((double)version != 1.0 && (double)version != 2.0))
+                throw new PolicyException(name + ": not a version-1 or version-2 steer-policy file");
+            bool nudge = false;
+            if ((double)version == 2.0)  // the tie rule
+            {
+                object ties;
+                if (!d.TryGetValue("ties", out ties)) throw Refuse("ties", "missing");
+                if (!"lowest-index".Equals(ties as string) && !"smallest-nudge".Equals(ties as string))
+                    throw Refuse("ties", "not \"lowest-index\" or \"smallest-nudge\"");
+                nudge = "smallest-nudge".Equals(ties as string);
+            }
             var axes = (List<object>)Member(Member(doc, "grid", false, "grid"), "axes", true, "grid.axes");
             if (axes.Count == 0) throw Refuse("grid.axes", "empty");
             edges = new double[axes.Count][];
@@ -124,7 +136,7 @@ namespace Steer
                 for (int a = 0; a < qs.Length; a++)
                 {
                     if (qs[a] != best) continue;
-                    if (first < 0) first = a;
+                    if (first < 0 || (nudge && Math.Abs(values[a]) < Math.Abs(values[first]))) first = a;
                     sum += values[a];
                     tied++;
                 }

@@ -2,7 +2,9 @@
 #
 # The same semantics as learners/policy_runner.py, bit for bit: the cell of each variable is
 # bisect_right(edges, x) - 1 clipped to the grid's end cells (NaN goes to the last cell), the
-# greedy action is the lowest index among the tied maxima of Q, the expected action is the sum of
+# greedy action is, among the tied maxima of Q, the one the file's tie rule picks (version 1
+# and "lowest-index": the lowest index; "smallest-nudge": the smallest |value|, then the
+# lowest index), the expected action is the sum of
 # the tied values (in index order, from 0.0) divided by their number.
 #
 #     var runner = load("res://steer/policy_runner.gd").new()
@@ -77,11 +79,21 @@ func load_text(text, name, expected = false):
 		var f = doc.get("format")
 		var v = doc.get("version")
 		ok = typeof(f) == TYPE_STRING and f == "steer-policy"
-		ok = ok and typeof(v) == TYPE_REAL and v == 1.0
+		ok = ok and typeof(v) == TYPE_REAL and (v == 1.0 or v == 2.0)
 	if not ok:
-		error = name + ": not a version-1 steer-policy file"
+		error = name + ": not a version-1 or version-2 steer-policy file"
 		return false
-	_build(doc, expected)
+	var nudge = false
+	if doc["version"] == 2.0:  # the tie rule
+		if not doc.has("ties"):
+			_refuse("ties", "missing")
+			return false
+		var t = doc["ties"]
+		if typeof(t) != TYPE_STRING or (t != "lowest-index" and t != "smallest-nudge"):
+			_refuse("ties", "not \"lowest-index\" or \"smallest-nudge\"")
+			return false
+		nudge = t == "smallest-nudge"
+	_build(doc, expected, nudge)
 	return error == ""
 
 
@@ -202,7 +214,7 @@ func _edge(x, where):
 	return _number(x, where)
 
 
-func _build(doc, expected):
+func _build(doc, expected, nudge):
 	var grid = _member(doc, "grid", TYPE_DICTIONARY, "grid")
 	if error != "":
 		return
@@ -288,7 +300,7 @@ func _build(doc, expected):
 		var first = -1
 		for a in range(row.size()):
 			if row[a] == best:
-				if first < 0:
+				if first < 0 or (nudge and abs(values[a]) < abs(values[first])):
 					first = a
 				total += values[a]
 				tied += 1

@@ -2,7 +2,9 @@
  *
  * The same semantics as learners/policy_runner.py, bit for bit: the cell of each variable is
  * bisect_right(edges, x) - 1 clipped to the grid's end cells (NaN goes to the last cell), the
- * greedy action is the lowest index among the tied maxima of Q, the expected action is the sum
+ * greedy action is, among the tied maxima of Q, the one the file's tie rule picks (version 1
+ * and "lowest-index": the lowest index; "smallest-nudge": the smallest |value|, then the
+ * lowest index), the expected action is the sum
  * of the tied values (in index order, from 0.0) divided by their number.
  *
  *     char err[512];

@@ -2,7 +2,9 @@
 //
 // The same semantics as learners/policy_runner.py, bit for bit: the cell of each variable is
 // bisect_right(edges, x) - 1 clipped to the grid's end cells (NaN goes to the last cell), the
-// greedy action is the lowest index among the tied maxima of Q, the expected action is the sum of
+// greedy action is, among the tied maxima of Q, the one the file's tie rule picks (version 1
+// and "lowest-index": the lowest index; "smallest-nudge": the smallest |value|, then the
+// lowest index), the expected action is the sum of
 // the tied values (in index order, from 0.0) divided by their number.
 //
 //     import { PolicyRunner } from "./policy_runner.js";
@@ -174,8 +176,16 @@ export class PolicyRunner {
   constructor(doc, name = "policy.json", expected = false) {
     this.name = name;
     const v = isObject(doc) ? doc.version : undefined;
-    if (!isObject(doc) || doc.format !== "steer-policy" || v !== 1) {
-      throw new PolicyError(`${name}: not a version-1 steer-policy file`);
+    if (!isObject(doc) || doc.format !== "steer-policy" || (v !== 1 && v !== 2)) {
+      throw new PolicyError(`${name}: not a version-1 or version-2 steer-policy file`);
+    }
+    this.ties = "lowest-index";
+    if (v === 2) {
+      if (!Object.prototype.hasOwnProperty.call(doc, "ties")) this._refuse("ties", "missing");
+      if (doc.ties !== "lowest-index" && doc.ties !== "smallest-nudge") {
+        this._refuse("ties", 'not "lowest-index" or "smallest-nudge"');
+      }
+      this.ties = doc.ties;
     }
     this._build(doc, expected);
   }
@@ -235,6 +245,7 @@ export class PolicyRunner {
     this.strides = this.cells.map(() => 1);
     for (let k = this.cells.length - 2; k >= 0; k--) this.strides[k] = this.strides[k + 1] * this.cells[k + 1];
     const table = new Float64Array(q.length);
+    const nudge = this.ties === "smallest-nudge";
     q.forEach((row, r) => {
       if (!Array.isArray(row)) this._refuse(`q[${r}]`, "not a list");
       if (row.length !== values.length) this._refuse(`q[${r}]`, `${row.length} values, not one per action`);
@@ -244,7 +255,7 @@ export class PolicyRunner {
       let sum = 0.0, tied = 0, first = -1;
       for (let a = 0; a < qs.length; a++) {
         if (qs[a] === best) {
-          if (first < 0) first = a;
+          if (first < 0 || (nudge && Math.abs(values[a]) < Math.abs(values[first]))) first = a;
           sum += values[a];
           tied++;
         }

@@ -15,7 +15,7 @@ import numpy as np
 from learners.aggregation import Grid
 from learners.episodes import ValidationRun
 from sim.atomic import write_text
-from sim.race.experiment import LearningRun, Validation, thesis_index
+from sim.race.experiment import TIES, LearningRun, Validation, thesis_index
 from sim.race.tables import by_v_rows, labels, learnt_cells, p21_markdown, policy_markdown, summary_markdown
 from sim.report import run_dt, table_lines
 from sim.snapshot import Scene, Snapshot
@@ -119,7 +119,7 @@ def write_learning(out: Path, learnt: LearningRun, validation: Validation, *,
     rule = RULE_NAMES[learnt.spec.rule]
     scene, grid, record = learnt.env.scene(), learnt.grid, learnt.record
     episodes = sorted(record.trajectories.items())
-    written = [learnt.policy.save(out / "policy.json")]
+    written = [learnt.policy.with_ties(TIES).save(out / "policy.json")]  # runners tie as validation did
     written.append(overlay_still(scene, episodes, out / FIG_5_7_1,
                                  title=f"Fig. 5.7.1 — {record.episodes} {rule} learning trajectories"))
     written.append(learning_curve(record.lengths, out / FIG_5_7_2,

@@ -40,7 +40,8 @@ def _tampered(tmp_path, change):
 
 
 @pytest.mark.parametrize(("change", "words"), [
-    (lambda d: d.update(version=2), "version 2 not supported"),
+    (lambda d: d.update(version=3), "version 3 not supported"),
+    (lambda d: d.update(version=2), "ties: expected one of lowest-index, smallest-nudge"),
     (lambda d: d.update(format="other"), "format"),
     (lambda d: d.pop("q"), "missing key 'q'"),
     (lambda d: d.pop("grid"), "missing key 'grid'"),

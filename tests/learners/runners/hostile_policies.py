@@ -89,6 +89,16 @@ def _raw_number(path: str, text: str) -> bytes:
     return _set(path, marker).replace(f'"{marker}"'.encode(), text.encode())
 
 
+def _tied(version: Any, ties: Any) -> bytes:
+    """Two rows of a race-like table tied in different ways, with ``version`` and ``ties``."""
+    rows = [[1.0, 1.0, 1.0, 0.5], [0.0, 2.0, 2.0, 2.0]]
+    doc = json.loads(_grid([2], rows, values=(-20.0, 0.0, -0.0, 20.0)))
+    doc["version"] = version
+    if ties is not None:
+        doc["ties"] = None if ties == "@NULL@" else ties
+    return _dump(doc)
+
+
 def corpus() -> list[tuple[str, bytes]]:
     """The hostile policies (name, file bytes): at least 50."""
     base = _dump(_base())
@@ -200,5 +210,17 @@ def corpus() -> list[tuple[str, bytes]]:
         ("no q", _pop("q")),
         ("no counts (the runners do not read them)", _pop("counts")),
         ("shell in meta", _set("meta.task", f"$(touch {CANARY})")),
+        # the tie rule (version 2)
+        ("version 2, smallest-nudge, all tied", _tied(2, "smallest-nudge")),
+        ("version 2, lowest-index, all tied", _tied(2, "lowest-index")),
+        ("version 2, smallest-nudge, race", _edit(lambda d: d.update(version=2, ties="smallest-nudge"))),
+        ("version 2.0, smallest-nudge", _tied(2.0, "smallest-nudge")),
+        ("version 1 with a tie rule (not read)", _tied(1, "smallest-nudge")),
+        ("version 2, no tie rule", _tied(2, None)),
+        ('version 2, ties "smallest nudge"', _tied(2, "smallest nudge")),
+        ("version 2, ties 1", _tied(2, 1)),
+        ("version 2, ties null", _tied(2, "@NULL@")),
+        ("version 2, ties with NUL", _tied(2, "smallest-nudge\x00")),
+        ("version 3", _tied(3, "smallest-nudge")),
     ]
     return out

@@ -2,7 +2,7 @@
 
 ``data/race_policy.json`` and ``data/caravan_policy.json`` come from real learning runs:
 ``steer race learn --episodes 200 --films none`` and ``steer caravan learn --epochs 2
---episodes 50 --no-films`` (seed 2026). The tie and ±inf policies are built here.
+--episodes 50 --no-films`` (seed 2026). The tie (one per tie rule) and ±inf policies are built here.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ TOOLS = {"c": ("cc",), "cs": ("mcs", "mono"), "gd": ("godot3-server",), "js": ("
 DEBIAN = {"cc": "gcc", "mcs": "mono-mcs", "mono": "mono-runtime", "godot3-server": "godot3-server",
           "node": "nodejs"}
 DATA = Path(__file__).resolve().parent / "data"
-POLICIES = ("race", "caravan", "ties", "inf")
+POLICIES = ("race", "caravan", "ties", "ties-nudge", "inf")
 TIMEOUT = 300  # [s] one run of a runner (Godot reports a script error by hanging)
 
 
@@ -60,11 +60,12 @@ def _inf() -> Policy:
 
 
 def policy_files(folder: Path) -> dict[str, Path]:
-    """The four test policies as files in ``folder``."""
+    """The five test policies as files in ``folder``."""
     out = {}
     for name in ("race", "caravan"):
         out[name] = Path(shutil.copyfile(DATA / f"{name}_policy.json", folder / f"{name}.json"))
     out["ties"] = _ties().save(folder / "ties.json")
+    out["ties-nudge"] = _ties().with_ties("smallest-nudge").save(folder / "ties-nudge.json")
     out["inf"] = _inf().save(folder / "inf.json")
     return out
 

@@ -15,7 +15,8 @@ except through one of these functions:
 - :func:`c_string`, :func:`cs_string`, :func:`gd_string`, :func:`js_string`: a double-quoted
   string literal of C99, C#, GDScript (Godot 3) and JavaScript holding exactly the text, written in
   printable ASCII only (every other character, the quote, the backslash, the backtick, ``?``
-  (C trigraphs), ``<`` (``</script>``) and ``$`` escaped).
+  (C trigraphs), ``<`` (``</script>``) and ``$`` escaped; GDScript keeps a printable character
+  above U+FFFF as itself, see :func:`gd_string`).
 """
 
 from __future__ import annotations

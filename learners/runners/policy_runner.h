@@ -2,7 +2,9 @@
  *
  * The same semantics as learners/policy_runner.py, bit for bit: the cell of each variable is
  * bisect_right(edges, x) - 1 clipped to the grid's end cells (NaN goes to the last cell), the
- * greedy action is the lowest index among the tied maxima of Q, the expected action is the sum
+ * greedy action is, among the tied maxima of Q, the one the file's tie rule picks (version 1
+ * and "lowest-index": the lowest index; "smallest-nudge": the smallest |value|, then the
+ * lowest index), the expected action is the sum
  * of the tied values (in index order, from 0.0) divided by their number.
  *
  *     char err[512];
@@ -27,7 +29,8 @@ extern "C" {
 typedef struct steer_policy steer_policy;
 
 /* Load a version-1 steer-policy JSON file. expected != 0: the expected action instead of the
- * greedy one. On failure: NULL, and a one-line message (the Python runner's) in err. */
+ * greedy one. On failure: NULL, and the one-line message of the contract (GUIDE.md, "What every
+ * runner refuses"; the same in every Steer runner) in err. */
 steer_policy *steer_policy_load(const char *path, int expected, char *err, size_t err_size);
 
 /* The same from JSON text in memory; name is used in messages (e.g. the file's path). */

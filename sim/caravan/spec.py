@@ -15,10 +15,32 @@ from pathlib import Path
 from typing import Any, Literal
 
 from learners.selection import RuleName
-from sim.dynamics.tyre import RigTyres, towing_loads
+from sim.dynamics.tyre import G, RigTyres, towing_loads
 from sim.scenario.schema import load, param
 
 Model = Literal["physics", "kinematic", "tyre"]
+
+
+@dataclass(frozen=True)
+class CaravanTyres(RigTyres):
+    """The rig's ``[tyre]`` table: :class:`RigTyres` plus the caravan's mass distribution on ``tyre``.
+
+    The ``physics`` and ``kinematic`` models keep the rig's ``caravan_cog`` and the moment
+    m·d·(M − d) (their bytes are the thesis reproductions'); on ``tyre`` the caravan is a real
+    one: its tongue load T = share·m·g on the ball (real rigs 4–10 %), so its centre of mass
+    sits d = M·(1 − share) behind the ball, and its yaw moment is its box's.
+    """
+
+    tongue_load: float = param("share of the caravan's weight carried by the tow ball (real rigs 4–10 %); "
+                               "sets its centre of mass M·(1 − share) behind the ball", "",
+                               default=0.07, gt=0, lt=1)
+    caravan_moment: float = param("caravan's yaw moment about its centre of mass; 0: its box's, "
+                                  "m·(l² + w²)/12 about the box's centre moved to the centre of mass", "kg·m²",
+                                  default=0.0, ge=0, le=1e8)
+
+    def summary_line(self) -> str:
+        """The table in one line, with the caravan's tongue load."""
+        return f"{super().summary_line()}, caravan tongue load {100 * self.tongue_load:g} %"
 
 
 @dataclass(frozen=True)
@@ -33,7 +55,8 @@ class RigSpec:
     wheelbase: float = param("car wheelbase L, front axle F to rear axle A", "m", default=2.7, ge=0.1, le=20)
     hitch_offset: float = param("b: rear axle A to tow ball B", "m", default=1.0, ge=0.01, le=20)
     caravan_length: float = param("M: tow ball B to caravan axle C", "m", default=3.5, ge=0.1, le=50)
-    caravan_cog: float = param("tow ball B to the caravan's centre of mass (inside (0, M))", "m",
+    caravan_cog: float = param("tow ball B to the caravan's centre of mass (inside (0, M)) on the physics "
+                               "and kinematic models (tyre: [tyre] tongue_load)", "m",
                                default=1.75, gt=0, le=50)
     car_mass: float = param("car mass (the car is driven: informational)", "kg", default=1500.0, ge=1, le=1e6)
     caravan_mass: float = param("caravan mass", "kg", default=1200.0, ge=1, le=1e6)
@@ -52,8 +75,8 @@ class RigSpec:
     caravan_width: float = param("caravan box width (drawing)", "m", default=2.2, gt=0, le=50)
     drawbar: float = param("tow ball B to the front of the caravan box (drawing)", "m", default=0.9,
                            ge=0, le=50)
-    tyre: RigTyres = param("the tyre model's grip, stiffness and car inertia (a [tyre] table; used by "
-                           "model = \"tyre\")", default=RigTyres())
+    tyre: CaravanTyres = param("the tyre model's grip, stiffness, car inertia and the caravan's tongue load "
+                               "and moment (a [tyre] table; used by model = \"tyre\")", default=CaravanTyres())
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks."""
@@ -71,9 +94,9 @@ class RigSpec:
         if not self.tyre.car_cog < self.wheelbase:
             found.append(("tyre.car_cog", f"must lie inside (0, wheelbase = {self.wheelbase:g} m), "
                           f"got {self.tyre.car_cog:g}"))
-        elif 0 < self.caravan_cog < self.caravan_length:
+        else:
             front, _, _ = towing_loads(self.car_mass, self.tyre.car_cog, self.wheelbase, self.hitch_offset,
-                                       self.caravan_mass, self.caravan_cog, self.caravan_length)
+                                       self.caravan_mass, self.tyre_caravan_cog, self.caravan_length)
             if front <= 0:
                 found.append(("tyre.car_cog", f"the caravan's tongue load lifts the car's front axle (load "
                               f"{front:.4g} N): move car_cog forward or raise car_mass"))
@@ -92,7 +115,8 @@ class RigSpec:
             f"jack-knife at |Ψ| > {self.jackknife:g}°",
             f"decision step {self.dt:g} s in {self.substeps} physics substeps of "
             f"{self.dt / self.substeps:.3g} s",
-            self.tyre.summary_line(),
+            self.tyre.summary_line() + f" ({self.tyre_caravan_cog:.4g} m behind the ball, "
+            f"{self.tyre_caravan_moment:.4g} kg·m²)",
         ]
 
     def clamp_steering(self, phi: float) -> float:
@@ -115,6 +139,36 @@ class RigSpec:
         """
         d = self.caravan_cog
         return self.caravan_mass * d * (self.caravan_length - d)
+
+    @property
+    def tyre_caravan_cog(self) -> float:
+        """d [m] on the ``tyre`` model: tow ball to the caravan's centre of mass, M·(1 − tongue share).
+
+        The tongue load (the ball's share of the caravan's weight) is (M − d)/M, moments about
+        the axle.
+        """
+        return self.caravan_length * (1.0 - self.tyre.tongue_load)
+
+    @property
+    def tyre_caravan_moment(self) -> float:
+        """Caravan yaw moment [kg·m²] about its centre of mass on ``tyre``: the table's, or its box's.
+
+        The box (``caravan_body_length`` l × ``caravan_width`` w, front ``drawbar`` behind the
+        ball) as a uniform slab: m·(l² + w²)/12 about its centre, plus m·e² for its centre's
+        offset e from the centre of mass (parallel axes). The shipped rig: 1200 kg, 5.0 × 2.2 m,
+        centre 3.4 m and centre of mass 3.255 m behind the ball: 2984 + 25 = 3009 kg·m² (the
+        ``physics`` rig's m·d·(M − d) is 3675 kg·m² with d = M/2).
+        """
+        if self.tyre.caravan_moment > 0:
+            return self.tyre.caravan_moment
+        m, l, w = self.caravan_mass, self.caravan_body_length, self.caravan_width
+        offset = self.drawbar + l / 2 - self.tyre_caravan_cog
+        return m * (l * l + w * w) / 12.0 + m * offset * offset
+
+    @property
+    def tongue_load(self) -> float:
+        """The tongue load [N] of the ``tyre`` model's caravan: share · m · g."""
+        return self.tyre.tongue_load * self.caravan_mass * G
 
 
 @dataclass(frozen=True)

@@ -6,18 +6,21 @@
   at A (holding A's ground speed at q·cos φ, the bicycle model's speed for a front-wheel
   speed q) and the front and rear tyre impulses (linear-then-saturated law, backward Euler,
   friction circle at the driven rear axle).
-- The caravan is a dynamic body with its origin at the tow ball B, axle C at (−M, 0), centre
-  of mass at (−d, 0) and the rig's moment m·d·(M − d) (the axle is the centre of percussion
-  of the ball, as in :mod:`sim.caravan.physics`); a ``PivotJoint`` holds B to the car at (−b, 0).
-  Its axle's tyre impulse is :func:`~sim.dynamics.tyre.lateral_impulse` with the axle's
-  effective mass, along the axle normal at the middle of the substep; nothing stops it
-  sliding once μ·N is reached.
+- The caravan is a dynamic body with its origin at the tow ball B, axle C at (−M, 0), and a
+  real caravan's mass distribution (the rig's ``[tyre]`` table, :class:`~sim.caravan.spec.CaravanTyres`):
+  its centre of mass d = M·(1 − share) behind the ball for a tongue load of ``share`` of its
+  weight (shipped: 7 %, d = 3.255 m), its moment its box's (3009 kg·m²), so the axle is not
+  the ball's centre of percussion (the ``physics`` rig's d = M/2, m·d·(M − d) is: a 50 %
+  tongue load). A ``PivotJoint`` holds B to the car at (−b, 0). The axle's tyre impulse
+  (backward Euler, capped at μ·N, along the axle normal at the middle of the substep) is
+  solved with the joint's (:meth:`TyreCaravanRig._caravan`); nothing stops it sliding once
+  μ·N is reached.
 - Normal loads are static (:func:`~sim.dynamics.tyre.towing_loads`): the tongue load of the
   caravan moves weight from the car's front to its rear axle.
 - Order in a substep (:meth:`TyreCaravanRig._substep`), on the velocities pymunk left: the
   car's drive and tyre impulses, a joint impulse that gives the caravan's tow ball the car's
-  ball velocity (repeated while soft or sliding tyres let the car yield to it), the caravan
-  axle's tyre impulse, then ``space.step``: positions move with these velocities and
+  ball velocity together with the caravan axle's tyre impulse (repeated while soft or sliding
+  tyres let the car yield to it), then ``space.step``: positions move with these velocities and
   pymunk's joint solve (one iteration) has next to nothing left. A residual gap of the joint
   is closed by half per decision step (pymunk's own drift correction would be overwritten).
   With μ and C very large this is the no-slip rig: Ψ within 0.015° of (A2.5.1) over 150
@@ -36,20 +39,19 @@ API, and a test checks the two agree bit for bit.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
 import pymunk
 
 from sim.caravan.physics import RigReadings
-from sim.caravan.spec import RigSpec
+from sim.caravan.spec import CaravanTyres, RigSpec
 from sim.dynamics._chipmunk import lib as _lib
 from sim.dynamics.bicycle import Bicycle
 from sim.dynamics.tyre import (
     RigTyres,
-    effective_mass,
     health,
-    lateral_impulse,
     slip_angle,
     towing_loads,
     tyre_readings,
@@ -87,16 +89,20 @@ class TyreCaravanRig(RigReadings):
     """
 
     def __init__(self, spec: RigSpec, tyre: RigTyres) -> None:
+        if not isinstance(tyre, CaravanTyres):  # a plain table: the realistic caravan's defaults
+            tyre = CaravanTyres(**dataclasses.asdict(tyre))
         tyre.check()
         self.spec, self.tyre = spec, tyre
+        rig = dataclasses.replace(spec, tyre=tyre)
         self.substeps = tyre.substeps or spec.substeps
         self._h = h = spec.dt / self.substeps
         a_r, length = tyre.car_cog, spec.caravan_length
+        self.van_cog, self.van_moment = d, moment = rig.tyre_caravan_cog, rig.tyre_caravan_moment
+        m = spec.caravan_mass
         if not a_r < spec.wheelbase:
             raise ValueError(f"RigTyres.car_cog = {a_r:g} m must lie inside (0, wheelbase = "
                              f"{spec.wheelbase:g} m)")
-        n_f, n_r, n_c = towing_loads(spec.car_mass, a_r, spec.wheelbase, spec.hitch_offset,
-                                     spec.caravan_mass, spec.caravan_cog, length)
+        n_f, n_r, n_c = towing_loads(spec.car_mass, a_r, spec.wheelbase, spec.hitch_offset, m, d, length)
         if n_f <= 0:
             raise ValueError(f"the caravan's tongue load lifts the car's front axle (load {n_f:.4g} N): "
                              "raise car_mass or move RigTyres.car_cog forward")
@@ -105,19 +111,20 @@ class TyreCaravanRig(RigReadings):
                             wheelbase=spec.wheelbase, h=h, front_stiffness=tyre.front_stiffness,
                             rear_stiffness=tyre.rear_stiffness, front_load=n_f, rear_load=n_r,
                             mu=tyre.mu, drive_force=tyre.drive_force)
-        self._arm = arm = length - spec.caravan_cog  # caravan: centre of mass → axle [m]
-        self._van_mu_n, self._van_stiffness = tyre.mu * n_c, tyre.caravan_stiffness
-        self._inv_car_mass, self._inv_van_mass = 1.0 / spec.car_mass, 1.0 / spec.caravan_mass
-        self._inv_van_moment = 1.0 / spec.caravan_moment
-        self._axle_eff_mass = effective_mass(spec.caravan_mass, spec.caravan_moment, arm)
-        self._van_limit = self._van_mu_n * h * (1.0 - 1e-9)  # [N·s] the axle's impulse at μ·N (skids)
-        self._ball_eff_mass = effective_mass(spec.caravan_mass, spec.caravan_moment, spec.caravan_cog)
+        self._arm = arm = length - d  # caravan: centre of mass → axle [m]
+        self._van_stiffness_h = tyre.caravan_stiffness * h  # C·h [N·s/rad]
+        self._inv_car_mass, self._inv_van_mass = 1.0 / spec.car_mass, 1.0 / m
+        self._inv_van_moment = 1.0 / moment
+        self._van_cap = tyre.mu * n_c * h  # [N·s] the axle's impulse at μ·N
+        self._van_limit = self._van_cap * (1.0 - 1e-9)  # [N·s] at or past it: the axle skids
+        # the caravan's mobilities [1/kg]: the axle along n, the ball along n, and across (0 when
+        # the axle is the ball's centre of percussion, I = m·d·(M − d))
+        self._axle_mob = 1.0 / m + arm * arm / moment
+        self._cross_mob = 1.0 / m - d * arm / moment
         self._ball_from_car_cog = spec.hitch_offset + a_r  # [m] car centre of mass → tow ball
         self._car_ball_arm_i = self._ball_from_car_cog / tyre.car_moment
-        self._joint_constants = (self._ball_from_car_cog, spec.caravan_cog, spec.caravan_mass,
-                                 self._ball_eff_mass)
         self._car_ball_rot = self._ball_from_car_cog ** 2 / tyre.car_moment  # [1/kg]
-        self._van_ball_rot = spec.caravan_cog ** 2 / spec.caravan_moment  # [1/kg]
+        self._van_ball_rot = d * d / moment  # [1/kg]
         self._close_x = self._close_y = 0.0  # [m/s] ball velocity closing the joint's gap
         self._gap_x = self._gap_y = 0.0  # [m] the joint's gap at the end of the last step
         self._close_rate = -CLOSE / spec.dt  # [1/s]
@@ -126,8 +133,8 @@ class TyreCaravanRig(RigReadings):
         self.space.iterations = ITERATIONS
         self.car = pymunk.Body(spec.car_mass, tyre.car_moment)
         self.car.center_of_gravity = (a_r, 0.0)
-        self.caravan = pymunk.Body(spec.caravan_mass, spec.caravan_moment)
-        self.caravan.center_of_gravity = (-spec.caravan_cog, 0.0)
+        self.caravan = pymunk.Body(m, moment)
+        self.caravan.center_of_gravity = (-d, 0.0)
         self.space.add(self.car, self.caravan)
         self.joint: pymunk.PivotJoint | None = None
         self.max_speed = top = 10.0 * abs(spec.speed) + 1.0  # [m/s] health bound
@@ -174,7 +181,7 @@ class TyreCaravanRig(RigReadings):
         van_angle = heading + psi
         nx, ny = -math.sin(van_angle), math.cos(van_angle)
         w_van = (bx * nx + by * ny) / s.caravan_length  # the axle C does not slip
-        d = s.caravan_cog
+        d = self.van_cog
         return [car, (bx - d * w_van * nx, by - d * w_van * ny, w_van)]
 
     def step(self, phi: float) -> None:
@@ -209,8 +216,9 @@ class TyreCaravanRig(RigReadings):
            caravan's, the later rounds counting the free car's mobility at the ball with the
            caravan's (the car yields somewhere between not at all and freely, so this
            under-relaxes and converges, by a factor ≤ W_car/(W_car + W_van) ≈ 0.45 a round);
-        4. the caravan axle's tyre (the axle being the ball's centre of percussion, it leaves
-           the ball's velocity alone).
+        In step 2 the caravan's axle tyre is solved with the joint (:meth:`_caravan`): with a
+        real caravan's moment the axle is not the ball's centre of percussion, so each impulse
+        moves the other's velocity.
         All at the mid-substep pose. None if a velocity is not finite or over the health bounds.
         """
         bike, h = self.bike, self._h
@@ -223,11 +231,12 @@ class TyreCaravanRig(RigReadings):
         frames = (-math.sin(mid_c), math.cos(mid_c), math.cos(mid_v), math.sin(mid_v))  # n(θ), e(ψ)
         im_c, im_v, arm_c = self._inv_car_mass, self._inv_van_mass, self._car_ball_arm_i
         back = self._ball_from_car_cog
-        px = py = pn = 0.0  # the joint impulse so far, and its part along the car's n
+        px = py = pn = axle = 0.0  # the joint impulse so far, its part along the car's n; the axle's
         for rounds in range(ROUNDS):
-            jx, jy, lever_n, turn = self._joint(cx, cy, cw, ux, uy, wv, frames, rounds > 0)
-            ux, uy, wv = ux + jx * im_v, uy + jy * im_v, wv + turn
-            px, py, pn = px + jx, py + jy, pn + lever_n
+            jx, jy, lever_n, turn, tyre = self._caravan(cx, cy, cw, ux, uy, wv, frames, rounds > 0, axle)
+            nx, ny = -frames[3], frames[2]
+            ux, uy, wv = ux + (jx + tyre * nx) * im_v, uy + (jy + tyre * ny) * im_v, wv + turn
+            px, py, pn, axle = px + jx, py + jy, pn + lever_n, axle + tyre
             ex, ey, ew = bike.apply(vx - px * im_c, vy - py * im_c, w + pn * arm_c, speed)
             spin = (ew - cw) * back
             # how far the car's ball moved since it was matched: v_G − ω·(b + a_r)·n(θ)
@@ -235,7 +244,7 @@ class TyreCaravanRig(RigReadings):
             cx, cy, cw = ex, ey, ew
             if moved_x * moved_x + moved_y * moved_y < MATCHED:
                 break
-        ux, uy, wv = self._van_axle(ux, uy, wv, psi + 0.5 * wv * h)
+        self._axle_done(ux, uy, wv, frames, axle)
         if bike.saturated != NO_SKID:
             skids = self.skids
             skids[0], skids[1] = skids[0] or bike.saturated[0], skids[1] or bike.saturated[1]
@@ -245,57 +254,68 @@ class TyreCaravanRig(RigReadings):
             return None
         return cx, cy, cw, ux, uy, wv
 
-    def _joint(self, vx: float, vy: float, w: float, ux: float, uy: float, wv: float,
-               frames: tuple[float, float, float, float], both: bool) -> tuple[float, float, float, float]:
-        """Joint impulse P [N·s] on the caravan matching its ball to the car's; P·n(θ) [N·s], Δω_c [rad/s].
+    def _caravan(self, vx: float, vy: float, w: float, ux: float, uy: float, wv: float,
+                 frames: tuple[float, float, float, float], both: bool,
+                 axle: float) -> tuple[float, float, float, float, float]:
+        """Joint impulse P [N·s] at the ball and the axle's tyre impulse J [N·s], solved together.
 
         Velocities (vx, vy, ω) of the car, (ux, uy, ωc) of the caravan; ``frames`` = (n(θ), e(ψ))
-        at the mid-substep pose. Mean ball velocities: car v_G − ω·(b + a_r)·n(θ), caravan
-        v_G + ω_c·d·n(ψ); the caravan's target is the car's plus ``_close``, the velocity that
-        closes half the joint's gap within the decision step (pymunk's own drift correction
-        acts on velocities this matching overwrites, so the gap is closed here).
-        P = −W⁻¹·(v_van − v_car − close), W the caravan's mobility at the ball,
-        1/m + (d²/I)·n(ψ)n(ψ)ᵀ (along e(ψ) the mass m, along n(ψ) the effective mass
-        1/(1/m + d²/I)); ``both``: plus the free car's, 1/m_c + ((b + a_r)²/I_c)·n(θ)n(θ)ᵀ
-        (a car whose tyres saturated yields to the joint). Δω_c = d·(P·n(ψ))/I.
+        at the mid-substep pose; ``axle``: the axle's impulse already applied this substep.
+        Returns (P_x, P_y, P·n(θ), Δω_c, J): +P and J·n(ψ) act on the caravan, −P on the car.
+
+        The joint: the caravan's ball v_G + ω_c·d·n(ψ) must reach the car's ball v_G − ω·(b +
+        a_r)·n(θ) plus ``_close``, the velocity that closes half the joint's gap within the
+        decision step (pymunk's own drift correction acts on velocities this overwrites). The
+        tyre: the backward-Euler law of :mod:`sim.dynamics.tyre`, v_lat⁺ + ε·J_total = 0 with
+        ε = |v_long|/(C·h), |J_total| ≤ μN·h. Coupled through the caravan's mobilities [1/kg]:
+
+            [ W      k·n ] [P]     [c_B            ]
+            [ k·nᵀ   a+ε ] [J] = − [c_a + ε·axle   ]
+
+        W = 1/m + (d²/I)·n nᵀ at the ball (``both``: plus the free car's 1/m_c + ((b + a_r)²/I_c)·
+        n(θ)n(θ)ᵀ, a car whose tyres yield), a = 1/m + (M − d)²/I at the axle, k = 1/m − d·(M − d)/I
+        across (0 for I = m·d·(M − d), the centre of percussion); c_B the balls' velocity
+        difference, c_a the axle's sideways velocity. The joint is an equality, so J comes from
+        the Schur complement s = a + ε − k²·nᵀW⁻¹n: J = clamp(axle − (c_a + ε·axle − k·nᵀW⁻¹c_B)/s)
+        − axle, then P = −W⁻¹(c_B + k·J·n). Clamped so, J still opposes the axle's slip after
+        both impulses (its velocity then is s·J_clamped − (s + ε)·J_free, the free J's sign
+        reversed), so the tyre never pushes along the slide. Δω_c = (d·P·n − (M − d)·J)/I.
         """
-        back, d, m, m_ball = self._joint_constants
+        back, d, arm = self._ball_from_car_cog, self.van_cog, self._arm
         cn_x, cn_y, en_x, en_y = frames  # the car's n(θ), the caravan's e(ψ) (its n is (−en_y, en_x))
+        nx, ny = -en_y, en_x
         bx, by = vx - w * back * cn_x + self._close_x, vy - w * back * cn_y + self._close_y
-        dx, dy = ux - wv * d * en_y - bx, uy + wv * d * en_x - by
+        dx, dy = ux + wv * d * nx - bx, uy + wv * d * ny - by
+        iso, kv = self._inv_van_mass, self._van_ball_rot
+        a11, a12, a22 = iso + kv * nx * nx, kv * nx * ny, iso + kv * ny * ny
         if both:
-            jx, jy = self._two_body(dx, dy, cn_x, cn_y, en_x, en_y)
-            p_n = -jx * en_y + jy * en_x
-        else:
-            p_e = -m * (dx * en_x + dy * en_y)
-            p_n = -m_ball * (-dx * en_y + dy * en_x)
-            jx, jy = p_e * en_x - p_n * en_y, p_e * en_y + p_n * en_x
-        return jx, jy, jx * cn_x + jy * cn_y, d * p_n * self._inv_van_moment
-
-    def _two_body(self, dx: float, dy: float, cn_x: float, cn_y: float, en_x: float,
-                  en_y: float) -> tuple[float, float]:
-        """P = −(W_van + W_car)⁻¹·(dx, dy) [N·s], both free bodies' 2 × 2 mobilities at the ball."""
-        iso = self._inv_car_mass + self._inv_van_mass
-        kc, kv = self._car_ball_rot, self._van_ball_rot  # (lever²/I) of each body at the ball
-        vn_x, vn_y = -en_y, en_x
-        a11 = iso + kc * cn_x * cn_x + kv * vn_x * vn_x
-        a12 = kc * cn_x * cn_y + kv * vn_x * vn_y
-        a22 = iso + kc * cn_y * cn_y + kv * vn_y * vn_y
+            kc, iso_c = self._car_ball_rot, self._inv_car_mass
+            a11, a12, a22 = a11 + iso_c + kc * cn_x * cn_x, a12 + kc * cn_x * cn_y, a22 + iso_c + kc * cn_y * cn_y
         det = a11 * a22 - a12 * a12
-        return -(a22 * dx - a12 * dy) / det, -(a11 * dy - a12 * dx) / det
+        i11, i12, i22 = a22 / det, -a12 / det, a11 / det  # W⁻¹
+        tyre = 0.0
+        if self._van_stiffness_h > 0.0:
+            eps = abs(ux * en_x + uy * en_y) / self._van_stiffness_h
+            k = self._cross_mob
+            wn_x, wn_y = i11 * nx + i12 * ny, i12 * nx + i22 * ny  # W⁻¹n
+            slip = ux * nx + uy * ny - wv * arm
+            schur = self._axle_mob + eps - k * k * (nx * wn_x + ny * wn_y)
+            total = axle - (slip + eps * axle - k * (wn_x * dx + wn_y * dy)) / schur
+            cap = self._van_cap
+            tyre = (cap if total > cap else -cap if total < -cap else total) - axle
+            dx, dy = dx + k * tyre * nx, dy + k * tyre * ny
+        jx, jy = -(i11 * dx + i12 * dy), -(i12 * dx + i22 * dy)
+        turn = (d * (jx * nx + jy * ny) - arm * tyre) * self._inv_van_moment
+        return jx, jy, jx * cn_x + jy * cn_y, turn, tyre
 
-    def _van_axle(self, vx: float, vy: float, w: float, mid: float) -> tuple[float, float, float]:
-        """Caravan velocity and yaw rate after its axle's tyre impulse, along the axle normal at ``mid``."""
-        nx, ny = -math.sin(mid), math.cos(mid)
-        arm, m_eff = self._arm, self._axle_eff_mass  # the axle's lever about the centre of mass is −arm
-        v_lat, v_long = vx * nx + vy * ny - w * arm, vx * ny - vy * nx
-        j = lateral_impulse(v_lat, v_long, self._van_stiffness, m_eff, self._van_mu_n, self._h)
-        self.van_impulse = j
-        self._van_slip = (v_long, v_lat + j / m_eff)
-        if abs(j) >= self._van_limit:
+    def _axle_done(self, vx: float, vy: float, w: float, frames: tuple[float, float, float, float],
+                   impulse: float) -> None:
+        """Keep the caravan axle's substep impulse [N·s], its slip after it and whether it skidded."""
+        en_x, en_y = frames[2], frames[3]
+        self.van_impulse = impulse
+        self._van_slip = (vx * en_x + vy * en_y, -vx * en_y + vy * en_x - w * self._arm)
+        if abs(impulse) >= self._van_limit:
             self.skids[2] = True
-        im = self._inv_van_mass
-        return vx + j * nx * im, vy + j * ny * im, w - j * arm * self._inv_van_moment
 
     def _substeps_public(self, phi: float) -> str:
         """The substep loop on pymunk's public API (the reference for :meth:`_substeps_fast`)."""

@@ -10,7 +10,7 @@ from sim.caravan.kinematic import exact_psi, integrate_psi
 from sim.caravan.physics import CaravanRig
 from sim.caravan.spec import RigSpec, load_rig
 from sim.caravan.tyre_physics import TyreCaravanRig
-from sim.dynamics.tyre import RigTyres
+from sim.caravan.spec import CaravanTyres as RigTyres
 
 BIG = 1e9
 
@@ -55,14 +55,15 @@ def test_tyre_caravan__error_shrinks_with_substeps(spec):
 def test_tyre_caravan__realistic_grip_at_thesis_speed_changes_little(spec):
     # a steady 8° turn at 1 m/s asks ≈ 0.05 m/s² of the car: dry asphalt's tyres slip by hundredths
     # of a degree (α = F/C, no saturation), and Ψ (unstable when reversing) departs from (A2.5.1) by
-    # under 1 % of itself (0.44° at Ψ = 56° after 6 s)
+    # under 1.5 % of itself (0.64° at Ψ = 56° after 6 s; 1.14 % worst: the realistic caravan's axle
+    # carries 93 % of its weight on the same stiffness, twice the slip of the 50 % tongue load's 0.79 %)
     rig = TyreCaravanRig(spec, RigTyres())
     phi = math.radians(8)
     rig.reset(phi, 0.0)
     for k in range(1, 61):
         rig.step(phi)
         exact = exact_psi(spec, 0.0, phi, k * spec.dt)
-        assert abs(wrap(rig.psi - exact)) < 0.01 * abs(exact) + math.radians(0.01)
+        assert abs(wrap(rig.psi - exact)) < 0.015 * abs(exact) + math.radians(0.01)
         assert not any(rig.saturated().values())
         assert max(abs(a) for a in rig.slip_angles().values()) < math.radians(0.2)
 

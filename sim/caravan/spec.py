@@ -35,7 +35,8 @@ class CaravanTyres(RigTyres):
                                "sets its centre of mass M·(1 − share) behind the ball", "",
                                default=0.07, gt=0, lt=1)
     caravan_moment: float = param("caravan's yaw moment about its centre of mass; 0: its box's, "
-                                  "m·(l² + w²)/12 about the box's centre moved to the centre of mass", "kg·m²",
+                                  "m·(l² + w²)/12 about the box's centre moved to the centre of mass",
+                                  "kg·m²",
                                   default=0.0, ge=0, le=1e8)
 
     def summary_line(self) -> str:
@@ -76,7 +77,8 @@ class RigSpec:
     drawbar: float = param("tow ball B to the front of the caravan box (drawing)", "m", default=0.9,
                            ge=0, le=50)
     tyre: CaravanTyres = param("the tyre model's grip, stiffness, car inertia and the caravan's tongue load "
-                               "and moment (a [tyre] table; used by model = \"tyre\")", default=CaravanTyres())
+                               "and moment (a [tyre] table; used by model = \"tyre\")",
+                               default=CaravanTyres())
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks."""
@@ -142,7 +144,7 @@ class RigSpec:
 
     @property
     def tyre_caravan_cog(self) -> float:
-        """d [m] on the ``tyre`` model: tow ball to the caravan's centre of mass, M·(1 − tongue share).
+        """Distance d [m] on ``tyre``: tow ball to the caravan's centre of mass, M·(1 − tongue share).
 
         The tongue load (the ball's share of the caravan's weight) is (M − d)/M, moments about
         the axle.
@@ -161,9 +163,9 @@ class RigSpec:
         """
         if self.tyre.caravan_moment > 0:
             return self.tyre.caravan_moment
-        m, l, w = self.caravan_mass, self.caravan_body_length, self.caravan_width
-        offset = self.drawbar + l / 2 - self.tyre_caravan_cog
-        return m * (l * l + w * w) / 12.0 + m * offset * offset
+        m, length, w = self.caravan_mass, self.caravan_body_length, self.caravan_width
+        offset = self.drawbar + length / 2 - self.tyre_caravan_cog
+        return m * (length * length + w * w) / 12.0 + m * offset * offset
 
     @property
     def tongue_load(self) -> float:

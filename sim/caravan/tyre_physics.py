@@ -290,7 +290,8 @@ class TyreCaravanRig(RigReadings):
         a11, a12, a22 = iso + kv * nx * nx, kv * nx * ny, iso + kv * ny * ny
         if both:
             kc, iso_c = self._car_ball_rot, self._inv_car_mass
-            a11, a12, a22 = a11 + iso_c + kc * cn_x * cn_x, a12 + kc * cn_x * cn_y, a22 + iso_c + kc * cn_y * cn_y
+            a11, a12 = a11 + iso_c + kc * cn_x * cn_x, a12 + kc * cn_x * cn_y
+            a22 += iso_c + kc * cn_y * cn_y
         det = a11 * a22 - a12 * a12
         i11, i12, i22 = a22 / det, -a12 / det, a11 / det  # W⁻¹
         tyre = 0.0

@@ -62,4 +62,4 @@ def coasting_runs(runs: int = RUNS, seed: int = 2026) -> list[float]:
 def test_caravan_car__coasting_never_gains_kinetic_energy():
     worst = coasting_runs()
     gaining = [w for w in worst if w > TOLERANCE]
-    assert not gaining, f"{len(gaining)} of {RUNS} coasting runs gain kinetic energy, worst {max(gaining):+.3g}"
+    assert not gaining, f"{len(gaining)} of {RUNS} coasting runs gain energy, worst {max(gaining):+.3g}"

@@ -8,9 +8,9 @@ import pytest
 from sim.angles import wrap
 from sim.caravan.kinematic import exact_psi, integrate_psi
 from sim.caravan.physics import CaravanRig
+from sim.caravan.spec import CaravanTyres as RigTyres
 from sim.caravan.spec import RigSpec, load_rig
 from sim.caravan.tyre_physics import TyreCaravanRig
-from sim.caravan.spec import CaravanTyres as RigTyres
 
 BIG = 1e9
 
@@ -81,9 +81,10 @@ def test_tyre_caravan__straight_back_worked_answer(spec):
     assert vx == pytest.approx(-1.0, abs=1e-9)  # the drive holds q
 
 
-def test_tyre_caravan__ice_at_4_m_s_slides(spec):
+def ice_and_dry(spec: RigSpec, **mass) -> tuple[TyreCaravanRig, TyreCaravanRig, bool]:
+    """The rig at 4 m/s, full lock, 10 steps on dry asphalt and on ice; whether ice slid at the front."""
     fast = replace(spec, speed=-4.0)
-    dry, ice = TyreCaravanRig(fast, RigTyres()), TyreCaravanRig(fast, RigTyres.on("ice"))
+    dry, ice = TyreCaravanRig(fast, RigTyres(**mass)), TyreCaravanRig(fast, RigTyres.on("ice", **mass))
     phi = math.radians(15)  # full lock asks q²·sin φ/L ≈ 1.5 m/s² > μg on ice (0.98)
     slid = False
     for rig in (dry, ice):
@@ -91,11 +92,27 @@ def test_tyre_caravan__ice_at_4_m_s_slides(spec):
         for _ in range(10):
             rig.step(phi)
             slid = slid or (rig is ice and rig.saturated()["front"])
-    assert slid
+    return dry, ice, slid
+
+
+def test_tyre_caravan__ice_at_4_m_s_slides(spec):
+    dry, ice, slid = ice_and_dry(spec)
+    assert slid and ice.saturated()["rear"]
     assert not any(dry.saturated().values())
-    # reversing, the steered front axle trails: sliding, it swings out, so the car yaws a little more than
-    # on dry (0.14° after 10 steps; the clamp-and-resolve solve, whose capped force could push along the
-    # slide, had it turn 0.7° less)
+    # the realistic caravan's 7 % tongue load leaves the car's rear axle 782 kg (1489 kg under the 50 %
+    # load): reversing, that axle leads, and on ice it slides too, so the car yaws less than on dry
+    # (17.1° against 21.2° after 10 steps) and the caravan swings less (Ψ 31° against 44°)
+    assert abs(dry.car.angle) - abs(ice.car.angle) > math.radians(2)
+    assert abs(dry.psi) - abs(ice.psi) > math.radians(5)
+    assert abs(ice.slip_angles()["front"]) > math.radians(1)
+
+
+def test_tyre_caravan__ice_with_a_50_percent_tongue_load_swings_the_trailing_front_out(spec):
+    # the old rig's mass (d = M/2, I = m·d·(M − d)): the rear axle grips, the steered front axle trails:
+    # sliding, it swings out, so the car yaws a little more than on dry (0.14° after 10 steps; the
+    # clamp-and-resolve solve, whose capped force could push along the slide, had it turn 0.7° less)
+    dry, ice, slid = ice_and_dry(spec, tongue_load=0.5, caravan_moment=3675.0)
+    assert slid
     assert abs(ice.car.angle) - abs(dry.car.angle) > math.radians(0.05)
     assert abs(ice.slip_angles()["front"]) > math.radians(1)
 
@@ -200,3 +217,31 @@ def test_tyre_env__a_non_finite_state_ends_the_episode_physics_diverged():
     class Run:
         outcome = DIVERGED
     assert survivors([Run()]) == 0  # a diverged validation run counts as a failure
+
+
+def test_tyre_caravan__shipped_rig_has_a_real_caravans_mass(spec):
+    # acceptance (issue 25 item 6): tongue load 5–10 % of the caravan's weight; yaw moment of its box
+    rig = TyreCaravanRig(spec, spec.tyre)
+    weight = spec.caravan_mass * 9.81
+    n_f, n_r, n_c = rig.loads
+    tongue = weight - n_c
+    assert 0.05 <= tongue / weight <= 0.10 and tongue / weight == pytest.approx(0.07)
+    assert n_f + n_r == pytest.approx(spec.car_mass * 9.81 + tongue)
+    assert n_r / 9.81 == pytest.approx(782, abs=1)  # [kg] on the car's rear axle (1489 kg at 50 %)
+    # box 5.0 × 2.2 m, 1200 kg: 1200·(25 + 4.84)/12 = 2984 kg·m² about its centre (3.4 m behind the
+    # ball), + 1200·0.145² = 25 for the centre of mass 3.255 m behind the ball
+    assert rig.van_cog == pytest.approx(3.255)
+    assert rig.van_moment == pytest.approx(2984 + 1200 * 0.145 ** 2)
+    assert rig.caravan.moment == pytest.approx(rig.van_moment)
+    percussion = spec.caravan_mass * rig.van_cog * (spec.caravan_length - rig.van_cog)
+    assert rig.van_moment != pytest.approx(percussion)
+    # the thesis models keep the centre of percussion (their bytes are the reproductions')
+    assert CaravanRig(spec).caravan.moment == spec.caravan_moment == 1200 * 1.75 * 1.75
+
+
+def test_tyre_caravan__high_grip_limit_does_not_depend_on_mass(spec):
+    # the kinematic limit: within 0.5° of (A2.5.1) over 150 steps for the 50 % and 7 % caravans and a
+    # point-like one (measured 0.016° worst at 2 substeps)
+    for mass in ({}, {"tongue_load": 0.5, "caravan_moment": 3675.0},
+                 {"tongue_load": 0.2, "caravan_moment": 50.0}):
+        assert worst_error(TyreCaravanRig(spec, high_grip(**mass)), spec, 5) < 0.05

@@ -268,7 +268,7 @@ def test_structure__learners_never_import_sim_pymunk_pygame_or_imageio():
 def _pymunk_allowed(tree: Tree, module: str) -> bool:
     path = tree.path(module)
     physics = {"sim/caravan/physics.py", "sim/race/physics.py", "sim/caravan/tyre_physics.py",
-               "sim/race/tyre_physics.py"}
+               "sim/race/tyre_physics.py", "sim/caravan/park/physics.py"}
     name = path.rpartition("/")[2]
     dynamics_private = path.startswith("sim/dynamics/") and name.startswith("_") and name != "__init__.py"
     return path in physics or dynamics_private
@@ -276,7 +276,8 @@ def _pymunk_allowed(tree: Tree, module: str) -> bool:
 
 LIBRARY_RULES = {
     "pymunk": (PYMUNK, _pymunk_allowed,
-               "sim/{caravan,race}/physics.py, sim/{caravan,race}/tyre_physics.py and sim/dynamics/_*.py"),
+               "sim/{caravan,race}/physics.py, sim/{caravan,race}/tyre_physics.py, "
+               "sim/caravan/park/physics.py and sim/dynamics/_*.py"),
     "pygame": (PYGAME, lambda tree, m: tree.path(m) == "sim/render/_pygame.py", "sim/render/_pygame.py"),
     "imageio": (IMAGEIO, lambda tree, m: tree.path(m) == "sim/render/writer.py", "sim/render/writer.py"),
     "matplotlib": (MATPLOTLIB, lambda tree, m: _under(tree, m, "sim/figures"), "modules under sim/figures/"),

@@ -227,6 +227,27 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_park(args: argparse.Namespace) -> int:
+    """Back the caravan into a pitch: feasibility, the geometric baseline, the learnt table per seed."""
+    from dataclasses import replace
+
+    from sim.caravan.park import pipeline as park
+
+    choice = vehicle_choice(args)
+    pitch, rig, spec = park.setup(args.pitch, args.experiment, model=cast(Model | None, choice.model),
+                                  mu=choice.mu)
+    if choice.speed is not None:
+        rig = replace(rig, speed=choice.speed)
+    seeds = [args.seed + k for k in range(args.seeds)]
+    result = park.run(pitch, rig, spec, seeds)
+    lines = park.report(pitch, rig, spec, result, seeds)
+    for line in lines:
+        common.say(line)
+    common.wrote(park.write(args.out, pitch, rig, result, lines))
+    common.page(args.out, f"steer caravan park {pitch.name} (seed {args.seed})", report=lines)
+    return 0
+
+
 def _common_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--experiment", default=EXPERIMENT,
                    help="experiment TOML (path or shipped stem under scenarios/experiments)")
@@ -325,6 +346,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     common.add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     common.add_run_options(p, "caravan-robustness")
     add_executor_options(p)
+
+
+    p = common.subcommand(g, "park", "back the caravan into a pitch (a target among obstacles): the learnt "
+                          "hitch-angle table beside the geometric baseline, from the pitch's grid of starts",
+                          cmd_park)
+    p.add_argument("pitch", help="pitch TOML (path or shipped stem under scenarios/pitches: dock, campsite)")
+    p.add_argument("--experiment", default=None,
+                   help="park experiment TOML (kind park-experiment; default: the built-in settings)")
+    add_vehicle_options(p, model_default="the experiment's, physics", signed_speed=True)
+    p.add_argument("--seeds", type=common.int_in(1, 1000), default=1,
+                   help="root seeds seed, seed + 1, ... each learning its own table (default 1)")
+    common.add_run_options(p, "caravan-park")
 
 
 def _reproduce(ctx):

@@ -24,7 +24,9 @@ TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
           "experiment": 'Race experiments (`scenarios/experiments/*.toml`, `kind = "experiment"`)',
           "caravan-experiment": 'Caravan experiments (`scenarios/experiments/*.toml`, '
                                 '`kind = "caravan-experiment"`)',
-          "surface": 'Road surfaces (`scenarios/surfaces/*.toml`, `kind = "surface"`)'}
+          "surface": 'Road surfaces (`scenarios/surfaces/*.toml`, `kind = "surface"`)',
+          "pitch": 'Pitches (`scenarios/pitches/*.toml`, `kind = "pitch"`)',
+          "park-experiment": 'Park experiments (`kind = "park-experiment"`, `steer caravan park --experiment`)'}
 
 INTRO = """\
 # Scenario files
@@ -226,7 +228,7 @@ def run_preview(args: argparse.Namespace) -> int:
         checked = load_checked(args.file, args.kind)
     except ScenarioError as error:
         return preview_invalid(args, error)
-    if checked.kind not in ("track", "rig"):  # an experiment (race or caravan): the track or rig it names
+    if checked.kind not in ("track", "rig", "pitch"):  # an experiment: the track or rig it names
         refs = referenced_files(checked)
         if not refs:
             raise InputError(f"{checked.path}: names no track or rig to preview")
@@ -236,10 +238,14 @@ def run_preview(args: argparse.Namespace) -> int:
         raise InputError(f"--output: must end in .png, got {out}")
     from sim.figures.preview import rig_preview, track_preview
 
-    if checked.kind not in ("track", "rig"):
+    if checked.kind not in ("track", "rig", "pitch"):
         raise InputError(f"{checked.path}: no preview for kind {checked.kind}")
     with writing(out):
-        if checked.kind == "track":
+        if checked.kind == "pitch":
+            from sim.figures.pitch import pitch_figure
+
+            path = pitch_figure(checked.spec, out)
+        elif checked.kind == "track":
             path = track_preview(checked.spec.build(), out)
         else:
             path = rig_preview(checked.spec, out)

@@ -1,0 +1,1 @@
+"""Backing the caravan into a pitch (issue 28): ``steer caravan park PITCH``."""

@@ -1,0 +1,118 @@
+"""What ``steer caravan park PITCH`` does, step by step: load, feasibility, baseline, learn, write.
+
+1. The pitch, the park experiment (defaults, or ``--experiment FILE``) and its rig, with
+   ``--model`` and ``--grip`` applied.
+2. Feasibility of every start of the pitch's grid (:func:`~sim.caravan.park.experiment.feasible`).
+3. The geometric baseline (pure pursuit, ℓ = the experiment's look-ahead, |Ψ*| ≤ 35°) from
+   every start.
+4. For each root seed: validation-aware rounds of the outer table (seed → ``SeedSequence``),
+   the kept table validated from every start.
+5. ``PARK.md`` (headline and per-start table), ``policy.json`` (the first seed's kept table),
+   ``pitch.png`` (every learnt run's axle path and end), ``baseline.png``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from learners.errors import InputError
+from sim import atomic
+from sim.caravan.park import experiment as X
+from sim.caravan.park import outputs
+from sim.caravan.park.control import HitchHolder
+from sim.caravan.park.env import ParkEnv
+from sim.caravan.park.spec import ParkExperimentSpec, PitchSpec, load_park, load_pitch
+from sim.caravan.spec import Model, RigSpec, load_rig
+from sim.scenario.files import resolve
+
+BASELINE_PSI_MAX = 35.0  # [°] the baseline's largest |Ψ*|
+
+
+def setup(pitch: str, experiment: str | None = None, *, model: Model | None = None,
+          mu: float | None = None) -> tuple[PitchSpec, RigSpec, ParkExperimentSpec]:
+    """Load the pitch, the experiment (defaults if None) and its rig; ``model``, ``mu`` override theirs."""
+    pitch_spec = load_pitch(resolve(pitch, "pitches"))
+    if experiment is None:
+        spec, beside = ParkExperimentSpec(), None
+    else:
+        path = resolve(experiment, "experiments")
+        spec, beside = load_park(path), path.parent
+    rig = load_rig(resolve(spec.rig, "rigs", beside=beside))
+    if model is not None:
+        spec = replace(spec, model=model)
+    if mu is not None:
+        if spec.model != "tyre":
+            raise InputError(f"--grip: only the tyre model has a grip, not model {spec.model}")
+        rig = replace(rig, tyre=replace(rig.tyre, mu=mu))
+    if max(abs(p) for p in spec.setpoints) >= rig.jackknife:
+        raise InputError(f"setpoints: |Ψ*| up to {max(abs(p) for p in spec.setpoints):g}° reaches the rig's "
+                         f"jack-knife limit {rig.jackknife:g}°")
+    return pitch_spec, rig, spec
+
+
+@dataclass
+class ParkResult:
+    """Everything a park run measured."""
+
+    starts: list[tuple[float, float, float, float]]
+    ok: list[bool]
+    baseline: list[X.Run]
+    learnt: list[X.Learnt]
+    seconds: list[float]  # learning time of each seed [s]
+    lines: list[str] = field(default_factory=list)
+
+
+def run(pitch: PitchSpec, rig: RigSpec, spec: ParkExperimentSpec, seeds: list[int]) -> ParkResult:
+    """Feasibility, the baseline and the learnt table of each root seed, all from the pitch's starts."""
+    env = ParkEnv(pitch, rig, model=spec.model, nudges=spec.nudges)
+    holder = HitchHolder(rig, spec.nudges)
+    starts = pitch.start.grid()
+    ok = [X.feasible(env, holder, s, spec.hold) for s in starts]
+    chooser = X.pursuit(rig.caravan_length, spec.lookahead, BASELINE_PSI_MAX)
+    baseline = [X.episode(env, holder, chooser, s, spec.hold, record=True) for s in starts]
+    learnt, seconds = [], []
+    for seed in seeds:
+        began = time.perf_counter()
+        got = X.learn(env, holder, spec, starts, ok, np.random.SeedSequence(seed))
+        seconds.append(time.perf_counter() - began)
+        got.runs = [X.episode(env, holder, X.table_chooser(got.policy, spec.lookahead), s, spec.hold,
+                              record=True) for s in starts]
+        got.policy.meta.update({"pitch": pitch.name, "seed": seed, "model": spec.model, "rig": rig.name,
+                                "lookahead": spec.lookahead, "hold": spec.hold})
+        learnt.append(got)
+    return ParkResult(starts, ok, baseline, learnt, seconds)
+
+
+def report(pitch: PitchSpec, rig: RigSpec, spec: ParkExperimentSpec, result: ParkResult,
+           seeds: list[int]) -> list[str]:
+    """The headline lines: feasibility, each seed's learnt table, the baseline beside it."""
+    grip = f", μ = {rig.tyre.mu:g}" if spec.model == "tyre" else ""
+    lines = [f'pitch "{pitch.name}", rig {rig.name}, model {spec.model}{grip}, {len(result.starts)} starts',
+             outputs.infeasible_line(result.starts, result.ok)]
+    for seed, got, secs in zip(seeds, result.learnt, result.seconds, strict=True):
+        lines.append(outputs.headline(f"learnt (seed {seed}, round {got.kept + 1} of {len(got.rounds)} kept, "
+                                      f"{got.episodes} episodes, {secs:.1f} s)", got.runs, result.ok))
+    lines.append(outputs.headline(f"geometric baseline (pure pursuit, ℓ = {spec.lookahead:g} m, |Ψ*| ≤ "
+                                  f"{BASELINE_PSI_MAX:g}°)", result.baseline, result.ok))
+    return lines
+
+
+def write(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult, lines: list[str]) -> list[Path]:
+    """PARK.md, policy.json, pitch.png, baseline.png in ``out``."""
+    from sim.figures.pitch import pitch_figure
+
+    out.mkdir(parents=True, exist_ok=True)
+    first = result.learnt[0]
+    paths = [atomic.write_text(out / "PARK.md", outputs.markdown(f"steer caravan park {pitch.name}", lines,
+                                                                result.starts, result.ok, first.runs,
+                                                                result.baseline)),
+             first.policy.save(out / "policy.json"),
+             pitch_figure(pitch, out / "pitch.png", runs=first.runs, length=rig.caravan_length,
+                          title=f'"{pitch.name}": the learnt table from every start (axle paths)'),
+             pitch_figure(pitch, out / "baseline.png", runs=result.baseline, length=rig.caravan_length,
+                          title=f'"{pitch.name}": the geometric baseline from every start (axle paths)')]
+    return paths

@@ -85,7 +85,7 @@ class ParkEnv(gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, pitch: PitchSpec, rig: RigSpec, *, model: Model = "physics",
-                 nudges: tuple[float, ...] = (-4.0, -1.0, 0.0, 1.0, 4.0)) -> None:
+                 nudges: tuple[float, ...] = (-8.0, -4.0, -1.0, 0.0, 1.0, 4.0, 8.0)) -> None:
         self.pitch, self.rig_spec, self.model = pitch, rig, model
         self.nudges = tuple(float(n) for n in nudges)
         self.rig = make_rig(rig, model)

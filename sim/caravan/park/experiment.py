@@ -37,7 +37,8 @@ from sim.caravan.park.spec import ParkExperimentSpec
 Chooser = Callable[[np.ndarray], float]  # observation → Ψ* [°]
 FAMILY = tuple((look, top) for top in (35.0, 25.0) for look in (4.0, 3.0, 6.0, 2.0))  # (ℓ [m], Ψ*max [°])
 STEP_COST = 0.02
-SHAPING = 0.2
+SHAPING = 1.0  # weight of the shaping potential −|ε + τ·ε'|/10°
+TAU = 1.5  # [s] τ: how far ahead the shaped heading error looks
 
 
 def grid_of(spec: ParkExperimentSpec) -> Grid:
@@ -65,9 +66,14 @@ def actions_of(spec: ParkExperimentSpec) -> ActionSet:
     return ActionSet("Ψ*", "°", spec.setpoints)
 
 
-def step_cost(obs: np.ndarray, lookahead: float) -> float:
-    """The outer table's cost of a pose: 0.02·min(|ε|, 30°)/10° per outer step."""
-    return STEP_COST * min(abs(heading_error(obs, lookahead)), 30.0) / 10.0
+def predicted_error(obs: np.ndarray, lookahead: float, rate: float) -> float:
+    """ε + τ·ε' [°]: the heading error τ ahead, ε' ≈ ψ' = (|q|/M)·sin Ψ (``rate`` = τ·|q|/M [-])."""
+    return heading_error(obs, lookahead) + rate * math.degrees(math.sin(math.radians(float(obs[1]))))
+
+
+def step_cost(obs: np.ndarray, lookahead: float, rate: float) -> float:
+    """The outer table's cost of a pose: 0.02·min(|ε + τ·ε'|, 30°)/10° per outer step."""
+    return STEP_COST * min(abs(predicted_error(obs, lookahead, rate)), 30.0) / 10.0
 
 
 def cell_of(grid: Grid, obs: np.ndarray, lookahead: float) -> int:
@@ -133,12 +139,13 @@ def learn_round(env: ParkEnv, holder: HitchHolder, agent: SarsaAgent, grid: Grid
     """SARSA(0) on the outer table for ``episodes`` episodes from random starts; their outcomes."""
     region = env.pitch.start
     values = spec.setpoints
+    rate = TAU * abs(env.rig_spec.speed) / env.rig_spec.caravan_length
     outcomes = []
     for _ in range(episodes):
         start = tuple(float(rng.uniform(*r)) for r in (region.x, region.y, region.heading, region.psi))
         obs, _ = env.reset(options={"start": start})
         s = cell_of(grid, obs, spec.lookahead)
-        before = -SHAPING * min(abs(heading_error(obs, spec.lookahead)), 30.0) / 10.0
+        before = -SHAPING * min(abs(predicted_error(obs, spec.lookahead, rate)), 30.0) / 10.0
         a = agent.select_action(s, rng)
         while True:
             reward, done, truncated = 0.0, False, False
@@ -149,9 +156,9 @@ def learn_round(env: ParkEnv, holder: HitchHolder, agent: SarsaAgent, grid: Grid
                     reward += -min(1.0, abs(env.final["lateral"])) if missed else r
                     break
             if not done:
-                reward -= step_cost(obs, spec.lookahead)
-            potential = -SHAPING * min(abs(heading_error(obs, spec.lookahead)), 30.0) / 10.0
-            reward += (0.0 if done else spec.gamma * potential) - before
+                reward -= step_cost(obs, spec.lookahead, rate)
+            potential = -SHAPING * min(abs(predicted_error(obs, spec.lookahead, rate)), 30.0) / 10.0
+            reward += (0.0 if done else potential) - before
             before = potential
             s2 = cell_of(grid, obs, spec.lookahead)
             if done:

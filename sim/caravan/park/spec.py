@@ -261,7 +261,7 @@ class ParkExperimentSpec:
                      ref="rigs")
     model: Model = param("backend (physics, kinematic or tyre)", default="physics")
     nudges: tuple[float, ...] = param("steering nudges Δφ the hitch-angle holder chooses among", "°",
-                                      default=(-4.0, -1.0, 0.0, 1.0, 4.0), min_items=2, max_items=50,
+                                      default=(-8.0, -4.0, -1.0, 0.0, 1.0, 4.0, 8.0), min_items=2, max_items=50,
                                       ge=-90, le=90)
     setpoints: tuple[float, ...] = param("hitch angles Ψ* the outer table chooses among", "°",
                                          default=(-30.0, -15.0, -6.0, 0.0, 6.0, 15.0, 30.0), min_items=2,
@@ -271,15 +271,16 @@ class ParkExperimentSpec:
     error_edges: tuple[float, ...] = param(
         "the outer table's boundaries of the heading error ε = e − e*, e* = atan(y/ℓ) the heading that "
         "points the reversing caravan at the target line ℓ ahead (ends open)", "°",
-        default=(-30.0, -15.0, -7.0, -3.0, -1.0, 1.0, 3.0, 7.0, 15.0, 30.0), min_items=1, max_items=100,
+        default=(-20.0, -10.0, -5.0, -2.5, -1.0, 1.0, 2.5, 5.0, 10.0, 20.0), min_items=1, max_items=100,
         ge=-180, le=180)
     psi_edges: tuple[float, ...] = param(
         "the outer table's boundaries of the hitch angle Ψ (ends open)", "°",
-        default=(-25.0, -12.0, -4.0, 4.0, 12.0, 25.0), min_items=1, max_items=100, ge=-180, le=180)
+        default=(-20.0, -10.0, -4.0, 4.0, 10.0, 20.0), min_items=1, max_items=100, ge=-180, le=180)
     rule: RuleName = param("action selection rule while learning", default="egreedy")
     epsilon: float = param("ε of ε-greedy", default=0.2, ge=0, le=1)
     eta: int = param("η of η-UCB", default=4, ge=1, le=1_000_000)
-    gamma: float = param("discount γ per outer step", default=0.95, ge=0, le=1)
+    gamma: float = param("discount γ per outer step (0: the shaped reward alone carries the horizon)",
+                         default=0.0, ge=0, le=1)
     alpha: float = param("constant step size α of the outer table (0: α = 1/n(s, a))", default=0.0, ge=0,
                          le=1)
     rounds: int = param("validation-aware rounds (each a block of episodes, then the greedy table validated "

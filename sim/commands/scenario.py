@@ -26,7 +26,8 @@ TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
                                 '`kind = "caravan-experiment"`)',
           "surface": 'Road surfaces (`scenarios/surfaces/*.toml`, `kind = "surface"`)',
           "pitch": 'Pitches (`scenarios/pitches/*.toml`, `kind = "pitch"`)',
-          "park-experiment": 'Park experiments (`kind = "park-experiment"`, `steer caravan park --experiment`)'}
+          "park-experiment": 'Park experiments (`kind = "park-experiment"`, for '
+                             '`steer caravan park --experiment`)'}
 
 INTRO = """\
 # Scenario files

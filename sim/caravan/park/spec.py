@@ -261,8 +261,8 @@ class ParkExperimentSpec:
                      ref="rigs")
     model: Model = param("backend (physics, kinematic or tyre)", default="physics")
     nudges: tuple[float, ...] = param("steering nudges Δφ the hitch-angle holder chooses among", "°",
-                                      default=(-8.0, -4.0, -1.0, 0.0, 1.0, 4.0, 8.0), min_items=2, max_items=50,
-                                      ge=-90, le=90)
+                                      default=(-8.0, -4.0, -1.0, 0.0, 1.0, 4.0, 8.0), min_items=2,
+                                      max_items=50, ge=-90, le=90)
     setpoints: tuple[float, ...] = param("hitch angles Ψ* the outer table chooses among", "°",
                                          default=(-30.0, -15.0, -6.0, 0.0, 6.0, 15.0, 30.0), min_items=2,
                                          max_items=50, ge=-80, le=80)

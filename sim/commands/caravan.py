@@ -386,5 +386,11 @@ def _demo(ctx):
 
 REPRODUCTIONS = [Reproduction("Tables 4.3.1-4.3.3, Figures 4.3.2-4.3.4: reversing caravan", _reproduce, 403),
                  Reproduction("Appendix 2 (A2.5.1, A2.7.1): caravan models vs the ODE", _appendix_2, 404)]
-BENCHMARKS = [Benchmark("caravan physics", _bench)]
+def _bench_park(quick: bool):
+    from sim.caravan.park import pipeline
+
+    return pipeline.bench(quick)
+
+
+BENCHMARKS = [Benchmark("caravan physics", _bench), Benchmark("caravan park", _bench_park)]
 DEMO = [DemoStep(40, "caravan: learn and validate reversing on rigid-body physics", _demo)]

@@ -27,6 +27,7 @@ from sim.caravan.park.control import HitchHolder
 from sim.caravan.park.env import ParkEnv
 from sim.caravan.park.spec import ParkExperimentSpec, PitchSpec, load_park, load_pitch
 from sim.caravan.spec import Model, RigSpec, load_rig
+from sim.registry import BenchRow
 from sim.scenario.files import resolve
 
 BASELINE_PSI_MAX = 35.0  # [°] the baseline's largest |Ψ*|
@@ -116,3 +117,17 @@ def write(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult, lines: 
              pitch_figure(pitch, out / "baseline.png", runs=result.baseline, length=rig.caravan_length,
                           title=f'"{pitch.name}": the geometric baseline from every start (axle paths)')]
     return paths
+
+
+def bench(quick: bool) -> list[BenchRow]:
+    """``steer bench``: learning the default pitch (dock, physics, seed 2026), feasibility and baseline too."""
+    pitch, rig, spec = setup("dock")
+    if quick:
+        spec = replace(spec, rounds=2)
+    began = time.perf_counter()
+    result = run(pitch, rig, spec, [2026])
+    took = time.perf_counter() - began
+    parked, feasible, _ = outputs.share(result.learnt[0].runs, result.ok)
+    note = ", 2 rounds" if quick else ""
+    name = f"caravan park dock (physics, seed 2026{note}): {parked}/{feasible} feasible parked"
+    return [BenchRow(name, took, "s", "", float("nan"), "< 60 s", took < 60)]

@@ -120,7 +120,7 @@ def write(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult, lines: 
 
 
 def bench(quick: bool) -> list[BenchRow]:
-    """``steer bench``: learning the default pitch (dock, physics, seed 2026), feasibility and baseline too."""
+    """``steer bench``: learning the default pitch (dock, physics, seed 2026), feasibility, baseline."""
     pitch, rig, spec = setup("dock")
     if quick:
         spec = replace(spec, rounds=2)

@@ -243,7 +243,7 @@ def cmd_park(args: argparse.Namespace) -> int:
     lines = park.report(pitch, rig, spec, result, seeds)
     for line in lines:
         common.say(line)
-    common.wrote(park.write(args.out, pitch, rig, result, lines))
+    common.wrote(park.write(args.out, pitch, rig, result, lines, films=args.films))
     common.page(args.out, f"steer caravan park {pitch.name} (seed {args.seed})", report=lines)
     return 0
 
@@ -357,6 +357,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_vehicle_options(p, model_default="the experiment's, physics", signed_speed=True)
     p.add_argument("--seeds", type=common.int_in(1, 1000), default=1,
                    help="root seeds seed, seed + 1, ... each learning its own table (default 1)")
+    common.add_film_options(p, default=("mp4",), what="the validation film of the learnt table")
     common.add_run_options(p, "caravan-park")
 
 

@@ -56,7 +56,8 @@ def pitch_figure(pitch: Any, path: str | Path, *, runs: Sequence[Any] = (), leng
     for run in runs:
         colour = COLOURS.get(run.outcome, "#000000")
         if run.trace:
-            pts = [(v.x - length * math.cos(v.angle), v.y - length * math.sin(v.angle)) for _, v in run.trace]
+            vans = [v for _, v, _ in run.trace]
+            pts = [(v.x - length * math.cos(v.angle), v.y - length * math.sin(v.angle)) for v in vans]
             px, py = zip(*pts, strict=True)
             ax.plot(px, py, color=colour, lw=0.7, alpha=0.6, zorder=3,
                     label=None if run.outcome in seen else run.outcome)

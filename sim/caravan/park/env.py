@@ -99,7 +99,7 @@ class ParkEnv(gym.Env):
         self._limit = math.radians(rig.jackknife)
         self.steps, self.phi = 0, 0.0
         self.final: dict[str, float] = {}
-        self.trace: list[tuple[Pose, Pose]] = []
+        self.trace: list[tuple[Pose, Pose, float]] = []  # (car, caravan, φ [°]) per step, when recorded
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
         """Place the rig at ``options["start"]`` (the caravan's axle, heading, Ψ) with φ = 0."""
@@ -112,7 +112,7 @@ class ParkEnv(gym.Env):
         self.rig.reset(0.0, psi, x, y, heading)
         self.steps, self.phi, self.final = 0, 0.0, {}
         self.record = bool((options or {}).get("record", False))
-        self.trace = [self.rig.poses()] if self.record else []
+        self.trace = [(*self.rig.poses(), self.phi)] if self.record else []
         obs = self._obs()
         self._last = obs
         return obs, {}
@@ -139,7 +139,7 @@ class ParkEnv(gym.Env):
         self.steps += 1
         obs = self._obs()
         if self.record:
-            self.trace.append(self.rig.poses())
+            self.trace.append((*self.rig.poses(), self.phi))
         info: dict[str, Any] = {"step": self.steps}
         outcome = self._outcome(obs, info)
         self._last = obs

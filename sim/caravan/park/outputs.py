@@ -6,8 +6,12 @@ import math
 import statistics
 from collections.abc import Sequence
 
+from sim.caravan.env import outlines
 from sim.caravan.park.env import CRASH, PARKED
 from sim.caravan.park.experiment import Run
+from sim.caravan.park.spec import PitchSpec, PostSpec, WallSpec
+from sim.caravan.spec import RigSpec
+from sim.snapshot import Point, Scene, Snapshot
 
 
 def share(runs: Sequence[Run], ok: Sequence[bool]) -> tuple[int, int, int]:
@@ -62,3 +66,32 @@ def markdown(title: str, lines: Sequence[str], starts: Sequence[tuple[float, ...
         out.append(f"| {i + 1} | {s[0]:g} | {s[1]:g} | {s[2]:g} | {s[3]:g} | {'yes' if f else 'no'} "
                    f"| {_cell(a)} | {_cell(b)} |")
     return "\n".join(out) + "\n"
+
+
+def scene_of(pitch: PitchSpec, rig: RigSpec) -> Scene:
+    """The pitch for films: the yard's walls and each obstacle's outline as kerbs, the rig's outlines.
+
+    Each wall of the yard is its own polyline, so the renderer never takes two of them for a
+    track's left and right kerbs.
+    """
+    kerbs: list[tuple[Point, ...]] = [(a, b) for a, b in pitch.walls()]
+    for ob in pitch.obstacles:
+        if isinstance(ob, WallSpec):
+            kerbs.append((ob.start, ob.end))
+        elif isinstance(ob, PostSpec):
+            turn = math.pi / 6
+            kerbs.append(tuple((ob.x + ob.radius * math.cos(k * turn), ob.y + ob.radius * math.sin(k * turn))
+                               for k in range(13)))
+        else:
+            corners = ob.corners()
+            kerbs.append((*corners, corners[0]))
+    return Scene(name=pitch.name, kerbs=tuple(kerbs), lines=(), bodies=outlines(rig), bounds=pitch.yard,
+                 hitch_limit=math.radians(rig.jackknife))
+
+
+def snapshots(run: Run, dt: float) -> list[Snapshot]:
+    """A recorded run as film snapshots (its outcome on the last)."""
+    last = len(run.trace) - 1
+    return [Snapshot(step=k, time=k * dt, poses=(car, van), steer=math.radians(phi),
+                     state=(("φ", phi, "°"), ("Ψ", math.degrees(van.angle - car.angle), "°")),
+                     outcome=run.outcome if k == last else "") for k, (car, van, phi) in enumerate(run.trace)]

@@ -102,8 +102,30 @@ def report(pitch: PitchSpec, rig: RigSpec, spec: ParkExperimentSpec, result: Par
     return lines
 
 
-def write(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult, lines: list[str]) -> list[Path]:
-    """PARK.md, policy.json, pitch.png, baseline.png in ``out``."""
+FILM_RUNS = 12  # starts in the validation film, evenly spread over the grid
+
+
+def film(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult,
+         formats: tuple[str, ...]) -> list[Path]:
+    """The learnt table's validation film: up to :data:`FILM_RUNS` starts of the grid side by side."""
+    from sim.render import animate_validation
+
+    if not formats:
+        return []
+    runs = result.learnt[0].runs
+    n = min(FILM_RUNS, len(runs))
+    pick = sorted({round(i * (len(runs) - 1) / max(n - 1, 1)) for i in range(n)})
+    clips = [(f"start {i + 1}: {runs[i].outcome}", outputs.snapshots(runs[i], rig.dt)) for i in pick]
+    scene = outputs.scene_of(pitch, rig)
+    return [animate_validation(scene, clips, out / f"validation.{fmt}", size=(960, 720), max_frames=240,
+                               title=f'"{pitch.name}": the learnt table, {len(clips)} of {len(runs)} starts',
+                               legend="boxes: the car and caravan footprints; kerbs: the obstacles")
+            for fmt in formats]
+
+
+def write(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult, lines: list[str],
+          films: tuple[str, ...] = ()) -> list[Path]:
+    """PARK.md, policy.json, pitch.png, baseline.png and the films in ``out``."""
     from sim.figures.pitch import pitch_figure
 
     out.mkdir(parents=True, exist_ok=True)
@@ -116,7 +138,7 @@ def write(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult, lines: 
                           title=f'"{pitch.name}": the learnt table from every start (axle paths)'),
              pitch_figure(pitch, out / "baseline.png", runs=result.baseline, length=rig.caravan_length,
                           title=f'"{pitch.name}": the geometric baseline from every start (axle paths)')]
-    return paths
+    return paths + film(out, pitch, rig, result, films)
 
 
 def bench(quick: bool) -> list[BenchRow]:

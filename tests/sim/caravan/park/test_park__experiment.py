@@ -62,7 +62,7 @@ def test_park__command_writes_the_report_files(tmp_path, capsys):
     assert run(argv) == 0
     said = capsys.readouterr().out
     assert "model tyre, μ = 0.5" in said and "geometric baseline" in said and "learnt (seed 2026" in said
-    for name in ("PARK.md", "policy.json", "pitch.png", "baseline.png", "index.html"):
+    for name in ("PARK.md", "policy.json", "pitch.png", "baseline.png", "validation.mp4", "index.html"):
         assert (out / name).is_file(), name
     assert (out / "PARK.md").read_text(encoding="utf-8").count("\n| ") == 1 + 2  # header + 2 starts
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import page_browser
 from command_helpers import one_line_error_with, run
 
 from sim.caravan.park import experiment as X
@@ -65,6 +66,10 @@ def test_park__command_writes_the_report_files(tmp_path, capsys):
     for name in ("PARK.md", "policy.json", "pitch.png", "baseline.png", "validation.mp4", "index.html"):
         assert (out / name).is_file(), name
     assert (out / "PARK.md").read_text(encoding="utf-8").count("\n| ") == 1 + 2  # header + 2 starts
+    seen = page_browser.visit(out / "index.html")  # the run's page in headless Chromium
+    assert seen.problems == []
+    assert {"pitch.png", "baseline.png", "PARK.md", "policy.json"} <= set(seen.dom.links)
+    assert [float(f["data-duration"]) > 0 for f in seen.dom.films] == [True]
 
 
 def test_park__setpoints_past_the_jack_knife_are_a_one_line_error(tmp_path, capsys):

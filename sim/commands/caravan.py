@@ -175,6 +175,8 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     from sim.caravan.robustness import robustness
     from sim.commands.runs import command_runner
 
+    if args.task == "park":
+        return _robustness_park(args)
     rig, exp = pipeline.setup(args.experiment, args.rig)
     policy = Policy.load(args.policy)
     _check_matches(policy, exp, args)
@@ -183,6 +185,32 @@ def cmd_robustness(args: argparse.Namespace) -> int:
                                 out_dir=args.out, films=args.films)
     common.say((args.out / "envelope.md").read_text())
     common.page(args.out, f"steer caravan robustness {args.policy}")
+    common.wrote([*paths, args.out / "run.json"])
+    return 0
+
+
+def _robustness_park(args: argparse.Namespace) -> int:
+    """``--task park``: a park table (``steer caravan park``'s policy.json) at each speed × grip."""
+    from learners.errors import InputError
+    from learners.policy import Policy
+    from sim.caravan.park import pipeline as park
+    from sim.caravan.park.robustness import robustness
+    from sim.commands.runs import command_runner
+
+    policy = Policy.load(args.policy)
+    pitch_name = args.pitch or policy.meta.get("pitch")
+    if not isinstance(pitch_name, str) or not pitch_name:
+        raise InputError(f"{args.policy}: names no pitch; give --pitch")
+    experiment = None if args.experiment == EXPERIMENT else args.experiment
+    pitch, rig, spec = park.setup(pitch_name, experiment)
+    if policy.actions.values != spec.setpoints or len(policy.grid.axes) != 2:
+        raise InputError(f"{args.policy}: not a park table of this experiment (set points "
+                         f"{list(policy.actions.values)}, expected {list(spec.setpoints)})")
+    with command_runner(args, "caravan robustness") as runner:
+        _, paths = robustness(pitch, rig, spec, policy, speeds=args.speeds, grips=args.grips, runner=runner,
+                              out_dir=args.out)
+    common.say((args.out / "envelope.md").read_text())
+    common.page(args.out, f"steer caravan robustness {args.policy} --task park")
     common.wrote([*paths, args.out / "run.json"])
     return 0
 
@@ -336,8 +364,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = common.subcommand(g, "robustness", "validate a policy from every start at each speed × grip on the "
                           "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
                           cmd_robustness)
-    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn`")
+    p.add_argument("policy", type=Path, help="policy JSON written by `steer caravan learn` (or `park`)")
     _common_options(p)
+    p.add_argument("--task", choices=("jackknife", "park"), default="jackknife",
+                   help="the thesis's jack-knife task (Table 4.3.3's starts) or backing into a pitch "
+                        "(a policy of `steer caravan park`; --experiment then names a park experiment)")
+    p.add_argument("--pitch", default=None, help="--task park: the pitch (default: the policy's)")
     p.add_argument("--speeds", type=positive_list, default=SPEEDS, metavar="V,V,...",
                    help="speeds |q| [m/s], the rig's direction kept (default: "
                         f"{','.join(f'{v:g}' for v in SPEEDS)})")

@@ -1,8 +1,8 @@
 """The park experiment: feasibility, the baseline, a tiny learning run (deterministic) and the command."""
 
 import numpy as np
-import pytest
 import page_browser
+import pytest
 from command_helpers import one_line_error_with, run
 
 from sim.caravan.park import experiment as X

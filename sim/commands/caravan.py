@@ -266,12 +266,15 @@ def cmd_park(args: argparse.Namespace) -> int:
                                   mu=choice.mu)
     if choice.speed is not None:
         rig = replace(rig, speed=choice.speed)
+    from sim.commands.runs import command_runner
+
     seeds = [args.seed + k for k in range(args.seeds)]
-    result = park.run(pitch, rig, spec, seeds)
+    with command_runner(args, "caravan park") as runner:
+        result = park.run(pitch, rig, spec, seeds, runner)
     lines = park.report(pitch, rig, spec, result, seeds)
     for line in lines:
         common.say(line)
-    common.wrote(park.write(args.out, pitch, rig, result, lines, films=args.films))
+    common.wrote([*park.write(args.out, pitch, rig, result, lines, films=args.films), args.out / "run.json"])
     common.page(args.out, f"steer caravan park {pitch.name} (seed {args.seed})", report=lines)
     return 0
 
@@ -391,6 +394,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="root seeds seed, seed + 1, ... each learning its own table (default 1)")
     common.add_film_options(p, default=("mp4",), what="the validation film of the learnt table")
     common.add_run_options(p, "caravan-park")
+    add_executor_options(p)
 
 
 def _reproduce(ctx):

@@ -16,19 +16,22 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from learners.errors import InputError
+from learners.policy import Policy
 from sim import atomic
 from sim.caravan.park import experiment as X
 from sim.caravan.park import outputs
 from sim.caravan.park.control import HitchHolder
-from sim.caravan.park.env import ParkEnv
+from sim.caravan.park.env import OUTCOMES, ParkEnv
 from sim.caravan.park.spec import ParkExperimentSpec, PitchSpec, load_park, load_pitch
 from sim.caravan.spec import Model, RigSpec, load_rig
 from sim.registry import BenchRow
 from sim.scenario.files import resolve
+from sim.tasks.store import Runner
 
 BASELINE_PSI_MAX = 35.0  # [°] the baseline's largest |Ψ*|
 
@@ -67,24 +70,68 @@ class ParkResult:
     lines: list[str] = field(default_factory=list)
 
 
-def run(pitch: PitchSpec, rig: RigSpec, spec: ParkExperimentSpec, seeds: list[int]) -> ParkResult:
-    """Feasibility, the baseline and the learnt table of each root seed, all from the pitch's starts."""
+_SeedArg = tuple[PitchSpec, RigSpec, ParkExperimentSpec, list, list, int]
+
+
+def seed_task(arg: _SeedArg, _seed: Any) -> dict[str, np.ndarray]:
+    """Task: one root seed's rounds (:func:`~sim.caravan.park.experiment.learn`), as arrays.
+
+    ``q``, ``n`` of the kept table; ``rounds`` (parked, median error) per round; ``kept``,
+    ``episodes``, ``seconds``; per start the kept table's ``outcome`` (index in
+    :data:`~sim.caravan.park.env.OUTCOMES`), ``steps`` and ``ends`` (lateral, heading, Ψ).
+    The seed is the task's root seed (``np.random.SeedSequence(root)``), so a task gives the
+    same arrays in process, in a process pool or on Ray.
+    """
+    pitch, rig, spec, starts, ok, root = arg
+    env = ParkEnv(pitch, rig, model=spec.model, nudges=spec.nudges)
+    holder = HitchHolder(rig, spec.nudges)
+    began = time.perf_counter()
+    got = X.learn(env, holder, spec, [tuple(s) for s in starts], ok, np.random.SeedSequence(root))
+    seconds = time.perf_counter() - began
+    return {"q": got.policy.q, "n": got.policy.counts, "rounds": np.array(got.rounds, dtype=np.float64),
+            "kept": np.array([got.kept, got.episodes], dtype=np.int64), "seconds": np.array([seconds]),
+            "outcome": np.array([OUTCOMES.index(r.outcome) for r in got.runs], dtype=np.int64),
+            "steps": np.array([r.steps for r in got.runs], dtype=np.int64),
+            "ends": np.array([(r.lateral, r.heading, r.psi) for r in got.runs], dtype=np.float64)}
+
+
+def unpack(spec: ParkExperimentSpec, starts: list, result: dict[str, np.ndarray]) -> tuple[X.Learnt, float]:
+    """The :class:`~sim.caravan.park.experiment.Learnt`, learning time [s] of :func:`seed_task`'s arrays."""
+    policy = Policy(X.grid_of(spec), X.actions_of(spec), result["q"], result["n"])
+    runs = [X.Run(tuple(s), OUTCOMES[int(o)], int(k), float(e[0]), float(e[1]), float(e[2]))
+            for s, o, k, e in zip(starts, result["outcome"], result["steps"], result["ends"], strict=True)]
+    rounds = [(int(a), float(b)) for a, b in result["rounds"]]
+    kept, episodes = (int(v) for v in result["kept"])
+    return X.Learnt(policy, runs, kept, rounds, episodes), float(result["seconds"][0])
+
+
+def run(pitch: PitchSpec, rig: RigSpec, spec: ParkExperimentSpec, seeds: list[int],
+        runner: Runner | None = None) -> ParkResult:
+    """Feasibility, the baseline, each root seed's learnt table (executor tasks), from the pitch's starts.
+
+    The first seed's kept table runs again with its paths recorded (figures, film, contacts).
+    """
     env = ParkEnv(pitch, rig, model=spec.model, nudges=spec.nudges)
     holder = HitchHolder(rig, spec.nudges)
     starts = pitch.start.grid()
     ok = [X.feasible(env, holder, s, spec.hold) for s in starts]
     chooser = X.pursuit(rig.caravan_length, spec.lookahead, BASELINE_PSI_MAX)
     baseline = [X.episode(env, holder, chooser, s, spec.hold, record=True) for s in starts]
+    args = [(pitch, rig, spec, [list(s) for s in starts], ok, seed) for seed in seeds]
+    if runner is None:
+        results = [seed_task(a, None) for a in args]
+    else:
+        results = runner.map(seed_task, args, seeds=list(seeds), key="park-seeds", desc="seeds")
     learnt, seconds = [], []
-    for seed in seeds:
-        began = time.perf_counter()
-        got = X.learn(env, holder, spec, starts, ok, np.random.SeedSequence(seed))
-        seconds.append(time.perf_counter() - began)
-        got.runs = [X.episode(env, holder, X.table_chooser(got.policy, spec.lookahead), s, spec.hold,
-                              record=True) for s in starts]
+    for seed, result in zip(seeds, results, strict=True):
+        got, took = unpack(spec, starts, result)
         got.policy.meta.update({"pitch": pitch.name, "seed": seed, "model": spec.model, "rig": rig.name,
                                 "lookahead": spec.lookahead, "hold": spec.hold})
         learnt.append(got)
+        seconds.append(took)
+    first = learnt[0]
+    first.runs = [X.episode(env, holder, X.table_chooser(first.policy, spec.lookahead), s, spec.hold,
+                            record=True) for s in starts]
     return ParkResult(starts, ok, baseline, learnt, seconds)
 
 

@@ -77,3 +77,20 @@ def test_park__setpoints_past_the_jack_knife_are_a_one_line_error(tmp_path, caps
     exp.write_text('kind = "park-experiment"\nsetpoints = [-50.0, 0.0, 50.0]\n', encoding="utf-8")
     assert run(["caravan", "park", "dock", "--experiment", str(exp), "--out", str(tmp_path / "o")]) == 2
     one_line_error_with(capsys, "setpoints", "jack-knife limit 45")
+
+
+def test_park__seeds_as_process_tasks_give_the_same_bytes(tmp_path, capsys):
+    exp = tmp_path / "tiny.toml"
+    exp.write_text('kind = "park-experiment"\nrounds = 1\nepisodes = 8\n', encoding="utf-8")
+    pitch = tmp_path / "small.toml"
+    text = open("scenarios/pitches/dock.toml", encoding="utf-8").read()
+    pitch.write_text(text.replace("counts = [2, 3, 3, 3]", "counts = [1, 2, 1, 1]"), encoding="utf-8")
+    tables = []
+    for executor in ("inprocess", "process"):
+        out = tmp_path / executor
+        assert run(["caravan", "park", str(pitch), "--experiment", str(exp), "--seeds", "2", "--no-films",
+                    "--executor", executor, "--out", str(out)]) == 0
+        tables.append((out / "policy.json").read_bytes())
+    assert tables[0] == tables[1]
+    said = capsys.readouterr().out
+    assert said.count("learnt (seed 2026") == 2 and said.count("learnt (seed 2027") == 2

@@ -1,12 +1,20 @@
 """Learning to back into a pitch: an outer SARSA table choosing the hitch angle, a holder steering to it.
 
-The decomposition (in the spirit of Jenkins and Yuhas 1993): every ``hold`` decision steps the
-outer table reads the caravan's pose relative to the target, aggregated as (lateral offset,
-heading error), and chooses a hitch angle Ψ* from ``setpoints``; in between,
-:class:`~sim.caravan.park.control.HitchHolder` nudges the steering to hold Ψ* (the thesis's
-LQR about Ψ*'s steady steering). The table's reward per outer step is a cost of being off the
-target line, −0.02·(min(|y|, 3 m)/1 m + min(|e|, 30°)/10°), plus +1 on parking and −1 on a
-crash, a jack-knife or a miss (nothing at the time limit, which truncates).
+The decomposition (in the spirit of Jenkins and Yuhas 1993), three levels:
+
+1. geometric: the desired heading e* = atan(y/ℓ) points the reversing axle at the target line
+   ℓ ahead ("steer the trailer towards the dock");
+2. learnt: every ``hold`` decision steps the outer SARSA table reads (ε = e − e*, Ψ) and
+   chooses a hitch angle Ψ* from ``setpoints``;
+3. :class:`~sim.caravan.park.control.HitchHolder` nudges the steering to hold Ψ* (the thesis's
+   LQR about Ψ*'s steady steering).
+
+The table's reward per outer step is the change of a potential Φ = −min(|ε + τ·ε'|, 30°)/10°
+(ε' ≈ (|q|/M)·sin Ψ, τ = 1.5 s: the heading error τ ahead, which a hitch angle changes at
+once, where ε itself answers only after the holder's 2 s lag), minus a cost 0.02·(−Φ), plus
++1 on parking, −1 on a crash or a jack-knife, −min(1, |y|/1 m) on a miss (nothing at the time
+limit, which truncates). With γ = 0 (the default) the table learns the one outer step's
+shaped reward; the README gives what the other choices reached.
 
 Validation-aware rounds, as ``caravan learn`` does: each round runs ``episodes`` learning
 episodes from uniform random starts in the pitch's start region, then validates the greedy
@@ -69,6 +77,11 @@ def actions_of(spec: ParkExperimentSpec) -> ActionSet:
 def predicted_error(obs: np.ndarray, lookahead: float, rate: float) -> float:
     """ε + τ·ε' [°]: the heading error τ ahead, ε' ≈ ψ' = (|q|/M)·sin Ψ (``rate`` = τ·|q|/M [-])."""
     return heading_error(obs, lookahead) + rate * math.degrees(math.sin(math.radians(float(obs[1]))))
+
+
+def potential(obs: np.ndarray, lookahead: float, rate: float) -> float:
+    """The shaping potential Φ = −SHAPING·min(|ε + τ·ε'|, 30°)/10° of an observation."""
+    return -SHAPING * min(abs(predicted_error(obs, lookahead, rate)), 30.0) / 10.0
 
 
 def step_cost(obs: np.ndarray, lookahead: float, rate: float) -> float:
@@ -145,7 +158,7 @@ def learn_round(env: ParkEnv, holder: HitchHolder, agent: SarsaAgent, grid: Grid
         start = tuple(float(rng.uniform(*r)) for r in (region.x, region.y, region.heading, region.psi))
         obs, _ = env.reset(options={"start": start})
         s = cell_of(grid, obs, spec.lookahead)
-        before = -SHAPING * min(abs(predicted_error(obs, spec.lookahead, rate)), 30.0) / 10.0
+        before = potential(obs, spec.lookahead, rate)
         a = agent.select_action(s, rng)
         while True:
             reward, done, truncated = 0.0, False, False
@@ -157,9 +170,9 @@ def learn_round(env: ParkEnv, holder: HitchHolder, agent: SarsaAgent, grid: Grid
                     break
             if not done:
                 reward -= step_cost(obs, spec.lookahead, rate)
-            potential = -SHAPING * min(abs(predicted_error(obs, spec.lookahead, rate)), 30.0) / 10.0
-            reward += (0.0 if done else potential) - before
-            before = potential
+            after = potential(obs, spec.lookahead, rate)
+            reward += (0.0 if done else after) - before
+            before = after
             s2 = cell_of(grid, obs, spec.lookahead)
             if done:
                 agent.update(s, a, reward, s2, 0, True)

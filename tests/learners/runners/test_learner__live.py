@@ -100,7 +100,8 @@ def test_learner_command__bad_input(tmp_path: Path, capsys: pytest.CaptureFixtur
     missing = str(tmp_path / "none.json")
     assert main(["learner", "export", missing, "--lang", "js", "-o", str(tmp_path / "b")]) == 2
     with pytest.raises(SystemExit) as stop:  # a setting out of range: refused while parsing, as every option
-        main(["learner", "export", "race_thesis", "--lang", "js", "-o", str(tmp_path / "c"), "--epsilon", "2"])
+        main(["learner", "export", "race_thesis", "--lang", "js", "-o", str(tmp_path / "c"),
+              "--epsilon", "2"])
     assert stop.value.code == 2
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 3 and all(line.startswith("steer: error: ") for line in err[:2]), err

@@ -44,7 +44,8 @@ def _argv(path, parser, action, text):
     argv = [*path]
     for other in parser._actions:
         if other.option_strings and other.required and other is not action:
-            argv.append(f"{other.option_strings[-1]}={sorted(other.choices)[0] if other.choices else 'p.json'}")
+            value = sorted(other.choices)[0] if other.choices else "p.json"
+            argv.append(f"{other.option_strings[-1]}={value}")
             continue
         if other.option_strings or other is action or isinstance(other, argparse._SubParsersAction):
             if other is action and not other.option_strings:

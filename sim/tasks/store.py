@@ -16,11 +16,11 @@ settings runs only the missing tasks, other settings are refused. A finished com
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import io
 import json
 import re
-import shutil
 import zipfile
 import zlib
 from collections.abc import Callable, Sequence
@@ -100,10 +100,10 @@ class TaskStore:
             if kept_tasks:
                 warn(f"removing {kept_tasks} kept tasks of an earlier run in {self.folder} "
                      "(rerun with --resume to keep them)")
-        if self.folder.is_dir() and not self.folder.is_symlink():
-            shutil.rmtree(self.folder)
-        elif self.folder.exists() or self.folder.is_symlink():
-            self.folder.unlink()
+        if self.folder.is_symlink() or self.folder.exists() and not self.folder.is_dir():
+            raise InputError(f"{_shown(str(self.folder))}: not a folder of kept tasks (a file or a link of "
+                             "another's); move it away, or give another --out")
+        remove_kept(self.folder)
 
     def _refusal(self, old: dict[str, Any], settings: dict[str, Any], command: Any) -> str:
         """Why ``--resume`` is refused: the input files edited since, else the settings that differ."""
@@ -198,7 +198,29 @@ class TaskStore:
 
     def clear(self) -> None:
         """Remove the kept tasks (the command finished)."""
-        shutil.rmtree(self.folder, ignore_errors=True)
+        remove_kept(self.folder)
+
+
+_KEPT = re.compile(r"\d{6}\.npz")  # a kept task's file name (TaskStore._path)
+
+
+def remove_kept(folder: Path) -> None:
+    """Remove what a store keeps under ``folder``, and the folders that leaves empty; nothing else.
+
+    That is ``settings.json`` and ``<key>/NNNNNN.npz``, regular files only: a user's own files in a
+    folder of that name stay (and so does the folder), no link is followed, and nothing is removed
+    through an ``--out`` that is a symbolic link (``folder``'s parent), as for every other output.
+    """
+    if folder.parent.is_symlink() or folder.is_symlink() or not folder.is_dir():
+        return
+    subs = sorted(p for p in folder.iterdir() if p.is_dir() and not p.is_symlink())
+    for sub in (*subs, folder):  # the folder last, once its own folders are gone
+        for f in sub.iterdir():
+            ours = f.name == "settings.json" if sub == folder else _KEPT.fullmatch(f.name) is not None
+            if ours and f.is_file() and not f.is_symlink():
+                f.unlink()
+        with contextlib.suppress(OSError):  # not empty: something not ours is in it
+            sub.rmdir()
 
 
 def _shown(text: str) -> str:

@@ -227,12 +227,12 @@ def _robustness_park(args: argparse.Namespace) -> int:
     if policy.actions.values != spec.setpoints or len(policy.grid.axes) != 2:
         raise InputError(f"{args.policy}: not a park table of this experiment (set points "
                          f"{list(policy.actions.values)}, expected {list(spec.setpoints)})")
-    with command_runner(args, "caravan robustness") as runner:
+    with command_runner(args, "caravan robustness") as runner:  # writes and the page inside the run
         _, paths = robustness(pitch, rig, spec, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                               out_dir=args.out)
-    common.say((args.out / "envelope.md").read_text())
-    common.page(args.out, f"steer caravan robustness {args.policy} --task park")
-    common.wrote([*paths, args.out / "run.json"])
+        common.say((args.out / "envelope.md").read_text())
+        common.page(args.out, f"steer caravan robustness {args.policy} --task park")
+        common.wrote([*paths, args.out / "run.json"])
     return 0
 
 
@@ -290,13 +290,14 @@ def cmd_park(args: argparse.Namespace) -> int:
     from sim.commands.runs import command_runner
 
     seeds = [args.seed + k for k in range(args.seeds)]
-    with command_runner(args, "caravan park") as runner:
+    with command_runner(args, "caravan park") as runner:  # writes and the page inside the run (its lock)
         result = park.run(pitch, rig, spec, seeds, runner)
-    lines = park.report(pitch, rig, spec, result, seeds)
-    for line in lines:
-        common.say(line)
-    common.wrote([*park.write(args.out, pitch, rig, result, lines, films=args.films), args.out / "run.json"])
-    common.page(args.out, f"steer caravan park {pitch.name} (seed {args.seed})", report=lines)
+        lines = park.report(pitch, rig, spec, result, seeds)
+        for line in lines:
+            common.say(line)
+        written = park.write(args.out, pitch, rig, result, lines, films=args.films)
+        common.wrote([*written, args.out / "run.json"])
+        common.page(args.out, f"steer caravan park {pitch.name} (seed {args.seed})", report=lines)
     return 0
 
 

@@ -34,7 +34,7 @@ def test_park_envelope__fast_on_ice_parks_less_than_slow_on_asphalt(tmp_path, ca
                 "--grips", "0.1,0.9", "--out", str(out)]) == 0
     text = (out / "envelope.md").read_text(encoding="utf-8")
     found = re.findall(r"\| (\d) m/s \|(.*)", text)
-    rows = {speed: [int(a) for a in re.findall(r"(\d+)/48", cells)] for speed, cells in found}
+    rows = {speed: [int(a) for a in re.findall(r"(\d+) of 48 feasible", cells)] for speed, cells in found}
     assert rows["1"][1] >= 0.9 * 48  # 1 m/s, dry: the law parks nearly every feasible start
     assert rows["4"][0] < rows["1"][1]  # 4 m/s on ice: fewer
     assert (out / "envelope.png").stat().st_size > 10_000

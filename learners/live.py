@@ -18,6 +18,9 @@ number, and, once it has learnt, ``ssd`` (each pair's sum of squared deviations 
 what η-UCB reads) and ``rng`` (the stream's 64-bit state, 16 hex digits). Q(s, a) is the mean of
 its targets (α = 1/n from Q = 0), so a policy learnt elsewhere continues with its Q, n(s, a) and,
 without ``ssd``, variances from 0; the UCB clock u is Σ n(s, a).
+
+The policy's greedy tie rule (format version 2's ``"ties"``) is kept and saved with what was
+learnt; the learning rules break their own ties as the thesis does (a draw), whatever the file says.
 """
 
 from __future__ import annotations
@@ -234,20 +237,20 @@ class StreamLearner:
         """The policy learnt so far, ``meta.learner`` holding the settings, ``ssd`` and ``rng``."""
         learner = {**self.settings.to_dict(), "ssd": self.ssd().tolist(), "rng": f"{self.rng_state():016x}"}
         meta = {**self.policy.meta, "learner": learner}
-        return Policy(self.grid, self.policy.actions, self.agent.q, self.agent.n, meta)
+        return Policy(self.grid, self.policy.actions, self.agent.q, self.agent.n, meta, self.policy.ties)
 
 
 def empty_policy(policy: Policy, settings: LearnerSettings, meta: Mapping[str, Any] | None = None) -> Policy:
     """``policy``'s grid and actions with an empty table and ``meta.learner`` = ``settings``."""
     q = np.zeros_like(policy.q)
     return Policy(policy.grid, policy.actions, q, np.zeros(q.shape, dtype=np.int64),
-                  {**(meta if meta is not None else policy.meta), "learner": settings.to_dict()})
+                  {**(meta if meta is not None else policy.meta), "learner": settings.to_dict()}, policy.ties)
 
 
 def with_settings(policy: Policy, settings: LearnerSettings) -> Policy:
     """``policy`` (its table kept) with ``meta.learner`` = ``settings`` (no ``ssd``/``rng``: afresh)."""
     return Policy(policy.grid, policy.actions, policy.q, policy.counts,
-                  {**policy.meta, "learner": settings.to_dict()})
+                  {**policy.meta, "learner": settings.to_dict()}, policy.ties)
 
 
 def parse_line(text: str, width: int) -> tuple[list[float], float, int]:

@@ -414,7 +414,8 @@ struct steer_learner {
     double *scores, *counts;
     char *text;  /* the file as read, and its parts kept as they were */
     size_t actions_at[2], grid_at[2];
-    sb meta_rest;  /* the members of meta other than learner, as they were */
+    sb meta_before, meta_after;  /* meta's other members as they were, by key, before and after learner */
+    int nudge;  /* the greedy tie rule: 0 lowest-index (version 1), 1 smallest-nudge */
 };
 
 typedef struct {
@@ -651,12 +652,28 @@ static int build(steer_learner *l, const jn *doc, const char *where, msg *m) {
         free(b.p);
         return 0;
     }
-    if (!(version->type == J_NUM && version->num == 1.0)) {
+    if (!(version->type == J_NUM && (version->num == 1.0 || version->num == 2.0))) {
         sb b = {0};
         py_repr(&b, version);
-        fail(m, "%s: version %s not supported (this build reads 1)", where, b.p);
+        fail(m, "%s: version %s not supported (this build reads 1 and 2)", where, b.p);
         free(b.p);
         return 0;
+    }
+    l->nudge = 0;
+    if (version->num == 2.0) {  /* the tie rule */
+        const jn *ties = get(doc, "ties");
+        if (!ties || ties->type != J_STR || (strcmp(ties->str, "lowest-index") && strcmp(ties->str, "smallest-nudge"))) {
+            sb b = {0};
+            if (ties) py_repr(&b, ties);
+            else sb_puts(&b, "None");
+            size_t k = 0, chars = 0;  /* the first 60 characters (code points) of the repr */
+            while (k < b.n && chars < 60) { k++; while (k < b.n && ((unsigned char)b.p[k] & 0xc0) == 0x80) k++; chars++; }
+            b.p[k] = 0;
+            fail(m, "%s.ties: expected one of lowest-index, smallest-nudge (version 2), got %s", where, b.p);
+            free(b.p);
+            return 0;
+        }
+        l->nudge = !strcmp(ties->str, "smallest-nudge");
     }
     snprintf(w, sizeof w, "%s.grid", where);
     if (!read_grid(l, get(doc, "grid"), w, m)) return 0;
@@ -707,14 +724,26 @@ static int build(steer_learner *l, const jn *doc, const char *where, msg *m) {
     l->actions_at[1] = actions->end;
     l->grid_at[0] = grid->start;
     l->grid_at[1] = grid->end;
+    /* meta's members in Python's order (sort_keys: by code point, i.e. UTF-8 byte order), the last of equal keys */
+    size_t *order = (size_t *)malloc((meta->n + 1) * sizeof(size_t)), kept = 0;
+    if (!order) abort();
     for (size_t i = 0; i < meta->n; i++) {
-        if (!strcmp(meta->keys[i]->str, "learner")) continue;
-        sb_puts(&l->meta_rest, "  ");
-        sb_put(&l->meta_rest, l->text + meta->keys[i]->start, meta->keys[i]->end - meta->keys[i]->start);
-        sb_puts(&l->meta_rest, ": ");
-        sb_put(&l->meta_rest, l->text + meta->items[i]->start, meta->items[i]->end - meta->items[i]->start);
-        sb_puts(&l->meta_rest, ",\n");
+        if (!strcmp(meta->keys[i]->str, "learner") || get(meta, meta->keys[i]->str) != meta->items[i]) continue;
+        size_t at = kept++;
+        while (at > 0 && strcmp(meta->keys[order[at - 1]]->str, meta->keys[i]->str) > 0) { order[at] = order[at - 1]; at--; }
+        order[at] = i;
     }
+    for (size_t k = 0; k < kept; k++) {
+        size_t i = order[k];
+        sb *part = strcmp(meta->keys[i]->str, "learner") < 0 ? &l->meta_before : &l->meta_after;
+        if (part == &l->meta_after) sb_puts(part, ",\n");
+        sb_puts(part, "  ");
+        sb_put(part, l->text + meta->keys[i]->start, meta->keys[i]->end - meta->keys[i]->start);
+        sb_puts(part, ": ");
+        sb_put(part, l->text + meta->items[i]->start, meta->items[i]->end - meta->items[i]->start);
+        if (part == &l->meta_before) sb_puts(part, ",\n");
+    }
+    free(order);
     l->s = -1;
     l->pending = -1;
     return 1;
@@ -773,7 +802,8 @@ void steer_learner_free(steer_learner *l) {
     free(l->scores);
     free(l->counts);
     free(l->text);
-    free(l->meta_rest.p);
+    free(l->meta_before.p);
+    free(l->meta_after.p);
     free(l);
 }
 
@@ -925,20 +955,20 @@ long steer_learner_step(steer_learner *l, const double *x, double reward, int do
     return a2;
 }
 
-static void rows(sb *b, const steer_learner *l, const double *table, const int64_t *ints, const char *indent) {
+/* A table as Python's json.dumps(indent=1) writes it, the list's line indented by depth spaces. */
+static void rows(sb *b, const steer_learner *l, const double *table, const int64_t *ints, int depth) {
     sb_puts(b, "[\n");
     for (size_t s = 0; s < l->S; s++) {
-        sb_puts(b, indent);
-        sb_puts(b, " [");
+        sb_fmt(b, "%*s[\n", depth + 1, "");
         for (size_t a = 0; a < l->A; a++) {
-            if (a) sb_puts(b, ", ");
+            sb_fmt(b, "%*s", depth + 2, "");
             if (ints) sb_fmt(b, "%lld", (long long)ints[s * l->A + a]);
             else sb_num(b, table[s * l->A + a]);
+            sb_puts(b, a + 1 < l->A ? ",\n" : "\n");
         }
-        sb_puts(b, s + 1 < l->S ? "],\n" : "]\n");
+        sb_fmt(b, "%*s]%s", depth + 1, "", s + 1 < l->S ? ",\n" : "\n");
     }
-    sb_puts(b, indent);
-    sb_puts(b, "]");
+    sb_fmt(b, "%*s]", depth, "");
 }
 
 char *steer_learner_text(const steer_learner *l) {
@@ -946,11 +976,11 @@ char *steer_learner_text(const steer_learner *l) {
     sb_puts(&b, "{\n \"actions\": ");
     sb_put(&b, l->text + l->actions_at[0], l->actions_at[1] - l->actions_at[0]);
     sb_puts(&b, ",\n \"counts\": ");
-    rows(&b, l, NULL, l->n, " ");
+    rows(&b, l, NULL, l->n, 1);
     sb_puts(&b, ",\n \"format\": \"steer-policy\",\n \"grid\": ");
     sb_put(&b, l->text + l->grid_at[0], l->grid_at[1] - l->grid_at[0]);
     sb_puts(&b, ",\n \"meta\": {\n");
-    if (l->meta_rest.p) sb_puts(&b, l->meta_rest.p);
+    if (l->meta_before.p) sb_puts(&b, l->meta_before.p);
     sb_puts(&b, "  \"learner\": {\n   \"c\": ");
     sb_num(&b, l->c);
     sb_fmt(&b, ",\n   \"clock\": \"%s\",\n   \"epsilon\": ", l->clock_global ? "global" : "state");
@@ -961,10 +991,12 @@ char *steer_learner_text(const steer_learner *l) {
     static const char *names[] = {"egreedy", "ucb", "eta-ucb"};
     sb_fmt(&b, ",\n   \"rng\": \"%016llx\",\n   \"rule\": \"%s\",\n   \"seed\": %lld,\n   \"ssd\": ",
            (unsigned long long)l->state, names[l->rule], (long long)l->seed);
-    rows(&b, l, l->ssd, NULL, "   ");
-    sb_fmt(&b, ",\n   \"stream\": %lld\n  }\n },\n \"q\": ", (long long)l->stream);
-    rows(&b, l, l->q, NULL, " ");
-    sb_puts(&b, ",\n \"version\": 1\n}\n");
+    rows(&b, l, l->ssd, NULL, 3);
+    sb_fmt(&b, ",\n   \"stream\": %lld\n  }", (long long)l->stream);
+    if (l->meta_after.p) sb_puts(&b, l->meta_after.p);
+    sb_puts(&b, "\n },\n \"q\": ");
+    rows(&b, l, l->q, NULL, 1);
+    sb_puts(&b, l->nudge ? ",\n \"ties\": \"smallest-nudge\",\n \"version\": 2\n}\n" : ",\n \"version\": 1\n}\n");
     return b.p;
 }
 

@@ -294,7 +294,8 @@ namespace Steer
         long eta, seed, stream, updates;
         Pcg32 rng;
         int s = -1, a, pending = -1;
-        string text, metaRest;
+        string text, metaBefore, metaAfter;  // meta's other members as they were, by key, before and after learner
+        bool nudge;  // the greedy tie rule: false lowest-index (version 1), true smallest-nudge
         Node actionsNode, gridNode;
 
         /// <summary>Load a learner's policy file (steer learner export, or saved by a learner).</summary>
@@ -329,8 +330,22 @@ namespace Steer
             Node format = doc.Get("format"), version = doc.Get("version");
             if (!(format.K == 's' && format.Str == "steer-policy"))
                 throw new LearnerException(where + ": format is " + PyRepr(format) + ", expected 'steer-policy'");
-            if (!(version.K == 'n' && version.Num == 1.0))
-                throw new LearnerException(where + ": version " + PyRepr(version) + " not supported (this build reads 1)");
+            if (!(version.K == 'n' && (version.Num == 1.0 || version.Num == 2.0)))
+                throw new LearnerException(where + ": version " + PyRepr(version) + " not supported (this build reads 1 and 2)");
+            if (version.Num == 2.0)
+            {
+                Node ties = doc.Get("ties");
+                if (ties == null || ties.K != 's' || (ties.Str != "lowest-index" && ties.Str != "smallest-nudge"))
+                {
+                    string r = ties == null ? "None" : PyRepr(ties);
+                    int end = 0;  // the first 60 characters (code points) of the repr
+                    for (int chars = 0; end < r.Length && chars < 60; chars++)
+                        end += char.IsHighSurrogate(r[end]) && end + 1 < r.Length && char.IsLowSurrogate(r[end + 1]) ? 2 : 1;
+                    throw new LearnerException(where + ".ties: expected one of lowest-index, smallest-nudge (version 2), got "
+                                               + r.Substring(0, end));
+                }
+                nudge = ties.Str == "smallest-nudge";
+            }
             ReadGrid(doc.Get("grid"), where + ".grid");
             ReadActions(doc.Get("actions"), where + ".actions");
             q = new double[S * A];
@@ -377,15 +392,36 @@ namespace Steer
             actionsNode = doc.Get("actions");
             gridNode = doc.Get("grid");
             var rest = new StringBuilder();
+            var kept = new List<int>();  // Python's order (sort_keys: by code point), the last of equal keys
             for (int j = 0; j < meta.Items.Count; j++)
+                if (meta.Keys[j].Str != "learner" && meta.Get(meta.Keys[j].Str) == meta.Items[j]) kept.Add(j);
+            kept.Sort((x, y) => CodePointOrder(meta.Keys[x].Str, meta.Keys[y].Str));
+            var after = new StringBuilder();
+            foreach (int j in kept)
             {
-                if (meta.Keys[j].Str == "learner") continue;
-                rest.Append("  ").Append(Span(meta.Keys[j])).Append(": ").Append(Span(meta.Items[j])).Append(",\n");
+                string member = "  " + Span(meta.Keys[j]) + ": " + Span(meta.Items[j]);
+                if (string.CompareOrdinal(meta.Keys[j].Str, "learner") < 0) rest.Append(member).Append(",\n");
+                else after.Append(",\n").Append(member);
             }
-            metaRest = rest.ToString();
+            metaBefore = rest.ToString();
+            metaAfter = after.ToString();
         }
 
         string Span(Node v) { return text.Substring(v.Start, v.End - v.Start); }
+
+        static int CodePointOrder(string x, string y)
+        {
+            int i = 0, j = 0;
+            while (i < x.Length && j < y.Length)
+            {
+                int a = char.IsSurrogatePair(x, i) ? char.ConvertToUtf32(x, i) : x[i];
+                int b = char.IsSurrogatePair(y, j) ? char.ConvertToUtf32(y, j) : y[j];
+                if (a != b) return a < b ? -1 : 1;
+                i += a > 0xffff ? 2 : 1;
+                j += b > 0xffff ? 2 : 1;
+            }
+            return (x.Length - i).CompareTo(y.Length - j);
+        }
 
         void ReadGrid(Node g, string where)
         {
@@ -681,31 +717,36 @@ namespace Steer
             return a2;
         }
 
-        string Rows(double[] table, long[] ints, string indent)
+        // A table as Python's json.dumps(indent=1) writes it, the list's line indented by depth spaces.
+        string Rows(double[] table, long[] ints, int depth)
         {
+            string pad = new string(' ', depth);
             var b = new StringBuilder("[\n");
             for (int st = 0; st < S; st++)
             {
-                b.Append(indent).Append(" [");
+                b.Append(pad).Append(" [\n");
                 for (int k = 0; k < A; k++)
                 {
-                    if (k > 0) b.Append(", ");
+                    b.Append(pad).Append("  ");
                     b.Append(ints != null ? ints[st * A + k].ToString(System.Globalization.CultureInfo.InvariantCulture)
                                           : PolicyRunner.FormatNumber(table[st * A + k]));
+                    b.Append(k + 1 < A ? ",\n" : "\n");
                 }
-                b.Append(st + 1 < S ? "],\n" : "]\n");
+                b.Append(pad).Append(st + 1 < S ? " ],\n" : " ]\n");
             }
-            return b.Append(indent).Append("]").ToString();
+            return b.Append(pad).Append("]").ToString();
         }
 
-        /// <summary>The learnt policy as JSON text: the file's other parts as they were, meta.learner with ssd and rng.</summary>
+        /// <summary>The learnt policy as JSON text, the bytes Python's Policy.dumps writes: the file's other parts as
+        /// they were, meta's members by key with meta.learner holding ssd and rng, version 1 for the lowest-index tie
+        /// rule, else version 2 with "ties".</summary>
         public string ToText()
         {
             var inv = System.Globalization.CultureInfo.InvariantCulture;
             var b = new StringBuilder("{\n \"actions\": ").Append(Span(actionsNode));
-            b.Append(",\n \"counts\": ").Append(Rows(null, n, " "));
+            b.Append(",\n \"counts\": ").Append(Rows(null, n, 1));
             b.Append(",\n \"format\": \"steer-policy\",\n \"grid\": ").Append(Span(gridNode));
-            b.Append(",\n \"meta\": {\n").Append(metaRest);
+            b.Append(",\n \"meta\": {\n").Append(metaBefore);
             b.Append("  \"learner\": {\n   \"c\": ").Append(PolicyRunner.FormatNumber(c));
             b.Append(",\n   \"clock\": \"").Append(clockGlobal ? "global" : "state");
             b.Append("\",\n   \"epsilon\": ").Append(PolicyRunner.FormatNumber(epsilon));
@@ -715,9 +756,10 @@ namespace Steer
             b.Append(",\n   \"rng\": \"").Append(rng.State.ToString("x16"));
             b.Append("\",\n   \"rule\": \"").Append(new[] { "egreedy", "ucb", "eta-ucb" }[rule]);
             b.Append("\",\n   \"seed\": ").Append(seed.ToString(inv));
-            b.Append(",\n   \"ssd\": ").Append(Rows(ssd, null, "   "));
-            b.Append(",\n   \"stream\": ").Append(stream.ToString(inv)).Append("\n  }\n },\n \"q\": ").Append(Rows(q, null, " "));
-            return b.Append(",\n \"version\": 1\n}\n").ToString();
+            b.Append(",\n   \"ssd\": ").Append(Rows(ssd, null, 3));
+            b.Append(",\n   \"stream\": ").Append(stream.ToString(inv)).Append("\n  }").Append(metaAfter);
+            b.Append("\n },\n \"q\": ").Append(Rows(q, null, 1));
+            return b.Append(nudge ? ",\n \"ties\": \"smallest-nudge\",\n \"version\": 2\n}\n" : ",\n \"version\": 1\n}\n").ToString();
         }
 
         /// <summary>Write ToText() to path through a temporary file.</summary>

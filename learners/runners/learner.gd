@@ -49,7 +49,9 @@ var _pending = -1
 var _text = ""
 var _actions_span = ""
 var _grid_span = ""
-var _meta_rest = ""
+var _meta_before = ""  # meta's other members as they were, by key, before and after learner
+var _meta_after = ""
+var ties = "lowest-index"  # the greedy tie rule (version 2's "ties"; version 1: the lowest index)
 var _scores = []
 var _counts = []
 
@@ -237,8 +239,15 @@ func _build(doc, where):
 	var version = _member(doc, "version")
 	if not (format.k == "s" and format.v == "steer-policy"):
 		return _fail(where + ": format is " + _py_repr(format) + ", expected 'steer-policy'")
-	if not (version.k == "n" and version.v == 1.0):
-		return _fail(where + ": version " + _py_repr(version) + " not supported (this build reads 1)")
+	if not (version.k == "n" and (version.v == 1.0 or version.v == 2.0)):
+		return _fail(where + ": version " + _py_repr(version) + " not supported (this build reads 1 and 2)")
+	ties = "lowest-index"
+	if version.v == 2.0:
+		var rule = _member(doc, "ties")
+		if rule == null or rule.k != "s" or not (rule.v == "lowest-index" or rule.v == "smallest-nudge"):
+			var got = "None" if rule == null else _py_repr(rule)
+			return _fail(where + ".ties: expected one of lowest-index, smallest-nudge (version 2), got " + got.substr(0, 60))
+		ties = rule.v
 	if not _read_grid(_member(doc, "grid"), where + ".grid"):
 		return false
 	if not _read_actions(_member(doc, "actions"), where + ".actions"):
@@ -302,10 +311,28 @@ func _build(doc, where):
 		_updates += k
 	_actions_span = _span(_member(doc, "actions"))
 	_grid_span = _span(_member(doc, "grid"))
-	_meta_rest = ""
+	# meta's members in Python's order (sort_keys: by code point), the last of equal keys
+	var kept = []
 	for j in range(meta.items.size()):
-		if meta.ks[j].v != "learner":
-			_meta_rest += "  " + _span(meta.ks[j]) + ": " + _span(meta.items[j]) + ",\n"
+		var last = true
+		for j2 in range(j + 1, meta.items.size()):
+			if meta.ks[j2].v == meta.ks[j].v:
+				last = false
+		if last and meta.ks[j].v != "learner":
+			var at = kept.size()
+			kept.append(j)
+			while at > 0 and meta.ks[kept[at - 1]].v > meta.ks[j].v:
+				kept[at] = kept[at - 1]
+				at -= 1
+			kept[at] = j
+	_meta_before = ""
+	_meta_after = ""
+	for j in kept:
+		var member = "  " + _span(meta.ks[j]) + ": " + _span(meta.items[j])
+		if meta.ks[j].v < "learner":
+			_meta_before += member + ",\n"
+		else:
+			_meta_after += ",\n" + member
 	_s = -1
 	_pending = -1
 	variables = _edges.size()
@@ -674,20 +701,25 @@ func step(x, reward, done):
 	return a2
 
 
-func _rows(table, ints, indent):
+func _rows(table, ints, depth):  # a table as Python's json.dumps(indent=1) writes it at this depth
+	var pad = ""
+	for _i in range(depth):
+		pad += " "
 	var lines = []
 	for s in range(_S):
 		var row = []
 		for b in range(_A):
-			row.append(str(table[s * _A + b]) if ints else _num.format_number(table[s * _A + b]))
-		lines.append(indent + " [" + PoolStringArray(row).join(", ") + "]")
-	return "[\n" + PoolStringArray(lines).join(",\n") + "\n" + indent + "]"
+			row.append(pad + "  " + (str(table[s * _A + b]) if ints else _num.format_number(table[s * _A + b])))
+		lines.append(pad + " [\n" + PoolStringArray(row).join(",\n") + "\n" + pad + " ]")
+	return "[\n" + PoolStringArray(lines).join(",\n") + "\n" + pad + "]"
 
 
 func to_text():
-	# The learnt policy as JSON text: the file's other parts as they were, meta.learner with ssd and rng.
-	var t = "{\n \"actions\": " + _actions_span + ",\n \"counts\": " + _rows(_n, true, " ")
-	t += ",\n \"format\": \"steer-policy\",\n \"grid\": " + _grid_span + ",\n \"meta\": {\n" + _meta_rest
+	# The learnt policy as JSON text, the bytes Python's Policy.dumps writes: the file's other parts as
+	# they were, meta's members by key with meta.learner holding ssd and rng, version 1 for the
+	# lowest-index tie rule, else version 2 with "ties".
+	var t = "{\n \"actions\": " + _actions_span + ",\n \"counts\": " + _rows(_n, true, 1)
+	t += ",\n \"format\": \"steer-policy\",\n \"grid\": " + _grid_span + ",\n \"meta\": {\n" + _meta_before
 	t += "  \"learner\": {\n   \"c\": " + _num.format_number(_c)
 	t += ",\n   \"clock\": \"" + ("global" if _clock_global else "state")
 	t += "\",\n   \"epsilon\": " + _num.format_number(_epsilon)
@@ -697,8 +729,10 @@ func to_text():
 	t += ",\n   \"rng\": \"" + ("%08x" % ((_state >> 32) & _M32)) + ("%08x" % (_state & _M32))
 	t += "\",\n   \"rule\": \"" + _RULES[_rule]
 	t += "\",\n   \"seed\": " + str(_seed)
-	t += ",\n   \"ssd\": " + _rows(_ssd, false, "   ")
-	t += ",\n   \"stream\": " + str(_stream) + "\n  }\n },\n \"q\": " + _rows(_q, false, " ")
+	t += ",\n   \"ssd\": " + _rows(_ssd, false, 3)
+	t += ",\n   \"stream\": " + str(_stream) + "\n  }" + _meta_after + "\n },\n \"q\": " + _rows(_q, false, 1)
+	if ties == "smallest-nudge":
+		return t + ",\n \"ties\": \"smallest-nudge\",\n \"version\": 2\n}\n"
 	return t + ",\n \"version\": 1\n}\n"
 
 

@@ -49,7 +49,8 @@ long steer_learner_step(steer_learner *learner, const double *variables, double 
 /* The value of action index a (e.g. a steering nudge in degrees). */
 double steer_learner_value(const steer_learner *learner, long a);
 
-/* The learnt policy as JSON text (malloc'd; free it), meta.learner holding ssd and rng. */
+/* The learnt policy as JSON text (malloc'd; free it), meta.learner holding ssd and rng: the bytes Python's
+ * Policy.dumps writes (version 1 for the lowest-index tie rule, else version 2 with "ties"). */
 char *steer_learner_text(const steer_learner *learner);
 
 /* Write steer_learner_text to path (through a temporary file). 0, or -1 and a message in err. */

@@ -244,6 +244,7 @@ function finite(v) { return v.k === "n" && Number.isFinite(v.v); }
 
 // ---- the policy file, checked as learners/policy.py and learners/live.py check it --------------
 
+const TIE_RULES = ["lowest-index", "smallest-nudge"];
 const SETTINGS = ["rule", "epsilon", "eta", "c", "clock", "gamma", "first_action", "seed", "stream"];
 const CHOICES = { rule: ["egreedy", "ucb", "eta-ucb"], clock: ["global", "state"], first_action: ["rule", "round-robin"] };
 
@@ -380,8 +381,17 @@ export class Learner {
     if (!(format.k === "s" && format.v === "steer-policy")) {
       throw new LearnerError(`${where}: format is ${pyRepr(format)}, expected 'steer-policy'`);
     }
-    if (!(version.k === "n" && version.v === 1)) {
-      throw new LearnerError(`${where}: version ${pyRepr(version)} not supported (this build reads 1)`);
+    if (!(version.k === "n" && (version.v === 1 || version.v === 2))) {
+      throw new LearnerError(`${where}: version ${pyRepr(version)} not supported (this build reads 1 and 2)`);
+    }
+    this.ties = "lowest-index"; // the greedy tie rule (version 2's "ties"; version 1: the lowest index)
+    if (version.v === 2) {
+      const rule = get(doc, "ties");
+      if (!(rule !== undefined && rule.k === "s" && TIE_RULES.includes(rule.v))) {
+        const got = Array.from(rule === undefined ? "None" : pyRepr(rule)).slice(0, 60).join("");
+        throw new LearnerError(`${where}.ties: expected one of ${TIE_RULES.join(", ")} (version 2), got ${got}`);
+      }
+      this.ties = rule.v;
     }
     const grid = readGrid(get(doc, "grid"), `${where}.grid`);
     this.values = readActions(get(doc, "actions"), `${where}.actions`);
@@ -453,6 +463,20 @@ export class Learner {
       s += i * this.strides[k];
     }
     return s;
+  }
+
+  /* The greedy action index of state s by the file's tie rule, as the policy runners choose:
+     the largest Q; among tied maxima the lowest index, or ("smallest-nudge") the smallest |value|
+     first, then the lowest index. (The learning rules break their ties with a draw instead.) */
+  greedy(s) {
+    const A = this.A, q = this.q, base = s * A, v = this.values, nudge = this.ties === "smallest-nudge";
+    let best = q[base];
+    for (let a = 1; a < A; a++) if (q[base + a] > best) best = q[base + a];
+    let first = -1;
+    for (let a = 0; a < A; a++) {
+      if (q[base + a] === best && (first < 0 || (nudge && Math.abs(v[a]) < Math.abs(v[first])))) first = a;
+    }
+    return first;
   }
 
   _argmaxRandom(row) { // the first maximum, or the k-th tied one with one draw (k uniform)
@@ -577,33 +601,50 @@ export class Learner {
     return a < 0 ? null : this.values[a];
   }
 
-  _rows(table, ints) {
-    const rows = [];
+  _rows(table, ints, depth) { // a table as Python's json.dumps(indent=1) writes it at this depth
+    const pad = " ".repeat(depth), rows = [];
     for (let s = 0; s < this.S; s++) {
       const row = [];
       for (let a = 0; a < this.A; a++) {
         const v = table[s * this.A + a];
-        row.push(ints ? String(v) : formatNumber(v));
+        row.push(pad + "  " + (ints ? String(v) : formatNumber(v)));
       }
-      rows.push("[" + row.join(", ") + "]");
+      rows.push(pad + " [\n" + row.join(",\n") + "\n" + pad + " ]");
     }
-    return "[\n  " + rows.join(",\n  ") + "\n ]";
+    return "[\n" + rows.join(",\n") + "\n" + pad + "]";
   }
 
-  /* The learnt policy as JSON text: the file's other parts as they were, meta.learner with ssd and rng. */
+  /* The learnt policy as JSON text, the bytes Python's Policy.dumps writes: the file's other parts as
+     they were, meta's members by key with meta.learner holding ssd and rng, version 1 for the
+     lowest-index tie rule, else version 2 with "ties". */
   toText() {
     const doc = this.doc, t = this.text, span = (v) => t.slice(v.start, v.end);
     const meta = get(doc, "meta"), st = this.settings;
     const members = [];
-    meta.keys.forEach((k, j) => { if (k.v !== "learner") members.push(`  ${t.slice(k.start, k.end)}: ${span(meta.items[j])}`); });
+    meta.keys.forEach((k, j) => {
+      const later = meta.keys.slice(j + 1).some((x) => x.v === k.v); // a dict keeps the last of equal keys
+      if (k.v !== "learner" && !later) members.push([k.v, `  ${t.slice(k.start, k.end)}: ${span(meta.items[j])}`]);
+    });
     const learner = [
       `"c": ${formatNumber(st.c)}`, `"clock": "${st.clock}"`, `"epsilon": ${formatNumber(st.epsilon)}`,
       `"eta": ${st.eta}`, `"first_action": "${st.first_action}"`, `"gamma": ${formatNumber(st.gamma)}`,
       `"rng": "${this.rng.state}"`, `"rule": "${st.rule}"`, `"seed": ${st.seed}`,
-      `"ssd": ${this._rows(this.ssd, false).replace(/\n/g, "\n  ")}`, `"stream": ${st.stream}`];
-    members.push(`  "learner": {\n   ${learner.join(",\n   ")}\n  }`);
-    return `{\n "actions": ${span(get(doc, "actions"))},\n "counts": ${this._rows(this.n, true)},\n`
-      + ` "format": "steer-policy",\n "grid": ${span(get(doc, "grid"))},\n "meta": {\n${members.join(",\n")}\n },\n`
-      + ` "q": ${this._rows(this.q, false)},\n "version": 1\n}\n`;
+      `"ssd": ${this._rows(this.ssd, false, 3)}`, `"stream": ${st.stream}`];
+    members.push(["learner", `  "learner": {\n   ${learner.join(",\n   ")}\n  }`]);
+    members.sort((x, y) => codePointOrder(x[0], y[0]));
+    const ties = this.ties === "lowest-index" ? ' "version": 1' : ` "ties": "${this.ties}",\n "version": 2`;
+    return `{\n "actions": ${span(get(doc, "actions"))},\n "counts": ${this._rows(this.n, true, 1)},\n`
+      + ` "format": "steer-policy",\n "grid": ${span(get(doc, "grid"))},\n "meta": {\n${members.map((m) => m[1]).join(",\n")}\n },\n`
+      + ` "q": ${this._rows(this.q, false, 1)},\n${ties}\n}\n`;
   }
+}
+
+/* Python's order of str keys (code points; JavaScript's < compares UTF-16 units). */
+function codePointOrder(a, b) {
+  const x = Array.from(a), y = Array.from(b);
+  for (let i = 0; i < Math.min(x.length, y.length); i++) {
+    const d = x[i].codePointAt(0) - y[i].codePointAt(0);
+    if (d) return d;
+  }
+  return x.length - y.length;
 }

@@ -1,7 +1,8 @@
 """The run-time learner of an experiment (composition): its empty table, its env and the playground's data.
 
 Joins a race or caravan experiment file to :mod:`learners.live`: the experiment's cells and
-actions as an empty policy whose ``meta.learner`` holds the experiment's rule, ε, η and γ, and a
+actions as an empty policy whose ``meta.learner`` holds the experiment's rule, ε, η and γ (and
+whose tie rule is the vehicle's validation rule: the race's smallest nudge), and a
 function making the env it learns in (``steer learner export``/``trace`` and the run page's
 playground use them; nothing here writes files).
 """
@@ -19,7 +20,7 @@ import numpy as np
 from learners.aggregation import ActionSet, Grid
 from learners.errors import InputError
 from learners.live import LearnerSettings, empty_policy
-from learners.policy import Policy
+from learners.policy import Policy, Ties
 from learners.reading import read_bytes
 
 
@@ -68,8 +69,17 @@ def experiment(name: str, changes: Mapping[str, Any] | None = None, track: str |
                            gamma=float(spec.gamma), first_action=first)
     settings = with_changes(base, changes or {})
     shape = (grid.n_states, len(actions))
-    empty = Policy(grid, actions, np.zeros(shape), np.zeros(shape, dtype=np.int64), meta)
+    empty = Policy(grid, actions, np.zeros(shape), np.zeros(shape, dtype=np.int64), meta, _ties(task))
     return Experiment(task, empty_policy(empty, settings), env, spec, other)
+
+
+def _ties(task: str) -> Ties:
+    """The vehicle's greedy tie rule, stored in its empty table (race: the smallest nudge, as validation)."""
+    if task == "race":
+        from sim.race.experiment import TIES
+
+        return TIES
+    return "lowest-index"
 
 
 def _race(path: Path, track: str | None) -> tuple[Grid, ActionSet, dict[str, Any], str, Any, Any, Any]:

@@ -107,7 +107,7 @@ def replace_learner(policy: Policy, empty: Policy) -> Policy:
     """``policy``'s table with the experiment's ``meta.learner`` (so "keep learning" goes on from it)."""
     meta = {k: v for k, v in policy.meta.items() if _plain(v)}
     meta["learner"] = empty.meta["learner"]
-    return Policy(policy.grid, policy.actions, policy.q, policy.counts, meta)
+    return Policy(policy.grid, policy.actions, policy.q, policy.counts, meta, policy.ties)
 
 
 def _plain(value: Any) -> bool:

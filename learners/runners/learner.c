@@ -238,9 +238,19 @@ static jn *read_string(reader *r) {
             u = u * 16 + (unsigned)h;
             r->i++;
         }
+        if (u >= 0xD800 && u < 0xDC00 && r->i + 6 <= r->len && r->t[r->i] == '\\' && r->t[r->i + 1] == 'u') {
+            unsigned lo = 0;  /* a surrogate pair: one character, as Python's json reads it */
+            int k = 0;
+            for (; k < 4 && hexval(r->t[r->i + 2 + k]) >= 0; k++) lo = lo * 16 + (unsigned)hexval(r->t[r->i + 2 + k]);
+            if (k == 4 && lo >= 0xDC00 && lo < 0xE000) { u = 0x10000 + ((u - 0xD800) << 10) + (lo - 0xDC00); r->i += 6; }
+        }
         char o[4];
         size_t n;
-        if (u < 0x80) { o[0] = (char)u; n = 1; }
+        if (u >= 0x10000) {
+            o[0] = (char)(0xF0 | (u >> 18)); o[1] = (char)(0x80 | ((u >> 12) & 63));
+            o[2] = (char)(0x80 | ((u >> 6) & 63)); o[3] = (char)(0x80 | (u & 63)); n = 4;
+        }
+        else if (u < 0x80) { o[0] = (char)u; n = 1; }
         else if (u < 0x800) { o[0] = (char)(0xC0 | (u >> 6)); o[1] = (char)(0x80 | (u & 63)); n = 2; }
         else { o[0] = (char)(0xE0 | (u >> 12)); o[1] = (char)(0x80 | ((u >> 6) & 63)); o[2] = (char)(0x80 | (u & 63)); n = 3; }
         sb_put(&b, o, n);

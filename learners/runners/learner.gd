@@ -909,5 +909,14 @@ class _Json:
 					return _bad("Invalid \\escape")
 				u = u * 16 + h
 				i += 1
+			if u >= 0xD800 and u < 0xDC00 and i + 6 <= n and t[i] == "\\" and t[i + 1] == "u":
+				var lo = 0  # a surrogate pair: one character, as Python's json reads it
+				var k = 0
+				while k < 4 and "0123456789abcdef".find(t[i + 2 + k].to_lower()) >= 0:
+					lo = lo * 16 + "0123456789abcdef".find(t[i + 2 + k].to_lower())
+					k += 1
+				if k == 4 and lo >= 0xDC00 and lo < 0xE000:
+					u = 0x10000 + ((u - 0xD800) << 10) + (lo - 0xDC00)
+					i += 6
 			out += char(u)
 		return {"k": "s", "v": out, "start": start, "end": i}

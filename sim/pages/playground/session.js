@@ -1,6 +1,7 @@
 // The playground's session (an ES module, no DOM): the vehicle's kinematic model driven by the
-// learnt policy (greedy, with the vehicle's tie rule as its validation uses it: the race keeps the
-// smallest nudge, the caravan the lowest index) or by the run-time learner (learner.js).
+// learnt policy (greedy, ties by the policy file's rule as the policy runners break them: a race's
+// policy keeps the smallest nudge, as its validation did, a caravan's the lowest index) or by the
+// run-time learner (learner.js).
 //
 //     const session = new Session(data);          // data: sim/runtime/playground.py's JSON
 //     session.reset();                            // an empty table: learn the task from nothing
@@ -40,21 +41,9 @@ export class Session {
     this.trail = [];
   }
 
-  /* The greedy action index of raw state variables x: the largest Q, ties by the vehicle's rule. */
+  /* The greedy action index of raw state variables x: the largest Q, ties by the policy's rule. */
   greedy(x) {
-    const L = this.learner, s = L.state(x), order = this.order;
-    let best = order[0];
-    for (const a of order) if (L.q[s * L.A + a] > L.q[s * L.A + best]) best = a;
-    return best;
-  }
-
-  get order() { // actions in tie order: the race's smallest |nudge| first, else by index
-    if (!this._order) {
-      const idx = this.values.map((_, i) => i);
-      this._order = this.data.task === "race"
-        ? idx.sort((a, b) => Math.abs(this.values[a]) - Math.abs(this.values[b]) || a - b) : idx;
-    }
-    return this._order;
+    return this.learner.greedy(this.learner.state(x));
   }
 
   begin(start) {
@@ -118,12 +107,9 @@ export class Session {
   cells() {
     const L = this.learner, out = [];
     for (let s = 0; s < L.S; s++) {
-      let best = this.order[0], visits = 0;
-      for (const a of this.order) {
-        if (L.q[s * L.A + a] > L.q[s * L.A + best]) best = a;
-        visits += L.n[s * L.A + a];
-      }
-      out.push({ action: best, visits });
+      let visits = 0;
+      for (let a = 0; a < L.A; a++) visits += L.n[s * L.A + a];
+      out.push({ action: L.greedy(s), visits });
     }
     return out;
   }

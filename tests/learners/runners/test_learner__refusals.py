@@ -1,4 +1,8 @@
-"""Bad policy files and lines given to the exported learners: the Python learner's message, exit 2."""
+"""Bad policy files and lines given to the exported learners: the Python learner's message, exit 2.
+
+The version cases: 3 (unsupported), and a version 2 without a valid ``"ties"`` (learners/policy.py's
+``{where}.ties: expected one of ...`` with the value's repr cut at 60 characters).
+"""
 
 from __future__ import annotations
 
@@ -47,7 +51,15 @@ CASES: dict[str, Callable[[dict], Any]] = {
     "no-format": _drop(("format",)),
     "no-q": _drop(("q",)),
     "format": _set(("format",), "steer-polcy"),
-    "version": _set(("version",), 2),
+    "version": _set(("version",), 3),
+    "version-text": _set(("version",), "2"),
+    "version-bool": _set(("version",), True),
+    "no-ties": lambda d: {**{k: v for k, v in d.items() if k != "ties"}, "version": 2},  # version 2 names its rule
+    "ties-null": lambda d: {**d, "version": 2, "ties": None},
+    "ties-word": lambda d: {**d, "version": 2, "ties": "smallest"},
+    "ties-list": lambda d: {**d, "version": 2, "ties": [1.5, "x" * 70]},  # the repr cut at 60 characters
+    "ties-accents": lambda d: {**d, "version": 2, "ties": "é" * 70},  # 60 characters, not bytes
+    "ties-astral": lambda d: {**d, "version": 2, "ties": "😀é" * 40},  # \ud83d\ude00 in the file: one character
     "edges-order": _set(("grid", "axes", 0, "edges"), [0.0, 0.2, 0.1, 0.3, 0.4, 0.5]),
     "edge-type": _set(("grid", "axes", 1, "edges", 2), "x"),
     "actions-empty": _set(("actions", "values"), []),

@@ -242,6 +242,7 @@ export function mount(root, data) {
   if (location.hash === "#playground-test") selfTest();
 
   function selfTest() { // learn from an empty table at full speed, in slices so the page stays alive
+    root.dataset.ties = session.learner.ties; // the tie rule of the page's policy, as loaded
     session.reset();
     session.learning = true;
     el(root, "[data-act=learn]").checked = true;

@@ -54,12 +54,12 @@ CASES: dict[str, Callable[[dict], Any]] = {
     "version": _set(("version",), 3),
     "version-text": _set(("version",), "2"),
     "version-bool": _set(("version",), True),
-    "no-ties": lambda d: {**{k: v for k, v in d.items() if k != "ties"}, "version": 2},  # version 2 names its rule
+    "no-ties": lambda d: {**{k: v for k, v in d.items() if k != "ties"}, "version": 2},  # 2 names its rule
     "ties-null": lambda d: {**d, "version": 2, "ties": None},
     "ties-word": lambda d: {**d, "version": 2, "ties": "smallest"},
     "ties-list": lambda d: {**d, "version": 2, "ties": [1.5, "x" * 70]},  # the repr cut at 60 characters
     "ties-accents": lambda d: {**d, "version": 2, "ties": "é" * 70},  # 60 characters, not bytes
-    "ties-astral": lambda d: {**d, "version": 2, "ties": "😀é" * 40},  # \ud83d\ude00 in the file: one character
+    "ties-astral": lambda d: {**d, "version": 2, "ties": "😀é" * 40},  # \ud83d\ude00 in the file: 1 character
     "edges-order": _set(("grid", "axes", 0, "edges"), [0.0, 0.2, 0.1, 0.3, 0.4, 0.5]),
     "edge-type": _set(("grid", "axes", 1, "edges", 2), "x"),
     "actions-empty": _set(("actions", "values"), []),

@@ -1,4 +1,4 @@
-"""The policy's tie rule (format version 2) through the exported learners: read, kept, saved as Python saves it.
+"""The policy's tie rule (format version 2) through the exported learners: read, kept, saved as Python does.
 
 A race policy as ``steer race learn`` writes it (version 2, ``"ties": "smallest-nudge"``), exported
 as a learner's start (``steer learner export learnt.json``), fed a few lines in every language: the
@@ -108,12 +108,13 @@ process.stdout.write(JSON.stringify({ ties: learner.ties, greedy: out }));
 
 @pytest.mark.parametrize("ties", ["smallest-nudge", "lowest-index"])
 def test_learner_ties__js_greedy_follows_the_file(ties: str, tmp_path: Path) -> None:
-    """learner.js's greedy (the playground's play and validation) picks Policy.greedy's action in every state."""
+    """learner.js's greedy (the playground's play and validation) is Policy.greedy's action in every state."""
     start = _start(tmp_path, ties)
     policy = Policy.load(start)
     script = GREEDY % json.dumps(str(folder("js") / "learner.js"))
-    done = subprocess.run(["node", "--input-type=module", "-e", script], input=start.read_text(encoding="utf-8"),
-                          capture_output=True, text=True, timeout=60, check=False)
+    done = subprocess.run(["node", "--input-type=module", "-e", script],
+                          input=start.read_text(encoding="utf-8"), capture_output=True, text=True, timeout=60,
+                          check=False)
     assert done.returncode == 0, done.stderr
     got = json.loads(done.stdout)
     want = [policy.greedy(s) for s in range(policy.grid.n_states)]

@@ -1,8 +1,9 @@
 """Golden learning traces: 10 000 recorded steps fed to Python and to each language's learner.
 
 Six experiments (race and caravan, each rule) × four languages: identical answers (the action
-value or ``end`` of every line) and an identical saved table (``repr`` of every Q and ssd value,
-the counts and the stream's state). The Python side is pinned by ``learner_golden.json``.
+value or ``end`` of every line) and an identical saved file (the bytes Python's ``Policy.dumps``
+writes: ``repr`` of every Q and ssd value, the counts, the stream's state, the race's tie rule).
+The Python side is pinned by ``learner_golden.json``.
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ def test_learner_traces__languages(lang: str, tmp_path: Path) -> None:
         bad = [i for i, (a, b) in enumerate(zip(answers, t.answers, strict=False)) if a != b]
         assert len(answers) == len(t.answers) and not bad, f"{name}: {len(bad)} differ, first at {bad[:3]}"
         assert table(saved.read_text(encoding="utf-8")) == table(t.learnt), name
+        assert saved.read_text(encoding="utf-8") == t.learnt, name  # Policy.dumps's bytes (a race: version 2)
         assert StreamLearner.load(saved).learnt().dumps() == t.learnt, name  # what steer policy show reads
 
 

@@ -7,6 +7,7 @@ validates the greedy policy from every start and writes the result into ``data-*
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 from pathlib import Path
@@ -14,18 +15,23 @@ from pathlib import Path
 import pytest
 from page_browser import CONSOLE, chromium
 
+from learners.policy import Policy, Ties
 from sim.pages import write_index
 from sim.runtime.experiment import experiment
 
 
-def _folder(tmp: Path, name: str) -> Path:
-    """A run folder with an experiment's (empty) policy, as a learning run leaves its policy.json."""
+def _folder(tmp: Path, name: str, ties: Ties = "lowest-index") -> Path:
+    """A run folder with an experiment's (empty) policy, as a learning run leaves its policy.json.
+
+    ``ties``: the policy's tie rule (a race run writes "smallest-nudge", version 2; "lowest-index"
+    is version 1, as the caravan's and the race's before the rule was stored).
+    """
     exp = experiment(name)
     meta = {k: v for k, v in exp.policy.meta.items() if k != "learner"}
-    out = tmp / name
+    out = tmp / f"{name}-{ties}"
     out.mkdir()
-    type(exp.policy)(exp.policy.grid, exp.policy.actions, exp.policy.q, exp.policy.counts,
-                     {**meta, "rule": "egreedy"}).save(out / "policy.json")
+    Policy(exp.policy.grid, exp.policy.actions, exp.policy.q, exp.policy.counts, {**meta, "rule": "egreedy"},
+           ties).save(out / "policy.json")
     write_index(out, f"steer {name}")
     return out / "index.html"
 
@@ -46,16 +52,27 @@ def _visit(page: Path, tmp: Path) -> tuple[dict[str, str], list[str], object]:
     return attrs, [m.group(1) for m in CONSOLE.finditer(done.stderr)], iio.imread(shot)
 
 
-@pytest.mark.parametrize(("name", "least"), [("race_thesis", 20), ("caravan_thesis", 30)])
-def test_pages_playground__learns_in_the_browser(name: str, least: int, tmp_path: Path) -> None:
+@pytest.mark.parametrize(("name", "least", "ties"), [("race_thesis", 20, "smallest-nudge"),
+                                                     ("race_thesis", 20, "lowest-index"),
+                                                     ("caravan_thesis", 30, "lowest-index")])
+def test_pages_playground__learns_in_the_browser(name: str, least: int, ties: Ties, tmp_path: Path) -> None:
     """No console message; the car moved; reset + keep learning reaches the target; a screenshot not blank.
 
     Race: at least 20 of the 25 starts finish (the issue's acceptance); caravan: 30 of the 36 hold.
+    The page's policy loads with its tie rule: a race run's version 2 (smallest nudge) or version 1.
     """
-    page = _folder(tmp_path, name)
+    page = _folder(tmp_path, name, ties)
+    html = page.read_text(encoding="utf-8")
+    found = re.search(r'id="steer-playground-data">(.*?)</script>', html, re.DOTALL)
+    assert found
+    data = json.loads(found.group(1))
+    assert Policy.from_dict(json.loads(data["policy"])).ties == ties
+    assert Policy.from_dict(json.loads(data["empty"])).ties == ("smallest-nudge" if name == "race_thesis"
+                                                                else "lowest-index")
     attrs, console, pixels = _visit(page, tmp_path)
     assert console == []
     assert attrs.get("test") == "done", attrs
+    assert attrs["ties"] == ties
     assert attrs["moved"] == "true" and int(attrs["moves"]) > 1000
     passed, total = map(int, attrs["validation"].split("/"))
     assert total == (25 if name == "race_thesis" else 36) and passed >= least, attrs

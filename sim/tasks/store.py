@@ -95,7 +95,7 @@ class TaskStore:
             return
         if resume:
             warn(f"--resume: no kept tasks in {self.folder}; running every task")
-        elif self.folder.is_dir():
+        elif self.folder.is_dir() and not self.folder.parent.is_symlink():  # a linked --out: nothing goes
             kept_tasks = sum(1 for _ in self.folder.rglob("*.npz"))
             if kept_tasks:
                 warn(f"removing {kept_tasks} kept tasks of an earlier run in {self.folder} "

@@ -21,6 +21,8 @@ from sim.caravan.spec import Model, RigSpec
 from sim.caravan.tyre_physics import TyreCaravanRig
 from sim.dynamics.tyre import DIVERGED  # the outcome of an episode whose physics blew up (re-exported)
 from sim.gym.checks import EpisodeOrder, action_index, shown, start_value
+from sim.gym.distributions import StartGrid
+from sim.gym.pickling import packed, unpacked
 from sim.snapshot import BodyOutline, Line, Scene, Snapshot
 
 MODELS: tuple[str, ...] = ("physics", "kinematic", "tyre")
@@ -48,11 +50,18 @@ class CaravanEnv(gym.Env):
         | 0 | φ, front-wheel steering angle (left positive) | ° | [−lock, lock] |
         | 1 | Ψ, caravan heading − car heading | ° | [−180, 180] |
 
+        ``observation="thesis"``: the same scaled to [−1, 1], (φ/lock, Ψ/180°) (``"raw"``, the
+        default, is in degrees).
+
     Rewards:
-        0 per step; −1 at jack-knife (``info["reward_terms"]["jack-knife"]``).
+        0 per step; −1 at jack-knife (``info["reward_terms"]["jack-knife"]``) and when the physics
+        diverges (``info["reward_terms"]["diverged"]``).
 
     Starting State:
-        ``options={"start": {"phi": φ, "psi": Ψ}}`` in degrees (or a pair); default (3°, 2°).
+        ``options={"start": {"phi": φ, "psi": Ψ}}`` in degrees (or a pair); ``options={"start": k}``
+        the k-th of ``starts`` (a :class:`~sim.gym.distributions.StartGrid`). Without a start
+        option: a draw from ``starts`` with ``self.np_random`` (seeded by ``reset(seed=…)``), or
+        (3°, 2°), the thesis's learning start, when ``starts`` is None.
         The rig starts at the origin heading +x. ``options={"record": False}`` leaves the
         snapshot and poses out of ``info`` for that episode (learning runs skip them for the
         episodes they do not animate; about 15 µs a step). φ and Ψ must be finite numbers in
@@ -61,7 +70,8 @@ class CaravanEnv(gym.Env):
     Episode End:
         Terminated when |Ψ| > the rig's jack-knife limit ("jack-knife", reward −1) or when the
         ``tyre`` model's physics diverges ("physics diverged": a non-finite state, an exploding
-        velocity or the hitch drifting apart; reward 0); truncated after ``max_steps``.
+        velocity or the hitch drifting apart; reward −1, as a jack-knife: a failure is never
+        better than a crash); truncated after ``max_steps``.
         A step after the end (or before the first reset) raises Gymnasium's ``ResetNeeded``.
         On ``tyre``, ``info["tyre"]`` and the snapshot's ``extra`` hold the slip angles, skids
         and axle velocities (:meth:`TyreCaravanRig.readings`).
@@ -74,25 +84,31 @@ class CaravanEnv(gym.Env):
         follow camera) or ``"human"`` (a pygame window; InputError without a display).
 
     Attribute ``watch``: a function given every reset's and step's snapshot, recorded or not
-    (``--watch`` feeds a live window with it); it changes nothing else.
+    (``--watch`` feeds a live window with it); it changes nothing else. The env pickles as its
+    settings: an unpickled env rebuilds its rig and needs a ``reset()`` before its next step.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
 
     def __init__(self, rig: RigSpec, *, model: Model = "physics", nudges: Sequence[float] = (-4, -1, 1, 4),
-                 max_steps: int = 150, describe: Any = None, render_mode: str | None = None) -> None:
+                 max_steps: int = 150, describe: Any = None, render_mode: str | None = None,
+                 observation: str = "raw", starts: StartGrid | None = None) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+        if observation not in ("raw", "thesis"):
+            raise ValueError(f"observation must be one of raw, thesis, got {observation!r}")
+        self.observation_kind, self.starts = observation, starts
         self.rig_spec, self.model, self.max_steps = rig, model, int(max_steps)
         self.nudges = tuple(float(n) for n in nudges)
         self.labels = tuple(f"{n:+g}°" for n in self.nudges)
-        self.rig: CaravanRig | KinematicRig | TyreCaravanRig = (
-            CaravanRig(rig) if model == "physics" else KinematicRig(rig) if model == "kinematic"
-            else TyreCaravanRig(rig, rig.tyre))
+        self.rig: CaravanRig | KinematicRig | TyreCaravanRig = self._build()
         self.describe = describe
         self.action_space = gym.spaces.Discrete(len(self.nudges))
-        self.observation_space = gym.spaces.Box(
-            low=np.array([-rig.lock, -180.0]), high=np.array([rig.lock, 180.0]), dtype=np.float64)
+        scale = np.array([rig.lock, 180.0])
+        self._scale = scale if observation == "thesis" else None
+        self.observation_space = (
+            gym.spaces.Box(low=-scale, high=scale, dtype=np.float64) if self._scale is None
+            else gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float64))
         self._limit = math.radians(rig.jackknife)
         self.steps = 0
         self.phi = 0.0  # [°] steering, the env's own record (the rig holds it in radians)
@@ -107,17 +123,46 @@ class CaravanEnv(gym.Env):
 
             self.view = EnvView(self.scene(), render_mode, fps=1.0 / rig.dt, camera="follow")
 
+    def _build(self) -> CaravanRig | KinematicRig | TyreCaravanRig:
+        rig, model = self.rig_spec, self.model
+        return (CaravanRig(rig) if model == "physics" else KinematicRig(rig) if model == "kinematic"
+                else TyreCaravanRig(rig, rig.tyre))
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Settings and counters; the rig (pymunk), the window and ``watch`` stay out."""
+        state = packed(self.__dict__, ("rig", "view", "watch"))
+        state["render_mode"] = None
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Rebuild the rig; the episode is closed (``reset()`` first)."""
+        self.__dict__.update(unpacked(state))
+        self.view, self.watch, self.rig, self.order = None, None, self._build(), EpisodeOrder()
+
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None):
-        """Put the rig at the start state (φ, Ψ) [°] from ``options["start"]``."""
+        """Put the rig at the start (φ, Ψ) [°] of ``options["start"]``, else a draw from ``starts``."""
         super().reset(seed=seed)
+        given = (options or {}).get("start")
+        index: int | None = None
+        if self.starts is not None and given is None:
+            index = int(self.np_random.integers(len(self.starts.starts)))
+            options = {**(options or {}), "start": self.starts.starts[index]}
+        elif self.starts is not None and (type(given) is int or isinstance(given, np.integer)):
+            index = int(given)
+            options = {**(options or {}), "start": self.starts.pick(given)}
         phi, psi = start_of(options)
         self.phi = min(self.rig_spec.lock, max(-self.rig_spec.lock, phi))
         self.rig.reset(math.radians(self.phi), math.radians(psi))
         self.steps = 0
         self.record = bool((options or {}).get("record", self.record_default))
         self.order.started()
-        obs = self._obs()
-        return obs, self._info(obs, "", 0.0, "")
+        raw = np.array((self.phi, math.degrees(self.rig.psi)))
+        info = self._info(raw, "", 0.0, "")
+        obs = raw if self._scale is None else np.clip(raw / self._scale, -1.0, 1.0)
+        info["start"] = {"phi": phi, "psi": psi}
+        if index is not None:
+            info["start_index"] = index
+        return obs, info
 
     def step(self, action: int):
         """Nudge the steering, drive Δt, read (φ, Ψ)."""
@@ -131,22 +176,28 @@ class CaravanEnv(gym.Env):
         diverged = rig.diverged
         jackknife = not diverged and abs(psi) > self._limit
         terminated = diverged or jackknife
-        reward = -1.0 if jackknife else 0.0
+        reward = -1.0 if jackknife or diverged else 0.0
         truncated = not terminated and self.steps >= self.max_steps
         outcome = DIVERGED if diverged else "jack-knife" if jackknife else "truncated" if truncated else ""
         self.order.stepped(terminated, truncated)
         obs = np.array((phi, math.degrees(psi)))
-        return obs, reward, terminated, truncated, self._info(obs, self.labels[a], reward, outcome)
+        info = self._info(obs, self.labels[a], reward, outcome)
+        if self._scale is not None:
+            obs = np.clip(obs / self._scale, -1.0, 1.0)
+        return obs, reward, terminated, truncated, info
 
     def observation(self) -> np.ndarray:
         """The current (φ, Ψ) [°] (after an episode: its final state)."""
         return self._obs()
 
     def _obs(self) -> np.ndarray:
-        return np.array((self.phi, math.degrees(self.rig.psi)))
+        raw = np.array((self.phi, math.degrees(self.rig.psi)))
+        return raw if self._scale is None else np.clip(raw / self._scale, -1.0, 1.0)
 
     def _info(self, obs: np.ndarray, action: str, reward: float, outcome: str) -> dict[str, Any]:
         info: dict[str, Any]
+        terms = {"jack-knife": -1.0 if outcome == "jack-knife" else 0.0,
+                 "diverged": -1.0 if outcome == DIVERGED else 0.0}
         if self.record or self.watch is not None or self.view is not None:
             poses = self.rig.poses()
             phi, psi = float(obs[0]), float(obs[1])
@@ -160,12 +211,12 @@ class CaravanEnv(gym.Env):
             if self.view is not None:
                 self.view.add(snap, first=self.steps == 0)
         if self.record:
-            info = {"snapshot": snap, "poses": poses, "reward_terms": {"jack-knife": reward},
+            info = {"snapshot": snap, "poses": poses, "reward_terms": terms,
                     "slip": self.rig.slip()}
             if extra:
                 info["tyre"] = extra
         else:
-            info = {"reward_terms": {"jack-knife": reward}}
+            info = {"reward_terms": terms}
         if outcome:
             info["outcome"] = outcome
         return info

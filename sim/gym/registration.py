@@ -1,23 +1,91 @@
-"""Registers ``steer/Race-v0`` and ``steer/Caravan-v0`` with Gymnasium (idempotent).
+"""Registers Steer's env ids with Gymnasium (idempotent): the thesis tasks on each model and the game car.
 
 Gymnasium 1.x loads no plugin entry points (0.26–0.29's ``load_plugin_envs`` is gone): the envs
 register when :mod:`sim.gym` is imported, or, with no import in the user's code, through
 Gymnasium's ``"module:env_id"`` form: ``gym.make("sim.gym:steer/Race-v0")`` imports it first.
+
+Every id has ``max_episode_steps`` (a ``TimeLimit``; the env's own step limit, the experiment's
+``max_steps`` else 2·length/(V·Δt), truncates too, whichever comes first) and ``reward_threshold``:
+the mean return over the validation grid's starts when every feasible start finishes (+1) and
+every other one crashes (−1) on the race, and 0 (no jack-knife) on the caravan, whose 36 starts
+are none of them hopeless. ``tests/sim/gym/test_gym__variants.py`` recomputes both from the
+feasibility tests.
+
+A task another module provides registers through :func:`register_variant` (its module calls it
+at import, or adds a :class:`Variant` to :data:`OPTIONAL`, registered when its entry point's
+module imports).
 """
 
 from __future__ import annotations
 
+import importlib
+from dataclasses import dataclass, field
+from typing import Any
+
 import gymnasium as gym
 
-ENV_IDS: dict[str, str] = {
-    "steer/Race-v0": "sim.gym.factories:make_race",
-    "steer/Caravan-v0": "sim.gym.factories:make_caravan",
+
+@dataclass(frozen=True)
+class Variant:
+    """One registered id: its factory, fixed keyword arguments, step limit and solved return."""
+
+    entry_point: str  # "module:function"
+    kwargs: dict[str, Any] = field(default_factory=dict)
+    max_episode_steps: int = 0
+    reward_threshold: float = 0.0
+    summary: str = ""  # the README's one line: spaces and rewards
+
+
+_RACE, _CARAVAN = "sim.gym.factories:make_race", "sim.gym.factories:make_caravan"
+_RACE_TEXT = "Box(2) (d [m], v [m/s]); Discrete(3) nudges; −1 kerb or diverged, +1 finish"
+_CARAVAN_TEXT = "Box(2) (φ, Ψ [°]); Discrete(4) nudges; −1 jack-knife or diverged"
+
+VARIANTS: dict[str, Variant] = {
+    "steer/Race-v0": Variant(_RACE, {}, 132, 0.68,
+                             f"thesis race, physics model (21/25 feasible); {_RACE_TEXT}"),
+    "steer/RaceKinematic-v0": Variant(_RACE, {"model": "kinematic"}, 132, 0.68,
+                                      f"thesis race, kinematic model (21/25 feasible); {_RACE_TEXT}"),
+    "steer/RaceTyre-v0": Variant(_RACE, {"model": "tyre"}, 132, 0.84,
+                                 "thesis race, tyre model's game car, the nudges' steady steering held at V "
+                                 f"(23/25 feasible, μ = 0.9); {_RACE_TEXT}"),
+    "steer/RaceTyreNudges-v0": Variant(_RACE, {"model": "tyre", "car_actions": {"interface": "thesis"}}, 132,
+                                       0.68, "thesis race, tyre model following the thesis's heading nudges "
+                                       f"(21/25 feasible); {_RACE_TEXT}"),
+    "steer/GameCarKerb-v0": Variant(_RACE, {"model": "tyre", "continuous": True, "observation": "lookahead"},
+                                    132, 0.84, "kerb task of the game car: Box(13) state and curvature ahead "
+                                    "in [−1, 1]; Box(2) (steering target, longitudinal command) in [−1, 1]; "
+                                    "−1 kerb or diverged, +1 finish"),
+    "steer/Caravan-v0": Variant(_CARAVAN, {}, 150, 0.0, f"thesis caravan, physics model; {_CARAVAN_TEXT}"),
+    "steer/CaravanKinematic-v0": Variant(_CARAVAN, {"model": "kinematic"}, 150, 0.0,
+                                         f"thesis caravan, kinematic model; {_CARAVAN_TEXT}"),
+    "steer/CaravanTyre-v0": Variant(_CARAVAN, {"model": "tyre"}, 150, 0.0,
+                                    f"thesis caravan, tyre model; {_CARAVAN_TEXT}"),
 }
+
+# Tasks of other modules, registered when their entry point's module imports (the lap task of
+# sim/race/lap/, the caravan pitch of sim/caravan/park/ register here once they exist).
+OPTIONAL: dict[str, Variant] = {}
+
+ENV_IDS: dict[str, str] = {env_id: v.entry_point for env_id, v in VARIANTS.items()}
+
+
+def register_variant(env_id: str, variant: Variant) -> None:
+    """Register ``env_id`` (once) and list it in :data:`VARIANTS` and :data:`ENV_IDS`."""
+    VARIANTS.setdefault(env_id, variant)
+    ENV_IDS.setdefault(env_id, variant.entry_point)
+    if env_id not in gym.registry:
+        gym.register(id=env_id, entry_point=variant.entry_point, kwargs=dict(variant.kwargs),
+                     max_episode_steps=variant.max_episode_steps or None,
+                     reward_threshold=variant.reward_threshold)
 
 
 def register_envs() -> None:
-    """Register every Steer env id not yet in Gymnasium's registry."""
-    for env_id, entry_point in ENV_IDS.items():
-        if env_id not in gym.registry:
-            # No max_episode_steps: each env truncates at its own step limit; no TimeLimit on top.
-            gym.register(id=env_id, entry_point=entry_point)
+    """Register every Steer env id not yet in Gymnasium's registry (optional ones whose module imports)."""
+    for env_id, variant in list(VARIANTS.items()):
+        register_variant(env_id, variant)
+    for env_id, variant in OPTIONAL.items():
+        try:
+            importlib.import_module(variant.entry_point.split(":")[0])
+        except ImportError:
+            continue
+        register_variant(env_id, variant)

@@ -5,13 +5,19 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from sim.dynamics.tyre import RaceTyres
+from sim.dynamics.tyre import DIVERGED, RaceTyres
 from sim.gym.checks import EpisodeOrder, action_index, shown, start_value
+from sim.gym.distributions import PhysicsRanges, StartGrid, StartRanges
+from sim.gym.observations import KINDS as OBSERVATIONS
+from sim.gym.observations import LOOKAHEAD, Scales, curvature, scaled
+from sim.gym.observations import space as observation_space
+from sim.gym.pickling import packed, unpacked
 from sim.race.game_physics import Control, GameRaceWorld
 from sim.race.kinematic import KinematicRaceWorld
 from sim.race.physics import CarSettings, RaceWorld
@@ -47,33 +53,47 @@ class RaceEnv(gym.Env):
         ``Discrete(len(actions))``: index into the nudge set, default {−20°, 0°, +20°};
         positive turns anticlockwise. Anything but an integer in range (a bool, a float, a
         string, −1) is a one-line ``ValueError`` (:func:`sim.gym.checks.action_index`).
+        ``continuous=True`` (the game car only): ``Box([−1, −1], [1, 1])`` float32, (steering
+        target δ* = a₀·lock, longitudinal command c = a₁: > 0 throttle, 0 coast, < 0 brake, as
+        fractions of the drive and brake limits); a value outside the box is a ``ValueError``.
 
     Observation Space:
-        ``Box(2,)`` float64:
+        ``observation="raw"`` (the default): ``Box(2,)`` float64,
 
         | index | name | unit | range |
         |---|---|---|---|
-        | 0 | d: distance to the left kerb | [m] | [0, W] on track |
-        | 1 | v: velocity away from the left kerb | [m/s] | [−V, V] |
+        | 0 | d: distance to the left kerb | [m] | [0, W] on track; the Box: [−W, 4·W + 1] |
+        | 1 | v: velocity away from the left kerb | [m/s] | [−V, V] (clipped) |
+
+        The Box's d bounds are the nearest-point query's reach (d is clipped to it). ``"thesis"``,
+        ``"state"`` and ``"lookahead"``: the same (d, v), the car's own state, and its state
+        with curvature ahead, each scaled to [−1, 1] (:mod:`sim.gym.observations` states the
+        bounds and why they hold).
 
     Rewards:
-        −1 on touching a kerb (off track), +1 on crossing the finish line, 0 otherwise;
-        ``info["reward_terms"]`` holds the two parts.
+        −1 on touching a kerb (off track) or when the physics diverges (a failure, never
+        better than a crash), +1 on crossing the finish line, 0 otherwise;
+        ``info["reward_terms"]`` holds the three parts.
 
     Starting State:
         ``options={"start": {"s": 0.1, "d": 0.25, "v": 0.64}}``: arc length along the track [m],
         distance to the left kerb [m], and either v [m/s] or ``angle`` [°] between the heading
-        and the left kerb's inward normal (90° = along the track). Default ``DEFAULT_START``
-        (the thesis listing: d = 0.25, α = 50°, 0.1 m past the start line).
+        and the left kerb's inward normal (90° = along the track). ``options={"start": k}``: the
+        k-th start of ``starts`` (a :class:`~sim.gym.distributions.StartGrid`). Without a start
+        option, a start drawn from ``starts`` with ``self.np_random`` (``reset(seed=…)`` seeds it;
+        :mod:`sim.gym.distributions`), or ``start`` when ``starts`` is None (default
+        ``DEFAULT_START``, the thesis listing: d = 0.25, α = 50°, 0.1 m past the start line).
         ``options={"record": False}`` leaves the snapshot, pose, piece and s out of ``info`` for
-        that episode (learning skips them for the episodes it does not keep); the default is
-        the attribute ``record_default`` (True). A start value that is not a finite number in
-        range (s in [0, length], d in the observation's range, |v| ≤ 100 m/s, |angle| ≤ 360°)
-        is a one-line ``ValueError`` naming the key.
+        that episode; the default is the attribute ``record_default`` (True here; ``gym.make``
+        sets it from its ``record`` keyword, default False). A start value that is not a finite
+        number in range (s in [0, length], d in the observation's range, |v| ≤ 100 m/s,
+        |angle| ≤ 360°) is a one-line ``ValueError`` naming the key. ``randomise``: per-episode
+        μ, V, mass and stiffness (:class:`~sim.gym.distributions.PhysicsRanges`), drawn after the
+        start with ``self.np_random``; ``info["physics"]`` of reset holds the episode's values.
 
     Episode End:
         Terminated on touching a kerb or the start line ("off track") or crossing the finish
-        ("finish"), or on ``tyre`` when the physics diverges ("physics diverged", reward 0);
+        ("finish"), or on ``tyre`` when the physics diverges ("physics diverged", reward −1);
         truncated after ``max_steps`` decision steps ("truncated"). A step after the end (or
         before the first reset) raises Gymnasium's ``ResetNeeded``. On ``tyre`` the snapshot's
         ``extra`` holds the slip angles, skids and velocity (:meth:`TyreRaceWorld.readings`).
@@ -86,10 +106,12 @@ class RaceEnv(gym.Env):
         max_steps: step limit; start: default start; describe: maps an observation to its
         aggregation cell's description for the snapshot overlay; render_mode: None,
         ``"rgb_array"`` (``render()`` returns the film frame of the latest step) or ``"human"``
-        (a pygame window; InputError without a display), see :mod:`sim.render.env_view`.
+        (a pygame window; InputError without a display), see :mod:`sim.render.env_view`;
+        observation, continuous, starts, randomise: as above.
 
     Attribute ``watch``: a function given every reset's and step's snapshot (``--watch`` feeds a
-    live window with it); it changes nothing else.
+    live window with it); it changes nothing else. The env pickles as its settings and episode
+    counters: an unpickled env rebuilds its world and needs a ``reset()`` before its next step.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
@@ -98,40 +120,100 @@ class RaceEnv(gym.Env):
                  tyres: RaceTyres | None = None, actions: Sequence[float] = (-20.0, 0.0, 20.0),
                  max_steps: int = 120, start: Mapping[str, float] | None = None,
                  describe: Callable[[np.ndarray], str] | None = None, render_mode: str | None = None,
-                 controls: Sequence[Control] | None = None) -> None:
+                 controls: Sequence[Control] | None = None, observation: str = "raw",
+                 continuous: bool = False, starts: StartGrid | StartRanges | None = None,
+                 randomise: PhysicsRanges | None = None) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+        if observation not in OBSERVATIONS:
+            raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, got {observation!r}")
         self.track, self.car, self.model = track, car or CarSettings(), model
+        self.nominal_car, self.tyres = self.car, tyres or RaceTyres()
         self.render_mode, self.view = render_mode, None
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.car.dt}  # one frame a decision step
-        self.world: RaceWorld | KinematicRaceWorld = (
-            RaceWorld(track, self.car) if model == "physics" else KinematicRaceWorld(track, self.car)
-            if model == "kinematic" else TyreRaceWorld(track, self.car, tyres or RaceTyres())
-            if controls is None else GameRaceWorld(track, self.car, tyres or RaceTyres(), tuple(controls)))
+        self.controls = tuple(controls) if controls is not None else None
         self.actions = tuple(float(a) for a in actions)
+        self.randomise = randomise
+        if randomise is not None and model != "tyre" and set(randomise.ranges) - {"speed"}:
+            raise ValueError(f"randomise: {', '.join(sorted(set(randomise.ranges) - {'speed'}))} act on the "
+                             f"tyre model only (model = {model!r})")
+        self.world: RaceWorld | KinematicRaceWorld = self._build(self.car, self.tyres)
+        if randomise is not None and "speed" in randomise.ranges:  # the fastest car must build too
+            self._build(replace(self.car, speed=randomise.ranges["speed"][1]), self.tyres)
         self.game = isinstance(self.world, GameRaceWorld)
-        self.controls = tuple(controls or ())
-        if self.game and len(tuple(controls or ())) != len(self.actions):
-            raise ValueError(f"controls: one per nudge ({len(self.actions)}), got "
-                             f"{len(tuple(controls or ()))}")
+        if self.game and len(self.controls or ()) != len(self.actions):
+            raise ValueError(f"controls: one per nudge ({len(self.actions)}), got {len(self.controls or ())}")
+        self.continuous = bool(continuous)
+        if self.continuous and not self.game:
+            raise ValueError("continuous actions drive the game car only (model 'tyre' with controls)")
         if render_mode is not None:
             from sim.render.env_view import EnvView
 
             self.view = EnvView(self.scene(), render_mode, fps=1.0 / self.car.dt)
         self.max_steps = max_steps
         self.default_start = dict(start or DEFAULT_START)
+        self.starts = starts
         self.describe = describe
-        v = self.car.speed
+        self.observation_kind = observation
+        top = randomise.highest("speed", self.car.speed) if randomise else self.car.speed
+        self.v_bound = top
         self.d_range = (-track.width, 4 * track.width + 1.0)
-        self.observation_space = gym.spaces.Box(np.array([self.d_range[0], -v]),
-                                                np.array([self.d_range[1], v]), dtype=np.float64)
-        self.action_space = gym.spaces.Discrete(len(self.actions))
+        lock = math.radians(self.tyres.lock)
+        nudge = math.radians(max(abs(a) for a in self.actions)) or 1.0
+        self.scales = Scales(track.width, top, 2 * top * math.tan(lock) / self.tyres.wheelbase
+                             if self.model == "tyre" else nudge / self.car.dt,
+                             lock if self.model == "tyre" else nudge)
+        self.observation_space = observation_space(observation, (self.d_range[0], -top),
+                                                   (self.d_range[1], top))
+        self.action_space: gym.spaces.Space = (
+            gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32) if self.continuous
+            else gym.spaces.Discrete(len(self.actions)))
         self.steps = 0
         self.outcome = ""
         self.record_default = True  # record snapshots when reset's options do not say
         self.record = True
         self.watch: Callable[[Snapshot], None] | None = None  # gets every snapshot (a live window)
         self.order = EpisodeOrder()
+        self.physics = self._physics_of(self.car, self.tyres)
+        self.episode_tyres = self.tyres
+        self._turn = 0.0  # [rad] the point car's last nudge (its yaw rate and steering reading)
+
+    def _build(self, car: CarSettings, tyres: RaceTyres) -> RaceWorld | KinematicRaceWorld:
+        """The world of the model with ``car`` and ``tyres`` (rebuilt per episode when randomised)."""
+        if self.model == "physics":
+            return RaceWorld(self.track, car)
+        if self.model == "kinematic":
+            return KinematicRaceWorld(self.track, car)
+        if self.controls is None:
+            return TyreRaceWorld(self.track, car, tyres)
+        return GameRaceWorld(self.track, car, tyres, self.controls)
+
+    def _physics_of(self, car: CarSettings, tyres: RaceTyres) -> dict[str, float]:
+        """The episode's physics as ``info["physics"]`` reports it (μ, mass, stiffness: tyre model)."""
+        out = {"speed": car.speed}
+        if self.model == "tyre":
+            out.update(mu=tyres.mu, mass=tyres.mass, front_stiffness=tyres.front_stiffness,
+                       rear_stiffness=tyres.rear_stiffness)
+        return out
+
+    def _randomised(self) -> None:
+        """Draw this episode's physics and rebuild the world with it."""
+        assert self.randomise is not None
+        drawn = self.randomise.draw(self.np_random)
+        car, t = self.nominal_car, self.tyres
+        if "speed" in drawn:
+            car = replace(car, speed=drawn["speed"])
+        changes: dict[str, float] = {}
+        if "mu" in drawn:
+            changes["mu"] = drawn["mu"]
+        if "mass" in drawn:
+            changes.update(mass=drawn["mass"], moment=t.moment * drawn["mass"] / t.mass)
+        if "stiffness" in drawn:
+            changes.update(front_stiffness=t.front_stiffness * drawn["stiffness"],
+                           rear_stiffness=t.rear_stiffness * drawn["stiffness"])
+        tyres = replace(t, **changes)
+        self.car, self.episode_tyres, self.world = car, tyres, self._build(car, tyres)
+        self.physics = self._physics_of(car, tyres)
 
     def start_pose(self, start: Mapping[str, float]) -> tuple[tuple[float, float], float]:
         """Position [m] and heading [rad] of a start given as s, d and v or angle."""
@@ -149,52 +231,133 @@ class RaceEnv(gym.Env):
         point = self.track.position(s, self.track.width / 2 - d)
         return point, self.track.normal_at(s) + angle
 
-    def _obs(self) -> np.ndarray:
+    def _thesis_obs(self) -> np.ndarray:
         d, v = self.world.state()
         d = min(self.d_range[1], max(self.d_range[0], d))
-        return np.array([d, min(self.car.speed, max(-self.car.speed, v))], dtype=np.float64)
+        return np.array([d, min(self.v_bound, max(-self.v_bound, v))], dtype=np.float64)
+
+    def _obs(self) -> np.ndarray:
+        kind = self.observation_kind
+        if kind == "raw":
+            return self._thesis_obs()
+        if kind == "thesis":
+            return scaled(kind, self.world.state(), self.scales)
+        values, s = self.car_state()
+        kappas = [curvature(self.track, s + k * self.track.width) for k in range(1, LOOKAHEAD + 1)] \
+            if kind == "lookahead" else []
+        return scaled(kind, values, self.scales, kappas)
+
+    def car_state(self) -> tuple[tuple[float, ...], float]:
+        """The car's own state, :data:`~sim.gym.observations.STATE_NAMES` unscaled, and its arc length s [m].
+
+        d [m], v [m/s] as (d, v); u [m/s] the velocity along the track's heading at the car's
+        nearest centre-line point; yaw rate r [rad/s]; steering δ [rad] (the point car: its last
+        nudge); speed [m/s]; slip angles α_f, α_r [rad] (0 for the point car).
+        """
+        world = self.world
+        d, v = world.state()
+        x, y = world.position
+        where = self.track.locate((x, y))
+        theta = self.track.heading_at(where.s)
+        if isinstance(world, GameRaceWorld | TyreRaceWorld):
+            vx, vy = world.reference_velocity()
+            slips = world.slip_angles()
+            a_f, a_r = slips["front"], slips["rear"]
+            if isinstance(world, GameRaceWorld):
+                r, steer = world._motion[2], world.car_model.steer
+            else:
+                r, steer = world.body.angular_velocity, world.steer
+        else:
+            speed = self.car.speed
+            vx, vy = speed * math.cos(world.heading), speed * math.sin(world.heading)
+            r, steer, a_f, a_r = self._turn / self.car.dt, self._turn, 0.0, 0.0
+        u = vx * math.cos(theta) + vy * math.sin(theta)
+        return (d, v, u, r, steer, math.hypot(vx, vy), a_f, a_r), where.s
+
+    def _start(self, options: Mapping[str, Any]) -> tuple[Mapping[str, Any], int | None]:
+        """This episode's start and its index in the grid (None if not a grid start)."""
+        given = options.get("start")
+        if given is not None and not isinstance(given, Mapping):
+            if isinstance(self.starts, StartGrid) and not isinstance(given, bool | str):
+                return self.starts.pick(given), int(given)
+            raise ValueError(f"reset options: start must be a mapping of s, d and v or angle"
+                             f"{' or a start index' if isinstance(self.starts, StartGrid) else ''}, "
+                             f"got {shown(given)}")
+        if given:
+            return given, None
+        if self.starts is None:
+            return self.default_start, None
+        if isinstance(self.starts, StartGrid):
+            k = int(self.np_random.integers(len(self.starts.starts)))
+            return self.starts.starts[k], k
+        return self.starts.draw(self.np_random), None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
-        """Put the car at the start (options["start"]); the world is not rebuilt."""
+        """Put the car at the start (options["start"], else a draw from ``starts``); rebuilt if randomised."""
         super().reset(seed=seed)
-        start = (options or {}).get("start") or self.default_start
-        if not isinstance(start, Mapping):
-            raise ValueError(f"reset options: start must be a mapping of s, d and v or angle, "
-                             f"got {shown(start)}")
+        options = options or {}
+        start, index = self._start(options)
+        if self.randomise is not None:
+            self._randomised()
         point, heading = self.start_pose(start)
         self.world.reset(point, heading)
-        self.steps, self.outcome = 0, ""
-        self.record = bool((options or {}).get("record", self.record_default))
+        self.steps, self.outcome, self._turn = 0, "", 0.0
+        self.record = bool(options.get("record", self.record_default))
         self.order.started()
         obs = self._obs()
-        return obs, self._info(obs, "", 0.0, {"off_track": 0.0, "finish": 0.0})
+        info = self._info(obs, "", 0.0, {"off_track": 0.0, "finish": 0.0, "diverged": 0.0})
+        info["physics"], info["start"] = dict(self.physics), dict(start)
+        if index is not None:
+            info["start_index"] = index
+        return obs, info
 
-    def step(self, action: int):
-        """One decision step: move Δt, turn by the nudge, read (d, v)."""
+    def step(self, action: Any):
+        """One decision step: move Δt, turn by the nudge (or drive the game car's action), read the state."""
         self.order.check()
-        action = action_index(action, len(self.actions))
-        turn = self.actions[action]
         world = self.world
-        if isinstance(world, GameRaceWorld):
-            event = world.act(action)
+        if self.continuous:
+            assert isinstance(world, GameRaceWorld)
+            control = self._control(action)
+            world.controls = (control,)  # the one action this step drives
+            event = world.act(0)
+            label = self._game_label(control)
         else:
-            event = world.advance(math.radians(turn))
+            action = action_index(action, len(self.actions))
+            turn = self.actions[action]
+            if isinstance(world, GameRaceWorld):
+                event = world.act(action)
+                label = self._game_label(world.controls[action])
+            else:
+                event = world.advance(math.radians(turn))
+                self._turn = math.radians(turn)
+                label = f"{turn:+g}°"
         self.steps += 1
         terms = {"off_track": -1.0 if event == "off track" else 0.0,
-                 "finish": 1.0 if event == "finish" else 0.0}
-        reward = terms["off_track"] + terms["finish"]
+                 "finish": 1.0 if event == "finish" else 0.0,
+                 "diverged": -1.0 if event == DIVERGED else 0.0}
+        reward = terms["off_track"] + terms["finish"] + terms["diverged"]
         terminated = bool(event)
         truncated = not terminated and self.steps >= self.max_steps
         self.outcome = event if terminated else ("truncated" if truncated else "")
         self.order.stepped(terminated, truncated)
         obs = self._obs()
-        label = self._game_label(int(action)) if self.game else f"{turn:+g}°"
         return obs, reward, terminated, truncated, self._info(obs, label, reward, terms)
 
-    def _game_label(self, action: int) -> str:
+    def _control(self, action: Any) -> Control:
+        """A continuous action (a₀, a₁) ∈ [−1, 1]² as (δ* = a₀·lock [rad], command a₁); else ValueError."""
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            a = np.full(1, np.nan)
+        if a.shape != (2,) or not np.all(np.isfinite(a)) or np.any(np.abs(a) > 1.0):
+            raise ValueError(f"action must be 2 finite numbers in [-1, 1] (steering target, longitudinal "
+                             f"command), got {shown(action)}")
+        return math.radians(self.tyres.lock) * float(a[0]), float(a[1])
+
+    def _game_label(self, control: Control) -> str:
         """``δ* +9.9°, hold``: the game car's action as a film shows it."""
-        steer, command = self.controls[action]
-        how = command if isinstance(command, str) else f"{command:+g}"
+        steer, command = control
+        how = command if isinstance(command, str) else f"{command:+.3g}"
         return f"δ* {math.degrees(steer):+.3g}°, {how}"
 
     def _info(self, obs: np.ndarray, action: str, reward: float, terms: dict) -> dict[str, Any]:
@@ -202,9 +365,10 @@ class RaceEnv(gym.Env):
             return {"reward_terms": terms, "outcome": self.outcome}
         x, y = self.world.position
         where = self.track.locate((x, y))
+        d, v = self._thesis_obs() if self.observation_kind != "raw" else obs
         snap = Snapshot(
             step=self.steps, time=self.steps * self.car.dt, poses=(Pose(x, y, self.world.heading),),
-            state=(("d", float(obs[0]), "m"), ("v", float(obs[1]), "m/s")), action=action,
+            state=(("d", float(d), "m"), ("v", float(v), "m/s")), action=action,
             reward=reward, outcome=self.outcome, cell=self.describe(obs) if self.describe else "",
             extra={"s": where.s, "lateral": where.lateral, "piece": float(where.piece), **self._tyre()})
         if self.watch is not None:
@@ -217,6 +381,19 @@ class RaceEnv(gym.Env):
     def _tyre(self) -> dict[str, float]:
         world = self.world
         return world.readings() if isinstance(world, TyreRaceWorld | GameRaceWorld) else {}
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Settings and counters; the world (pymunk), the window and ``watch`` stay out."""
+        state = packed(self.__dict__, ("world", "view", "watch"))
+        state["render_mode"] = None
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Rebuild the world; the episode is closed (``reset()`` first)."""
+        self.__dict__.update(unpacked(state))
+        self.view, self.watch = None, None
+        self.world = self._build(self.car, self.episode_tyres)
+        self.order = EpisodeOrder()
 
     def scene(self) -> Scene:
         """Kerbs (left first), start/finish lines and the car's outline (:func:`scene`; a game car's box)."""

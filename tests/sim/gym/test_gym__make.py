@@ -28,7 +28,7 @@ env_id, kwargs, camera = sys.argv[1], json.loads(sys.argv[2]), sys.argv[3]
 assert env_id not in gym.registry
 env = gym.make("sim.gym:" + env_id, render_mode="rgb_array", **kwargs)   # no explicit import
 check_env(env.unwrapped)
-env = gym.make(env_id, render_mode="rgb_array", **kwargs)
+env = gym.make(env_id, render_mode="rgb_array", record=True, **kwargs)   # snapshots kept
 obs, info = env.reset(seed=0)
 snaps, frames = [info["snapshot"]], [env.render()]
 env.action_space.seed(0)

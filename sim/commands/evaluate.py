@@ -63,7 +63,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     rows = [[str(r.index), ", ".join(f"{k} = {v:.3g}" for k, v in r.start.items()), r.outcome, str(r.steps),
              f"{r.episode_return:+g}", "yes" if r.feasible else "no"] for r in result.results]
     lines = [f"# steer evaluate {args.env_id} --policy {args.policy}", "",
-             *[f"- {x}" for x in result.lines()], "", *table_lines(["start", "where", "outcome", "steps", "return", "feasible"], rows), ""]
+             *[f"- {x}" for x in result.lines()], "",
+             *table_lines(["start", "where", "outcome", "steps", "return", "feasible"], rows), ""]
     files = [write_text(args.out / "evaluation.md", "\n".join(lines)),
              write_text(args.out / "evaluation.json", json.dumps(result.to_dict(), allow_nan=False) + "\n")]
     for line in result.lines():

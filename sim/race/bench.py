@@ -69,10 +69,43 @@ def bench_rows(quick: bool) -> list[BenchRow]:
                              rate,
                              f"ratio ≥ {target} (a {model} step at most {1 / target:g}× a physics step)"
                              if target else "", None if target is None else other_rate / rate >= target))
+    rows.extend(gym_rows(steps))
     if not quick:
         seconds = _learn_seconds()
         rows.append(BenchRow("steer race learn thesis (defaults: 200 episodes, figures, films)", seconds, "s",
                              target="< 20 s", ok=seconds < 20.0))
+    return rows
+
+
+def paired_rates(first, second, policy, steps: int, repeats: int = 3) -> tuple[float, float]:  # noqa: ANN001
+    """Best-of-``repeats`` steps/s of two envs, measured alternately (a shared machine's load hits both)."""
+    a, b = 0.0, 0.0
+    for _ in range(repeats):
+        a = max(a, env_rate(first, policy, steps))
+        b = max(b, env_rate(second, policy, steps))
+    return a, b
+
+
+def gym_rows(steps: int) -> list[BenchRow]:
+    """``gym.make`` envs with their default (snapshots off) against ``record=True`` (the old default).
+
+    Same process, same policy (Table 5.5.2 on the race, always nudge 1 on the caravan), same starts.
+    """
+    import gymnasium as gym
+
+    import sim.gym  # noqa: F401 - registers the envs
+    from sim.race.handcrafted import TablePolicy, reference_actions
+
+    rows = []
+    for env_id in ("steer/Race-v0", "steer/RaceTyre-v0", "steer/Caravan-v0"):
+        fast, slow = gym.make(env_id), gym.make(env_id, record=True)
+        base = fast.unwrapped
+        policy = (TablePolicy(base.grid, reference_actions(base.actions)) if hasattr(base, "track")
+                  else (lambda obs: 1))
+        rate, old = paired_rates(fast, slow, policy, steps)
+        rows.append(BenchRow(f"{env_id} step, gym.make default (no snapshots)", rate, "steps/s",
+                             "record=True (snapshots in info, the old default)", old,
+                             "ratio ≥ 1.5", rate / old >= 1.5))
     return rows
 
 

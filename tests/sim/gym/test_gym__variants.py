@@ -1,0 +1,182 @@
+"""The benchmark side of the envs (issue 30): ids, check_env, seeded starts, randomised physics, pickling."""
+
+import math
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import sim.gym  # noqa: F401 - registers the envs
+from learners.errors import InputError
+from sim.gym.evaluate import _feasible
+from sim.gym.registration import VARIANTS
+
+IDS = sorted(VARIANTS)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_variants__check_env_passes_without_warnings(env_id, monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")  # check_env opens the "human" window invisibly
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env = gym.make(env_id)
+        check_env(env.unwrapped)
+    assert [str(w.message) for w in caught] == []
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_variants__spec_limits_and_threshold_from_the_feasible_starts(env_id):
+    env = gym.make(env_id)
+    base = env.unwrapped
+    assert env.spec.max_episode_steps == base.max_steps  # the TimeLimit and the env's own limit agree
+    feasible = _feasible(base, list(base.starts.starts))
+    n, k = len(feasible), sum(feasible)
+    # race: feasible starts finish (+1), the others crash (−1); caravan: surviving is 0
+    best = (2 * k - n) / n if hasattr(base, "track") else -(n - k) / n
+    assert env.spec.reward_threshold == pytest.approx(best, abs=1e-12)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_variants__pickle_gives_the_same_episode(env_id):
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=3)
+    env.step(env.action_space.sample())
+    copy = pickle.loads(pickle.dumps(env))
+    with pytest.raises(gym.error.ResetNeeded):
+        copy.step(env.action_space.sample())  # an unpickled env has no episode under way
+    first, second = env.reset(seed=5)[0], copy.reset(seed=5)[0]
+    np.testing.assert_array_equal(first, second)
+    action = env.action_space.sample()
+    np.testing.assert_array_equal(env.step(action)[0], copy.step(action)[0])
+
+
+@pytest.mark.parametrize("env_id", ["steer/Race-v0", "steer/Caravan-v0"])
+def test_variants__seeded_starts_vary_and_repeat(env_id):
+    env = gym.make(env_id)
+    starts = [env.reset(seed=s)[1]["start_index"] for s in range(20)]
+    assert len(set(starts)) >= 10
+    assert [env.reset(seed=s)[1]["start_index"] for s in range(20)] == starts
+    obs, info = env.reset(options={"start": 7})
+    assert info["start_index"] == 7 and info["start"] == dict(env.unwrapped.starts.starts[7])
+    with pytest.raises(ValueError, match=r"start index must be an integer in \[0, \d+\]"):
+        env.reset(options={"start": 99})
+
+
+def test_variants__learning_start_is_the_thesis_one():
+    env = gym.make("steer/Race-v0", starts="learning")
+    seen = np.array([env.reset(seed=s)[0] for s in range(5)])
+    np.testing.assert_allclose(seen, [[0.25, math.cos(math.radians(50))]] * 5, atol=1e-9)
+
+
+def test_variants__start_ranges_are_drawn_inside_them():
+    env = gym.make("steer/RaceKinematic-v0", starts={"d": (0.2, 0.3), "v": (-0.5, 0.5)})
+    for s in range(30):
+        start = env.reset(seed=s)[1]["start"]
+        assert 0.2 <= start["d"] <= 0.3 and -0.5 <= start["v"] <= 0.5
+    with pytest.raises(InputError, match="starts.d"):
+        gym.make("steer/Race-v0", starts={"d": (0.2, 9.0), "v": 0.0})
+
+
+def test_variants__randomised_grip_spans_its_range_and_repeats():
+    env = gym.make("steer/RaceTyre-v0", randomise={"mu": (0.3, 0.9), "mass": (0.08, 0.12)})
+    env.reset(seed=1)
+    mus = [env.reset()[1]["physics"]["mu"] for _ in range(100)]
+    assert 0.3 <= min(mus) < 0.33 and 0.87 < max(mus) <= 0.9
+    env.reset(seed=1)
+    assert [env.reset()[1]["physics"]["mu"] for _ in range(100)] == mus
+    assert env.unwrapped.world.tyre.mu == mus[-1]  # the world runs the reported μ
+    with pytest.raises(InputError, match="randomise: mu"):
+        gym.make("steer/Race-v0", randomise={"mu": (0.3, 0.9)})  # no tyres on the point car
+    with pytest.raises(InputError, match="randomise.speed"):
+        gym.make("steer/Race-v0", randomise={"speed": (2.0, 1.0)})
+
+
+def test_variants__grip_and_surface_keywords():
+    assert gym.make("steer/Race-v0", grip=0.5).reset(seed=0)[1]["physics"]["mu"] == 0.5
+    env = gym.make("steer/Race-v0", surface="ice")
+    assert env.unwrapped.model == "tyre" and env.reset(seed=0)[1]["physics"]["mu"] == 0.1
+    for bad, word in (({"grip": 0.5, "model": "physics"}, "model must be 'tyre'"),
+                      ({"grip": 0.5, "surface": "ice"}, "not both"), ({"grip": -1.0}, "grip must be")):
+        with pytest.raises(InputError, match=word):
+            gym.make("steer/Race-v0", **bad)
+
+
+@pytest.mark.parametrize("kwargs", [{"observation": "thesis"}, {"observation": "state"},
+                                    {"observation": "lookahead", "track": "hairpin"},
+                                    {"observation": "state", "model": "tyre"},
+                                    {"observation": "lookahead", "model": "tyre", "continuous": True},
+                                    {"observation": "state", "model": "kinematic"}], ids=repr)
+def test_variants__observations_stay_in_the_box_over_random_rollouts(kwargs):
+    env = gym.make("steer/Race-v0", **kwargs)
+    env.action_space.seed(0)
+    obs, _ = env.reset(seed=0)
+    seen, running = [obs], [obs]  # every observation; those of steps that did not end on a kerb
+    for _ in range(600):
+        obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        seen.append(obs)
+        if not terminated:
+            running.append(obs)
+        if terminated or truncated:
+            obs, _ = env.reset()
+            seen.append(obs)
+            running.append(obs)
+    assert all(env.observation_space.contains(o) for o in seen)
+    values = np.array(running)
+    # on the track d lies strictly inside (0, W): no running step sits on d's bound (only a kerb's last step)
+    assert np.abs(values[:, 0]).max() < 1.0
+    assert np.ptp(values[:, 0]) > 0.5  # d moved across the track
+    # v is never clipped for long (the point car's |v| = V is its bound, attained when crossing square on)
+    assert np.mean(np.abs(values[:, 1]) == 1.0) < 0.2
+
+
+def test_variants__state_reads_the_car_along_the_track():
+    env = gym.make("steer/Race-v0", observation="state", model="kinematic")
+    width = env.unwrapped.track.width
+    obs, _ = env.reset(options={"start": {"d": width / 2, "v": 0.0}})
+    # along the straight at V: d in the middle (0), no v, u = V (0.5 of 2V), speed V (0.5), no yaw
+    np.testing.assert_allclose(obs, [0.0, 0.0, 0.5, 0.0, 0.0, 0.5, 0.0, 0.0], atol=1e-9)
+    obs, *_ = env.step(2)  # +20°: yaw rate 20°/Δt is the point car's bound, steering the largest nudge
+    assert obs[3] == pytest.approx(1.0) and obs[4] == pytest.approx(1.0)
+
+
+def test_variants__continuous_throttle_speeds_up_brake_slows_and_divergence_is_a_crash():
+    env = gym.make("steer/GameCarKerb-v0").unwrapped
+    width = env.track.width
+    env.reset(options={"start": {"d": width / 2, "v": 0.0}})
+    env.step(np.array([0.0, -1.0], dtype=np.float32))
+    assert env.car_state()[0][5] < 0.5  # braking from V = 1 m/s
+    env.reset(options={"start": {"d": width / 2, "v": 0.0}})
+    rewards, outcome = [], ""
+    for _ in range(20):
+        _, reward, terminated, _, info = env.step(np.array([0.0, 1.0], dtype=np.float32))
+        rewards.append(reward)
+        if terminated:
+            outcome = info["outcome"]
+            break
+    # full throttle on the straight passes the tunnelling guard: the physics diverges, rewarded as a crash
+    assert outcome == "physics diverged" and rewards[-1] == -1.0
+    assert info["reward_terms"]["diverged"] == -1.0
+    env.reset(seed=0)
+    for bad in ([0.0, 1.5], [np.nan, 0.0], [0.0], "up"):
+        with pytest.raises(ValueError, match=r"^action must be 2 finite numbers in \[-1, 1\]"):
+            env.step(bad)
+    with pytest.raises(InputError, match="continuous actions drive the game car"):
+        gym.make("steer/Race-v0", continuous=True)
+
+
+def test_variants__record_is_off_by_default_and_survives_autoreset():
+    from gymnasium.wrappers import Autoreset
+
+    assert "snapshot" not in gym.make("steer/Race-v0").reset(seed=0)[1]
+    env = Autoreset(gym.make("steer/Race-v0", record=True))
+    env.reset(seed=0)
+    ends = 0
+    for _ in range(300):
+        _, _, terminated, truncated, info = env.step(0)
+        assert "snapshot" in info
+        ends += terminated or truncated
+    assert ends >= 2  # several autoresets happened, snapshots kept after each

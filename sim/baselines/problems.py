@@ -1,9 +1,11 @@
 """The two tasks as the baselines see them: a ``gym.make`` env, its validation starts and their feasibility.
 
-The starts are the tabular validation's: the race's Nd·Nv cell midpoints with the turning-radius
-test (5.7, :mod:`sim.race.starts`), the caravan's 36 starts of Table 4.3.3 with the hopeless test
-(:func:`sim.caravan.experiment.hopeless`). A start counts as validated when the greedy policy
-finishes the track from it (race) or survives ``validate_steps`` steps (caravan).
+The starts are the tabular validation's: the race's Nd·Nv cell midpoints with the feasibility test
+of the model the env runs on (5.7, :mod:`sim.race.starts`: the turning-radius test, or the tyre
+model's action search on the game car), the caravan's 36 starts of Table 4.3.3 with the hopeless
+test (:func:`sim.caravan.experiment.hopeless`). A start counts as validated when the greedy policy
+finishes the track from it (race) or survives ``validate_steps`` steps (caravan). Every learner
+learns from the experiment's learning start (``starts="learning"``), as the thesis's SARSA does.
 """
 
 from __future__ import annotations
@@ -33,12 +35,14 @@ class Problem:
 
         import sim.gym  # noqa: F401 - registers the envs
 
-        settings: dict[str, Any] = {"track" if self.kind == "race" else "rig": self.scenario, **kwargs}
+        settings: dict[str, Any] = {"track" if self.kind == "race" else "rig": self.scenario,
+                                    "starts": "learning", "record": False, **kwargs}
         if self.model is not None:
             settings["model"] = self.model
         env = gym.make(ENV_IDS[self.kind], **settings)
-        steer: Any = env.unwrapped
-        steer.record_default = False
+        limit = env.unwrapped.max_steps  # the task's own step limit (a track's length sets it), not the id's
+        if env.spec is not None and env.spec.max_episode_steps != limit:
+            env = gym.make(ENV_IDS[self.kind], max_episode_steps=limit, **settings)
         return env
 
 
@@ -67,22 +71,31 @@ class Validator:
         """How many starts any policy could validate from."""
         return sum(self.feasible)
 
-    def outcomes(self, act: Act) -> list[bool]:
-        """Whether each start validated (finish, or survival for ``validate_steps``)."""
+    def runs(self, act: Act) -> tuple[list[bool], int]:
+        """Whether each start validated (finish, or survival for ``validate_steps``); env steps used."""
         u = self.env.unwrapped
         if self.problem.kind == "race":
             from sim.race.experiment import run_validation
 
             runs = run_validation(self.spec, u, self.grid, act, keep=False).runs
-            return [r.outcome == "finish" for r in runs]
-        from sim.caravan.experiment import validate
+            return [r.outcome == "finish" for r in runs], sum(r.length for r in runs)
+        from sim.caravan.experiment import FAILURES, validate
 
         runs = validate(u.rig_spec, self.spec, act, model=u.model, starts=self.starts)
-        return [r.outcome != "jack-knife" for r in runs]
+        return [r.outcome not in FAILURES for r in runs], sum(r.length for r in runs)
+
+    def outcomes(self, act: Act) -> list[bool]:
+        """Whether each start validated."""
+        return self.runs(act)[0]
 
     def validated(self, act: Act) -> int:
         """Feasible starts the policy validates from."""
-        return sum(ok and f for ok, f in zip(self.outcomes(act), self.feasible, strict=True))
+        return self.validated_and_steps(act)[0]
+
+    def validated_and_steps(self, act: Act) -> tuple[int, int]:
+        """Feasible starts the policy validates from, and the env steps the validation took."""
+        ok, steps = self.runs(act)
+        return sum(o and f for o, f in zip(ok, self.feasible, strict=True)), steps
 
     def first_observations(self) -> list[np.ndarray]:
         """The observation at every start (for timing decisions on states the policies meet)."""

@@ -1,10 +1,15 @@
-"""One learner, one seed, one budget of env steps: learn, validating every ``eval_every`` steps.
+"""One learner, one seed, one fixed budget of env steps: learn, validating every ``eval_every`` steps.
 
 Each learner sees the same env (``gym.make``, raw observations; SARSA(0) aggregates them with the
-experiment's grid, the deep learners take them raw), resets to the same learning start and stops
-when its greedy policy validates from every feasible start, or when the budget is spent. Wall
-time counts learning only (validation time is left out); the machine may be shared, so read
-times as what one run took, not as a benchmark.
+experiment's grid, the deep learners take them raw), resets to the same learning start and learns
+for the whole budget: no run stops early on a validation that passed (that would choose the
+reported policy on the starts it is scored on). Every checkpoint records the learning steps, the
+validation steps spent so far (they are env steps too: the curve's x-axis is their sum) and the
+feasible starts validated; the result gives the final and the best-so-far share.
+
+A run's seed is fixed by (learner, seed index) alone (:func:`learner_seed`), whatever ``--seeds``
+and ``--learners`` say. Wall time counts learning only; the machine may be shared, so read times
+as what one run took, not as a benchmark.
 """
 
 from __future__ import annotations
@@ -18,38 +23,46 @@ import numpy as np
 
 from learners.errors import InputError
 from sim.baselines import hyperparams as H
+from sim.baselines.forward import numpy_policy
 from sim.baselines.problems import Act, Problem, Validator
 
 DECISIONS = (200, 2000, 0.5)  # decision-cost timing: at least, at most so many calls; stop after [s]
+ALGO_KEYS = {"sarsa": 0, "dqn": 1, "ppo": 2}  # a learner's branch of the root seed
+
+
+def learner_seed(root: int, algo: str, index: int) -> np.random.SeedSequence:
+    """Seed of run ``index`` of ``algo``: ``SeedSequence(root, spawn_key=(learner, index))``.
+
+    The same (root, learner, index) gives the same seed in any command: ``--seeds 3`` runs the
+    seeds of ``--seeds 1`` and two more; ``--learners`` order changes nothing.
+    """
+    return np.random.SeedSequence(int(root), spawn_key=(ALGO_KEYS[algo], int(index)))
 
 
 @dataclass(frozen=True)
 class Job:
-    """What a task runs: the problem, the learner, the budget and the validation spacing [env steps]."""
+    """What a task runs: problem, learner, budget, validation spacing [env steps], seed index."""
 
     problem: Problem
     algo: str
     budget: int
     eval_every: int
+    index: int = 0
 
 
 @dataclass
 class Curve:
-    """Validated feasible starts against env steps; knows when every feasible start validates."""
+    """Validated feasible starts at each checkpoint, with the learning and validation steps so far."""
 
     validator: Validator
     eval_every: int
-    steps: list[int] = field(default_factory=list)
+    steps: list[int] = field(default_factory=list)  # learning steps at each checkpoint
+    validation_steps: list[int] = field(default_factory=list)  # validation env steps so far (cumulative)
     validated: list[int] = field(default_factory=list)
     seconds: list[float] = field(default_factory=list)
     next_at: int = 0
     spent_validating: float = 0.0
     started: float = field(default_factory=time.perf_counter)
-
-    @property
-    def solved(self) -> bool:
-        """Whether the last validation passed every feasible start."""
-        return bool(self.validated) and self.validated[-1] == self.validator.n_feasible
 
     def start(self) -> None:
         """Start the learning clock (after imports and set-up, which no learner repeats in a game)."""
@@ -63,17 +76,18 @@ class Curve:
         """Whether a validation is due at ``steps``."""
         return steps >= self.next_at
 
-    def check(self, steps: int, act: Act) -> bool:
-        """Validate ``act`` at ``steps``; True once every feasible start validates."""
+    def check(self, steps: int, act: Act) -> None:
+        """Validate ``act`` at ``steps`` learning steps; count the validation's env steps."""
         learnt = self.learning_seconds()
         t0 = time.perf_counter()
-        self.validated.append(self.validator.validated(act))
+        validated, used = self.validator.validated_and_steps(act)
         self.spent_validating += time.perf_counter() - t0
+        self.validated.append(validated)
+        self.validation_steps.append((self.validation_steps[-1] if self.validation_steps else 0) + used)
         self.steps.append(int(steps))
         self.seconds.append(learnt)
         while self.next_at <= steps:
             self.next_at += self.eval_every
-        return self.solved
 
 
 def decision_cost(act: Act, observations: list[np.ndarray]) -> float:
@@ -97,22 +111,30 @@ def seed_int(seed: Any) -> int:
 
 
 def run(job: Job, seed: Any) -> dict[str, Any]:
-    """Learn ``job.algo`` on ``job.problem`` with ``seed``; the curve and the summary numbers."""
+    """Learn ``job.algo`` on ``job.problem`` with ``seed`` for the whole budget; the curve and the numbers."""
     validator = Validator(job.problem)
     curve = Curve(validator, job.eval_every)
     learn = {"sarsa": _sarsa, "dqn": _dqn, "ppo": _ppo}.get(job.algo)
     if learn is None:
         raise InputError(f"unknown learner {job.algo!r}; choose from {', '.join(H.ALGOS)}")
-    act, size, spent = learn(job, seed, curve)
-    solved_at = next((i for i, v in enumerate(curve.validated) if v == validator.n_feasible), -1)
-    return {"steps": curve.steps, "validated": curve.validated, "seconds": curve.seconds,
-            "feasible": validator.n_feasible, "starts": len(validator.starts), "spent_steps": spent,
-            "solved_steps": curve.steps[solved_at] if solved_at >= 0 else -1,
-            "solved_seconds": curve.seconds[solved_at] if solved_at >= 0 else math.nan,
-            "decision_us": decision_cost(act, validator.first_observations()), "policy_bytes": size}
+    act, fast, size, spent = learn(job, seed, curve)
+    feasible = validator.n_feasible
+    total = np.asarray(curve.steps) + np.asarray(curve.validation_steps)
+    solved_at = next((i for i, v in enumerate(curve.validated) if v == feasible), -1)
+    observations = validator.first_observations()
+    agree = sum(int(act(o)) == int(fast(o)) for o in observations)
+    return {"steps": curve.steps, "validation_steps": curve.validation_steps, "total_steps": total.tolist(),
+            "validated": curve.validated, "seconds": curve.seconds, "feasible": feasible,
+            "starts": len(validator.starts), "spent_steps": spent, "final": curve.validated[-1],
+            "best": max(curve.validated),
+            "first_solved_total": int(total[solved_at]) if solved_at >= 0 else -1,
+            "first_solved_seconds": curve.seconds[solved_at] if solved_at >= 0 else math.nan,
+            "decision_us": decision_cost(fast, observations),
+            "predict_us": decision_cost(act, observations) if act is not fast else math.nan,
+            "forward_agrees": agree, "policy_bytes": size}
 
 
-def _sarsa(job: Job, seed: Any, curve: Curve) -> tuple[Act, int, int]:
+def _sarsa(job: Job, seed: Any, curve: Curve) -> tuple[Act, Act, int, int]:
     """SARSA(0) through the Gymnasium API (the project's episode loop), budgeted in env steps."""
     from learners.aggregation import ActionSet
     from learners.episodes import FirstAction, run_episode
@@ -136,14 +158,15 @@ def _sarsa(job: Job, seed: Any, curve: Curve) -> tuple[Act, int, int]:
     steps, episode = 0, 0
     curve.start()
     curve.check(0, act())
-    while steps < job.budget and not curve.solved:
-        length, _, _ = run_episode(env, agent, grid, rng, max_steps=env.max_steps, visits=visits,
-                                   options={"record": False}, seed=0 if episode == 0 else None, frames=None,
-                                   first_action=first)
+    while steps < job.budget:
+        length, _, _ = run_episode(env, agent, grid, rng, max_steps=min(env.max_steps, job.budget - steps),
+                                   visits=visits, options={"record": False}, seed=0 if episode == 0 else None,
+                                   frames=None, first_action=first)
         steps, episode = steps + length, episode + 1
         if curve.due(steps) or steps >= job.budget:
             curve.check(steps, act())
-    return act(), int(agent.q.nbytes), steps
+    final = act()
+    return final, final, int(agent.q.nbytes), steps  # a table lookup is already the plain decision
 
 
 def _sb3() -> Any:
@@ -158,7 +181,7 @@ def _sb3() -> Any:
 
 
 def _learn(model: Any, curve: Curve, budget: int) -> None:
-    """``model.learn`` for ``budget`` steps, validating when due and at the end; stops once solved."""
+    """``model.learn`` for the whole ``budget``, validating when due and at the end."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     act = _predictor(model)
@@ -166,12 +189,12 @@ def _learn(model: Any, curve: Curve, budget: int) -> None:
     class Checkpoints(BaseCallback):
         def _on_step(self) -> bool:
             if curve.due(self.num_timesteps):
-                return not curve.check(self.num_timesteps, act)
+                curve.check(self.num_timesteps, act)
             return True
     curve.start()
     curve.check(0, act)
     model.learn(total_timesteps=budget, callback=Checkpoints())
-    if not curve.solved and curve.steps[-1] < model.num_timesteps:
+    if curve.steps[-1] < model.num_timesteps:
         curve.check(model.num_timesteps, act)
 
 
@@ -185,15 +208,16 @@ def _param_bytes(params: Any) -> int:
     return int(sum(p.numel() * p.element_size() for p in params))
 
 
-def _dqn(job: Job, seed: Any, curve: Curve) -> tuple[Act, int, int]:
+def _dqn(job: Job, seed: Any, curve: Curve) -> tuple[Act, Act, int, int]:
     sb3 = _sb3()
     model = sb3.DQN("MlpPolicy", job.problem.make(), seed=seed_int(seed), device="cpu", verbose=0,
                     **H.dqn_kwargs())
     _learn(model, curve, job.budget)
-    return _predictor(model), _param_bytes(model.q_net.parameters()), int(model.num_timesteps)
+    return (_predictor(model), numpy_policy(model, "dqn"), _param_bytes(model.q_net.parameters()),
+            int(model.num_timesteps))
 
 
-def _ppo(job: Job, seed: Any, curve: Curve) -> tuple[Act, int, int]:
+def _ppo(job: Job, seed: Any, curve: Curve) -> tuple[Act, Act, int, int]:
     sb3 = _sb3()
     from stable_baselines3.common.env_util import make_vec_env
 
@@ -202,4 +226,4 @@ def _ppo(job: Job, seed: Any, curve: Curve) -> tuple[Act, int, int]:
     model = sb3.PPO("MlpPolicy", vec, seed=root, device="cpu", verbose=0, **H.ppo_kwargs())
     _learn(model, curve, job.budget)
     acting = [p for name, p in model.policy.named_parameters() if "value_net" not in name]
-    return _predictor(model), _param_bytes(acting), int(model.num_timesteps)
+    return _predictor(model), numpy_policy(model, "ppo"), _param_bytes(acting), int(model.num_timesteps)

@@ -15,7 +15,8 @@ from sim.commands.common import add_run_options, group, input_file, positive_int
 from sim.commands.runs import add_executor_options
 
 DEFAULT_BUDGET = 100_000  # [env steps] per run
-DEFAULT_EVAL = 1_000  # [env steps] between validations
+DEFAULT_EVAL = 5_000  # [env steps] between validations
+DEFAULT_SEEDS = 10  # runs per learner
 
 
 def learners(text: str) -> tuple[str, ...]:
@@ -33,7 +34,7 @@ def cmd_baselines(args: argparse.Namespace) -> int:
     """Learn every learner × seed, then write the report and the figure."""
     from sim.baselines.problems import Problem, Validator
     from sim.baselines.report import write
-    from sim.baselines.training import Job, run
+    from sim.baselines.training import Job, learner_seed, run
     from sim.commands.runs import command_runner
 
     started = time.perf_counter()
@@ -43,19 +44,21 @@ def cmd_baselines(args: argparse.Namespace) -> int:
         from learners.errors import InputError
 
         raise InputError(f"--eval-every ({args.eval_every}) must not exceed --budget ({args.budget})")
-    jobs = [Job(problem, algo, args.budget, args.eval_every)
-            for algo in args.learners for _ in range(args.seeds)]
+    jobs = [Job(problem, algo, args.budget, args.eval_every, index)
+            for algo in args.learners for index in range(args.seeds)]
+    seeds = [learner_seed(args.seed, j.algo, j.index) for j in jobs]  # fixed per (learner, index)
     with command_runner(args, f"baselines {args.task}") as runner:
-        results = runner.map(run, jobs, seed=args.seed, desc="learner × seed")
+        results = runner.map(run, jobs, seeds=seeds, desc="learner × seed")
     u = probe.env.unwrapped
-    title = (f"Baselines, {args.task}: {args.scenario} ({getattr(u, 'model', None) or 'physics'}), "
+    model_name = getattr(u, "model", None) or "physics"
+    title = (f"Baselines, {args.task}: {args.scenario} ({model_name}), "
              f"{args.seeds} seed{'s' * (args.seeds > 1)}")
     model = f" --model {shlex.quote(args.model)}" if args.model else ""
     command = (f"steer baselines {args.task} {shlex.quote(args.scenario)}{model} --budget {args.budget} "
                f"--eval-every {args.eval_every} --seeds {args.seeds} --learners {','.join(args.learners)} "
                f"--seed {args.seed}")
     files = write(args.out, jobs, results, command=command, title=title, sarsa_settings=_sarsa(probe.spec),
-                  seconds=time.perf_counter() - started)
+                  seconds=time.perf_counter() - started, model=model_name)
     _print_summary(jobs, results)
     wrote(files)
     return 0
@@ -71,8 +74,9 @@ def _print_summary(jobs: list, results: list) -> None:
     from sim.baselines.report import summary_rows
 
     for row in summary_rows(jobs, results):
-        say(f"{row[0]}: {row[1]} runs validated every feasible start, after {row[2]} env steps "
-            f"({row[3]} s); share at the end {row[4]}; {row[5]} µs a decision; {row[6]} bytes")
+        say(f"{row[0]}: {row[1]} seeds; final share IQM {row[2]}, best so far {row[3]}; every feasible "
+            f"start validated at the end in {row[4]} runs (ever: {row[5]}, after {row[6]} env steps); "
+            f"{row[7]} µs a decision (forward pass; SB3 predict {row[8]} µs); {row[9]} bytes")
 
 
 def _common(p: argparse.ArgumentParser, task: str) -> None:
@@ -81,7 +85,8 @@ def _common(p: argparse.ArgumentParser, task: str) -> None:
                    help="env steps each learner may learn for, the same for all [steps]")
     p.add_argument("--eval-every", type=positive_int, default=DEFAULT_EVAL,
                    help="env steps between validations of the greedy policy [steps]")
-    p.add_argument("--seeds", type=positive_int, default=3, help="runs per learner, each its own child seed")
+    p.add_argument("--seeds", type=positive_int, default=DEFAULT_SEEDS,
+                   help="runs per learner; run i's seed depends on --seed, the learner and i only")
     p.add_argument("--learners", type=learners, default=("sarsa", "dqn", "ppo"),
                    help="comma-separated: sarsa, dqn, ppo")
     add_run_options(p, f"baselines/{task}")
@@ -94,7 +99,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     g = group(sub, "baselines", "deep-RL baselines (Stable-Baselines3 DQN, PPO) beside tabular SARSA(0)")
     for task, where, default in (("race", "track", "thesis"), ("caravan", "rig", "thesis_caravan")):
         p = subcommand(g, task, f"DQN, PPO and SARSA(0) on the {task} env, validated from the tabular "
-                       "validation's starts; writes baselines.md and baselines.png", cmd_baselines)
+                       "validation's starts at fixed budgets; writes baselines.md and baselines.png",
+                       cmd_baselines)
         p.add_argument("scenario", type=input_file(f"{where}s"),
                        nargs="?", default=default, metavar=where.upper(),
                        help=f"{where} file or shipped {where} name (default: {default})")

@@ -15,7 +15,8 @@ Run = tuple[str, Sequence[int], Sequence[float]]  # (learner, env steps, validat
 
 
 def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, budget: int,
-                        names: dict[str, str], linear_to: int = 1000) -> Path:
+                        names: dict[str, str], linear_to: int = 1000,
+                        xlabel: str = "environment steps, learning") -> Path:
     """One step line per run (learner by colour); a dot where a run validated every feasible start.
 
     Args:
@@ -25,6 +26,7 @@ def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, bu
         budget: the env-step budget (the x range, unless every run stopped before it).
         names: learner key → legend name.
         linear_to: the x axis is linear up to this many steps, logarithmic beyond.
+        xlabel: what the steps count.
     """
     fig, ax = new_figure()
     labelled: set[str] = set()
@@ -37,7 +39,7 @@ def share_against_steps(runs: Sequence[Run], path: str | Path, *, title: str, bu
         if y.size and y[-1] >= 100:
             ax.plot(x[-1], y[-1], "o", color=colour, markersize=5)
     ax.set_xscale("symlog", linthresh=linear_to, linscale=0.5)  # the early steps, where most runs end
-    ax.set(title=title, xlabel=f"environment steps (learning; linear to {linear_to:,}, logarithmic beyond)",
+    ax.set(title=title, xlabel=f"{xlabel} (linear to {linear_to:,}, logarithmic beyond)",
            ylabel="validated share of feasible starts [%]", ylim=(-3, 103),
            xlim=(0, min(budget, max((s[-1] for _, s, _ in runs if len(s)), default=budget)) * 1.1))
     ax.legend(loc="lower right", title="one line per seed; ● every feasible start validated")

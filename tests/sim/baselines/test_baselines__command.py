@@ -1,9 +1,13 @@
-"""steer baselines: a tiny end-to-end run of every learner, determinism, one-line errors."""
+"""steer baselines: a tiny end-to-end run of every learner, the protocol (seeds, budgets, steps), errors."""
+
+import json
 
 import numpy as np
+import pytest
 from command_helpers import one_line_error_with, run
 
 from sim.baselines.problems import Problem, Validator
+from sim.baselines.stats import iqm, iqm_interval
 from sim.baselines.training import Job
 from sim.baselines.training import run as run_job
 
@@ -20,14 +24,51 @@ def test_baselines__race_tiny_budget_every_learner(tmp_path, capsys):
         assert name in text, name
     assert (tmp_path / "baselines.png").stat().st_size > 5000
     assert out.count("µs a decision") == 3
+    runs = json.loads((tmp_path / "baselines.json").read_text(encoding="utf-8"))["runs"]
+    for r in runs:  # the numpy forward pass decides as SB3's predict does, at every start
+        assert r["forward_agrees"] == r["starts"] == 25, r["learner"]
+        assert r["total_steps"] == [a + b for a, b in zip(r["steps"], r["validation_steps"], strict=True)]
+        assert r["validation_steps"][-1] > 0
 
 
-def test_baselines__sarsa_same_seed_same_curve():
+def test_baselines__sarsa_same_seed_same_curve_over_the_whole_budget():
     job = Job(Problem("caravan", "thesis_caravan", "kinematic"), "sarsa", 1500, 500)
     first, second = run_job(job, 4), run_job(job, 4)
     assert first["steps"] == second["steps"] and first["validated"] == second["validated"]
-    assert first["steps"][0] == 0 and first["steps"][-1] >= 1500 or first["solved_steps"] >= 0
+    assert first["steps"][0] == 0 and first["steps"][-1] == 1500  # a fixed budget: no early stop
+    assert first["steps"] == [0, 500, 1000, 1500] or len(first["steps"]) >= 4
+    assert np.all(np.diff(first["validation_steps"]) > 0)  # every validation costs env steps, counted
+    assert first["best"] == max(first["validated"]) and first["final"] == first["validated"][-1]
     assert first["policy_bytes"] == 48 * 4 * 8  # Table 4.3.1's 48 cells × 4 nudges, float64
+
+
+def test_baselines__seed_index_fixes_the_run_whatever_seeds_and_learners_say(tmp_path):
+    curves = {}
+    for name, learners, seeds in (("one", "sarsa", 1), ("three", "sarsa", 3), ("dqn first", "dqn,sarsa", 1)):
+        out = tmp_path / name.replace(" ", "_")
+        assert run(["baselines", "caravan", "--model", "kinematic", "--learners", learners, "--seeds",
+                    str(seeds), "--budget", "800", "--eval-every", "400", "--out", str(out)]) == 0
+        runs = json.loads((out / "baselines.json").read_text(encoding="utf-8"))["runs"]
+        curves[name] = [r for r in runs if r["learner"] == "sarsa"]
+    assert len(curves["three"]) == 3 and [r["seed_index"] for r in curves["three"]] == [0, 1, 2]
+    for key in ("steps", "validation_steps", "validated"):
+        # seed index 0 of SARSA is the same run with --seeds 1 or 3, and with DQN listed before it
+        assert curves["one"][0][key] == curves["three"][0][key] == curves["dqn first"][0][key]
+    assert curves["three"][1]["validation_steps"] != curves["three"][0]["validation_steps"]  # another seed
+
+
+def test_baselines__iqm_and_its_bootstrap_interval():
+    assert iqm([0, 1, 2, 3, 4, 5, 6, 7]) == 3.5  # the middle four
+    assert iqm([0.0, 1.0, 1.0, 1.0, 100.0]) == 1.0  # ⌊5/4⌋ = 1 cut from each end
+    values = [0.2, 0.4, 0.6, 0.8, 1.0, 1.0, 1.0, 0.0, 0.5, 0.9]
+    lo, hi = iqm_interval(values, seed=3)
+    assert 0.0 <= lo < iqm(values) < hi <= 1.0 and iqm_interval(values, seed=3) == (lo, hi)
+    assert iqm_interval([0.5] * 10) == (pytest.approx(0.5), pytest.approx(0.5))
+
+
+def test_baselines__feasible_starts_are_the_models_own():
+    assert Validator(Problem("race", "thesis", "tyre")).n_feasible == 23  # the game car's action search
+    assert Validator(Problem("race", "thesis", "physics")).n_feasible == 21  # the turning-radius test
 
 
 def test_baselines__validator_counts_the_thesis_starts():

@@ -138,7 +138,8 @@ def executor_from_args(args: argparse.Namespace) -> Executor:
     try:
         import ray  # noqa: F401
     except ImportError:
-        raise InputError("--executor ray: Ray is not installed (pip install 'steer[ray]')") from None
+        raise InputError("--executor ray: Ray is not installed (pip install 'steer-rl[ray]'; in a checkout "
+                         "pip install -e '.[ray]')") from None
     if address:
         check_reachable(address)
     return Ray(workers, address)

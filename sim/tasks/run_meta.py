@@ -21,7 +21,7 @@ from typing import Any
 
 from sim import atomic
 
-PACKAGES = ("steer", "numpy", "scipy", "pymunk", "gymnasium", "matplotlib", "ray")
+PACKAGES = ("steer-rl", "numpy", "scipy", "pymunk", "gymnasium", "matplotlib", "ray")
 
 
 def now() -> str:

@@ -40,7 +40,7 @@ class Problem:
         if self.model is not None:
             settings["model"] = self.model
         env = gym.make(ENV_IDS[self.kind], **settings)
-        limit = env.unwrapped.max_steps  # the task's own step limit (a track's length sets it), not the id's
+        limit = getattr(env.unwrapped, "max_steps")  # noqa: B009 - a Steer env's attribute  # the task's own step limit (a track's length sets it), not the id's
         if env.spec is not None and env.spec.max_episode_steps != limit:
             env = gym.make(ENV_IDS[self.kind], max_episode_steps=limit, **settings)
         return env

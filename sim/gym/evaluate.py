@@ -110,8 +110,8 @@ def evaluate(policy: Callable[[np.ndarray], Any], env_id: str = "steer/Race-v0",
 
     import sim.gym  # noqa: F401 - registers the envs
 
-    made = env if env is not None else gym.make(env_id, **make_kwargs)
-    base = made.unwrapped
+    made: Any = env if env is not None else gym.make(env_id, **make_kwargs)
+    base: Any = made.unwrapped
     grid = getattr(base, "starts", None)
     if grid is None or not hasattr(grid, "pick"):
         raise InputError(f"evaluate {env_id}: the env must draw its starts from the validation grid "
@@ -139,7 +139,7 @@ def evaluate(policy: Callable[[np.ndarray], Any], env_id: str = "steer/Race-v0",
     return Evaluation(env_id, tuple(results))
 
 
-def _feasible(base: Any, starts: list[Mapping[str, float]]) -> list[bool]:
+def _feasible(base: Any, starts: list[Any]) -> list[bool]:
     """Each start's feasibility by the env's own model."""
     if hasattr(base, "rig_spec"):
         from sim.caravan.experiment import hopeless, starts_of

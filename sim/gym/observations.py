@@ -47,8 +47,8 @@ def curvature(track: Track, s: float) -> float:
     elif not 0.0 <= s <= track.length:
         return 0.0
     piece = track.pieces[track.piece_at(s)]
-    radius = getattr(piece, "radius", None)
-    return piece.sign / radius if radius else 0.0  # type: ignore[attr-defined]  # a Bend
+    radius, sign = getattr(piece, "radius", None), getattr(piece, "sign", 0.0)  # a Bend has both
+    return sign / radius if radius else 0.0
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
-from typing import Literal
+from typing import Any, Literal
 
 from sim.race.spec import RaceModel
 from sim.registry import BenchRow
@@ -99,7 +99,7 @@ def gym_rows(steps: int) -> list[BenchRow]:
     rows = []
     for env_id in ("steer/Race-v0", "steer/RaceTyre-v0", "steer/Caravan-v0"):
         fast, slow = gym.make(env_id), gym.make(env_id, record=True)
-        base = fast.unwrapped
+        base: Any = fast.unwrapped
         policy = (TablePolicy(base.grid, reference_actions(base.actions)) if hasattr(base, "track")
                   else (lambda obs: 1))
         rate, old = paired_rates(fast, slow, policy, steps)

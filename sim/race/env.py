@@ -203,7 +203,7 @@ class RaceEnv(gym.Env):
         car, t = self.nominal_car, self.tyres
         if "speed" in drawn:
             car = replace(car, speed=drawn["speed"])
-        changes: dict[str, float] = {}
+        changes: dict[str, Any] = {}
         if "mu" in drawn:
             changes["mu"] = drawn["mu"]
         if "mass" in drawn:

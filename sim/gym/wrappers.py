@@ -32,6 +32,10 @@ class AggregatedObservation(gym.ObservationWrapper):
         if grid is None:
             raise InputError("AggregatedObservation: no grid given and the env has none "
                              "(make it with gym.make)")
+        kind = getattr(env.unwrapped, "observation_kind", "raw")
+        if kind != "raw":
+            raise InputError(f"AggregatedObservation: the grid is over the raw state; the env gives "
+                             f"observation={kind!r} (make it with observation='raw', the default)")
         self.grid = grid
         self.observation_space = gym.spaces.Discrete(grid.n_states)
 

@@ -180,3 +180,10 @@ def test_variants__record_is_off_by_default_and_survives_autoreset():
         assert "snapshot" in info
         ends += terminated or truncated
     assert ends >= 2  # several autoresets happened, snapshots kept after each
+
+
+def test_variants__aggregation_needs_the_raw_state():
+    from sim.gym import AggregatedObservation
+
+    with pytest.raises(InputError, match="observation='state'"):
+        AggregatedObservation(gym.make("steer/Race-v0", observation="state"))

@@ -34,7 +34,7 @@ def test_caravan__start_state_and_snapshot(rig, model):
     snap = info["snapshot"]
     assert snap.action == "+4°" and snap.step == 1 and snap.time == pytest.approx(rig.dt)
     assert dict((n, v) for n, v, _ in snap.state)["Ψ"] == pytest.approx(obs[1])
-    assert info["reward_terms"] == {"jack-knife": 0.0}
+    assert info["reward_terms"] == {"jack-knife": 0.0, "diverged": 0.0}
     car, van = info["poses"]
     assert car.x < 0  # reversing
 

@@ -192,7 +192,7 @@ def test_tyre_env__a_non_finite_state_ends_the_episode_physics_diverged():
     env.step(1)
     env.rig.caravan.velocity = (math.nan, 0.0)  # what an exploding solver leaves behind
     obs, reward, terminated, truncated, info = env.step(1)
-    assert terminated and not truncated and reward == 0.0
+    assert terminated and not truncated and reward == -1.0  # a failure, rewarded as a jack-knife
     assert info["outcome"] == DIVERGED and "non-finite" in env.rig.divergence
     assert info["snapshot"].outcome == DIVERGED and info["tyre"]["diverged"] == 1.0
 

@@ -164,7 +164,7 @@ def test_game_race__divergence_is_an_event_not_a_traceback(thesis, fast):
     before = env.world.position
     env.world.body.velocity = (math.nan, 0.0)
     obs, reward, terminated, _, info = env.step(1)
-    assert terminated and info["outcome"] == DIVERGED and reward == 0.0
+    assert terminated and info["outcome"] == DIVERGED and reward == -1.0  # rewarded as a crash
     assert env.world.position == before and np.all(np.isfinite(obs))
     assert env.world.act(1) == DIVERGED
 

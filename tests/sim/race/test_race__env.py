@@ -34,7 +34,7 @@ def test_race__rewards_and_episode_ends(track):
     env.reset(options={"start": {"s": 1.0, "d": 0.03, "v": -1.0}})
     _, r, terminated, truncated, info = env.step(1)
     assert (r, terminated, truncated, info["outcome"]) == (-1.0, True, False, "off track")
-    assert info["reward_terms"] == {"off_track": -1.0, "finish": 0.0}
+    assert info["reward_terms"] == {"off_track": -1.0, "finish": 0.0, "diverged": 0.0}
     env.reset(options={"start": {"s": track.length - 0.05, "d": 0.25, "v": 0.0}})
     _, r, terminated, _, info = env.step(1)
     assert (r, terminated, info["outcome"]) == (1.0, True, "finish")

@@ -181,7 +181,7 @@ def test_tyre_race__divergence_is_an_event_not_a_traceback(setup, fast, bad):
     before = env.world.position
     env.world.body.velocity = (bad, 0.0)
     obs, reward, terminated, truncated, info = env.step(1)
-    assert terminated and info["outcome"] == DIVERGED and reward == 0.0
+    assert terminated and info["outcome"] == DIVERGED and reward == -1.0  # rewarded as a crash
     assert env.world.position == before and np.all(np.isfinite(obs))  # bad velocities never reach pymunk
     assert env.world.advance(0.0) == DIVERGED
     assert "tunnelling guard" in env.world.divergence or "finite" in env.world.divergence

@@ -107,7 +107,8 @@ FILE_WORDS = ("file", "toml", "json", "record", "policy")
 def test_store__every_file_option_is_an_input_file():
     """An option naming a file to read is made by input_file (so resume hashes it); none is a bare Path.
 
-    ``steer scenario`` (check, preview, reference) keeps no tasks, so has nothing to resume.
+    ``steer scenario`` (check, preview, reference) and ``steer evaluate`` keep no tasks, so have nothing
+    to resume.
     """
     missed, found = [], 0
     for path, action in _actions(build_parser()):
@@ -116,7 +117,7 @@ def test_store__every_file_option_is_an_input_file():
             continue
         text = f"{action.help or ''} {action.metavar or ''}".lower()
         named = action.choices is None and action.nargs != 0 and any(w in text for w in FILE_WORDS)
-        if action.dest not in ("out", "output", "help") and path[0] != "scenario" and (
+        if action.dest not in ("out", "output", "help") and path[0] not in ("scenario", "evaluate") and (
                 action.type is Path or action.type in (None, str) and named):
             missed.append(f"{' '.join(path)} {action.dest}")
     assert missed == [] and found >= 30

@@ -10,6 +10,7 @@ allowed ones) and builds the env with the experiment's aggregation grid attached
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +31,8 @@ _CARAVAN_FIXED = {"kind", "rig", "model", "start_phi", "start_psi"}
 _RIG_FIXED = {"kind"}
 RACE_OWN = ("track", "experiment", "model", "render_mode", "record", "observation", "continuous", "starts",
             "randomise", "grip", "surface")
-CARAVAN_OWN = ("rig", "experiment", "model", "render_mode", "record", "observation", "starts")
+CARAVAN_OWN = ("rig", "experiment", "model", "render_mode", "record", "observation", "starts", "grip",
+               "surface")
 
 
 def _settings(cls: type, fixed: set[str]) -> list[str]:
@@ -218,7 +220,8 @@ class CellNames:
 
 def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "caravan_thesis",
                  model: str | None = None, render_mode: str | None = None, record: bool = False,
-                 observation: str = "raw", starts: str = "grid", **settings: Any) -> Any:
+                 observation: str = "raw", starts: str = "grid", grip: float | None = None,
+                 surface: str | None = None, **settings: Any) -> Any:
     """``steer/Caravan-v0``: reverse a car and caravan without jack-knifing (thesis 4.3).
 
     Args:
@@ -230,6 +233,9 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
         observation: ``"raw"`` (φ, Ψ in degrees) or ``"thesis"`` (scaled to [−1, 1]).
         starts: ``"grid"`` (a draw from the 36 starts of Table 4.3.3; ``reset(options={"start": k})``
             picks start k) or ``"learning"`` (φ = 3°, Ψ = 2°, the thesis's learning start).
+        grip: the rig's tyre μ (implies the ``tyre`` model).
+        surface: a road surface (``dry``, ``wet``, ``snow``, ``ice`` or a file) setting μ (implies
+            the ``tyre`` model).
         **settings: any key of the rig file (``speed`` [m/s], ``dt`` [s], ``lock`` [°],
             ``jackknife`` [°], …) or of the experiment file (``actions`` [°], ``max_steps``,
             ``phi_edges``, ``psi_edges`` [°], …), checked as in the files. The start is not one:
@@ -245,6 +251,7 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
     rig_keys = _settings(RigSpec, _RIG_FIXED)
     exp_keys = [k for k in _settings(ExperimentSpec, _CARAVAN_FIXED) if k not in rig_keys]
     _check_unknown(env_id, settings, CARAVAN_OWN, rig_keys + exp_keys)
+    model, mu = _grip(env_id, model, grip, surface)
     _check_model(env_id, model, MODELS)
     _check_choice(env_id, "observation", observation, ("raw", "thesis"))
     _check_choice(env_id, "starts", starts, ("grid", "learning"))
@@ -254,6 +261,8 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
     rig_path = resolve(rig, "rigs") if rig is not None else resolve(exp.rig, "rigs", beside=exp_path.parent)
     rig_spec = _overridden(RigSpec, rig_path, {k: v for k, v in settings.items() if k in rig_keys}, env_id,
                            quote=rig is not None)
+    if mu is not None:
+        rig_spec = replace(rig_spec, tyre=replace(rig_spec.tyre, mu=mu))
     for key, problem in mismatches(rig_spec, exp):
         raise InputError(f"{env_id}: {key}: {problem} of the rig {rig_path}")
     grid = grid_of(exp)

@@ -99,6 +99,8 @@ def test_variants__grip_and_surface_keywords():
     assert gym.make("steer/Race-v0", grip=0.5).reset(seed=0)[1]["physics"]["mu"] == 0.5
     env = gym.make("steer/Race-v0", surface="ice")
     assert env.unwrapped.model == "tyre" and env.reset(seed=0)[1]["physics"]["mu"] == 0.1
+    van = gym.make("steer/Caravan-v0", surface="snow").unwrapped
+    assert van.model == "tyre" and van.rig.tyre.mu == 0.2  # the rig runs the surface's μ
     for bad, word in (({"grip": 0.5, "model": "physics"}, "model must be 'tyre'"),
                       ({"grip": 0.5, "surface": "ice"}, "not both"), ({"grip": -1.0}, "grip must be")):
         with pytest.raises(InputError, match=word):

@@ -189,3 +189,18 @@ def test_variants__aggregation_needs_the_raw_state():
 
     with pytest.raises(InputError, match="observation='state'"):
         AggregatedObservation(gym.make("steer/Race-v0", observation="state"))
+
+
+def test_variants__curvature_ahead_is_each_bends_one_over_radius():
+    from sim.gym.observations import curvature
+
+    track = gym.make("steer/Race-v0", track="hairpin").unwrapped.track
+    bends = [(i, p) for i, p in enumerate(track.pieces) if hasattr(p, "radius")]
+    assert bends
+    for i, piece in bends:
+        middle = track.offsets[i] + piece.length / 2
+        assert curvature(track, middle) == pytest.approx(piece.sign / piece.radius)
+        assert abs(curvature(track, middle)) * track.width / 2 <= 1.0  # the scale 2/W bounds it
+    straight = next(i for i, p in enumerate(track.pieces) if not hasattr(p, "radius"))
+    assert curvature(track, track.offsets[straight] + 1e-6) == 0.0
+    assert curvature(track, track.length + 1.0) == 0.0  # past the finish of an open track

@@ -82,6 +82,8 @@ class CaravanEnv(gym.Env):
         max_steps: step limit (truncation). describe: optional obs → cell text for snapshots.
         render_mode: None, ``"rgb_array"`` (``render()`` returns the film frame of the latest step,
         follow camera) or ``"human"`` (a pygame window; InputError without a display).
+        observation: ``"raw"`` (degrees) or ``"thesis"`` (scaled to [−1, 1]). starts: the start
+        distribution of reset without a start option (None: the learning start (3°, 2°)).
 
     Attribute ``watch``: a function given every reset's and step's snapshot, recorded or not
     (``--watch`` feeds a live window with it); it changes nothing else. The env pickles as its

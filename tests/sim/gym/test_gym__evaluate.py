@@ -5,7 +5,7 @@ import math
 
 import gymnasium as gym
 import pytest
-from command_helpers import one_line_error_with, run
+from command_helpers import one_line_error_with, race_policy, run
 
 import sim.gym  # noqa: F401 - registers the envs
 from sim.gym.evaluate import Z95, evaluate, wilson
@@ -51,3 +51,14 @@ def test_evaluate__command_writes_the_report(tmp_path, capsys):
     one_line_error_with(capsys, "Nowhere", "steer/Race-v0")
     assert run(["evaluate", "steer/GameCarKerb-v0", "--out", str(tmp_path)]) == 2
     one_line_error_with(capsys, "reference", "raw")
+
+
+def test_evaluate__command_takes_a_policy_file(tmp_path, capsys):
+    # a zero Q table: every state ties, the race's tie rule keeps the heading (the 0° nudge)
+    path = race_policy(tmp_path / "policy.json", 0.5, 1.0)
+    assert run(["evaluate", "steer/RaceKinematic-v0", "--policy", str(path), "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "evaluation.json").read_text(encoding="utf-8"))
+    straight = evaluate(lambda obs: 1, "steer/RaceKinematic-v0")
+    assert [r["outcome"] for r in data["results"]] == [r.outcome for r in straight.results]
+    assert run(["evaluate", "steer/Caravan-v0", "--policy", str(path), "--out", str(tmp_path)]) == 2
+    one_line_error_with(capsys, "policy of 3 actions")

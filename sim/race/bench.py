@@ -19,8 +19,11 @@ from sim.registry import BenchRow
 
 
 def env_rate(env, policy, steps: int) -> float:  # noqa: ANN001
-    """Decision steps per second of ``env`` driven by ``policy`` (episodes restarted as needed)."""
-    obs, _ = env.reset()
+    """Decision steps per second of ``env`` driven by ``policy`` (episodes restarted as needed).
+
+    Seeded, so two envs that draw their starts meet the same sequence of episodes.
+    """
+    obs, _ = env.reset(seed=0)
     start = time.perf_counter()
     for _ in range(steps):
         obs, _, terminated, truncated, _ = env.step(policy(obs))

@@ -14,8 +14,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from learners.aggregation import Grid
 from learners.errors import InputError
 from sim.gym.checks import shown
@@ -202,6 +200,7 @@ class CellNames:
 
     def __init__(self, grid: Grid) -> None:
         self.grid = grid
+        self.names = [grid.describe(i) for i in range(grid.n_states)]  # once, as make_env does
 
     def __getstate__(self) -> dict[str, Any]:
         """The grid as its axes."""
@@ -215,7 +214,7 @@ class CellNames:
         """The cell text of a raw observation; empty for a scaled one (the grid is over raw values)."""
         if len(obs) != len(self.grid.shape):
             return ""
-        return self.grid.describe(self.grid.index(np.asarray(obs, dtype=np.float64)))
+        return self.names[self.grid.index(obs)]
 
 
 def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "caravan_thesis",

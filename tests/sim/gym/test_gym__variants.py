@@ -1,13 +1,16 @@
 """The benchmark side of the envs (issue 30): ids, check_env, seeded starts, randomised physics, pickling."""
 
+import json
 import math
+import os
 import pickle
-import warnings
+import subprocess
+import sys
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
 import sim.gym  # noqa: F401 - registers the envs
 from learners.errors import InputError
@@ -15,17 +18,35 @@ from sim.gym.evaluate import _feasible
 from sim.gym.registration import VARIANTS
 
 IDS = sorted(VARIANTS)
+ROOT = Path(__file__).resolve().parents[3]
 
 
-@pytest.mark.parametrize("env_id", IDS)
-def test_variants__check_env_passes_without_warnings(env_id, monkeypatch):
-    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")  # check_env opens the "human" window invisibly
-    monkeypatch.delenv("DISPLAY", raising=False)
+# A fresh interpreter: check_env opens the "human" window, which needs SDL's dummy driver chosen before
+# pygame's display starts (another test may have started it without one).
+CHECK_ALL = r"""
+import json, warnings
+import gymnasium as gym
+from gymnasium.utils.env_checker import check_env
+import sim.gym
+out = {}
+for env_id in sorted(sim.gym.ENV_IDS):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        env = gym.make(env_id)
-        check_env(env.unwrapped)
-    assert [str(w.message) for w in caught] == []
+        check_env(gym.make(env_id).unwrapped)
+    out[env_id] = [str(w.message) for w in caught]
+print(json.dumps(out))
+"""
+
+
+def test_variants__check_env_passes_without_warnings_on_every_id():
+    env = {**os.environ, "SDL_VIDEODRIVER": "dummy", "PYTHONPATH": str(ROOT)}
+    env.pop("DISPLAY", None)
+    env.pop("WAYLAND_DISPLAY", None)
+    done = subprocess.run([sys.executable, "-c", CHECK_ALL], cwd=ROOT, env=env, capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    warned = json.loads(done.stdout.strip().splitlines()[-1])
+    assert sorted(warned) == IDS and all(w == [] for w in warned.values()), warned
 
 
 @pytest.mark.parametrize("env_id", IDS)

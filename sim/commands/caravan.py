@@ -17,6 +17,7 @@ against raw ``space.step``, and the kinematic model. Demo: a short learn + valid
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import cast
 
 from learners.protocols import PROTOCOLS
@@ -81,12 +82,18 @@ def cmd_learn(args: argparse.Namespace) -> int:
         finally:
             if live is not None:
                 live.close()
-        pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})")
-    for line in out.lines:
-        common.say(line)
-    common.wrote([*out.paths, args.out / "run.json"])
-    common.page(args.out, f"steer caravan learn (seed {args.seed})")
+        pipeline.finish(out, args.out, f"steer caravan learn (seed {args.seed})", options=_options(args))
+        for line in out.lines:
+            common.say(line)
+        common.wrote([*out.paths, args.out / "run.json"])
+        common.page(args.out, f"steer caravan learn (seed {args.seed})")
     return 0
+
+
+def _options(args: argparse.Namespace) -> str:
+    """`` --experiment FILE --rig FILE`` where the run used other files than the shipped defaults."""
+    experiment = "" if args.experiment == EXPERIMENT else f" --experiment {args.experiment}"
+    return experiment + (f" --rig {args.rig}" if getattr(args, "rig", None) else "")
 
 
 def _live_window(rig, exp, episodes: int, fps: float):  # noqa: ANN001, ANN202
@@ -120,10 +127,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     with one_run(args.out, "caravan validate"):  # one run per folder (a second is refused)
         pipeline.validation_outputs(rig, exp, policy, model, args.out, out, _films(args), args.layout, phase)
-        pipeline.finish(out, args.out, f"steer caravan validate {args.policy}")
-        common.say((args.out / "table_4_3_3_validation.md").read_text())
+        pipeline.finish(out, args.out, f"steer caravan validate {args.policy}", kind="caravan validate",
+                        policy=args.policy, options=_options(args))
         for line in out.lines:
             common.say(line)
+        common.say((args.out / "table_4_3_3_validation.md").read_text())
         common.wrote(out.paths)
         common.page(args.out, f"steer caravan validate {args.policy}")
     return 0
@@ -161,9 +169,9 @@ def cmd_transfer(args: argparse.Namespace) -> int:
         choice = vehicle_choice(args)
         text = transfer.run(args.experiment, args.rig, seed=args.seed, rule=args.rule, epochs=args.epochs,
                             out_dir=args.out, runner=runner, mu=choice.mu, speed=choice.speed)
-    common.say(text)
-    common.wrote([args.out / "transfer.md", args.out / "run.json"])
-    common.page(args.out, f"steer caravan transfer (seed {args.seed})")
+        common.say(text)
+        common.wrote([args.out / "transfer.md", args.out / "run.json"])
+        common.page(args.out, f"steer caravan transfer (seed {args.seed})")
     return 0
 
 
@@ -173,15 +181,57 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     from sim.caravan import pipeline
     from sim.caravan.robustness import robustness
     from sim.commands.runs import command_runner
+    from sim.robustness.envelope import failing_grip, write_verdict
 
+    if args.task == "park":
+        return _robustness_park(args)
     rig, exp = pipeline.setup(args.experiment, args.rig)
     policy = Policy.load(args.policy)
     _check_matches(policy, exp, args)
     with command_runner(args, "caravan robustness") as runner:
         env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                                 out_dir=args.out, films=args.films)
+        pol, options = Path(args.policy).as_posix(), _options(args)
+        grip = failing_grip(env)
+        steps = [(f"steer caravan learn --model tyre{options}",
+                  "learn on tyres: a policy that knows the slide")]
+        if grip is not None:
+            steps += [(f"steer caravan learn --model tyre --grip {grip:g}{options}",
+                       f"learn at μ = {grip:g}, where this policy fails"),
+                      (f"steer caravan validate {pol}{options} --grip {grip:g}", "watch it fail there")]
+        steps.append((f"steer policy export {pol} --lang js -o {Path(args.out).as_posix()}/export",
+                      "a folder a game drops in"))
+        title = f"steer caravan robustness {args.policy}"
+        verdict, more = write_verdict(env, args.out, "caravan robustness", title, steps)
+        common.say(verdict.headline())
+        common.say((args.out / "envelope.md").read_text())
+        common.page(args.out, title)
+        common.wrote([*paths, *more, args.out / "run.json"])
+    return 0
+
+
+def _robustness_park(args: argparse.Namespace) -> int:
+    """``--task park``: a park table (``steer caravan park``'s policy.json) at each speed × grip."""
+    from learners.errors import InputError
+    from learners.policy import Policy
+    from sim.caravan.park import pipeline as park
+    from sim.caravan.park.robustness import robustness
+    from sim.commands.runs import command_runner
+
+    policy = Policy.load(args.policy)
+    pitch_name = args.pitch or policy.meta.get("pitch")
+    if not isinstance(pitch_name, str) or not pitch_name:
+        raise InputError(f"{args.policy}: names no pitch; give --pitch")
+    experiment = None if args.experiment == EXPERIMENT else args.experiment
+    pitch, rig, spec = park.setup(pitch_name, experiment)
+    if policy.actions.values != spec.setpoints or len(policy.grid.axes) != 2:
+        raise InputError(f"{args.policy}: not a park table of this experiment (set points "
+                         f"{list(policy.actions.values)}, expected {list(spec.setpoints)})")
+    with command_runner(args, "caravan robustness") as runner:
+        _, paths = robustness(pitch, rig, spec, policy, speeds=args.speeds, grips=args.grips, runner=runner,
+                              out_dir=args.out)
     common.say((args.out / "envelope.md").read_text())
-    common.page(args.out, f"steer caravan robustness {args.policy}")
+    common.page(args.out, f"steer caravan robustness {args.policy} --task park")
     common.wrote([*paths, args.out / "run.json"])
     return 0
 
@@ -213,16 +263,40 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     with command_runner(args, "caravan reliability") as runner:
         results = runner.map(func, task_args, seeds=task_seeds, key="reliability", desc="rule × seed × epoch",
                              packing=PACKING)
-    table = rows(results, keys, savable_starts(rig, exp, "physics"))
-    for r in table:
-        common.say(f"{r['rule']:>8} seed {r['seed']:>5}: each epoch's policy saved {r['min']}–"
-                   f"{max(r['saved'])} (mean {r['mean']:.1f}) of {r['savable']} savable starts; every "
-                   f"savable start in {r['full']}/{len(r['saved'])} epochs; "
-                   f"{'meets' if r['ok'] else 'FAILS'} the acceptance")
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = write_text(args.out / "RELIABILITY.md", markdown(table, protocol=args.protocol, budget=budget,
-                                                            total=len(starts_of(exp)), exploring=exploring))
-    common.wrote([path, args.out / "run.json"])
+        table = rows(results, keys, savable_starts(rig, exp, "physics"))
+        for r in table:
+            common.say(f"{r['rule']:>8} seed {r['seed']:>5}: each epoch's policy saved {r['min']}–"
+                       f"{max(r['saved'])} (mean {r['mean']:.1f}) of {r['savable']} savable starts; every "
+                       f"savable start in {r['full']}/{len(r['saved'])} epochs; "
+                       f"{'meets' if r['ok'] else 'FAILS'} the acceptance")
+        text = markdown(table, protocol=args.protocol, budget=budget, total=len(starts_of(exp)),
+                        exploring=exploring)
+        path = write_text(args.out / "RELIABILITY.md", text)
+        common.wrote([path, args.out / "run.json"])
+    return 0
+
+
+def cmd_park(args: argparse.Namespace) -> int:
+    """Back the caravan into a pitch: feasibility, the geometric baseline, the learnt table per seed."""
+    from dataclasses import replace
+
+    from sim.caravan.park import pipeline as park
+
+    choice = vehicle_choice(args)
+    pitch, rig, spec = park.setup(args.pitch, args.experiment, model=cast(Model | None, choice.model),
+                                  mu=choice.mu)
+    if choice.speed is not None:
+        rig = replace(rig, speed=choice.speed)
+    from sim.commands.runs import command_runner
+
+    seeds = [args.seed + k for k in range(args.seeds)]
+    with command_runner(args, "caravan park") as runner:
+        result = park.run(pitch, rig, spec, seeds, runner)
+    lines = park.report(pitch, rig, spec, result, seeds)
+    for line in lines:
+        common.say(line)
+    common.wrote([*park.write(args.out, pitch, rig, result, lines, films=args.films), args.out / "run.json"])
+    common.page(args.out, f"steer caravan park {pitch.name} (seed {args.seed})", report=lines)
     return 0
 
 
@@ -319,8 +393,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                           "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
                           cmd_robustness)
     p.add_argument("policy", type=common.input_file("policy"),
-                   help="policy JSON written by `steer caravan learn`")
+                   help="policy JSON written by `steer caravan learn` (or `park`)")
     _common_options(p)
+    p.add_argument("--task", choices=("jackknife", "park"), default="jackknife",
+                   help="the thesis's jack-knife task (Table 4.3.3's starts) or backing into a pitch "
+                        "(a policy of `steer caravan park`; --experiment then names a park experiment)")
+    p.add_argument("--pitch", default=None, type=common.input_file("pitches"),
+                   help="--task park: the pitch (default: the policy's)")
     p.add_argument("--speeds", type=speed_list("caravan"), default=SPEEDS, metavar="V,V,...",
                    help="speeds |q| [m/s], the rig's direction kept (default: "
                         f"{','.join(f'{v:g}' for v in SPEEDS)})")
@@ -328,6 +407,20 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     common.add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
     common.add_run_options(p, "caravan-robustness")
+    add_executor_options(p)
+
+    p = common.subcommand(g, "park", "back the caravan into a pitch (a target among obstacles): the learnt "
+                          "hitch-angle table beside the geometric baseline, from the pitch's grid of starts",
+                          cmd_park)
+    p.add_argument("pitch", type=common.input_file("pitches"),
+                   help="pitch TOML (path or shipped stem under scenarios/pitches: dock, campsite)")
+    p.add_argument("--experiment", default=None, type=common.input_file("experiments"),
+                   help="park experiment TOML (kind park-experiment; default: the built-in settings)")
+    add_vehicle_options(p, model_default="the experiment's, physics", signed_speed=True)
+    p.add_argument("--seeds", type=common.int_in(1, 1000), default=1,
+                   help="root seeds seed, seed + 1, ... each learning its own table (default 1)")
+    common.add_film_options(p, default=("mp4",), what="the validation film of the learnt table")
+    common.add_run_options(p, "caravan-park")
     add_executor_options(p)
 
 
@@ -357,5 +450,11 @@ def _demo(ctx):
 
 REPRODUCTIONS = [Reproduction("Tables 4.3.1-4.3.3, Figures 4.3.2-4.3.4: reversing caravan", _reproduce, 403),
                  Reproduction("Appendix 2 (A2.5.1, A2.7.1): caravan models vs the ODE", _appendix_2, 404)]
-BENCHMARKS = [Benchmark("caravan physics", _bench)]
+def _bench_park(quick: bool):
+    from sim.caravan.park import pipeline
+
+    return pipeline.bench(quick)
+
+
+BENCHMARKS = [Benchmark("caravan physics", _bench), Benchmark("caravan park", _bench_park)]
 DEMO = [DemoStep(40, "caravan: learn and validate reversing on rigid-body physics", _demo)]

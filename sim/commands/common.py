@@ -99,13 +99,20 @@ def input_file(kind: str) -> Callable[[str], Any]:
     return parse
 
 
-def add_run_options(parser: argparse.ArgumentParser, command: str, seed: bool = True) -> None:
-    """Add ``--seed`` (unless ``seed`` is False) and ``--out`` (default ``media/<command>``)."""
+def add_run_options(parser: argparse.ArgumentParser, command: str, seed: bool = True,
+                    locked: bool = True) -> None:
+    """Add ``--seed`` (unless ``seed`` is False) and ``--out`` (default ``media/<command>``).
+
+    ``locked``: the command runs holding the folder's lock (:mod:`sim.tasks.run_lock`), which
+    ``--out``'s help then describes.
+    """
     if seed:
         parser.add_argument("--seed", type=nonnegative_int, default=DEFAULT_SEED,
                             help="root seed (an integer ≥ 0); the same seed gives the same bytes")
+    tidy = ("; a rerun of the same command there first removes the files its previous run recorded "
+            "(OUT/.steer-outputs.json; never other files), so nothing stale is shown") if locked else ""
     parser.add_argument("--out", type=out_folder, default=MEDIA / command,
-                        help="folder the command writes into")
+                        help=f"folder the command writes into{tidy}")
 
 
 FILM_FORMATS = ("mp4", "gif")  # what ``--films`` takes; an MP4 with a GIF beside it is its small fallback
@@ -142,7 +149,8 @@ def subcommand(subparsers: argparse._SubParsersAction, name: str, help_text: str
                func: Callable[[argparse.Namespace], int | None],
                description: str | None = None) -> argparse.ArgumentParser:
     """Add a subcommand parser that runs ``func(args)``."""
-    p = subparsers.add_parser(name, help=help_text, description=description or help_text,
+    # help is %-formatted in the group's list ("80 %%" prints "80 %"), a description is not
+    p = subparsers.add_parser(name, help=help_text, description=description or help_text.replace("%%", "%"),
                               formatter_class=Formatter)
     p.set_defaults(func=func)
     return p
@@ -284,17 +292,25 @@ def printable(text: str) -> str:
 
 
 def wrote(paths: list[Path]) -> None:
-    """Print the files a command wrote."""
+    """Print the files a command wrote (one line each, whatever characters the paths hold)."""
+    from sim.tasks.progress import path_text
+
     for path in paths:
-        say(f"wrote {path}")
+        say(f"wrote {path_text(path)}")
 
 
 def page(out: Path, title: str, report: Sequence[str] = ()) -> Path:
-    """Write the run's ``index.html`` (:func:`sim.pages.write_index`) and print where it is."""
-    from sim.pages import write_index
+    """Write the run's ``index.html`` (:func:`sim.pages.write_index`) and print where it is.
 
-    path = write_index(Path(out), title, report=report)
-    say(f"page: {path} (open it in a browser)")
+    Call it inside the run (its lock held): the page reads only the files steer runs wrote in
+    ``out`` (:func:`sim.tasks.run_files.outputs`), this run's own for its kind.
+    """
+    from sim.pages import write_index
+    from sim.tasks.progress import path_text
+    from sim.tasks.run_files import outputs
+
+    path = write_index(Path(out), title, report=report, files=outputs(Path(out)))
+    say(f"page: {path_text(path)} (open it in a browser)")
     return path
 
 

@@ -37,7 +37,8 @@ def load_inputs(track_name: str | None, experiment_name: str, args: argparse.Nam
 
     if args is not None:
         choice = vehicle_choice(args)
-        overrides.update(model=choice.model, mu=choice.mu, speed=choice.speed)
+        overrides.update(model=choice.model, mu=choice.mu, speed=choice.speed,
+                         substeps=getattr(args, "substeps", None))
     return setup(experiment_name, track_name, **overrides)
 
 
@@ -50,16 +51,25 @@ def _progress(total: int, desc: str):  # noqa: ANN202
 
 def cmd_handcrafted(args: argparse.Namespace) -> int:
     """Figures 5.5.1–5.5.3 and Tables 5.5.1–5.5.2 on the physics."""
-    from sim.race.pipeline import handcrafted
+    from sim.race.pipeline import handcrafted, model_words, validation_verdict
     from sim.race.reference import write_handcrafted
     from sim.tasks.run_lock import one_run
 
-    lines, result = handcrafted(load_inputs(args.track, args.experiment, args))
+    spec, track = load_inputs(args.track, args.experiment, args)
+    lines, result = handcrafted((spec, track))
+    track_arg = _track_arg(args, spec)
+    verdict = validation_verdict("race handcrafted", result.validation,
+                                 [("policy", "Table 5.5.2's reference policy (hand-crafted, not learnt)"),
+                                  ("validated on", model_words(spec))],
+                                 [(f"steer race learn {track_arg}", "learn a policy for this track and car"),
+                                  (f"steer scenario check {track_arg}", "the track's tight pieces")])
+    lines.insert(0, verdict.headline())
     with one_run(args.out, "race handcrafted"):  # one run per folder (a second is refused)
         for line in lines:
             say(line)
+        paths = [*write_handcrafted(Path(args.out), result), verdict.write(Path(args.out))]
         summary = _summary(args.out, "steer race handcrafted", lines)
-        wrote([*write_handcrafted(Path(args.out), result), summary])
+        wrote([*paths, summary])
         page(args.out, f"steer race handcrafted {args.track or ''}".strip(), lines)
     return 0
 
@@ -98,20 +108,28 @@ def cmd_learn(args: argparse.Namespace) -> int:
                 lines, paths = learn_rounds_and_validate(spec, track, args.seed, runner, Path(args.out),
                                                          video=_video(args), budget=budget, seeds=args.seeds,
                                                          on_episode=on_episode, env=env,
-                                                         after_learning=learning_done)
+                                                         after_learning=learning_done,
+                                                         track_arg=_track_arg(args, spec))
             else:
                 lines, paths = learn_and_validate(spec, track, args.seed, runner, Path(args.out),
                                                   video=_video(args), on_episode=on_episode, env=env,
-                                                  after_learning=learning_done)
+                                                  after_learning=learning_done,
+                                                  track_arg=_track_arg(args, spec))
         finally:
             learning_done()
         for line in lines:
             say(line)
         title = f"steer race learn {args.track or spec.track} (seed {args.seed})"
         paths.append(_summary(args.out, title, lines))
-    wrote([*paths, Path(args.out) / "run.json"])
-    page(args.out, f"steer race learn {args.track or ''} (seed {args.seed})".replace("  ", " "), lines)
+        wrote([*paths, Path(args.out) / "run.json"])
+        page(args.out, f"steer race learn {args.track or track.name} (seed {args.seed})", lines)
     return 0
+
+
+def _track_arg(args: argparse.Namespace, spec) -> str:  # noqa: ANN001 - a RaceExperimentSpec
+    """The track (and a non-default experiment) as a later command names them (``t.toml --experiment e``)."""
+    experiment = "" if args.experiment == "race_thesis" else f" --experiment {args.experiment}"
+    return f"{args.track or spec.track}{experiment}"
 
 
 def warn_tight(spec, track) -> None:  # noqa: ANN001 - a RaceExperimentSpec and its Track
@@ -137,7 +155,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
     with one_run(args.out, "race validate"):  # one run per folder; a refused run leaves no folder
         lines, paths = validate_policy(args.policy, args.track, args.experiment, Path(args.out),
                                        video=_video(args), model=choice.model, mu=choice.mu,
-                                       speed=choice.speed)
+                                       speed=choice.speed, substeps=args.substeps, jitter=args.jitter,
+                                       seed=args.seed)
         for line in lines:
             say(line)
         wrote([*paths, _summary(args.out, f"steer race validate {args.policy}", lines)])
@@ -154,9 +173,9 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     with command_runner(args, "race transfer") as runner:
         text = transfer.run(spec, track, seed=args.seed, seeds=args.seeds, out_dir=Path(args.out),
                             runner=runner)
-    say(text)
-    wrote([Path(args.out) / "transfer.md", Path(args.out) / "run.json"])
-    page(args.out, f"steer race transfer (seed {args.seed})")
+        say(text)
+        wrote([Path(args.out) / "transfer.md", Path(args.out) / "run.json"])
+        page(args.out, f"steer race transfer (seed {args.seed})")
     return 0
 
 
@@ -165,16 +184,30 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     from sim.commands.runs import command_runner
     from sim.race.pipeline import check_actions, load_race_policy
     from sim.race.robustness import robustness
+    from sim.robustness.envelope import failing_grip, write_verdict
 
     policy = load_race_policy(args.policy)
     spec, track = load_inputs(args.track, args.experiment)
     check_actions(args.policy, policy, spec, args.experiment)  # as race validate does
     with command_runner(args, "race robustness") as runner:
-        _, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
-                              out_dir=Path(args.out), films=args.films)
-    say((Path(args.out) / "envelope.md").read_text())
-    page(args.out, f"steer race robustness {args.policy} {args.track or ''}".strip())
-    wrote([*paths, Path(args.out) / "run.json"])
+        env, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
+                                out_dir=Path(args.out), films=args.films, jitter=args.jitter, seed=args.seed)
+        track_arg, pol = _track_arg(args, spec), Path(args.policy).as_posix()
+        grip = failing_grip(env)
+        steps = [(f"steer race learn {track_arg} --model tyre",
+                  "learn on tyres: a policy that knows the slide")]
+        if grip is not None:
+            steps += [(f"steer race learn {track_arg} --model tyre --grip {grip:g}",
+                       f"learn at μ = {grip:g}, where this policy fails"),
+                      (f"steer race validate {pol} {track_arg} --grip {grip:g}", "watch it fail there")]
+        steps.append((f"steer policy export {pol} --lang js -o {Path(args.out).as_posix()}/export",
+                      "a folder a game drops in"))
+        title = f"steer race robustness {args.policy} {track.name}"
+        verdict, more = write_verdict(env, Path(args.out), "race robustness", title, steps)
+        say(verdict.headline())
+        say((Path(args.out) / "envelope.md").read_text())
+        page(args.out, title)
+        wrote([*paths, *more, Path(args.out) / "run.json"])
     return 0
 
 
@@ -201,15 +234,15 @@ def cmd_reliability(args: argparse.Namespace) -> int:
     with command_runner(args, "race reliability") as runner:
         results = runner.map(reliability_task, tasks, seeds=[None] * len(tasks), key="reliability",
                              desc="track × rule × seed")
-    table = rows(results, keys)
-    for r in table:
-        say(f"{r['track']:>16} {r['rule']:>8}: finished {r['min']}–{max(r['finished'])} (median "
-            f"{r['median']:g}) of {r['feasible']} feasible starts; every feasible start on {r['full']}/"
-            f"{r['seeds']} seeds; {'meets' if r['ok'] else 'FAILS'} the acceptance")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    path = write_text(out / "RELIABILITY.md", markdown(table, protocol=protocol, seeds=seeds, budget=budget))
-    wrote([path, out / "run.json"])
+        table = rows(results, keys)
+        for r in table:
+            say(f"{r['track']:>16} {r['rule']:>8}: finished {r['min']}–{max(r['finished'])} (median "
+                f"{r['median']:g}) of {r['feasible']} feasible starts; every feasible start on {r['full']}/"
+                f"{r['seeds']} seeds; {'meets' if r['ok'] else 'FAILS'} the acceptance")
+        out = Path(args.out)
+        text = markdown(table, protocol=protocol, seeds=seeds, budget=budget)
+        path = write_text(out / "RELIABILITY.md", text)
+        wrote([path, out / "run.json"])
     return 0
 
 
@@ -276,6 +309,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="track file or shipped track name (default: the experiment's track, thesis)")
     _experiment_option(p)
     _vehicle_options(p)
+    p.add_argument("--jitter", type=int_in(0, 1000), default=0, metavar="N",
+                   help="also validate N perturbed copies of each start (d and v each within a quarter of "
+                        "the start's cell, drawn from --seed) and report the share finished with its 95 %% "
+                        "Wilson interval")
     _video_option(p)
     add_run_options(p, "race-validate")
     p = subcommand(race, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "
@@ -305,6 +342,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--grips", type=grip_list("race"), default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
+    p.add_argument("--jitter", type=int_in(0, 1000), default=0, metavar="N",
+                   help="validate N perturbed copies of each start in every cell (as race validate --jitter) "
+                        "and give each cell's share its 95 %% Wilson interval")
     add_run_options(p, "race-robustness")
     add_executor_options(p)
 
@@ -323,6 +363,9 @@ def _experiment_option(p: argparse.ArgumentParser) -> None:
 
 def _vehicle_options(p: argparse.ArgumentParser) -> None:
     add_vehicle_options(p, model_default="the experiment file's, physics", signed_speed=False)
+    p.add_argument("--substeps", type=int_in(1, 1000), default=None, metavar="N",
+                   help="physics substeps per decision step (default: the experiment file's); a faster car "
+                        "needs more, or it could pass through a kerb between two (the error names how many)")
 
 
 def _video_option(p: argparse.ArgumentParser) -> None:

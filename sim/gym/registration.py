@@ -7,9 +7,10 @@ Gymnasium's ``"module:env_id"`` form: ``gym.make("sim.gym:steer/Race-v0")`` impo
 Every id has ``max_episode_steps`` (a ``TimeLimit``; the env's own step limit, the experiment's
 ``max_steps`` else 2·length/(V·Δt), truncates too, whichever comes first) and ``reward_threshold``:
 the mean return over the validation grid's starts when every feasible start finishes (+1) and
-every other one crashes (−1) on the race, and 0 (no jack-knife) on the caravan, whose 36 starts
-are none of them hopeless. ``tests/sim/gym/test_gym__variants.py`` recomputes both from the
-feasibility tests.
+every other one crashes (−1) on the race, 0 (no jack-knife) on the caravan, whose 36 starts are
+none of them hopeless, and +1 (parked) on the pitch (no feasibility test there: an upper bound).
+``tests/sim/gym/test_gym__variants.py`` recomputes the race's and the caravan's from the feasibility
+tests.
 
 A task another module provides registers through :func:`register_variant` (its module calls it
 at import, or adds a :class:`Variant` to :data:`OPTIONAL`, registered when its entry point's
@@ -60,10 +61,14 @@ VARIANTS: dict[str, Variant] = {
                                          f"thesis caravan, kinematic model; {_CARAVAN_TEXT}"),
     "steer/CaravanTyre-v0": Variant(_CARAVAN, {"model": "tyre"}, 150, 0.0,
                                     f"thesis caravan, tyre model; {_CARAVAN_TEXT}"),
+    "steer/CaravanPitch-v0": Variant("sim.gym.pitch:make_pitch", {}, 600, 1.0,
+                                     "back the touring caravan onto the dock pitch (issue 28): Box(5) φ, "
+                                     "Ψ [°], lateral [m], heading error [°], along [m]; Discrete(7) nudges; "
+                                     "+1 parked, −1 crash, jack-knife, missed or diverged"),
 }
 
 # Tasks of other modules, registered when their entry point's module imports (the lap task of
-# sim/race/lap/, the caravan pitch of sim/caravan/park/ register here once they exist).
+# sim/race/lap/ registers here once it exists).
 OPTIONAL: dict[str, Variant] = {}
 
 ENV_IDS: dict[str, str] = {env_id: v.entry_point for env_id, v in VARIANTS.items()}

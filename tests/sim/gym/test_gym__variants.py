@@ -54,6 +54,9 @@ def test_variants__spec_limits_and_threshold_from_the_feasible_starts(env_id):
     env = gym.make(env_id)
     base = env.unwrapped
     assert env.spec.max_episode_steps == base.max_steps  # the TimeLimit and the env's own limit agree
+    if hasattr(base, "yard"):  # the pitch: +1 is parking, the best return from any start
+        assert env.spec.reward_threshold == 1.0
+        return
     feasible = _feasible(base, list(base.starts.starts))
     n, k = len(feasible), sum(feasible)
     # race: feasible starts finish (+1), the others crash (−1); caravan: surviving is 0
@@ -75,7 +78,7 @@ def test_variants__pickle_gives_the_same_episode(env_id):
     np.testing.assert_array_equal(env.step(action)[0], copy.step(action)[0])
 
 
-@pytest.mark.parametrize("env_id", ["steer/Race-v0", "steer/Caravan-v0"])
+@pytest.mark.parametrize("env_id", ["steer/Race-v0", "steer/Caravan-v0", "steer/CaravanPitch-v0"])
 def test_variants__seeded_starts_vary_and_repeat(env_id):
     env = gym.make(env_id)
     starts = [env.reset(seed=s)[1]["start_index"] for s in range(20)]
@@ -225,3 +228,22 @@ def test_variants__curvature_ahead_is_each_bends_one_over_radius():
     straight = next(i for i, p in enumerate(track.pieces) if not hasattr(p, "radius"))
     assert curvature(track, track.offsets[straight] + 1e-6) == 0.0
     assert curvature(track, track.length + 1.0) == 0.0  # past the finish of an open track
+
+
+def test_variants__pitch_checks_its_caller_and_stays_in_its_box():
+    env = gym.make("steer/CaravanPitch-v0").unwrapped
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(0)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"^action must be an integer in \[0, 6\]"):
+        env.step(7)
+    env.action_space.seed(1)
+    for episode in range(5):
+        obs, _ = env.reset(seed=episode)
+        terminated = truncated = False
+        while not (terminated or truncated):
+            obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+            assert env.observation_space.contains(obs)
+        assert reward in (-1.0, 0.0, 1.0) and info["outcome"]
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(0)

@@ -117,7 +117,7 @@ def test_store__every_file_option_is_an_input_file():
             continue
         text = f"{action.help or ''} {action.metavar or ''}".lower()
         named = action.choices is None and action.nargs != 0 and any(w in text for w in FILE_WORDS)
-        no_tasks = path[0] in ("scenario", "evaluate")
+        no_tasks = bool(path) and path[0] in ("scenario", "evaluate")
         if action.dest not in ("out", "output", "help", "save") and not no_tasks and (
                 action.type is Path or action.type in (None, str) and named):
             missed.append(f"{' '.join(path)} {action.dest}")

@@ -95,7 +95,8 @@ def paired_rates(first, second, policy, steps: int, repeats: int = 3) -> tuple[f
 def gym_rows(steps: int) -> list[BenchRow]:
     """``gym.make`` envs with their default (snapshots off) against ``record=True`` (the old default).
 
-    Same process, same policy (Table 5.5.2 on the race, always nudge 1 on the caravan), same starts.
+    Same process, same policy (Table 5.5.2 on the race, always nudge 1 on the caravan), the same
+    learning start.
     """
     import gymnasium as gym
 
@@ -104,7 +105,8 @@ def gym_rows(steps: int) -> list[BenchRow]:
 
     rows = []
     for env_id in ("steer/Race-v0", "steer/RaceTyre-v0", "steer/Caravan-v0"):
-        fast, slow = gym.make(env_id), gym.make(env_id, record=True)
+        # the learning start: long episodes, the step's cost (as the rows above), not the reset's
+        fast, slow = gym.make(env_id, starts="learning"), gym.make(env_id, starts="learning", record=True)
         base: Any = fast.unwrapped
         policy = (TablePolicy(base.grid, reference_actions(base.actions)) if hasattr(base, "track")
                   else (lambda obs: 1))

@@ -313,35 +313,43 @@ class RaceEnv(gym.Env):
 
     def step(self, action: Any):
         """One decision step: move Δt, turn by the nudge (or drive the game car's action), read the state."""
-        self.order.check()
+        if not self.order.open:
+            self.order.check()  # ResetNeeded
         world = self.world
+        label: Any
         if self.continuous:
             assert isinstance(world, GameRaceWorld)
-            control = self._control(action)
+            label = control = self._control(action)
             world.controls = (control,)  # the one action this step drives
             event = world.act(0)
-            label = self._game_label(control)
         else:
-            action = action_index(action, len(self.actions))
-            turn = self.actions[action]
+            if not (type(action) is int and 0 <= action < len(self.actions)):
+                action = action_index(action, len(self.actions))
             if isinstance(world, GameRaceWorld):
                 event = world.act(action)
-                label = self._game_label(world.controls[action])
+                label = world.controls[action]
             else:
-                event = world.advance(math.radians(turn))
-                self._turn = math.radians(turn)
-                label = f"{turn:+g}°"
+                label = turn = self.actions[action]
+                self._turn = radians = math.radians(turn)
+                event = world.advance(radians)
         self.steps += 1
-        terms = {"off_track": -1.0 if event == "off track" else 0.0,
-                 "finish": 1.0 if event == "finish" else 0.0,
-                 "diverged": -1.0 if event == DIVERGED else 0.0}
-        reward = terms["off_track"] + terms["finish"] + terms["diverged"]
+        off, finish, diverged = event == "off track", event == "finish", event == DIVERGED
+        terms = {"off_track": -1.0 if off else 0.0, "finish": 1.0 if finish else 0.0,
+                 "diverged": -1.0 if diverged else 0.0}
+        reward = 1.0 if finish else -1.0 if off or diverged else 0.0
         terminated = bool(event)
         truncated = not terminated and self.steps >= self.max_steps
         self.outcome = event if terminated else ("truncated" if truncated else "")
-        self.order.stepped(terminated, truncated)
-        obs = self._obs()
+        if terminated or truncated:
+            self.order.stepped(terminated, truncated)
+        obs = self._thesis_obs() if self.observation_kind == "raw" else self._obs()
         return obs, reward, terminated, truncated, self._info(obs, label, reward, terms)
+
+    def _label(self, label: Any) -> str:
+        """The film's action text: ``+20°`` (a nudge) or ``δ* +9.9°, hold`` (the game car's control)."""
+        if isinstance(label, str):
+            return label
+        return self._game_label(label) if isinstance(label, tuple) else f"{label:+g}°"
 
     def _control(self, action: Any) -> Control:
         """A continuous action (a₀, a₁) ∈ [−1, 1]² as (δ* = a₀·lock [rad], command a₁); else ValueError."""
@@ -360,9 +368,10 @@ class RaceEnv(gym.Env):
         how = command if isinstance(command, str) else f"{command:+.3g}"
         return f"δ* {math.degrees(steer):+.3g}°, {how}"
 
-    def _info(self, obs: np.ndarray, action: str, reward: float, terms: dict) -> dict[str, Any]:
+    def _info(self, obs: np.ndarray, action: Any, reward: float, terms: dict) -> dict[str, Any]:
         if not self.record and self.watch is None and self.view is None:
             return {"reward_terms": terms, "outcome": self.outcome}
+        action = self._label(action)  # formatted only for a snapshot
         x, y = self.world.position
         where = self.track.locate((x, y))
         d, v = self._thesis_obs() if self.observation_kind != "raw" else obs

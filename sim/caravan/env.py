@@ -168,8 +168,10 @@ class CaravanEnv(gym.Env):
 
     def step(self, action: int):
         """Nudge the steering, drive Δt, read (φ, Ψ)."""
-        self.order.check()
-        a = action_index(action, len(self.nudges))
+        if not self.order.open:
+            self.order.check()  # ResetNeeded
+        a = action if type(action) is int and 0 <= action < len(self.nudges) else action_index(
+            action, len(self.nudges))
         rig, lock = self.rig, self.rig_spec.lock
         self.phi = phi = min(lock, max(-lock, self.phi + self.nudges[a]))  # kept in degrees: cell edges exact
         rig.step(math.radians(phi))
@@ -181,7 +183,8 @@ class CaravanEnv(gym.Env):
         reward = -1.0 if jackknife or diverged else 0.0
         truncated = not terminated and self.steps >= self.max_steps
         outcome = DIVERGED if diverged else "jack-knife" if jackknife else "truncated" if truncated else ""
-        self.order.stepped(terminated, truncated)
+        if terminated or truncated:
+            self.order.stepped(terminated, truncated)
         obs = np.array((phi, math.degrees(psi)))
         info = self._info(obs, self.labels[a], reward, outcome)
         if self._scale is not None:

@@ -3,8 +3,9 @@
 The tyre model's game car (:mod:`sim.race.game_physics`, 8 force updates per step) must stay
 within 2× the physics model's step: ``steer bench`` (its row "race env step (tyre model, game car)").
 The ``gym.make`` envs, snapshots off by default, must run at least 1.5× the steps/s of ``record=True``
-(the old default), measured alternately in one process (rows "… gym.make default"; measured 1.4–2.7×
-on the shared 2-core machine at load 6–9, about 1.8× typical: ``steer bench --quick --only race``).
+(the old default), measured alternately in one process from the learning start (rows "… gym.make
+default"; measured 1.3–1.7× on the shared 2-core machine at load 5–6, about 1.5× typical, so the row
+misses its target on some runs: ``steer bench --quick --only race``).
 """
 
 from __future__ import annotations

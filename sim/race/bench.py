@@ -2,6 +2,10 @@
 
 The tyre model's game car (:mod:`sim.race.game_physics`, 8 force updates per step) must stay
 within 2× the physics model's step: ``steer bench`` (its row "race env step (tyre model, game car)").
+The ``gym.make`` envs, snapshots off by default, must run at least 1.5× the steps/s of ``record=True``
+(the old default), measured alternately in one process from the learning start (rows "… gym.make
+default"; measured 1.3–1.7× on the shared 2-core machine at load 5–6, about 1.5× typical, so the row
+misses its target on some runs: ``steer bench --quick --only race``).
 """
 
 from __future__ import annotations
@@ -9,15 +13,18 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
-from typing import Literal
+from typing import Any, Literal
 
 from sim.race.spec import RaceModel
 from sim.registry import BenchRow
 
 
 def env_rate(env, policy, steps: int) -> float:  # noqa: ANN001
-    """Decision steps per second of ``env`` driven by ``policy`` (episodes restarted as needed)."""
-    obs, _ = env.reset()
+    """Decision steps per second of ``env`` driven by ``policy`` (episodes restarted as needed).
+
+    Seeded, so two envs that draw their starts meet the same sequence of episodes.
+    """
+    obs, _ = env.reset(seed=0)
     start = time.perf_counter()
     for _ in range(steps):
         obs, _, terminated, truncated, _ = env.step(policy(obs))
@@ -69,10 +76,45 @@ def bench_rows(quick: bool) -> list[BenchRow]:
                              rate,
                              f"ratio ≥ {target} (a {model} step at most {1 / target:g}× a physics step)"
                              if target else "", None if target is None else other_rate / rate >= target))
+    rows.extend(gym_rows(steps))
     if not quick:
         seconds = _learn_seconds()
         rows.append(BenchRow("steer race learn thesis (defaults: 200 episodes, figures, films)", seconds, "s",
                              target="< 20 s", ok=seconds < 20.0))
+    return rows
+
+
+def paired_rates(first, second, policy, steps: int, repeats: int = 3) -> tuple[float, float]:  # noqa: ANN001
+    """Best-of-``repeats`` steps/s of two envs, measured alternately (a shared machine's load hits both)."""
+    a, b = 0.0, 0.0
+    for _ in range(repeats):
+        a = max(a, env_rate(first, policy, steps))
+        b = max(b, env_rate(second, policy, steps))
+    return a, b
+
+
+def gym_rows(steps: int) -> list[BenchRow]:
+    """``gym.make`` envs with their default (snapshots off) against ``record=True`` (the old default).
+
+    Same process, same policy (Table 5.5.2 on the race, always nudge 1 on the caravan), the same
+    learning start.
+    """
+    import gymnasium as gym
+
+    import sim.gym  # noqa: F401 - registers the envs
+    from sim.race.handcrafted import TablePolicy, reference_actions
+
+    rows = []
+    for env_id in ("steer/Race-v0", "steer/RaceTyre-v0", "steer/Caravan-v0"):
+        # the learning start: long episodes, the step's cost (as the rows above), not the reset's
+        fast, slow = gym.make(env_id, starts="learning"), gym.make(env_id, starts="learning", record=True)
+        base: Any = fast.unwrapped
+        policy = (TablePolicy(base.grid, reference_actions(base.actions)) if hasattr(base, "track")
+                  else (lambda obs: 1))
+        rate, old = paired_rates(fast, slow, policy, steps)
+        rows.append(BenchRow(f"{env_id} step, gym.make default (no snapshots)", rate, "steps/s",
+                             "record=True (snapshots in info, the old default)", old,
+                             "ratio ≥ 1.5", rate / old >= 1.5))
     return rows
 
 

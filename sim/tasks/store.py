@@ -201,13 +201,16 @@ class TaskStore:
         remove_kept(self.folder)
 
 
-_KEPT = re.compile(r"\d{6}\.npz")  # a kept task's file name (TaskStore._path)
+# a kept task's file name (TaskStore._path), and its temporary (learners.atomic) left by a killed run
+_KEPT = re.compile(r"\.?\d{6}(\.[0-9a-f]{8})?\.npz")
+_SETTINGS = re.compile(r"settings\.json|\.settings\.[0-9a-f]{8}\.json")
 
 
 def remove_kept(folder: Path) -> None:
     """Remove what a store keeps under ``folder``, and the folders that leaves empty; nothing else.
 
-    That is ``settings.json`` and ``<key>/NNNNNN.npz``, regular files only: a user's own files in a
+    That is ``settings.json`` and ``<key>/NNNNNN.npz`` (and their temporaries, which a killed
+    run may leave), regular files only: a user's own files in a
     folder of that name stay (and so does the folder), no link is followed, and nothing is removed
     through an ``--out`` that is a symbolic link (``folder``'s parent), as for every other output.
     """
@@ -216,7 +219,7 @@ def remove_kept(folder: Path) -> None:
     subs = sorted(p for p in folder.iterdir() if p.is_dir() and not p.is_symlink())
     for sub in (*subs, folder):  # the folder last, once its own folders are gone
         for f in sub.iterdir():
-            ours = f.name == "settings.json" if sub == folder else _KEPT.fullmatch(f.name) is not None
+            ours = (_SETTINGS if sub == folder else _KEPT).fullmatch(f.name) is not None
             if ours and f.is_file() and not f.is_symlink():
                 f.unlink()
         with contextlib.suppress(OSError):  # not empty: something not ours is in it

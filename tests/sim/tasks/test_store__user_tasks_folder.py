@@ -55,3 +55,12 @@ def test_store__a_tasks_file_or_link_is_refused_not_removed(tmp_path, kind):
         _store(tmp_path)
     assert len(str(bad.value).splitlines()) == 1
     assert (tmp_path / ".tasks").exists() and (target / "precious").is_file()
+
+
+def test_store__a_killed_runs_temporaries_go_too(tmp_path):
+    store = _store(tmp_path)
+    store.save("k", 1, {"x": np.arange(3)})
+    (tmp_path / ".tasks" / "k" / ".000002.0a1b2c3d.npz").write_bytes(b"half")  # killed mid-write
+    (tmp_path / ".tasks" / ".settings.0a1b2c3d.json").write_text("{")
+    store.clear()
+    assert not (tmp_path / ".tasks").exists()

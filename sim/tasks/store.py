@@ -79,6 +79,7 @@ class TaskStore:
         from sim.tasks.progress import warn
 
         self.folder, self.command = Path(folder), command
+        self._mine: set[Path] = set()  # the files this run kept or took up (what clear() removes via a link)
         self.hash = settings_hash(command, settings)
         self._settings: dict[str, Any] | None = {"command": command, "hash": self.hash,
                                                  "settings": json.loads(json.dumps(settings, default=str))}
@@ -157,6 +158,7 @@ class TaskStore:
             if path.exists() or path.is_symlink():
                 try:
                     out[i] = self._read(path, self._expected(i, seeds))
+                    self._mine.add(path)
                 except _Damaged as why:
                     warn(f"--resume: {path} {why}; running that task again")
         return out
@@ -192,13 +194,17 @@ class TaskStore:
         if self._settings is not None:
             atomic.write_json(self.folder / "settings.json", self._settings)
             self._settings = None
+        self._mine.update((self.folder / "settings.json", self._path(key, index)))
         tag = {**self._tag(index, seed), "digest": _digest(result)}
         with atomic.atomic_path(self._path(key, index)) as tmp, open(tmp, "wb") as handle:
             np.savez(handle, allow_pickle=False, **result, **{TAG: np.array(json.dumps(tag, sort_keys=True))})
 
     def clear(self) -> None:
-        """Remove the kept tasks (the command finished)."""
-        remove_kept(self.folder)
+        """Remove the kept tasks (the command finished); through a linked ``--out``, only this run's own."""
+        if self.folder.parent.is_symlink():
+            remove_kept(self.folder, only=self._mine)
+        else:
+            remove_kept(self.folder)
 
 
 # a kept task's file name (TaskStore._path), and its temporary (learners.atomic) left by a killed run
@@ -206,21 +212,22 @@ _KEPT = re.compile(r"\.?\d{6}(\.[0-9a-f]{8})?\.npz")
 _SETTINGS = re.compile(r"settings\.json|\.settings\.[0-9a-f]{8}\.json")
 
 
-def remove_kept(folder: Path) -> None:
+def remove_kept(folder: Path, only: set[Path] | None = None) -> None:
     """Remove what a store keeps under ``folder``, and the folders that leaves empty; nothing else.
 
     That is ``settings.json`` and ``<key>/NNNNNN.npz`` (and their temporaries, which a killed
     run may leave), regular files only: a user's own files in a
     folder of that name stay (and so does the folder), no link is followed, and nothing is removed
-    through an ``--out`` that is a symbolic link (``folder``'s parent), as for every other output.
+    through an ``--out`` that is a symbolic link (``folder``'s parent), as for every other output,
+    unless ``only`` names the files (those a run kept itself).
     """
-    if folder.parent.is_symlink() or folder.is_symlink() or not folder.is_dir():
+    if folder.is_symlink() or not folder.is_dir() or only is None and folder.parent.is_symlink():
         return
     subs = sorted(p for p in folder.iterdir() if p.is_dir() and not p.is_symlink())
     for sub in (*subs, folder):  # the folder last, once its own folders are gone
         for f in sub.iterdir():
             ours = (_SETTINGS if sub == folder else _KEPT).fullmatch(f.name) is not None
-            if ours and f.is_file() and not f.is_symlink():
+            if ours and (only is None or f in only) and f.is_file() and not f.is_symlink():
                 f.unlink()
         with contextlib.suppress(OSError):  # not empty: something not ours is in it
             sub.rmdir()

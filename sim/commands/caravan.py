@@ -281,6 +281,7 @@ def cmd_park(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from sim.caravan.park import pipeline as park
+    from sim.report import write_summary
 
     choice = vehicle_choice(args)
     pitch, rig, spec = park.setup(args.pitch, args.experiment, model=cast(Model | None, choice.model),
@@ -292,12 +293,16 @@ def cmd_park(args: argparse.Namespace) -> int:
     seeds = [args.seed + k for k in range(args.seeds)]
     with command_runner(args, "caravan park") as runner:  # writes and the page inside the run (its lock)
         result = park.run(pitch, rig, spec, seeds, runner)
-        lines = park.report(pitch, rig, spec, result, seeds)
+        verdict = park.verdict(pitch, spec, result, seeds, args.out)
+        lines = [verdict.headline(), *park.report(pitch, rig, spec, result, seeds)]
         for line in lines:
             common.say(line)
-        written = park.write(args.out, pitch, rig, result, lines, films=args.films)
+        title = f"steer caravan park {pitch.name} (seed {args.seed})"
+        written = [verdict.write(args.out),
+                   *park.write(args.out, pitch, rig, result, lines, films=args.films),
+                   write_summary(args.out, title, lines)]
         common.wrote([*written, args.out / "run.json"])
-        common.page(args.out, f"steer caravan park {pitch.name} (seed {args.seed})", report=lines)
+        common.page(args.out, title, report=lines)
     return 0
 
 

@@ -30,6 +30,7 @@ from sim.caravan.park.env import OUTCOMES, ParkEnv
 from sim.caravan.park.spec import ParkExperimentSpec, PitchSpec, load_park, load_pitch
 from sim.caravan.spec import Model, RigSpec, load_rig
 from sim.registry import BenchRow
+from sim.report import Verdict
 from sim.scenario.files import resolve
 from sim.tasks.store import Runner
 
@@ -168,6 +169,35 @@ def film(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult,
                                title=f'"{pitch.name}": the learnt table, {len(clips)} of {len(runs)} starts',
                                legend="boxes: the car and caravan footprints; kerbs: the obstacles")
             for fmt in formats]
+
+
+def verdict(pitch: PitchSpec, spec: ParkExperimentSpec, result: ParkResult, seeds: list[int],
+            out: Path) -> Verdict:
+    """The run's verdict (:class:`sim.report.Verdict`): the first seed's table, feasible starts parked.
+
+    The facts beside it: every seed's share, the baseline's from the same starts, crashes and the
+    median errors; what next: the envelope over grip and speed, tyres, the export.
+    """
+    parked, feasible, crashed = outputs.share(result.learnt[0].runs, result.ok)
+    pos, head = outputs.errors(result.learnt[0].runs, result.ok)
+    base, _, base_crashed = outputs.share(result.baseline, result.ok)
+    facts = [("crashes (learnt table)", f"{crashed}"),
+             ("median final error", f"{pos:.3f} m, {head:.2f}°"),
+             ("geometric baseline (pure pursuit), same starts", f"{base} of {feasible} parked, "
+                                                                f"{base_crashed} crashes")]
+    if len(seeds) > 1:
+        shares = [outputs.share(got.runs, result.ok)[0] for got in result.learnt]
+        facts.append((f"feasible starts parked, seeds {seeds[0]}–{seeds[-1]}", ", ".join(map(str, shares))))
+    folder = out.as_posix()
+    next_steps = [(f"steer caravan robustness {folder}/policy.json --task park --pitch {pitch.name}",
+                   "its envelope over grip and speed"),
+                  (f"steer caravan park {pitch.name} --grip 0.5", "on tyres at μ = 0.5"),
+                  (f"steer policy export {folder}/policy.json --lang js -o {folder}/export",
+                   "the hitch-angle table, for a game")]
+    if spec.model != "tyre":
+        next_steps.insert(1, (f"steer caravan park {pitch.name} --model tyre", "on tyres"))
+    return Verdict("caravan park", parked, feasible, len(result.starts), "parked",
+                   "no pure-pursuit setting of the bounded search parks it", tuple(facts), tuple(next_steps))
 
 
 def write(out: Path, pitch: PitchSpec, rig: RigSpec, result: ParkResult, lines: list[str],

@@ -4,6 +4,7 @@ import numpy as np
 import page_browser
 import pytest
 from command_helpers import one_line_error_with, run
+from verdict_helpers import _check
 
 from sim.caravan.park import experiment as X
 from sim.caravan.park.control import HitchHolder
@@ -70,6 +71,8 @@ def test_park__command_writes_the_report_files(tmp_path, capsys):
     assert seen.problems == []
     assert {"pitch.png", "baseline.png", "PARK.md", "policy.json"} <= set(seen.dom.links)
     assert [float(f["data-duration"]) > 0 for f in seen.dom.films] == [True]
+    verdict = _check(out, said)  # one verdict for console, summary.md and page (issue 27)
+    assert verdict.kind == "caravan park" and verdict.done == "parked" and verdict.total == 2
 
 
 def test_park__setpoints_past_the_jack_knife_are_a_one_line_error(tmp_path, capsys):

@@ -63,7 +63,11 @@ def cmd_handcrafted(args: argparse.Namespace) -> int:
 
 
 def cmd_learn(args: argparse.Namespace) -> int:
-    """SARSA(0) on a track, then validation from every midpoint."""
+    """SARSA(0) on a track, then validation from every midpoint (``--task lap``: :mod:`sim.commands.lap`)."""
+    if getattr(args, "task", "race") == "lap":
+        from sim.commands.lap import cmd_lap
+
+        return cmd_lap(args)
     from sim.commands.runs import command_runner
     from sim.race.pipeline import learn_and_validate, watched_env
 
@@ -245,6 +249,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--first-action", choices=FIRST_ACTIONS, default=None,
                    help="each episode's first action: round-robin on the start state's counts (the 5.6 "
                         "listing) or by the selection rule (default: the experiment file's, rule)")
+    p.add_argument("--task", choices=("race", "lap"), default="race",
+                   help="race: the thesis's kerb avoidance; lap: steering and throttle/brake of the game car "
+                        "round a circuit against the clock (experiment lap_TRACK if shipped, else "
+                        "lap_circuit)")
+    p.add_argument("--car", default=None, help="--task lap: car file or shipped name (model_car, hatchback; "
+                   "default: the lap experiment's)")
     _video_option(p)
     add_watch_options(p)
     add_run_options(p, "race-learn")

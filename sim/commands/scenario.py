@@ -24,7 +24,9 @@ TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
           "experiment": 'Race experiments (`scenarios/experiments/*.toml`, `kind = "experiment"`)',
           "caravan-experiment": 'Caravan experiments (`scenarios/experiments/*.toml`, '
                                 '`kind = "caravan-experiment"`)',
-          "surface": 'Road surfaces (`scenarios/surfaces/*.toml`, `kind = "surface"`)'}
+          "surface": 'Road surfaces (`scenarios/surfaces/*.toml`, `kind = "surface"`)',
+          "car": 'Cars (`scenarios/cars/*.toml`, `kind = "car"`)',
+          "lap-experiment": 'Lap experiments (`scenarios/experiments/lap_*.toml`, `kind = "lap-experiment"`)'}
 
 INTRO = """\
 # Scenario files

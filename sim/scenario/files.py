@@ -11,7 +11,7 @@ from pathlib import Path
 
 from learners.errors import InputError
 
-KINDS = ("tracks", "rigs", "experiments", "surfaces")
+KINDS = ("tracks", "rigs", "experiments", "surfaces", "cars")
 
 
 def shipped_dir(kind: str = "") -> Path:

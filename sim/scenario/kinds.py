@@ -17,8 +17,10 @@ from typing import Any, Literal
 from sim.scenario.lines import key_lines, line_of
 from sim.scenario.schema import Problem, ScenarioError, fields_of, from_mapping, is_spec, read_toml, show
 
-SPEC_MODULES = ("sim.track.spec", "sim.caravan.spec", "sim.race.spec", "sim.dynamics.tyre")
-FOLDERS = {"tracks": "track", "rigs": "rig", "experiments": "experiment", "surfaces": "surface"}
+SPEC_MODULES = ("sim.track.spec", "sim.caravan.spec", "sim.race.spec", "sim.dynamics.tyre",
+                "sim.race.lap.car", "sim.race.lap.spec")
+FOLDERS = {"tracks": "track", "rigs": "rig", "experiments": "experiment", "surfaces": "surface",
+           "cars": "car"}
 
 
 def spec_kinds(modules: tuple[str, ...] | None = None) -> dict[str, type]:

@@ -1,0 +1,60 @@
+"""``steer race learn TRACK --task lap``: the lap task (issue 26), its report, figures, lap.json and page."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from learners.errors import InputError
+from sim.commands.common import page, say, wrote
+
+DEFAULT_EXPERIMENT = "lap_circuit"
+
+
+def lap_experiment(track: str | None, experiment: str | None) -> str:
+    """The experiment a lap run reads: the one named, else ``lap_TRACK`` if shipped, else ``lap_circuit``."""
+    from sim.scenario.files import shipped_dir
+
+    if experiment and experiment != "race_thesis":  # race learn's default names the thesis task
+        return experiment
+    stem = Path(track).stem if track else ""
+    return (
+        f"lap_{stem}"
+        if stem and (shipped_dir("experiments") / f"lap_{stem}.toml").is_file()
+        else DEFAULT_EXPERIMENT
+    )
+
+
+def cmd_lap(args: argparse.Namespace) -> int:
+    """Learn lap policies on ``--seeds`` seeds, validate each from the grid of starts, write the report."""
+    from sim.commands.runs import command_runner
+    from sim.commands.vehicle import vehicle_choice
+    from sim.race.lap.experiment import setup
+    from sim.race.lap.outputs import report_lines, write_figures, write_results
+    from sim.race.lap.pipeline import run
+    from sim.report import write_summary
+
+    choice = vehicle_choice(args)
+    if choice.model not in (None, "tyre") or choice.speed is not None:
+        raise InputError("--task lap drives the game car of the tyre model: --model and --speed do not apply")
+    spec, track, car = setup(
+        lap_experiment(args.track, args.experiment),
+        args.track,
+        getattr(args, "car", None),
+        choice.mu,
+        episodes=args.episodes,
+        rule=args.rule,
+    )
+    with command_runner(args, "race learn --task lap") as runner:
+        study = run(spec, track, car, args.seed, args.seeds, runner)
+        lines = report_lines(study)
+        out = Path(args.out)
+        paths = [*write_figures(study, out), write_results(study, out)]
+        for line in lines:
+            say(line)
+        paths.append(
+            write_summary(out, f"steer race learn {track.name} --task lap (seed {args.seed})", lines)
+        )
+    wrote([*paths, Path(args.out) / "run.json"])
+    page(args.out, f"steer race learn {track.name} --task lap (seed {args.seed})", lines)
+    return 0

@@ -1,0 +1,158 @@
+"""What a lap run writes: the report (lap time, both limits, the ratio, crashes first), figures, lap.json."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from sim.atomic import write_json
+from sim.race.lap.pipeline import TRACE, LapStudy, SeedResult
+
+KMH = 3.6  # km/h per m/s
+
+
+def speed_text(v: float) -> str:
+    """``7.2 m/s (25.9 km/h)``."""
+    return f"{v:.3g} m/s ({v * KMH:.3g} km/h)"
+
+
+def _best(study: LapStudy) -> SeedResult:
+    """The first seed (the run's ``--seed``): its laps are what the figures show."""
+    return study.seeds[0]
+
+
+def report_lines(study: LapStudy) -> list[str]:
+    """The report: the lap time against the limits first, then crashes, seeds, speeds, the set-up."""
+    lim, first, spec = study.limits, _best(study), study.spec
+    centre, racing = lim.centre.time, lim.racing.time
+    n = len(first.outcomes)
+    lap = first.lap_time
+    if math.isnan(lap):
+        head = (
+            f"lap time: — ({first.crashes} of {n} validation starts crashed; median of the laps made "
+            f"{first.median_lap:.4g} s)"
+            if not math.isnan(first.median_lap)
+            else f"lap time: — (no validation start completed a lap: {first.crashes} of {n} crashed)"
+        )
+    else:
+        head = (
+            f"lap time {lap:.4g} s (the slowest flying lap of {n} starts; median {first.median_lap:.4g} s); "
+            f"ratio {lap / centre:.3f} × the centre-line limit, {lap / racing:.3f} × the racing line's"
+        )
+    lines = [
+        head,
+        f"limit (QSS, μ = {spec.mu:g}): {centre:.4g} s on the centre line, {racing:.4g} s on the "
+        f"minimum-curvature racing line (racing / centre {racing / centre:.3f})",
+        f"crashes in validation: {first.crashes} of {n} starts "
+        f"({', '.join(sorted(set(o for o in first.outcomes if o != 'finish'))) or 'none'})",
+    ]
+    if len(study.seeds) > 1:
+        clean = study.clean
+        ratios = [study.ratio(r) for r in clean]
+        spread = (
+            f"; ratio min {min(ratios):.3f}, median {study.median_ratio:.3f}, max {max(ratios):.3f}"
+            if ratios
+            else ""
+        )
+        lines.append(
+            f"seeds: {len(clean)} of {len(study.seeds)} with 0 crashes in validation{spread} "
+            f"(seeds {study.seeds[0].seed}–{study.seeds[-1].seed})"
+        )
+    trace = first.trace
+    if trace.size:
+        v = trace[:, TRACE.index("v")]
+        lines.append(
+            f"learnt lap: top speed {speed_text(float(v.max()))}, mean "
+            f"{speed_text(study.track.length / lap if not math.isnan(lap) else float(v.mean()))}"
+        )
+    lines += [
+        f"limit speeds: centre line {speed_text(float(lim.centre.v.min()))} to "
+        f"{speed_text(float(lim.centre.v.max()))}; racing line {speed_text(float(lim.racing.v.min()))} to "
+        f"{speed_text(lim.top_speed)}",
+        f"track {study.track.name}: {study.track.length:.4g} m, W = {study.track.width:g} m; car "
+        f"{study.car.name}: {study.car.mass:g} kg, {study.car.power:g} W, brakes {study.car.brake_force:g} N",
+        f"learning: {first.episodes} episodes in {first.rounds} round(s), {first.learning_steps} decisions; "
+        f"rule {spec.rule}, γ = {spec.gamma:g}",
+        f"reward: progress along the centre line per step [m]; −{spec.crash_penalty:g} on a kerb, a stall "
+        f"(< {spec.stall_speed:g} m/s after {spec.stall_time:g} s) or diverged physics",
+        f"decision step Δt = {spec.dt:g} s ({lim.top_speed * spec.dt:.3g} m at the top limit speed, "
+        f"W/{study.track.width / (lim.top_speed * spec.dt):.3g}); preview max({spec.preview_min:g} m, "
+        f"v·{spec.preview_time:g} s)",
+    ]
+    return lines
+
+
+def write_figures(study: LapStudy, out: Path) -> list[Path]:
+    """speed_distance.png, gg.png and line.png of the first seed's fastest lap (or its longest run)."""
+    from sim.figures.lap import driven_line, gg_diagram, speed_distance
+
+    trace, lim = _best(study).trace, study.limits
+    if not trace.size:
+        return []
+    wraps = np.flatnonzero(np.diff(trace[:, TRACE.index("s")]) < -study.track.length / 2) + 1
+    if len(wraps) >= 2:  # the timed lap: from the first crossing of the line to the second
+        trace = trace[wraps[0] : wraps[1]]
+    col = {k: trace[:, i] for i, k in enumerate(TRACE)}
+    name, mu = study.track.name, study.spec.mu
+    paths = [
+        speed_distance(
+            (col["s"], col["v"]),
+            (lim.centre.s, lim.centre.v),
+            (lim.line.s, lim.racing.v),
+            out / "speed_distance.png",
+            title=f"{name}: speed against distance (μ = {mu:g})",
+        )
+    ]
+    ax, ay = lim.centre.accelerations()
+    paths.append(
+        gg_diagram(
+            col["a_x"][1:],
+            col["a_y"][1:],
+            mu * 9.81,
+            out / "gg.png",
+            title=f"{name}: g-g diagram of the learnt lap",
+            limit=(ax, ay),
+        )
+    )
+    xy = np.stack([col["x"], col["y"]], axis=1)
+    paths.append(
+        driven_line(
+            study.track,
+            xy,
+            col["v"],
+            lim.line.points,
+            out / "line.png",
+            title=f"{name}: the learnt line by speed, and the racing line",
+        )
+    )
+    return paths
+
+
+def write_results(study: LapStudy, out: Path) -> Path:
+    """lap.json: the limits and every seed's lap times and outcomes (plain numbers; nan as null)."""
+
+    def num(x: float) -> float | None:
+        return None if math.isnan(x) else round(float(x), 6)
+
+    doc = {
+        "track": study.track.name,
+        "car": study.car.name,
+        "mu": study.spec.mu,
+        "limit_centre_s": num(study.limits.centre.time),
+        "limit_racing_s": num(study.limits.racing.time),
+        "seeds": [
+            {
+                "seed": r.seed,
+                "lap_time_s": num(r.lap_time),
+                "crashes": r.crashes,
+                "lap_times_s": [num(t) for t in r.lap_times],
+                "outcomes": r.outcomes,
+                "episodes": r.episodes,
+                "rounds": r.rounds,
+            }
+            for r in study.seeds
+        ],
+    }
+    return write_json(out / "lap.json", doc)

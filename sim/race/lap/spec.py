@@ -1,0 +1,238 @@
+"""Lap experiment files (``scenarios/experiments/lap_*.toml``, ``kind = "lap-experiment"``).
+
+The race's lap task (issue 26): a car file and a track, the decision step, the collision
+substeps, the preview, the aggregation cells, the actions (steering targets × longitudinal
+commands), the learner and the validation grid of starts. Every key but ``kind`` has a default
+that works on the shipped ``circuit`` with the model car::
+
+    kind = "lap-experiment"
+    track = "circuit"
+    car = "model_car"
+    mu = 0.9
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from learners.selection import RuleName
+from sim.scenario.schema import load, param
+
+
+@dataclass(frozen=True)
+class LapExperimentSpec:
+    """SARSA(0) lap driving on the game car: steering and throttle/brake each Δt, reward = progress."""
+
+    kind: Literal["lap-experiment"] = param("file kind marker")
+    name: str = param("experiment name", default="lap")
+    track: str = param(
+        "track file (path or shipped stem under scenarios/tracks)", default="circuit", ref="tracks"
+    )
+    car: str = param("car file (path or shipped stem under scenarios/cars)", default="model_car", ref="cars")
+    mu: float = param("tyre–road friction coefficient μ", "", default=0.9, gt=0, le=10)
+    dt: float = param(
+        "Δt: decision step (chosen so the car moves under W/5 per decision at the limit's top "
+        "speed: 7.2 m/s × 0.02 s = 0.14 m on a 0.5 m track)",
+        "s",
+        default=0.02,
+        ge=0.001,
+        le=1,
+    )
+    car_substeps: int = param(
+        "force and collision substeps per decision step (0: the fewest that keep the "
+        "box's travel per substep under its width plus the kerb thickness at the guard "
+        "speed, and h ≤ m·V/C)",
+        default=0,
+        ge=0,
+        le=1000,
+    )
+    guard_speed: float | None = param(
+        "the tunnelling guard's speed: faster ends the episode as 'physics "
+        "diverged' (absent: 1.5 × the top speed of the racing line's limit)",
+        "m/s",
+        default=None,
+        gt=0,
+        le=1000,
+    )
+    kerb_thickness: float = param("thickness of the kerb segments", "m", default=0.01, gt=0, le=10)
+    preview_time: float = param(
+        "preview: the curvature read ahead over max(preview_min, v·preview_time)",
+        "s",
+        default=1.0,
+        ge=0,
+        le=100,
+    )
+    preview_min: float = param("preview: the least distance read ahead", "m", default=0.5, ge=0, le=1e4)
+    d_cells: tuple[float, ...] = param(
+        "inner cell edges of d/W (distance to the left kerb over the width)",
+        "",
+        default=(0.25, 0.45, 0.55, 0.75),
+        min_items=1,
+        max_items=50,
+        ge=-10,
+        le=10,
+    )
+    heading_cells: tuple[float, ...] = param(
+        "inner cell edges of the heading error ψ (heading − track heading, positive left)",
+        "°",
+        default=(-8.0, -2.0, 2.0, 8.0),
+        min_items=1,
+        max_items=50,
+        ge=-180,
+        le=180,
+    )
+    speed_cells: tuple[float, ...] = param(
+        "inner cell edges of the speed",
+        "m/s",
+        default=(2.5, 4.0, 5.5),
+        min_items=1,
+        max_items=50,
+        ge=0,
+        le=1000,
+    )
+    demand_cells: tuple[float, ...] = param(
+        "inner cell edges of the preview demand v²·κ_p/(μ·g) (κ_p the sharpest signed curvature within the "
+        "preview; > 0 a left bend)",
+        "",
+        default=(-1.0, -0.4, 0.4, 1.0),
+        min_items=1,
+        max_items=50,
+        ge=-100,
+        le=100,
+    )
+    steering: tuple[float, ...] = param(
+        "steering targets δ* (each paired with every longitudinal command)",
+        "°",
+        default=(-2.0, -0.7, 0.0, 0.7, 2.0),
+        min_items=1,
+        max_items=30,
+        ge=-89,
+        le=89,
+    )
+    longitudinal: tuple[float, ...] = param(
+        "longitudinal commands: > 0 throttle, 0 coast, < 0 brake (of the limits)",
+        "",
+        default=(-0.4, 0.0, 0.4),
+        min_items=1,
+        max_items=10,
+        ge=-1,
+        le=1,
+    )
+    feedforward: bool = param(
+        "add the centre line's steady steering atan(L·κ(s)) at the car's station to every "
+        "steering target (the learner steers relative to the bend it is in)",
+        default=True,
+    )
+    stall_speed: float = param(
+        "slower than this after stall_time ends the episode as a crash ('stalled')",
+        "m/s",
+        default=0.3,
+        ge=0,
+        le=1000,
+    )
+    stall_time: float = param("the stall rule's grace from the start", "s", default=1.0, ge=0, le=1000)
+    rule: RuleName = param("action selection rule", default="egreedy")
+    epsilon: float = param("ε of ε-greedy", default=0.1, ge=0, le=1)
+    eta: int = param("η of η-UCB", default=4, ge=1, le=1_000_000)
+    gamma: float = param(
+        "discount γ (0.98: a horizon of about 50 decisions, 1 s at Δt = 0.02 s)", default=0.98, ge=0, le=1
+    )
+    episodes: int = param("learning episodes of a round", default=1000, ge=1, le=10_000_000)
+    crash_penalty: float = param(
+        "reward on touching a kerb, in metres of progress (negated)", "m", default=20.0, ge=0, le=1e6
+    )
+    learn_speed: float = param(
+        "learning starts: the largest start speed (drawn uniformly from 0)", "m/s", default=2.0, ge=0, le=1000
+    )
+    learn_offset: float = param(
+        "learning starts: the largest |lateral offset| over W", "", default=0.2, ge=0, lt=0.5
+    )
+    learn_heading: float = param(
+        "learning starts: the largest |heading offset|", "°", default=2.0, ge=0, le=45
+    )
+    validate_back: float = param(
+        "validation starts: this distance before the finish line", "m", default=3.0, gt=0, le=1e5
+    )
+    validate_offsets: tuple[float, ...] = param(
+        "validation starts: lateral offsets over W (positive left)",
+        "",
+        default=(-0.2, 0.0, 0.2),
+        min_items=1,
+        max_items=20,
+        gt=-0.5,
+        lt=0.5,
+    )
+    validate_headings: tuple[float, ...] = param(
+        "validation starts: heading offsets",
+        "°",
+        default=(-5.0, 0.0, 5.0),
+        min_items=1,
+        max_items=20,
+        ge=-45,
+        le=45,
+    )
+    validate_speeds: tuple[float, ...] = param(
+        "validation starts: start speeds", "m/s", default=(0.0, 2.0), min_items=1, max_items=20, ge=0, le=1000
+    )
+    max_laps: float = param(
+        "an episode's step limit in laps at the centre-line limit's mean speed", "", default=2.0, gt=0, le=100
+    )
+    rounds: int = param(
+        "validation-aware rounds: learn, validate, and go on learning (episodes each) until "
+        "every validation start laps clean, at most this many rounds",
+        default=4,
+        ge=1,
+        le=100,
+    )
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Increasing cell edges, distinct steering targets and commands."""
+        found = []
+        for key in ("d_cells", "heading_cells", "speed_cells", "demand_cells"):
+            edges = getattr(self, key)
+            if any(b <= a for a, b in zip(edges, edges[1:], strict=False)):
+                found.append((key, f"must increase, got {list(edges)}"))
+        for key in ("steering", "longitudinal"):
+            if len(set(getattr(self, key))) != len(getattr(self, key)):
+                found.append((key, "must be distinct"))
+        return found
+
+    def controls(self) -> tuple[tuple[float, float], ...]:
+        """The actions (δ* [rad], command c): every steering target with every command, steering slowest."""
+        return tuple((math.radians(d), c) for d in self.steering for c in self.longitudinal)
+
+    def labels(self) -> list[str]:
+        """``δ* +2.5°, +1`` per action."""
+        return [f"δ* {d:+g}°, {c:+g}" for d in self.steering for c in self.longitudinal]
+
+    def summary(self, refs: Mapping[str, Any], experiment: Any = None) -> list[str]:
+        """Track, car, steps, cells, actions and learner (``refs``: the checked track and car)."""
+        track, car = refs.get("track"), refs.get("car")
+        where = f'track "{track.name}"' if track is not None else f"track {self.track}"
+        who = f'car "{car.name}"' if car is not None else f"car {self.car}"
+        cells = (
+            len(self.d_cells) + 1,
+            len(self.heading_cells) + 1,
+            len(self.speed_cells) + 1,
+            len(self.demand_cells) + 1,
+        )
+        return [
+            f'lap experiment "{self.name}": {who} on {where}, μ = {self.mu:g}',
+            f"Δt = {self.dt:g} s, collision substeps {self.car_substeps or 'automatic'}, preview "
+            f"max({self.preview_min:g} m, v·{self.preview_time:g} s)",
+            f"cells d/W × ψ × v × demand = {' × '.join(map(str, cells))} = {math.prod(cells)} states; "
+            f"{len(self.steering)} steering targets × {len(self.longitudinal)} commands = "
+            f"{len(self.controls())} actions",
+            f"rule {self.rule}, γ = {self.gamma:g}, {self.episodes} episodes a round, "
+            f"≤ {self.rounds} rounds, "
+            f"crash penalty {self.crash_penalty:g} m",
+        ]
+
+
+def load_lap_experiment(path: str | Path) -> LapExperimentSpec:
+    """Load and check a lap experiment file."""
+    return load(LapExperimentSpec, path)

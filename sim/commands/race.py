@@ -373,5 +373,12 @@ def _bench_robustness(quick: bool):  # noqa: ANN202
     return bench_rows(quick)
 
 
-BENCHMARKS = [Benchmark("race", _bench), Benchmark("robustness envelopes (caravan, race)", _bench_robustness)]
+def _bench_lap(quick: bool):  # noqa: ANN202
+    from sim.race.lap.bench import bench_rows
+
+    return bench_rows(quick)
+
+
+BENCHMARKS = [Benchmark("race", _bench), Benchmark("robustness envelopes (caravan, race)", _bench_robustness),
+              Benchmark("race lap task", _bench_lap)]
 DEMO = [DemoStep(50, "racing car: learn and validate on the thesis track", _demo)]

@@ -226,6 +226,7 @@ def learn(spec: LapExperimentSpec, track: Track, env: LapEnv, seed: int, keep: b
         len(spec.controls()),
         rule=rule_for(spec.rule, epsilon=spec.epsilon, eta=spec.eta),
         gamma=spec.gamma,
+        alpha=spec.alpha,
     )
     width, length = track.width, track.length
 

@@ -141,6 +141,8 @@ class LapExperimentSpec:
     gamma: float = param(
         "discount γ (0.98: a horizon of about 50 decisions, 1 s at Δt = 0.02 s)", default=0.98, ge=0, le=1
     )
+    alpha: float | None = param("constant step size α of the SARSA(0) update (absent: α = 1/n(s, a), the "
+                                "thesis's)", default=None, gt=0, le=1)
     episodes: int = param("learning episodes of a round", default=1000, ge=1, le=10_000_000)
     crash_penalty: float = param(
         "reward on touching a kerb, in metres of progress (negated)", "m", default=20.0, ge=0, le=1e6

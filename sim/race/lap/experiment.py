@@ -4,7 +4,8 @@ Learning: each episode starts at a station drawn uniformly round the lap, a late
 within ±``learn_offset``·W, a heading offset within ±``learn_heading`` and a speed within
 [0, ``learn_speed``] (one generator of the seed draws them, another explores), and ends at the
 finish line, a kerb or the step limit. Rounds as ``race learn`` runs them: learn, validate
-greedily from every start of the grid, stop once every start laps clean, else learn on.
+greedily from every start of the grid, stop once every start laps clean, else learn on; the
+round with the fewest crashes (then the fastest slowest lap) is the policy kept.
 
 Validation: every start of the grid (offsets × headings × speeds) sits ``validate_back``
 before the line; the run crosses the line (the timer starts) and drives one flying lap to it.
@@ -226,7 +227,7 @@ def learn(spec: LapExperimentSpec, track: Track, env: LapEnv, seed: int, keep: b
         len(spec.controls()),
         rule=rule_for(spec.rule, epsilon=spec.epsilon, eta=spec.eta),
         gamma=spec.gamma,
-        alpha=spec.alpha,
+        alpha=spec.alpha or None,
     )
     width, length = track.width, track.length
 
@@ -245,6 +246,7 @@ def learn(spec: LapExperimentSpec, track: Track, env: LapEnv, seed: int, keep: b
     records, starts = [], validation_starts(spec, track)
     runs: list[LapRun] = []
     table = greedy_table(agent, spec)
+    best: tuple[int, float] | None = None
     done = 0
     for _ in range(spec.rounds):
         records.append(
@@ -261,10 +263,19 @@ def learn(spec: LapExperimentSpec, track: Track, env: LapEnv, seed: int, keep: b
             )
         )
         done += 1
-        table = greedy_table(agent, spec)
-        runs = validate(env, grid, table, starts, keep=False)
-        if all(run.outcome == FINISH for run in runs):
+        candidate = greedy_table(agent, spec)
+        tried = validate(env, grid, candidate, starts, keep=False)
+        score = _score(tried)
+        if best is None or score < best:  # keep the best round's policy, as race learn does
+            best, table, runs = score, candidate, tried
+        if score[0] == 0:
             break
     if keep:
         runs = validate(env, grid, table, starts, keep=True)
     return Learnt(agent, table, done, sum(rec.episodes for rec in records), records, runs)
+
+
+def _score(runs: list[LapRun]) -> tuple[int, float]:
+    """(crashes, slowest lap [s]) of a validation: fewer crashes first, then the faster."""
+    times = [r.lap_time for r in runs if r.outcome == FINISH]
+    return sum(r.outcome != FINISH for r in runs), max(times) if times else math.inf

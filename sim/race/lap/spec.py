@@ -135,14 +135,15 @@ class LapExperimentSpec:
         le=1000,
     )
     stall_time: float = param("the stall rule's grace from the start", "s", default=1.0, ge=0, le=1000)
-    rule: RuleName = param("action selection rule", default="egreedy")
+    rule: RuleName = param("action selection rule (UCB: ε-greedy's random steering jolts spin the car "
+                           "near the limit)", default="ucb")
     epsilon: float = param("ε of ε-greedy", default=0.1, ge=0, le=1)
     eta: int = param("η of η-UCB", default=4, ge=1, le=1_000_000)
     gamma: float = param(
         "discount γ (0.98: a horizon of about 50 decisions, 1 s at Δt = 0.02 s)", default=0.98, ge=0, le=1
     )
-    alpha: float | None = param("constant step size α of the SARSA(0) update (absent: α = 1/n(s, a), the "
-                                "thesis's)", default=None, gt=0, le=1)
+    alpha: float = param("constant step size α of the SARSA(0) update (0: α = 1/n(s, a), the thesis's; "
+                         "0.1: the values follow the improving policy)", default=0.1, ge=0, le=1)
     episodes: int = param("learning episodes of a round", default=1000, ge=1, le=10_000_000)
     crash_penalty: float = param(
         "reward on touching a kerb, in metres of progress (negated)", "m", default=20.0, ge=0, le=1e6
@@ -181,7 +182,7 @@ class LapExperimentSpec:
         "validation starts: start speeds", "m/s", default=(0.0, 2.0), min_items=1, max_items=20, ge=0, le=1000
     )
     max_laps: float = param(
-        "an episode's step limit in laps at the centre-line limit's mean speed", "", default=2.0, gt=0, le=100
+        "an episode's step limit in laps at the centre-line limit's mean speed", "", default=3.0, gt=0, le=100
     )
     rounds: int = param(
         "validation-aware rounds: learn, validate, and go on learning (episodes each) until "

@@ -30,7 +30,7 @@ def cmd_lap(args: argparse.Namespace) -> int:
     from sim.commands.runs import command_runner
     from sim.commands.vehicle import vehicle_choice
     from sim.race.lap.experiment import setup
-    from sim.race.lap.outputs import report_lines, write_figures, write_results
+    from sim.race.lap.outputs import report_lines, write_figures, write_film, write_results
     from sim.race.lap.pipeline import run
     from sim.report import write_summary
 
@@ -49,7 +49,8 @@ def cmd_lap(args: argparse.Namespace) -> int:
         study = run(spec, track, car, args.seed, args.seeds, runner)
         lines = report_lines(study)
         out = Path(args.out)
-        paths = [*write_figures(study, out), write_results(study, out)]
+        video = "+".join(getattr(args, "films", ())) or "none"
+        paths = [*write_figures(study, out), *write_film(study, out, video), write_results(study, out)]
         for line in lines:
             say(line)
         paths.append(

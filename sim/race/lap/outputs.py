@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -156,3 +157,74 @@ def write_results(study: LapStudy, out: Path) -> Path:
         ],
     }
     return write_json(out / "lap.json", doc)
+
+
+def ghost_station(lim_s: np.ndarray, lim_t: np.ndarray, t: float, length: float) -> float:
+    """The station [m] of a ghost driving the limit profile (t [s] from the line, laps repeating)."""
+    lap = float(lim_t[-1])
+    return float(np.interp(t % lap, lim_t, lim_s)) % length
+
+
+def write_film(study: LapStudy, out: Path, video: str = "mp4") -> list[Path]:
+    """lap.mp4: the learnt car's timed lap beside a ghost driving the centre line's limit, with a lap timer.
+
+    Both start at the line together; the overlay shows the lap timer and both speeds (the title
+    both lap times). The boxes are drawn at least 0.8·W long (the model car's 7 cm box is 3 pixels
+    on the whole circuit). Nothing is written when the first seed made no lap.
+    """
+    from sim.race.env import scene
+    from sim.race.physics import CarSettings
+    from sim.render import animate_validation
+    from sim.snapshot import BodyOutline, Pose, Snapshot
+
+    first, lim, track = _best(study), study.limits, study.track
+    trace = first.trace
+    wraps: np.ndarray = np.flatnonzero(np.diff(trace[:, TRACE.index("s")]) < -track.length / 2) + 1 \
+        if trace.size else np.zeros(0, dtype=np.int64)
+    if video == "none" or len(wraps) < 2:
+        return []
+    lap = trace[wraps[0] - 1 : wraps[1] + 1]
+    t0 = float(lap[0, 0])
+    base = scene(track, CarSettings(), (study.car.length, study.car.width))
+    grow = max(1.0, 0.8 * track.width / study.car.length)  # drawn at least 0.8 W long, to be seen
+    car = replace(base.bodies[0], length=study.car.length * grow, width=study.car.width * grow)
+    ghost = BodyOutline(name="ghost (limit)", length=car.length, width=car.width)
+    drawn = replace(base, bodies=(car, ghost))
+    snaps = []
+    for k, row in enumerate(lap):
+        t, x, y, v, s = (float(row[TRACE.index(c)]) for c in ("t", "x", "y", "v", "s"))
+        heading = float(np.arctan2(*(lap[min(k + 1, len(lap) - 1), 2:0:-1] - lap[max(k - 1, 0), 2:0:-1])))
+        gs = ghost_station(lim.centre.s, lim.centre.t, max(t - t0, 0.0), track.length)
+        gx, gy = track.position(gs)
+        snaps.append(
+            Snapshot(
+                step=k,
+                time=t - t0,
+                poses=(Pose(x, y, heading), Pose(gx, gy, track.heading_at(gs))),
+                state=(
+                    ("lap timer", max(t - t0, 0.0), "s"),
+                    ("speed", v * KMH, "km/h"),
+                    ("ghost", float(np.interp(gs, lim.centre.s, lim.centre.v)) * KMH, "km/h"),
+                ),
+                outcome="finish" if k == len(lap) - 1 else "",
+            )
+        )
+    title = (
+        f"{track.name}: learnt lap {first.lap_times[np.nanargmin(first.lap_times)]:.3g} s against the "
+        f"limit ghost {lim.centre.time:.3g} s"
+    )
+    paths = []
+    for fmt in video.split("+"):
+        path = out / f"lap.{fmt}"
+        paths.append(
+            animate_validation(
+                drawn,
+                [("learnt lap beside the limit ghost", snaps)],
+                path,
+                layout="sequence",
+                fps=1.0 / study.spec.dt,
+                max_frames=900,
+                title=title,
+            )
+        )
+    return paths

@@ -114,3 +114,27 @@ def test_lap__bad_experiment_key_is_one_line(tmp_path, capsys) -> None:  # noqa:
     )
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "lap_bad.toml:3: episods: unknown key" in err[0]
+
+
+def test_lap__film_shows_the_car_and_the_ghost(circuit, tmp_path) -> None:  # noqa: ANN001
+    """lap.mp4 of a lap driven on the limit itself: the ghost keeps station with it, frames not blank."""
+    import imageio.v3 as iio
+
+    from sim.race.lap.outputs import ghost_station, write_film
+    from sim.race.lap.pipeline import LapStudy, SeedResult
+
+    spec, track, car, lim, _ = circuit
+    t = np.linspace(0.0, lim.centre.time, 60)
+    s = np.interp(t, lim.centre.t, lim.centre.s)
+    s[-1] = 0.01  # past the line again
+    xy = np.array([track.position(v) for v in s])
+    rows = np.column_stack([t + 0.1, xy, np.interp(s, lim.centre.s, lim.centre.v), s, 0 * t, 0 * t])
+    before = np.array([[0.0, *track.position(track.length - 0.3), 3.6, track.length - 0.3, 0.0, 0.0]])
+    trace = np.vstack([before, rows])
+    assert ghost_station(lim.centre.s, lim.centre.t, 1.0, track.length) == pytest.approx(
+        float(np.interp(1.0, lim.centre.t, lim.centre.s)))
+    result = SeedResult(1, np.array([lim.centre.time]), ["finish"], trace, 1, 1, 1)
+    study = LapStudy(spec, track, car, lim, [result])
+    (path,) = write_film(study, tmp_path)
+    frames = iio.imread(path)
+    assert len(frames) >= 50 and frames[30].std() > 10 and not np.array_equal(frames[5], frames[40])

@@ -27,7 +27,9 @@ TITLES = {"track": 'Tracks (`scenarios/tracks/*.toml`, `kind = "track"`)',
           "surface": 'Road surfaces (`scenarios/surfaces/*.toml`, `kind = "surface"`)',
           "pitch": 'Pitches (`scenarios/pitches/*.toml`, `kind = "pitch"`)',
           "park-experiment": 'Park experiments (`kind = "park-experiment"`, for '
-                             '`steer caravan park --experiment`)'}
+                             '`steer caravan park --experiment`)',
+          "car": 'Cars (`scenarios/cars/*.toml`, `kind = "car"`)',
+          "lap-experiment": 'Lap experiments (`scenarios/experiments/lap_*.toml`, `kind = "lap-experiment"`)'}
 
 INTRO = """\
 # Scenario files

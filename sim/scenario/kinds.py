@@ -18,9 +18,9 @@ from sim.scenario.lines import key_lines, line_of
 from sim.scenario.schema import Problem, ScenarioError, fields_of, from_mapping, is_spec, read_toml, show
 
 SPEC_MODULES = ("sim.track.spec", "sim.caravan.spec", "sim.race.spec", "sim.dynamics.tyre",
-                "sim.caravan.park.spec")
+                "sim.caravan.park.spec", "sim.race.lap.car", "sim.race.lap.spec")
 FOLDERS = {"tracks": "track", "rigs": "rig", "experiments": "experiment", "surfaces": "surface",
-           "pitches": "pitch"}
+           "pitches": "pitch", "cars": "car"}
 
 
 def spec_kinds(modules: tuple[str, ...] | None = None) -> dict[str, type]:

@@ -103,7 +103,7 @@ def make_env(spec: LapExperimentSpec, track: Track, car: CarSpec, lim: Limits) -
     if n < need:
         raise InputError(
             f"{spec.name}: car_substeps = {n}: the car could pass a kerb between substeps at "
-            f"{guard:.3g} m/s; {need} would pass"
+            f"{guard:.3g} m/s; car_substeps = {need} would pass"
         )
     tyres = replace(tyres, car_substeps=n)
     settings = CarSettings(

@@ -9,8 +9,11 @@ import pytest
 from command_helpers import run
 
 from sim.commands.main import build_parser
+from sim.scenario.kinds import spec_kinds
+from sim.scenario.schema import fields_of
 
 ROOT = Path(__file__).resolve().parents[3]
+KEYS = {f.name for cls in spec_kinds().values() for f, _ in fields_of(cls)}  # every scenario file key
 
 
 def test_suggestions__substeps_error_names_an_option_that_then_passes(tmp_path: Path, capsys) -> None:
@@ -45,8 +48,12 @@ def test_suggestions__every_would_pass_in_the_source_names_an_option_or_a_key() 
             if not re.search(r'f"[^"]*would pass', line):  # a message, not a docstring
                 continue
             found += 1
-            named = re.findall(r"--[a-z][\w-]*", " ".join(lines[max(0, k - 2): k + 1]))
-            assert named and all(o in options for o in named), f"{path}:{k + 1}: {line.strip()}"
+            text = " ".join(lines[max(0, k - 2): k + 1])
+            named = re.findall(r"--[a-z][\w-]*", text)
+            keys = re.findall(r"\b([a-z_]+) = \{", text)  # a scenario file's key, as "car_substeps = {n}"
+            assert named or keys, f"{path}:{k + 1}: names no option or key: {line.strip()}"
+            assert all(o in options for o in named), f"{path}:{k + 1}: {line.strip()}"
+            assert all(key in KEYS for key in keys), f"{path}:{k + 1}: {line.strip()}"
     assert found >= 2
 
 

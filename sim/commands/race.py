@@ -292,7 +292,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "round a circuit against the clock (experiment lap_TRACK if shipped, else "
                         "lap_circuit)")
     p.add_argument("--car", default=None, type=input_file("cars"),
-                   help="--task lap: car file or shipped name (model_car, hatchback; default: the lap experiment's)")
+                   help="--task lap: car file or shipped name (model_car, hatchback; "
+                        "default: the lap experiment's)")
     _video_option(p)
     add_watch_options(p)
     add_run_options(p, "race-learn")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
@@ -21,7 +22,7 @@ from sim.caravan.spec import Model, RigSpec
 from sim.caravan.tyre_physics import TyreCaravanRig
 from sim.dynamics.tyre import DIVERGED  # the outcome of an episode whose physics blew up (re-exported)
 from sim.gym.checks import EpisodeOrder, action_index, shown, start_value
-from sim.gym.distributions import StartGrid
+from sim.gym.distributions import PhysicsRanges, StartGrid
 from sim.gym.pickling import packed, unpacked
 from sim.snapshot import BodyOutline, Line, Scene, Snapshot
 
@@ -84,6 +85,11 @@ class CaravanEnv(gym.Env):
         follow camera) or ``"human"`` (a pygame window; InputError without a display).
         observation: ``"raw"`` (degrees) or ``"thesis"`` (scaled to [−1, 1]). starts: the start
         distribution of reset without a start option (None: the learning start (3°, 2°)).
+        randomise: per-episode physics (:class:`~sim.gym.distributions.PhysicsRanges` over ``mu``,
+        ``speed`` q [m/s], ``mass`` (the caravan's) [kg], ``stiffness`` (a factor on the three
+        axles' cornering stiffness); ``mu`` and ``stiffness`` on ``tyre`` only), drawn after the
+        start with ``self.np_random``; the rig is rebuilt with them and ``info["physics"]`` of
+        reset holds the episode's values (absent without ``randomise``).
 
     Attribute ``watch``: a function given every reset's and step's snapshot, recorded or not
     (``--watch`` feeds a live window with it); it changes nothing else. The env pickles as its
@@ -94,9 +100,13 @@ class CaravanEnv(gym.Env):
 
     def __init__(self, rig: RigSpec, *, model: Model = "physics", nudges: Sequence[float] = (-4, -1, 1, 4),
                  max_steps: int = 150, describe: Any = None, render_mode: str | None = None,
-                 observation: str = "raw", starts: StartGrid | None = None) -> None:
+                 observation: str = "raw", starts: StartGrid | None = None,
+                 randomise: PhysicsRanges | None = None) -> None:
         if model not in MODELS:
             raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+        self.nominal_rig, self.randomise = rig, randomise
+        if randomise is not None:
+            _check_randomise(rig, model, randomise)
         if observation not in ("raw", "thesis"):
             raise ValueError(f"observation must be one of raw, thesis, got {observation!r}")
         self.observation_kind, self.starts = observation, starts
@@ -154,6 +164,9 @@ class CaravanEnv(gym.Env):
             options = {**(options or {}), "start": self.starts.pick(given)}
         phi, psi = start_of(options)
         self.phi = min(self.rig_spec.lock, max(-self.rig_spec.lock, phi))
+        if self.randomise is not None:
+            self.rig_spec = randomised(self.nominal_rig, self.randomise.draw(self.np_random))
+            self.rig = self._build()
         self.rig.reset(math.radians(self.phi), math.radians(psi))
         self.steps = 0
         self.record = bool((options or {}).get("record", self.record_default))
@@ -164,6 +177,12 @@ class CaravanEnv(gym.Env):
         info["start"] = {"phi": phi, "psi": psi}
         if index is not None:
             info["start_index"] = index
+        if self.randomise is not None:
+            t = self.rig_spec.tyre
+            info["physics"] = {"speed": self.rig_spec.speed, "mass": self.rig_spec.caravan_mass}
+            if self.model == "tyre":
+                info["physics"].update(mu=t.mu, front_stiffness=t.front_stiffness,
+                                       rear_stiffness=t.rear_stiffness, caravan_stiffness=t.caravan_stiffness)
         return obs, info
 
     def step(self, action: int):
@@ -240,6 +259,37 @@ class CaravanEnv(gym.Env):
         """Close the human window, if any."""
         if self.view is not None:
             self.view.close()
+
+
+def randomised(rig: RigSpec, drawn: Mapping[str, float]) -> RigSpec:
+    """``rig`` with one episode's draws: q, the caravan's mass (a set tyre moment scaled), μ, stiffness."""
+    t = rig.tyre
+    tyre: dict[str, Any] = {}
+    if "mu" in drawn:
+        tyre["mu"] = drawn["mu"]
+    if "stiffness" in drawn:
+        k = drawn["stiffness"]
+        tyre.update(front_stiffness=t.front_stiffness * k, rear_stiffness=t.rear_stiffness * k,
+                    caravan_stiffness=t.caravan_stiffness * k)
+    out: dict[str, Any] = {}
+    if "speed" in drawn:
+        out["speed"] = drawn["speed"]
+    if "mass" in drawn:
+        out["caravan_mass"] = drawn["mass"]
+        if t.caravan_moment:
+            tyre["caravan_moment"] = t.caravan_moment * drawn["mass"] / rig.caravan_mass
+    return replace(rig, tyre=replace(t, **tyre), **out) if tyre else replace(rig, **out)
+
+
+def _check_randomise(rig: RigSpec, model: str, randomise: PhysicsRanges) -> None:
+    """ValueError (one line) for a key the model ignores or a range end the rig refuses."""
+    ignored = sorted(set(randomise.ranges) & {"mu", "stiffness"}) if model != "tyre" else []
+    if ignored:
+        raise ValueError(f"randomise: {', '.join(ignored)} act on the tyre model only (model = {model!r})")
+    for key, (lo, hi) in randomise.ranges.items():
+        for end in (lo, hi):
+            for field, problem in randomised(rig, {key: end}).problems():
+                raise ValueError(f"randomise.{key}: at {end:g}, the rig's {field} {problem}")
 
 
 def start_of(options: Mapping[str, Any] | None) -> tuple[float, float]:

@@ -178,6 +178,43 @@ class RigSpec:
         return self.tyre.tongue_load * self.caravan_mass * G
 
 
+_RANGE = "a range [lo, hi] (lo ≤ hi), drawn uniformly once per episode by the env (absent: fixed)"
+
+
+@dataclass(frozen=True)
+class CaravanRandomise:
+    """The ``[randomise]`` table: per-episode physics of the env made from the experiment.
+
+    Each key is a range [lo, hi] with the bounds of the rig key it randomises; the env draws each
+    value uniformly from its episode's stream (:class:`sim.gym.distributions.PhysicsRanges`).
+    ``mu`` and ``stiffness`` act on the ``tyre`` model only. Learning and validation (``steer
+    caravan``) do not read the table.
+    """
+
+    mu: tuple[float, ...] = param(f"tyre-road friction μ (the rig's [tyre] mu): {_RANGE}", "", default=(),
+                                  min_items=2, max_items=2, gt=0, le=1e6)
+    speed: tuple[float, ...] = param(f"q, the rig's speed (speed; negative reverses, one sign): {_RANGE}",
+                                     "m/s", default=(), min_items=2, max_items=2, ge=-50, le=50)
+    mass: tuple[float, ...] = param(f"the caravan's mass (caravan_mass; a set [tyre] caravan_moment scales "
+                                    f"with it): {_RANGE}", "kg", default=(), min_items=2, max_items=2,
+                                    ge=1, le=1e6)
+    stiffness: tuple[float, ...] = param(f"a factor on the three axles' cornering stiffness: {_RANGE}", "",
+                                         default=(), min_items=2, max_items=2, ge=1e-3, le=1e3)
+
+    def ranges(self) -> dict[str, tuple[float, float]]:
+        """The given keys as {key: (lo, hi)} (empty when nothing is randomised)."""
+        return {k: (float(v[0]), float(v[1])) for k, v in vars(self).items() if v}
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Each range's lo ≤ hi; the speed range one-signed, |q| ≥ the least speed."""
+        found = [(k, f"must be a range [lo, hi] with lo ≤ hi, got [{v[0]:g}, {v[1]:g}]")
+                 for k, v in vars(self).items() if v and v[0] > v[1]]
+        if self.speed and not found and not (self.speed[0] >= MIN_SPEED or self.speed[1] <= -MIN_SPEED):
+            found.append(("speed", f"must lie within [-50, -{MIN_SPEED:g}] or [{MIN_SPEED:g}, 50] m/s "
+                          f"(one sign, |q| ≥ {MIN_SPEED:g}), got [{self.speed[0]:g}, {self.speed[1]:g}]"))
+        return found
+
+
 @dataclass(frozen=True)
 class ExperimentSpec:
     """TD SARSA(0) on the reversing caravan, thesis 4.3 (defaults as the thesis)."""
@@ -212,6 +249,9 @@ class ExperimentSpec:
     exploring_starts: bool = param(
         "every other learning episode starts from the next Table 4.3.3 start in turn (the thesis's "
         "suggested improvement, end of 4.3); false: all from the learning start", default=False)
+    randomise: CaravanRandomise = param("per-episode ranges of μ, speed, caravan mass and stiffness for the "
+                                        "env made from the experiment (a [randomise] table; absent: none)",
+                                        default=CaravanRandomise())
 
     def problems(self) -> list[tuple[str, str]]:
         """Cross-field checks: increasing boundaries, a closed Ψ cell, distinct actions."""

@@ -25,12 +25,12 @@ from sim.render.env_view import check_mode
 # keys of the experiment files that are not env settings (or are named by a keyword of their own)
 _RACE_FIXED = {"kind", "track"}
 # start_phi, start_psi: CaravanEnv always resets to its own (3°, 2°) unless reset's options say otherwise
-_CARAVAN_FIXED = {"kind", "rig", "model", "start_phi", "start_psi"}
+_CARAVAN_FIXED = {"kind", "rig", "model", "start_phi", "start_psi", "randomise"}
 _RIG_FIXED = {"kind"}
 RACE_OWN = ("track", "experiment", "model", "render_mode", "record", "observation", "continuous", "starts",
             "randomise", "grip", "surface")
-CARAVAN_OWN = ("rig", "experiment", "model", "render_mode", "record", "observation", "starts", "grip",
-               "surface")
+CARAVAN_OWN = ("rig", "experiment", "model", "render_mode", "record", "observation", "starts", "randomise",
+               "grip", "surface")
 
 
 def _settings(cls: type, fixed: set[str]) -> list[str]:
@@ -53,7 +53,9 @@ def _check_model(env_id: str, model: str | None, allowed: Sequence[str]) -> None
 
 
 def _plain(value: Any) -> Any:
-    """A keyword value as TOML would give it (tuples and arrays become lists)."""
+    """A keyword value as TOML would give it (tuples and arrays become lists, in tables too)."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
     if isinstance(value, tuple | list):
         return [_plain(v) for v in value]
     if hasattr(value, "tolist"):
@@ -106,7 +108,8 @@ def make_race(track: str | Path | None = None, *, experiment: str | Path = "race
             {"start": k})`` picks start k), ``"learning"`` (the experiment's learning start), or
             ranges ``{"s": (lo, hi), "d": (lo, hi), "v": (lo, hi)}`` [m, m, m/s] drawn uniformly.
         randomise: per-episode ranges ``{"mu": (lo, hi), "speed": …, "mass": …, "stiffness": …}``
-            (:class:`~sim.gym.distributions.PhysicsRanges`).
+            (:class:`~sim.gym.distributions.PhysicsRanges`); default the experiment's ``[randomise]``
+            table; given, it replaces the table (``{}``: none).
         grip: the tyres' μ (implies the ``tyre`` model).
         surface: a road surface (``dry``, ``wet``, ``snow``, ``ice`` or a file) setting μ (implies
             the ``tyre`` model).
@@ -135,7 +138,8 @@ def make_race(track: str | Path | None = None, *, experiment: str | Path = "race
     grid = experiment_grid(spec, built)
     try:
         env = _race_env(env_id, spec, built, grid, render_mode=render_mode, observation=observation,
-                        continuous=continuous, starts=starts, randomise=randomise)
+                        continuous=continuous, starts=starts,
+                        randomise=spec.randomise.ranges() if randomise is None else randomise)
     except ValueError as error:
         raise InputError(f"{env_id}: {error}") from None
     env.record_default = bool(record)
@@ -219,8 +223,8 @@ class CellNames:
 
 def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "caravan_thesis",
                  model: str | None = None, render_mode: str | None = None, record: bool = False,
-                 observation: str = "raw", starts: str = "grid", grip: float | None = None,
-                 surface: str | None = None, **settings: Any) -> Any:
+                 observation: str = "raw", starts: str = "grid", randomise: Mapping[str, Any] | None = None,
+                 grip: float | None = None, surface: str | None = None, **settings: Any) -> Any:
     """``steer/Caravan-v0``: reverse a car and caravan without jack-knifing (thesis 4.3).
 
     Args:
@@ -232,6 +236,9 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
         observation: ``"raw"`` (φ, Ψ in degrees) or ``"thesis"`` (scaled to [−1, 1]).
         starts: ``"grid"`` (a draw from the 36 starts of Table 4.3.3; ``reset(options={"start": k})``
             picks start k) or ``"learning"`` (φ = 3°, Ψ = 2°, the thesis's learning start).
+        randomise: per-episode ranges ``{"mu": (lo, hi), "speed": …, "mass": …, "stiffness": …}``
+            (a number: a point), checked as the experiment's ``[randomise]`` table; default the
+            experiment's table; given, it replaces the table (``{}``: none).
         grip: the rig's tyre μ (implies the ``tyre`` model).
         surface: a road surface (``dry``, ``wet``, ``snow``, ``ice`` or a file) setting μ (implies
             the ``tyre`` model).
@@ -240,8 +247,8 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
             ``phi_edges``, ``psi_edges`` [°], …), checked as in the files. The start is not one:
             give it to ``reset(options={"start": (φ, Ψ)})`` or take ``starts``.
     """
-    from sim.caravan.env import MODELS, CaravanEnv
-    from sim.caravan.experiment import grid_of, starts_of
+    from sim.caravan.env import MODELS
+    from sim.caravan.experiment import grid_of
     from sim.caravan.pipeline import mismatches
     from sim.caravan.spec import ExperimentSpec, RigSpec
     from sim.scenario.files import resolve
@@ -256,7 +263,10 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
     _check_choice(env_id, "starts", starts, ("grid", "learning"))
     check_mode(render_mode)
     exp_path = resolve(experiment, "experiments")
-    exp = _overridden(ExperimentSpec, exp_path, {k: v for k, v in settings.items() if k in exp_keys}, env_id)
+    exp_given = {k: v for k, v in settings.items() if k in exp_keys}
+    if randomise is not None:
+        exp_given["randomise"] = _ranges_table(env_id, randomise)
+    exp = _overridden(ExperimentSpec, exp_path, exp_given, env_id)
     rig_path = resolve(rig, "rigs") if rig is not None else resolve(exp.rig, "rigs", beside=exp_path.parent)
     rig_spec = _overridden(RigSpec, rig_path, {k: v for k, v in settings.items() if k in rig_keys}, env_id,
                            quote=rig is not None)
@@ -266,13 +276,37 @@ def make_caravan(rig: str | Path | None = None, *, experiment: str | Path = "car
         raise InputError(f"{env_id}: {key}: {problem} of the rig {rig_path}")
     grid = grid_of(exp)
     chosen: Any = model or exp.model  # checked against MODELS above
-    grid_starts = tuple({"phi": s.phi, "psi": s.psi} for s in starts_of(exp))
-    drawn = StartGrid(grid_starts) if starts == "grid" else None
-    env = CaravanEnv(rig_spec, model=chosen, nudges=exp.actions, max_steps=exp.max_steps,
-                     describe=CellNames(grid), render_mode=render_mode, observation=observation, starts=drawn)
+    try:
+        env = _caravan_env(rig_spec, chosen, exp, grid, render_mode, observation, starts)
+    except ValueError as error:
+        raise InputError(f"{env_id}: {error}") from None
     env.record_default = bool(record)
     _attach(env, grid, exp)
     return env
+
+
+def _ranges_table(env_id: str, given: Any) -> Any:
+    """The ``randomise`` keyword as the experiment's table would hold it (a number: a point range)."""
+    if not isinstance(given, Mapping):
+        raise InputError(f"{env_id}: randomise must be a mapping of ranges, got {shown(given)}")
+    def point(v: Any) -> bool:
+        return isinstance(v, int | float) and not isinstance(v, bool)
+
+    return {k: [v, v] if point(v) else v for k, v in given.items()}
+
+
+def _caravan_env(rig_spec: Any, chosen: Any, exp: Any, grid: Grid, render_mode: str | None, observation: str,
+                 starts: str) -> Any:
+    """The caravan env of the checked rig and experiment."""
+    from sim.caravan.env import CaravanEnv
+    from sim.caravan.experiment import starts_of
+
+    grid_starts = tuple({"phi": s.phi, "psi": s.psi} for s in starts_of(exp))
+    drawn = StartGrid(grid_starts) if starts == "grid" else None
+    ranges = exp.randomise.ranges()
+    return CaravanEnv(rig_spec, model=chosen, nudges=exp.actions, max_steps=exp.max_steps,
+                      describe=CellNames(grid), render_mode=render_mode, observation=observation,
+                      starts=drawn, randomise=PhysicsRanges(ranges) if ranges else None)
 
 
 def _attach(env: Any, grid: Grid, experiment: Any) -> None:

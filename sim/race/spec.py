@@ -58,6 +58,38 @@ class CarSettings:
 RaceModel = Literal["physics", "kinematic", "tyre"]
 
 
+_RANGE = "a range [lo, hi] (lo ≤ hi), drawn uniformly once per episode by the env (absent: fixed)"
+
+
+@dataclass(frozen=True)
+class RaceRandomise:
+    """The ``[randomise]`` table: per-episode physics of the env made from the experiment.
+
+    Each key is a range [lo, hi] with the bounds of the key it randomises; the env draws each
+    value uniformly from its episode's stream (:class:`sim.gym.distributions.PhysicsRanges`).
+    ``mu``, ``mass`` and ``stiffness`` act on the ``tyre`` model only. Learning and validation
+    (``steer race``) do not read the table.
+    """
+
+    mu: tuple[float, ...] = param(f"tyre-road friction μ ([tyre] mu): {_RANGE}", "", default=(),
+                                  min_items=2, max_items=2, gt=0, le=1e6)
+    speed: tuple[float, ...] = param(f"V, the car's speed (speed): {_RANGE}", "m/s", default=(),
+                                     min_items=2, max_items=2, ge=0.01, le=100)
+    mass: tuple[float, ...] = param(f"the tyre car's mass m ([tyre] mass; its moment scales with it): "
+                                    f"{_RANGE}", "kg", default=(), min_items=2, max_items=2, ge=1e-3, le=1e4)
+    stiffness: tuple[float, ...] = param(f"a factor on both axles' cornering stiffness: {_RANGE}", "",
+                                         default=(), min_items=2, max_items=2, ge=1e-3, le=1e3)
+
+    def ranges(self) -> dict[str, tuple[float, float]]:
+        """The given keys as {key: (lo, hi)} (empty when nothing is randomised)."""
+        return {k: (float(v[0]), float(v[1])) for k, v in vars(self).items() if v}
+
+    def problems(self) -> list[tuple[str, str]]:
+        """Each range's lo ≤ hi."""
+        return [(k, f"must be a range [lo, hi] with lo ≤ hi, got [{v[0]:g}, {v[1]:g}]")
+                for k, v in vars(self).items() if v and v[0] > v[1]]
+
+
 @dataclass(frozen=True)
 class CarActions:
     """The ``[car_actions]`` table: what an action is on the ``tyre`` model.
@@ -124,6 +156,9 @@ class RaceExperimentSpec:
                             "used by model = \"tyre\")", default=RaceTyres())
     car_actions: CarActions = param("what an action is on the tyre model (a [car_actions] table)",
                                     default=CarActions())
+    randomise: RaceRandomise = param("per-episode ranges of μ, V, mass and stiffness for the env made from "
+                                     "the experiment (a [randomise] table; absent: none)",
+                                     default=RaceRandomise())
 
     def problems(self) -> list[tuple[str | tuple[str, ...], str]]:
         """Cross-field checks: distinct nudges, no tunnelling between substeps.

@@ -238,9 +238,9 @@ class GameRaceWorld(RaceWorld):
 
     def state(self) -> tuple[float, float]:
         """(d, v): P's distance to the left kerb (5.2.4) and P's own velocity on the kerb's inward normal."""
-        reading = self.left_kerb()
+        d, (nx, ny) = self.kerb_d_normal()
         vx, vy = self.reference_velocity()
-        return reading.d, vx * reading.normal[0] + vy * reading.normal[1]
+        return d, vx * nx + vy * ny
 
     def slip_angles(self) -> dict[str, float]:
         """Slip angle α [rad] of each axle after the last substep."""

@@ -77,6 +77,12 @@ class RaceWorld:
         self.space.on_collision(CAR_TYPE, START_TYPE, begin=self._hit_kerb)
         self.space.on_collision(CAR_TYPE, FINISH_TYPE, begin=self._hit_finish)
         self._left = pymunk.ShapeFilter(mask=LEFT)
+        self._reach = 4 * track.width + 1.0  # [m] the kerb query's range (beyond it: d = reach)
+        if _lib is not None:  # the fast kerb query's own: a reused result struct, shapes by C pointer
+            from pymunk._chipmunk_cffi import ffi
+
+            self._query = ffi.new("cpPointQueryInfo *")
+            self._where_cp = {seg._shape: i for seg, i in self._where.items()}
 
     def _segment(self, a: Point, b: Point, radius: float, category: int, ctype: int) -> pymunk.Segment:
         seg = pymunk.Segment(self.space.static_body, a, b, radius)
@@ -150,25 +156,30 @@ class RaceWorld:
         Returns the event: "", "off track" or "finish".
         """
         h = self.car.dt / self.car.substeps
-        self.body.velocity = self._velocity(self.heading)
         if _lib is None:
+            self.body.velocity = self._velocity(self.heading)
             for _ in range(self.car.substeps):
                 self.space.step(h)
                 if self.event:
                     break
-        else:
-            step, ptr, space = _lib.cpSpaceStep, self.space._space, self.space
-            space._locked = True  # as Space.step does: callbacks must not add or remove shapes
-            try:
-                for _ in range(self.car.substeps):
-                    step(ptr, h)
-                    if self.event:
-                        break
-            finally:
-                space._locked = False
+            self.heading += turn
+            self.body.angle = self.heading
+            self.body.velocity = self._velocity(self.heading)
+            return self.event
+        # the same through the C functions the Body and Space properties call (no Vec2d, no __setattr__)
+        step, ptr, space, body = _lib.cpSpaceStep, self.space._space, self.space, self.body._body
+        _lib.cpBodySetVelocity(body, self._velocity(self.heading))
+        space._locked = True  # as Space.step does: callbacks must not add or remove shapes
+        try:
+            for _ in range(self.car.substeps):
+                step(ptr, h)
+                if self.event:
+                    break
+        finally:
+            space._locked = False
         self.heading += turn
-        self.body.angle = self.heading
-        self.body.velocity = self._velocity(self.heading)
+        _lib.cpBodySetAngle(body, self.heading)
+        _lib.cpBodySetVelocity(body, self._velocity(self.heading))
         return self.event
 
     @property
@@ -179,14 +190,32 @@ class RaceWorld:
 
     def left_kerb(self) -> KerbReading:
         """Nearest point of the left kerb: distance d [m] and inward normal (5.2.4, 5.2.6)."""
-        reach = 4 * self.track.width + 1.0
+        reach = self._reach
         p = self.body.position
         q = self.space.point_query_nearest(p, reach, self._left)
         if q is None:
             return KerbReading(reach, (0.0, 0.0), (math.nan, math.nan))
-        return KerbReading(q.distance, self._normal(q, p.x, p.y), (q.point.x, q.point.y))
+        return KerbReading(q.distance, self._normal(self._where[q.shape], p.x, p.y), (q.point.x, q.point.y))
 
-    def _normal(self, q: pymunk.PointQueryInfo, px: float, py: float) -> Point:
+    def kerb_d_normal(self) -> tuple[float, Point]:
+        """(d [m], inward unit normal) of :meth:`left_kerb`, bit for bit, without building the reading.
+
+        The per-step query of :meth:`state`: through the C functions pymunk's ``Body.position`` and
+        ``Space.point_query_nearest`` call, with one reused result struct (no Vec2d, no
+        PointQueryInfo, no shape lookup through pymunk); :meth:`left_kerb` when ``_lib`` is None.
+        """
+        if _lib is None:
+            reading = self.left_kerb()
+            return reading.d, reading.normal
+        p = _lib.cpBodyGetPosition(self.body._body)
+        px, py = p.x, p.y
+        info = self._query
+        shape = _lib.cpSpacePointQueryNearest(self.space._space, (px, py), self._reach, self._left, info)
+        if not shape:  # NULL: no left kerb within reach
+            return self._reach, (0.0, 0.0)
+        return info.distance, self._normal(self._where_cp[shape], px, py)
+
+    def _normal(self, i: int, px: float, py: float) -> Point:
         """Kerb normal at the nearest point, from the segment's vertex normals (those of the true arc).
 
         A chord's flat normal would bias v by up to half the chord angle; instead the normal is
@@ -194,9 +223,8 @@ class RaceWorld:
         parameter t where the blended normal's line passes through the car. For a chord of an
         arc that line passes through the arc's centre, so the normal is the exact radial of 5.2.6;
         on a straight the vertex normals agree and it is the straight's normal. (px, py): the
-        car's position [m], read once by :meth:`left_kerb`.
+        car's position [m], read once by :meth:`left_kerb`; ``i``: the nearest chord's index.
         """
-        i = self._where[q.shape]
         t, n = _blend(self._chords[i], px, py)
         j = i + 1 if t >= 1.0 else i - 1 if t <= 0.0 else i  # the radial may cross a neighbour chord
         if j != i:
@@ -210,9 +238,13 @@ class RaceWorld:
 
     def state(self) -> tuple[float, float]:
         """(d, v): distance to the left kerb and velocity away from it (5.2.4–5.2.6)."""
-        reading = self.left_kerb()
-        vx, vy = self.body.velocity
-        return reading.d, vx * reading.normal[0] + vy * reading.normal[1]
+        d, (nx, ny) = self.kerb_d_normal()
+        if _lib is None:
+            vx, vy = self.body.velocity
+        else:
+            v = _lib.cpBodyGetVelocity(self.body._body)
+            vx, vy = v.x, v.y
+        return d, vx * nx + vy * ny
 
 
 def _blend(chord: tuple[Point, Point, Point, Point], px: float, py: float) -> tuple[float, Point]:
@@ -239,6 +271,6 @@ def _root_in_unit(c2: float, c1: float, c0: float) -> float:
             return 0.5
         root = math.sqrt(disc)
         q = -0.5 * (c1 + math.copysign(root, c1))
-        roots = [q / c2, c0 / q if q != 0 else q / c2]
-        t = min(roots, key=lambda r: abs(r - 0.5))
+        r0, r1 = q / c2, c0 / q if q != 0 else q / c2
+        t = r1 if abs(r1 - 0.5) < abs(r0 - 0.5) else r0  # min((r0, r1), key=|r − ½|): the first on a tie
     return min(1.0, max(0.0, t))

@@ -264,14 +264,14 @@ class TyreRaceWorld(RaceWorld):
         car's speed and slide are its own; its steering lag (module docstring) is not, so in
         the no-slip limit v is the point car's v and (d, v) tells the learner the nudge it gave.
         """
-        reading = self.left_kerb()
+        d, (nx, ny) = self.kerb_d_normal()
         if self._moved:
             u_r, w_r, _, _ = self.bike.slip_velocities()
         else:  # just reset: rolling straight at V along the heading
             u_r, w_r = self.car.speed, 0.0
         angle = self.alpha + math.atan2(w_r, u_r)
         speed = math.hypot(u_r, w_r)
-        return reading.d, speed * (math.cos(angle) * reading.normal[0] + math.sin(angle) * reading.normal[1])
+        return d, speed * (math.cos(angle) * nx + math.sin(angle) * ny)
 
     def slip_angles(self) -> dict[str, float]:
         """Slip angle α [rad] of each axle in the last tyre substep (:meth:`Bicycle.slip_velocities`)."""

@@ -100,7 +100,7 @@ def make_race(track: str | Path | None = None, *, experiment: str | Path = "race
         model: vehicle model, one of ``sim.race.env.MODELS``; default the experiment's (``tyre``
             when ``grip`` or ``surface`` is given).
         render_mode: None, ``"rgb_array"`` or ``"human"``.
-        record: keep a snapshot in every step's ``info`` (default off: 1.5–3× faster).
+        record: keep a snapshot in every step's ``info`` (default off: ≈ 1.5–1.8× faster; ``steer bench``).
         observation: ``"raw"`` (d [m], v [m/s]), ``"thesis"``, ``"state"`` or ``"lookahead"``
             (scaled to [−1, 1]; :mod:`sim.gym.observations`).
         continuous: the game car's continuous actions (steering target, longitudinal command).

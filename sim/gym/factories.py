@@ -23,7 +23,7 @@ from sim.gym.pickling import packed, unpacked
 from sim.render.env_view import check_mode
 
 # keys of the experiment files that are not env settings (or are named by a keyword of their own)
-_RACE_FIXED = {"kind", "track"}
+_RACE_FIXED = {"kind", "track", "randomise"}  # randomise: the keyword of its own
 # start_phi, start_psi: CaravanEnv always resets to its own (3°, 2°) unless reset's options say otherwise
 _CARAVAN_FIXED = {"kind", "rig", "model", "start_phi", "start_psi", "randomise"}
 _RIG_FIXED = {"kind"}

@@ -18,6 +18,7 @@ from learners.atomic import copy_file, file_in_the_way, write_text
 from learners.errors import InputError
 from learners.policy import Policy
 from learners.runners import source
+from learners.runners.quoting import sh
 
 # language -> (name, the learner's files, the example driver)
 LANGUAGES: dict[str, tuple[str, tuple[str, ...], str]] = {
@@ -135,7 +136,7 @@ def export(policy: Policy, lang: str, out_dir: str | os.PathLike[str]) -> list[P
     written = [copy_file(source(f), out / f) for f in (*files, example, "LEARNING.md")]
     written.append(policy.save(out / "policy.json"))
     written += [write_text(out / f, text) for f, text in _EXTRA.get(lang, {}).items()]
-    names = ", ".join(a.name for a in policy.grid.axes)
+    names = " ".join(sh(a.name) for a in policy.grid.axes)  # names are data: quoted, never shell text
     run = write_text(out / "run", _PRELUDE.format(language=name, names=names) + _BUILD[lang])
     run.chmod(0o755)
     written.append(run)

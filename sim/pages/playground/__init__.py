@@ -94,7 +94,9 @@ def panel(out_dir: Path) -> str:
     if found is None:
         return ""
     race = found["task"] == "race"
-    text = json.dumps(found, sort_keys=True).replace("</", "<\\/")
+    # inside <script>: no "<" (so no "</script>" nor "<!--"), ">" or "&" reaches the HTML parser
+    text = json.dumps(found, sort_keys=True)
+    text = text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
     return PANEL.format(what="car on its track" if race else "reversing car and caravan",
                         click="the track or a cell of the table" if race else "a cell of the table",
                         data=text, bundle=bundle())

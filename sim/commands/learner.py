@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -55,8 +56,10 @@ def cmd_export(args: argparse.Namespace) -> int:
     policy = starting_policy(args.source, args)
     out = args.out if args.out is not None else common.MEDIA / f"learner-export-{args.lang}"
     common.wrote(export(policy, args.lang, out))
-    common.say(f"try: {out / 'run'} --save learnt.json < steps.txt   (one 'state… reward done' line in, "
-               "one action out)")
+    experiment = args.source if not args.source.endswith(".json") else policy.meta.get("experiment")
+    trace = shlex.quote(experiment) if isinstance(experiment, str) else "EXPERIMENT"
+    common.say(f"try: steer learner trace {trace} -o steps.txt && {shlex.quote(str(out / 'run'))} --save "
+               "learnt.json < steps.txt   (one 'state… reward done' line in, one action out)")
     return 0
 
 

@@ -68,6 +68,10 @@ def test_learner_command__export_run_show(tmp_path: Path, capsys: pytest.Capture
     """export from an experiment and from a policy, run the Python learner; policy show reads the result."""
     assert main(["learner", "export", "caravan_thesis", "--lang", "js", "-o", str(tmp_path / "js"),
                  "--rule", "eta-ucb", "--seed", "7"]) == 0
+    hint = capsys.readouterr().out.splitlines()[-1]  # the try line names how to record the steps it reads
+    js_run = tmp_path / "js" / "run"
+    assert hint.startswith(f"try: steer learner trace caravan_thesis -o steps.txt && {js_run} "
+                           "--save learnt.json < steps.txt"), hint
     start = json.loads((tmp_path / "js" / "policy.json").read_text(encoding="utf-8"))
     assert start["meta"]["learner"]["rule"] == "eta-ucb" and start["meta"]["learner"]["seed"] == 7
     assert (tmp_path / "js" / "run").stat().st_mode & 0o100

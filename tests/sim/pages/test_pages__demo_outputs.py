@@ -8,6 +8,11 @@ One demo (about 15 s) in a temporary ``media/``, shared by the tests of this mod
   parsed by the real argument parser and their input paths must exist (or be the ``--out``
   default of an earlier heavy line), but they are not run (minutes of learning, a display, a
   cluster). A README line that is in neither list, or a HEAVY entry no README holds, fails;
+- every line of a ``sh`` block of learners/runners/GUIDE.md and LEARNING.md, and of the README.md
+  ``steer policy export`` writes (of the demo's race and caravan policies), runs: ``steer ...`` lines
+  in-process, the others (``OUT/run ...``, ``printf ... | OUT/run``) through bash, in the folder the
+  page describes (the GUIDE's and LEARNING.md's working folder; the export folder for its README);
+  the exported GUIDE.md and LEARNING.md are the shipped ones, byte for byte, so their lines are these;
 - no generated page shows Markdown's ``**``;
 - ``media/index.html`` lists every run folder, and the glossary has an entry for every word
   the templates and pages link to it.
@@ -18,6 +23,7 @@ from __future__ import annotations
 import os
 import re
 import shlex
+import subprocess
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -28,6 +34,8 @@ from sim.commands.main import build_parser
 from sim.pages.glossary import ENTRIES
 
 ROOT = Path(__file__).resolve().parents[3]
+RUNTIME_PAGES = [ROOT / "learners" / "runners" / "GUIDE.md", ROOT / "learners" / "runners" / "LEARNING.md"]
+EXPORTS = {"steer-cs": "media/race/policy.json", "steer-caravan-c": "media/caravan-demo/policy.json"}
 READMES = [ROOT / "README.md", ROOT / "scenarios" / "README.md", *sorted((ROOT / "sim").glob("*/README.md"))]
 
 HEAVY = {  # README line (as written, comment dropped) → why it is parsed and checked but not run
@@ -86,6 +94,24 @@ def heredocs(path: Path) -> dict[str, str]:
     return found
 
 
+def shell_lines(path: Path) -> Iterator[str]:
+    """Each line of a ``sh`` code block in ``path``, its comment dropped."""
+    block = False
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.strip().startswith("```"):
+            block = line.strip() == "```sh" if not block else False
+            continue
+        text = line.split("  #")[0].strip()
+        if block and text:
+            yield text
+
+
+def shell(line: str, cwd: Path) -> tuple[int, str]:
+    """``line`` run by bash in ``cwd``: (exit status, what it printed)."""
+    done = subprocess.run(["bash", "-c", line], cwd=cwd, capture_output=True, text=True, timeout=120)
+    return done.returncode, done.stdout + done.stderr
+
+
 @pytest.fixture(scope="module")
 def media(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A fresh ``steer demo`` output as ``media/`` in a folder that is the README commands' working folder,
@@ -126,6 +152,49 @@ def readme_run(media: Path) -> list[tuple[str, int]]:
     finally:
         os.chdir(cwd)
     return done
+
+
+@pytest.fixture(scope="module")
+def runtime_run(media: Path, readme_run: list) -> list[tuple[str, str, int, str]]:
+    """Every sh line of GUIDE.md, LEARNING.md and the exported READMEs run: (page, line, status, output)."""
+    root, done, cwd = media.parent, [], os.getcwd()
+    os.chdir(root)
+    try:
+        for page in RUNTIME_PAGES:
+            for line in shell_lines(page):
+                if line == "steer demo":  # the fixture ran it
+                    continue
+                if line.startswith("steer "):
+                    done.append((page.name, line, run(shlex.split(line)[1:]), ""))
+                else:
+                    done.append((page.name, line, *shell(line, root)))
+        for out, policy in EXPORTS.items():
+            if not (root / out).exists():  # steer-cs: the GUIDE's own export
+                assert run(["policy", "export", policy, "--lang", out.split("-")[-1], "-o", out]) == 0
+            for line in shell_lines(root / out / "README.md"):
+                done.append((f"{out}/README.md", line, *shell(line, root / out)))
+    finally:
+        os.chdir(cwd)
+    return done
+
+
+def test_pages__every_runtime_page_and_export_readme_line_runs(media: Path, runtime_run: list) -> None:
+    root = media.parent
+    failed = [(page, line, out) for page, line, status, out in runtime_run if status != 0]
+    assert not failed, f"GUIDE/LEARNING/export README lines that fail on a fresh steer demo output: {failed}"
+    pages = {page for page, *_ in runtime_run}
+    assert pages == {"GUIDE.md", "LEARNING.md", "steer-cs/README.md", "steer-caravan-c/README.md"}, pages
+    for page, line, _, out in runtime_run:
+        if "run" in line and "<" in line and "states.txt" in line:  # one action per shipped state
+            folder = root / page.split("/")[0] if "/" in page else root / line.split("/")[0]
+            n = len((folder / "states.txt").read_text(encoding="utf-8").splitlines())
+            answers = out.split()
+            assert n >= 3 and len(answers) == n, (page, line, out)
+            assert all(re.fullmatch(r"-?\d+\.\d+", a) for a in answers), (page, line, out)  # repr of a float
+    assert (root / "learnt.json").is_file() and (root / "steer-learner-cs" / "policy.json").is_file()
+    for folder, name in (("steer-cs", "GUIDE.md"), ("steer-learner", "LEARNING.md")):
+        shipped = (ROOT / "learners" / "runners" / name).read_bytes()
+        assert (root / folder / name).read_bytes() == shipped, (folder, name)  # its lines are the ones run
 
 
 def test_pages__every_readme_command_runs_on_a_fresh_demo(readme_run: list[tuple[str, int]]) -> None:

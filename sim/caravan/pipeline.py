@@ -298,8 +298,13 @@ def write_epoch(learned: X.LearningRun, epoch: X.Epoch, out_dir: Path, out: Comm
 
 def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model: Model, out_dir: Path,
                        out: CommandReport, films: Sequence[str], layout: str = "grid",
-                       phase: tuple[float, float] | None = None) -> Validation:
-    """Table 4.3.3, share, failures, Figure 4.3.4 and the validation film of ``policy`` on ``model``."""
+                       phase: tuple[float, float] | None = None, jitter: int = 0,
+                       seed: int = 0) -> Validation:
+    """Table 4.3.3, share, failures, Figure 4.3.4 and the validation film of ``policy`` on ``model``.
+
+    ``jitter`` > 1: also ``jitter`` perturbed copies of each start (:mod:`sim.caravan.jitter`, from
+    ``seed``), their share of the feasible copies kept with its 95 % Wilson interval.
+    """
     checked = check(rig, exp, policy.controller(), model, keep=True)
     base = check(rig, exp, lqr_policy(rig, exp.actions)[0], model, keep=True)
     out.say(f"validation of the policy on {model}: {checked.text()} starts reach {exp.validate_steps} steps "
@@ -311,6 +316,9 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
                 f"{checked.reasons[k]}")
     out.figures.update(validation_ok=checked.ok, baseline_ok=base.ok)
     out.verdict = validation_verdict(checked, model, exp, rig)
+    if jitter > 1:
+        out.verdict = replace(out.verdict, facts=(*out.verdict.facts, jittered(rig, exp, policy, model, out,
+                                                                               jitter, seed)))
     meta = policy.meta
     title = f"Table 4.3.3: validation on {model} of {meta.get('rule', '')} epoch {meta.get('epoch', '')}"
     out.paths.append(atomic.write_text(out_dir / "table_4_3_3_validation.md", tables.validation_markdown(
@@ -326,6 +334,23 @@ def validation_outputs(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model:
         out.paths += outputs.validation_media(scene(rig, exp.validate_steps), checked.starts, checked.runs,
                                             out_dir, layout=layout, formats=films, title=title)
     return checked
+
+
+def jittered(rig: RigSpec, exp: ExperimentSpec, policy: Policy, model: Model, out: CommandReport, copies: int,
+             seed: int) -> tuple[str, str]:
+    """Validate ``copies`` jittered copies of each start: say the share, return the verdict's fact."""
+    from sim.caravan.jitter import jittered_starts, sizes_text
+    from sim.report import interval_text
+
+    starts = jittered_starts(exp, X.starts_of(exp), copies, seed)
+    runs = X.validate(rig, exp, policy.controller(), model=model, starts=starts)
+    hopeless = sum(r.outcome in X.FAILURES and X.hopeless(rig, exp, s, model) for s, r in zip(starts, runs,
+                                                                                             strict=True))
+    kept, feasible = X.survivors(runs), len(starts) - hopeless
+    share = interval_text(kept, feasible)
+    out.say(f"jittered starts ({copies} copies of each, {sizes_text(exp)}, seed {seed}): kept {share} of the "
+            f"feasible copies from jack-knifing; {kept} of {len(starts)} copies in all")
+    return f"jittered starts (×{copies}, 95 % Wilson interval)", f"{share} feasible copies kept"
 
 
 def _phase_start(starts: Sequence[X.Start], exp: ExperimentSpec, phase: tuple[float, float] | None) -> int:

@@ -34,37 +34,58 @@ def cell_rig(rig: RigSpec, speed: float, mu: float) -> RigSpec:
     return replace(rig, speed=math.copysign(speed, rig.speed), tyre=replace(rig.tyre, mu=mu))
 
 
-def cell_task(arg: tuple[RigSpec, ExperimentSpec, dict, float, float], _seed: Any) -> dict[str, Any]:
-    """Task: the policy from every start on ``tyre`` at one (speed, grip); kept starts and the worst one."""
-    rig, exp, policy_doc, speed, mu = arg
+def cell_task(arg: tuple[RigSpec, ExperimentSpec, dict, float, float, int, int],
+              _seed: Any) -> dict[str, Any]:
+    """Task: the policy from every start on ``tyre`` at one (speed, grip); kept starts and the worst one.
+
+    ``jitter`` > 1: from that many perturbed copies of each start (:mod:`sim.caravan.jitter`, ``seed``).
+    """
+    rig, exp, policy_doc, speed, mu, jitter, seed = arg
     policy = Policy.from_dict(policy_doc)
     starts = X.starts_of(exp)
+    if jitter > 1:
+        from sim.caravan.jitter import jittered_starts
+
+        starts = jittered_starts(exp, starts, jitter, seed)
     at = cell_rig(rig, speed, mu)
     runs = X.validate(at, exp, policy.controller(), model="tyre", starts=starts)
     failed = [k for k, r in enumerate(runs) if r.outcome in X.FAILURES]
     hopeless = {k for k in failed if X.hopeless(at, exp, starts[k], "tyre")}  # no steering saves these
     saveable = [k for k in failed if k not in hopeless]
     worst = min(saveable or failed, key=lambda k: (runs[k].length, starts[k].thesis)) if failed else None
-    text = run_label(worst, starts[worst], runs[worst], rig.dt) if worst is not None else ""
+    per = max(1, jitter)  # copies per start: the worst copy is labelled by its start
+    text = run_label(worst // per, starts[worst], runs[worst], rig.dt) if worst is not None else ""
     return {"kept": X.survivors(runs), "feasible": len(starts) - len(hopeless), "worst": text_bytes(text)}
 
 
 def robustness(rig: RigSpec, exp: ExperimentSpec, policy: Policy, *, speeds: tuple[float, ...],
                grips: tuple[float, ...], runner: Runner, out_dir: Path,
-               films: Sequence[str] = ("mp4",)) -> tuple[Envelope, list[Path]]:
-    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films in the formats ``films``."""
+               films: Sequence[str] = ("mp4",), jitter: int = 0,
+               seed: int = 0) -> tuple[Envelope, list[Path]]:
+    """The envelope, ``envelope.md``/``.png`` and the boundary cells' films in the formats ``films``.
+
+    ``jitter`` > 1: each cell validates that many perturbed copies of each start (from ``seed``),
+    and each cell's share gets its 95 % Wilson interval.
+    """
     doc = policy.to_dict()
-    parts = measure(runner, cell_task, lambda v, mu: (rig, exp, doc, v, mu), speeds, grips)
+    parts = measure(runner, cell_task, lambda v, mu: (rig, exp, doc, v, mu, jitter, seed), speeds, grips)
     from sim.caravan.pipeline import INFEASIBLE_WHY
 
-    env = assemble(parts, speeds, grips, len(X.starts_of(exp)), "kept from jack-knifing", HOME,
-                   why_infeasible=INFEASIBLE_WHY + " at that speed and grip")
+    copies = max(1, jitter)
+    env = assemble(parts, speeds, grips, len(X.starts_of(exp)) * copies, "kept from jack-knifing", HOME,
+                   why_infeasible=INFEASIBLE_WHY + " at that speed and grip", copies=copies)
     meta = policy.meta
     title = (f"Robustness of the {meta.get('rule', '')} policy (epoch {meta.get('epoch', '?')}): "
              "feasible starts "
              f"kept, {exp.validate_steps} steps, on tyres")
     way = "reversing" if rig.speed < 0 else "forwards"
-    paths = write(env, out_dir, title, note=f"Speeds are |q|, {way} as the rig {rig.name!r}.")
+    note = f"Speeds are |q|, {way} as the rig {rig.name!r}."
+    if copies > 1:
+        from sim.caravan.jitter import sizes_text
+
+        note += (f" Each start is validated as {copies} jittered copies ({sizes_text(exp)}, seed {seed}); "
+                 "each cell's interval is the 95 % Wilson interval of its share.")
+    paths = write(env, out_dir, title, note=note)
     if films:
         paths += cell_films(rig, exp, policy, env, out_dir, films)
     return env, paths

@@ -126,7 +126,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from sim.tasks.run_lock import one_run
 
     with one_run(args.out, "caravan validate"):  # one run per folder (a second is refused)
-        pipeline.validation_outputs(rig, exp, policy, model, args.out, out, _films(args), args.layout, phase)
+        pipeline.validation_outputs(rig, exp, policy, model, args.out, out, _films(args), args.layout, phase,
+                                    jitter=args.jitter, seed=args.seed)
         pipeline.finish(out, args.out, f"steer caravan validate {args.policy}", kind="caravan validate",
                         policy=args.policy, options=_options(args))
         for line in out.lines:
@@ -190,7 +191,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     _check_matches(policy, exp, args)
     with command_runner(args, "caravan robustness") as runner:
         env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
-                                out_dir=args.out, films=args.films)
+                                out_dir=args.out, films=args.films, jitter=args.jitter, seed=args.seed)
         pol, options = Path(args.policy).as_posix(), _options(args)
         grip = failing_grip(env)
         steps = [(f"steer caravan learn --model tyre{options}",
@@ -376,6 +377,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "learning start's φ)")
     p.add_argument("--phase-psi", type=common.spec_number(ExperimentSpec, "start_psi"), default=None,
                    help="Figure 4.3.4's start: Ψ [°] (default: the learning start's Ψ)")
+    p.add_argument("--jitter", type=common.int_in(0, 1000), default=0, metavar="N",
+                   help="also validate N perturbed copies of each start (φ and Ψ each within a quarter of "
+                        "the start's cell, drawn from --seed) and report the share kept with its 95 %% "
+                        "Wilson interval")
     common.add_film_options(p, what="the validation film (none: no record either)")
     common.add_run_options(p, "caravan-validate")
     p = common.subcommand(g, "transfer", "learn on each model, validate on each (kinematics, rigid bodies "
@@ -407,6 +412,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--grips", type=grip_list("caravan"), default=GRIPS, metavar="MU,MU,...",
                    help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
     common.add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
+    p.add_argument("--jitter", type=common.int_in(0, 1000), default=0, metavar="N",
+                   help="validate N perturbed copies of each start in every cell (as caravan validate "
+                        "--jitter) and give each cell's share its 95 %% Wilson interval (--task jackknife)")
     common.add_run_options(p, "caravan-robustness")
     add_executor_options(p)
 

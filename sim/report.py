@@ -345,6 +345,10 @@ def wilson(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float,
     return max(0.0, lo if successes else 0.0), min(1.0, hi if successes < n else 1.0)
 
 
+POOLED = ("The pooled share counts every seed's feasible starts together, with its 95 % Wilson interval "
+          "(the starts taken as independent trials).")
+
+
 def interval_text(successes: int, n: int) -> str:
     """``47 of 50 (94 %; 95 % interval 84–98 %)``: a share with its Wilson interval."""
     lo, hi = wilson(successes, n)

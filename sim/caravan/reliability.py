@@ -20,7 +20,7 @@ from sim.caravan import experiment as X
 from sim.caravan.rounds import BUDGET, EXPLORING_STARTS, ROUND, rounds_task
 from sim.caravan.spec import ExperimentSpec, RigSpec
 from sim.caravan.tasks import EpochResult, epoch_task
-from sim.report import table_lines
+from sim.report import POOLED, interval_text, table_lines
 
 SEEDS = (2026, 11, 7)
 EACH, MEAN, OF = 32, 34, 36  # the acceptance: every epoch ≥ 32 of 36, mean ≥ 34 of 36
@@ -71,7 +71,8 @@ def rows(results: list[EpochResult], keys: list[tuple[str, int]],
                     for res in group]
         out.append({"rule": rule, "seed": seed, "saved": saved, "savable": n, "min": min(saved),
                     "mean": float(np.mean(saved)), "full": sum(s == n for s in saved),
-                    "episodes": float(np.mean(episodes)), "ok": passes(saved, n)})
+                    "episodes": float(np.mean(episodes)), "ok": passes(saved, n),
+                    "pooled": (sum(saved), n * len(saved))})
     return out
 
 
@@ -81,10 +82,10 @@ def markdown(table: list[dict[str, Any]], *, protocol: str, budget: int, total: 
            if protocol == "validated" else "the thesis protocol (100 episodes per epoch)")
     how += ", exploring starts" if exploring else ", every episode from (3°, 2°)"
     head = ["rule", "seed", "savable", "saved per epoch", "min", "mean", "every savable start",
-            "mean episodes per epoch", "≥ 32 each, mean ≥ 34"]
+            "mean episodes per epoch", "≥ 32 each, mean ≥ 34", "pooled (95 % Wilson interval)"]
     body = [[r["rule"], str(r["seed"]), str(r["savable"]), " ".join(map(str, r["saved"])), str(r["min"]),
              f"{r['mean']:.1f}", f"{r['full']}/{len(r['saved'])}", f"{r['episodes']:.0f}",
-             "yes" if r["ok"] else "**no**"] for r in table]
+             "yes" if r["ok"] else "**no**", interval_text(*r["pooled"])] for r in table]
     passed = sum(r["ok"] for r in table)
     lines = ["# Caravan learning reliability: rules × seeds, every epoch's kept policy", "",
              f"Protocol: {how}; each row is `steer caravan learn --rule R --seed S`. A cell counts the "
@@ -92,7 +93,8 @@ def markdown(table: list[dict[str, Any]], *, protocol: str, budget: int, total: 
              "jack-knifes too) the epoch's kept greedy policy keeps from jack-knifing for 100 steps on "
              "physics.", "", *table_lines(head, body), "",
              f"{passed} of {len(table)} rows meet the acceptance (every epoch's policy at least {EACH} of "
-             f"{OF}, the mean at least {MEAN} of {OF}, of the savable starts).", ""]
+             f"{OF}, the mean at least {MEAN} of {OF}, of the savable starts). " + POOLED.replace(
+                 "seed's feasible", "epoch's savable"), ""]
     return "\n".join(lines)
 
 

@@ -19,7 +19,7 @@ from learners.selection import RuleName
 from sim.race.experiment import TIES, learn, run_validation
 from sim.race.rounds import BUDGET, learn_validated
 from sim.race.spec import RaceExperimentSpec
-from sim.report import table_lines
+from sim.report import POOLED, interval_text, table_lines
 from sim.track.track import Track
 
 SHIPPED = ("thesis", "hairpin", "chicane", "circuit", "oval", "s_bend", "mixed", "hairpin_chicane",
@@ -63,7 +63,7 @@ def rows(results: list[dict[str, Any]], keys: list[tuple[str, str, int]]) -> lis
                     "full": sum(f == feasible for f in finished), "seeds": len(finished),
                     "episodes": float(np.mean([int(r["episodes"]) for r in group])),
                     "p21": float(np.mean([float(r["p21_bar"]) for r in group])),
-                    "ok": passes(finished, feasible)})
+                    "ok": passes(finished, feasible), "pooled": (sum(finished), feasible * len(finished))})
     return out
 
 
@@ -72,10 +72,10 @@ def markdown(table: list[dict[str, Any]], *, protocol: str, seeds: list[int], bu
     how = (f"validation-aware learning (rounds of 50 episodes, budget {budget})" if protocol == "validated"
            else "the thesis protocol (200 ε-greedy / 300 UCB episodes)")
     head = ["track", "rule", "feasible", "finished per seed", "min", "median", "all feasible",
-            "mean episodes", "mean P̄21", "9/10 and ≥ 80 %"]
+            "mean episodes", "mean P̄21", "9/10 and ≥ 80 %", "pooled (95 % Wilson interval)"]
     body = [[r["track"], r["rule"], str(r["feasible"]), " ".join(map(str, r["finished"])), str(r["min"]),
              f"{r['median']:g}", f"{r['full']}/{r['seeds']}", f"{r['episodes']:.0f}", f"{r['p21']:.3f}",
-             "yes" if r["ok"] else "**no**"] for r in table]
+             "yes" if r["ok"] else "**no**", interval_text(*r["pooled"])] for r in table]
     passed = sum(r["ok"] for r in table)
     lines = ["# Race learning reliability: rules × seeds on each track", "",
              f"Protocol: {how}; root seeds {seeds[0]}–{seeds[-1]}; each seed is "
@@ -83,7 +83,7 @@ def markdown(table: list[dict[str, Any]], *, protocol: str, seeds: list[int], bu
              "(turning-radius test, 5.7.1–5.7.2) the kept greedy policy finished.", "",
              *table_lines(head, body), "",
              f"{passed} of {len(table)} rows meet the acceptance (every feasible start on at least 90 % of "
-             "the seeds, no seed under 80 % of the feasible starts).", ""]
+             "the seeds, no seed under 80 % of the feasible starts). " + POOLED, ""]
     return "\n".join(lines)
 
 

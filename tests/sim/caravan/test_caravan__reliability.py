@@ -3,6 +3,7 @@
 from command_helpers import TINY_CARAVAN, one_line_error_with, run
 
 from sim.caravan.reliability import passes
+from sim.report import interval_text
 
 TINY = TINY_CARAVAN
 
@@ -24,6 +25,11 @@ def test_reliability_rows_and_table(capsys, tmp_path):
     assert all("of 36 savable starts" in line for line in lines)
     text = (out / "RELIABILITY.md").read_text()
     assert "budget 6 per epoch), exploring starts" in text and "| egreedy | 5 | 36 |" in text
+    for rule in ("egreedy", "ucb"):
+        row = next(line for line in text.splitlines() if line.startswith(f"| {rule} | 5 |"))
+        saved = [int(x) for x in row.split(" | ")[3].split()]
+        assert len(saved) == 2 and row.endswith(f"| {interval_text(sum(saved), 36 * 2)} |"), row  # 2 epochs
+    assert "every epoch's savable starts together" in text
 
 
 def test_reliability_bad_values_are_one_line_errors(capsys, tmp_path):

@@ -3,6 +3,7 @@
 from command_helpers import one_line_error_with, run
 
 from sim.race.reliability import passes
+from sim.report import interval_text
 
 
 def test_acceptance_needs_nine_of_ten_full_seeds_and_no_seed_under_80_percent():
@@ -20,6 +21,10 @@ def test_reliability_rows_and_table(capsys, tmp_path):
     assert "of 21 feasible starts" in lines[0]
     text = (out / "RELIABILITY.md").read_text()
     assert "root seeds 1000–1001" in text and "| thesis | egreedy | 21 |" in text
+    row = next(line for line in text.splitlines() if line.startswith("| thesis | egreedy |"))
+    per_seed = [int(x) for x in row.split(" | ")[3].split()]
+    assert row.endswith(f"| {interval_text(sum(per_seed), 21 * 2)} |"), row  # pooled over the 2 seeds
+    assert "95 % Wilson interval" in text
 
 
 def test_reliability_bad_rule_is_a_one_line_error(capsys, tmp_path):

@@ -8,7 +8,9 @@ Every id has ``max_episode_steps`` (a ``TimeLimit``; the env's own step limit, t
 ``max_steps`` else 2·length/(V·Δt), truncates too, whichever comes first) and ``reward_threshold``:
 the mean return over the validation grid's starts when every feasible start finishes (+1) and
 every other one crashes (−1) on the race, 0 (no jack-knife) on the caravan, whose 36 starts are
-none of them hopeless, and +1 (parked) on the pitch (no feasibility test there: an upper bound).
+none of them hopeless, +1 (parked) on the pitch (no feasibility test there: an upper bound), and
+the circuit's centre-line length L [m] on the lap (the return of any finished lap: the progress
+of a lap, at the centre-line QSS limit or slower; see :mod:`sim.gym.lap`).
 ``tests/sim/gym/test_gym__variants.py`` recomputes the race's and the caravan's from the feasibility
 tests.
 
@@ -65,10 +67,13 @@ VARIANTS: dict[str, Variant] = {
                                      "back the touring caravan onto the dock pitch (issue 28): Box(5) φ, "
                                      "Ψ [°], lateral [m], heading error [°], along [m]; Discrete(7) nudges; "
                                      "+1 parked, −1 crash, jack-knife, missed or diverged"),
+    "steer/RaceLap-v0": Variant("sim.gym.lap:make_lap", {}, 1254, 36.03269944819749,
+                                "the game car round `circuit` against the clock (issue 26's lap_circuit): "
+                                "Box(4) d/W, ψ [°], v [m/s], preview demand; Discrete(15) (δ*, throttle/"
+                                "coast/brake); Δs [m] per step, −20 kerb, stall or diverged"),
 }
 
-# Tasks of other modules, registered when their entry point's module imports (the lap task of
-# sim/race/lap/ registers here once it exists).
+# Tasks of other modules, registered when their entry point's module imports.
 OPTIONAL: dict[str, Variant] = {}
 
 ENV_IDS: dict[str, str] = {env_id: v.entry_point for env_id, v in VARIANTS.items()}

@@ -15,6 +15,7 @@ import pytest
 import sim.gym  # noqa: F401 - registers the envs
 from learners.errors import InputError
 from sim.gym.evaluate import _feasible
+from sim.gym.lap import RaceLapEnv
 from sim.gym.registration import VARIANTS
 
 IDS = sorted(VARIANTS)
@@ -57,6 +58,9 @@ def test_variants__spec_limits_and_threshold_from_the_feasible_starts(env_id):
     if hasattr(base, "yard"):  # the pitch: +1 is parking, the best return from any start
         assert env.spec.reward_threshold == 1.0
         return
+    if isinstance(base, RaceLapEnv):  # the lap: a finished lap's progress is the centre line's length
+        assert env.spec.reward_threshold == base.track.length
+        return
     feasible = _feasible(base, list(base.starts.starts))
     n, k = len(feasible), sum(feasible)
     # race: feasible starts finish (+1), the others crash (−1); caravan: surviving is 0
@@ -78,7 +82,8 @@ def test_variants__pickle_gives_the_same_episode(env_id):
     np.testing.assert_array_equal(env.step(action)[0], copy.step(action)[0])
 
 
-@pytest.mark.parametrize("env_id", ["steer/Race-v0", "steer/Caravan-v0", "steer/CaravanPitch-v0"])
+@pytest.mark.parametrize("env_id", ["steer/Race-v0", "steer/Caravan-v0", "steer/CaravanPitch-v0",
+                                    "steer/RaceLap-v0"])
 def test_variants__seeded_starts_vary_and_repeat(env_id):
     env = gym.make(env_id)
     starts = [env.reset(seed=s)[1]["start_index"] for s in range(20)]
@@ -247,3 +252,50 @@ def test_variants__pitch_checks_its_caller_and_stays_in_its_box():
         assert reward in (-1.0, 0.0, 1.0) and info["outcome"]
     with pytest.raises(gym.error.ResetNeeded):
         env.step(0)
+
+
+def _lap_driver(env, speed):
+    """A proportional driver: steer (relative to the bend) back to the centre line, hold ``speed``."""
+    controls = env.controls
+    steering = sorted({c[0] for c in controls})
+
+    def act(obs):
+        d, psi, v, _ = obs
+        want = (d - 0.5) * 8.0 - 0.5 * psi  # [°]: d/W > 0.5 is right of centre, steer left
+        target = min(steering, key=lambda a: abs(math.degrees(a) - want))
+        command = 0.4 if v < speed else (0.0 if v < speed + 0.3 else -0.4)
+        return controls.index((target, command))
+    return act
+
+
+def test_variants__lap_threshold_is_a_finished_lap_and_a_crash_falls_short():
+    env = gym.make("steer/RaceLap-v0")
+    lap = env.unwrapped
+    with pytest.raises(gym.error.ResetNeeded):
+        lap.step(0)
+    act = _lap_driver(lap, 2.5)
+    obs, _ = env.reset(options={"start": 0})
+    total, steps = 0.0, 0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(act(obs))
+        total, steps = total + reward, steps + 1
+        assert lap.observation_space.contains(obs)
+        if terminated or truncated:
+            break
+    # about 14.6 s round the 36.03 m circuit: the lap's progress reaches L, the threshold
+    assert info["outcome"] == "finish" and 12.0 < info["lap_time"] < 17.0
+    assert env.spec.reward_threshold <= total < env.spec.reward_threshold + 0.5
+    with pytest.raises(gym.error.ResetNeeded):
+        lap.step(0)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"^action must be an integer in \[0, 14\]"):
+        env.step(15)
+    obs, _ = env.reset(options={"start": {"s": 1.0, "offset": 0.2, "heading": 60.0, "speed": 2.0}})
+    total = 0.0
+    for _ in range(200):  # full lock into the kerb: a crash's −20 m leaves the return far below L
+        obs, reward, terminated, truncated, info = env.step(14)
+        total += reward
+        assert lap.observation_space.contains(obs)
+        if terminated:
+            break
+    assert info["outcome"] in ("off track", "physics diverged", "stalled") and total < -10.0

@@ -26,7 +26,7 @@ def _policy(name: str, env: Any, seed: int) -> Callable[[Any], Any]:
         return lambda obs: env.action_space.sample()
     raw = getattr(base, "observation_kind", "raw") == "raw" and not getattr(base, "continuous", False)
     if name == "reference":
-        if not hasattr(base, "track") or not raw:
+        if not hasattr(base, "track") or not hasattr(base, "actions") or not raw:  # not the lap's env
             raise InputError("--policy reference: the race's Table 5.5.2 policy needs a race env with raw "
                              "(d, v) observations and discrete actions")
         from sim.race.handcrafted import TablePolicy, reference_actions

@@ -3,8 +3,9 @@
 The grid is the thesis's: the race's Nd·Nv cell midpoints (5.7), the caravan's 36 starts of
 Table 4.3.3. Each start runs once (the envs are deterministic given the start); a start succeeds
 when the race car crosses the finish, when the caravan neither jack-knifes nor diverges in the
-experiment's ``validate_steps``, or when the caravan parks on the pitch (whose starts all count as
-feasible: no feasibility test runs there). Shares come with Wilson score intervals (95 %), over every
+experiment's ``validate_steps``, when the caravan parks on the pitch, or when the game car finishes
+its lap (``steer/RaceLap-v0``; the pitch's and the lap's starts all count as feasible: no
+feasibility test runs there). Shares come with Wilson score intervals (95 %), over every
 start and over the feasible ones (race: the model's feasibility test, the turning-radius test or
 the tyre model's action search; caravan: not hopeless). ``steps`` counts every env step taken.
 """
@@ -117,14 +118,16 @@ def evaluate(policy: Callable[[np.ndarray], Any], env_id: str = "steer/Race-v0",
     if grid is None or not hasattr(grid, "pick"):
         raise InputError(f"evaluate {env_id}: the env must draw its starts from the validation grid "
                          "(starts='grid', the default)")
-    pitch = hasattr(base, "yard")
+    from sim.gym.lap import RaceLapEnv
+
+    pitch, lap = hasattr(base, "yard"), isinstance(base, RaceLapEnv)
     caravan = hasattr(base, "rig_spec") and not pitch
     limit = base.experiment.validate_steps if caravan else base.max_steps
     wrapped = made.spec.max_episode_steps if made.spec is not None else None
     if env is None and wrapped is not None and wrapped < limit:  # the task's limit, not the registered one
         made = gym.make(env_id, max_episode_steps=limit, **make_kwargs)
         base, grid = made.unwrapped, made.unwrapped.starts
-    feasible = [True] * len(grid.starts) if pitch else _feasible(base, list(grid.starts))
+    feasible = [True] * len(grid.starts) if pitch or lap else _feasible(base, list(grid.starts))
     results = []
     for k, start in enumerate(grid.starts):
         obs, _ = made.reset(options={"start": k})

@@ -299,3 +299,14 @@ def test_variants__lap_threshold_is_a_finished_lap_and_a_crash_falls_short():
         if terminated:
             break
     assert info["outcome"] in ("off track", "physics diverged", "stalled") and total < -10.0
+
+
+def test_variants__lap_evaluates_from_every_grid_start():
+    from sim.gym.evaluate import evaluate
+
+    env = gym.make("steer/RaceLap-v0")
+    result = evaluate(_lap_driver(env.unwrapped, 2.5), "steer/RaceLap-v0", env=env)
+    assert len(result.results) == 18 and result.n_feasible == 18  # no feasibility test on the lap
+    assert all(r.success == (r.outcome == "finish") for r in result.results)
+    assert all(r.episode_return >= env.spec.reward_threshold for r in result.results if r.success)
+    assert result.successes == 18, [r.outcome for r in result.results]  # the driver laps from every start

@@ -182,7 +182,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     from sim.caravan import pipeline
     from sim.caravan.robustness import robustness
     from sim.commands.runs import command_runner
-    from sim.robustness.envelope import failing_grip, write_verdict
+    from sim.robustness.envelope import next_steps, write_verdict
 
     if args.task == "park":
         return _robustness_park(args)
@@ -193,15 +193,9 @@ def cmd_robustness(args: argparse.Namespace) -> int:
         env, paths = robustness(rig, exp, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                                 out_dir=args.out, films=args.films, jitter=args.jitter, seed=args.seed)
         pol, options = Path(args.policy).as_posix(), _options(args)
-        grip = failing_grip(env)
-        steps = [(f"steer caravan learn --model tyre{options}",
-                  "learn on tyres: a policy that knows the slide")]
-        if grip is not None:
-            steps += [(f"steer caravan learn --model tyre --grip {grip:g}{options}",
-                       f"learn at μ = {grip:g}, where this policy fails"),
-                      (f"steer caravan validate {pol}{options} --grip {grip:g}", "watch it fail there")]
-        steps.append((f"steer policy export {pol} --lang js -o {Path(args.out).as_posix()}/export",
-                      "a folder a game drops in"))
+        steps = next_steps(env, learn="steer caravan learn", tail=options,
+                           validate=f"steer caravan validate {pol}{options}", policy=pol,
+                           out=Path(args.out).as_posix())
         title = f"steer caravan robustness {args.policy}"
         verdict, more = write_verdict(env, args.out, "caravan robustness", title, steps)
         common.say(verdict.headline())

@@ -188,7 +188,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
     from sim.commands.runs import command_runner
     from sim.race.pipeline import check_actions, load_race_policy
     from sim.race.robustness import robustness
-    from sim.robustness.envelope import failing_grip, write_verdict
+    from sim.robustness.envelope import next_steps, write_verdict
 
     policy = load_race_policy(args.policy)
     spec, track = load_inputs(args.track, args.experiment)
@@ -197,15 +197,9 @@ def cmd_robustness(args: argparse.Namespace) -> int:
         env, paths = robustness(spec, track, policy, speeds=args.speeds, grips=args.grips, runner=runner,
                                 out_dir=Path(args.out), films=args.films, jitter=args.jitter, seed=args.seed)
         track_arg, pol = _track_arg(args, spec), Path(args.policy).as_posix()
-        grip = failing_grip(env)
-        steps = [(f"steer race learn {track_arg} --model tyre",
-                  "learn on tyres: a policy that knows the slide")]
-        if grip is not None:
-            steps += [(f"steer race learn {track_arg} --model tyre --grip {grip:g}",
-                       f"learn at μ = {grip:g}, where this policy fails"),
-                      (f"steer race validate {pol} {track_arg} --grip {grip:g}", "watch it fail there")]
-        steps.append((f"steer policy export {pol} --lang js -o {Path(args.out).as_posix()}/export",
-                      "a folder a game drops in"))
+        steps = next_steps(env, learn=f"steer race learn {track_arg}", tail="",
+                           validate=f"steer race validate {pol} {track_arg}", policy=pol,
+                           out=Path(args.out).as_posix())
         title = f"steer race robustness {args.policy} {track.name}"
         verdict, more = write_verdict(env, Path(args.out), "race robustness", title, steps)
         say(verdict.headline())

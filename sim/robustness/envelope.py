@@ -189,3 +189,21 @@ def failing_grip(env: Envelope) -> float | None:
     at_home = [j for i, j in failing if home is not None and i == home[0]]
     columns = at_home or [j for _, j in failing]
     return env.grips[max(columns)] if columns else None
+
+
+def next_steps(env: Envelope, *, learn: str, tail: str, validate: str, policy: str,
+               out: str) -> list[tuple[str, str]]:
+    """What a robustness page suggests next: learn on tyres (at the grip it fails at), watch it, export.
+
+    ``learn``: the learn command up to its options (``steer race learn thesis``), ``tail`` the
+    options it must keep (`` --experiment FILE``); ``validate``: the validate command with the
+    policy and its options; ``policy`` and ``out`` as posix paths.
+    """
+    grip = failing_grip(env)
+    steps = [(f"{learn} --model tyre{tail}", "learn on tyres: a policy that knows the slide")]
+    if grip is not None:
+        steps += [(f"{learn} --model tyre --grip {grip:g}{tail}",
+                   f"learn at μ = {grip:g}, where this policy fails"),
+                  (f"{validate} --grip {grip:g}", "watch it fail there")]
+    steps.append((f"steer policy export {policy} --lang js -o {out}/export", "a folder a game drops in"))
+    return steps

@@ -30,15 +30,10 @@ from learners.runners.quoting import c_string, cs_string, gd_string, js_string, 
 
 GUIDE_FILES = ("GUIDE.md", "guide_race.svg", "guide_caravan.svg")  # the integration guide and its figures
 
-_PRELUDE = r"""#!/bin/sh
-# Steer policy runner, {language}: one state per line on standard input ({count} numbers,
-# whitespace-separated), one action value per line on standard output, each flushed as soon as
-# its line is read. Builds the example on first use. The state variables, in order:
-# {names}
-#     ./run [--expected] [--policy FILE] < states.txt
-# --expected: the expected action (sum of the tied values / their number) instead of the greedy
-# one (ties by the policy's rule); --policy FILE: another policy file than policy.json beside this.
-here=$(CDPATH= cd -- "$(dirname -- "$0")" && pwd) || exit 2
+# What both exported run scripts (the policy runner's and the learner's) begin with after their
+# comment: the folder, --policy FILE taken out of the arguments, and need() for a missing toolchain
+# (a str.format template: braces doubled).
+RUN_ARGS = r"""here=$(CDPATH= cd -- "$(dirname -- "$0")" && pwd) || exit 2
 policy=$here/policy.json
 n=$#
 while [ "$n" -gt 0 ]; do
@@ -57,6 +52,16 @@ need() {{
     command -v "$1" >/dev/null 2>&1 || {{ echo "run: needs $1 ($2)" >&2; exit 127; }}
 }}
 """
+
+_PRELUDE = r"""#!/bin/sh
+# Steer policy runner, {language}: one state per line on standard input ({count} numbers,
+# whitespace-separated), one action value per line on standard output, each flushed as soon as
+# its line is read. Builds the example on first use. The state variables, in order:
+# {names}
+#     ./run [--expected] [--policy FILE] < states.txt
+# --expected: the expected action (sum of the tied values / their number) instead of the greedy
+# one (ties by the policy's rule); --policy FILE: another policy file than policy.json beside this.
+""" + RUN_ARGS
 
 _BUILD = {
     "c": r"""cc=${CC:-cc}

@@ -18,6 +18,7 @@ from learners.atomic import copy_file, file_in_the_way, write_text
 from learners.errors import InputError
 from learners.policy import Policy
 from learners.runners import source
+from learners.runners.export import RUN_ARGS
 from learners.runners.quoting import sh
 
 # language -> (name, the learner's files, the example driver)
@@ -35,25 +36,7 @@ _PRELUDE = r"""#!/bin/sh
 #     ./run [--policy FILE] [--save FILE] [--bench N] < steps.txt
 # --policy FILE: start from another policy than policy.json beside this; --save FILE: write the
 # learnt policy there at the end; --bench N: time N steps over the lines read.
-here=$(CDPATH= cd -- "$(dirname -- "$0")" && pwd) || exit 2
-policy=$here/policy.json
-n=$#
-while [ "$n" -gt 0 ]; do
-    a=$1
-    shift
-    n=$((n - 1))
-    if [ "$a" = --policy ] && [ "$n" -gt 0 ]; then
-        policy=$1
-        shift
-        n=$((n - 1))
-    else
-        set -- "$@" "$a"
-    fi
-done
-need() {{
-    command -v "$1" >/dev/null 2>&1 || {{ echo "run: needs $1 ($2)" >&2; exit 127; }}
-}}
-"""
+""" + RUN_ARGS
 
 _BUILD = {
     "c": r"""cc=${CC:-cc}

@@ -29,7 +29,7 @@ import math
 import pymunk
 
 from sim.dynamics._chipmunk import lib as _lib
-from sim.dynamics.car import GRIP, CarModel, GameCar, substeps_for
+from sim.dynamics.car import CarModel, GameCar, substeps_for
 from sim.dynamics.tyre import DIVERGED, RaceTyres, health, slip_angle
 from sim.race.physics import CAR, CAR_TYPE, LEFT, LINES, RIGHT, RaceWorld
 from sim.race.spec import CarSettings
@@ -194,35 +194,33 @@ class GameRaceWorld(RaceWorld):
         """:meth:`_loop_public` calling Chipmunk's C functions directly (bit-identical).
 
         Chipmunk leaves a body's velocity as set (no gravity, no damping, sensors only) and turns
-        its angle by ω·h, so the loop keeps (v, ω, θ) itself and only writes them.
+        its angle by ω·h, so the loop keeps (v, ω, θ) itself and only writes them; the force model
+        runs as :meth:`GameCar.substeps <sim.dynamics.car.GameCar.substeps>` (its substeps, bit
+        for bit), closed at a kerb or the guard.
         """
-        lib, space, h, car = _lib, self.space, self.h, self.car_model
+        lib, space, h = _lib, self.space, self.h
         cp, ptr = self.body._body, space._space
         set_v, set_w, step = lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity, lib.cpSpaceStep
-        substep = car.substep
         v = lib.cpBodyGetVelocity(cp)
-        vx, vy, r, theta = v.x, v.y, lib.cpBodyGetAngularVelocity(cp), lib.cpBodyGetAngle(cp)
-        target, command, guard, arm = self.target, self.command, self.guard_speed, self.tyre.length
-        skids = self.skids
+        motion = (v.x, v.y, lib.cpBodyGetAngularVelocity(cp), lib.cpBodyGetAngle(cp))
+        guard, arm = self.guard_speed, self.tyre.length
+        run = self.car_model.substeps(self.n, *motion, self.target, self.command, self.skids)
         space._locked = True  # as Space.step does: callbacks must not add or remove shapes
         try:
-            for _ in range(self.n):
-                nx, ny, nr = substep(vx, vy, r, theta, target, command)
-                sat = car.saturated
-                if sat is not GRIP:
-                    skids[0] = skids[0] or sat[0]
-                    skids[1] = skids[1] or sat[1]
+            for out in run:
+                nx, ny, nr, _ = out
                 if not _sqrt(nx * nx + ny * ny) + abs(nr) * arm <= guard:
-                    return self._why(vx, vy, r)
+                    return self._why(*motion[:3])
                 set_v(cp, (nx, ny))
                 set_w(cp, nr)
                 step(ptr, h)
-                vx, vy, r, theta = nx, ny, nr, theta + nr * h
+                motion = out
                 if self.event:
                     break
         finally:
+            run.close()
             space._locked = False
-            self._motion = (vx, vy, r, theta)
+            self._motion = motion
         return ""
 
     def _why(self, vx: float, vy: float, r: float) -> str:

@@ -137,3 +137,46 @@ def test_car__coasting_and_braking_never_gain_kinetic_energy(command):
             theta += r * car.h
             gains += (model.mass * (vx * vx + vy * vy) + model.moment * r * r) > before * (1 + 1e-9)
     assert gains == 0
+
+
+def test_car__substeps_generator_is_substep_bit_for_bit():
+    """GameCar.substeps (the race's fast path) against repeated substep calls: the bits and the state."""
+    rng = np.random.default_rng(11)
+    kinds = {"brake": 0, "saturated": 0, "slewed": 0, "unloaded": 0, "closed early": 0}
+    for _ in range(1500):
+        stiff = [float(rng.choice([0.0, 10 ** rng.uniform(-0.5, 3)])) for _ in range(2)]
+        model = replace(CAR, mu=10 ** rng.uniform(-1.5, 0.5), front_stiffness=stiff[0],
+                        rear_stiffness=stiff[1], cog=rng.uniform(0.1, 0.9) * 0.05,
+                        cog_height=float(rng.choice([0.0, rng.uniform(0, 0.2)])),
+                        power=float(rng.choice([math.inf, rng.uniform(0.05, 2)])),
+                        brake_balance=rng.uniform(0, 1), steer_rate=math.radians(rng.uniform(10, 2000)))
+        h = 0.1 / int(rng.choice([2, 8, 12]))
+        command = HOLD if rng.random() < 0.4 else float(rng.choice([0.0, rng.uniform(-1, 1)]))
+        angle, speed = rng.uniform(-math.pi, math.pi), rng.uniform(0.0, 2.0)
+        start = (speed * math.cos(angle), speed * math.sin(angle), rng.uniform(-20, 20), rng.uniform(-4, 4))
+        target, n = rng.uniform(-1.2, 1.2), int(rng.integers(1, 13))
+        memory = (rng.uniform(-0.6, 0.6), rng.normal(0, 2), (False, False), (0.0, 0.0, 0.0))
+        ref, fast = GameCar(model, h, 1.0, 0.1), GameCar(model, h, 1.0, 0.1)
+        ref.recall(memory)
+        fast.recall(memory)
+        stop = int(rng.integers(1, n + 1))  # the engine's event: close the generator after this substep
+        vx, vy, r, theta = start
+        want, skids = [], [bool(rng.random() < 0.2), False]
+        ref_skids = list(skids)
+        for _ in range(stop):
+            vx, vy, r = ref.substep(vx, vy, r, theta, target, command)
+            theta = theta + r * h
+            want.append((vx, vy, r, theta))
+            ref_skids = [ref_skids[0] or ref.saturated[0], ref_skids[1] or ref.saturated[1]]
+            kinds["saturated"] += ref.saturated != (False, False)
+            kinds["unloaded"] += min(ref.loads()) == 0.0
+        run = fast.substeps(n, *start, target, command, skids)
+        got = [next(run) for _ in range(stop)]
+        run.close()
+        kinds["brake"] += ref.force_x < 0
+        kinds["slewed"] += ref.steer != memory[0]
+        kinds["closed early"] += stop < n
+        assert got == want
+        assert fast.memory() == ref.memory() and skids == ref_skids
+        assert (fast._cd, fast._sd, fast._k22, fast._k12) == (ref._cd, ref._sd, ref._k22, ref._k12)
+    assert min(kinds.values()) > 50, kinds  # every branch of the force model ran

@@ -177,6 +177,7 @@ class RaceEnv(gym.Env):
         self.physics = self._physics_of(self.car, self.tyres)
         self.episode_tyres = self.tyres
         self._turn = 0.0  # [rad] the point car's last nudge (its yaw rate and steering reading)
+        self._labels: dict[Control, tuple[Control, str]] = {}  # _game_label's texts of the discrete controls
 
     def _build(self, car: CarSettings, tyres: RaceTyres) -> RaceWorld | KinematicRaceWorld:
         """The world of the model with ``car`` and ``tyres`` (rebuilt per episode when randomised)."""
@@ -363,10 +364,16 @@ class RaceEnv(gym.Env):
         return math.radians(self.tyres.lock) * float(a[0]), float(a[1])
 
     def _game_label(self, control: Control) -> str:
-        """``δ* +9.9°, hold``: the game car's action as a film shows it."""
+        """``δ* +9.9°, hold``: the game car's action as a film shows it (a discrete action's remembered)."""
+        hit = self._labels.get(control)
+        if hit is not None and hit[0] is control:  # the very tuple (an equal one may be −0.0 for +0.0)
+            return hit[1]
         steer, command = control
         how = command if isinstance(command, str) else f"{command:+.3g}"
-        return f"δ* {math.degrees(steer):+.3g}°, {how}"
+        text = f"δ* {math.degrees(steer):+.3g}°, {how}"
+        if not self.continuous:  # a few fixed controls (a continuous action is a new tuple each step)
+            self._labels[control] = (control, text)
+        return text
 
     def _info(self, obs: np.ndarray, action: Any, reward: float, terms: dict) -> dict[str, Any]:
         if not self.record and self.watch is None and self.view is None:

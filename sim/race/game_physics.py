@@ -36,7 +36,7 @@ from sim.race.spec import CarSettings
 from sim.track.pieces import Point
 from sim.track.track import Track
 
-_sqrt, _atan2 = math.sqrt, math.atan2
+_sqrt, _atan2, _sin, _cos = math.sqrt, math.atan2, math.sin, math.cos
 Control = tuple[float, float | str]  # (steering target δ* [rad], command c or "hold")
 
 
@@ -237,8 +237,9 @@ class GameRaceWorld(RaceWorld):
     def state(self) -> tuple[float, float]:
         """(d, v): P's distance to the left kerb (5.2.4) and P's own velocity on the kerb's inward normal."""
         d, (nx, ny) = self.kerb_d_normal()
-        vx, vy = self.reference_velocity()
-        return d, vx * nx + vy * ny
+        vx, vy, r, theta = self._motion  # reference_velocity, inline
+        arm = self.cog_offset * r
+        return d, (vx + arm * _sin(theta)) * nx + (vy - arm * _cos(theta)) * ny
 
     def slip_angles(self) -> dict[str, float]:
         """Slip angle α [rad] of each axle after the last substep."""
@@ -257,12 +258,18 @@ class GameRaceWorld(RaceWorld):
         ``yaw_rate`` [rad/s]; ``steer`` [rad] δ; ``target`` [rad] δ*; ``command`` c (0 while
         holding) and ``hold`` (1.0 if the action holds V); ``diverged`` (1.0 once the physics diverged).
         """
-        u_r, w_r, u_f, w_f = self.car_model.slips
-        vx, vy = self.reference_velocity()
-        command, (_, _, r, theta) = self.command, self._motion
+        car = self.car_model
+        u, w, yaw = car._last  # the slips property and reference_velocity, inline (the same operations)
+        cd, sd, a_f = car._cd, car._sd, car.a_f
+        u_f, w_f = u * cd + w * sd + a_f * sd * yaw, -u * sd + w * cd + a_f * cd * yaw
+        w_r = w - car.a_r * yaw
+        vx, vy, r, theta = self._motion
+        arm = self.cog_offset * r
+        command, skids = self.command, self.skids
         hold = isinstance(command, str)
-        return {"alpha_front": _atan2(w_f, abs(u_f)), "alpha_rear": _atan2(w_r, abs(u_r)),  # slip_angle
-                "skid_front": float(self.skids[0]), "skid_rear": float(self.skids[1]), "vx": vx, "vy": vy,
-                "heading": theta, "yaw_rate": r, "steer": self.car_model.steer, "target": self.target,
+        return {"alpha_front": _atan2(w_f, abs(u_f)), "alpha_rear": _atan2(w_r, abs(u)),  # slip_angle
+                "skid_front": float(skids[0]), "skid_rear": float(skids[1]),
+                "vx": vx + arm * _sin(theta), "vy": vy - arm * _cos(theta),
+                "heading": theta, "yaw_rate": r, "steer": car.steer, "target": self.target,
                 "command": 0.0 if hold else float(command), "hold": float(hold),
                 "diverged": float(self.diverged)}

@@ -136,6 +136,33 @@ def test_game_race__replays_bit_for_bit_and_fast_path_equals_public_api(thesis, 
     assert fast == replay(w, False)
 
 
+def test_game_race__readings_and_state_are_the_properties_bit_for_bit(thesis):
+    w = world(thesis, mu=0.15)  # low grip: slides, skids and slews all appear
+    place(w, 0.1, 0.2, math.radians(80))
+    seen = 0
+    for k in range(40):
+        event = w.act(int(1 + np.sign(math.sin(k / 3))))
+        readings, (vx, vy), slips = w.readings(), w.reference_velocity(), w.slip_angles()
+        d, (nx, ny) = w.kerb_d_normal()
+        assert (readings["vx"], readings["vy"]) == (vx, vy)
+        assert (readings["alpha_front"], readings["alpha_rear"]) == (slips["front"], slips["rear"])
+        assert w.state() == (d, vx * nx + vy * ny)
+        seen += slips["front"] != 0.0 and readings["yaw_rate"] != 0.0
+        if event:
+            break
+    assert seen > 5
+
+
+def test_game_race__film_labels_are_formatted_once_per_control(thesis):
+    spec, track = thesis
+    controls = ((0.0, "hold"), (-0.0, "hold"), (math.radians(9.9), -0.0), (0.1, 0.5))
+    env = RaceEnv(track, spec.car_settings(), model="tyre", tyres=spec.tyre, controls=controls,
+                  actions=(-1.0, 0.0, 1.0, 2.0))
+    want = ["δ* +0°, hold", "δ* -0°, hold", "δ* +9.9°, -0", "δ* +5.73°, +0.5"]
+    assert [env._game_label(c) for c in controls] == want == [env._game_label(c) for c in controls]
+    assert env._game_label((-0.0, "hold")) == want[1] and env._game_label((0.0, -0.0)) == "δ* +0°, -0"
+
+
 def test_game_race__commands_brake_and_throttle(thesis):
     spec, track = thesis
     controls = ((0.0, -1.0), (0.0, 0.0), (0.0, 1.0))

@@ -63,7 +63,6 @@ with h ≤ m·V/C for the stiffer axle.
 from __future__ import annotations
 
 import math
-from collections.abc import Generator
 from dataclasses import dataclass
 
 from sim.dynamics.tyre import G
@@ -73,9 +72,8 @@ _TOL = 1e-13  # converged: no impulse moved by more than this share of the large
 _NEAR = 1.0 - 1e-9  # an axle this close to μ·N counts as saturated (skid marks)
 HOLD = "hold"  # the longitudinal command that holds the speed V
 GRIP = (False, False)  # saturated: neither axle (one object, so a loop may test identity)
-_REAR = (False, True)  # saturated: the rear alone (the drive at the friction limit)
+REAR = (False, True)  # saturated: the rear alone (the drive at the friction limit)
 _sqrt, _cos, _sin = math.sqrt, math.cos, math.sin
-Motion = tuple[float, float, float, float]  # (v_x [m/s], v_y [m/s], r [rad/s], θ [rad]) after a substep
 
 
 @dataclass(frozen=True)
@@ -278,101 +276,6 @@ class GameCar:
         u, w, r = u - sd * jf_im, w + jr * im + cd * jf_im, r + (a_f * cd * jf - a_r * jr) * ii
         self._last = (u, w, r)
         return u * c - w * s, u * s + w * c, r
-
-    def substeps(self, n: int, vx: float, vy: float, r: float, theta: float, target: float,
-                 command: float | str, skids: list[bool]) -> Generator[Motion, None, None]:
-        """:meth:`substep` n times, bit for bit, as a generator: (v_x, v_y, r, θ + r·h) after each.
-
-        Each substep starts from the one before it (heading advanced by r·h, as pymunk turns a
-        body), so a caller steps its engine between the yields; it stops early by closing the
-        generator (or breaking off a ``for``), after which the car's state is that of the last
-        substep yielded, as after as many :meth:`substep` calls. ``skids`` [front, rear] is OR-ed
-        with each substep's ``saturated`` (written back on close, with ``force_x``, ``saturated``
-        and the slips). The same arithmetic in the same order as :meth:`substep`, with its
-        per-substep constants read once (the reference: ``tests/sim/dynamics/test_game_car.py``).
-        """
-        (h, im, ii, a_r, a_f, mu, drive_max, power, brake_max, lock, step, gain, hold, k11_0, inv_rch,
-         inv_fch, weight_f, weight_r, transfer, rear_grips, front_grips) = self._constants
-        steer, cd, sd, k22_0, k12 = self.steer, self._cd, self._sd, self._k22, self._k12
-        force_x, sat, done = self.force_x, self.saturated, self._last
-        skid_f, skid_r = skids
-        clamped = lock if target > lock else -lock if target < -lock else target
-        holding = command == HOLD
-        drive_set = brake_set = 0.0
-        if not holding:
-            c_set = float(command)  # type: ignore[arg-type]
-            drive_set = c_set * drive_max if c_set > 0.0 else 0.0
-            brake_set = -c_set * brake_max if c_set < 0.0 else 0.0
-        try:
-            for _ in range(n):
-                if target != steer:  # slew towards the target, within the lock
-                    move = clamped - steer
-                    moved = steer + (step if move > step else -step if move < -step else move)
-                    if moved != steer:
-                        self.steer = steer = moved
-                        self._set_steer(steer)
-                        cd, sd, k22_0, k12 = self._cd, self._sd, self._k22, self._k12
-                mid = theta + 0.5 * r * h
-                c, s = _cos(mid), _sin(mid)
-                u, w = vx * c + vy * s, -vx * s + vy * c
-                if holding:
-                    want = gain * (hold - u)  # [N]
-                    if want >= 0.0:
-                        drive, brake = (want if want < drive_max else drive_max), 0.0
-                    else:
-                        drive, brake = 0.0, (-want if -want < brake_max else brake_max)
-                else:
-                    drive, brake = drive_set, brake_set
-                if brake > 0.0:
-                    self.force_x = force_x
-                    u, w, r = self._braked(u, w, r, brake)
-                    force_x, sat = self.force_x, self.saturated
-                    skid_f, skid_r = skid_f or sat[0], skid_r or sat[1]
-                else:
-                    shift = force_x * transfer
-                    n_f, n_r = weight_f - shift, weight_r + shift
-                    if n_f < 0.0:  # as loads()
-                        n_f, n_r = 0.0, n_r + n_f
-                    elif n_r < 0.0:
-                        n_f, n_r = n_f + n_r, 0.0
-                    lim_f, lim_r = mu * n_f * h, mu * n_r * h
-                    if drive > 0.0 and u > 0.0 and drive * u > power:
-                        drive = power / u
-                    jx = drive * h
-                    if jx > lim_r:
-                        jx = lim_r
-                    u += jx * im
-                    left = lim_r * lim_r - jx * jx
-                    lr = _sqrt(left) if left > 0.0 and rear_grips else 0.0
-                    lf = lim_f if front_grips else 0.0
-                    u_f = u * cd + w * sd + a_f * sd * r
-                    c_r = w - a_r * r
-                    c_f = -u * sd + w * cd + a_f * cd * r
-                    k11 = k11_0 + (u if u > 0.0 else -u) * inv_rch
-                    k22 = k22_0 + (u_f if u_f > 0.0 else -u_f) * inv_fch
-                    det = k11 * k22 - k12 * k12
-                    jr = (c_f * k12 - c_r * k22) / det
-                    jf = (c_r * k12 - c_f * k11) / det
-                    if jr > lr or jr < -lr or jf > lf or jf < -lf:
-                        jr, jf = self._sweep2(k11, k22, k12, -c_r, -c_f, lr, lf, jr, jf)
-                        jr, jf = self._dissipative2(jr, jf, c_r, c_f, k12)
-                        sat = (lim_f > 0.0 and abs(jf) >= lim_f * _NEAR,
-                               lim_r > 0.0 and jx * jx + jr * jr >= lim_r * lim_r * _NEAR)
-                        skid_f, skid_r = skid_f or sat[0], skid_r or sat[1]
-                    elif jx >= lim_r * _NEAR and lim_r > 0.0:
-                        sat, skid_r = _REAR, True
-                    else:
-                        sat = GRIP
-                    jf_im = jf * im
-                    force_x = (jx - sd * jf) / h
-                    u, w, r = u - sd * jf_im, w + jr * im + cd * jf_im, r + (a_f * cd * jf - a_r * jr) * ii
-                done = (u, w, r)
-                vx, vy = u * c - w * s, u * s + w * c
-                theta = theta + r * h
-                yield vx, vy, r, theta
-        finally:
-            self.force_x, self.saturated, self._last = force_x, sat, done
-            skids[0], skids[1] = skid_f, skid_r
 
     @staticmethod
     def _sweep2(k11: float, k22: float, k12: float, b1: float, b2: float, l1: float, l2: float,

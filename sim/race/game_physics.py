@@ -29,7 +29,7 @@ import math
 import pymunk
 
 from sim.dynamics._chipmunk import lib as _lib
-from sim.dynamics.car import CarModel, GameCar, substeps_for
+from sim.dynamics.car import _NEAR, GRIP, HOLD, REAR, CarModel, GameCar, substeps_for
 from sim.dynamics.tyre import DIVERGED, RaceTyres, health, slip_angle
 from sim.race.physics import CAR, CAR_TYPE, LEFT, LINES, RIGHT, RaceWorld
 from sim.race.spec import CarSettings
@@ -191,36 +191,120 @@ class GameRaceWorld(RaceWorld):
         return ""
 
     def _loop_fast(self) -> str:
-        """:meth:`_loop_public` calling Chipmunk's C functions directly (bit-identical).
+        """:meth:`_loop_public` through Chipmunk's C functions with the force model inline (bit-identical).
 
         Chipmunk leaves a body's velocity as set (no gravity, no damping, sensors only) and turns
-        its angle by ω·h, so the loop keeps (v, ω, θ) itself and only writes them; the force model
-        runs as :meth:`GameCar.substeps <sim.dynamics.car.GameCar.substeps>` (its substeps, bit
-        for bit), closed at a kerb or the guard.
+        its angle by ω·h, so the loop keeps (v, ω, θ) itself and only writes them. Each substep
+        is :meth:`GameCar.substep <sim.dynamics.car.GameCar.substep>`'s arithmetic in its order,
+        with what is constant over the decision step read once and the car's state (δ, F_x,
+        saturation, slips) kept in locals and written back at the end; the rare branches
+        (braking, a saturated axle) call the car's own methods. The reference is
+        :meth:`_loop_public` (``tests/sim/race/test_game_car_race.py``, random states).
         """
-        lib, space, h = _lib, self.space, self.h
+        lib, space, car = _lib, self.space, self.car_model
         cp, ptr = self.body._body, space._space
-        set_v, set_w, step = lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity, lib.cpSpaceStep
+        set_v, set_w, step_space = lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity, lib.cpSpaceStep
         v = lib.cpBodyGetVelocity(cp)
-        motion = (v.x, v.y, lib.cpBodyGetAngularVelocity(cp), lib.cpBodyGetAngle(cp))
+        vx, vy, r, theta = v.x, v.y, lib.cpBodyGetAngularVelocity(cp), lib.cpBodyGetAngle(cp)
         guard, arm = self.guard_speed, self.tyre.length
-        run = self.car_model.substeps(self.n, *motion, self.target, self.command, self.skids)
+        (h, im, ii, a_r, a_f, mu, drive_max, power, brake_max, lock, step, gain, hold, k11_0, inv_rch,
+         inv_fch, weight_f, weight_r, transfer, rear_grips, front_grips) = car._constants
+        steer, cd, sd, k22_0, k12 = car.steer, car._cd, car._sd, car._k22, car._k12
+        af_sd, af_cd = a_f * sd, a_f * cd  # a_f·sd·r is (a_f·sd)·r: the same bits from the product
+        cos, sin, sqrt, near = _cos, _sin, _sqrt, _NEAR
+        force_x, sat, done = car.force_x, car.saturated, car._last
+        skids = self.skids
+        skid_f, skid_r = skids
+        target, command = self.target, self.command
+        clamped = lock if target > lock else -lock if target < -lock else target
+        holding = command == HOLD
+        drive_set = brake_set = 0.0
+        if not holding:
+            c_set = float(command)
+            drive_set = c_set * drive_max if c_set > 0.0 else 0.0
+            brake_set = -c_set * brake_max if c_set < 0.0 else 0.0
         space._locked = True  # as Space.step does: callbacks must not add or remove shapes
         try:
-            for out in run:
-                nx, ny, nr, _ = out
-                if not _sqrt(nx * nx + ny * ny) + abs(nr) * arm <= guard:
-                    return self._why(*motion[:3])
+            for _ in range(self.n):
+                # -- the force model: GameCar.substep(vx, vy, r, theta, target, command) --
+                if target != steer:  # slew towards the target, within the lock
+                    move = clamped - steer
+                    moved = steer + (step if move > step else -step if move < -step else move)
+                    if moved != steer:
+                        car.steer = steer = moved
+                        car._set_steer(steer)
+                        cd, sd, k22_0, k12 = car._cd, car._sd, car._k22, car._k12
+                        af_sd, af_cd = a_f * sd, a_f * cd
+                mid = theta + 0.5 * r * h
+                c, s = cos(mid), sin(mid)
+                u, w = vx * c + vy * s, -vx * s + vy * c
+                if holding:
+                    want = gain * (hold - u)  # [N]
+                    if want >= 0.0:
+                        drive, brake = (want if want < drive_max else drive_max), 0.0
+                    else:
+                        drive, brake = 0.0, (-want if -want < brake_max else brake_max)
+                else:
+                    drive, brake = drive_set, brake_set
+                if brake > 0.0:
+                    car.force_x = force_x
+                    u, w, nr = car._braked(u, w, r, brake)
+                    force_x, sat = car.force_x, car.saturated
+                    skid_f, skid_r = skid_f or sat[0], skid_r or sat[1]
+                else:
+                    shift = force_x * transfer
+                    n_f, n_r = weight_f - shift, weight_r + shift
+                    if n_f < 0.0:  # as GameCar.loads
+                        n_f, n_r = 0.0, n_r + n_f
+                    elif n_r < 0.0:
+                        n_f, n_r = n_f + n_r, 0.0
+                    lim_f, lim_r = mu * n_f * h, mu * n_r * h
+                    if drive > 0.0 and u > 0.0 and drive * u > power:
+                        drive = power / u
+                    jx = drive * h
+                    if jx > lim_r:
+                        jx = lim_r  # wheelspin
+                    u += jx * im
+                    left = lim_r * lim_r - jx * jx
+                    lr = sqrt(left) if left > 0.0 and rear_grips else 0.0
+                    lf = lim_f if front_grips else 0.0
+                    u_f = u * cd + w * sd + af_sd * r
+                    c_r = w - a_r * r
+                    c_f = -u * sd + w * cd + af_cd * r
+                    k11 = k11_0 + (u if u > 0.0 else -u) * inv_rch
+                    k22 = k22_0 + (u_f if u_f > 0.0 else -u_f) * inv_fch
+                    det = k11 * k22 - k12 * k12
+                    jr = (c_f * k12 - c_r * k22) / det
+                    jf = (c_r * k12 - c_f * k11) / det
+                    if jr > lr or jr < -lr or jf > lf or jf < -lf:
+                        jr, jf = car._sweep2(k11, k22, k12, -c_r, -c_f, lr, lf, jr, jf)
+                        jr, jf = car._dissipative2(jr, jf, c_r, c_f, k12)
+                        sat = (lim_f > 0.0 and abs(jf) >= lim_f * near,
+                               lim_r > 0.0 and jx * jx + jr * jr >= lim_r * lim_r * near)
+                        skid_f, skid_r = skid_f or sat[0], skid_r or sat[1]
+                    elif jx >= lim_r * near and lim_r > 0.0:
+                        sat, skid_r = REAR, True
+                    else:
+                        sat = GRIP
+                    jf_im = jf * im
+                    force_x = (jx - sd * jf) / h
+                    u, w, nr = u - sd * jf_im, w + jr * im + cd * jf_im, r + (af_cd * jf - a_r * jr) * ii
+                done = (u, w, nr)
+                nx, ny = u * c - w * s, u * s + w * c
+                # -- the world: the tunnelling guard, then Chipmunk steps h --
+                if not sqrt(nx * nx + ny * ny) + abs(nr) * arm <= guard:
+                    return self._why(vx, vy, r)
                 set_v(cp, (nx, ny))
                 set_w(cp, nr)
-                step(ptr, h)
-                motion = out
+                step_space(ptr, h)
+                vx, vy, r, theta = nx, ny, nr, theta + nr * h
                 if self.event:
                     break
         finally:
-            run.close()
             space._locked = False
-            self._motion = motion
+            car.force_x, car.saturated, car._last = force_x, sat, done
+            skids[0], skids[1] = skid_f, skid_r
+            self._motion = (vx, vy, r, theta)
         return ""
 
     def _why(self, vx: float, vy: float, r: float) -> str:

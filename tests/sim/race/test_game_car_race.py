@@ -136,6 +136,56 @@ def test_game_race__replays_bit_for_bit_and_fast_path_equals_public_api(thesis, 
     assert fast == replay(w, False)
 
 
+def _random_run(w: GameRaceWorld, fast: bool, saved: tuple) -> tuple:
+    """One decision step of each of w's controls from ``saved``: everything the step leaves, as bits."""
+    out = []
+    for action in range(len(w.controls)):
+        w.restore(saved)
+        w.fast = fast
+        event = w.act(action)
+        out.append((event, w.divergence, w.position, w.body.angle, w._motion, w.car_model.memory(),
+                    w.car_model._cd, w.car_model._k22, w.car_model._k12, tuple(w.skids)))
+    return tuple(out)
+
+
+def test_game_race__fast_loop_is_the_public_loop_bit_for_bit_from_random_states(thesis):
+    """The fused fast loop (force model inline) against substep + pymunk's API over random states and cars."""
+    spec, track = thesis
+    rng = np.random.default_rng(5)
+    seen = {"braked": 0, "saturated": 0, "slewed": 0, "unloaded": 0, "event": 0, "guard": 0, "throttle": 0}
+    for _ in range(24):
+        tyre = replace(spec.tyre, mu=float(10 ** rng.uniform(-1.5, 0.5)),
+                       front_stiffness=float(rng.choice([0.0, 10 ** rng.uniform(-0.5, 2)])),
+                       rear_stiffness=float(rng.choice([0.0, 10 ** rng.uniform(-0.5, 2)])),
+                       cog_height=float(rng.choice([0.0, rng.uniform(0.0, 0.2)])),
+                       power=float(rng.uniform(0.05, 3.0)), brake_balance=float(rng.uniform(0, 1)),
+                       steer_rate=float(rng.uniform(20, 2000)), car_substeps=int(rng.integers(8, 13)))
+        controls = tuple((float(rng.uniform(-1.2, 1.2)), c) for c in
+                         ("hold", -1.0, float(rng.uniform(-1, 0)), 0.0, float(rng.uniform(0, 1)), 1.0))
+        w = GameRaceWorld(track, spec.car_settings(), tyre, controls)
+        for _ in range(6):
+            s, d = float(rng.uniform(0.3, 3.0)), float(rng.uniform(0.1, 0.4))
+            place(w, s, d, float(rng.uniform(0, 2 * math.pi)))
+            speed, angle = float(rng.uniform(0, 2.5)), float(rng.uniform(-math.pi, math.pi))
+            w.body.velocity = (speed * math.cos(angle), speed * math.sin(angle))
+            w.body.angular_velocity = float(rng.uniform(-30, 30))
+            w._motion = (*w.body.velocity, w.body.angular_velocity, w.body.angle)
+            w.car_model.recall((float(rng.uniform(-0.6, 0.6)), float(rng.normal(0, 2)), (False, False),
+                                (0.0, 0.0, 0.0)))
+            saved = w.save()
+            fast = _random_run(w, True, saved)
+            assert fast == _random_run(w, False, saved)
+            for event, divergence, *_, memory, _cd, _k22, _k12, skids in fast:
+                seen["braked"] += memory[1] < 0
+                seen["throttle"] += memory[1] > 0
+                seen["saturated"] += any(skids)
+                seen["slewed"] += memory[0] != saved[-1][0]
+                seen["unloaded"] += min(w.car_model.loads()) == 0.0
+                seen["event"] += event in ("off track", "finish")
+                seen["guard"] += "guard" in divergence
+    assert min(seen.values()) > 0 and seen["saturated"] > 50, seen  # every branch ran
+
+
 def test_game_race__readings_and_state_are_the_properties_bit_for_bit(thesis):
     w = world(thesis, mu=0.15)  # low grip: slides, skids and slews all appear
     place(w, 0.1, 0.2, math.radians(80))

@@ -32,6 +32,7 @@ MAX_START_SPEED: float = next(f.metadata["le"] for f in dataclasses.fields(RaceE
                               if f.name == "speed")
 
 DEFAULT_START = {"s": 0.1, "d": 0.25, "angle": 50.0}
+_TYRE_WORLDS = (TyreRaceWorld, GameRaceWorld)  # the worlds with tyre readings (a tuple: no union per step)
 
 
 class RaceEnv(gym.Env):
@@ -396,7 +397,7 @@ class RaceEnv(gym.Env):
 
     def _tyre(self) -> dict[str, float]:
         world = self.world
-        return world.readings() if isinstance(world, TyreRaceWorld | GameRaceWorld) else {}
+        return world.readings() if isinstance(world, _TYRE_WORLDS) else {}
 
     def __getstate__(self) -> dict[str, Any]:
         """Settings and counters; the world (pymunk), the window and ``watch`` stay out."""

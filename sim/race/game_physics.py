@@ -352,8 +352,8 @@ class GameRaceWorld(RaceWorld):
         command, skids = self.command, self.skids
         hold = isinstance(command, str)
         return {"alpha_front": _atan2(w_f, abs(u_f)), "alpha_rear": _atan2(w_r, abs(u)),  # slip_angle
-                "skid_front": float(skids[0]), "skid_rear": float(skids[1]),
+                "skid_front": 1.0 if skids[0] else 0.0, "skid_rear": 1.0 if skids[1] else 0.0,
                 "vx": vx + arm * _sin(theta), "vy": vy - arm * _cos(theta),
                 "heading": theta, "yaw_rate": r, "steer": car.steer, "target": self.target,
-                "command": 0.0 if hold else float(command), "hold": float(hold),
-                "diverged": float(self.diverged)}
+                "command": 0.0 if hold else float(command), "hold": 1.0 if hold else 0.0,
+                "diverged": 1.0 if self.diverged else 0.0}

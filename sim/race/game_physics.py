@@ -211,6 +211,7 @@ class GameRaceWorld(RaceWorld):
          inv_fch, weight_f, weight_r, transfer, rear_grips, front_grips) = car._constants
         steer, cd, sd, k22_0, k12 = car.steer, car._cd, car._sd, car._k22, car._k12
         af_sd, af_cd = a_f * sd, a_f * cd  # a_f·sd·r is (a_f·sd)·r: the same bits from the product
+        k12_sq = k12 * k12
         cos, sin, sqrt, near = _cos, _sin, _sqrt, _NEAR
         force_x, sat, done = car.force_x, car.saturated, car._last
         skids = self.skids
@@ -234,7 +235,7 @@ class GameRaceWorld(RaceWorld):
                         car.steer = steer = moved
                         car._set_steer(steer)
                         cd, sd, k22_0, k12 = car._cd, car._sd, car._k22, car._k12
-                        af_sd, af_cd = a_f * sd, a_f * cd
+                        af_sd, af_cd, k12_sq = a_f * sd, a_f * cd, k12 * k12
                 mid = theta + 0.5 * r * h
                 c, s = cos(mid), sin(mid)
                 u, w = vx * c + vy * s, -vx * s + vy * c
@@ -273,7 +274,7 @@ class GameRaceWorld(RaceWorld):
                     c_f = -u * sd + w * cd + af_cd * r
                     k11 = k11_0 + (u if u > 0.0 else -u) * inv_rch
                     k22 = k22_0 + (u_f if u_f > 0.0 else -u_f) * inv_fch
-                    det = k11 * k22 - k12 * k12
+                    det = k11 * k22 - k12_sq
                     jr = (c_f * k12 - c_r * k22) / det
                     jf = (c_r * k12 - c_f * k11) / det
                     if jr > lr or jr < -lr or jf > lf or jf < -lf:
@@ -292,7 +293,7 @@ class GameRaceWorld(RaceWorld):
                 done = (u, w, nr)
                 nx, ny = u * c - w * s, u * s + w * c
                 # -- the world: the tunnelling guard, then Chipmunk steps h --
-                if not sqrt(nx * nx + ny * ny) + abs(nr) * arm <= guard:
+                if not sqrt(nx * nx + ny * ny) + (nr if nr > 0.0 else -nr) * arm <= guard:  # |ω|: the same
                     return self._why(vx, vy, r)
                 set_v(cp, (nx, ny))
                 set_w(cp, nr)

@@ -1,7 +1,9 @@
 """``steer bench`` rows of the race: env steps per second against the raw pymunk step.
 
 The tyre model's game car (:mod:`sim.race.game_physics`, 8 force updates per step) must stay
-within 2× the physics model's step: ``steer bench`` (its row "race env step (tyre model, game car)").
+within 2× the physics model's step: ``steer bench`` (its row "race env step (tyre model, game car)";
+each model's row measures it and the physics env alternately, best of 3; measured 0.55–0.57 at
+load 1–3 on the shared 2-core machine: ``steer bench --quick --only race``).
 The ``gym.make`` envs, snapshots off by default, must run at least 1.5× the steps/s of ``record=True``
 (the old default), measured alternately in one process from the learning start (rows "… gym.make
 default"; measured 1.3–1.7× on the shared 2-core machine at load 5–6, about 1.5× typical, so the row
@@ -71,11 +73,11 @@ def bench_rows(quick: bool) -> list[BenchRow]:
     for name, model, target, interface in others:
         chosen = replace(spec, model=model, car_actions=replace(spec.car_actions, interface=interface))
         other = make_env(chosen, track, grid)
-        other_rate = env_rate(other, policy, steps)
+        base, other_rate = paired_rates(env, other, policy, steps)  # alternately: the load hits both
         rows.append(BenchRow(f"race env step ({name})", other_rate, "steps/s", "physics env step",
-                             rate,
+                             base,
                              f"ratio ≥ {target} (a {model} step at most {1 / target:g}× a physics step)"
-                             if target else "", None if target is None else other_rate / rate >= target))
+                             if target else "", None if target is None else other_rate / base >= target))
     rows.extend(gym_rows(steps))
     if not quick:
         seconds = _learn_seconds()

@@ -69,7 +69,7 @@ from sim.dynamics.tyre import G
 
 SWEEPS = 100  # the most projected Gauss–Seidel sweeps of one substep
 _TOL = 1e-13  # converged: no impulse moved by more than this share of the largest
-_NEAR = 1.0 - 1e-9  # an axle this close to μ·N counts as saturated (skid marks)
+NEAR = 1.0 - 1e-9  # an axle this close to μ·N counts as saturated (skid marks)
 HOLD = "hold"  # the longitudinal command that holds the speed V
 GRIP = (False, False)  # saturated: neither axle (one object, so a loop may test identity)
 REAR = (False, True)  # saturated: the rear alone (the drive at the friction limit)
@@ -265,10 +265,10 @@ class GameCar:
         if jr > lr or jr < -lr or jf > lf or jf < -lf:
             jr, jf = self._sweep2(k11, k22, k12, -c_r, -c_f, lr, lf, jr, jf)
             jr, jf = self._dissipative2(jr, jf, c_r, c_f, k12)
-            self.saturated = (lim_f > 0.0 and abs(jf) >= lim_f * _NEAR,
-                              lim_r > 0.0 and jx * jx + jr * jr >= lim_r * lim_r * _NEAR)
-        elif jx >= lim_r * _NEAR and lim_r > 0.0:
-            self.saturated = (False, True)
+            self.saturated = (lim_f > 0.0 and abs(jf) >= lim_f * NEAR,
+                              lim_r > 0.0 and jx * jx + jr * jr >= lim_r * lim_r * NEAR)
+        elif jx >= lim_r * NEAR and lim_r > 0.0:
+            self.saturated = REAR
         else:
             self.saturated = GRIP
         jf_im = jf * im
@@ -356,8 +356,8 @@ class GameCar:
         u, w = u + px * im, w + py * im
         r += sum(ji * g for ji, g in zip(j, levers, strict=True)) * ii
         self.force_x = px / h
-        self.saturated = (circle[2] > 0.0 and math.hypot(j[2], j[3]) >= circle[2] * _NEAR,
-                          circle[0] > 0.0 and math.hypot(j[0], j[1]) >= circle[0] * _NEAR)
+        self.saturated = (circle[2] > 0.0 and math.hypot(j[2], j[3]) >= circle[2] * NEAR,
+                          circle[0] > 0.0 and math.hypot(j[0], j[1]) >= circle[0] * NEAR)
         return u, w, r
 
 

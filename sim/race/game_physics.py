@@ -29,7 +29,7 @@ import math
 import pymunk
 
 from sim.dynamics._chipmunk import lib as _lib
-from sim.dynamics.car import _NEAR, GRIP, HOLD, REAR, CarModel, GameCar, substeps_for
+from sim.dynamics.car import GRIP, HOLD, NEAR, REAR, CarModel, GameCar, substeps_for
 from sim.dynamics.tyre import DIVERGED, RaceTyres, health, slip_angle
 from sim.race.physics import CAR, CAR_TYPE, LEFT, LINES, RIGHT, RaceWorld
 from sim.race.spec import CarSettings
@@ -212,7 +212,7 @@ class GameRaceWorld(RaceWorld):
         steer, cd, sd, k22_0, k12 = car.steer, car._cd, car._sd, car._k22, car._k12
         af_sd, af_cd = a_f * sd, a_f * cd  # a_f·sd·r is (a_f·sd)·r: the same bits from the product
         k12_sq = k12 * k12
-        cos, sin, sqrt, near = _cos, _sin, _sqrt, _NEAR
+        cos, sin, sqrt, near = _cos, _sin, _sqrt, NEAR
         force_x, sat, done = car.force_x, car.saturated, car._last
         skids = self.skids
         skid_f, skid_r = skids

@@ -30,7 +30,7 @@ def cmd_lap(args: argparse.Namespace) -> int:
     from sim.commands.runs import command_runner
     from sim.commands.vehicle import vehicle_choice
     from sim.race.lap.experiment import setup
-    from sim.race.lap.outputs import report_lines, write_figures, write_film, write_results
+    from sim.race.lap.outputs import report_lines, verdict, write_figures, write_film, write_results
     from sim.race.lap.pipeline import run
     from sim.report import write_summary
 
@@ -45,17 +45,18 @@ def cmd_lap(args: argparse.Namespace) -> int:
         episodes=args.episodes,
         rule=args.rule,
     )
-    with command_runner(args, "race learn --task lap") as runner:
+    with command_runner(args, "race learn --task lap") as runner:  # writes and the page inside the run
         study = run(spec, track, car, args.seed, args.seeds, runner)
-        lines = report_lines(study)
         out = Path(args.out)
+        found = verdict(study, out)
+        lines = [found.headline(), *report_lines(study)]
         video = "+".join(getattr(args, "films", ())) or "none"
-        paths = [*write_figures(study, out), *write_film(study, out, video), write_results(study, out)]
+        paths = [found.write(out), *write_figures(study, out), *write_film(study, out, video),
+                 write_results(study, out)]
         for line in lines:
             say(line)
-        paths.append(
-            write_summary(out, f"steer race learn {track.name} --task lap (seed {args.seed})", lines)
-        )
-    wrote([*paths, Path(args.out) / "run.json"])
-    page(args.out, f"steer race learn {track.name} --task lap (seed {args.seed})", lines)
+        title = f"steer race learn {track.name} --task lap (seed {args.seed})"
+        paths.append(write_summary(out, title, lines))
+        wrote([*paths, out / "run.json"])
+        page(args.out, title, lines)
     return 0

@@ -10,6 +10,7 @@ import numpy as np
 
 from sim.atomic import write_json
 from sim.race.lap.pipeline import TRACE, LapStudy, SeedResult
+from sim.report import Verdict
 
 KMH = 3.6  # km/h per m/s
 
@@ -22,6 +23,28 @@ def speed_text(v: float) -> str:
 def _best(study: LapStudy) -> SeedResult:
     """The first seed (the run's ``--seed``): its laps are what the figures show."""
     return study.seeds[0]
+
+
+def verdict(study: LapStudy, out: Path) -> Verdict:
+    """The run's verdict (:class:`sim.report.Verdict`): the first seed's validation starts that lapped.
+
+    Every start counts as feasible (the lap task has no feasibility test); the facts are the lap
+    time against both QSS limits and the crashes; what next: other seeds, the film.
+    """
+    first, lim = _best(study), study.limits
+    n = len(first.outcomes)
+    lapped = sum(o == "finish" for o in first.outcomes)
+    lap = first.lap_time
+    facts = [("lap time", "—" if math.isnan(lap) else f"{lap:.4g} s ({lap / lim.centre.time:.3f} × the "
+                                                      "centre-line limit)"),
+             ("limit (QSS)", f"{lim.centre.time:.4g} s on the centre line, {lim.racing.time:.4g} s on the "
+                             "racing line"),
+             ("crashes in validation", f"{first.crashes} of {n} starts")]
+    track = study.track.name
+    next_steps = [(f"steer race learn {track} --task lap --seeds 10", "how it varies over seeds"),
+                  (f"steer race learn {track} --task lap --films mp4 --out {out.as_posix()}",
+                   "the lap beside the limit's ghost")]
+    return Verdict("race learn --task lap", lapped, n, n, "lapped", "", tuple(facts), tuple(next_steps))
 
 
 def report_lines(study: LapStudy) -> list[str]:

@@ -91,15 +91,19 @@ def test_lap__seed_task_is_the_same_in_a_worker(circuit) -> None:  # noqa: ANN00
         assert np.array_equal(np.asarray(here[key]), there[key], equal_nan=True), key
 
 
-def test_lap__command_leads_with_the_lap_time(tmp_path) -> None:  # noqa: ANN001
-    """``steer race learn circuit --task lap``: summary.md opens with the lap time and the two limits."""
+def test_lap__command_leads_with_the_lap_time(tmp_path, capsys) -> None:  # noqa: ANN001
+    """``race learn circuit --task lap``: the verdict (starts lapped), then the lap time and the limits."""
+    from verdict_helpers import _check
+
     from sim.commands.main import main
 
     out = tmp_path / "lap"
     assert main(["race", "learn", "circuit", "--task", "lap", "--episodes", "5", "--out", str(out)]) == 0
+    verdict = _check(out, capsys.readouterr().out)  # one verdict for console, summary.md and page (issue 27)
+    assert verdict.kind == "race learn --task lap" and verdict.done == "lapped" and verdict.total == 18
     text = (out / "summary.md").read_text(encoding="utf-8").splitlines()
-    assert text[2].startswith("- lap time")
-    assert "on the centre line" in text[3] and "racing line" in text[3]
+    assert text[3].startswith("- lap time")
+    assert "on the centre line" in text[4] and "racing line" in text[4]
     assert (out / "speed_distance.png").stat().st_size > 0 and (out / "lap.json").is_file()
 
 

@@ -53,6 +53,21 @@ need() {{
 }}
 """
 
+# How both gd run scripts find Godot 3 and a scratch folder (a plain shell fragment, not a template).
+FIND_GODOT = r"""godot=${GODOT:-}
+if [ -z "$godot" ]; then
+    for g in godot3-server godot3; do
+        if command -v "$g" >/dev/null 2>&1; then godot=$g; break; fi
+    done
+fi
+if [ -z "$godot" ]; then
+    echo "run: needs Godot 3 (Debian: apt-get install godot3-server; or GODOT=/path/to/godot3)" >&2
+    exit 127
+fi
+case $policy in /*) ;; *) policy=$PWD/$policy ;; esac
+tmp=$(mktemp -d) || exit 2
+"""
+
 _PRELUDE = r"""#!/bin/sh
 # Steer policy runner, {language}: one state per line on standard input ({count} numbers,
 # whitespace-separated), one action value per line on standard output, each flushed as soon as
@@ -86,19 +101,7 @@ exec mono "$exe" "$policy" "$@"
     "js": r"""need node "Node.js 18 or later; Debian: apt-get install nodejs"
 exec node "$here/example.js" "$policy" "$@"
 """,
-    "gd": r"""godot=${GODOT:-}
-if [ -z "$godot" ]; then
-    for g in godot3-server godot3; do
-        if command -v "$g" >/dev/null 2>&1; then godot=$g; break; fi
-    done
-fi
-if [ -z "$godot" ]; then
-    echo "run: needs Godot 3 (Debian: apt-get install godot3-server; or GODOT=/path/to/godot3)" >&2
-    exit 127
-fi
-case $policy in /*) ;; *) policy=$PWD/$policy ;; esac
-tmp=$(mktemp -d) || exit 2
-copy=
+    "gd": FIND_GODOT + r"""copy=
 trap 'if [ -n "$copy" ] && [ ! -f "$tmp/end" ]; then kill "$copy" 2>/dev/null; fi; rm -rf "$tmp"' EXIT
 trap 'exit 130' INT TERM
 # Godot 3 scripts read no standard input and open no pipe: the input is copied into a file as it

@@ -18,7 +18,7 @@ from learners.atomic import copy_file, file_in_the_way, write_text
 from learners.errors import InputError
 from learners.policy import Policy
 from learners.runners import source
-from learners.runners.export import RUN_ARGS
+from learners.runners.export import FIND_GODOT, RUN_ARGS
 from learners.runners.quoting import sh
 
 # language -> (name, the learner's files, the example driver)
@@ -63,19 +63,7 @@ exec mono "$exe" "$policy" "$@"
     "js": r"""need node "Node.js 18 or later; Debian: apt-get install nodejs"
 exec node "$here/learner_example.js" "$policy" "$@"
 """,
-    "gd": r"""godot=${GODOT:-}
-if [ -z "$godot" ]; then
-    for g in godot3-server godot3; do
-        if command -v "$g" >/dev/null 2>&1; then godot=$g; break; fi
-    done
-fi
-if [ -z "$godot" ]; then
-    echo "run: needs Godot 3 (Debian: apt-get install godot3-server; or GODOT=/path/to/godot3)" >&2
-    exit 127
-fi
-case $policy in /*) ;; *) policy=$PWD/$policy ;; esac
-tmp=$(mktemp -d) || exit 2
-trap 'rm -rf "$tmp"' EXIT
+    "gd": FIND_GODOT + r"""trap 'rm -rf "$tmp"' EXIT
 trap 'exit 130' INT TERM
 # Godot 3 scripts read no standard input and --quiet silences print(): pass both through files
 cat > "$tmp/in" || exit 2

@@ -45,9 +45,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from learners.errors import InputError
-from learners.reading import read_bytes
-from sim.scenario.schema import load, param
+from sim.scenario.schema import from_mapping, param, read_toml
 from sim.track.centreline import MIN_CHORD, Centreline
 from sim.track.pieces import Bend, StartPose, Straight, arc_chords
 from sim.track.track import Piece, Track
@@ -304,7 +302,7 @@ def _straight_fix(track: Track, miss: float, direction: float) -> str:
     return "no straight runs across the start heading: change a bend's radius or add such a straight"
 
 
-_LOADED: dict[tuple[str, bytes, bool], TrackSpec] = {}  # (real path, bytes, quote) → the spec loaded
+_LOADED: dict[tuple[str, str, bool], TrackSpec] = {}  # (real path, text, quote) → the spec loaded
 _KEEP = 64  # tracks kept loaded at most
 
 
@@ -315,12 +313,11 @@ def load_track(path: str | Path, *, quote: bool = True) -> TrackSpec:
     file with the same bytes gives the same (frozen) spec within a process, so its track is
     built once however many parts of a command load it (the run page's playground among them).
     """
-    try:
-        key = (str(Path(path).resolve()), read_bytes(path, "scenario"), quote)
-    except (InputError, OSError, RuntimeError):
-        return load(TrackSpec, path, quote=quote)  # its one-line error
+    text, data = read_toml(path)  # read once (ScenarioError for a missing, binary or malformed file)
+    key = (str(Path(path).resolve()), text, quote)
     if key not in _LOADED:
         if len(_LOADED) >= _KEEP:
             _LOADED.pop(next(iter(_LOADED)))
-        _LOADED[key] = load(TrackSpec, path, quote=quote)
+        _LOADED[key] = from_mapping(TrackSpec, data, source=str(path), text=text, base=Path(path).parent,
+                                    quote=quote)
     return _LOADED[key]

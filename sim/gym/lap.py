@@ -12,7 +12,7 @@ return is the progress Σ Δs [m] (minus ``crash_penalty`` on a kerb, a stall or
 a finished lap returns ≥ the circuit's centre-line length L (36.03 m on ``circuit``, the distance
 a lap at the centre-line QSS limit covers), anything else less (truncation stops short of L, a
 crash adds −20 m). ``reward_threshold`` is L: "solved" means the lap is driven, at any speed
-within the step limit (``max_laps`` = 3 × the centre-line limit's lap time, 1254 steps of 0.02 s).
+within the step limit (``max_laps`` = 3 × the centre-line limit's lap time, 1259 steps of 0.02 s).
 """
 
 from __future__ import annotations
@@ -38,14 +38,16 @@ class RaceLapEnv(LapEnv):
     ``lap_circuit``) drawn with ``self.np_random``; ``options={"start": k}`` picks start k; a dict
     {s, offset, heading, speed} places the car there.
     Rewards: Δs [m] per step; −``crash_penalty`` more on a kerb, a stall or diverged physics.
-    Observation Space: LapEnv's four variables in a finite Box (:func:`observation_box`), clipped to it.
+    Observation Space: LapEnv's five variables in a finite Box (:func:`observation_box`), clipped to it.
+    Action Space: LapEnv's (the experiment's interface: assisted paces × trims on ``lap_circuit``).
     """
 
     def __init__(self, base: LapEnv, starts: list[dict[str, float]]) -> None:
         super().__init__(base.track, base.car, base.tyres, base.controls, max_steps=base.max_steps,
                          crash_penalty=base.penalty, preview_time=base.preview_time,
                          preview_min=base.preview_min, feedforward=base.feedforward,
-                         stall_speed=base.stall_speed, stall_time=base.stall_time)
+                         stall_speed=base.stall_speed, stall_time=base.stall_time, assist=base.assist,
+                         assisted=base.assisted)
         self.starts = StartGrid(tuple(dict(s) for s in starts))
         self.order = EpisodeOrder()
         self.experiment: Any = None  # the lap experiment (make_lap attaches it)
@@ -75,7 +77,7 @@ class RaceLapEnv(LapEnv):
     def step(self, action: Any):
         """Checked action, then one decision step of :class:`LapEnv`."""
         self.order.check()
-        result = super().step(action_index(action, len(self.controls)))
+        result = super().step(action_index(action, self.n_actions))
         self.order.stepped(result[2], result[3])
         return result
 
@@ -94,18 +96,18 @@ class RaceLapEnv(LapEnv):
 
 
 def observation_box(env: LapEnv) -> gym.spaces.Box:
-    """Bounds of (d/W, ψ [°], v [m/s], demand) for ``env``; values past them clip.
+    """Bounds of (d/W, ψ [°], v [m/s], demand, s [m]) for ``env``; values past them clip.
 
     d/W ∈ [0, 1] while the box is on the track; the episode ends on the substep it touches a
     kerb, one substep's travel (under the box's width plus the kerb's thickness) past it, so
     [−0.5, 1.5] holds the last step too on a track over twice the car's width (the lap task's
     check). ψ ∈ [−180°, 180°]. v ≤ the guard speed (``car.speed``: faster is "physics diverged",
-    clipped on that last step). |demand| = v²·|κ_p|/(μ·g) ≤ guard²·max|κ|/(μ·g).
+    clipped on that last step). |demand| = v²·|κ_p|/(μ·g) ≤ guard²·max|κ|/(μ·g). s ∈ [0, L].
     """
     guard = float(env.car.speed)
     demand = guard * guard * float(np.max(np.abs(env._kappa))) / env.grip
-    low = np.array([-0.5, -180.0, 0.0, -demand])
-    high = np.array([1.5, 180.0, guard, demand])
+    low = np.array([-0.5, -180.0, 0.0, -demand, 0.0])
+    high = np.array([1.5, 180.0, guard, demand, float(env.track.length)])
     return gym.spaces.Box(low, high, dtype=np.float64)
 
 

@@ -67,10 +67,11 @@ VARIANTS: dict[str, Variant] = {
                                      "back the touring caravan onto the dock pitch (issue 28): Box(5) φ, "
                                      "Ψ [°], lateral [m], heading error [°], along [m]; Discrete(7) nudges; "
                                      "+1 parked, −1 crash, jack-knife, missed or diverged"),
-    "steer/RaceLap-v0": Variant("sim.gym.lap:make_lap", {}, 1254, 36.03269944819749,
+    "steer/RaceLap-v0": Variant("sim.gym.lap:make_lap", {}, 1259, 36.03269944819749,
                                 "the game car round `circuit` against the clock (issue 26's lap_circuit): "
-                                "Box(4) d/W, ψ [°], v [m/s], preview demand; Discrete(15) (δ*, throttle/"
-                                "coast/brake); Δs [m] per step, −20 kerb, stall or diverged"),
+                                "Box(5) d/W, ψ [°], v [m/s], preview demand, station s [m]; Discrete(5) "
+                                "paces (assisted: the aids steer the racing line and hold the pace's "
+                                "speed); Δs [m] per step, −20 kerb, stall or diverged"),
 }
 
 # Tasks of other modules, registered when their entry point's module imports.

@@ -79,6 +79,26 @@ def traction_limit(mu: float, mass: float, wheelbase: float, cog: float, cog_hei
     return mu * mass * g * a_f / room if room > 0 else math.inf
 
 
+def braking_limit(mu: float, mass: float, wheelbase: float, cog: float, cog_height: float,
+                  balance: float, g: float = G) -> float:
+    """Largest brake force B [N] of the game car before an axle locks, with its fixed balance β.
+
+    Braking at B moves load forward: N_f = (m·g·a_r + B·h)/L, N_r = (m·g·a_f − B·h)/L. The front
+    carries β·B ≤ μ·N_f and the rear (1 − β)·B ≤ μ·N_r, so
+    B ≤ μ·m·g·a_f/((1 − β)·L + μ·h) (rear) and B ≤ μ·m·g·a_r/(β·L − μ·h) (front, when β·L > μ·h).
+    With the ideal balance β = (a_r + μ·h)/L both bounds are μ·m·g; any other β brakes less (no ABS:
+    the locked axle slides, :mod:`sim.dynamics.car`).
+    """
+    a_f = wheelbase - cog
+    bound = math.inf
+    if balance < 1.0:
+        bound = mu * mass * g * a_f / ((1.0 - balance) * wheelbase + mu * cog_height)
+    room = balance * wheelbase - mu * cog_height
+    if balance > 0.0 and room > 0.0:
+        bound = min(bound, mu * mass * g * cog / room)
+    return bound
+
+
 def _circle(grip: float, w: float, kappa: float) -> float:
     """√((μg)² − (w·κ)²) [m/s²]: the longitudinal acceleration the circle leaves at v² = w."""
     lat = w * abs(kappa)

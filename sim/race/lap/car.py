@@ -22,7 +22,7 @@ from typing import Any, Literal
 
 from sim.dynamics.tyre import G, RaceTyres
 from sim.scenario.schema import load, param
-from sim.track.laptime import LimitCar, traction_limit
+from sim.track.laptime import LimitCar, braking_limit, traction_limit
 
 
 @dataclass(frozen=True)
@@ -88,13 +88,17 @@ class CarSpec:
         return RaceTyres(mu=mu, car_substeps=car_substeps, **{k: getattr(self, k) for k in keys})
 
     def limit_car(self, mu: float) -> LimitCar:
-        """The QSS limits at grip μ: drive, power, brakes and the rear axle's traction (load transfer)."""
+        """The QSS limits at grip μ: drive, power, brakes and the rear axle's traction.
+
+        The brakes stop short of locking an axle at the car's balance; both with load transfer.
+        """
+        locks = braking_limit(mu, self.mass, self.wheelbase, self.cog, self.cog_height, self.brake_balance)
         return LimitCar(
             mass=self.mass,
             mu=mu,
             drive_force=self.drive_force,
             power=self.power,
-            brake_force=self.brake_force,
+            brake_force=min(self.brake_force, locks),
             traction=traction_limit(mu, self.mass, self.wheelbase, self.cog, self.cog_height),
         )
 

@@ -12,6 +12,7 @@ import numpy as np
 from sim.angles import wrap
 from sim.dynamics.tyre import DIVERGED, G, RaceTyres
 from sim.race.game_physics import Control, GameRaceWorld
+from sim.race.lap.assist import Assist
 from sim.race.physics import CarSettings
 from sim.track.laptime import centre_curvature
 from sim.track.pieces import Point
@@ -32,11 +33,15 @@ class LapWorld(GameRaceWorld):
 
     def act(self, action: int) -> str:
         """:meth:`GameRaceWorld.act` with the steering target moved by ``steer_offset``."""
+        target, command = self.controls[action]
+        return self.drive(target + self.steer_offset, command)
+
+    def drive(self, target: float, command: float | str) -> str:
+        """One decision step at steering target ``target`` [rad] and command ``command``."""
         if self.diverged:
             return DIVERGED
         self.skids = [False, False]
-        target, self.command = self.controls[action]
-        self.target = target + self.steer_offset
+        self.target, self.command = target, command
         if self.event:
             return self.event
         reason = self._loop_fast() if self.fast else self._loop_public()
@@ -44,6 +49,11 @@ class LapWorld(GameRaceWorld):
         if reason:
             self.diverged, self.divergence, self.event = True, reason, DIVERGED
         return self.event
+
+    @property
+    def yaw_rate(self) -> float:
+        """R [rad/s], the car's yaw rate after the last step."""
+        return self._motion[2]
 
     def lines(self) -> list[tuple[Point, Point, int]]:
         """No start or finish sensors: a closed circuit's line is crossed where the station wraps."""
@@ -72,11 +82,13 @@ class LapEnv(gym.Env):
         target δ* and a longitudinal command c; the world runs its collision substeps.
 
     Action Space:
-        ``Discrete(len(controls))``: action i is (δ*_i [rad], c_i), c > 0 throttle (of the drive
-        force), 0 coast, < 0 brake (of the brake force).
+        Direct (``assist`` None): ``Discrete(len(controls))``: action i is (δ*_i [rad], c_i), c > 0
+        throttle (of the drive force), 0 coast, < 0 brake (of the brake force).
+        Assisted: ``Discrete(len(assisted))``: action i is (trim_i [rad], pace index p_i); the aids
+        (:class:`~sim.race.lap.assist.Assist`) give δ* and c from them each step.
 
     Observation Space:
-        ``Box(4,)`` float64, read from the physics each step:
+        ``Box(5,)`` float64, read from the physics each step:
 
         | index | name | unit | range |
         |---|---|---|---|
@@ -84,6 +96,7 @@ class LapEnv(gym.Env):
         | 1 | ψ: heading − the centre line's heading (positive left) | [°] | (−180, 180] |
         | 2 | v: speed of the box's centre | [m/s] | [0, guard] |
         | 3 | demand v²·κ_p/(μ·g), κ_p below | [-] | > 0: a left bend |
+        | 4 | s: the box centre's station along the centre line | [m] | [0, L) |
 
         κ_p: the sharpest signed curvature of the centre line within the preview max(p_min, v·t_p)
         ahead of the car's station.
@@ -113,7 +126,8 @@ class LapEnv(gym.Env):
         track: a closed circuit; car: Δt, substeps, guard speed, kerb; tyres: the car at μ;
         controls: the actions; max_steps; crash_penalty [m]; preview_time [s]; preview_min [m];
         feedforward: add the centre line's steady steering atan(L·κ(s)) to every steering target
-        (the learner then steers relative to the bend it is in); stall_speed [m/s], stall_time [s].
+        (the learner then steers relative to the bend it is in); stall_speed [m/s], stall_time [s];
+        assist: the driving aids of the assisted interface, assisted: its actions (trim, pace).
     """
 
     metadata = {"render_modes": []}
@@ -132,6 +146,8 @@ class LapEnv(gym.Env):
         feedforward: bool = False,
         stall_speed: float = 0.0,
         stall_time: float = 1.0,
+        assist: Assist | None = None,
+        assisted: Sequence[tuple[float, int]] = (),
     ) -> None:
         if not track.closed:
             raise ValueError("the lap task needs a closed circuit")
@@ -149,8 +165,12 @@ class LapEnv(gym.Env):
         self._kappa = np.array(kappa + kappa)  # two laps: a preview window never wraps
         self._abs = np.abs(self._kappa)
         self._n = n
-        self.action_space = gym.spaces.Discrete(len(self.controls))
-        high = np.array([np.inf, 180.0, np.inf, np.inf])
+        self.assist, self.assisted = assist, tuple(assisted)
+        if assist is not None and not self.assisted:
+            raise ValueError("the assisted interface needs its actions (trim, pace)")
+        self.n_actions = len(self.assisted) if assist is not None else len(self.controls)
+        self.action_space = gym.spaces.Discrete(self.n_actions)
+        high = np.array([np.inf, 180.0, np.inf, np.inf, np.inf])
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float64)
         self.steps, self.s, self.outcome, self.flying = 0, 0.0, "", False
         self.timer: float | None = None  # [s] the first crossing of a flying lap
@@ -190,15 +210,23 @@ class LapEnv(gym.Env):
         i0 = int(self.s / self._step_s) % self._n
         i1 = i0 + max(1, min(self._n, int(ahead / self._step_s)))
         k = i0 + int(np.argmax(self._abs[i0:i1]))
-        return np.array([d, psi, v, v * v * float(self._kappa[k]) / self.grip])
+        return np.array([d, psi, v, v * v * float(self._kappa[k]) / self.grip, self.s])
 
     def step(self, action: int):
         """One decision step of action ``action``: progress, crossing and the next observation."""
         world, length, dt = self.world, self.track.length, self.car.dt
-        if self.feedforward:  # the steady steering of the centre line here: δ = atan(L·κ(s))
-            k = float(self._kappa[int(self.s / self._step_s) % self._n])
-            world.steer_offset = math.atan(self.tyres.wheelbase * k)
-        event = world.act(int(action))
+        if self.assist is not None:
+            trim, pace = self.assisted[int(action)]
+            (x, y), (vx, vy) = world.position, world.reference_velocity()
+            target, command = self.assist.command(
+                self.s, x, y, world.heading, math.hypot(vx, vy), world.yaw_rate, pace, trim
+            )
+            event = world.drive(target, command)
+        else:
+            if self.feedforward:  # the steady steering of the centre line here: δ = atan(L·κ(s))
+                k = float(self._kappa[int(self.s / self._step_s) % self._n])
+                world.steer_offset = math.atan(self.tyres.wheelbase * k)
+            event = world.act(int(action))
         self.steps += 1
         s_new = self.track.locate(world.position).s
         ds = s_new - self.s

@@ -3,9 +3,11 @@
 Learning: each episode starts at a station drawn uniformly round the lap, a lateral offset
 within ±``learn_offset``·W, a heading offset within ±``learn_heading`` and a speed within
 [0, ``learn_speed``] (one generator of the seed draws them, another explores), and ends at the
-finish line, a kerb or the step limit. Rounds as ``race learn`` runs them: learn, validate
-greedily from every start of the grid, stop once every start laps clean, else learn on; the
-round with the fewest crashes (then the fastest slowest lap) is the policy kept.
+finish line, a kerb or the step limit. Rounds as ``race learn`` runs them: learn (``episodes``
+exploring by the rule, then ``greedy_episodes`` greedy ones, SARSA updating throughout), validate
+greedily from every start of the grid, stop once every start laps clean, else learn greedily
+``replays`` times from each start that crashed and go on; the round with the fewest crashes (then
+the fastest slowest lap) is the policy kept.
 
 Validation: every start of the grid (offsets × headings × speeds) sits ``validate_back``
 before the line; the run crosses the line (the timer starts) and drives one flying lap to it.
@@ -24,12 +26,13 @@ from learners.episodes import LearningRecord, train
 from learners.errors import InputError
 from learners.sarsa import SarsaAgent
 from learners.seeding import generators
-from learners.selection import rule_for
+from learners.selection import make_rule, rule_for
 from sim.dynamics.car import substeps_for
 from sim.race.game_physics import car_model
+from sim.race.lap.assist import make_assist
 from sim.race.lap.car import CarSpec, load_car
 from sim.race.lap.env import FINISH, LapEnv, collision_substeps
-from sim.race.lap.spec import LapExperimentSpec, load_lap_experiment
+from sim.race.lap.spec import LapExperimentSpec, load_lap_experiment, station_count
 from sim.race.physics import CarSettings
 from sim.track.laptime import Line, Profile, centre_profile, line_profile
 from sim.track.track import Track
@@ -114,6 +117,18 @@ def make_env(spec: LapExperimentSpec, track: Track, car: CarSpec, lim: Limits) -
         kerb_thickness=spec.kerb_thickness,
     )
     steps = math.ceil(spec.max_laps * lim.centre.time / spec.dt)
+    assist = None
+    if spec.interface == "assisted":
+        assist = make_assist(
+            lim.line,
+            [car.limit_car(p * spec.mu) for p in spec.paces],
+            tyres,
+            lookahead_min=spec.pursuit_min * car.wheelbase,
+            pursuit_time=spec.pursuit_time,
+            speed_lead=spec.speed_lead,
+            speed_band=spec.speed_band,
+            grip_margin=spec.grip_margin,
+        )
     return LapEnv(
         track,
         settings,
@@ -126,26 +141,45 @@ def make_env(spec: LapExperimentSpec, track: Track, car: CarSpec, lim: Limits) -
         feedforward=spec.feedforward,
         stall_speed=spec.stall_speed,
         stall_time=spec.stall_time,
+        assist=assist,
+        assisted=spec.assisted() if assist is not None else (),
     )
 
 
-def make_grid(spec: LapExperimentSpec) -> Grid:
-    """d/W × ψ × v × demand, the spec's inner edges between ±inf."""
+def make_grid(spec: LapExperimentSpec, track: Track) -> Grid:
+    """d/W × ψ × v × demand × station, the spec's inner edges between ±inf (no edges: one cell).
+
+    Station cells split the lap [0, L) into :func:`station_count` equal cells.
+    """
     inf = math.inf
+    n = station_count(track.length, track.width, spec.station_cell)
+    stations = tuple(track.length * i / n for i in range(1, n))
     return Grid(
         [
             Axis("d/W", "", (-inf, *spec.d_cells, inf)),
             Axis("ψ", "°", (-inf, *spec.heading_cells, inf)),
             Axis("v", "m/s", (-inf, *spec.speed_cells, inf)),
             Axis("demand", "", (-inf, *spec.demand_cells, inf)),
+            Axis("station", "m", (-inf, *stations, inf)),
         ]
     )
 
 
-def greedy_table(agent: SarsaAgent, spec: LapExperimentSpec) -> np.ndarray:
-    """Each state's greedy action; ties go to the smallest |δ*|, then |c| (an unlearnt state coasts on)."""
+def tie_order(spec: LapExperimentSpec) -> list[int]:
+    """Actions in the order ties go (an unlearnt state drives the first).
+
+    Assisted: the slowest pace, then the smallest |trim|; direct: the smallest |δ*|, then |c|.
+    """
+    if spec.interface == "assisted":
+        acts = spec.assisted()
+        return sorted(range(len(acts)), key=lambda i: (acts[i][1], abs(acts[i][0]), i))
     controls = spec.controls()
-    order = sorted(range(len(controls)), key=lambda i: (abs(controls[i][0]), abs(controls[i][1]), i))
+    return sorted(range(len(controls)), key=lambda i: (abs(controls[i][0]), abs(controls[i][1]), i))
+
+
+def greedy_table(agent: SarsaAgent, spec: LapExperimentSpec) -> np.ndarray:
+    """Each state's greedy action, ties broken by :func:`tie_order`."""
+    order = tie_order(spec)
     q = agent.q
     best = np.empty(q.shape[0], dtype=np.int64)
     for s in range(q.shape[0]):
@@ -174,6 +208,37 @@ def validation_starts(spec: LapExperimentSpec, track: Track) -> list[dict[str, f
         for h in spec.validate_headings
         for v in spec.validate_speeds
     ]
+
+
+INFEASIBLE = "faster than the corner allows"  # why a start is infeasible (Verdict.why_infeasible)
+
+
+def start_limit(start: dict[str, float], lim: Limits) -> float:
+    """The cornering limit √(μg/|κ|) [m/s] at a start's station.
+
+    The larger of the centre line's and the racing line's (inf on a straight).
+    """
+    s = float(start["s"])
+    centre = lim.centre
+    i = min(int(np.searchsorted(centre.s, s)), len(centre.v_lim) - 1)
+    arc = float(np.interp(s, lim.line.s, lim.racing.s))
+    j = min(int(np.searchsorted(lim.racing.s, arc)), len(lim.racing.v_lim) - 1)
+    return max(float(centre.v_lim[i]), float(lim.racing.v_lim[j]))
+
+
+def split_starts(
+    starts: list[dict[str, float]], lim: Limits
+) -> tuple[list[dict[str, float]], list[dict[str, float]]]:
+    """(feasible, infeasible) starts.
+
+    A start faster than the cornering limit where it stands cannot hold its bend at any steering,
+    so no policy is held to save it (as the race's 5.7.1 test).
+    """
+    feasible: list[dict[str, float]] = []
+    infeasible: list[dict[str, float]] = []
+    for start in starts:
+        (feasible if float(start.get("speed", 0.0)) <= start_limit(start, lim) else infeasible).append(start)
+    return feasible, infeasible
 
 
 def validate(
@@ -218,13 +283,23 @@ class Learnt:
         return sum(r.outcome != FINISH for r in self.runs)
 
 
-def learn(spec: LapExperimentSpec, track: Track, env: LapEnv, seed: int, keep: bool = False) -> Learnt:
-    """SARSA(0) in validation-aware rounds (module docstring); ``keep``: traces of the last validation."""
-    grid = make_grid(spec)
+def learn(
+    spec: LapExperimentSpec,
+    track: Track,
+    env: LapEnv,
+    seed: int,
+    keep: bool = False,
+    lim: Limits | None = None,
+) -> Learnt:
+    """SARSA(0) in validation-aware rounds (module docstring); ``keep``: traces of the last validation.
+
+    ``lim``: validate from the feasible starts only (:func:`split_starts`); None: from every start.
+    """
+    grid = make_grid(spec, track)
     explore, draw = generators(seed, 2)
     agent = SarsaAgent(
         grid.n_states,
-        len(spec.controls()),
+        spec.n_actions(),
         rule=rule_for(spec.rule, epsilon=spec.epsilon, eta=spec.eta),
         gamma=spec.gamma,
         alpha=spec.alpha or None,
@@ -244,24 +319,26 @@ def learn(spec: LapExperimentSpec, track: Track, env: LapEnv, seed: int, keep: b
 
     visits = np.zeros(grid.n_states, dtype=np.int64)
     records, starts = [], validation_starts(spec, track)
+    if lim is not None:
+        starts = split_starts(starts, lim)[0]
     runs: list[LapRun] = []
     table = greedy_table(agent, spec)
     best: tuple[int, float] | None = None
     done = 0
-    for _ in range(spec.rounds):
+    rule, greedy = agent.rule, make_rule("greedy")
+
+    def learn_on(episodes: int, options: Any) -> None:
         records.append(
-            train(
-                env,
-                agent,
-                grid,
-                episodes=spec.episodes,
-                max_steps=env.max_steps,
-                rng=explore,
-                reset_options=start,
-                env_seed=0,
-                visits=visits,
-            )
+            train(env, agent, grid, episodes=episodes, max_steps=env.max_steps, rng=explore,
+                  reset_options=options, env_seed=0, visits=visits)
         )
+
+    for _ in range(spec.rounds):
+        learn_on(spec.episodes, start)
+        if spec.greedy_episodes:  # SARSA on the greedy policy: the values of what validation drives
+            agent.rule = greedy
+            learn_on(spec.greedy_episodes, start)
+            agent.rule = rule
         done += 1
         candidate = greedy_table(agent, spec)
         tried = validate(env, grid, candidate, starts, keep=False)
@@ -270,6 +347,12 @@ def learn(spec: LapExperimentSpec, track: Track, env: LapEnv, seed: int, keep: b
             best, table, runs = score, candidate, tried
         if score[0] == 0:
             break
+        crashed = [r.start for r in tried if r.outcome != FINISH]
+        if spec.replays and done < spec.rounds:  # learn greedily where this round's policy crashed
+            agent.rule = greedy
+            for _ in range(spec.replays):
+                learn_on(len(crashed), lambda i, c=crashed: {"start": c[i % len(c)], "flying": True})
+            agent.rule = rule
     if keep:
         runs = validate(env, grid, table, starts, keep=True)
     return Learnt(agent, table, done, sum(rec.episodes for rec in records), records, runs)

@@ -9,7 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from sim.atomic import write_json
+from sim.race.lap.experiment import INFEASIBLE, start_limit
 from sim.race.lap.pipeline import TRACE, LapStudy, SeedResult
+from sim.race.lap.spec import LapExperimentSpec
 from sim.report import Verdict
 
 KMH = 3.6  # km/h per m/s
@@ -28,23 +30,40 @@ def _best(study: LapStudy) -> SeedResult:
 def verdict(study: LapStudy, out: Path) -> Verdict:
     """The run's verdict (:class:`sim.report.Verdict`): the first seed's validation starts that lapped.
 
-    Every start counts as feasible (the lap task has no feasibility test); the facts are the lap
-    time against both QSS limits and the crashes; what next: other seeds, the film.
+    Feasible starts are the denominator (a start faster than its bend's cornering limit is named
+    apart: :func:`~sim.race.lap.experiment.split_starts`); the facts are the lap time against both
+    QSS limits and the crashes; what next: other seeds, the film.
     """
     first, lim = _best(study), study.limits
     n = len(first.outcomes)
+    total = n + len(study.infeasible)
     lapped = sum(o == "finish" for o in first.outcomes)
     lap = first.lap_time
     facts = [("lap time", "—" if math.isnan(lap) else f"{lap:.4g} s ({lap / lim.centre.time:.3f} × the "
                                                       "centre-line limit)"),
              ("limit (QSS)", f"{lim.centre.time:.4g} s on the centre line, {lim.racing.time:.4g} s on the "
                              "racing line"),
-             ("crashes in validation", f"{first.crashes} of {n} starts")]
+             ("crashes in validation", f"{first.crashes} of {n} feasible starts")]
     track = study.track.name
     next_steps = [(f"steer race learn {track} --task lap --seeds 10", "how it varies over seeds"),
                   (f"steer race learn {track} --task lap --films mp4 --out {out.as_posix()}",
                    "the lap beside the limit's ghost")]
-    return Verdict("race learn --task lap", lapped, n, n, "lapped", "", tuple(facts), tuple(next_steps))
+    why = INFEASIBLE if study.infeasible else ""
+    return Verdict("race learn --task lap", lapped, n, total, "lapped", why, tuple(facts), tuple(next_steps))
+
+
+def _interface_line(spec: LapExperimentSpec) -> str:
+    if spec.interface == "assisted":
+        return (
+            f"assisted interface: the learner picks a pace ({', '.join(f'{p:g}' for p in spec.paces)} of the "
+            f"grip) and a steering trim ({', '.join(f'{t:+g}°' for t in spec.trims)}) per station cell of "
+            f"{spec.station_cell:g} W; the aids pursue the racing line v·{spec.pursuit_time:g} s ahead and "
+            f"hold the pace's QSS speed inside {spec.grip_margin:g} of the grip left (traction control, ABS)"
+        )
+    return (
+        f"direct interface: the learner picks a steering target ({len(spec.steering)}) and a throttle/brake "
+        f"command ({len(spec.longitudinal)}) each Δt"
+    )
 
 
 def report_lines(study: LapStudy) -> list[str]:
@@ -69,9 +88,19 @@ def report_lines(study: LapStudy) -> list[str]:
         head,
         f"limit (QSS, μ = {spec.mu:g}): {centre:.4g} s on the centre line, {racing:.4g} s on the "
         f"minimum-curvature racing line (racing / centre {racing / centre:.3f})",
-        f"crashes in validation: {first.crashes} of {n} starts "
+        f"crashes in validation: {first.crashes} of {n} feasible starts "
         f"({', '.join(sorted(set(o for o in first.outcomes if o != 'finish'))) or 'none'})",
     ]
+    if study.infeasible:
+        lines.append(
+            f"infeasible starts: {len(study.infeasible)} of {n + len(study.infeasible)}, "
+            + "; ".join(
+                f"{start['speed']:g} m/s at s = {start['s']:.4g} m over its cornering limit "
+                f"{start_limit(start, lim):.3g} m/s"
+                for start in study.infeasible[:3]
+            )
+            + ("; …" if len(study.infeasible) > 3 else "")
+        )
     if len(study.seeds) > 1:
         clean = study.clean
         ratios = [study.ratio(r) for r in clean]
@@ -99,6 +128,7 @@ def report_lines(study: LapStudy) -> list[str]:
         f"{study.car.name}: {study.car.mass:g} kg, {study.car.power:g} W, brakes {study.car.brake_force:g} N",
         f"learning: {first.episodes} episodes in {first.rounds} round(s), {first.learning_steps} decisions; "
         f"rule {spec.rule}, γ = {spec.gamma:g}",
+        _interface_line(spec),
         f"reward: progress along the centre line per step [m]; −{spec.crash_penalty:g} on a kerb, a stall "
         f"(< {spec.stall_speed:g} m/s after {spec.stall_time:g} s) or diverged physics",
         f"decision step Δt = {spec.dt:g} s ({lim.top_speed * spec.dt:.3g} m at the top limit speed, "

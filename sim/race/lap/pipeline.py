@@ -17,7 +17,7 @@ import numpy as np
 from learners.seeding import child_seeds
 from sim.race.lap.car import CarSpec
 from sim.race.lap.env import FINISH
-from sim.race.lap.experiment import Limits, learn, limits, make_env
+from sim.race.lap.experiment import Limits, learn, limits, make_env, split_starts, validation_starts
 from sim.race.lap.spec import LapExperimentSpec
 from sim.tasks.store import Runner
 from sim.track.track import Track
@@ -41,7 +41,7 @@ def seed_task(arg: SeedArg, seed: Any) -> dict[str, np.ndarray]:
     spec, track, car = arg
     lim = limits(car, track, spec.mu)
     env = make_env(spec, track, car, lim)
-    learnt = learn(spec, track, env, seed, keep=True)
+    learnt = learn(spec, track, env, seed, keep=True, lim=lim)
     times = np.array([r.lap_time for r in learnt.runs])
     codes = np.array(
         [OUTCOMES.index(r.outcome) if r.outcome in OUTCOMES else len(OUTCOMES) for r in learnt.runs]
@@ -118,6 +118,11 @@ class LapStudy:
     car: CarSpec
     limits: Limits
     seeds: list[SeedResult]
+
+    @property
+    def infeasible(self) -> list[dict[str, float]]:
+        """The validation starts no policy is held to (:func:`~sim.race.lap.experiment.split_starts`)."""
+        return split_starts(validation_starts(self.spec, self.track), self.limits)[1]
 
     @property
     def clean(self) -> list[SeedResult]:

@@ -137,3 +137,21 @@ def test_car__coasting_and_braking_never_gain_kinetic_energy(command):
             theta += r * car.h
             gains += (model.mass * (vx * vx + vy * vy) + model.moment * r * r) > before * (1 + 1e-9)
     assert gains == 0
+
+
+@pytest.mark.parametrize("balance", [0.3, 0.5, 0.65, 0.8])
+def test_car__braking_limit_is_where_an_axle_locks(balance):
+    """sim.track.laptime.braking_limit: just under it no axle saturates; just over it one locks."""
+    from sim.track.laptime import braking_limit
+
+    mu, height = 0.9, 0.01
+    model = replace(CAR, mu=mu, cog_height=height, brake_balance=balance, brake_force=5.0)
+    most = braking_limit(mu, model.mass, model.wheelbase, model.cog, height, balance)
+    assert most < mu * model.mass * G  # a fixed balance off the ideal brakes short of μ·m·g
+    for share, locks in ((0.98, False), (1.03, True)):
+        car = GameCar(model, 0.0005, 2.0, 0.05)
+        saturated = []
+        for _ in range(200):  # 0.1 s: the load transfer settles within a few substeps
+            car.substep(2.0, 0.0, 0.0, 0.0, 0.0, -share * most / model.brake_force)
+            saturated.append(any(car.saturated))
+        assert any(saturated[20:]) is locks, (share, balance)

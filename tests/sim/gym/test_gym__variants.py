@@ -254,17 +254,12 @@ def test_variants__pitch_checks_its_caller_and_stays_in_its_box():
         env.step(0)
 
 
-def _lap_driver(env, speed):
-    """A proportional driver: steer (relative to the bend) back to the centre line, hold ``speed``."""
-    controls = env.controls
-    steering = sorted({c[0] for c in controls})
+def _lap_driver(env, pace):
+    """The assisted interface's constant pace: action ``pace`` (an index of the experiment's paces) always."""
+    assert 0 <= pace < env.action_space.n
 
     def act(obs):
-        d, psi, v, _ = obs
-        want = (d - 0.5) * 8.0 - 0.5 * psi  # [°]: d/W > 0.5 is right of centre, steer left
-        target = min(steering, key=lambda a: abs(math.degrees(a) - want))
-        command = 0.4 if v < speed else (0.0 if v < speed + 0.3 else -0.4)
-        return controls.index((target, command))
+        return pace
     return act
 
 
@@ -273,7 +268,7 @@ def test_variants__lap_threshold_is_a_finished_lap_and_a_crash_falls_short():
     lap = env.unwrapped
     with pytest.raises(gym.error.ResetNeeded):
         lap.step(0)
-    act = _lap_driver(lap, 2.5)
+    act = _lap_driver(lap, 0)  # the slowest pace, 0.6 of the grip
     obs, _ = env.reset(options={"start": 0})
     total, steps = 0.0, 0
     while True:
@@ -282,18 +277,19 @@ def test_variants__lap_threshold_is_a_finished_lap_and_a_crash_falls_short():
         assert lap.observation_space.contains(obs)
         if terminated or truncated:
             break
-    # about 14.6 s round the 36.03 m circuit: the lap's progress reaches L, the threshold
-    assert info["outcome"] == "finish" and 12.0 < info["lap_time"] < 17.0
+    # about 10.3 s round the 36.03 m circuit (the racing line's limit at 0.6·μ is 10.0 s): the lap's
+    # progress reaches L, the threshold
+    assert info["outcome"] == "finish" and 9.5 < info["lap_time"] < 11.5
     assert env.spec.reward_threshold <= total < env.spec.reward_threshold + 0.5
     with pytest.raises(gym.error.ResetNeeded):
         lap.step(0)
     env.reset(seed=0)
-    with pytest.raises(ValueError, match=r"^action must be an integer in \[0, 14\]"):
-        env.step(15)
+    with pytest.raises(ValueError, match=r"^action must be an integer in \[0, 4\]"):
+        env.step(5)
     obs, _ = env.reset(options={"start": {"s": 1.0, "offset": 0.2, "heading": 60.0, "speed": 2.0}})
     total = 0.0
-    for _ in range(200):  # full lock into the kerb: a crash's −20 m leaves the return far below L
-        obs, reward, terminated, truncated, info = env.step(14)
+    for _ in range(200):  # pointing 60° at the near kerb: a crash's −20 m leaves the return far below L
+        obs, reward, terminated, truncated, info = env.step(4)
         total += reward
         assert lap.observation_space.contains(obs)
         if terminated:
@@ -305,7 +301,7 @@ def test_variants__lap_evaluates_from_every_grid_start():
     from sim.gym.evaluate import evaluate
 
     env = gym.make("steer/RaceLap-v0")
-    result = evaluate(_lap_driver(env.unwrapped, 2.5), "steer/RaceLap-v0", env=env)
+    result = evaluate(_lap_driver(env.unwrapped, 0), "steer/RaceLap-v0", env=env)
     assert len(result.results) == 18 and result.n_feasible == 18  # no feasibility test on the lap
     assert all(r.success == (r.outcome == "finish") for r in result.results)
     assert all(r.episode_return >= env.spec.reward_threshold for r in result.results if r.success)

@@ -19,7 +19,16 @@ from sim.tasks.store import Runner
 
 @pytest.fixture(scope="module")
 def circuit():  # noqa: ANN201 - (spec, track, car, limits, env)
+    """The shipped lap_circuit: the assisted interface (paces × trims)."""
     spec, track, car = setup("lap_circuit")
+    lim = limits(car, track, spec.mu)
+    return spec, track, car, lim, make_env(spec, track, car, lim)
+
+
+@pytest.fixture(scope="module")
+def direct():  # noqa: ANN201 - (spec, track, car, limits, env)
+    """lap_circuit on the direct interface: steering targets × throttle/brake commands."""
+    spec, track, car = setup("lap_circuit", interface="direct")
     lim = limits(car, track, spec.mu)
     return spec, track, car, lim, make_env(spec, track, car, lim)
 
@@ -34,9 +43,9 @@ def test_lap__car_files_and_froude_groups() -> None:
     assert model.tyres(0.9) == RaceTyres(mu=0.9)
 
 
-def test_lap__throttle_from_rest_and_coasting(circuit) -> None:  # noqa: ANN001
+def test_lap__throttle_from_rest_and_coasting(direct) -> None:  # noqa: ANN001
     """Throttle 0.4 (0.4 N, under the rear's traction) on the straight: v = (F/m)·t; coasting keeps v."""
-    spec, track, car, lim, env = circuit
+    spec, track, car, lim, env = direct
     throttle = spec.controls().index((0.0, 0.4))
     coast = spec.controls().index((0.0, 0.0))
     env.reset(options={"start": {"s": 0.1}})
@@ -54,7 +63,7 @@ def _steady_policy(env, lim, spec, track):  # noqa: ANN001, ANN202
     steer, nc = np.radians(spec.steering), len(spec.longitudinal)
 
     def policy(obs: np.ndarray) -> int:
-        d, psi, v, _ = obs
+        d, psi, v, *_ = obs
         e = -2.0 * (0.5 - d) * math.radians(1) - 0.5 * math.radians(psi)
         target = 0.75 * np.interp(env.s, lim.centre.s, lim.centre.v)
         command = (nc - 1 if v < 0.8 * target else nc - 2) if v < target else 0  # throttle, coast, brake
@@ -63,9 +72,9 @@ def _steady_policy(env, lim, spec, track):  # noqa: ANN001, ANN202
     return policy
 
 
-def test_lap__flying_lap_timed_at_the_crossings(circuit) -> None:  # noqa: ANN001
+def test_lap__flying_lap_timed_at_the_crossings(direct) -> None:  # noqa: ANN001
     """A flying lap: timed from the first crossing to the second, within a step of the step count."""
-    spec, track, car, lim, env = circuit
+    spec, track, car, lim, env = direct
     policy = _steady_policy(env, lim, spec, track)
     obs, _ = env.reset(options={"start": validation_starts(spec, track)[0], "flying": True})
     info: dict = {}
@@ -80,10 +89,58 @@ def test_lap__flying_lap_timed_at_the_crossings(circuit) -> None:  # noqa: ANN00
     assert total == pytest.approx(track.length + spec.validate_back, abs=0.2)  # progress: approach + lap
 
 
+def test_lap__assisted_constant_pace_laps_within_the_limits(circuit) -> None:  # noqa: ANN001
+    """Pace 0.8 everywhere (no learning): a clean flying lap, slower than the racing line's limit at μ
+    and faster than that limit at 0.8·μ scaled by √0.8 would allow no more; the aids never leave [−1, 1]."""
+    from sim.race.lap.experiment import make_grid, validate
+
+    spec, track, car, lim, env = circuit
+    assert env.action_space.n == len(spec.paces) * len(spec.trims) == spec.n_actions()
+    pace = spec.paces.index(0.8)
+    grid = make_grid(spec, track)
+    runs = validate(env, grid, np.full(grid.n_states, pace), validation_starts(spec, track)[:2])
+    assert [r.outcome for r in runs] == [FINISH, FINISH]
+    for r in runs:  # the line at 0.8 of the grip: corners at √0.8 of their speed, straights alike
+        assert lim.racing.time < r.lap_time < lim.racing.time / math.sqrt(0.8) * 1.15
+
+
+def test_lap__aids_hold_the_command_inside_the_friction_circle(circuit) -> None:  # noqa: ANN001
+    """Straight ahead (no cornering): throttle up to the rear's traction, brakes up to the first lock,
+    both at the grip margin (closed forms of sim.track.laptime); in a bend at μg nothing is left."""
+    from sim.track.laptime import braking_limit, traction_limit
+
+    spec, track, car, lim, env = circuit
+    aids, k = env.assist, spec.grip_margin * spec.mu
+    drive = aids.longitudinal(10.0, 1.0, 0.0)  # far below the target: full throttle asked
+    assert drive == pytest.approx(
+        min(1.0, traction_limit(k, car.mass, car.wheelbase, car.cog, car.cog_height) / car.drive_force))
+    brake = aids.longitudinal(0.1, 5.0, 0.0)  # far above it: full brake asked
+    locks = braking_limit(k, car.mass, car.wheelbase, car.cog, car.cog_height, car.brake_balance)
+    assert brake == pytest.approx(-min(1.0, locks / car.brake_force))
+    v = 2.0
+    assert aids.longitudinal(0.1, v, spec.mu * G / v) == 0.0  # a_y = v·r = μg: the circle is spent
+    assert aids.longitudinal(v, v, 0.0) == 0.0  # on target: coast
+
+
+def test_lap__starts_faster_than_their_bend_are_infeasible(circuit) -> None:  # noqa: ANN001
+    """A start over its station's cornering limit is set apart; the shipped grid's all feasible."""
+    from sim.race.lap.experiment import split_starts, start_limit
+
+    spec, track, car, lim, _ = circuit
+    starts = validation_starts(spec, track)
+    assert split_starts(starts, lim) == (starts, [])
+    bend = {"s": 8.5, "offset": 0.0, "heading": 0.0}  # in the first 90° bend, R = 1.5 m
+    limit = math.sqrt(spec.mu * G * 1.5)
+    assert start_limit(bend, lim) == pytest.approx(limit, rel=0.1)  # the racing line's radius is larger
+    fast, slow = {**bend, "speed": 1.2 * start_limit(bend, lim)}, {**bend, "speed": 0.9 * limit}
+    assert split_starts([fast, slow], lim) == ([slow], [fast])
+
+
 def test_lap__seed_task_is_the_same_in_a_worker(circuit) -> None:  # noqa: ANN001
     """One seed's arrays are byte-identical in process and on a worker process."""
     spec, track, car, *_ = circuit
-    small = replace(spec, episodes=20, rounds=1, validate_offsets=(0.0,), validate_headings=(0.0,))
+    small = replace(spec, episodes=20, greedy_episodes=3, rounds=2, validate_offsets=(0.0,),
+                    validate_headings=(0.0,), validate_speeds=(2.0,))
     here = seed_task((small, track, car), 7)
     there = Runner(Processes(1), progress=False).map(seed_task, [(small, track, car)], seeds=[7])[0]
     assert set(here) == set(there)

@@ -60,3 +60,48 @@ def cmd_lap(args: argparse.Namespace) -> int:
         wrote([*paths, out / "run.json"])
         page(args.out, title, lines)
     return 0
+
+
+def cmd_lap_robustness(args: argparse.Namespace) -> int:
+    """Learn once at the experiment's μ, validate the greedy table at each ``--grips`` μ: the envelope."""
+    from sim.commands.common import input_file, spec_number
+    from sim.commands.runs import command_runner
+    from sim.race.lap.experiment import setup
+    from sim.race.lap.robustness import GRIPS, report_lines, run, table, verdict, write
+    from sim.race.lap.spec import LapExperimentSpec
+    from sim.report import write_summary
+
+    if args.policy is not None and args.track is not None:
+        raise InputError("--task lap learns its own policy: give TRACK only (steer race robustness "
+                         "--task lap TRACK)")
+    if args.policy is not None:  # the one positional given is the track
+        args.track, args.policy = input_file("tracks")(str(args.policy)), None
+    for flag, given in (("--speeds", args.speeds is not None), ("--jitter", args.jitter != 0)):
+        if given:
+            raise InputError(f"{flag}: only with --task race (the lap task's cells are grips)")
+    spec, track, car = setup(lap_experiment(args.track, args.experiment), args.track, args.car,
+                             episodes=args.episodes)
+    mu_type = spec_number(LapExperimentSpec, "mu")
+    for mu in args.grips or ():
+        try:
+            mu_type(f"{mu:g}")
+        except argparse.ArgumentTypeError as error:
+            raise InputError(f"--grips: {error} (the lap experiment's mu)") from None
+    args.grips = args.grips or tuple(sorted({*GRIPS, spec.mu}))
+    with command_runner(args, "race robustness --task lap") as runner:
+        envelope = run(spec, track, car, args.seed, args.grips, runner)
+        out = Path(args.out)
+        experiment = "" if args.experiment in (None, "race_thesis") else f" --experiment {args.experiment}"
+        steps = [(f"steer race learn {track.name} --task lap{experiment} --seed {args.seed}",
+                  "the learnt lap at the experiment's μ: figures and film"),
+                 (f"steer race learn {track.name} --task lap{experiment} --grip {min(args.grips):g}",
+                  "learn at the lowest grip of the envelope")]
+        found = verdict(envelope, steps)
+        paths = write(envelope, found, out)
+        say(found.headline())
+        say(table(envelope))
+        title = f"steer race robustness --task lap {track.name} (seed {args.seed})"
+        paths.append(write_summary(out, title, report_lines(envelope, found)))
+        wrote([*paths, out / "run.json"])
+        page(args.out, title, report_lines(envelope, found))
+    return 0

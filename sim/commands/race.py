@@ -184,7 +184,20 @@ def cmd_transfer(args: argparse.Namespace) -> int:
 
 
 def cmd_robustness(args: argparse.Namespace) -> int:
-    """The policy from every midpoint at each speed × grip on the tyre model."""
+    """The policy from every midpoint at each speed × grip on the tyre model (``--task lap``: grips)."""
+    if args.task == "lap":
+        from sim.commands.lap import cmd_lap_robustness
+
+        return cmd_lap_robustness(args)
+    if args.policy is None:
+        raise InputError("race robustness: POLICY is required (a policy JSON of steer race learn), "
+                         "unless --task lap")
+    for name, value in (("car", args.car), ("episodes", args.episodes)):
+        if value is not None:
+            raise InputError(f"--{name}: only with --task lap")
+    from sim.race.robustness import GRIPS, SPEEDS
+
+    args.speeds, args.grips = args.speeds or SPEEDS, args.grips or GRIPS  # the defaults, as run.json had them
     from sim.commands.runs import command_runner
     from sim.race.pipeline import check_actions, load_race_policy
     from sim.race.robustness import robustness
@@ -333,20 +346,35 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", type=int_in(1, 1000), default=3, help="independent learning runs per model")
     add_run_options(p, "race-transfer")
     add_executor_options(p)
+    from sim.race.lap.robustness import GRIPS as LAP_GRIPS
+    from sim.race.lap.spec import LapExperimentSpec
     from sim.race.robustness import GRIPS, SPEEDS
 
     p = subcommand(race, "robustness", "validate a policy from every midpoint at each speed × grip on the "
                    "tyre model: its heatmap, the 80 %% boundary and the boundary cells' films",
                    cmd_robustness)
-    p.add_argument("policy", type=input_file("policy"), help="policy JSON written by `steer race learn`")
+    p.add_argument("policy", nargs="?", default=None, type=input_file("policy"),
+                   help="policy JSON written by `steer race learn` (required but with --task lap, which "
+                        "learns its own: its one positional is TRACK)")
     p.add_argument("track", nargs="?", default=None, type=input_file("tracks"),
-                   help="track file or shipped track name (default: the experiment's track, thesis)")
+                   help="track file or shipped track name (default: the experiment's track, thesis; "
+                        "--task lap: circuit)")
     _experiment_option(p)
-    p.add_argument("--speeds", type=speed_list("race"), default=SPEEDS, metavar="V,V,...",
-                   help=f"car speeds V [m/s] (default: {','.join(f'{v:g}' for v in SPEEDS)})")
-    p.add_argument("--grips", type=grip_list("race"), default=GRIPS, metavar="MU,MU,...",
-                   help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)})")
-    add_film_options(p, default=("mp4",), what="the boundary cells' validation films")
+    p.add_argument("--task", choices=("race", "lap"), default="race",
+                   help="race: the policy's kerb avoidance at each speed × grip; lap: learn the lap task "
+                        "once at the experiment's μ (experiment lap_TRACK if shipped, else lap_circuit), "
+                        "then validate it at each --grips μ: laps, crashes, lap time against μ's limits")
+    p.add_argument("--speeds", type=speed_list("race"), default=None, metavar="V,V,...",
+                   help=f"--task race: car speeds V [m/s] (default: {','.join(f'{v:g}' for v in SPEEDS)})")
+    p.add_argument("--grips", type=grip_list("race"), default=None, metavar="MU,MU,...",
+                   help=f"tyre grips μ (default: {','.join(f'{g:g}' for g in GRIPS)}; --task lap: "
+                        f"{','.join(f'{g:g}' for g in LAP_GRIPS)} and the experiment's μ, each ≤ 10)")
+    p.add_argument("--car", default=None, type=input_file("cars"),
+                   help="--task lap: car file or shipped name (model_car, hatchback; default: the lap "
+                        "experiment's)")
+    p.add_argument("--episodes", type=spec_number(LapExperimentSpec, "episodes"), default=None,
+                   help="--task lap: learning episodes of a round (default: the lap experiment's)")
+    add_film_options(p, default=("mp4",), what="--task race: the boundary cells' validation films")
     p.add_argument("--jitter", type=int_in(0, 1000), default=0, metavar="N",
                    help="validate N perturbed copies of each start in every cell (as race validate --jitter) "
                         "and give each cell's share its 95 %% Wilson interval")

@@ -10,6 +10,7 @@ from learners.errors import InputError
 from learners.protocols import PROTOCOLS
 from learners.selection import RULE_NAMES
 from sim.commands.common import (
+    MEDIA,
     add_film_options,
     add_run_options,
     group,
@@ -183,11 +184,17 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     return 0
 
 
+ROBUSTNESS_OUT = MEDIA / "race-robustness"  # race robustness's --out default (--task race)
+LAP_OUT = MEDIA / "race-lap-robustness"  # its default with --task lap
+
+
 def cmd_robustness(args: argparse.Namespace) -> int:
     """The policy from every midpoint at each speed × grip on the tyre model (``--task lap``: grips)."""
     if args.task == "lap":
         from sim.commands.lap import cmd_lap_robustness
 
+        if args.out is ROBUSTNESS_OUT:  # not given: the lap envelope's own folder
+            args.out = LAP_OUT
         return cmd_lap_robustness(args)
     if args.policy is None:
         raise InputError("race robustness: POLICY is required (a policy JSON of steer race learn), "
@@ -363,7 +370,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--task", choices=("race", "lap"), default="race",
                    help="race: the policy's kerb avoidance at each speed × grip; lap: learn the lap task "
                         "once at the experiment's μ (experiment lap_TRACK if shipped, else lap_circuit), "
-                        "then validate it at each --grips μ: laps, crashes, lap time against μ's limits")
+                        "then validate it at each --grips μ: laps, crashes, lap time against μ's limits "
+                        f"(default --out {LAP_OUT.as_posix()})")
     p.add_argument("--speeds", type=speed_list("race"), default=None, metavar="V,V,...",
                    help=f"--task race: car speeds V [m/s] (default: {','.join(f'{v:g}' for v in SPEEDS)})")
     p.add_argument("--grips", type=grip_list("race"), default=None, metavar="MU,MU,...",
@@ -379,6 +387,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="validate N perturbed copies of each start in every cell (as race validate --jitter) "
                         "and give each cell's share its 95 %% Wilson interval")
     add_run_options(p, "race-robustness")
+    p.set_defaults(out=ROBUSTNESS_OUT)  # the same folder, an object --task lap tells from a given --out
     add_executor_options(p)
 
 

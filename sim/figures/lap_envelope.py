@@ -36,7 +36,10 @@ def lap_envelope(grips: Sequence[float], centre_ratio: Sequence[float], racing_r
     top.axhline(ratio, color="#616161", lw=1, ls=":", label=f"{ratio:.2f} × the limit")
     top.axhline(1.0, color="#bdbdbd", lw=1)
     finite = [v for v in (*centre_ratio, *racing_ratio) if np.isfinite(v)]
-    top.set_ylim(0.9, max([ratio, *finite]) * 1.1)
+    top.set_ylim(0.9, max([ratio, *finite]) * 1.3)  # headroom for the legend
+    for g, r in zip(x, centre_ratio, strict=True):
+        if not np.isfinite(r):
+            top.text(g, 1.05, "no lap", ha="center", fontsize=8, color="#616161")
     top.set_ylabel("lap time / QSS limit [-]")
     top.set_title(title)
     width = 0.6 * (float(np.min(np.diff(np.sort(x)))) if x.size > 1 else 0.2)
@@ -49,13 +52,11 @@ def lap_envelope(grips: Sequence[float], centre_ratio: Sequence[float], racing_r
     bottom.set_ylabel(f"crashes (of {starts} starts)")
     bottom.set_xlabel("tyre–road grip μ [-]")
     bottom.set_xticks(x)
-    bottom.set_xticklabels([f"{g:g}" for g in x])
+    bottom.set_xticklabels([f"{g:g}" + ("\n(learnt)" if g == learnt else "") for g in x])
     if learnt is not None:
         for ax in (top, bottom):
-            ax.axvline(learnt, color="#2e7d32", lw=1, alpha=0.6)
-        top.annotate(f"learnt at μ = {learnt:g}", (learnt, top.get_ylim()[1]), textcoords="offset points",
-                     xytext=(3, -12), fontsize=8, color="#2e7d32")
-    top.legend(loc="upper right")
+            ax.axvline(learnt, color="#2e7d32", lw=1, alpha=0.5, label="learnt μ" if ax is top else None)
+    top.legend(loc="upper left", ncols=2)
     if crashes:
-        bottom.legend(loc="upper right")
+        bottom.legend(loc="upper left", ncols=len(crashes), bbox_to_anchor=(0, 1.18))
     return save(fig, path)

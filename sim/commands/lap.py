@@ -79,8 +79,12 @@ def cmd_lap_robustness(args: argparse.Namespace) -> int:
     for flag, given in (("--speeds", args.speeds is not None), ("--jitter", args.jitter != 0)):
         if given:
             raise InputError(f"{flag}: only with --task race (the lap task's cells are grips)")
-    spec, track, car = setup(lap_experiment(args.track, args.experiment), args.track, args.car,
-                             episodes=args.episodes)
+    given = "" if args.experiment in (None, "race_thesis") else f" --experiment {args.experiment}"
+    given += "".join(f" --{k} {v}" for k, v in (("car", args.car), ("episodes", args.episodes))
+                     if v is not None)  # the next commands keep the options given
+    # the experiment read, as an input file: run.json and --resume hash it and the files it names
+    args.experiment = input_file("experiments")(lap_experiment(args.track, args.experiment))
+    spec, track, car = setup(args.experiment, args.track, args.car, episodes=args.episodes)
     mu_type = spec_number(LapExperimentSpec, "mu")
     for mu in args.grips or ():
         try:
@@ -91,10 +95,9 @@ def cmd_lap_robustness(args: argparse.Namespace) -> int:
     with command_runner(args, "race robustness --task lap") as runner:
         envelope = run(spec, track, car, args.seed, args.grips, runner)
         out = Path(args.out)
-        experiment = "" if args.experiment in (None, "race_thesis") else f" --experiment {args.experiment}"
-        steps = [(f"steer race learn {track.name} --task lap{experiment} --seed {args.seed}",
+        steps = [(f"steer race learn {track.name} --task lap{given} --seed {args.seed}",
                   "the learnt lap at the experiment's μ: figures and film"),
-                 (f"steer race learn {track.name} --task lap{experiment} --grip {min(args.grips):g}",
+                 (f"steer race learn {track.name} --task lap{given} --grip {min(args.grips):g}",
                   "learn at the lowest grip of the envelope")]
         found = verdict(envelope, steps)
         paths = write(envelope, found, out)

@@ -227,10 +227,11 @@ def report_lines(envelope: LapEnvelope, found: Verdict) -> list[str]:
     """The headline, the verdict's facts, then one line per cell (for the console's and summary's list)."""
     lines = [found.headline(), *(f"{label}: {value}" for label, value in found.facts)]
     for c in envelope.cells:
-        lines.append(f"μ = {c.mu:g}: {c.laps} of {c.starts} lapped, crashes {crash_text(c)}; median lap "
-                     f"{_time(c.median)} s ({_ratio(c.median, c.centre)} × the centre-line limit "
-                     f"{c.centre:.4g} s, {_ratio(c.median, c.racing)} × the racing line's {c.racing:.4g} s); "
-                     f"slowest {_time(c.slowest)} s")
+        laps = (f"median lap {c.median:.4g} s ({_ratio(c.median, c.centre)} × the centre-line limit "
+                f"{c.centre:.4g} s, {_ratio(c.median, c.racing)} × the racing line's {c.racing:.4g} s); "
+                f"slowest {c.slowest:.4g} s" if c.laps else
+                f"no lap (limits {c.centre:.4g} s on the centre line, {c.racing:.4g} s on the racing line)")
+        lines.append(f"μ = {c.mu:g}: {c.laps} of {c.starts} lapped, crashes {crash_text(c)}; {laps}")
     return lines
 
 

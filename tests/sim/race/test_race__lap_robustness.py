@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -102,6 +104,9 @@ def test_lap_robustness__command_writes_its_files(tmp_path, capsys) -> None:  # 
         assert (out / name).stat().st_size > 0, name
     md = (out / "envelope.md").read_text(encoding="utf-8")
     assert "| 0.5 | " in md and "| 0.9 (learnt) | " in md and "| 0.5 | " in stdout
+    files = json.loads((out / "run.json").read_text(encoding="utf-8"))["settings"]["files"]
+    names = {Path(f).name for f in files}  # the resume identity hashes the files the lap run read
+    assert {"lap_circuit.toml", "circuit.toml", "model_car.toml"} <= names and "race_thesis.toml" not in names
 
 
 @pytest.mark.parametrize(("argv", "words"), [

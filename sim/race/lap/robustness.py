@@ -9,7 +9,9 @@ env's collision substeps (from μ's top limit speed) are μ's; the table and its
 learnt ones. Learning and each cell are executor tasks (in process, processes or Ray) that
 return plain arrays, so the bytes are the same however they run.
 
-Per cell: starts lapped of the grid's starts, crashes by reason, the median flying lap [s] and
+The aids of the assisted interface read the cell's μ (a game's AI knows the surface it drives
+on); the learnt pace per station is held. Per cell: starts lapped of the grid's feasible starts
+at μ (:func:`~sim.race.lap.experiment.split_starts`), crashes by reason, the median flying lap [s] and
 its ratio to μ's centre-line limit T_c(μ) and racing-line limit T_r(μ), the slowest lap. A cell
 is *clean* when every start laps; it is *within* the ratio when it is clean and its slowest
 lap ≤ 1.20 · T_c(μ) (the issue's acceptance for one seed, per cell).
@@ -29,7 +31,15 @@ import numpy as np
 from sim import atomic
 from sim.race.lap.car import CarSpec
 from sim.race.lap.env import FINISH
-from sim.race.lap.experiment import learn, limits, make_env, make_grid, validate, validation_starts
+from sim.race.lap.experiment import (
+    learn,
+    limits,
+    make_env,
+    make_grid,
+    split_starts,
+    validate,
+    validation_starts,
+)
 from sim.race.lap.pipeline import OUTCOMES
 from sim.race.lap.spec import LapExperimentSpec
 from sim.report import Verdict, table_lines
@@ -47,8 +57,8 @@ CellArg = tuple[LapExperimentSpec, Track, CarSpec, np.ndarray, float]
 def learn_task(arg: LearnArg, seed: Any) -> dict[str, np.ndarray]:
     """Task: learn at the experiment's μ from ``seed``; the greedy table, episodes and rounds."""
     spec, track, car = arg
-    env = make_env(spec, track, car, limits(car, track, spec.mu))
-    learnt = learn(spec, track, env, seed)
+    lim = limits(car, track, spec.mu)
+    learnt = learn(spec, track, make_env(spec, track, car, lim), seed, lim=lim)
     return {"table": np.asarray(learnt.table, dtype=np.int64), "episodes": np.array(learnt.episodes),
             "rounds": np.array(learnt.rounds)}
 
@@ -59,7 +69,8 @@ def cell_task(arg: CellArg, _seed: Any) -> dict[str, np.ndarray]:
     at = replace(spec, mu=mu)
     lim = limits(car, track, mu)
     env = make_env(at, track, car, lim)
-    runs = validate(env, make_grid(at), table, validation_starts(at, track))
+    feasible = split_starts(validation_starts(at, track), lim)[0]
+    runs = validate(env, make_grid(at, track), table, feasible)
     return {
         "lap_times": np.array([r.lap_time for r in runs], dtype=float),
         "outcomes": np.array([OUTCOMES.index(r.outcome) if r.outcome in OUTCOMES else len(OUTCOMES)

@@ -10,7 +10,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sim.race.lap.experiment import limits, make_env, make_grid, setup, validate, validation_starts
+from sim.race.lap.experiment import (
+    limits,
+    make_env,
+    make_grid,
+    setup,
+    split_starts,
+    validate,
+    validation_starts,
+)
 from sim.race.lap.robustness import (
     COLUMNS,
     RATIO,
@@ -31,7 +39,7 @@ from sim.tasks.store import Runner
 @pytest.fixture(scope="module")
 def tiny():  # noqa: ANN201 - (spec, track, car, table)
     """The circuit experiment learnt for one round of 20 episodes, validated from 3 starts (speeds)."""
-    spec, track, car = setup("lap_circuit", episodes=20, rounds=1)
+    spec, track, car = setup("lap_circuit", episodes=20, greedy_episodes=3, rounds=1)
     spec = replace(spec, validate_offsets=(0.0,), validate_headings=(0.0,))
     return spec, track, car, learn_task((spec, track, car), 7)["table"]
 
@@ -42,7 +50,8 @@ def test_lap_robustness__a_cell_is_its_validation(tiny) -> None:  # noqa: ANN001
     for mu in (0.5, 1.1):
         at = replace(spec, mu=mu)
         lim = limits(car, track, mu)
-        runs = validate(make_env(at, track, car, lim), make_grid(at), table, validation_starts(at, track))
+        starts = split_starts(validation_starts(at, track), lim)[0]
+        runs = validate(make_env(at, track, car, lim), make_grid(at, track), table, starts)
         cell = from_arrays(mu, cell_task((spec, track, car, table, mu), None))
         assert cell.outcomes == tuple(r.outcome for r in runs)
         assert np.array_equal(cell.lap_times, [r.lap_time for r in runs], equal_nan=True)

@@ -48,7 +48,9 @@ def overlay_lines(snapshot: Snapshot, *, title: str = "", run_label: str = "",
             text += f" (jack-knife beyond ±{math.degrees(limit):g}°)"
         lines.append((text, style.INK))
     reward = "0" if snapshot.reward == 0 else f"{snapshot.reward:+.4g}".replace("-", "−")
-    act = f"action: nudge {(snapshot.action or '—').replace('-', '−')}   reward {reward}"
+    named = snapshot.action[:1].isalpha()  # a named action ("pace 0.8, trim +0°"), else a nudge
+    act = (f"action: {snapshot.action}" if named
+           else f"action: nudge {(snapshot.action or '—').replace('-', '−')}   reward {reward}")
     lines.append((act, style.INK))
     if snapshot.outcome:
         lines.append((snapshot.outcome, style.OUTCOME.get(snapshot.outcome, style.INK)))

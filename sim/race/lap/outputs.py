@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
@@ -218,6 +219,19 @@ def ghost_station(lim_s: np.ndarray, lim_t: np.ndarray, t: float, length: float)
     return float(np.interp(t % lap, lim_t, lim_s)) % length
 
 
+def _pace_label(study: LapStudy, result: SeedResult) -> Callable[[float, float], str]:
+    """(s, v) → the learnt action's label at station s (assisted, state = station cells only), else ""."""
+    spec = study.spec
+    if result.table is None or spec.interface != "assisted" or any(
+        (spec.d_cells, spec.heading_cells, spec.speed_cells, spec.demand_cells)
+    ):
+        return lambda s, v: ""
+    from sim.race.lap.experiment import make_grid
+
+    grid, labels, table = make_grid(spec, study.track), spec.labels(), result.table
+    return lambda s, v: labels[int(table[grid.index([0.5, 0.0, v, 0.0, s])])]
+
+
 def write_film(study: LapStudy, out: Path, video: str = "mp4") -> list[Path]:
     """lap.mp4: the learnt car's timed lap beside a ghost driving the centre line's limit, with a lap timer.
 
@@ -243,6 +257,7 @@ def write_film(study: LapStudy, out: Path, video: str = "mp4") -> list[Path]:
     car = replace(base.bodies[0], length=study.car.length * grow, width=study.car.width * grow)
     ghost = BodyOutline(name="ghost (limit)", length=car.length, width=car.width)
     drawn = replace(base, bodies=(car, ghost))
+    label = _pace_label(study, first)
     snaps = []
     for k, row in enumerate(lap):
         t, x, y, v, s = (float(row[TRACE.index(c)]) for c in ("t", "x", "y", "v", "s"))
@@ -260,6 +275,7 @@ def write_film(study: LapStudy, out: Path, video: str = "mp4") -> list[Path]:
                     ("ghost", float(np.interp(gs, lim.centre.s, lim.centre.v)) * KMH, "km/h"),
                 ),
                 outcome="finish" if k == len(lap) - 1 else "",
+                action=label(s, v),
             )
         )
     title = (

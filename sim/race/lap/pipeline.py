@@ -77,6 +77,7 @@ class SeedResult:
     episodes: int
     rounds: int
     learning_steps: int
+    table: np.ndarray | None = None  # the greedy action of each state
 
     @property
     def crashes(self) -> int:
@@ -106,6 +107,7 @@ def from_arrays(seed: int, arrays: dict[str, np.ndarray]) -> SeedResult:
         int(arrays["episodes"]),
         int(arrays["rounds"]),
         int(arrays["learning_steps"]),
+        np.asarray(arrays["table"], dtype=np.int64) if "table" in arrays else None,
     )
 
 

@@ -162,6 +162,16 @@ def test_lap__command_leads_with_the_lap_time(tmp_path, capsys) -> None:  # noqa
     assert text[3].startswith("- lap time")
     assert "on the centre line" in text[4] and "racing line" in text[4]
     assert (out / "speed_distance.png").stat().st_size > 0 and (out / "lap.json").is_file()
+    # the page in headless Chromium: no console message, every link resolves, the verdict heads it,
+    # the three figures and the film (the learnt lap beside the limit's ghost) are on it
+    from page_browser import visit
+
+    seen = visit(out / "index.html", budget_ms=4000)
+    assert seen.problems == []
+    assert seen.dom.headings[0] == ("h1", verdict.headline())
+    assert {"speed_distance.png", "gg.png", "line.png"} <= set(seen.dom.links)  # img src counts as a link
+    films = {f["src"]: float(f["data-duration"]) for f in seen.dom.films}
+    assert "lap.mp4" in films and films["lap.mp4"] > 0
 
 
 def test_lap__bad_experiment_key_is_one_line(tmp_path, capsys) -> None:  # noqa: ANN001

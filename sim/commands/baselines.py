@@ -1,5 +1,8 @@
 """``steer baselines race|caravan``: SB3's DQN and PPO beside tabular SARSA(0), same env, same budget.
 
+``steer baselines race --task lap [TRACK]``: the same on the lap task (``steer/RaceLap-v0``),
+reporting the lap-time ratio and the crashes against env steps (:mod:`sim.baselines.lap`).
+
 The deep learners need the ``[baselines]`` extra (stable-baselines3 and torch; install
 ``torch==2.13.0`` first for the CPU build). See :mod:`sim.baselines`.
 """
@@ -32,6 +35,17 @@ def learners(text: str) -> tuple[str, ...]:
 
 def cmd_baselines(args: argparse.Namespace) -> int:
     """Learn every learner × seed, then write the report and the figure."""
+    if getattr(args, "race_task", "race") == "lap":
+        from sim.commands.baselines_lap import cmd_baselines_lap
+
+        return cmd_baselines_lap(args)
+    for option in ("experiment", "car"):
+        if getattr(args, option, None) is not None:
+            from learners.errors import InputError
+
+            raise InputError(f"--{option} is an option of --task lap")
+    if args.scenario is None:
+        args.scenario = "thesis" if args.task == "race" else "thesis_caravan"
     from sim.baselines.problems import Problem, Validator
     from sim.baselines.report import write
     from sim.baselines.training import Job, learner_seed, run
@@ -102,7 +116,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                        "validation's starts at fixed budgets; writes baselines.md and baselines.png",
                        cmd_baselines)
         p.add_argument("scenario", type=input_file(f"{where}s"),
-                       nargs="?", default=default, metavar=where.upper(),
-                       help=f"{where} file or shipped {where} name (default: {default})")
+                       nargs="?", default=None if task == "race" else default, metavar=where.upper(),
+                       help=f"{where} file or shipped {where} name (default: {default}"
+                            + ("; --task lap: the lap experiment's circuit)" if task == "race" else ")"))
         _common(p, task)
+        if task == "race":
+            from sim.commands.baselines_lap import add_lap_options
+
+            add_lap_options(p)
 

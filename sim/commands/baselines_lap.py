@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from learners.errors import InputError
-from sim.commands.common import MEDIA, input_file, say, wrote
+from sim.commands.common import MEDIA, input_file, page, say, wrote
 
 RACE_OUT = MEDIA / "baselines/race"  # the race subcommand's --out default
 LAP_OUT = MEDIA / "baselines/lap"  # --task lap's, when --out is left at that default
@@ -70,15 +70,18 @@ def cmd_baselines_lap(args: argparse.Namespace) -> int:
                     "grid": f"the lap experiment's ({probe.grid.n_states} cells)"}
         files = write(Path(args.out), jobs, results, command=command, title=title, sarsa_settings=settings,
                       seconds=time.perf_counter() - started)
-    _print_summary(jobs, results)
-    wrote(files)
+        lines = _summary(jobs, results)
+        for line in lines:
+            say(line)
+        wrote(files)
+        page(args.out, title, lines)
     return 0
 
 
-def _print_summary(jobs: list, results: list) -> None:
+def _summary(jobs: list, results: list) -> list[str]:
     from sim.baselines.lap_report import summary_rows
 
-    for row in summary_rows(jobs, results):
-        say(f"{row[0]}: {row[1]} seeds; final lap-time ratio IQM {row[2]} ({row[3]} runs with a lap), "
+    return [f"{row[0]}: {row[1]} seeds; final lap-time ratio IQM {row[2]} ({row[3]} runs with a lap), "
             f"crashes {row[4]}, {row[5]} runs with no crash; best checkpoint {row[6]}; "
-            f"{row[9]} env steps (learning + validation); {row[10]} µs a decision; {row[11]} bytes")
+            f"{row[9]} env steps (learning + validation); {row[10]} µs a decision; {row[11]} bytes"
+            for row in summary_rows(jobs, results)]

@@ -39,7 +39,6 @@ def cmd_baselines_lap(args: argparse.Namespace) -> int:
     from sim.baselines.lap_report import write
     from sim.baselines.lap_training import LapJob, run_lap
     from sim.baselines.training import learner_seed
-    from sim.commands.baselines import _sarsa
     from sim.commands.lap import lap_experiment
     from sim.commands.runs import command_runner
 
@@ -66,7 +65,9 @@ def cmd_baselines_lap(args: argparse.Namespace) -> int:
         command = (f"steer baselines race --task lap{where}{extra} --budget {args.budget} "
                    f"--eval-every {args.eval_every} --seeds {args.seeds} "
                    f"--learners {','.join(args.learners)} --seed {args.seed}")
-        settings = {**_sarsa(probe.spec), "eta": probe.spec.eta, "alpha": probe.spec.alpha or "1/n(s, a)",
+        spec = probe.spec
+        settings = {"rule": spec.rule, "epsilon": spec.epsilon, "eta": spec.eta, "gamma": spec.gamma,
+                    "alpha": spec.alpha or "1/n(s, a)",
                     "grid": f"the lap experiment's ({probe.grid.n_states} cells)"}
         files = write(Path(args.out), jobs, results, command=command, title=title, sarsa_settings=settings,
                       seconds=time.perf_counter() - started)

@@ -58,6 +58,9 @@ def ratio_against_steps(runs: Sequence[LapRun], path: str | Path, *, title: str,
                         xlabel: str = "environment steps, learning + validation") -> Path:
     """The lap task's curves: lap-time ratio (top) and crashed validation starts (bottom) against env steps.
 
+    The crash lines of SARSA, DQN and PPO are drawn 0.2 below, at and 0.2 above the count, so that
+    learners with the same counts stay visible.
+
     Args:
         runs: (learner key, env steps, ratio = median flying lap / centre-line limit (NaN: no lap),
             crashed starts) per run, steps increasing.
@@ -81,7 +84,9 @@ def ratio_against_steps(runs: Sequence[LapRun], path: str | Path, *, title: str,
         top.plot(x, y, "-o", color=colour, linewidth=1.2, markersize=3, alpha=0.8, label=label)
         clean = np.asarray(crashes) == 0
         top.plot(x[clean], y[clean], "o", color=colour, markersize=6, markerfacecolor="none")
-        bottom.step(x, np.asarray(crashes, dtype=float), where="post", color=colour, linewidth=1.2, alpha=0.8)
+        lift = 0.2 * (list(COLOURS).index(algo) - 1) if algo in COLOURS else 0.0  # overlapping learners apart
+        bottom.step(x, np.asarray(crashes, dtype=float) + lift, where="post", color=colour, linewidth=1.2,
+                    alpha=0.8)
         right = max(right, float(x[-1]) if x.size else right)
     top.axhline(1.0, color="#333333", linewidth=0.8, linestyle="--")
     top.set(title=title, ylabel="lap time / centre-line limit")

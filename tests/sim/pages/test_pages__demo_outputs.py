@@ -60,7 +60,7 @@ HEAVY = {  # README line (as written, comment dropped) → why it is parsed and 
     "steer reproduce": "every reproduction (about two minutes)",
     "steer bench --only caravan": "timing runs (minutes)",
     "steer demo": "the demo itself: the fixture of this module runs it",
-    "steer baselines race --task lap circuit --budget 30000 --seeds 3 --executor process --workers 2":
+    "steer baselines race --task lap circuit --budget 60000 --seeds 3 --executor process --workers 2":
         "9 runs of DQN, PPO and SARSA on the lap task (minutes)",
 }
 OUT_DEFAULTS = {"caravan learn": "media/caravan-learn", "race learn": "media/race-learn"}

@@ -44,8 +44,8 @@ def cmd_baselines(args: argparse.Namespace) -> int:
             from learners.errors import InputError
 
             raise InputError(f"--{option} is an option of --task lap")
-    if args.scenario is None:
-        args.scenario = "thesis" if args.task == "race" else "thesis_caravan"
+    if args.scenario is None:  # the race's default, typed as argparse types a default (so resume hashes it)
+        args.scenario = input_file("tracks")("thesis")
     from sim.baselines.problems import Problem, Validator
     from sim.baselines.report import write
     from sim.baselines.training import Job, learner_seed, run

@@ -49,7 +49,9 @@ def cmd_baselines_lap(args: argparse.Namespace) -> int:
         raise InputError(f"--eval-every ({args.eval_every}) must not exceed --budget ({args.budget})")
     if Path(args.out) == RACE_OUT:
         args.out = LAP_OUT
+    given = {"experiment": args.experiment, "car": args.car}  # as typed, for the command line reported
     experiment = lap_experiment(args.scenario, args.experiment)
+    args.experiment = input_file("experiments")(str(experiment))  # the file read, hashed for --resume
     problem = LapProblem(str(experiment), args.scenario and str(args.scenario), args.car and str(args.car))
     probe = LapValidator(problem)  # a bad experiment, track or car: one line before any learning
     jobs = [LapJob(problem, algo, args.budget, args.eval_every, index)
@@ -60,8 +62,7 @@ def cmd_baselines_lap(args: argparse.Namespace) -> int:
         title = (f"Baselines, lap: {probe.track.name} ({probe.spec.name}), "
                  f"{args.seeds} seed{'s' * (args.seeds > 1)}")
         where = f" {shlex.quote(str(args.scenario))}" if args.scenario else ""
-        extra = "".join(f" --{k} {shlex.quote(str(v))}" for k, v in
-                        (("experiment", args.experiment), ("car", args.car)) if v is not None)
+        extra = "".join(f" --{k} {shlex.quote(str(v))}" for k, v in given.items() if v is not None)
         command = (f"steer baselines race --task lap{where}{extra} --budget {args.budget} "
                    f"--eval-every {args.eval_every} --seeds {args.seeds} "
                    f"--learners {','.join(args.learners)} --seed {args.seed}")

@@ -199,6 +199,20 @@ class LapRun:
     trace: list[tuple[float, ...]] = field(default_factory=list)
 
 
+def learning_start(spec: LapExperimentSpec, track: Track, u: np.ndarray) -> dict[str, float]:
+    """A learning start from 4 uniform draws ``u`` in [0, 1).
+
+    A station round the lap, an offset within ±``learn_offset``·W, a heading offset within
+    ±``learn_heading`` [°], a speed in [0, ``learn_speed``].
+    """
+    return {
+        "s": float(u[0] * track.length),
+        "offset": float((2 * u[1] - 1) * spec.learn_offset * track.width),
+        "heading": float((2 * u[2] - 1) * spec.learn_heading),
+        "speed": float(u[3] * spec.learn_speed),
+    }
+
+
 def validation_starts(spec: LapExperimentSpec, track: Track) -> list[dict[str, float]]:
     """The grid of starts: offsets × headings × speeds, ``validate_back`` before the finish line."""
     s = track.length - spec.validate_back
@@ -304,18 +318,9 @@ def learn(
         gamma=spec.gamma,
         alpha=spec.alpha or None,
     )
-    width, length = track.width, track.length
 
     def start(_: int) -> dict[str, Any]:
-        u = draw.random(4)
-        return {
-            "start": {
-                "s": float(u[0] * length),
-                "offset": float((2 * u[1] - 1) * spec.learn_offset * width),
-                "heading": float((2 * u[2] - 1) * spec.learn_heading),
-                "speed": float(u[3] * spec.learn_speed),
-            }
-        }
+        return {"start": learning_start(spec, track, draw.random(4))}
 
     visits = np.zeros(grid.n_states, dtype=np.int64)
     records, starts = [], validation_starts(spec, track)

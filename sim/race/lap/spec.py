@@ -37,8 +37,8 @@ class LapExperimentSpec:
     mu: float = param("tyre–road friction coefficient μ", "", default=0.9, gt=0, le=10)
     dt: float = param(
         "Δt: decision step (chosen so the car moves about W/3 per decision at the racing line's top "
-        "limit speed, 7.4 m/s × 0.02 s = 0.15 m on a 0.5 m track; at 0.03 s the learnt laps crashed on "
-        "9 of 18 starts against 4 at 0.02 s)",
+        "limit speed, 7.4 m/s × 0.02 s = 0.15 m on a 0.5 m track; at 0.03 s the direct interface's "
+        "laps crashed on 9 of 18 starts against 4 at 0.02 s)",
         "s",
         default=0.02,
         ge=0.001,

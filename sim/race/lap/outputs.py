@@ -220,10 +220,13 @@ def ghost_station(lim_s: np.ndarray, lim_t: np.ndarray, t: float, length: float)
 
 
 def _pace_label(study: LapStudy, result: SeedResult) -> Callable[[float, float], str]:
-    """(s, v) → the learnt action's label at station s (assisted, state = station cells only), else ""."""
+    """(s, v) → the learnt action's label at station s and speed v, else "".
+
+    Only on the assisted interface with a state of station and speed cells (the trace holds both).
+    """
     spec = study.spec
     if result.table is None or spec.interface != "assisted" or any(
-        (spec.d_cells, spec.heading_cells, spec.speed_cells, spec.demand_cells)
+        (spec.d_cells, spec.heading_cells, spec.demand_cells)
     ):
         return lambda s, v: ""
     from sim.race.lap.experiment import make_grid

@@ -312,6 +312,8 @@ class LapExperimentSpec:
             len(self.speed_cells) + 1,
             len(self.demand_cells) + 1,
         )
+        if track is not None and not hasattr(track, "length") and hasattr(track, "build"):
+            track = track.build()  # a checked track file: its length comes from its pieces
         length, width = getattr(track, "length", None), getattr(track, "width", None)
         stations = (
             station_count(length, width, self.station_cell)

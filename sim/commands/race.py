@@ -302,9 +302,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="each episode's first action: round-robin on the start state's counts (the 5.6 "
                         "listing) or by the selection rule (default: the experiment file's, rule)")
     p.add_argument("--task", choices=("race", "lap"), default="race",
-                   help="race: the thesis's kerb avoidance; lap: steering and throttle/brake of the game car "
-                        "round a circuit against the clock (experiment lap_TRACK if shipped, else "
-                        "lap_circuit)")
+                   help="race: the thesis's kerb avoidance; lap: the game car round a circuit against "
+                        "the clock, learning the pace of each stretch (the aids steer the racing line "
+                        "and throttle/brake to the pace; interface = \"direct\" in the experiment for "
+                        "raw commands; experiment lap_TRACK if shipped, else lap_circuit)")
     p.add_argument("--car", default=None, type=input_file("cars"),
                    help="--task lap: car file or shipped name (model_car, hatchback; "
                         "default: the lap experiment's)")

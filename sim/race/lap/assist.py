@@ -55,6 +55,7 @@ class Assist:
     speed_lead: float
     speed_band: float
     grip_margin: float
+    closed: bool = True  # an open line: nothing past its end (the aim point and the preview stop there)
 
     @property
     def lap(self) -> float:
@@ -65,13 +66,22 @@ class Assist:
         """The racing line's arc length [m] at centre-line station ``s`` [m]."""
         return float(np.interp(s, self.stations, self.arc))
 
+    def ahead(self, a: float, distance: float) -> float:
+        """The arc [m] ``distance`` past ``a``: round the lap, or at most the end of an open line."""
+        return (a + distance) % self.lap if self.closed else min(a + distance, self.lap)
+
     def target_speed(self, pace: int, a: float, v: float) -> float:
-        """v* [m/s]: pace ``pace``'s profile ``speed_lead``·v ahead of arc ``a`` [m]."""
-        return float(np.interp((a + v * self.speed_lead) % self.lap, self.arc, self.speeds[pace]))
+        """v* [m/s]: pace ``pace``'s profile ``speed_lead``·v ahead of arc ``a`` [m].
+
+        An open line's profile starts from rest: there it is read at least ``lookahead_min`` ahead,
+        or a car at rest on the start line would be held there.
+        """
+        lead = v * self.speed_lead if self.closed else max(v * self.speed_lead, self.lookahead_min)
+        return float(np.interp(self.ahead(a, lead), self.arc, self.speeds[pace]))
 
     def steering(self, a: float, x: float, y: float, heading: float, v: float) -> float:
         """δ* [rad] of pure pursuit towards the line's point ``lookahead`` past arc ``a`` [m]."""
-        aim = (a + max(self.lookahead_min, v * self.pursuit_time)) % self.lap
+        aim = self.ahead(a, max(self.lookahead_min, v * self.pursuit_time))
         dx = float(np.interp(aim, self.arc, self.x)) - x
         dy = float(np.interp(aim, self.arc, self.y)) - y
         alpha = math.remainder(math.atan2(dy, dx) - heading, math.tau)
@@ -129,4 +139,5 @@ def make_assist(line: Line, limit_cars: list[LimitCar], tyres: RaceTyres, *, loo
         speed_lead,
         speed_band,
         grip_margin,
+        line.closed,
     )

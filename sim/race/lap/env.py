@@ -112,7 +112,8 @@ class LapEnv(gym.Env):
         station [m], lateral offset [m] (positive left), heading offset from the centre line [°],
         speed [m/s]. An episode is one lap from its start: it ends once the progress reaches the
         lap's length. ``options={"flying": True}``: the first crossing of the finish line (s = 0)
-        starts the lap timer and the second ends the episode (the flying lap).
+        starts the lap timer and the second ends the episode (the flying lap). On an open track
+        the episode runs from its start to the track's end (``flying`` does not apply).
 
     Episode End:
         Terminated on a kerb, a diverged physics or a stall ("off track", "physics diverged",
@@ -149,8 +150,6 @@ class LapEnv(gym.Env):
         assist: Assist | None = None,
         assisted: Sequence[tuple[float, int]] = (),
     ) -> None:
-        if not track.closed:
-            raise ValueError("the lap task needs a closed circuit")
         self.track, self.car, self.tyres = track, car, tyres
         self.controls = tuple(controls)
         self.world = LapWorld(track, car, tyres, self.controls)
@@ -162,7 +161,8 @@ class LapEnv(gym.Env):
         n = math.ceil(track.length / self._step_s)
         self._step_s = track.length / n
         kappa = [centre_curvature(track, (i + 0.5) * self._step_s) for i in range(n)]
-        self._kappa = np.array(kappa + kappa)  # two laps: a preview window never wraps
+        # two laps: a preview window never wraps (an open track: straight on past its end)
+        self._kappa = np.array(kappa + (kappa if track.closed else [0.0] * n))
         self._abs = np.abs(self._kappa)
         self._n = n
         self.assist, self.assisted = assist, tuple(assisted)
@@ -173,6 +173,7 @@ class LapEnv(gym.Env):
         high = np.array([np.inf, 180.0, np.inf, np.inf, np.inf])
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float64)
         self.steps, self.s, self.outcome, self.flying = 0, 0.0, "", False
+        self.goal = track.length  # [m] the progress that finishes (reset sets it)
         self.timer: float | None = None  # [s] the first crossing of a flying lap
         self.progress = 0.0  # [m] along the centre line since the start
         self.trace: list[tuple[float, ...]] | None = None  # (t, x, y, v, s, a_x, a_y) per step when kept
@@ -192,8 +193,11 @@ class LapEnv(gym.Env):
         point, heading, speed = self.start_pose(options.get("start") or {"s": 0.1})
         self.world.reset_moving(point, heading, speed)
         self.steps, self.outcome = 0, ""
-        self.flying, self.timer, self.progress = bool(options.get("flying", False)), None, 0.0
+        self.flying = bool(options.get("flying", False)) and self.track.closed  # open: start to end
+        self.timer, self.progress = None, 0.0
         self.s = self.track.locate(self.world.position).s
+        # the progress that ends the episode: a lap, or what is left of an open track
+        self.goal = self.track.length if self.track.closed else self.track.length - self.s
         self.trace = [] if options.get("record") else None
         self._v = self.world.reference_velocity()
         obs = self._obs()
@@ -230,10 +234,10 @@ class LapEnv(gym.Env):
         self.steps += 1
         s_new = self.track.locate(world.position).s
         ds = s_new - self.s
-        crossed = ds < -length / 2
+        crossed = self.track.closed and ds < -length / 2
         if crossed:
             ds += length
-        elif ds > length / 2:
+        elif self.track.closed and ds > length / 2:
             ds -= length
         s_old, self.s = self.s, s_new
         if not event and self.steps * dt > self.stall_time and self._speed() < self.stall_speed:
@@ -251,9 +255,9 @@ class LapEnv(gym.Env):
             else:
                 terminated, self.outcome = True, FINISH
                 info["lap_time"] = at - self.timer
-        elif not self.flying and self.progress + ds >= length:
+        elif not self.flying and self.progress + ds >= self.goal - (0.0 if self.track.closed else 1e-9):
             terminated, self.outcome = True, FINISH
-            info["lap_time"] = (self.steps - 1) * dt + dt * (length - self.progress) / ds
+            info["lap_time"] = (self.steps - 1) * dt + dt * (self.goal - self.progress) / ds
         self.progress += ds
         truncated = not terminated and self.steps >= self.max_steps
         if truncated:

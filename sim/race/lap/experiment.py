@@ -83,8 +83,6 @@ def setup(
     built = load_track(
         resolve(track, "tracks") if track else resolve(spec.track, "tracks", beside=path.parent)
     ).build()
-    if not built.closed:
-        raise InputError(f"{built.name}: the lap task needs a closed circuit (the track is open)")
     car_spec = load_car(car or spec.car)
     if car_spec.width >= built.width / 2:
         raise InputError(
@@ -214,13 +212,18 @@ def learning_start(spec: LapExperimentSpec, track: Track, u: np.ndarray) -> dict
 
 
 def validation_starts(spec: LapExperimentSpec, track: Track) -> list[dict[str, float]]:
-    """The grid of starts: offsets × headings × speeds, ``validate_back`` before the finish line."""
-    s = track.length - spec.validate_back
+    """The grid of starts: offsets × headings × speeds, ``validate_back`` before the finish line.
+
+    An open track: on its start line at rest (its limit is a standing start's), the run timed from
+    there to its end.
+    """
+    s = track.length - spec.validate_back if track.closed else 0.0
+    speeds = spec.validate_speeds if track.closed else (0.0,)
     return [
         {"s": s, "offset": o * track.width, "heading": h, "speed": v}
         for o in spec.validate_offsets
         for h in spec.validate_headings
-        for v in spec.validate_speeds
+        for v in speeds
     ]
 
 

@@ -81,8 +81,9 @@ def report_lines(study: LapStudy) -> list[str]:
             else f"lap time: — (no validation start completed a lap: {first.crashes} of {n} crashed)"
         )
     else:
+        run = "flying lap" if study.track.closed else "run from the start line"
         head = (
-            f"lap time {lap:.4g} s (the slowest flying lap of {n} starts; median {first.median_lap:.4g} s); "
+            f"lap time {lap:.4g} s (the slowest {run} of {n} starts; median {first.median_lap:.4g} s); "
             f"ratio {lap / centre:.3f} × the centre-line limit, {lap / racing:.3f} × the racing line's"
         )
     lines = [
@@ -213,9 +214,16 @@ def write_results(study: LapStudy, out: Path) -> Path:
     return write_json(out / "lap.json", doc)
 
 
-def ghost_station(lim_s: np.ndarray, lim_t: np.ndarray, t: float, length: float) -> float:
-    """The station [m] of a ghost driving the limit profile (t [s] from the line, laps repeating)."""
+def ghost_station(
+    lim_s: np.ndarray, lim_t: np.ndarray, t: float, length: float, closed: bool = True
+) -> float:
+    """The station [m] of a ghost driving the limit profile (t [s] from the line, laps repeating).
+
+    An open track: the ghost stops at the end.
+    """
     lap = float(lim_t[-1])
+    if not closed:
+        return float(np.interp(min(t, lap), lim_t, lim_s))
     return float(np.interp(t % lap, lim_t, lim_s)) % length
 
 
@@ -251,9 +259,14 @@ def write_film(study: LapStudy, out: Path, video: str = "mp4") -> list[Path]:
     trace = first.trace
     wraps: np.ndarray = np.flatnonzero(np.diff(trace[:, TRACE.index("s")]) < -track.length / 2) + 1 \
         if trace.size else np.zeros(0, dtype=np.int64)
-    if video == "none" or len(wraps) < 2:
-        return []
-    lap = trace[wraps[0] - 1 : wraps[1] + 1]
+    if track.closed:
+        if video == "none" or len(wraps) < 2:
+            return []
+        lap = trace[wraps[0] - 1 : wraps[1] + 1]
+    else:  # an open track: the whole run, start to end
+        if video == "none" or not trace.size or first.crashes == len(first.outcomes):
+            return []
+        lap = trace
     t0 = float(lap[0, 0])
     base = scene(track, CarSettings(), (study.car.length, study.car.width))
     grow = max(1.0, 0.8 * track.width / study.car.length)  # drawn at least 0.8 W long, to be seen
@@ -265,7 +278,7 @@ def write_film(study: LapStudy, out: Path, video: str = "mp4") -> list[Path]:
     for k, row in enumerate(lap):
         t, x, y, v, s = (float(row[TRACE.index(c)]) for c in ("t", "x", "y", "v", "s"))
         heading = float(np.arctan2(*(lap[min(k + 1, len(lap) - 1), 2:0:-1] - lap[max(k - 1, 0), 2:0:-1])))
-        gs = ghost_station(lim.centre.s, lim.centre.t, max(t - t0, 0.0), track.length)
+        gs = ghost_station(lim.centre.s, lim.centre.t, max(t - t0, 0.0), track.length, track.closed)
         gx, gy = track.position(gs)
         snaps.append(
             Snapshot(

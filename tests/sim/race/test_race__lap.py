@@ -209,3 +209,22 @@ def test_lap__film_shows_the_car_and_the_ghost(circuit, tmp_path) -> None:  # no
     (path,) = write_film(study, tmp_path)
     frames = iio.imread(path)
     assert len(frames) >= 50 and frames[30].std() > 10 and not np.array_equal(frames[5], frames[40])
+
+
+def test_lap__open_track_runs_from_rest_to_its_end() -> None:
+    """An open track: validated from rest on its start line, timed to its end, held against the
+    standing start's limit; a constant pace 0.8 finishes slower than that limit, within 1.3 × it."""
+    from sim.race.lap.experiment import make_grid, validate
+
+    spec, track, car = setup("lap_circuit", "s_bend")
+    assert not track.closed
+    lim = limits(car, track, spec.mu)
+    assert lim.centre.v[0] == 0.0 and lim.racing.time <= lim.centre.time  # from rest; the line no slower
+    starts = validation_starts(spec, track)
+    assert {s["s"] for s in starts} == {0.0} and {s["speed"] for s in starts} == {0.0}
+    env = make_env(spec, track, car, lim)
+    grid = make_grid(spec, track)
+    runs = validate(env, grid, np.full(grid.n_states, spec.paces.index(0.8)), starts[:3])
+    assert [r.outcome for r in runs] == [FINISH] * 3
+    for r in runs:
+        assert lim.racing.time < r.lap_time < 1.3 * lim.centre.time

@@ -86,7 +86,8 @@ class LapExperimentSpec:
         le=1,
     )
     trims: tuple[float, ...] = param(
-        "assisted: steering trims added to the racing line's pursuit (each paired with every pace)",
+        "assisted: steering trims added to the racing line's pursuit (each paired with every pace; "
+        "with (−1°, 0°, +1°) on circuit no start lapped on any of 10 seeds)",
         "°",
         default=(0.0,),
         min_items=1,

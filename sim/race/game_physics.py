@@ -150,10 +150,15 @@ class GameRaceWorld(RaceWorld):
 
     def act(self, action: int) -> str:
         """Drive one decision step of action ``action``; "", "off track", "finish" or "physics diverged"."""
+        target, command = self.controls[action]
+        return self.drive(target, command)
+
+    def drive(self, target: float, command: float | str) -> str:
+        """One decision step at steering target ``target`` [rad] and command ``command`` (:meth:`act`)."""
         if self.diverged:
             return DIVERGED
         self.skids = [False, False]
-        self.target, self.command = self.controls[action]
+        self.target, self.command = target, command
         if self.event:  # placed over a kerb
             return self.event
         reason = self._loop_fast() if self.fast else self._loop_public()

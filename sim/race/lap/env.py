@@ -36,23 +36,9 @@ class LapWorld(GameRaceWorld):
         target, command = self.controls[action]
         return self.drive(target + self.steer_offset, command)
 
-    def drive(self, target: float, command: float | str) -> str:
-        """One decision step at steering target ``target`` [rad] and command ``command``."""
-        if self.diverged:
-            return DIVERGED
-        self.skids = [False, False]
-        self.target, self.command = target, command
-        if self.event:
-            return self.event
-        reason = self._loop_fast() if self.fast else self._loop_public()
-        self.heading = self._motion[3]
-        if reason:
-            self.diverged, self.divergence, self.event = True, reason, DIVERGED
-        return self.event
-
     @property
     def yaw_rate(self) -> float:
-        """R [rad/s], the car's yaw rate after the last step."""
+        """The car's yaw rate r [rad/s] after the last step."""
         return self._motion[2]
 
     def lines(self) -> list[tuple[Point, Point, int]]:

@@ -21,13 +21,14 @@ from __future__ import annotations
 
 import functools
 import math
-import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
+from sim.baselines.checkpoints import Checkpoints
 from sim.baselines.problems import Act
 
 ENV_ID = "steer/RaceLap-v0"
@@ -174,31 +175,16 @@ class LapValidator:
 
 
 @dataclass
-class LapCurve:
+class LapCurve(Checkpoints):
     """Ratio and crashes at each checkpoint, with the learning and validation steps so far.
 
     The interface of :class:`sim.baselines.training.Curve` (``start``, ``due``, ``check``), so the
     SB3 loop of :func:`sim.baselines.training._learn` drives it; ``table`` checks SARSA's table.
     """
 
-    validator: LapValidator
-    eval_every: int
-    steps: list[int] = field(default_factory=list)
-    validation_steps: list[int] = field(default_factory=list)  # cumulative
+    validator: LapValidator = field(kw_only=True)
     ratio: list[float] = field(default_factory=list)
     crashes: list[int] = field(default_factory=list)
-    seconds: list[float] = field(default_factory=list)
-    next_at: int = 0
-    spent_validating: float = 0.0
-    started: float = field(default_factory=time.perf_counter)
-
-    def start(self) -> None:
-        """Start the learning clock."""
-        self.started, self.spent_validating = time.perf_counter(), 0.0
-
-    def due(self, steps: int) -> bool:
-        """Whether a validation is due at ``steps``."""
-        return steps >= self.next_at
 
     def check(self, steps: int, act: Act) -> None:
         """Validate the policy ``act`` at ``steps`` learning steps."""
@@ -208,16 +194,11 @@ class LapCurve:
         """Validate a greedy table at ``steps`` learning steps."""
         self._record(steps, lambda: self.validator.table(table))
 
-    def _record(self, steps: int, validate: Any) -> None:
-        learnt = time.perf_counter() - self.started - self.spent_validating
-        t0 = time.perf_counter()
-        found: LapCheck = validate()
-        self.spent_validating += time.perf_counter() - t0
+    def _record(self, steps: int, validate: Callable[[], LapCheck]) -> None:
+        def checked() -> tuple[LapCheck, int]:
+            found = validate()
+            return found, found.steps
+
+        found = self.record(steps, checked)
         self.ratio.append(self.validator.ratio(found))
         self.crashes.append(found.crashes)
-        so_far = self.validation_steps[-1] if self.validation_steps else 0
-        self.validation_steps.append(so_far + found.steps)
-        self.steps.append(int(steps))
-        self.seconds.append(learnt)
-        while self.next_at <= steps:
-            self.next_at += self.eval_every

@@ -42,7 +42,7 @@ class LapJob:
 def run_lap(job: LapJob, seed: Any) -> dict[str, Any]:
     """Learn ``job.algo`` on the lap env with ``seed`` for the whole budget; the curve and the numbers."""
     validator = LapValidator(job.problem)
-    curve = LapCurve(validator, job.eval_every)
+    curve = LapCurve(job.eval_every, validator=validator)
     learn = {"sarsa": _sarsa, "dqn": _dqn, "ppo": _ppo}.get(job.algo)
     if learn is None:
         raise InputError(f"unknown learner {job.algo!r}; choose from {', '.join(H.ALGOS)}")

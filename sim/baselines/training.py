@@ -23,6 +23,7 @@ import numpy as np
 
 from learners.errors import InputError
 from sim.baselines import hyperparams as H
+from sim.baselines.checkpoints import Checkpoints
 from sim.baselines.forward import numpy_policy
 from sim.baselines.problems import Act, Problem, Validator
 
@@ -51,43 +52,15 @@ class Job:
 
 
 @dataclass
-class Curve:
+class Curve(Checkpoints):
     """Validated feasible starts at each checkpoint, with the learning and validation steps so far."""
 
-    validator: Validator
-    eval_every: int
-    steps: list[int] = field(default_factory=list)  # learning steps at each checkpoint
-    validation_steps: list[int] = field(default_factory=list)  # validation env steps so far (cumulative)
+    validator: Validator = field(kw_only=True)
     validated: list[int] = field(default_factory=list)
-    seconds: list[float] = field(default_factory=list)
-    next_at: int = 0
-    spent_validating: float = 0.0
-    started: float = field(default_factory=time.perf_counter)
-
-    def start(self) -> None:
-        """Start the learning clock (after imports and set-up, which no learner repeats in a game)."""
-        self.started, self.spent_validating = time.perf_counter(), 0.0
-
-    def learning_seconds(self) -> float:
-        """Wall time so far, validation left out [s]."""
-        return time.perf_counter() - self.started - self.spent_validating
-
-    def due(self, steps: int) -> bool:
-        """Whether a validation is due at ``steps``."""
-        return steps >= self.next_at
 
     def check(self, steps: int, act: Act) -> None:
         """Validate ``act`` at ``steps`` learning steps; count the validation's env steps."""
-        learnt = self.learning_seconds()
-        t0 = time.perf_counter()
-        validated, used = self.validator.validated_and_steps(act)
-        self.spent_validating += time.perf_counter() - t0
-        self.validated.append(validated)
-        self.validation_steps.append((self.validation_steps[-1] if self.validation_steps else 0) + used)
-        self.steps.append(int(steps))
-        self.seconds.append(learnt)
-        while self.next_at <= steps:
-            self.next_at += self.eval_every
+        self.validated.append(self.record(steps, lambda: self.validator.validated_and_steps(act)))
 
 
 def decision_cost(act: Act, observations: list[np.ndarray]) -> float:
@@ -113,7 +86,7 @@ def seed_int(seed: Any) -> int:
 def run(job: Job, seed: Any) -> dict[str, Any]:
     """Learn ``job.algo`` on ``job.problem`` with ``seed`` for the whole budget; the curve and the numbers."""
     validator = Validator(job.problem)
-    curve = Curve(validator, job.eval_every)
+    curve = Curve(job.eval_every, validator=validator)
     learn = {"sarsa": _sarsa, "dqn": _dqn, "ppo": _ppo}.get(job.algo)
     if learn is None:
         raise InputError(f"unknown learner {job.algo!r}; choose from {', '.join(H.ALGOS)}")

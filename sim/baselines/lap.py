@@ -23,13 +23,16 @@ import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
 
 from sim.baselines.checkpoints import Checkpoints
 from sim.baselines.problems import Act
+
+if TYPE_CHECKING:
+    from sim.race.lap.experiment import Limits
 
 ENV_ID = "steer/RaceLap-v0"
 
@@ -87,14 +90,13 @@ class LearningStarts(gym.Wrapper):
 
 
 @functools.lru_cache(maxsize=8)
-def _limit_times(problem: LapProblem) -> tuple[float, float]:
-    """(centre line, racing line) QSS limit lap times [s] of the problem's car on its circuit at its μ."""
+def _limits(problem: LapProblem) -> Limits:
+    """The QSS limits (centre line, racing line) of the problem's car on its circuit at its μ."""
     from sim.race.lap.experiment import limits, setup
 
     spec, track, car = setup(str(problem.experiment), problem.track and str(problem.track),
                              problem.car and str(problem.car))
-    lim = limits(car, track, spec.mu)
-    return float(lim.centre.time), float(lim.racing.time)
+    return limits(car, track, spec.mu)
 
 
 @dataclass(frozen=True)
@@ -122,19 +124,17 @@ class LapValidator:
     """The flying-lap validation of a lap problem, and the limit its lap times are held against."""
 
     def __init__(self, problem: LapProblem) -> None:
-        from sim.race.lap.experiment import limits, make_grid, setup, split_starts, validation_starts
+        from sim.race.lap.experiment import make_grid, split_starts, validation_starts
 
         self.problem = problem
         self.env = problem.make()
         u = self.env.unwrapped
         self.spec, self.track = u.experiment, u.track
         self.grid = make_grid(self.spec, self.track)
-        problem_spec, track, car = setup(str(problem.experiment), problem.track and str(problem.track),
-                                         problem.car and str(problem.car))
+        lim = _limits(problem)
         # the feasible starts, as race learn --task lap validates from
-        lim = limits(car, track, problem_spec.mu)
         self.starts = split_starts(validation_starts(self.spec, self.track), lim)[0]
-        self.centre, self.racing = _limit_times(problem)
+        self.centre, self.racing = float(lim.centre.time), float(lim.racing.time)
 
     def table(self, table: np.ndarray) -> LapCheck:
         """Validate a greedy table (state → action) with the lap task's own :func:`validate`."""

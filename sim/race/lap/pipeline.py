@@ -8,6 +8,7 @@ generators come from the task's seed only).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -121,7 +122,7 @@ class LapStudy:
     limits: Limits
     seeds: list[SeedResult]
 
-    @property
+    @functools.cached_property
     def infeasible(self) -> list[dict[str, float]]:
         """The validation starts no policy is held to (:func:`~sim.race.lap.experiment.split_starts`)."""
         return split_starts(validation_starts(self.spec, self.track), self.limits)[1]
